@@ -1,0 +1,50 @@
+//! Errors of the vocabulary types' checked constructors.
+
+/// What is wrong with a value given to a checked constructor of this crate.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A number that must be finite is NaN or infinite.
+    #[error("{what} must be finite, got {value}")]
+    NonFinite {
+        /// Which quantity.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A size that must be positive is zero or negative.
+    #[error("{what} must be positive, got {value}")]
+    NonPositive {
+        /// Which quantity.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+}
+
+/// Checks that `value` is finite, naming it `what` in the error.
+///
+/// # Errors
+///
+/// [`Error::NonFinite`] when `value` is NaN or infinite.
+pub fn require_finite(what: &'static str, value: f64) -> Result<f64, Error> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NonFinite { what, value })
+    }
+}
+
+/// Checks that `value` is finite and strictly positive, naming it `what` in the error.
+///
+/// # Errors
+///
+/// [`Error::NonFinite`] or [`Error::NonPositive`].
+pub fn require_positive(what: &'static str, value: f64) -> Result<f64, Error> {
+    let value = require_finite(what, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::NonPositive { what, value })
+    }
+}

@@ -1,0 +1,142 @@
+//! The geometric view of a world: what a robot's sensors and body meet.
+//!
+//! All queries are in world coordinates (meters).
+
+use crate::id::{DoorId, FurnitureId};
+use crate::math::{Point2, Real, Vector2};
+use crate::shape::Rect;
+use serde::{Deserialize, Serialize};
+
+/// What a query hit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Surface {
+    /// A wall (a sector boundary, minus door openings and open corridor joins).
+    Wall,
+    /// The leaf of a door that is known to be closed.
+    ClosedDoor(DoorId),
+    /// A piece of furniture.
+    Furniture(FurnitureId),
+    /// Something that is not part of the world model (another robot, say).
+    Other,
+}
+
+/// The first thing a ray meets.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RayHit {
+    /// Distance from the ray origin (in meters).
+    pub distance: Real,
+    /// The point hit.
+    pub point: Point2,
+    /// The outward unit normal of the surface at the hit point (pointing back toward the
+    /// ray's side).
+    pub normal: Vector2,
+    /// Reflectivity of the surface in [0, 1] (1 = white, 0 = black).
+    pub reflectivity: Real,
+    /// What was hit.
+    pub surface: Surface,
+}
+
+/// Where a disc touches or overlaps something.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DiscContact {
+    /// The point of the obstacle closest to (or deepest inside) the disc.
+    pub point: Point2,
+    /// Unit normal pointing from the obstacle toward the disc's centre: moving the disc
+    /// along it by `depth` separates the two.
+    pub normal: Vector2,
+    /// Penetration depth (in meters, ≥ 0; 0 when just touching).
+    pub depth: Real,
+    /// What the disc touches.
+    pub surface: Surface,
+}
+
+/// The first contact of a disc swept along a straight line.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DiscCastHit {
+    /// How far the disc's centre travels (in meters) before it touches.
+    pub distance: Real,
+    /// Unit normal of the obstacle at the contact, pointing toward the disc.
+    pub normal: Vector2,
+    /// What the disc meets.
+    pub surface: Surface,
+}
+
+/// Geometric queries against a world's walls, closed doors and furniture.
+///
+/// Implementations must never report a disc free that overlaps a wall, and must return
+/// `None` (not panic) for non-finite input.
+pub trait Geometry {
+    /// The first surface a ray from `origin` along `direction` (need not be unit) meets
+    /// within `max_distance` meters; `None` if nothing is that close or the input is not
+    /// finite.
+    fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit>;
+
+    /// The deepest contact of a disc of `radius` meters at `centre` with any surface;
+    /// `None` when the disc is free.
+    fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact>;
+
+    /// The first surface a disc of `radius` meters at `centre` meets when moved along
+    /// `direction` (need not be unit) for at most `max_distance` meters. A disc that
+    /// already touches something and moves into it hits at distance 0.
+    fn cast_disc(
+        &self,
+        centre: Point2,
+        radius: Real,
+        direction: Vector2,
+        max_distance: Real,
+    ) -> Option<DiscCastHit>;
+
+    /// A rectangle holding every surface of the world.
+    fn bounds(&self) -> Rect;
+
+    /// Whether a disc of `radius` meters at `centre` touches nothing.
+    fn disc_is_free(&self, centre: Point2, radius: Real) -> bool {
+        self.disc_contact(centre, radius).is_none()
+    }
+}
+
+macro_rules! forward_geometry {
+    ($($ty:ty),*) => {$(
+        impl<T: Geometry + ?Sized> Geometry for $ty {
+            fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
+                (**self).cast_ray(origin, direction, max_distance)
+            }
+            fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
+                (**self).disc_contact(centre, radius)
+            }
+            fn cast_disc(&self, centre: Point2, radius: Real, direction: Vector2, max_distance: Real) -> Option<DiscCastHit> {
+                (**self).cast_disc(centre, radius, direction, max_distance)
+            }
+            fn bounds(&self) -> Rect { (**self).bounds() }
+            fn disc_is_free(&self, centre: Point2, radius: Real) -> bool { (**self).disc_is_free(centre, radius) }
+        }
+    )*};
+}
+
+forward_geometry!(&T, &mut T, Box<T>, std::sync::Arc<T>, std::rc::Rc<T>);
+
+/// A test double: unbounded empty space, where nothing is ever hit.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct OpenSpace;
+
+impl Geometry for OpenSpace {
+    fn cast_ray(&self, _: Point2, _: Vector2, _: Real) -> Option<RayHit> {
+        None
+    }
+
+    fn disc_contact(&self, _: Point2, _: Real) -> Option<DiscContact> {
+        None
+    }
+
+    fn cast_disc(&self, _: Point2, _: Real, _: Vector2, _: Real) -> Option<DiscCastHit> {
+        None
+    }
+
+    fn bounds(&self) -> Rect {
+        Rect {
+            min: Point2::new(Real::MIN, Real::MIN),
+            max: Point2::new(Real::MAX, Real::MAX),
+        }
+    }
+}

@@ -1,0 +1,55 @@
+//! The shared vocabulary of `sweep`: typed ids, poses, velocity set-points, the five
+//! operators of the paper, and the traits through which the other crates see a world.
+//!
+//! `sweep-core` holds only value types and traits (the `rand_core` pattern): the world
+//! model lives in `sweep-world`, the game solver in `sweep-game`, and so on. Depend on
+//! this crate to write your own implementation of any part.
+//!
+//! # Quick Start
+//!
+//! ```
+//! use sweep_core::prelude::*;
+//!
+//! // A pose 1 m along x, facing +y, and a point 0.5 m ahead of it.
+//! let pose = Pose::new(1.0, 0.0, std::f64::consts::FRAC_PI_2);
+//! let ahead = pose.transform_point(&Point2::new(0.5, 0.0));
+//! assert!((ahead.x - 1.0).abs() < 1e-12 && (ahead.y - 0.5).abs() < 1e-12);
+//!
+//! // Operators in the paper's notation.
+//! let op = Operator::TraverseDoor(DoorId(2), SectorId(3));
+//! assert_eq!(op.kind(), OperatorKind::TraverseDoor);
+//! assert_eq!(op.kind().abbreviation(), "TD");
+//!
+//! // A geometry with no obstacles: every ray goes to its maximum distance.
+//! let open = OpenSpace;
+//! assert!(open.cast_ray(Point2::origin(), Vector2::x(), 10.0).is_none());
+//! ```
+//!
+//! # Crate features
+//!
+//! None yet; the crate depends only on `nalgebra`, `serde` and `thiserror`.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+#![doc(test(attr(deny(warnings))))]
+
+pub mod error;
+pub mod geometry;
+pub mod id;
+pub mod math;
+pub mod motion;
+pub mod operator;
+pub mod prelude;
+pub mod shape;
+pub mod topology;
+
+pub use error::Error;
+pub use geometry::{DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};
+pub use id::{DoorId, FurnitureId, IdRange, NodeId, SectorId};
+pub use math::{Point2, Pose, Real, Vector2};
+pub use motion::{VelocitySetPoint, WheelSpeeds};
+pub use operator::{Operator, OperatorKind};
+pub use shape::{Circle, Rect};
+pub use topology::{DoorAttributes, DoorState, Neighbour, SectorAttributes, Topology};
+
+/// The linear-algebra crate the vocabulary types are built on.
+pub use nalgebra;

@@ -1,0 +1,452 @@
+//! The geometric layer: walls derived from the sectors, closed door leaves and
+//! furniture, as parry2d shapes in a bounding-volume hierarchy, so that a ray cast or a
+//! disc query costs O(log n) in the number of surfaces.
+
+use crate::validate::EPSILON;
+use crate::world::{FurnitureShape, Sector, World};
+use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
+use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
+use parry2d_f64::query::{self, Ray, ShapeCastOptions};
+use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Segment, Shape, SharedShape};
+use sweep_core::{
+    DiscCastHit, DiscContact, DoorId, DoorState, FurnitureId, Geometry, Point2, RayHit, Real, Rect,
+    SectorId, Surface, Vector2,
+};
+
+use sweep_core::math::Isometry2;
+
+/// A straight piece of wall (or a closed door's leaf), for drawing and inspection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallSegment {
+    /// One end.
+    pub a: Point2,
+    /// The other end.
+    pub b: Point2,
+    /// [`Surface::Wall`] or [`Surface::ClosedDoor`].
+    pub surface: Surface,
+}
+
+#[derive(Clone)]
+struct Obstacle {
+    shape: SharedShape,
+    position: Isometry2,
+    reflectivity: Real,
+    surface: Surface,
+}
+
+impl core::fmt::Debug for Obstacle {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Obstacle")
+            .field("surface", &self.surface)
+            .field("reflectivity", &self.reflectivity)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The parry shapes of a world and their spatial indexes.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct GeometricLayer {
+    walls: Vec<WallSegment>,
+    obstacles: Vec<Obstacle>,
+    obstacle_index: Bvh,
+    sector_index: Bvh,
+    bounds: Option<Rect>,
+}
+
+fn aabb_of(r: &Rect) -> Aabb {
+    Aabb::new(r.min, r.max)
+}
+
+/// One side of a sector, or an opening in it, on an axis-parallel line.
+#[derive(Clone, Copy)]
+struct Piece {
+    vertical: bool,
+    coordinate: Real,
+    low: Real,
+    high: Real,
+    kind: PieceKind,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum PieceKind {
+    Side,
+    Opening,
+}
+
+/// Walls are the union of the sectors' sides, minus the openings of corridor links and
+/// doors, each wall once however many sectors share it. Closed doors add a leaf across
+/// their opening.
+fn derive_walls(world: &World) -> Vec<WallSegment> {
+    let mut pieces = Vec::with_capacity(4 * world.sectors().len() + world.doors().len());
+    for s in world.sectors() {
+        let r = s.rect;
+        for (vertical, coordinate, low, high) in [
+            (false, r.min.y, r.min.x, r.max.x),
+            (false, r.max.y, r.min.x, r.max.x),
+            (true, r.min.x, r.min.y, r.max.y),
+            (true, r.max.x, r.min.y, r.max.y),
+        ] {
+            pieces.push(Piece {
+                vertical,
+                coordinate,
+                low,
+                high,
+                kind: PieceKind::Side,
+            });
+        }
+    }
+    for [a, b] in world.links() {
+        let (ra, rb) = (
+            world.sectors()[a.index()].rect,
+            world.sectors()[b.index()].rect,
+        );
+        if let Some(w) = crate::validate::shared_boundary(&ra, &rb) {
+            pieces.push(Piece {
+                vertical: w.vertical,
+                coordinate: w.coordinate,
+                low: w.low,
+                high: w.high,
+                kind: PieceKind::Opening,
+            });
+        }
+    }
+    let mut walls = Vec::new();
+    for (i, d) in world.doors().iter().enumerate() {
+        let [a, b] = d.sectors;
+        let (ra, rb) = (
+            world.sectors()[a.index()].rect,
+            world.sectors()[b.index()].rect,
+        );
+        let Some(w) = crate::validate::shared_boundary(&ra, &rb) else {
+            continue;
+        };
+        let along = if w.vertical {
+            d.circle.centre.y
+        } else {
+            d.circle.centre.x
+        };
+        let (low, high) = (along - d.circle.radius, along + d.circle.radius);
+        pieces.push(Piece {
+            vertical: w.vertical,
+            coordinate: w.coordinate,
+            low,
+            high,
+            kind: PieceKind::Opening,
+        });
+        if d.state == DoorState::Closed {
+            walls.push(segment(
+                w.vertical,
+                w.coordinate,
+                low,
+                high,
+                Surface::ClosedDoor(DoorId(i as u32)),
+            ));
+        }
+    }
+    pieces.sort_by(|p, q| {
+        p.vertical
+            .cmp(&q.vertical)
+            .then(p.coordinate.total_cmp(&q.coordinate))
+    });
+    let mut start = 0;
+    while start < pieces.len() {
+        let first = pieces[start];
+        let mut end = start + 1;
+        while end < pieces.len()
+            && pieces[end].vertical == first.vertical
+            && pieces[end].coordinate - first.coordinate <= EPSILON
+        {
+            end += 1;
+        }
+        let line = &pieces[start..end];
+        let sides = merged(line.iter().filter(|p| p.kind == PieceKind::Side));
+        let openings = merged(line.iter().filter(|p| p.kind == PieceKind::Opening));
+        for (low, high) in subtract(&sides, &openings) {
+            walls.push(segment(
+                first.vertical,
+                first.coordinate,
+                low,
+                high,
+                Surface::Wall,
+            ));
+        }
+        start = end;
+    }
+    walls
+}
+
+fn segment(
+    vertical: bool,
+    coordinate: Real,
+    low: Real,
+    high: Real,
+    surface: Surface,
+) -> WallSegment {
+    let (a, b) = if vertical {
+        (Point2::new(coordinate, low), Point2::new(coordinate, high))
+    } else {
+        (Point2::new(low, coordinate), Point2::new(high, coordinate))
+    };
+    WallSegment { a, b, surface }
+}
+
+/// The union of intervals, sorted and merged.
+fn merged<'a>(pieces: impl Iterator<Item = &'a Piece>) -> Vec<(Real, Real)> {
+    let mut intervals: Vec<(Real, Real)> = pieces.map(|p| (p.low, p.high)).collect();
+    intervals.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<(Real, Real)> = Vec::with_capacity(intervals.len());
+    for (lo, hi) in intervals {
+        match out.last_mut() {
+            Some(last) if lo <= last.1 + EPSILON => last.1 = last.1.max(hi),
+            _ => out.push((lo, hi)),
+        }
+    }
+    out
+}
+
+/// `sides` minus `openings` (both sorted and disjoint), dropping slivers.
+fn subtract(sides: &[(Real, Real)], openings: &[(Real, Real)]) -> Vec<(Real, Real)> {
+    let mut out = Vec::new();
+    for &(lo, hi) in sides {
+        let mut at = lo;
+        for &(olo, ohi) in openings {
+            if ohi <= at || olo >= hi {
+                continue;
+            }
+            if olo - at > EPSILON {
+                out.push((at, olo));
+            }
+            at = at.max(ohi);
+        }
+        if hi - at > EPSILON {
+            out.push((at, hi));
+        }
+    }
+    out
+}
+
+fn furniture_shape(shape: &FurnitureShape) -> Option<(SharedShape, Isometry2)> {
+    match shape {
+        FurnitureShape::Rectangle(r) => Some((
+            SharedShape::new(Cuboid::new(Vector2::new(0.5 * r.width(), 0.5 * r.height()))),
+            Isometry2::translation(r.centre().x, r.centre().y),
+        )),
+        FurnitureShape::Circle(c) => Some((
+            SharedShape::new(Ball::new(c.radius)),
+            Isometry2::translation(c.centre.x, c.centre.y),
+        )),
+        FurnitureShape::ConvexPolygon(points) => {
+            let mut points = points.clone();
+            if crate::validate::polygon_signed_area(&points) < 0.0 {
+                points.reverse();
+            }
+            ConvexPolygon::from_convex_polyline(points.clone())
+                .or_else(|| ConvexPolygon::from_convex_hull(&points))
+                .map(|p| (SharedShape::new(p), Isometry2::identity()))
+        }
+    }
+}
+
+impl GeometricLayer {
+    /// Builds the shapes and indexes of `world`.
+    pub(crate) fn build(world: &World) -> Self {
+        let walls = derive_walls(world);
+        let mut obstacles: Vec<Obstacle> = walls
+            .iter()
+            .map(|w| Obstacle {
+                shape: SharedShape::new(Segment::new(w.a, w.b)),
+                position: Isometry2::identity(),
+                reflectivity: world.wall_reflectivity(),
+                surface: w.surface,
+            })
+            .collect();
+        for (i, f) in world.furniture().iter().enumerate() {
+            if let Some((shape, position)) = furniture_shape(&f.shape) {
+                obstacles.push(Obstacle {
+                    shape,
+                    position,
+                    reflectivity: f.reflectivity,
+                    surface: Surface::Furniture(FurnitureId(i as u32)),
+                });
+            }
+        }
+        let aabbs: Vec<Aabb> = obstacles
+            .iter()
+            .map(|o| o.shape.compute_aabb(&o.position))
+            .collect();
+        let sector_aabbs: Vec<Aabb> = world.sectors().iter().map(|s| aabb_of(&s.rect)).collect();
+        Self {
+            walls,
+            obstacle_index: Bvh::from_leaves(BvhBuildStrategy::default(), &aabbs),
+            sector_index: Bvh::from_leaves(BvhBuildStrategy::default(), &sector_aabbs),
+            obstacles,
+            bounds: Some(world.bounds()),
+        }
+    }
+
+    pub(crate) fn walls(&self) -> &[WallSegment] {
+        &self.walls
+    }
+
+    /// Sectors whose rectangle meets `r` (boundaries included).
+    pub(crate) fn sectors_touching<'a>(&'a self, r: &Rect) -> impl Iterator<Item = SectorId> + 'a {
+        let aabb = aabb_of(r);
+        self.sector_index
+            .leaves(move |node| node.aabb().intersects(&aabb))
+            .map(SectorId)
+    }
+
+    pub(crate) fn sector_at(&self, sectors: &[Sector], p: Point2) -> Option<SectorId> {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return None;
+        }
+        let probe = Rect { min: p, max: p };
+        self.sectors_touching(&probe)
+            .filter(|s| sectors[s.index()].rect.contains(&p))
+            .min()
+    }
+
+    fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
+        let norm = direction.norm();
+        if !(origin.x.is_finite() && origin.y.is_finite() && norm.is_finite() && norm > 0.0)
+            || max_distance.is_nan()
+            || max_distance < 0.0
+        {
+            return None;
+        }
+        let ray = Ray::new(origin, direction / norm);
+        let (leaf, _) = self
+            .obstacle_index
+            .cast_ray(&ray, max_distance, |leaf, best| {
+                let o = &self.obstacles[leaf as usize];
+                o.shape.cast_ray(&o.position, &ray, best, true)
+            })?;
+        let o = &self.obstacles[leaf as usize];
+        let hit = o
+            .shape
+            .cast_ray_and_get_normal(&o.position, &ray, max_distance, true)?;
+        let mut normal = hit.normal;
+        if normal.dot(&ray.dir) > 0.0 {
+            normal = -normal;
+        }
+        Some(RayHit {
+            distance: hit.time_of_impact,
+            point: ray.point_at(hit.time_of_impact),
+            normal,
+            reflectivity: o.reflectivity,
+            surface: o.surface,
+        })
+    }
+
+    fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
+        if !(centre.x.is_finite() && centre.y.is_finite() && radius.is_finite() && radius > 0.0) {
+            return None;
+        }
+        let ball = Ball::new(radius);
+        let at = Isometry2::translation(centre.x, centre.y);
+        let aabb = ball.compute_aabb(&at).loosened(EPSILON);
+        let mut best: Option<DiscContact> = None;
+        for leaf in self.obstacle_index.intersect_aabb(&aabb) {
+            let o = &self.obstacles[leaf as usize];
+            let Ok(Some(c)) = query::contact(&at, &ball, &o.position, &*o.shape, 0.0) else {
+                continue;
+            };
+            let depth = (-c.dist).max(0.0);
+            if best.is_none_or(|b| depth > b.depth) {
+                best = Some(DiscContact {
+                    point: c.point2,
+                    normal: *c.normal2,
+                    depth,
+                    surface: o.surface,
+                });
+            }
+        }
+        best
+    }
+
+    fn cast_disc(
+        &self,
+        centre: Point2,
+        radius: Real,
+        direction: Vector2,
+        max_distance: Real,
+    ) -> Option<DiscCastHit> {
+        let norm = direction.norm();
+        let finite = centre.x.is_finite() && centre.y.is_finite() && radius.is_finite();
+        if !(finite && radius > 0.0 && norm.is_finite() && norm > 0.0)
+            || max_distance.is_nan()
+            || max_distance < 0.0
+            || max_distance.is_infinite()
+        {
+            return None;
+        }
+        let dir = direction / norm;
+        let ball = Ball::new(radius);
+        let at = Isometry2::translation(centre.x, centre.y);
+        let end = Isometry2::translation(
+            centre.x + dir.x * max_distance,
+            centre.y + dir.y * max_distance,
+        );
+        let swept = ball
+            .compute_aabb(&at)
+            .merged(&ball.compute_aabb(&end))
+            .loosened(EPSILON);
+        let options = ShapeCastOptions {
+            max_time_of_impact: max_distance,
+            target_distance: 0.0,
+            stop_at_penetration: false,
+            compute_impact_geometry_on_penetration: true,
+        };
+        let mut best: Option<DiscCastHit> = None;
+        for leaf in self.obstacle_index.intersect_aabb(&swept) {
+            let o = &self.obstacles[leaf as usize];
+            let Ok(Some(hit)) = query::cast_shapes(
+                &at,
+                &dir,
+                &ball,
+                &o.position,
+                &Vector2::zeros(),
+                &*o.shape,
+                options,
+            ) else {
+                continue;
+            };
+            if best.is_none_or(|b| hit.time_of_impact < b.distance) {
+                best = Some(DiscCastHit {
+                    distance: hit.time_of_impact,
+                    normal: -*hit.normal1,
+                    surface: o.surface,
+                });
+            }
+        }
+        best
+    }
+}
+
+impl Geometry for World {
+    fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
+        self.geometric_layer()
+            .cast_ray(origin, direction, max_distance)
+    }
+
+    fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
+        self.geometric_layer().disc_contact(centre, radius)
+    }
+
+    fn cast_disc(
+        &self,
+        centre: Point2,
+        radius: Real,
+        direction: Vector2,
+        max_distance: Real,
+    ) -> Option<DiscCastHit> {
+        self.geometric_layer()
+            .cast_disc(centre, radius, direction, max_distance)
+    }
+
+    fn bounds(&self) -> Rect {
+        self.geometric_layer()
+            .bounds
+            .unwrap_or_else(|| World::bounds(self))
+    }
+}

@@ -1,0 +1,430 @@
+//! The checks a world description must pass, each naming the offending object.
+
+use crate::error::Error;
+use crate::spec::{ShapeSpec, WorldSpec};
+use crate::world::{Door, FurnitureShape, Sector, World};
+use std::collections::{HashMap, HashSet};
+use sweep_core::{DoorId, NodeId, Point2, Rect, SectorId, Topology};
+
+/// Coordinates beyond this magnitude (in meters) are refused, so that no area or
+/// distance computed from them overflows.
+pub const MAX_COORDINATE: f64 = 1.0e6;
+
+/// Tolerance (in meters) for "on the wall" and "shares a boundary".
+pub const EPSILON: f64 = 1.0e-7;
+
+/// Checks ids are non-empty and unique; maps sector and door ids to nodes.
+pub(crate) fn ids(spec: &WorldSpec) -> Result<HashMap<String, NodeId>, Error> {
+    if spec.sectors.is_empty() {
+        return Err(Error::NoSectors);
+    }
+    let mut names = HashMap::with_capacity(spec.sectors.len() + spec.doors.len());
+    let mut seen = HashSet::with_capacity(spec.furniture.len());
+    let check = |kind, index, id: &str| {
+        if id.is_empty() {
+            Err(Error::EmptyId { kind, index })
+        } else {
+            Ok(())
+        }
+    };
+    let duplicate = |id: &str| Error::DuplicateId { id: id.to_owned() };
+    for (i, s) in spec.sectors.iter().enumerate() {
+        check("sector", i, &s.id)?;
+        if names
+            .insert(s.id.clone(), NodeId::Sector(SectorId(i as u32)))
+            .is_some()
+        {
+            return Err(duplicate(&s.id));
+        }
+    }
+    for (i, d) in spec.doors.iter().enumerate() {
+        check("door", i, &d.id)?;
+        if names
+            .insert(d.id.clone(), NodeId::Door(DoorId(i as u32)))
+            .is_some()
+        {
+            return Err(duplicate(&d.id));
+        }
+    }
+    for (i, f) in spec.furniture.iter().enumerate() {
+        check("furniture", i, &f.id)?;
+        if names.contains_key(&f.id) || !seen.insert(f.id.as_str()) {
+            return Err(duplicate(&f.id));
+        }
+    }
+    Ok(names)
+}
+
+fn coordinate(object: &str, field: &'static str, value: f64) -> Result<(), Error> {
+    let reason = if value.is_nan() {
+        "not a number"
+    } else if value.is_infinite() {
+        "infinite"
+    } else if value.abs() > MAX_COORDINATE {
+        "beyond the coordinate range of ±1e6 m"
+    } else {
+        return Ok(());
+    };
+    Err(Error::InvalidNumber {
+        object: object.to_owned(),
+        field,
+        value,
+        reason,
+    })
+}
+
+fn positive(object: &str, field: &'static str, value: f64) -> Result<(), Error> {
+    coordinate(object, field, value)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidNumber {
+            object: object.to_owned(),
+            field,
+            value,
+            reason: "must be positive",
+        })
+    }
+}
+
+fn corners(object: &str, top_left: [f64; 2], bottom_right: [f64; 2]) -> Result<(), Error> {
+    coordinate(object, "top_left x", top_left[0])?;
+    coordinate(object, "top_left y", top_left[1])?;
+    coordinate(object, "bottom_right x", bottom_right[0])?;
+    coordinate(object, "bottom_right y", bottom_right[1])?;
+    positive(object, "width", bottom_right[0] - top_left[0])?;
+    positive(object, "height", top_left[1] - bottom_right[1])
+}
+
+fn reflectivity(object: &str, value: f64) -> Result<(), Error> {
+    if (0.0..=1.0).contains(&value) {
+        Ok(())
+    } else {
+        Err(Error::ReflectivityOutOfRange {
+            object: object.to_owned(),
+            value,
+        })
+    }
+}
+
+/// Checks every number: finite, in range, positive sizes, probabilities and
+/// reflectivities in [0, 1], non-negative cluttering, centres inside sectors.
+pub(crate) fn numbers(spec: &WorldSpec) -> Result<(), Error> {
+    reflectivity("walls", spec.wall_reflectivity)?;
+    for s in &spec.sectors {
+        corners(&s.id, s.top_left, s.bottom_right)?;
+        if let Some(c) = s.centre {
+            coordinate(&s.id, "centre x", c[0])?;
+            coordinate(&s.id, "centre y", c[1])?;
+            let inside = c[0] >= s.top_left[0]
+                && c[0] <= s.bottom_right[0]
+                && c[1] >= s.bottom_right[1]
+                && c[1] <= s.top_left[1];
+            if !inside {
+                return Err(Error::CentreOutsideSector {
+                    sector: s.id.clone(),
+                });
+            }
+        }
+        if !(s.cluttering.is_finite() && s.cluttering >= 0.0) {
+            return Err(Error::InvalidNumber {
+                object: s.id.clone(),
+                field: "cluttering",
+                value: s.cluttering,
+                reason: "must be finite and >= 0",
+            });
+        }
+    }
+    for d in &spec.doors {
+        coordinate(&d.id, "centre x", d.centre[0])?;
+        coordinate(&d.id, "centre y", d.centre[1])?;
+        positive(&d.id, "radius", d.radius)?;
+        if !(0.0..=1.0).contains(&d.open_probability) {
+            return Err(Error::ProbabilityOutOfRange {
+                door: d.id.clone(),
+                value: d.open_probability,
+            });
+        }
+    }
+    for f in &spec.furniture {
+        reflectivity(&f.id, f.reflectivity)?;
+        match &f.shape {
+            ShapeSpec::Rectangle {
+                top_left,
+                bottom_right,
+            } => corners(&f.id, *top_left, *bottom_right)?,
+            ShapeSpec::Circle { centre, radius } => {
+                coordinate(&f.id, "centre x", centre[0])?;
+                coordinate(&f.id, "centre y", centre[1])?;
+                positive(&f.id, "radius", *radius)?;
+            }
+            ShapeSpec::ConvexPolygon { points } => {
+                for p in points {
+                    coordinate(&f.id, "point x", p[0])?;
+                    coordinate(&f.id, "point y", p[1])?;
+                }
+                let points: Vec<Point2> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
+                convex(&f.id, &points)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The signed area of a polygon (positive when counter-clockwise).
+pub(crate) fn polygon_signed_area(points: &[Point2]) -> f64 {
+    let n = points.len();
+    0.5 * (0..n)
+        .map(|i| {
+            let (a, b) = (points[i], points[(i + 1) % n]);
+            a.x * b.y - b.x * a.y
+        })
+        .sum::<f64>()
+}
+
+fn convex(name: &str, points: &[Point2]) -> Result<(), Error> {
+    let bad = || Error::NonConvexPolygon {
+        furniture: name.to_owned(),
+    };
+    let n = points.len();
+    if n < 3 {
+        return Err(bad());
+    }
+    let area = polygon_signed_area(points);
+    if area.abs() <= EPSILON * EPSILON || !area.is_finite() {
+        return Err(bad());
+    }
+    let sign = area.signum();
+    // Every turn goes the same way (collinear points allowed), and the boundary winds
+    // once: the turning angles add up to one full turn.
+    let mut total_turn = 0.0;
+    for i in 0..n {
+        let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
+        let (u, v) = (b - a, c - b);
+        if u.norm() == 0.0 {
+            return Err(bad());
+        }
+        let cross = u.x * v.y - u.y * v.x;
+        if cross * sign < -1e-12 * u.norm() * v.norm() {
+            return Err(bad());
+        }
+        total_turn += cross.atan2(u.dot(&v));
+    }
+    if (total_turn.abs() - std::f64::consts::TAU).abs() > 1e-6 {
+        return Err(bad());
+    }
+    Ok(())
+}
+
+/// Checks a furniture shape built in code (run-time changes).
+pub(crate) fn furniture_shape(name: &str, shape: &FurnitureShape) -> Result<(), Error> {
+    let spec = match shape {
+        FurnitureShape::Rectangle(r) => ShapeSpec::Rectangle {
+            top_left: [r.min.x, r.max.y],
+            bottom_right: [r.max.x, r.min.y],
+        },
+        FurnitureShape::Circle(c) => ShapeSpec::Circle {
+            centre: [c.centre.x, c.centre.y],
+            radius: c.radius,
+        },
+        FurnitureShape::ConvexPolygon(points) => ShapeSpec::ConvexPolygon {
+            points: points.iter().map(|p| [p.x, p.y]).collect(),
+        },
+    };
+    let probe = WorldSpec {
+        name: String::new(),
+        wall_reflectivity: 1.0,
+        sectors: Vec::new(),
+        doors: Vec::new(),
+        links: Vec::new(),
+        furniture: vec![crate::spec::FurnitureSpec {
+            id: name.to_owned(),
+            shape: spec,
+            reflectivity: 1.0,
+        }],
+        goals: None,
+        starts: Vec::new(),
+    };
+    numbers(&probe)
+}
+
+/// Checks no two sectors overlap (sharing a boundary is fine), by sweeping along x.
+///
+/// # Complexity
+///
+/// O(n log n + k) for n sectors and k pairs whose x-ranges overlap.
+pub(crate) fn sectors_disjoint(sectors: &[Sector]) -> Result<(), Error> {
+    let mut order: Vec<usize> = (0..sectors.len()).collect();
+    order.sort_by(|&a, &b| sectors[a].rect.min.x.total_cmp(&sectors[b].rect.min.x));
+    let mut active: Vec<usize> = Vec::new();
+    for &i in &order {
+        let r = &sectors[i].rect;
+        active.retain(|&j| sectors[j].rect.max.x > r.min.x + EPSILON);
+        for &j in &active {
+            let o = &sectors[j].rect;
+            let w = r.max.x.min(o.max.x) - r.min.x.max(o.min.x);
+            let h = r.max.y.min(o.max.y) - r.min.y.max(o.min.y);
+            if w > EPSILON && h > EPSILON {
+                let (a, b) = if i < j { (i, j) } else { (j, i) };
+                return Err(Error::OverlappingSectors {
+                    a: sectors[a].name.clone(),
+                    b: sectors[b].name.clone(),
+                });
+            }
+        }
+        active.push(i);
+    }
+    Ok(())
+}
+
+/// A piece of boundary two rectangles share: on the line `x = coordinate` (vertical) or
+/// `y = coordinate`, from `low` to `high` along it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SharedBoundary {
+    pub(crate) vertical: bool,
+    pub(crate) coordinate: f64,
+    pub(crate) low: f64,
+    pub(crate) high: f64,
+}
+
+/// The boundary `a` and `b` share with positive length, if any.
+pub(crate) fn shared_boundary(a: &Rect, b: &Rect) -> Option<SharedBoundary> {
+    let overlap = |lo1: f64, hi1: f64, lo2: f64, hi2: f64| {
+        let (lo, hi) = (lo1.max(lo2), hi1.min(hi2));
+        (hi - lo > EPSILON).then_some((lo, hi))
+    };
+    for (x, other) in [(a.max.x, b.min.x), (a.min.x, b.max.x)] {
+        if (x - other).abs() <= EPSILON {
+            if let Some((low, high)) = overlap(a.min.y, a.max.y, b.min.y, b.max.y) {
+                return Some(SharedBoundary {
+                    vertical: true,
+                    coordinate: x,
+                    low,
+                    high,
+                });
+            }
+        }
+    }
+    for (y, other) in [(a.max.y, b.min.y), (a.min.y, b.max.y)] {
+        if (y - other).abs() <= EPSILON {
+            if let Some((low, high)) = overlap(a.min.x, a.max.x, b.min.x, b.max.x) {
+                return Some(SharedBoundary {
+                    vertical: false,
+                    coordinate: y,
+                    low,
+                    high,
+                });
+            }
+        }
+    }
+    None
+}
+
+/// Checks every link joins two distinct sectors that share a boundary, once.
+pub(crate) fn links_adjacent(sectors: &[Sector], links: &[[SectorId; 2]]) -> Result<(), Error> {
+    let mut seen = HashSet::with_capacity(links.len());
+    for (index, [a, b]) in links.iter().enumerate() {
+        let (sa, sb) = (&sectors[a.index()], &sectors[b.index()]);
+        if a == b {
+            return Err(Error::SelfEdge {
+                object: format!("links[{index}]"),
+                sector: sa.name.clone(),
+            });
+        }
+        if !seen.insert((*a.min(b), *a.max(b))) {
+            return Err(Error::DuplicateLink {
+                index,
+                a: sa.name.clone(),
+                b: sb.name.clone(),
+            });
+        }
+        if shared_boundary(&sa.rect, &sb.rect).is_none() {
+            return Err(Error::LinkNotAdjacent {
+                index,
+                a: sa.name.clone(),
+                b: sb.name.clone(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks every door joins two distinct sectors and its circle is centred on their
+/// shared wall with the whole opening inside the shared part.
+pub(crate) fn doors_on_shared_walls(sectors: &[Sector], doors: &[Door]) -> Result<(), Error> {
+    for d in doors {
+        let [a, b] = d.sectors;
+        let (sa, sb) = (&sectors[a.index()], &sectors[b.index()]);
+        if a == b {
+            return Err(Error::SelfEdge {
+                object: d.name.clone(),
+                sector: sa.name.clone(),
+            });
+        }
+        let c = d.circle.centre;
+        let on_wall = shared_boundary(&sa.rect, &sb.rect).is_some_and(|w| {
+            let (across, along) = if w.vertical { (c.x, c.y) } else { (c.y, c.x) };
+            (across - w.coordinate).abs() <= EPSILON
+                && along - d.circle.radius >= w.low - EPSILON
+                && along + d.circle.radius <= w.high + EPSILON
+        });
+        if !on_wall {
+            return Err(Error::DoorNotOnSharedWall {
+                door: d.name.clone(),
+                a: sa.name.clone(),
+                b: sb.name.clone(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks every piece of furniture lies inside the union of the sectors: the parts of
+/// its bounding rectangle inside the (disjoint) sectors add up to all of it.
+pub(crate) fn furniture_inside(world: &World) -> Result<(), Error> {
+    for f in world.furniture() {
+        let r = f.shape.bounding_rect();
+        let covered: f64 = world
+            .geometric_layer()
+            .sectors_touching(&r)
+            .map(|s| world.sectors()[s.index()].rect.overlap_area(&r))
+            .sum();
+        if covered < r.area() * (1.0 - 1e-9) {
+            return Err(Error::FurnitureOutsideSectors {
+                furniture: f.name.clone(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks every goal is reachable over usable edges from a start sector (or from the
+/// first goal when no starts are given).
+pub(crate) fn goals_reachable(world: &World) -> Result<(), Error> {
+    let sources: Vec<SectorId> = if world.starts().is_empty() {
+        world.goals().iter().take(1).copied().collect()
+    } else {
+        world.starts().to_vec()
+    };
+    let n = world.sector_count();
+    let mut reached = vec![false; world.node_count()];
+    let mut stack: Vec<NodeId> = sources.into_iter().map(NodeId::Sector).collect();
+    for s in &stack {
+        reached[s.dense_index(n)] = true;
+    }
+    while let Some(u) = stack.pop() {
+        for nb in world.neighbours(u) {
+            let i = nb.node.dense_index(n);
+            if !reached[i] {
+                reached[i] = true;
+                stack.push(nb.node);
+            }
+        }
+    }
+    match world.goals().iter().find(|g| !reached[g.index()]) {
+        Some(g) => Err(Error::UnreachableGoal {
+            goal: world.sectors()[g.index()].name.clone(),
+        }),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,31 @@
+//! `sweep`: sweeping large, complex indoor spaces with a team of small cleaning robots.
+//!
+//! This facade re-exports the workspace's crates under short names and gathers the
+//! traits and most used types in a [`prelude`].
+//!
+//! | module | crate | what it is |
+//! |---|---|---|
+//! | [`core`] | `sweep-core` | ids, poses, operators, and the traits that join the parts |
+//! | [`world`] | `sweep-world` | the two-layer workspace model, files, the paper's office |
+//!
+//! # Quick Start
+//!
+//! ```
+//! use sweep::prelude::*;
+//! use sweep::world::World;
+//!
+//! let office = World::paper_office();
+//! assert_eq!(office.sector_count(), 12);
+//! let hit = office.cast_ray(Point2::new(7.5, 5.0), -Vector2::x(), 100.0).unwrap();
+//! assert!(hit.point.x.abs() < 1e-9); // the west wall
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+#![doc(test(attr(deny(warnings))))]
+
+pub mod prelude;
+
+#[doc(inline)]
+pub use sweep_core as core;
+#[doc(inline)]
+pub use sweep_world as world;
