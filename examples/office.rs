@@ -13,7 +13,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let bounds = office.bounds();
     println!(
         "{}: {:.2} x {:.2} m, {} sectors, {} doors, {} corridor links, {} pieces of furniture\n",
-        office.name_of_world(),
+        office.world_name(),
         bounds.width(),
         bounds.height(),
         office.sector_count(),

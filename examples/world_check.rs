@@ -18,7 +18,7 @@ fn main() -> ExitCode {
             let b = world.bounds();
             println!(
                 "{path}: ok: {:?}, {} sectors, {} doors, {} links, {} furniture, {} goals, {:.2} x {:.2} m",
-                world.name_of_world(),
+                world.world_name(),
                 world.sector_count(),
                 world.door_count(),
                 world.links().len(),

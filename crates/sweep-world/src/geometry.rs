@@ -450,3 +450,73 @@ impl Geometry for World {
             .unwrap_or_else(|| World::bounds(self))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn piece(low: Real, high: Real) -> Piece {
+        Piece {
+            vertical: true,
+            coordinate: 0.0,
+            low,
+            high,
+            kind: PieceKind::Side,
+        }
+    }
+
+    #[test]
+    fn intervals_merge_and_subtract() {
+        let sides = merged([piece(0.0, 2.0), piece(1.0, 3.0), piece(5.0, 6.0)].iter());
+        assert_eq!(sides, vec![(0.0, 3.0), (5.0, 6.0)]);
+        let holes = merged([piece(0.5, 1.0), piece(2.5, 5.5)].iter());
+        assert_eq!(
+            subtract(&sides, &holes),
+            vec![(0.0, 0.5), (1.0, 2.5), (5.5, 6.0)]
+        );
+        // A hole that covers a whole side leaves nothing.
+        assert!(subtract(&[(1.0, 2.0)], &[(0.0, 3.0)]).is_empty());
+    }
+
+    #[test]
+    fn office_walls_are_each_drawn_once_with_openings() {
+        let office = World::paper_office();
+        let walls = office.walls();
+        // The wall x = 3.75 from y = 0 to 10: S9|S10 (door D9,10 at y = 2), S8|S7 open
+        // (corridor link), S1|S2 (doors at y = 7 and 9).
+        let mut on_line: Vec<(Real, Real)> = walls
+            .iter()
+            .filter(|w| w.a.x == 3.75 && w.b.x == 3.75)
+            .map(|w| (w.a.y, w.b.y))
+            .collect();
+        on_line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert_eq!(
+            on_line,
+            vec![
+                (0.0, 1.55),
+                (2.45, 4.0),
+                (6.0, 6.55),
+                (7.45, 8.55),
+                (9.45, 10.0)
+            ]
+        );
+        // No two wall segments overlap.
+        for (i, a) in walls.iter().enumerate() {
+            for b in &walls[i + 1..] {
+                let same_line = (a.a.x == a.b.x && b.a.x == b.b.x && a.a.x == b.a.x)
+                    || (a.a.y == a.b.y && b.a.y == b.b.y && a.a.y == b.a.y);
+                if same_line {
+                    let (alo, ahi, blo, bhi) = if a.a.x == a.b.x {
+                        (a.a.y, a.b.y, b.a.y, b.b.y)
+                    } else {
+                        (a.a.x, a.b.x, b.a.x, b.b.x)
+                    };
+                    assert!(
+                        ahi.min(bhi) - alo.max(blo) <= EPSILON,
+                        "{a:?} overlaps {b:?}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -83,33 +83,76 @@ impl PartialOrd for Entry {
 }
 
 impl Row {
+    /// Dijkstra from `source`. Doors are passed through rather than queued: every door
+    /// has at most two neighbours, both sectors (the world forbids door–door edges), so
+    /// when a sector is settled each door beside it gets its cost and the sector beyond
+    /// is relaxed at once. The heap then holds sectors only, about half the nodes.
     fn dijkstra(adjacency: &Adjacency, source: usize) -> Self {
         let n = adjacency.node_count();
+        let sectors = adjacency.sector_count;
         let mut cost = vec![Real::INFINITY; n].into_boxed_slice();
         let mut pred = vec![NONE; n].into_boxed_slice();
         let mut heap = BinaryHeap::new();
         cost[source] = 0.0;
-        heap.push(Entry {
-            cost: 0.0,
-            node: source as u32,
-        });
+        let mut relax = |heap: &mut BinaryHeap<Entry>,
+                         cost: &mut [Real],
+                         pred: &mut [u32],
+                         from: usize,
+                         c: Real| {
+            for nb in adjacency.neighbours(from) {
+                let v = nb.node.dense_index(sectors);
+                let next = c + nb.weight;
+                if next >= cost[v] {
+                    continue;
+                }
+                cost[v] = next;
+                pred[v] = from as u32;
+                if v < sectors {
+                    heap.push(Entry {
+                        cost: next,
+                        node: v as u32,
+                    });
+                } else {
+                    // A door: pass through to the sector(s) beyond it.
+                    for beyond in adjacency.neighbours(v) {
+                        let w = beyond.node.dense_index(sectors);
+                        let through = next + beyond.weight;
+                        if w != from && through < cost[w] {
+                            cost[w] = through;
+                            pred[w] = v as u32;
+                            heap.push(Entry {
+                                cost: through,
+                                node: w as u32,
+                            });
+                        }
+                    }
+                }
+            }
+        };
+        if source < sectors {
+            heap.push(Entry {
+                cost: 0.0,
+                node: source as u32,
+            });
+        } else {
+            for nb in adjacency.neighbours(source) {
+                let v = nb.node.dense_index(sectors);
+                if nb.weight < cost[v] {
+                    cost[v] = nb.weight;
+                    pred[v] = source as u32;
+                    heap.push(Entry {
+                        cost: nb.weight,
+                        node: v as u32,
+                    });
+                }
+            }
+        }
         while let Some(Entry { cost: c, node }) = heap.pop() {
             let u = node as usize;
             if c > cost[u] {
                 continue;
             }
-            for nb in adjacency.neighbours(u) {
-                let v = nb.node.dense_index(adjacency.sector_count);
-                let next = c + nb.weight;
-                if next < cost[v] {
-                    cost[v] = next;
-                    pred[v] = node;
-                    heap.push(Entry {
-                        cost: next,
-                        node: v as u32,
-                    });
-                }
-            }
+            relax(&mut heap, &mut cost, &mut pred, u, c);
         }
         Self { cost, pred }
     }
@@ -168,5 +211,54 @@ impl PathCache {
             .iter()
             .filter_map(|r| r.get().map(Row::heap_bytes))
             .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sweep_core::SectorId;
+
+    fn line(weights: &[Real]) -> Adjacency {
+        // Sectors 0 - 1 - 2 - ... joined in a line.
+        let n = weights.len() + 1;
+        let mut lists = vec![Vec::new(); n];
+        for (i, &w) in weights.iter().enumerate() {
+            lists[i].push(Neighbour {
+                node: NodeId::Sector(SectorId(i as u32 + 1)),
+                weight: w,
+            });
+            lists[i + 1].push(Neighbour {
+                node: NodeId::Sector(SectorId(i as u32)),
+                weight: w,
+            });
+        }
+        Adjacency::new(n, lists)
+    }
+
+    #[test]
+    fn dijkstra_on_a_line() {
+        let adjacency = line(&[1.0, 2.0, 0.5]);
+        let cache = PathCache::new(adjacency.node_count());
+        let row = cache.row(&adjacency, 0).unwrap();
+        assert_eq!(row.cost(3), Some(3.5));
+        assert_eq!(
+            row.path(0, 3, 4).unwrap(),
+            (0..4)
+                .map(|i| NodeId::Sector(SectorId(i)))
+                .collect::<Vec<_>>()
+        );
+        assert_eq!(cache.computed_rows(), 1);
+        assert!(cache.row(&adjacency, 9).is_none());
+    }
+
+    #[test]
+    fn unreached_nodes_have_no_cost() {
+        let adjacency = Adjacency::new(2, vec![Vec::new(), Vec::new()]);
+        let cache = PathCache::new(2);
+        let row = cache.row(&adjacency, 0).unwrap();
+        assert_eq!(row.cost(0), Some(0.0));
+        assert_eq!(row.cost(1), None);
+        assert!(row.path(0, 1, 2).is_none());
     }
 }

@@ -607,7 +607,7 @@ impl World {
 
     /// The world's name.
     #[must_use]
-    pub fn name_of_world(&self) -> &str {
+    pub fn world_name(&self) -> &str {
         &self.name
     }
 
@@ -715,14 +715,24 @@ impl World {
     ///
     /// # Complexity
     ///
-    /// O(V · (V + E) log V) time, V² × 12 bytes of memory.
+    /// O(V · (V + E) log V) time, spread over every core by rayon; V² × 12 bytes of
+    /// memory.
     #[allow(
         clippy::must_use_candidate,
         reason = "called for its effect on the cache"
     )]
     pub fn compute_all_shortest_paths(&self) -> usize {
-        for i in 0..self.adjacency.node_count() {
-            let _ = self.paths.row(&self.adjacency, i);
+        use rayon::prelude::*;
+        let n = self.adjacency.node_count();
+        // Below a few hundred nodes a thread pool costs more than it saves.
+        if n < 512 {
+            for i in 0..n {
+                let _ = self.paths.row(&self.adjacency, i);
+            }
+        } else {
+            (0..n).into_par_iter().for_each(|i| {
+                let _ = self.paths.row(&self.adjacency, i);
+            });
         }
         self.paths.heap_bytes()
     }
