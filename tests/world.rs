@@ -350,7 +350,8 @@ fn probabilities_outside_the_unit_interval_are_refused() {
 
 #[test]
 fn nan_infinite_and_negative_sizes_are_refused() {
-    let cases: Vec<(Box<dyn Fn(&mut WorldSpec)>, &str)> = vec![
+    type Mutation = Box<dyn Fn(&mut WorldSpec)>;
+    let cases: Vec<(Mutation, &str)> = vec![
         (Box::new(|s| s.sectors[0].top_left[0] = f64::NAN), "S1"),
         (
             Box::new(|s| s.sectors[1].bottom_right[1] = f64::INFINITY),
@@ -504,6 +505,28 @@ fn floyd_warshall_agrees(world: &World) {
     }
 }
 
+/// The JSON pointer paths of every number in `v`.
+fn numbers(v: &serde_json::Value, path: &mut Vec<String>, out: &mut Vec<Vec<String>>) {
+    match v {
+        serde_json::Value::Number(_) => out.push(path.clone()),
+        serde_json::Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                path.push(i.to_string());
+                numbers(x, path, out);
+                path.pop();
+            }
+        }
+        serde_json::Value::Object(o) => {
+            for (k, x) in o {
+                path.push(k.clone());
+                numbers(x, path, out);
+                path.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
 
@@ -579,14 +602,6 @@ proptest! {
         let world = OfficeGenerator::new(15, seed).generate().unwrap();
         let mut value: serde_json::Value = serde_json::from_str(&world.to_json()).unwrap();
         // Collect every number's location, pick one, replace it (or drop its field).
-        fn numbers(v: &serde_json::Value, path: &mut Vec<String>, out: &mut Vec<Vec<String>>) {
-            match v {
-                serde_json::Value::Number(_) => out.push(path.clone()),
-                serde_json::Value::Array(a) => for (i, x) in a.iter().enumerate() { path.push(i.to_string()); numbers(x, path, out); path.pop(); },
-                serde_json::Value::Object(o) => for (k, x) in o { path.push(k.clone()); numbers(x, path, out); path.pop(); },
-                _ => {}
-            }
-        }
         let mut all = Vec::new();
         numbers(&value, &mut Vec::new(), &mut all);
         let path = which.get(&all).clone();

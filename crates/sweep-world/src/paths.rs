@@ -94,11 +94,11 @@ impl Row {
         let mut pred = vec![NONE; n].into_boxed_slice();
         let mut heap = BinaryHeap::new();
         cost[source] = 0.0;
-        let mut relax = |heap: &mut BinaryHeap<Entry>,
-                         cost: &mut [Real],
-                         pred: &mut [u32],
-                         from: usize,
-                         c: Real| {
+        let relax = |heap: &mut BinaryHeap<Entry>,
+                     cost: &mut [Real],
+                     pred: &mut [u32],
+                     from: usize,
+                     c: Real| {
             for nb in adjacency.neighbours(from) {
                 let v = nb.node.dense_index(sectors);
                 let next = c + nb.weight;
