@@ -500,7 +500,11 @@ fn floyd_warshall_agrees(world: &World) {
         );
         match world.shortest_path_cost(na, nb) {
             Some(c) => assert_relative_eq!(c, cost, epsilon = 1e-9, max_relative = 1e-12),
-            None => assert!(cost.is_infinite(), "{na} -> {nb}: FW {cost}, Dijkstra none"),
+            // petgraph marks "no path" with f64::MAX.
+            None => assert!(
+                cost >= f64::MAX / 2.0,
+                "{na} -> {nb}: FW {cost}, Dijkstra none"
+            ),
         }
     }
 }
@@ -646,4 +650,38 @@ fn generator_refuses_what_it_cannot_build() {
     let mut g = OfficeGenerator::new(10, 1);
     g.door_radius = f64::NAN;
     assert!(matches!(g.generate(), Err(Error::InvalidNumber { .. })));
+}
+
+#[test]
+fn observed_doors_update_paths_as_a_fresh_build_would() {
+    let mut world = OfficeGenerator::new(60, 11).generate().unwrap();
+    for (k, d) in world.door_ids().collect::<Vec<_>>().into_iter().enumerate() {
+        let state = match k % 3 {
+            0 => DoorState::Open,
+            1 => DoorState::Closed,
+            _ => continue,
+        };
+        world.set_door_state(d, state).unwrap();
+    }
+    world.set_door_open_probability(DoorId(2), 0.37).unwrap();
+    // Closed doors may cut goals off: let the fresh build's goals be the starts.
+    let mut spec = world.to_spec();
+    spec.goals = Some(spec.starts.clone());
+    let fresh = World::from_spec(&spec).unwrap();
+    assert_eq!(world.doors(), fresh.doors());
+    floyd_warshall_agrees(&world);
+    let nodes: Vec<NodeId> = world
+        .sector_ids()
+        .map(NodeId::Sector)
+        .chain(world.door_ids().map(NodeId::Door))
+        .collect();
+    for &a in &nodes {
+        assert_eq!(world.neighbours(a), fresh.neighbours(a));
+        for &b in &nodes {
+            assert_eq!(
+                world.shortest_path_cost(a, b),
+                fresh.shortest_path_cost(a, b)
+            );
+        }
+    }
 }

@@ -38,6 +38,7 @@ pub mod id;
 pub mod math;
 pub mod motion;
 pub mod operator;
+pub mod planning;
 pub mod prelude;
 pub mod shape;
 pub mod topology;
@@ -48,6 +49,7 @@ pub use id::{DoorId, FurnitureId, IdRange, NodeId, SectorId};
 pub use math::{Point2, Pose, Real, Vector2};
 pub use motion::{VelocitySetPoint, WheelSpeeds};
 pub use operator::{Operator, OperatorKind};
+pub use planning::{DoorObservation, MissionState, Planner, RobotNode};
 pub use shape::{Circle, Rect};
 pub use topology::{DoorAttributes, DoorState, Neighbour, SectorAttributes, Topology};
 

@@ -32,7 +32,7 @@ impl VelocitySetPoint {
     /// # Examples
     ///
     /// ```
-    /// use sweep_core::{VelocitySetPoint, WheelSpeeds};
+    /// use sweep_core::VelocitySetPoint;
     /// let w = VelocitySetPoint::new(0.1, 1.0).to_wheel_speeds(0.052);
     /// assert!((w.left - 0.074).abs() < 1e-12 && (w.right - 0.126).abs() < 1e-12);
     /// ```

@@ -11,6 +11,8 @@ pub use crate::motion::{VelocitySetPoint, WheelSpeeds};
 #[doc(no_inline)]
 pub use crate::operator::{Operator, OperatorKind};
 #[doc(no_inline)]
+pub use crate::planning::{DoorObservation, MissionState, Planner, RobotNode};
+#[doc(no_inline)]
 pub use crate::shape::{Circle, Rect};
 #[doc(no_inline)]
 pub use crate::topology::{DoorAttributes, DoorState, Neighbour, SectorAttributes, Topology};

@@ -44,7 +44,7 @@ pub enum Error {
     /// An object refers to an id that names nothing.
     #[error("{object:?} refers in {field} to unknown id {id:?}")]
     UnknownId {
-        /// Who refers to it ("links[3]", "goals", a door's id...).
+        /// Who refers to it (`"links[3]"`, `"goals"`, a door's id...).
         object: String,
         /// Which field.
         field: &'static str,
@@ -57,7 +57,7 @@ pub enum Error {
         "{object:?} would join door {door:?} to door {other:?}: door–door edges are not allowed"
     )]
     DoorDoorEdge {
-        /// The object that asks for the edge (a door, or "links[k]").
+        /// The object that asks for the edge (a door, or `"links[k]"`).
         object: String,
         /// One door.
         door: String,
@@ -77,7 +77,7 @@ pub enum Error {
     /// A door or link joins a sector to itself.
     #[error("{object:?} joins sector {sector:?} to itself")]
     SelfEdge {
-        /// The door or "links[k]".
+        /// The door or `"links[k]"`.
         object: String,
         /// The sector.
         sector: String,

@@ -43,6 +43,23 @@ impl Adjacency {
         }
     }
 
+    /// Sets the weight of the existing edge `a`–`b` (both directions); `false` if there
+    /// is no such edge.
+    pub(crate) fn set_weight(&mut self, a: usize, b: usize, weight: Real) -> bool {
+        let sectors = self.sector_count;
+        let mut found = false;
+        for (from, to) in [(a, b), (b, a)] {
+            let (lo, hi) = (self.offsets[from], self.offsets[from + 1]);
+            for nb in &mut self.list[lo..hi] {
+                if nb.node.dense_index(sectors) == to {
+                    nb.weight = weight;
+                    found = true;
+                }
+            }
+        }
+        found
+    }
+
     pub(crate) fn edge_count(&self) -> usize {
         self.list.len() / 2
     }

@@ -496,11 +496,51 @@ impl World {
     /// [`Error::NoSuchObject`] for an unknown door.
     pub fn set_door_state(&mut self, door: DoorId, state: DoorState) -> Result<(), Error> {
         let d = self.door_mut(door)?;
-        if d.state != state {
-            d.state = state;
-            self.rebuild_graph()?;
+        let old = d.state;
+        if old == state {
+            return Ok(());
+        }
+        d.state = state;
+        self.reweigh_door(door)?;
+        // Only a closed door has a leaf in the geometric layer.
+        if (old == DoorState::Closed) != (state == DoorState::Closed) {
             self.geometry = GeometricLayer::build(self);
         }
+        Ok(())
+    }
+
+    /// Recomputes the two edges of `door` after its state or probability changed: in
+    /// place when both edges stay usable (a door seen open), else by a full rebuild.
+    /// The path cache is dropped either way.
+    fn reweigh_door(&mut self, door: DoorId) -> Result<(), Error> {
+        let sector_count = self.sectors.len();
+        let d = &self.doors[door.index()];
+        let di = NodeId::Door(door).dense_index(sector_count);
+        let weights: Vec<(SectorId, Real)> = d
+            .sectors
+            .iter()
+            .map(|&s| (s, self.weight_rule.sector_door(&self.sectors[s.index()], d)))
+            .collect();
+        let in_place = weights.iter().all(|&(s, w)| {
+            w.is_finite()
+                && w >= 0.0
+                && self
+                    .adjacency
+                    .neighbours(s.index())
+                    .iter()
+                    .any(|n| n.node == NodeId::Door(door))
+        });
+        if !in_place {
+            return self.rebuild_graph();
+        }
+        for (s, w) in weights {
+            self.adjacency.set_weight(s.index(), di, w);
+            let (a, b) = ((s.index() as u32).into(), (di as u32).into());
+            if let Some(e) = self.graph.find_edge(a, b) {
+                self.graph[e] = w;
+            }
+        }
+        self.paths = PathCache::new(sector_count + self.doors.len());
         Ok(())
     }
 
@@ -520,7 +560,7 @@ impl World {
             });
         }
         d.open_probability = p;
-        self.rebuild_graph()
+        self.reweigh_door(door)
     }
 
     /// Moves or reshapes a piece of furniture at run time (the planner never knows).
@@ -807,5 +847,11 @@ impl Topology for World {
 
     fn find(&self, name: &str) -> Option<NodeId> {
         self.names.get(name).copied()
+    }
+}
+
+impl sweep_core::DoorObservation for World {
+    fn observe_door(&mut self, door: DoorId, state: DoorState) -> bool {
+        self.set_door_state(door, state).is_ok()
     }
 }

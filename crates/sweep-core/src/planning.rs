@@ -1,0 +1,194 @@
+//! What a planner sees of a mission, the trait every planner implements, and the one
+//! change to a world a mission makes at run time (learning that a door is open or
+//! closed).
+
+use crate::id::{DoorId, NodeId, SectorId};
+use crate::operator::Operator;
+use crate::topology::{DoorState, Topology};
+use serde::{Deserialize, Serialize};
+
+/// Where one robot of the team is, on the topological level.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct RobotNode {
+    /// The sector or door the robot is in (the paper's `x_i`).
+    pub node: NodeId,
+    /// For a robot at a door: the sector it came from, so that it can step back when the
+    /// door turns out closed. `None` in a sector.
+    pub came_from: Option<SectorId>,
+    /// Whether the robot still works; a broken robot is given [`Operator::Wait`] and
+    /// counts for nothing.
+    pub active: bool,
+}
+
+impl RobotNode {
+    /// A working robot in `sector`.
+    #[must_use]
+    pub const fn in_sector(sector: SectorId) -> Self {
+        Self {
+            node: NodeId::Sector(sector),
+            came_from: None,
+            active: true,
+        }
+    }
+}
+
+/// The state of a cleaning mission: the team X, the goal set `M_G` and the cleaned set
+/// `M_V` (paper §3.2).
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct MissionState {
+    /// One entry per robot.
+    pub robots: Vec<RobotNode>,
+    /// Whether each sector (indexed by [`SectorId`]) is a goal (in `M_G`).
+    pub goal: Vec<bool>,
+    /// Whether each sector has been cleaned (is in `M_V`).
+    pub cleaned: Vec<bool>,
+}
+
+impl MissionState {
+    /// A mission over `sector_count` sectors with `goals` to clean and robots starting
+    /// in `starts`. With `starts_cleaned` the start sectors count as cleaned, as in the
+    /// paper (`M_V = X_init`).
+    #[must_use]
+    pub fn new(
+        sector_count: usize,
+        goals: &[SectorId],
+        starts: &[SectorId],
+        starts_cleaned: bool,
+    ) -> Self {
+        let mut goal = vec![false; sector_count];
+        for g in goals {
+            if let Some(slot) = goal.get_mut(g.index()) {
+                *slot = true;
+            }
+        }
+        let mut cleaned = vec![false; sector_count];
+        if starts_cleaned {
+            for s in starts {
+                if let Some(slot) = cleaned.get_mut(s.index()) {
+                    *slot = true;
+                }
+            }
+        }
+        Self {
+            robots: starts.iter().map(|&s| RobotNode::in_sector(s)).collect(),
+            goal,
+            cleaned,
+        }
+    }
+
+    /// Whether `sector` is a goal not yet cleaned (in `M_G \ M_V`).
+    #[must_use]
+    pub fn is_uncleaned_goal(&self, sector: SectorId) -> bool {
+        let i = sector.index();
+        self.goal.get(i).copied().unwrap_or(false) && !self.cleaned.get(i).copied().unwrap_or(true)
+    }
+
+    /// The goals not yet cleaned.
+    pub fn uncleaned_goals(&self) -> impl Iterator<Item = SectorId> + '_ {
+        (0..self.goal.len())
+            .map(|i| SectorId(i as u32))
+            .filter(|&s| self.is_uncleaned_goal(s))
+    }
+
+    /// Whether every goal is cleaned (`M_V ⊇ M_G`).
+    #[must_use]
+    pub fn is_complete(&self) -> bool {
+        self.uncleaned_goals().next().is_none()
+    }
+}
+
+/// A planner: given the world's topology and the mission state, one operator per robot.
+///
+/// Implementations must be deterministic: the same inputs give the same plan.
+pub trait Planner {
+    /// What can go wrong.
+    type Error: std::error::Error + Send + Sync + 'static;
+
+    /// A short name for tables ("one-step Nash", "greedy", …).
+    fn name(&self) -> String;
+
+    /// One operator per robot of `state.robots`, each admissible where the robot is.
+    ///
+    /// # Errors
+    ///
+    /// Planner-specific: an instance too large for the method, an inconsistent state.
+    fn plan(
+        &mut self,
+        world: &dyn Topology,
+        state: &MissionState,
+    ) -> Result<Vec<Operator>, Self::Error>;
+}
+
+impl<P: Planner + ?Sized> Planner for Box<P> {
+    type Error = P::Error;
+
+    fn name(&self) -> String {
+        (**self).name()
+    }
+
+    fn plan(
+        &mut self,
+        world: &dyn Topology,
+        state: &MissionState,
+    ) -> Result<Vec<Operator>, Self::Error> {
+        (**self).plan(world, state)
+    }
+}
+
+impl<P: Planner + ?Sized> Planner for &mut P {
+    type Error = P::Error;
+
+    fn name(&self) -> String {
+        (**self).name()
+    }
+
+    fn plan(
+        &mut self,
+        world: &dyn Topology,
+        state: &MissionState,
+    ) -> Result<Vec<Operator>, Self::Error> {
+        (**self).plan(world, state)
+    }
+}
+
+/// A topology whose doors can be observed at run time: when a robot finds a door open
+/// or closed, the world records it, and weights and shortest paths follow.
+pub trait DoorObservation: Topology {
+    /// Records what is known of `door`. Returns `false` (and changes nothing) for an
+    /// unknown door.
+    fn observe_door(&mut self, door: DoorId, state: DoorState) -> bool;
+}
+
+impl<T: DoorObservation + ?Sized> DoorObservation for &mut T {
+    fn observe_door(&mut self, door: DoorId, state: DoorState) -> bool {
+        (**self).observe_door(door, state)
+    }
+}
+
+impl<T: DoorObservation + ?Sized> DoorObservation for Box<T> {
+    fn observe_door(&mut self, door: DoorId, state: DoorState) -> bool {
+        (**self).observe_door(door, state)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_start_counts_start_sectors_as_cleaned() {
+        let s = MissionState::new(
+            4,
+            &[SectorId(0), SectorId(1), SectorId(3)],
+            &[SectorId(1)],
+            true,
+        );
+        let left: Vec<SectorId> = s.uncleaned_goals().collect();
+        assert_eq!(left, vec![SectorId(0), SectorId(3)]);
+        assert!(!s.is_complete());
+        assert!(!s.is_uncleaned_goal(SectorId(2)));
+        assert!(!s.is_uncleaned_goal(SectorId(9)));
+        let empty = MissionState::new(4, &[SectorId(1)], &[SectorId(1)], false);
+        assert!(empty.is_uncleaned_goal(SectorId(1)));
+    }
+}
