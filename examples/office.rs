@@ -1,107 +1,248 @@
-//! The paper's office (fig. 8 reconstructed from Table 1): prints its sectors and doors
-//! with their attributes, the adjacency of the topological graph, and the shortest-path
-//! costs from the team's start sectors S4, S9 and S2 to every sector; writes
-//! `office.svg`.
+//! The paper's scenario (§5.1): three robots starting in S4, S9 and S2 of the paper's
+//! office (fig. 8), every sector to clean, the start sectors counted as cleaned
+//! (`M_V = X_init`). Prints the office, then the operator sequence of the one-step Nash
+//! planner in the notation of the paper's Table 1, the same run for the receding-horizon,
+//! optimal and greedy planners, and a comparison table; writes `office.svg`.
 //!
-//! Run with `cargo run --release --example office`.
+//! Doors are drawn open or closed from their probabilities with `--seed` (default 1);
+//! every planner meets the same doors.
+//!
+//! Run with `cargo run --release --example office [-- --seed S] [--json]`.
 
-use sweep::prelude::*;
+use std::process::ExitCode;
+use sweep::core::{MissionState, NodeId, Planner, Topology};
+use sweep::planner::{
+    DoorTruth, Greedy, MissionConfig, MissionReport, OneStepNash, Optimal, RecedingHorizon,
+    run_mission,
+};
 use sweep::world::World;
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let office = World::paper_office();
-    let bounds = office.bounds();
+/// The paper's Table 1 takes 11 steps.
+const PAPER_STEPS: usize = 11;
+
+struct Args {
+    seed: u64,
+    json: bool,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut args = Args {
+        seed: 1,
+        json: false,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--json" => args.json = true,
+            "--seed" => {
+                let v = it.next().ok_or("--seed needs a value")?;
+                args.seed = v
+                    .parse()
+                    .map_err(|_| format!("--seed: not a number: {v}"))?;
+            }
+            "-h" | "--help" => return Err("usage: office [--seed S] [--json]".to_owned()),
+            other => {
+                return Err(format!(
+                    "unknown argument {other}; usage: office [--seed S] [--json]"
+                ));
+            }
+        }
+    }
+    Ok(args)
+}
+
+fn print_world(office: &World) {
+    let b = office.bounds();
     println!(
         "{}: {:.2} x {:.2} m, {} sectors, {} doors, {} corridor links, {} pieces of furniture\n",
         office.world_name(),
-        bounds.width(),
-        bounds.height(),
+        b.width(),
+        b.height(),
         office.sector_count(),
         office.door_count(),
         office.links().len(),
         office.furniture().len()
     );
-
-    println!("Sectors");
-    println!(
-        "  {:<5} {:>16} {:>16} {:>14} {:>6}",
-        "id", "top-left", "bottom-right", "centre", "c"
-    );
+    println!("Sectors                top-left      bottom-right         c");
     for s in office.sectors() {
         let (tl, br) = (s.rect.top_left(), s.rect.bottom_right());
         println!(
-            "  {:<5} ({:>6.2}, {:>5.2}) ({:>6.2}, {:>5.2}) ({:>5.2}, {:>5.2}) {:>6.2}",
-            s.name, tl.x, tl.y, br.x, br.y, s.centre.x, s.centre.y, s.cluttering
+            "  {:<5} ({:>6.2}, {:>5.2}) ({:>6.2}, {:>5.2})  {:>6.2}",
+            s.name, tl.x, tl.y, br.x, br.y, s.cluttering
         );
     }
-
-    println!("\nDoors");
-    println!(
-        "  {:<7} {:<10} {:>14} {:>6} {:>6}",
-        "id", "joins", "centre", "r", "o"
-    );
+    println!("\nDoors    joins         centre        r      o   adjacency weights");
     for d in office.doors() {
-        let [a, b] = d.sectors;
-        let joins = format!(
-            "{}-{}",
-            office.sectors()[a.index()].name,
-            office.sectors()[b.index()].name
+        let [a, c] = d.sectors;
+        let (na, nc) = (
+            &office.sectors()[a.index()].name,
+            &office.sectors()[c.index()].name,
         );
-        println!(
-            "  {:<7} {:<10} ({:>5.2}, {:>5.2}) {:>6.2} {:>6.2}",
-            d.name,
-            joins,
-            d.circle.centre.x,
-            d.circle.centre.y,
-            d.circle.radius,
-            d.open_probability
-        );
-    }
-
-    println!("\nAdjacency (usable edges and their weights)");
-    for node in office
-        .sector_ids()
-        .map(NodeId::Sector)
-        .chain(office.door_ids().map(NodeId::Door))
-    {
-        let name = office.name(node).unwrap_or("?");
-        let list: Vec<String> = office
+        let node = office
+            .find(&d.name)
+            .unwrap_or(NodeId::Door(sweep::core::DoorId(0)));
+        let w: Vec<String> = office
             .neighbours(node)
             .iter()
             .map(|n| format!("{} {:.2}", office.name(n.node).unwrap_or("?"), n.weight))
             .collect();
-        println!("  {name:<7} -> {}", list.join(", "));
+        println!(
+            "  {:<7} {:<4}-{:<4} ({:>5.2}, {:>5.2}) {:>5.2} {:>6.2}   {}",
+            d.name,
+            na,
+            nc,
+            d.circle.centre.x,
+            d.circle.centre.y,
+            d.circle.radius,
+            d.open_probability,
+            w.join(", ")
+        );
     }
-
     println!("\nShortest-path cost p_min from the start sectors");
     let starts = ["S4", "S9", "S2"];
-    print!("  {:<5}", "to");
-    for s in starts {
-        print!(" {s:>8}");
-    }
-    println!();
+    println!("  to          S4       S9       S2");
     for target in office.sector_ids() {
         print!("  {:<5}", office.sectors()[target.index()].name);
         for s in starts {
-            let from = office.find(s).ok_or("start sector missing")?;
-            match office.shortest_path_cost(from, NodeId::Sector(target)) {
+            let cost = office
+                .find(s)
+                .and_then(|from| office.shortest_path_cost(from, NodeId::Sector(target)));
+            match cost {
                 Some(c) => print!(" {c:>8.2}"),
                 None => print!(" {:>8}", "-"),
             }
         }
         println!();
     }
-    let s4 = office.find("S4").ok_or("S4 missing")?;
-    let s9 = office.find("S9").ok_or("S9 missing")?;
-    let path: Vec<&str> = office
-        .shortest_path(s4, s9)
-        .unwrap_or_default()
-        .into_iter()
-        .map(|n| office.name(n).unwrap_or("?"))
-        .collect();
-    println!("\nA cheapest path S4 -> S9: {}", path.join(" -> "));
+}
 
-    std::fs::write("office.svg", office.to_svg())?;
-    println!("wrote office.svg");
-    Ok(())
+fn print_table(office: &World, report: &MissionReport) {
+    println!(
+        "\n{} — {:?} in {} steps",
+        report.planner, report.outcome, report.steps
+    );
+    println!(
+        "  {:>2}  {:<16} {:<16} {:<16}",
+        "n", "Robot 1", "Robot 2", "Robot 3"
+    );
+    for row in &report.trace {
+        print!("  {:>2} ", row.step);
+        for r in &row.robots {
+            let mark = if r.failed { " (closed)" } else { "" };
+            print!(" {:<16}", format!("{}{mark}", r.notation));
+        }
+        println!();
+    }
+    let _ = office;
+}
+
+fn summary(report: &MissionReport) -> serde_json::Value {
+    serde_json::json!({
+        "planner": report.planner,
+        "outcome": report.outcome,
+        "steps": report.steps,
+        "energy": report.energy,
+        "idle_robot_steps": report.idle_robot_steps,
+        "failures": report.failures,
+        "unreachable": report.unreachable,
+        "operators": report.trace.iter().map(|r| r.robots.iter().map(|x| x.notation.clone()).collect::<Vec<_>>()).collect::<Vec<_>>(),
+    })
+}
+
+fn main() -> ExitCode {
+    let args = match parse_args() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let office = World::paper_office();
+    let doors = DoorTruth::sample(&office, args.seed);
+    let state = MissionState::new(office.sector_count(), office.goals(), office.starts(), true);
+    let config = MissionConfig::default();
+    let mut planners: Vec<(&str, Box<dyn Planner<Error = sweep::planner::Error>>)> = vec![
+        ("one_step", Box::new(OneStepNash::default())),
+        ("receding", Box::new(RecedingHorizon::new(1))),
+        ("optimal", Box::new(Optimal::default())),
+        ("greedy", Box::new(Greedy)),
+    ];
+    let mut reports = Vec::new();
+    for (key, planner) in &mut planners {
+        let mut world = office.clone();
+        match run_mission(&mut world, planner, state.clone(), &doors, &config) {
+            Ok(r) => reports.push((*key, r)),
+            Err(e) => {
+                eprintln!("{key}: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    let steps = |k: &str| {
+        reports
+            .iter()
+            .find(|(key, _)| *key == k)
+            .map_or(0, |(_, r)| r.steps)
+    };
+    if args.json {
+        let mut out = serde_json::Map::new();
+        out.insert("seed".into(), args.seed.into());
+        out.insert("paper_steps".into(), PAPER_STEPS.into());
+        out.insert(
+            "closed_doors".into(),
+            office
+                .doors()
+                .iter()
+                .zip(&doors.open)
+                .filter(|(_, open)| !**open)
+                .map(|(d, _)| d.name.clone())
+                .collect::<Vec<_>>()
+                .into(),
+        );
+        for (key, r) in &reports {
+            out.insert((*key).to_owned(), summary(r));
+        }
+        println!("{}", serde_json::Value::Object(out));
+        return ExitCode::SUCCESS;
+    }
+    print_world(&office);
+    let closed: Vec<&str> = office
+        .doors()
+        .iter()
+        .zip(&doors.open)
+        .filter(|(_, open)| !**open)
+        .map(|(d, _)| d.name.as_str())
+        .collect();
+    println!(
+        "\nDoors drawn with seed {}: closed {}",
+        args.seed,
+        if closed.is_empty() {
+            "none".to_owned()
+        } else {
+            closed.join(", ")
+        }
+    );
+    for (_, r) in &reports {
+        print_table(&office, r);
+    }
+    println!(
+        "\n  {:<46} {:>6} {:>9} {:>6} {:>9}",
+        "planner", "steps", "energy", "idle", "failures"
+    );
+    for (_, r) in &reports {
+        println!(
+            "  {:<46} {:>6} {:>9.2} {:>6} {:>9}",
+            r.planner, r.steps, r.energy, r.idle_robot_steps, r.failures
+        );
+    }
+    match std::fs::write("office.svg", office.to_svg()) {
+        Ok(()) => println!("\nwrote office.svg"),
+        Err(e) => eprintln!("cannot write office.svg: {e}"),
+    }
+    println!(
+        "one-step: {} steps; optimal: {} steps; paper: {PAPER_STEPS} steps",
+        steps("one_step"),
+        steps("optimal")
+    );
+    ExitCode::SUCCESS
 }

@@ -7,6 +7,8 @@
 //! |---|---|---|
 //! | [`core`] | `sweep-core` | ids, poses, operators, and the traits that join the parts |
 //! | [`world`] | `sweep-world` | the two-layer workspace model, files, the paper's office |
+//! | [`game`] | `sweep-game` | N-player normal-form games, Nash equilibria, Gambit files |
+//! | [`planner`] | `sweep-planner` | the game-based planner, baselines, the mission runner |
 //!
 //! # Quick Start
 //!
@@ -27,5 +29,9 @@ pub mod prelude;
 
 #[doc(inline)]
 pub use sweep_core as core;
+#[doc(inline)]
+pub use sweep_game as game;
+#[doc(inline)]
+pub use sweep_planner as planner;
 #[doc(inline)]
 pub use sweep_world as world;

@@ -1,0 +1,493 @@
+//! N-player mixed equilibria by tracing the logit quantal-response branch.
+
+use crate::error::Error;
+use crate::game::Game;
+use crate::profile::MixedProfile;
+use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
+use crate::space::{ProfileSpace, advance};
+
+use super::linalg::solve;
+use super::regret::max_regret;
+
+/// Approximate Nash equilibria of N-player games by following the principal branch of
+/// logit quantal-response equilibria (McKelvey–Palfrey; the method of Gambit's
+/// `logit`), from the uniform profile at λ = 0 towards λ → ∞, where it converges to a
+/// Nash equilibrium.
+///
+/// With costs rescaled into `[0, 1]`, a logit QRE at precision λ satisfies
+/// `σ_i(a) ∝ exp(−λ · E[c_i(a, σ_{-i})])`. The branch is traced in the log-probabilities
+/// and λ by pseudo-arclength continuation (Euler predictor, Newton corrector with
+/// adaptive step), which follows it through turning points. The run stops as soon as the
+/// regret of the current profile, measured on the original game, is at most
+/// `tolerance × (max cost − min cost)`; it reports that ε-equilibrium with its measured
+/// regret ([`Equilibrium::Mixed`]) and [`Termination::Complete`]. Near an equilibrium,
+/// and whenever the run stops, Newton's method on the equilibrium equations restricted to
+/// the current support "polishes" the profile; the better of the two is reported. If λ
+/// passes
+/// `max_lambda`, the step size collapses, or a limit is hit, the last profile is still
+/// reported with its (larger) regret, and the termination says why
+/// ([`Termination::Stalled`], [`Termination::IterationLimit`], [`Termination::TimeLimit`]).
+/// An iteration is one continuation step.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_game::prelude::*;
+/// use sweep_game::algo::LogitQre;
+/// // Three players pay 1 when alone on their action; player 2 pays 0.5 more for action 1.
+/// // Equilibria: (0,0,0), (1,1,1), and P(action 0) = (1/4, 1/4, 3/4).
+/// let g = DenseGame::from_fn(ProfileSpace::new(&[2, 2, 2])?, |i, p| {
+///     let alone = p.iter().filter(|&&a| a == p[i]).count() == 1;
+///     f64::from(u8::from(alone)) + if i == 2 && p[2] == 1 { 0.5 } else { 0.0 }
+/// })?;
+/// let s = LogitQre::default().solve(&g, &Limits::default())?;
+/// let Equilibrium::Mixed { profile, regret } = &s.equilibria[0] else { unreachable!() };
+/// assert!(s.is_complete() && *regret <= 1e-9 * 1.5);
+/// let known = [[1.0, 1.0, 1.0], [0.0, 0.0, 0.0], [0.25, 0.25, 0.75]];
+/// let first: Vec<f64> = (0..3).map(|i| profile.strategy(i)[0]).collect();
+/// assert!(known.iter().any(|k| k.iter().zip(&first).all(|(a, b)| (a - b).abs() < 1e-6)));
+/// # Ok::<(), sweep_game::Error>(())
+/// ```
+///
+/// # Complexity
+///
+/// Each Newton step builds a Jacobian in O(P · n²) for P profiles and n players and
+/// solves a d × d system, `d = Σ k_i`, in O(d³); the number of steps is typically tens to a
+/// few hundreds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LogitQre {
+    /// Target regret, relative to the game's cost range (default 1e-9).
+    pub tolerance: f64,
+    /// Give up beyond this precision λ (on costs rescaled into `[0, 1]`; default 1e10).
+    pub max_lambda: f64,
+}
+
+impl Default for LogitQre {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-9,
+            max_lambda: 1e10,
+        }
+    }
+}
+
+struct Branch {
+    space: ProfileSpace,
+    n: usize,
+    offsets: Vec<usize>,
+    d: usize,
+    costs: Vec<Vec<f64>>,
+}
+
+impl Branch {
+    fn sigma(&self, z: &[f64]) -> Vec<Vec<f64>> {
+        (0..self.n)
+            .map(|i| {
+                let k = self.space.actions()[i];
+                (0..k).map(|a| z[self.offsets[i] + a].exp()).collect()
+            })
+            .collect()
+    }
+
+    /// `e[i][a] = E[c_i | a_i = a]` and `m[i][j][a * k_j + b] = E[c_i | a_i = a, a_j = b]`
+    /// under the (not necessarily normalised) weights `sigma`.
+    #[allow(clippy::type_complexity, reason = "two nested tables, private")]
+    fn expectations(&self, sigma: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<Vec<f64>>>) {
+        let n = self.n;
+        let actions = self.space.actions();
+        let mut m: Vec<Vec<Vec<f64>>> = (0..n)
+            .map(|i| (0..n).map(|j| vec![0.0; actions[i] * actions[j]]).collect())
+            .collect();
+        let mut e: Vec<Vec<f64>> = actions.iter().map(|&k| vec![0.0; k]).collect();
+        let mut p = vec![0usize; n];
+        let mut q = vec![0.0; n];
+        let mut prefix = vec![1.0; n + 1];
+        let mut suffix = vec![1.0; n + 1];
+        let mut idx = 0usize;
+        loop {
+            for l in 0..n {
+                q[l] = sigma[l][p[l]];
+                prefix[l + 1] = prefix[l] * q[l];
+            }
+            for l in (0..n).rev() {
+                suffix[l] = suffix[l + 1] * q[l];
+            }
+            for i in 0..n {
+                let c = self.costs[i][idx];
+                e[i][p[i]] += prefix[i] * suffix[i + 1] * c;
+                // pairs (i, j) and (j, i) with i < j share the weight
+                let mut mid = 1.0;
+                for j in i + 1..n {
+                    let w = prefix[i] * mid * suffix[j + 1];
+                    m[i][j][p[i] * actions[j] + p[j]] += w * c;
+                    m[j][i][p[j] * actions[i] + p[i]] += w * self.costs[j][idx];
+                    mid *= q[j];
+                }
+            }
+            idx += 1;
+            if !advance(&mut p, actions) {
+                break;
+            }
+        }
+        (e, m)
+    }
+
+    /// Newton's method on the equilibrium equations restricted to the support of the
+    /// profile at `z` (indifference within each support, probabilities summing to 1).
+    fn polish(&self, z: &[f64]) -> Option<MixedProfile> {
+        let n = self.n;
+        let actions = self.space.actions();
+        let start = self.profile(z);
+        let support: Vec<Vec<usize>> = (0..n).map(|i| start.support(i, 1e-5)).collect();
+        let size: usize = support.iter().map(Vec::len).sum::<usize>() + n;
+        let mut sigma: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                let mut row = vec![0.0; actions[i]];
+                for &a in &support[i] {
+                    row[a] = start.strategy(i)[a];
+                }
+                row
+            })
+            .collect();
+        let (e0, _) = self.expectations(&sigma);
+        let mut values: Vec<f64> = (0..n).map(|i| e0[i][support[i][0]]).collect();
+        for _ in 0..30 {
+            let (e, m) = self.expectations(&sigma);
+            let mut jac = vec![0.0; size * size];
+            let mut rhs = vec![0.0; size];
+            // unknown layout: supports in player order, then the n values
+            let mut col_of = vec![Vec::new(); n];
+            let mut c = 0;
+            for i in 0..n {
+                for _ in &support[i] {
+                    col_of[i].push(c);
+                    c += 1;
+                }
+            }
+            let mut r = 0;
+            for i in 0..n {
+                for &a in &support[i] {
+                    rhs[r] = -(e[i][a] - values[i]);
+                    jac[r * size + size - n + i] = -1.0;
+                    for j in (0..n).filter(|&j| j != i) {
+                        for (bi, &b) in support[j].iter().enumerate() {
+                            jac[r * size + col_of[j][bi]] = m[i][j][a * actions[j] + b];
+                        }
+                    }
+                    r += 1;
+                }
+            }
+            for i in 0..n {
+                rhs[r] = 1.0 - support[i].iter().map(|&a| sigma[i][a]).sum::<f64>();
+                for &cc in &col_of[i] {
+                    jac[r * size + cc] = 1.0;
+                }
+                r += 1;
+            }
+            solve(&mut jac, &mut rhs, size)?;
+            for i in 0..n {
+                for (bi, &b) in support[i].iter().enumerate() {
+                    sigma[i][b] += rhs[col_of[i][bi]];
+                }
+                values[i] += rhs[size - n + i];
+            }
+            if norm(&rhs) <= 1e-15 {
+                break;
+            }
+        }
+        let probs: Option<Vec<Vec<f64>>> = sigma
+            .into_iter()
+            .map(|row| {
+                if row.iter().any(|&p| !p.is_finite() || p < -1e-12) {
+                    return None;
+                }
+                let row: Vec<f64> = row.into_iter().map(|p| p.max(0.0)).collect();
+                let s: f64 = row.iter().sum();
+                (s > 0.0).then(|| row.into_iter().map(|p| p / s).collect())
+            })
+            .collect();
+        Some(MixedProfile::from_raw(probs?))
+    }
+
+    /// H(z) (length d) and its Jacobian (d × (d + 1), row-major) at z = (log σ, λ).
+    fn eval(&self, z: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let (n, d) = (self.n, self.d);
+        let actions = self.space.actions();
+        let lambda = z[d];
+        let sigma = self.sigma(z);
+        let (e, m) = self.expectations(&sigma);
+        let mut h = vec![0.0; d];
+        let w = d + 1;
+        let mut jac = vec![0.0; d * w];
+        for i in 0..n {
+            let o = self.offsets[i];
+            let k = actions[i];
+            h[o] = sigma[i].iter().sum::<f64>() - 1.0;
+            for a in 0..k {
+                jac[o * w + o + a] = sigma[i][a];
+            }
+            for a in 1..k {
+                let r = o + a;
+                h[r] = z[o + a] - z[o] + lambda * (e[i][a] - e[i][0]);
+                jac[r * w + o + a] = 1.0;
+                jac[r * w + o] = -1.0;
+                jac[r * w + d] = e[i][a] - e[i][0];
+                for j in (0..n).filter(|&j| j != i) {
+                    let kj = actions[j];
+                    for b in 0..kj {
+                        let diff = m[i][j][a * kj + b] - m[i][j][b];
+                        jac[r * w + self.offsets[j] + b] = lambda * sigma[j][b] * diff;
+                    }
+                }
+            }
+        }
+        (h, jac)
+    }
+
+    /// Solves [J; t] x = rhs for the (d + 1)-square augmented system.
+    fn augmented(&self, jac: &[f64], t: &[f64], rhs: &[f64]) -> Option<Vec<f64>> {
+        let w = self.d + 1;
+        let mut a = Vec::with_capacity(w * w);
+        a.extend_from_slice(jac);
+        a.extend_from_slice(t);
+        let mut b = rhs.to_vec();
+        solve(&mut a, &mut b, w)?;
+        Some(b)
+    }
+
+    fn profile(&self, z: &[f64]) -> MixedProfile {
+        let probs = self
+            .sigma(z)
+            .into_iter()
+            .map(|row| {
+                let s: f64 = row.iter().sum();
+                row.into_iter().map(|p| p / s).collect()
+            })
+            .collect();
+        MixedProfile::from_raw(probs)
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+impl<G: Game + ?Sized> Solver<G> for LogitQre {
+    fn name(&self) -> &'static str {
+        "logit-qre"
+    }
+
+    #[allow(
+        clippy::too_many_lines,
+        reason = "one continuation loop, clearer in one piece"
+    )]
+    fn solve_with(
+        &self,
+        game: &G,
+        limits: &Limits,
+        on_equilibrium: &mut dyn FnMut(&Equilibrium) -> Flow,
+    ) -> Result<Solution, Error> {
+        let space = game.profile_space(limits.max_profiles)?;
+        let n = space.num_players();
+        let raw: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                game.player_costs(i, &space)
+                    .map(std::borrow::Cow::into_owned)
+            })
+            .collect::<Result<_, _>>()?;
+        let max = raw
+            .iter()
+            .flatten()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let min = raw.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+        let range = max - min;
+        let costs = raw
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .map(|&c| if range > 0.0 { (c - min) / range } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        let mut offsets = Vec::with_capacity(n);
+        let mut d = 0;
+        for &k in space.actions() {
+            offsets.push(d);
+            d += k;
+        }
+        let br = Branch {
+            space,
+            n,
+            offsets,
+            d,
+            costs,
+        };
+        let target = self.tolerance * range;
+        let mut run = Run::new(limits, on_equilibrium);
+        let mut z = vec![0.0; d + 1];
+        for i in 0..n {
+            let k = br.space.actions()[i];
+            for a in 0..k {
+                z[br.offsets[i] + a] = -(k as f64).ln();
+            }
+        }
+        // reports the better of the traced profile and its polished version
+        let report = |run: &mut Run<'_>, z: &[f64], t: Termination| -> Result<Termination, Error> {
+            let mut profile = br.profile(z);
+            let mut regret = max_regret(game, &profile, limits)?;
+            if let Some(p) = br.polish(z) {
+                let r = max_regret(game, &p, limits)?;
+                if r < regret {
+                    (profile, regret) = (p, r);
+                }
+            }
+            let t = if regret <= target {
+                Termination::Complete
+            } else {
+                t
+            };
+            Ok(run
+                .report(Equilibrium::Mixed { profile, regret })
+                .unwrap_or(t))
+        };
+        let mut last_support: Vec<Vec<usize>> = Vec::new();
+        let start_regret = max_regret(game, &br.profile(&z), limits)?;
+        if start_regret <= target {
+            let t = report(&mut run, &z, Termination::Complete)?;
+            return Ok(run.finish(t));
+        }
+        // initial tangent: [J; e_λ] t = e_last, oriented towards increasing λ
+        let mut e_last = vec![0.0; d + 1];
+        e_last[d] = 1.0;
+        let (_, jac) = br.eval(&z);
+        let Some(mut tan) = br.augmented(&jac, &e_last, &e_last) else {
+            let t = report(&mut run, &z, Termination::Stalled)?;
+            return Ok(run.finish(t));
+        };
+        let s = norm(&tan);
+        for x in &mut tan {
+            *x /= s;
+        }
+        let mut h = 0.03;
+        loop {
+            if let Some(t) = run.tick(1) {
+                let t = report(&mut run, &z, t)?;
+                return Ok(run.finish(t));
+            }
+            // predictor + corrector, halving the step on failure
+            let mut accepted = None;
+            while accepted.is_none() {
+                if h < 1e-12 {
+                    let t = report(&mut run, &z, Termination::Stalled)?;
+                    return Ok(run.finish(t));
+                }
+                let zp: Vec<f64> = z.iter().zip(&tan).map(|(a, b)| a + h * b).collect();
+                let mut zc = zp.clone();
+                let mut ok = false;
+                let mut iters = 0;
+                for it in 0..8 {
+                    iters = it + 1;
+                    let (hv, jac) = br.eval(&zc);
+                    let along: f64 = tan
+                        .iter()
+                        .zip(zc.iter().zip(&zp))
+                        .map(|(t, (a, b))| t * (a - b))
+                        .sum();
+                    let mut rhs: Vec<f64> = hv.iter().map(|x| -x).collect();
+                    rhs.push(-along);
+                    let Some(delta) = br.augmented(&jac, &tan, &rhs) else {
+                        break;
+                    };
+                    if delta.iter().any(|x| !x.is_finite()) || norm(&delta) > 0.5 * h.max(1.0) {
+                        break;
+                    }
+                    zc.iter_mut().zip(&delta).for_each(|(a, b)| *a += b);
+                    if norm(&delta) <= 1e-10 * (1.0 + norm(&zc)) {
+                        ok = true;
+                        break;
+                    }
+                }
+                if ok {
+                    accepted = Some((zc, iters));
+                } else {
+                    h /= 2.0;
+                }
+            }
+            let (znew, iters) = accepted.unwrap_or_else(|| unreachable!("loop exits with a value"));
+            let (_, jac) = br.eval(&znew);
+            let Some(mut newtan) = br.augmented(&jac, &tan, &e_last) else {
+                let t = report(&mut run, &znew, Termination::Stalled)?;
+                return Ok(run.finish(t));
+            };
+            let s = norm(&newtan);
+            for x in &mut newtan {
+                *x /= s;
+            }
+            z = znew;
+            tan = newtan;
+            if iters <= 3 {
+                h *= 2.0;
+            }
+            let current = br.profile(&z);
+            let regret = max_regret(game, &current, limits)?;
+            if regret <= target {
+                let t = report(&mut run, &z, Termination::Complete)?;
+                return Ok(run.finish(t));
+            }
+            // near an equilibrium, try to finish it exactly on the current support
+            let support: Vec<Vec<usize>> = (0..n).map(|i| current.support(i, 1e-5)).collect();
+            if regret <= 1e-2 * range && support != last_support {
+                last_support = support;
+                if let Some(p) = br.polish(&z) {
+                    if max_regret(game, &p, limits)? <= target {
+                        let t = report(&mut run, &z, Termination::Complete)?;
+                        return Ok(run.finish(t));
+                    }
+                }
+            }
+            if z[d] > self.max_lambda {
+                let t = report(&mut run, &z, Termination::Stalled)?;
+                return Ok(run.finish(t));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::game::DenseGame;
+
+    #[test]
+    fn matching_pennies_converges_to_half_half() {
+        let g = DenseGame::from_bimatrix(
+            &[vec![-1.0, 1.0], vec![1.0, -1.0]],
+            &[vec![1.0, -1.0], vec![-1.0, 1.0]],
+        )
+        .unwrap();
+        let s = LogitQre::default().solve(&g, &Limits::default()).unwrap();
+        assert!(s.is_complete(), "{s:?}");
+        let p = s.mixed()[0].clone();
+        assert!((p.strategy(0)[0] - 0.5).abs() < 1e-6 && (p.strategy(1)[0] - 0.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn reports_when_it_runs_out_of_iterations() {
+        // prisoner's dilemma: the uniform start is far from the pure equilibrium, and the
+        // full-support indifference system is singular, so nothing can be polished
+        let g = DenseGame::from_bimatrix(
+            &[vec![1.0, 3.0], vec![0.0, 2.0]],
+            &[vec![1.0, 0.0], vec![3.0, 2.0]],
+        )
+        .unwrap();
+        let s = LogitQre::default()
+            .solve(&g, &Limits::default().with_max_iterations(1))
+            .unwrap();
+        assert_eq!(s.termination, Termination::IterationLimit);
+        let Equilibrium::Mixed { regret, .. } = s.equilibria[0] else {
+            panic!("mixed")
+        };
+        assert!(regret > 1e-9);
+    }
+}

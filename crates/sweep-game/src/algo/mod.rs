@@ -1,0 +1,36 @@
+//! Solvers and algorithms, as free functions and as [`crate::Solver`] implementations.
+//!
+//! | solver | games | finds |
+//! |---|---|---|
+//! | [`PureNash`] | any N | all pure Nash equilibria |
+//! | [`TeamOptimum`] | any N | all team-cost minimisers |
+//! | [`SharedRewardAssignment`] | [`crate::SharedRewardGame`] | one exact team optimum |
+//! | [`BestResponseDynamics`] | any N, even implicit | a pure equilibrium, or a cycle |
+//! | [`SupportEnumeration`] | 2 players | all equilibria of nondegenerate games |
+//! | [`VertexEnumeration`] | 2 players | all extreme equilibria (as Gambit's `enummixed`) |
+//! | [`LemkeHowson`] | 2 players | equilibria on Lemke–Howson paths (as Gambit's `lcp`) |
+//! | [`LogitQre`] | any N | one ε-equilibrium with its measured regret (as Gambit's `logit`) |
+//!
+//! and the verifier: [`pure_regrets`], [`mixed_regrets`], [`max_regret`].
+
+pub(crate) mod assignment;
+mod best_response;
+mod bimatrix;
+mod linalg;
+mod logit_qre;
+mod pure_nash;
+mod regret;
+mod team;
+
+pub use assignment::{Assignment, min_cost_assignment};
+pub use best_response::BestResponseDynamics;
+pub use bimatrix::{
+    LemkeHowson, LemkeHowsonStart, SupportEnumeration, TOLERANCE, VertexEnumeration,
+};
+pub use logit_qre::LogitQre;
+pub use pure_nash::{PureNash, pure_nash};
+pub use regret::{expected_action_costs, max_regret, mixed_regrets, pure_regrets};
+pub use team::{
+    SelectionPolicy, SharedRewardAssignment, TeamOptima, TeamOptimum, select_pure_equilibrium,
+    team_costs, team_optima,
+};

@@ -1,0 +1,58 @@
+//! The N-player logit QRE tracer returns ε-equilibria with honestly measured regret.
+
+use proptest::prelude::*;
+use sweep_game::algo::{LogitQre, VertexEnumeration, max_regret};
+use sweep_game::prelude::*;
+
+fn arb_game() -> impl Strategy<Value = DenseGame> {
+    (2usize..=5)
+        .prop_flat_map(|n| proptest::collection::vec(1usize..=4, n))
+        .prop_filter("at most 400 profiles", |a| {
+            a.iter().product::<usize>() <= 400
+        })
+        .prop_flat_map(|actions| {
+            let len = actions.iter().product::<usize>() * actions.len();
+            (Just(actions), proptest::collection::vec(0i32..100, len))
+        })
+        .prop_map(|(actions, costs)| {
+            let space = ProfileSpace::new(&actions).unwrap();
+            DenseGame::from_player_costs(space, costs.into_iter().map(f64::from).collect()).unwrap()
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn qre_reaches_an_epsilon_equilibrium(g in arb_game()) {
+        let limits = Limits::default();
+        let solver = LogitQre::default();
+        let s = solver.solve(&g, &limits).unwrap();
+        prop_assert_eq!(s.equilibria.len(), 1);
+        let Equilibrium::Mixed { profile, regret } = &s.equilibria[0] else {
+            panic!("the tracer reports a mixed profile");
+        };
+        let max = g.costs().iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let min = g.costs().iter().copied().fold(f64::INFINITY, f64::min);
+        prop_assert_eq!(*regret, max_regret(&g, profile, &limits).unwrap());
+        prop_assert!(s.is_complete(), "{:?} with regret {}", s.termination, regret);
+        prop_assert!(*regret <= solver.tolerance * (max - min));
+    }
+}
+
+#[test]
+fn qre_on_two_player_games_lands_on_an_enummixed_equilibrium() {
+    // battle of the sexes: the logit branch selects one of the three equilibria
+    let g = DenseGame::from_bimatrix(
+        &[vec![-2.0, 0.0], vec![0.0, -1.0]],
+        &[vec![-1.0, 0.0], vec![0.0, -2.0]],
+    )
+    .unwrap();
+    let s = LogitQre::default().solve(&g, &Limits::default()).unwrap();
+    let q = s.mixed()[0].clone();
+    let all = VertexEnumeration
+        .solve(&g, &Limits::default())
+        .unwrap()
+        .mixed();
+    assert!(all.iter().any(|p| p.distance(&q) < 1e-6), "{q:?}");
+}

@@ -1,0 +1,66 @@
+//! Errors of planning and of running a mission.
+
+use sweep_core::Operator;
+
+/// What went wrong while planning or running a mission.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The step game could not be built or solved (too large for the chosen solver, a
+    /// non-finite cost, …).
+    #[error("step game: {0}")]
+    Game(#[from] sweep_game::Error),
+    /// A robot is at a node the world does not have.
+    #[error("robot {robot} is at {node}, which is not in the world")]
+    RobotOutsideWorld {
+        /// The robot (0-based).
+        robot: usize,
+        /// Where it claims to be.
+        node: sweep_core::NodeId,
+    },
+    /// The mission state's sector lists do not match the world.
+    #[error("the mission state has {got} sectors, the world {expected}")]
+    SectorCountMismatch {
+        /// The world's sector count.
+        expected: usize,
+        /// The state's.
+        got: usize,
+    },
+    /// A planner gave a robot an operator whose preconditions do not hold.
+    #[error("robot {robot} was given {operator}, whose preconditions do not hold at {node}")]
+    Inadmissible {
+        /// The robot.
+        robot: usize,
+        /// The operator.
+        operator: Operator,
+        /// Where the robot is.
+        node: sweep_core::NodeId,
+    },
+    /// A planner gave the wrong number of operators.
+    #[error("the planner gave {got} operators for {expected} robots")]
+    WrongPlanLength {
+        /// Robots in the team.
+        expected: usize,
+        /// Operators given.
+        got: usize,
+    },
+    /// A search exceeded its budget (states, joint actions); nothing was allocated past
+    /// it.
+    #[error("{what}: more than {limit} needed; refused")]
+    BudgetExceeded {
+        /// What ran out.
+        what: &'static str,
+        /// The budget.
+        limit: usize,
+    },
+    /// A parameter is outside its range.
+    #[error("invalid parameter {name} = {value}: {reason}")]
+    InvalidParameter {
+        /// Which parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why it is invalid.
+        reason: &'static str,
+    },
+}
