@@ -264,3 +264,26 @@ proptest! {
         prop_assert!(rollout.steps <= one_step.steps, "roll-out {} > base {}", rollout.steps, one_step.steps);
     }
 }
+
+#[test]
+fn any_sweep_game_solver_can_drive_the_planner() {
+    use sweep::game::algo::PureNash;
+    use sweep::planner::OneStepWithSolver;
+    for seed in 0..6 {
+        let world = office(12, seed);
+        let state = mission(&world, 3, seed);
+        let mut custom = OneStepWithSolver::new(PureNash, Formulation::Individual);
+        let mut builtin =
+            OneStepNash::default().with(Formulation::Individual, StepSolver::Exhaustive);
+        assert_eq!(
+            custom.plan(&world, &state).unwrap(),
+            builtin.plan(&world, &state).unwrap()
+        );
+        let mut team = OneStepWithSolver::new(TeamOptimum, Formulation::Team);
+        let model = StepModel::build(&world, &state, &PaperCost::default()).unwrap();
+        let ops = team.plan(&world, &state).unwrap();
+        let chosen = model.team_cost(&model.profile_of(&ops).unwrap());
+        let exact = model.team_cost(&model.team_optimum().unwrap());
+        assert!((chosen - exact).abs() < 1e-9);
+    }
+}

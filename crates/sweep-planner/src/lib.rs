@@ -57,6 +57,6 @@ pub use error::Error;
 pub use greedy::Greedy;
 pub use mission::{DoorTruth, MissionConfig, MissionReport, Outcome, run_mission};
 pub use model::{Candidate, StepModel, StepTerms, admissible};
-pub use one_step::{Formulation, OneStepNash, StepSolver};
+pub use one_step::{Formulation, OneStepNash, OneStepWithSolver, StepSolver};
 pub use optimal::{Optimal, OptimalPlan, optimal_plan};
 pub use receding::RecedingHorizon;

@@ -159,3 +159,104 @@ impl<C: CostModel> Planner for OneStepNash<C> {
         Ok(model.operators(&profile))
     }
 }
+
+/// The one-step planner with a sweep-game solver of your choice: the step game is built
+/// as a dense [`TeamGame`] (team formulation) or as the [`SharedRewardGame`]
+/// (individual formulation), handed to `solver`, and among the pure equilibria it
+/// reports the one of least team cost is chosen (ties: the first reported). Exhaustive
+/// solvers see at most [`OneStepWithSolver::limits`] profiles.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::{MissionState, Planner};
+/// use sweep_game::algo::PureNash;
+/// use sweep_planner::{Formulation, OneStepNash, OneStepWithSolver};
+/// use sweep_world::World;
+///
+/// let office = World::paper_office();
+/// let state = MissionState::new(12, office.goals(), office.starts(), true);
+/// let mut planner = OneStepWithSolver::new(PureNash, Formulation::Team);
+/// // The team optimum is an equilibrium of the team game: same choice as the default.
+/// assert_eq!(planner.plan(&office, &state)?, OneStepNash::default().plan(&office, &state)?);
+/// # Ok::<(), sweep_planner::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct OneStepWithSolver<S, C = PaperCost> {
+    /// The solver.
+    pub solver: S,
+    /// The cost model.
+    pub cost: C,
+    /// Which game.
+    pub formulation: Formulation,
+    /// Bounds handed to the solver.
+    pub limits: Limits,
+}
+
+impl<S> OneStepWithSolver<S, PaperCost> {
+    /// `solver` on the given formulation with the default cost.
+    #[must_use]
+    pub fn new(solver: S, formulation: Formulation) -> Self {
+        Self {
+            solver,
+            cost: PaperCost::default(),
+            formulation,
+            limits: Limits::default().with_max_profiles(1 << 22),
+        }
+    }
+}
+
+impl<S, C> Planner for OneStepWithSolver<S, C>
+where
+    S: Solver<TeamGame> + Solver<sweep_game::SharedRewardGame>,
+    C: CostModel,
+{
+    type Error = Error;
+
+    fn name(&self) -> String {
+        let f = match self.formulation {
+            Formulation::Team => "team",
+            Formulation::Individual => "individual",
+        };
+        format!(
+            "one-step Nash ({f}, {})",
+            <S as Solver<TeamGame>>::name(&self.solver)
+        )
+    }
+
+    fn plan(&mut self, world: &dyn Topology, state: &MissionState) -> Result<Vec<Operator>, Error> {
+        let model = StepModel::build(world, state, &self.cost)?;
+        let equilibria = match self.formulation {
+            Formulation::Team => {
+                let space =
+                    ProfileSpace::with_limit(&model.action_counts(), self.limits.max_profiles)?;
+                let game = TeamGame::from_fn(space, |p| model.team_cost(p))?;
+                <S as Solver<TeamGame>>::solve(&self.solver, &game, &self.limits)?.pure()
+            }
+            Formulation::Individual => {
+                let robots: Vec<usize> = (0..model.robots()).collect();
+                let game = model.shared_reward_game(&robots)?;
+                <S as Solver<sweep_game::SharedRewardGame>>::solve(
+                    &self.solver,
+                    &game,
+                    &self.limits,
+                )?
+                .pure()
+            }
+        };
+        let mut best: Option<(f64, Vec<usize>)> = None;
+        for p in equilibria {
+            let c = model.team_cost(&p);
+            if best.as_ref().is_none_or(|(b, _)| c < *b) {
+                best = Some((c, p));
+            }
+        }
+        // A solver that finds no pure equilibrium (a mixed-only method, a limit hit):
+        // fall back to the exact team optimum rather than stall.
+        let profile = match best {
+            Some((_, p)) => p,
+            None => model.team_optimum()?,
+        };
+        Ok(model.operators(&profile))
+    }
+}
