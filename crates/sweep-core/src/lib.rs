@@ -32,6 +32,7 @@
 #![warn(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
 
+pub mod coverage;
 pub mod error;
 pub mod geometry;
 pub mod id;
@@ -43,6 +44,7 @@ pub mod prelude;
 pub mod shape;
 pub mod topology;
 
+pub use coverage::{CoveragePercept, CoverageStrategy};
 pub use error::Error;
 pub use geometry::{DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};
 pub use id::{DoorId, FurnitureId, IdRange, NodeId, SectorId};

@@ -1,0 +1,301 @@
+//! The coverage measure: the area swept by the cleaning footprint on a fine grid.
+
+use crate::error::{Error, check};
+use serde::{Deserialize, Serialize};
+use sweep_core::{Point2, Real, Rect};
+
+/// The largest grid [`CoverageGrid::new`] builds (cells).
+pub const MAX_CELLS: usize = 200_000_000;
+
+/// A fine grid over a rectangle that records which cells the cleaning footprint has
+/// swept, and how far the footprint has travelled.
+///
+/// A cell counts as swept when its centre comes within half the cleaning width of the
+/// footprint's centre line; free cells are those whose centre is not inside an obstacle.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::{Point2, Rect};
+/// use sweep_coverage::CoverageGrid;
+///
+/// let arena = Rect::new(Point2::new(0.0, 0.0), Point2::new(0.4, 0.5)).unwrap();
+/// let mut grid = CoverageGrid::new(arena, 0.005, 0.07, |_| true).unwrap();
+/// // Sweep 0.2 m straight: 0.07 × 0.2 m plus the two half-discs at the ends.
+/// grid.sweep(Point2::new(0.1, 0.2), Point2::new(0.3, 0.2));
+/// let expected = 0.07 * 0.2 + std::f64::consts::PI * 0.035 * 0.035;
+/// assert!((grid.covered_area() - expected).abs() < 0.05 * expected);
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CoverageGrid {
+    bounds: Rect,
+    cell: Real,
+    columns: usize,
+    rows: usize,
+    width: Real,
+    free: Vec<bool>,
+    swept: Vec<u32>,
+    covered_cells: usize,
+    free_cells: usize,
+    path_length: Real,
+}
+
+/// Figures of one run, as the paper's Table 2 reports them and more.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CoverageMetrics {
+    /// Free area swept (in square meters).
+    pub covered_area: Real,
+    /// Free area of the grid (in square meters).
+    pub free_area: Real,
+    /// covered / free.
+    pub coverage: Real,
+    /// Redundancy ρ = width × path length / covered area (1 = no overlap).
+    pub redundancy: Real,
+    /// Efficiency η = covered / min(free area, width × speed × time): the share of the
+    /// physical limit reached.
+    pub efficiency: Real,
+    /// Distance the footprint travelled (in meters).
+    pub path_length: Real,
+}
+
+impl CoverageGrid {
+    /// A grid of `cell`-meter cells over `bounds` for a footprint `width` meters wide;
+    /// `is_free(p)` says whether the cell centred at `p` is floor (not furniture).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for a non-positive or non-finite cell or width,
+    /// [`Error::TooManyCells`] past [`MAX_CELLS`].
+    pub fn new(
+        bounds: Rect,
+        cell: Real,
+        width: Real,
+        is_free: impl Fn(Point2) -> bool,
+    ) -> Result<Self, Error> {
+        check("cell size", cell, cell > 0.0, "must be positive")?;
+        check("cleaning width", width, width > 0.0, "must be positive")?;
+        for v in [bounds.min.x, bounds.min.y, bounds.max.x, bounds.max.y] {
+            check("grid bounds", v, true, "must be finite")?;
+        }
+        let columns_f = (bounds.width() / cell).ceil();
+        let rows_f = (bounds.height() / cell).ceil();
+        let cells = columns_f * rows_f;
+        if !(cells.is_finite() && cells <= MAX_CELLS as f64) {
+            return Err(Error::TooManyCells {
+                cells: if cells.is_finite() {
+                    cells as u128
+                } else {
+                    u128::MAX
+                },
+                limit: MAX_CELLS,
+            });
+        }
+        let (columns, rows) = (columns_f as usize, rows_f as usize);
+        let mut free = Vec::with_capacity(columns * rows);
+        for r in 0..rows {
+            for c in 0..columns {
+                let p = Point2::new(
+                    bounds.min.x + (c as Real + 0.5) * cell,
+                    bounds.min.y + (r as Real + 0.5) * cell,
+                );
+                free.push(bounds.contains(&p) && is_free(p));
+            }
+        }
+        let free_cells = free.iter().filter(|f| **f).count();
+        Ok(Self {
+            bounds,
+            cell,
+            columns,
+            rows,
+            width,
+            free,
+            swept: vec![0; columns * rows],
+            covered_cells: 0,
+            free_cells,
+            path_length: 0.0,
+        })
+    }
+
+    /// The cleaning width (in meters).
+    #[must_use]
+    pub fn width(&self) -> Real {
+        self.width
+    }
+
+    /// The cell size (in meters).
+    #[must_use]
+    pub fn cell(&self) -> Real {
+        self.cell
+    }
+
+    /// Records the footprint moving straight from `from` to `to`: every free cell whose
+    /// centre lies within half the width of the segment is swept.
+    ///
+    /// # Complexity
+    ///
+    /// O(cells in the segment's bounding box); no allocation.
+    pub fn sweep(&mut self, from: Point2, to: Point2) {
+        if !(from.x.is_finite() && from.y.is_finite() && to.x.is_finite() && to.y.is_finite()) {
+            return;
+        }
+        let half = 0.5 * self.width;
+        self.path_length += sweep_core::nalgebra::distance(&from, &to);
+        let to_cell = |v: Real, origin: Real, n: usize| -> usize {
+            (((v - origin) / self.cell).floor().max(0.0) as usize).min(n.saturating_sub(1))
+        };
+        let (lo_x, hi_x) = (from.x.min(to.x) - half, from.x.max(to.x) + half);
+        let (lo_y, hi_y) = (from.y.min(to.y) - half, from.y.max(to.y) + half);
+        if hi_x < self.bounds.min.x
+            || lo_x > self.bounds.max.x
+            || hi_y < self.bounds.min.y
+            || lo_y > self.bounds.max.y
+        {
+            return;
+        }
+        let (c0, c1) = (
+            to_cell(lo_x, self.bounds.min.x, self.columns),
+            to_cell(hi_x, self.bounds.min.x, self.columns),
+        );
+        let (r0, r1) = (
+            to_cell(lo_y, self.bounds.min.y, self.rows),
+            to_cell(hi_y, self.bounds.min.y, self.rows),
+        );
+        let d = to - from;
+        let len2 = d.norm_squared();
+        let half2 = half * half;
+        for r in r0..=r1 {
+            let y = self.bounds.min.y + (r as Real + 0.5) * self.cell;
+            for c in c0..=c1 {
+                let x = self.bounds.min.x + (c as Real + 0.5) * self.cell;
+                let p = Point2::new(x, y);
+                let t = if len2 > 0.0 {
+                    ((p - from).dot(&d) / len2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let q = from + d * t;
+                if (p - q).norm_squared() <= half2 {
+                    let i = r * self.columns + c;
+                    if self.free[i] {
+                        if self.swept[i] == 0 {
+                            self.covered_cells += 1;
+                        }
+                        self.swept[i] = self.swept[i].saturating_add(1);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Free area swept (in square meters).
+    #[must_use]
+    pub fn covered_area(&self) -> Real {
+        self.covered_cells as Real * self.cell * self.cell
+    }
+
+    /// Free area of the grid (in square meters).
+    #[must_use]
+    pub fn free_area(&self) -> Real {
+        self.free_cells as Real * self.cell * self.cell
+    }
+
+    /// Distance the footprint travelled (in meters).
+    #[must_use]
+    pub fn path_length(&self) -> Real {
+        self.path_length
+    }
+
+    /// Whether the cell containing `p` has been swept.
+    #[must_use]
+    pub fn is_swept(&self, p: Point2) -> bool {
+        if !self.bounds.contains(&p) {
+            return false;
+        }
+        let c = (((p.x - self.bounds.min.x) / self.cell) as usize).min(self.columns - 1);
+        let r = (((p.y - self.bounds.min.y) / self.cell) as usize).min(self.rows - 1);
+        self.swept[r * self.columns + c] > 0
+    }
+
+    /// The run's figures after `time` seconds at a top speed of `speed` m/s.
+    #[must_use]
+    pub fn metrics(&self, speed: Real, time: Real) -> CoverageMetrics {
+        let covered = self.covered_area();
+        let free = self.free_area();
+        let limit = free.min(self.width * speed * time);
+        CoverageMetrics {
+            covered_area: covered,
+            free_area: free,
+            coverage: if free > 0.0 { covered / free } else { 0.0 },
+            redundancy: if covered > 0.0 {
+                self.width * self.path_length / covered
+            } else {
+                0.0
+            },
+            efficiency: if limit > 0.0 { covered / limit } else { 0.0 },
+            path_length: self.path_length,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn arena() -> Rect {
+        Rect::new(Point2::new(0.0, 0.0), Point2::new(0.8, 0.5)).unwrap()
+    }
+
+    #[test]
+    fn a_straight_sweep_covers_a_stadium() {
+        let mut g = CoverageGrid::new(arena(), 0.002, 0.07, |_| true).unwrap();
+        g.sweep(Point2::new(0.2, 0.25), Point2::new(0.6, 0.25));
+        let stadium = 0.07 * 0.4 + std::f64::consts::PI * 0.035 * 0.035;
+        assert_relative_eq!(g.covered_area(), stadium, max_relative = 0.01);
+        let m = g.metrics(0.08, 5.0);
+        // One pass: ρ = w L / (w L + end caps), a little below 1.
+        assert_relative_eq!(m.redundancy, 0.07 * 0.4 / stadium, max_relative = 0.01);
+        // Going back over the same line doubles the path, not the area.
+        g.sweep(Point2::new(0.6, 0.25), Point2::new(0.2, 0.25));
+        assert_relative_eq!(g.covered_area(), stadium, max_relative = 0.01);
+        assert_relative_eq!(
+            g.metrics(0.08, 10.0).redundancy,
+            2.0 * 0.07 * 0.4 / stadium,
+            max_relative = 0.01
+        );
+    }
+
+    #[test]
+    fn obstacles_are_not_free_and_never_covered() {
+        let blocked = |p: Point2| !(p.x > 0.3 && p.x < 0.5 && p.y > 0.2 && p.y < 0.3);
+        let mut g = CoverageGrid::new(arena(), 0.005, 0.07, blocked).unwrap();
+        assert_relative_eq!(g.free_area(), 0.8 * 0.5 - 0.2 * 0.1, max_relative = 0.01);
+        g.sweep(Point2::new(0.1, 0.25), Point2::new(0.7, 0.25));
+        assert!(!g.is_swept(Point2::new(0.4, 0.25)));
+        assert!(g.is_swept(Point2::new(0.2, 0.25)));
+        assert!(g.covered_area() <= g.free_area());
+    }
+
+    #[test]
+    fn efficiency_compares_with_the_physical_limit() {
+        let mut g = CoverageGrid::new(arena(), 0.005, 0.07, |_| true).unwrap();
+        // 0.56 m at 0.08 m/s takes 7 s: a straight line is as good as it gets.
+        g.sweep(Point2::new(0.1, 0.25), Point2::new(0.66, 0.25));
+        let m = g.metrics(0.08, 7.0);
+        assert!(
+            m.efficiency > 0.95 && m.efficiency < 1.1,
+            "{}",
+            m.efficiency
+        );
+    }
+
+    #[test]
+    fn bad_parameters_are_errors() {
+        assert!(CoverageGrid::new(arena(), 0.0, 0.07, |_| true).is_err());
+        assert!(CoverageGrid::new(arena(), 0.005, f64::NAN, |_| true).is_err());
+        assert!(matches!(
+            CoverageGrid::new(arena(), 1e-9, 0.07, |_| true),
+            Err(Error::TooManyCells { .. })
+        ));
+    }
+}

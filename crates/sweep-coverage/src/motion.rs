@@ -1,0 +1,107 @@
+//! Small motion primitives the strategies share: turning in place by an angle and
+//! driving straight for a distance, both measured on odometry.
+
+use sweep_core::math::wrap_angle;
+use sweep_core::{Pose, Real, VelocitySetPoint};
+
+/// Which way to turn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Side {
+    /// Counter-clockwise (positive ω).
+    Left,
+    /// Clockwise (negative ω).
+    Right,
+}
+
+impl Side {
+    pub(crate) fn sign(self) -> Real {
+        match self {
+            Self::Left => 1.0,
+            Self::Right => -1.0,
+        }
+    }
+}
+
+/// Chooses the side away from the obstacle: compares the left sensors' readings with
+/// the right ones (indices `left` and `right`) and turns away from the larger sum;
+/// ties turn right.
+pub(crate) fn away_from_obstacle(proximity: &[u16], left: &[usize], right: &[usize]) -> Side {
+    let sum = |idx: &[usize]| -> u32 {
+        idx.iter()
+            .filter_map(|&i| proximity.get(i))
+            .map(|&v| u32::from(v))
+            .sum()
+    };
+    if sum(left) > sum(right) {
+        Side::Right
+    } else {
+        Side::Left
+    }
+}
+
+/// Turning in place through `angle` radians, tracked on odometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Turn {
+    side: Side,
+    remaining: Real,
+    last_heading: Real,
+    elapsed: Real,
+    budget: Real,
+}
+
+impl Turn {
+    /// A turn of `angle` (≥ 0) radians to `side` at `rate` rad/s from `pose`; it gives up
+    /// after twice the time it should take (a robot held fast by something).
+    pub(crate) fn new(side: Side, angle: Real, rate: Real, pose: &Pose) -> Self {
+        Self {
+            side,
+            remaining: angle.max(0.0),
+            last_heading: pose.theta,
+            elapsed: 0.0,
+            budget: 2.0 * angle.max(0.0) / rate + 0.5,
+        }
+    }
+
+    /// The set-point for this tick, or `None` when the turn is done.
+    pub(crate) fn step(&mut self, pose: &Pose, rate: Real, dt: Real) -> Option<VelocitySetPoint> {
+        let turned = wrap_angle(pose.theta - self.last_heading) * self.side.sign();
+        self.last_heading = pose.theta;
+        self.remaining -= turned.max(0.0);
+        self.elapsed += dt;
+        if self.remaining <= 0.5 * rate * dt || self.elapsed > self.budget {
+            return None;
+        }
+        // Slow down on the last tick so as not to overshoot.
+        let w = rate.min(self.remaining / dt.max(1e-9));
+        Some(VelocitySetPoint::new(0.0, self.side.sign() * w))
+    }
+}
+
+/// Driving straight for `distance` meters, tracked on odometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Drive {
+    start: Pose,
+    distance: Real,
+    elapsed: Real,
+    budget: Real,
+}
+
+impl Drive {
+    pub(crate) fn new(distance: Real, speed: Real, pose: &Pose) -> Self {
+        Self {
+            start: *pose,
+            distance,
+            elapsed: 0.0,
+            budget: 2.0 * distance / speed + 0.5,
+        }
+    }
+
+    pub(crate) fn step(&mut self, pose: &Pose, speed: Real, dt: Real) -> Option<VelocitySetPoint> {
+        let done = ((pose.x - self.start.x).powi(2) + (pose.y - self.start.y).powi(2)).sqrt();
+        self.elapsed += dt;
+        if done >= self.distance || self.elapsed > self.budget {
+            return None;
+        }
+        Some(VelocitySetPoint::new(speed, 0.0))
+    }
+}

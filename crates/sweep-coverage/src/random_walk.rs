@@ -1,0 +1,277 @@
+//! The paper's algorithm I: random walk (§4.3, fig. 4–5).
+
+use crate::error::{Error, check};
+use crate::motion::{Side, Turn, away_from_obstacle};
+use rand::Rng;
+use rand::RngCore;
+use serde::{Deserialize, Serialize};
+use sweep_core::{CoveragePercept, CoverageStrategy, Real, VelocitySetPoint};
+
+/// The parameters of [`RandomWalk`]; `docs/coverage.md` justifies the defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RandomWalkParams {
+    /// Forward speed (in m/s). Default 0.08 (10 Khepera speed units).
+    pub speed: Real,
+    /// A front sensor reading above this means "obstacle closer than the threshold
+    /// distance" (counts). Default 250: about 32 mm from a white wall on the K-Team
+    /// calibration, well above the 20–150 counts of background and ≈ 20 counts of noise.
+    pub obstacle_threshold: u16,
+    /// The sensors that watch ahead. Default 1, 2, 3, 4 (front-left 45°, front-left,
+    /// front-right, front-right 45°).
+    pub front_sensors: [usize; 4],
+    /// Left and right sensors compared to choose the side. Default 0, 1, 2 and 3, 4, 5.
+    pub left_sensors: [usize; 3],
+    /// See `left_sensors`.
+    pub right_sensors: [usize; 3],
+    /// The random turn is drawn uniformly from [min, max] (in radians). Default
+    /// [π/6, π]: never a glancing turn that re-meets the wall at once, at most a U-turn.
+    pub turn_min: Real,
+    /// See `turn_min`.
+    pub turn_max: Real,
+    /// Turning rate (in rad/s). Default 1.5.
+    pub turn_rate: Real,
+}
+
+impl Default for RandomWalkParams {
+    fn default() -> Self {
+        Self {
+            speed: 0.08,
+            obstacle_threshold: 250,
+            front_sensors: [1, 2, 3, 4],
+            left_sensors: [0, 1, 2],
+            right_sensors: [3, 4, 5],
+            turn_min: std::f64::consts::FRAC_PI_6,
+            turn_max: std::f64::consts::PI,
+            turn_rate: 1.5,
+        }
+    }
+}
+
+impl RandomWalkParams {
+    /// Checks every parameter.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming the first bad one.
+    pub fn validate(&self) -> Result<(), Error> {
+        check("speed", self.speed, self.speed > 0.0, "must be positive")?;
+        check(
+            "turn_rate",
+            self.turn_rate,
+            self.turn_rate > 0.0,
+            "must be positive",
+        )?;
+        check(
+            "turn_min",
+            self.turn_min,
+            self.turn_min >= 0.0,
+            "must be >= 0",
+        )?;
+        check(
+            "turn_max",
+            self.turn_max,
+            self.turn_max >= self.turn_min,
+            "must be >= turn_min",
+        )
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum State {
+    Forward,
+    Turning(Turn),
+}
+
+/// Algorithm I of the paper: drive forward until an obstacle is closer than the
+/// threshold (or a bump), stop, compare the left and right readings to choose the side
+/// away from it, turn by a random angle, go on.
+///
+/// # Examples
+///
+/// ```
+/// use rand::SeedableRng;
+/// use sweep_core::{CoveragePercept, CoverageStrategy, Pose};
+/// use sweep_coverage::RandomWalk;
+///
+/// let mut walk = RandomWalk::default();
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let clear = [0u16; 8];
+/// let p = CoveragePercept { proximity: &clear, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
+/// let v = walk.command(&p, &mut rng);
+/// assert_eq!((v.linear, v.angular), (0.08, 0.0)); // nothing ahead: straight on
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct RandomWalk {
+    params: RandomWalkParams,
+    state: State,
+}
+
+impl Default for RandomWalk {
+    fn default() -> Self {
+        Self {
+            params: RandomWalkParams::default(),
+            state: State::Forward,
+        }
+    }
+}
+
+impl RandomWalk {
+    /// A random walk with `params`.
+    ///
+    /// # Errors
+    ///
+    /// As [`RandomWalkParams::validate`].
+    pub fn new(params: RandomWalkParams) -> Result<Self, Error> {
+        params.validate()?;
+        Ok(Self {
+            params,
+            state: State::Forward,
+        })
+    }
+
+    /// The parameters.
+    #[must_use]
+    pub fn params(&self) -> &RandomWalkParams {
+        &self.params
+    }
+}
+
+/// Whether any of `sensors` reads above `threshold`.
+pub(crate) fn sees(proximity: &[u16], sensors: &[usize], threshold: u16) -> bool {
+    sensors
+        .iter()
+        .filter_map(|&i| proximity.get(i))
+        .any(|&v| v > threshold)
+}
+
+impl CoverageStrategy for RandomWalk {
+    fn name(&self) -> String {
+        "random walk".to_owned()
+    }
+
+    fn reset(&mut self) {
+        self.state = State::Forward;
+    }
+
+    fn command(
+        &mut self,
+        percept: &CoveragePercept<'_>,
+        rng: &mut dyn RngCore,
+    ) -> VelocitySetPoint {
+        let p = &self.params;
+        if let State::Turning(turn) = &mut self.state {
+            if let Some(v) = turn.step(&percept.odometry, p.turn_rate, percept.dt) {
+                return v;
+            }
+            self.state = State::Forward;
+        }
+        let blocked =
+            percept.bumped || sees(percept.proximity, &p.front_sensors, p.obstacle_threshold);
+        if !blocked {
+            return VelocitySetPoint::new(p.speed, 0.0);
+        }
+        let side: Side = away_from_obstacle(percept.proximity, &p.left_sensors, &p.right_sensors);
+        let angle = rng.random_range(p.turn_min..=p.turn_max);
+        let mut turn = Turn::new(side, angle, p.turn_rate, &percept.odometry);
+        let v = turn
+            .step(&percept.odometry, p.turn_rate, percept.dt)
+            .unwrap_or(VelocitySetPoint::STOP);
+        self.state = State::Turning(turn);
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+    use sweep_core::Pose;
+
+    fn percept(proximity: &[u16], pose: Pose) -> CoveragePercept<'_> {
+        CoveragePercept {
+            proximity,
+            odometry: pose,
+            bumped: false,
+            time: 0.0,
+            dt: 0.01,
+        }
+    }
+
+    #[test]
+    fn an_obstacle_on_the_left_makes_it_turn_right_then_go_on() {
+        let mut walk = RandomWalk::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut pose = Pose::default();
+        let left_wall = [600, 500, 400, 100, 0, 0, 0, 0];
+        let v = walk.command(&percept(&left_wall, pose), &mut rng);
+        assert_eq!(v.linear, 0.0);
+        assert!(v.angular < 0.0);
+        // Integrate the turn on perfect odometry until it ends.
+        let clear = [0u16; 8];
+        let mut ticks = 0;
+        loop {
+            pose.theta += v.angular.min(0.0) * 0.01;
+            let v = walk.command(&percept(&clear, pose), &mut rng);
+            ticks += 1;
+            if v.linear > 0.0 {
+                break;
+            }
+            assert!(v.angular < 0.0 && ticks < 1000);
+        }
+        let turned = -pose.theta;
+        assert!(
+            (std::f64::consts::FRAC_PI_6 - 0.02..=std::f64::consts::PI + 0.02).contains(&turned),
+            "{turned}"
+        );
+    }
+
+    /// The angle of the turn the walk makes at a wall, on perfect odometry.
+    fn turn_at_wall(walk: &mut RandomWalk, rng: &mut ChaCha8Rng) -> f64 {
+        let wall = [0, 300, 600, 600, 300, 0, 0, 0];
+        let clear = [0u16; 8];
+        let mut pose = Pose::default();
+        let mut v = walk.command(&percept(&wall, pose), rng);
+        for _ in 0..10_000 {
+            if v.linear > 0.0 {
+                break;
+            }
+            pose.theta += v.angular * 0.01;
+            v = walk.command(&percept(&clear, pose), rng);
+        }
+        pose.theta.abs()
+    }
+
+    #[test]
+    fn the_same_seed_gives_the_same_turns_and_another_seed_others() {
+        let angles = |seed| {
+            let mut walk = RandomWalk::default();
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            (0..5)
+                .map(|_| turn_at_wall(&mut walk, &mut rng))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(angles(7), angles(7));
+        assert_ne!(angles(7), angles(8));
+        // The turns really are spread over [π/6, π].
+        let many: Vec<f64> = {
+            let mut walk = RandomWalk::default();
+            let mut rng = ChaCha8Rng::seed_from_u64(1);
+            (0..200)
+                .map(|_| turn_at_wall(&mut walk, &mut rng))
+                .collect()
+        };
+        let mean = many.iter().sum::<f64>() / many.len() as f64;
+        let expected = 0.5 * (std::f64::consts::FRAC_PI_6 + std::f64::consts::PI);
+        assert!((mean - expected).abs() < 0.15, "{mean} vs {expected}");
+    }
+
+    #[test]
+    fn bad_parameters_are_refused() {
+        let p = RandomWalkParams {
+            turn_max: 0.1,
+            ..RandomWalkParams::default()
+        };
+        assert!(RandomWalk::new(p).is_err());
+    }
+}
