@@ -7,8 +7,11 @@
 //! |---|---|---|
 //! | [`core`] | `sweep-core` | ids, poses, operators, and the traits that join the parts |
 //! | [`world`] | `sweep-world` | the two-layer workspace model, files, the paper's office |
+//! | [`coverage`] | `sweep-coverage` | surface-covering strategies and the coverage measure |
 //! | [`game`] | `sweep-game` | N-player normal-form games, Nash equilibria, Gambit files |
 //! | [`planner`] | `sweep-planner` | the game-based planner, baselines, the mission runner |
+//! | [`khepera`] | `sweep-khepera` | the Khepera II robot: drive, encoders, IR sensors, contact |
+//! | [`sim`] | `sweep-sim` | the multi-robot simulation loop, traces and their pictures |
 //!
 //! # Quick Start
 //!
@@ -30,8 +33,14 @@ pub mod prelude;
 #[doc(inline)]
 pub use sweep_core as core;
 #[doc(inline)]
+pub use sweep_coverage as coverage;
+#[doc(inline)]
 pub use sweep_game as game;
 #[doc(inline)]
+pub use sweep_khepera as khepera;
+#[doc(inline)]
 pub use sweep_planner as planner;
+#[doc(inline)]
+pub use sweep_sim as sim;
 #[doc(inline)]
 pub use sweep_world as world;

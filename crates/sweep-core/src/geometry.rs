@@ -3,6 +3,7 @@
 //! All queries are in world coordinates (meters).
 
 use crate::id::{DoorId, FurnitureId};
+use crate::local::Patch;
 use crate::math::{Point2, Real, Vector2};
 use crate::shape::Rect;
 use serde::{Deserialize, Serialize};
@@ -94,6 +95,20 @@ pub trait Geometry {
     fn disc_is_free(&self, centre: Point2, radius: Real) -> bool {
         self.disc_contact(centre, radius).is_none()
     }
+
+    /// Appends to `out` patches (segments and circles, see [`crate::local`]) that hold
+    /// every surface point inside `region` (they may reach beyond it) and returns
+    /// `true`; or appends nothing and returns `false` when this geometry cannot list its
+    /// surfaces, the default, and callers then use the other queries.
+    ///
+    /// Patches are outlines: a closed outline's interior is not solid to them, so the
+    /// patches answer like the geometry for rays and discs that start outside every
+    /// obstacle. Robots use it for a fast path: one query per step, then analytic ray
+    /// casts and disc sweeps against only the patches near them.
+    fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool {
+        let _ = (region, out);
+        false
+    }
 }
 
 macro_rules! forward_geometry {
@@ -110,6 +125,7 @@ macro_rules! forward_geometry {
             }
             fn bounds(&self) -> Rect { (**self).bounds() }
             fn disc_is_free(&self, centre: Point2, radius: Real) -> bool { (**self).disc_is_free(centre, radius) }
+            fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool { (**self).surfaces_in(region, out) }
         }
     )*};
 }

@@ -36,11 +36,13 @@ pub mod coverage;
 pub mod error;
 pub mod geometry;
 pub mod id;
+pub mod local;
 pub mod math;
 pub mod motion;
 pub mod operator;
 pub mod planning;
 pub mod prelude;
+pub mod robot;
 pub mod shape;
 pub mod topology;
 
@@ -48,10 +50,12 @@ pub use coverage::{CoveragePercept, CoverageStrategy};
 pub use error::Error;
 pub use geometry::{DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};
 pub use id::{DoorId, FurnitureId, IdRange, NodeId, SectorId};
+pub use local::{LocalGeometry, Patch, Primitive};
 pub use math::{Point2, Pose, Real, Vector2};
 pub use motion::{VelocitySetPoint, WheelSpeeds};
 pub use operator::{Operator, OperatorKind};
 pub use planning::{DoorObservation, MissionState, Planner, RobotNode};
+pub use robot::{ContactEvent, Robot};
 pub use shape::{Circle, Rect};
 pub use topology::{DoorAttributes, DoorState, Neighbour, SectorAttributes, Topology};
 

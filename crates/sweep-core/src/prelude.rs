@@ -7,6 +7,8 @@ pub use crate::geometry::{DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit,
 #[doc(no_inline)]
 pub use crate::id::{DoorId, FurnitureId, NodeId, SectorId};
 #[doc(no_inline)]
+pub use crate::local::{LocalGeometry, Patch, Primitive};
+#[doc(no_inline)]
 pub use crate::math::{Point2, Pose, Real, Vector2};
 #[doc(no_inline)]
 pub use crate::motion::{VelocitySetPoint, WheelSpeeds};
@@ -14,6 +16,8 @@ pub use crate::motion::{VelocitySetPoint, WheelSpeeds};
 pub use crate::operator::{Operator, OperatorKind};
 #[doc(no_inline)]
 pub use crate::planning::{DoorObservation, MissionState, Planner, RobotNode};
+#[doc(no_inline)]
+pub use crate::robot::{ContactEvent, Robot};
 #[doc(no_inline)]
 pub use crate::shape::{Circle, Rect};
 #[doc(no_inline)]

@@ -43,6 +43,7 @@ pub mod grid;
 mod motion;
 pub mod random_walk;
 pub mod spiral;
+pub mod stats;
 
 pub use error::Error;
 pub use grid::{CoverageGrid, CoverageMetrics, MAX_CELLS};

@@ -105,3 +105,37 @@ impl Drive {
         Some(VelocitySetPoint::new(speed, 0.0))
     }
 }
+
+/// Each sensor's ambient level, learnt as the smallest reading it has given: real IR
+/// sensors read 20–150 counts with nothing in sight, different for every unit, so
+/// thresholds are counted above this level rather than from zero.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct Baseline {
+    ambient: Vec<u16>,
+}
+
+impl Baseline {
+    /// Learns from `proximity` and returns each reading above the ambient level.
+    pub(crate) fn update(&mut self, proximity: &[u16]) {
+        if self.ambient.len() != proximity.len() {
+            self.ambient = proximity.to_vec();
+        }
+        for (a, &v) in self.ambient.iter_mut().zip(proximity) {
+            *a = (*a).min(v);
+        }
+    }
+
+    /// Whether any of `sensors` reads more than `margin` above its ambient level.
+    pub(crate) fn sees(&self, proximity: &[u16], sensors: &[usize], margin: u16) -> bool {
+        sensors
+            .iter()
+            .any(|&i| match (proximity.get(i), self.ambient.get(i)) {
+                (Some(&v), Some(&a)) => v.saturating_sub(a) > margin,
+                _ => false,
+            })
+    }
+
+    pub(crate) fn clear(&mut self) {
+        self.ambient.clear();
+    }
+}

@@ -1,7 +1,7 @@
 //! The paper's algorithm I: random walk (§4.3, fig. 4–5).
 
 use crate::error::{Error, check};
-use crate::motion::{Side, Turn, away_from_obstacle};
+use crate::motion::{Baseline, Side, Turn, away_from_obstacle};
 use rand::Rng;
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
@@ -12,9 +12,10 @@ use sweep_core::{CoveragePercept, CoverageStrategy, Real, VelocitySetPoint};
 pub struct RandomWalkParams {
     /// Forward speed (in m/s). Default 0.08 (10 Khepera speed units).
     pub speed: Real,
-    /// A front sensor reading above this means "obstacle closer than the threshold
-    /// distance" (counts). Default 250: about 32 mm from a white wall on the K-Team
-    /// calibration, well above the 20–150 counts of background and ≈ 20 counts of noise.
+    /// A front sensor reading more than this above its ambient level means "obstacle
+    /// closer than the threshold distance" (counts). Default 250: about 32 mm from a
+    /// white wall on the K-Team calibration, far above the noise. Each sensor's ambient
+    /// level (20–150 counts on a real robot) is learnt as the smallest reading it gave.
     pub obstacle_threshold: u16,
     /// The sensors that watch ahead. Default 1, 2, 3, 4 (front-left 45°, front-left,
     /// front-right, front-right 45°).
@@ -104,6 +105,7 @@ enum State {
 pub struct RandomWalk {
     params: RandomWalkParams,
     state: State,
+    baseline: Baseline,
 }
 
 impl Default for RandomWalk {
@@ -111,6 +113,7 @@ impl Default for RandomWalk {
         Self {
             params: RandomWalkParams::default(),
             state: State::Forward,
+            baseline: Baseline::default(),
         }
     }
 }
@@ -126,6 +129,7 @@ impl RandomWalk {
         Ok(Self {
             params,
             state: State::Forward,
+            baseline: Baseline::default(),
         })
     }
 
@@ -136,14 +140,6 @@ impl RandomWalk {
     }
 }
 
-/// Whether any of `sensors` reads above `threshold`.
-pub(crate) fn sees(proximity: &[u16], sensors: &[usize], threshold: u16) -> bool {
-    sensors
-        .iter()
-        .filter_map(|&i| proximity.get(i))
-        .any(|&v| v > threshold)
-}
-
 impl CoverageStrategy for RandomWalk {
     fn name(&self) -> String {
         "random walk".to_owned()
@@ -151,6 +147,7 @@ impl CoverageStrategy for RandomWalk {
 
     fn reset(&mut self) {
         self.state = State::Forward;
+        self.baseline.clear();
     }
 
     fn command(
@@ -159,14 +156,17 @@ impl CoverageStrategy for RandomWalk {
         rng: &mut dyn RngCore,
     ) -> VelocitySetPoint {
         let p = &self.params;
+        self.baseline.update(percept.proximity);
         if let State::Turning(turn) = &mut self.state {
             if let Some(v) = turn.step(&percept.odometry, p.turn_rate, percept.dt) {
                 return v;
             }
             self.state = State::Forward;
         }
-        let blocked =
-            percept.bumped || sees(percept.proximity, &p.front_sensors, p.obstacle_threshold);
+        let blocked = percept.bumped
+            || self
+                .baseline
+                .sees(percept.proximity, &p.front_sensors, p.obstacle_threshold);
         if !blocked {
             return VelocitySetPoint::new(p.speed, 0.0);
         }
@@ -203,12 +203,14 @@ mod tests {
         let mut walk = RandomWalk::default();
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         let mut pose = Pose::default();
+        let clear = [0u16; 8];
+        // The first tick, in the open, teaches it each sensor's ambient level.
+        assert_eq!(walk.command(&percept(&clear, pose), &mut rng).linear, 0.08);
         let left_wall = [600, 500, 400, 100, 0, 0, 0, 0];
         let v = walk.command(&percept(&left_wall, pose), &mut rng);
         assert_eq!(v.linear, 0.0);
         assert!(v.angular < 0.0);
         // Integrate the turn on perfect odometry until it ends.
-        let clear = [0u16; 8];
         let mut ticks = 0;
         loop {
             pose.theta += v.angular.min(0.0) * 0.01;
@@ -231,6 +233,7 @@ mod tests {
         let wall = [0, 300, 600, 600, 300, 0, 0, 0];
         let clear = [0u16; 8];
         let mut pose = Pose::default();
+        walk.command(&percept(&clear, pose), rng);
         let mut v = walk.command(&percept(&wall, pose), rng);
         for _ in 0..10_000 {
             if v.linear > 0.0 {

@@ -1,8 +1,7 @@
 //! The paper's algorithm II: the hybrid spiral (§4.3, fig. 6–7).
 
 use crate::error::{Error, check};
-use crate::motion::{Drive, Turn, away_from_obstacle};
-use crate::random_walk::sees;
+use crate::motion::{Baseline, Drive, Turn, away_from_obstacle};
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
 use sweep_core::{CoveragePercept, CoverageStrategy, Real, VelocitySetPoint};
@@ -12,11 +11,12 @@ use sweep_core::{CoveragePercept, CoverageStrategy, Real, VelocitySetPoint};
 pub struct HybridSpiralParams {
     /// Forward speed along the spiral and when moving away (in m/s). Default 0.08.
     pub speed: Real,
-    /// A reading above this on a front sensor is an obstacle (counts). Default 250, as
-    /// for the random walk.
+    /// A front reading more than this above the sensor's learnt ambient level is an
+    /// obstacle (counts). Default 250, as for the random walk.
     pub obstacle_threshold: u16,
-    /// "Enough room to spiral": every sensor in `room_sensors` reads at most this
-    /// (counts). Default 120: nothing within about 55 mm of a white surface.
+    /// "Enough room to spiral": every sensor in `room_sensors` reads at most this above
+    /// its ambient level (counts). Default 120: nothing within about 55 mm of a white
+    /// surface.
     pub room_threshold: u16,
     /// The sensors that watch ahead. Default 1, 2, 3, 4.
     pub front_sensors: [usize; 4],
@@ -27,13 +27,15 @@ pub struct HybridSpiralParams {
     pub left_sensors: [usize; 3],
     /// See `left_sensors`.
     pub right_sensors: [usize; 3],
-    /// The radius the spiral starts with (in meters). Default 0.035: half the body, so
-    /// that the first turn covers the disc around the start.
+    /// The radius the spiral starts with (in meters). Default 0.07, the cleaning width:
+    /// the first loop sweeps a disc of 105 mm radius without the tight inner loops
+    /// (radius under half the width) that only sweep what they swept already.
     pub initial_radius: Real,
     /// How much the radius grows per revolution (in meters). Default 0.065: a little
     /// less than the 70 mm cleaning width, so the lanes touch with a slight overlap.
     pub spacing: Real,
-    /// The set angle turned away from an obstacle (in radians). Default π/2.
+    /// The set angle turned away from an obstacle (in radians). Default 3π/4: more than
+    /// a quarter turn points the robot back into the room rather than along the wall.
     pub escape_angle: Real,
     /// The distance moved away before spiralling again (in meters). Default 0.10.
     pub escape_distance: Real,
@@ -51,9 +53,9 @@ impl Default for HybridSpiralParams {
             room_sensors: [0, 1, 2, 3, 4, 5],
             left_sensors: [0, 1, 2],
             right_sensors: [3, 4, 5],
-            initial_radius: 0.035,
+            initial_radius: 0.07,
             spacing: 0.065,
-            escape_angle: std::f64::consts::FRAC_PI_2,
+            escape_angle: 0.75 * std::f64::consts::PI,
             escape_distance: 0.10,
             turn_rate: 1.5,
         }
@@ -131,6 +133,7 @@ enum State {
 pub struct HybridSpiral {
     params: HybridSpiralParams,
     state: State,
+    baseline: Baseline,
 }
 
 impl Default for HybridSpiral {
@@ -138,6 +141,7 @@ impl Default for HybridSpiral {
         Self {
             params: HybridSpiralParams::default(),
             state: State::Forward,
+            baseline: Baseline::default(),
         }
     }
 }
@@ -153,6 +157,7 @@ impl HybridSpiral {
         Ok(Self {
             params,
             state: State::Forward,
+            baseline: Baseline::default(),
         })
     }
 
@@ -170,6 +175,7 @@ impl CoverageStrategy for HybridSpiral {
 
     fn reset(&mut self) {
         self.state = State::Forward;
+        self.baseline.clear();
     }
 
     fn command(
@@ -179,8 +185,11 @@ impl CoverageStrategy for HybridSpiral {
     ) -> VelocitySetPoint {
         let p = self.params;
         let pose = percept.odometry;
-        let blocked =
-            percept.bumped || sees(percept.proximity, &p.front_sensors, p.obstacle_threshold);
+        self.baseline.update(percept.proximity);
+        let blocked = percept.bumped
+            || self
+                .baseline
+                .sees(percept.proximity, &p.front_sensors, p.obstacle_threshold);
         if let State::Turning(turn) = &mut self.state {
             if let Some(v) = turn.step(&pose, p.turn_rate, percept.dt) {
                 return v;
@@ -204,7 +213,9 @@ impl CoverageStrategy for HybridSpiral {
             self.state = State::Turning(turn);
             return v;
         }
-        let room = !sees(percept.proximity, &p.room_sensors, p.room_threshold);
+        let room = !self
+            .baseline
+            .sees(percept.proximity, &p.room_sensors, p.room_threshold);
         match self.state {
             State::Spiral { radius } => {
                 // Archimedean spiral: the radius grows by `spacing` per revolution, i.e.
@@ -274,6 +285,7 @@ mod tests {
         let right_wall = [0, 0, 100, 400, 600, 700, 0, 0];
         let clear = [0u16; 8];
         let mut pose = Pose::default();
+        s.command(&percept(&clear, pose), &mut rng); // learns the ambient levels
         let v = s.command(&percept(&right_wall, pose), &mut rng);
         assert_eq!(v.linear, 0.0);
         assert!(v.angular > 0.0, "turns left, away from the right-hand wall");
@@ -300,18 +312,33 @@ mod tests {
         }
         assert_eq!(phases, ["turn", "away", "spiral"]);
         assert!(
-            (pose.theta - std::f64::consts::FRAC_PI_2).abs() < 0.03,
+            (pose.theta - 0.75 * std::f64::consts::PI).abs() < 0.03,
             "{}",
             pose.theta
         );
     }
 
     #[test]
-    fn without_room_it_goes_straight() {
+    fn without_room_it_goes_straight_after_the_escape() {
         let mut s = HybridSpiral::default();
         let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        // A wall close on the left: no obstacle ahead, but no room to spiral.
         let near_side = [200, 0, 0, 0, 0, 0, 0, 0];
-        let v = s.command(&percept(&near_side, Pose::default()), &mut rng);
-        assert_eq!((v.linear, v.angular), (0.08, 0.0));
+        let ahead = [0, 0, 600, 600, 0, 0, 0, 0];
+        let mut pose = Pose::default();
+        s.command(&percept(&clear, pose), &mut rng);
+        let mut v = s.command(&percept(&ahead, pose), &mut rng);
+        let mut straight = 0;
+        for _ in 0..2_000 {
+            pose.theta += v.angular * 0.01;
+            pose = pose.advanced(v.linear * 0.01, 0.0);
+            v = s.command(&percept(&near_side, pose), &mut rng);
+            if v.linear > 0.0 {
+                assert_eq!(v.angular, 0.0, "no spiral without room");
+                straight += 1;
+            }
+        }
+        assert!(straight > 1_000);
     }
 }

@@ -8,6 +8,7 @@ use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry2d_f64::query::{self, Ray, ShapeCastOptions};
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Segment, Shape, SharedShape};
+use sweep_core::local::{Patch, Primitive};
 use sweep_core::{
     DiscCastHit, DiscContact, DoorId, DoorState, FurnitureId, Geometry, Point2, RayHit, Real, Rect,
     SectorId, Surface, Vector2,
@@ -51,6 +52,57 @@ pub(crate) struct GeometricLayer {
     obstacle_index: Bvh,
     sector_index: Bvh,
     bounds: Option<Rect>,
+    /// Every obstacle as segments and circles, for [`Geometry::surfaces_in`].
+    patches: Vec<Patch>,
+    /// The range of `patches` of each obstacle (start, end).
+    patch_ranges: Vec<(u32, u32)>,
+}
+
+/// An obstacle's outline as patches: a segment, a circle, or the edges of a rectangle
+/// or convex polygon.
+fn push_patches(
+    shape: Option<&FurnitureShape>,
+    wall: Option<&WallSegment>,
+    reflectivity: Real,
+    surface: Surface,
+    out: &mut Vec<Patch>,
+) {
+    let ring = |points: &[Point2], out: &mut Vec<Patch>| {
+        for (i, &a) in points.iter().enumerate() {
+            let b = points[(i + 1) % points.len()];
+            out.push(Patch {
+                primitive: Primitive::Segment { a, b },
+                reflectivity,
+                surface,
+            });
+        }
+    };
+    match (shape, wall) {
+        (_, Some(w)) => out.push(Patch {
+            primitive: Primitive::Segment { a: w.a, b: w.b },
+            reflectivity,
+            surface,
+        }),
+        (Some(FurnitureShape::Rectangle(r)), None) => ring(
+            &[
+                r.min,
+                Point2::new(r.max.x, r.min.y),
+                r.max,
+                Point2::new(r.min.x, r.max.y),
+            ],
+            out,
+        ),
+        (Some(FurnitureShape::Circle(c)), None) => out.push(Patch {
+            primitive: Primitive::Circle {
+                centre: c.centre,
+                radius: c.radius,
+            },
+            reflectivity,
+            surface,
+        }),
+        (Some(FurnitureShape::ConvexPolygon(points)), None) => ring(points, out),
+        (None, None) => {}
+    }
 }
 
 fn aabb_of(r: &Rect) -> Aabb {
@@ -251,22 +303,39 @@ impl GeometricLayer {
     /// Builds the shapes and indexes of `world`.
     pub(crate) fn build(world: &World) -> Self {
         let walls = derive_walls(world);
+        let mut patches = Vec::new();
+        let mut patch_ranges = Vec::new();
         let mut obstacles: Vec<Obstacle> = walls
             .iter()
-            .map(|w| Obstacle {
-                shape: SharedShape::new(Segment::new(w.a, w.b)),
-                position: Isometry2::identity(),
-                reflectivity: world.wall_reflectivity(),
-                surface: w.surface,
+            .map(|w| {
+                let start = patches.len() as u32;
+                push_patches(
+                    None,
+                    Some(w),
+                    world.wall_reflectivity(),
+                    w.surface,
+                    &mut patches,
+                );
+                patch_ranges.push((start, patches.len() as u32));
+                Obstacle {
+                    shape: SharedShape::new(Segment::new(w.a, w.b)),
+                    position: Isometry2::identity(),
+                    reflectivity: world.wall_reflectivity(),
+                    surface: w.surface,
+                }
             })
             .collect();
         for (i, f) in world.furniture().iter().enumerate() {
             if let Some((shape, position)) = furniture_shape(&f.shape) {
+                let surface = Surface::Furniture(FurnitureId(i as u32));
+                let start = patches.len() as u32;
+                push_patches(Some(&f.shape), None, f.reflectivity, surface, &mut patches);
+                patch_ranges.push((start, patches.len() as u32));
                 obstacles.push(Obstacle {
                     shape,
                     position,
                     reflectivity: f.reflectivity,
-                    surface: Surface::Furniture(FurnitureId(i as u32)),
+                    surface,
                 });
             }
         }
@@ -281,7 +350,25 @@ impl GeometricLayer {
             sector_index: Bvh::from_leaves(BvhBuildStrategy::default(), &sector_aabbs),
             obstacles,
             bounds: Some(world.bounds()),
+            patches,
+            patch_ranges,
         }
+    }
+
+    /// Appends the patches of every obstacle whose bounding box meets `region`.
+    fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool {
+        let finite = [region.min.x, region.min.y, region.max.x, region.max.y]
+            .iter()
+            .all(|v| v.is_finite());
+        if !finite {
+            return false;
+        }
+        let aabb = aabb_of(region).loosened(EPSILON);
+        for leaf in self.obstacle_index.intersect_aabb(&aabb) {
+            let (start, end) = self.patch_ranges[leaf as usize];
+            out.extend_from_slice(&self.patches[start as usize..end as usize]);
+        }
+        true
     }
 
     pub(crate) fn walls(&self) -> &[WallSegment] {
@@ -448,6 +535,10 @@ impl Geometry for World {
         self.geometric_layer()
             .bounds
             .unwrap_or_else(|| World::bounds(self))
+    }
+
+    fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool {
+        self.geometric_layer().surfaces_in(region, out)
     }
 }
 

@@ -200,7 +200,9 @@ impl SvgCanvas {
                 }
             }
         }
-        let wall_width = (0.08 * self.options.scale).max(1.5);
+        // 8 cm walls in a building, thinner in a small arena (2 % of its short side).
+        let short_side = self.bounds.width().min(self.bounds.height());
+        let wall_width = (0.08_f64.min(0.02 * short_side) * self.options.scale).max(1.5);
         for w in world.walls() {
             let colour = match w.surface {
                 Surface::ClosedDoor(_) => "#b22222",

@@ -95,6 +95,34 @@ impl FurnitureShape {
         }
     }
 
+    /// Whether `p` is inside the outline or on it.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use sweep_core::{Circle, Point2};
+    /// use sweep_world::FurnitureShape;
+    /// let table = FurnitureShape::Circle(Circle::new(Point2::new(1.0, 1.0), 0.5).unwrap());
+    /// assert!(table.contains(Point2::new(1.2, 1.2)) && !table.contains(Point2::new(2.0, 1.0)));
+    /// ```
+    #[must_use]
+    pub fn contains(&self, p: Point2) -> bool {
+        match self {
+            Self::Rectangle(r) => r.contains(&p),
+            Self::Circle(c) => c.contains(&p),
+            Self::ConvexPolygon(points) => {
+                let sign = validate::polygon_signed_area(points).signum();
+                points
+                    .iter()
+                    .zip(points.iter().cycle().skip(1))
+                    .all(|(a, b)| {
+                        let (u, v) = (b - a, p - a);
+                        (u.x * v.y - u.y * v.x) * sign >= 0.0
+                    })
+            }
+        }
+    }
+
     /// The area (in square meters).
     #[must_use]
     pub fn area(&self) -> Real {

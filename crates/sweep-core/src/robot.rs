@@ -1,0 +1,347 @@
+//! The robot trait: a mobile robot with a disc-shaped body, commanded by wheel speeds or
+//! a velocity set-point, that moves through a [`Geometry`], senses it with proximity
+//! sensors, keeps an odometry estimate of its pose, and reports contacts.
+//!
+//! The simulator (`sweep-sim`) drives any [`Robot`]; `sweep-khepera` implements it for
+//! the Khepera II. [`GhostRobot`] is the test double.
+
+use crate::error::{Error, require_finite, require_positive};
+use crate::geometry::{Geometry, Surface};
+use crate::math::{Point2, Pose, Real, Vector2};
+use crate::motion::{VelocitySetPoint, WheelSpeeds};
+use serde::{Deserialize, Serialize};
+
+/// A bump: the robot's body met an obstacle while moving into it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactEvent {
+    /// Where the body touches the obstacle (world frame, in meters).
+    pub point: Point2,
+    /// Unit normal of the obstacle at the contact, pointing toward the robot's centre.
+    pub normal: Vector2,
+    /// What was hit ([`Surface::Other`] for another robot).
+    pub surface: Surface,
+}
+
+/// A mobile robot with a disc-shaped body and a differential drive.
+///
+/// Required: the state accessors, [`Robot::set_wheel_speeds`], [`Robot::advance`] and
+/// [`Robot::sense`]. Commands are held until replaced; [`Robot::advance`] moves the
+/// robot for `dt` seconds against `world` (never into any surface), updates odometry,
+/// records the contacts of that step and takes a new set of proximity readings.
+pub trait Robot {
+    /// The true pose (world frame).
+    fn pose(&self) -> Pose;
+
+    /// Puts the robot at `pose` (teleport: no motion, no contact check), resetting its
+    /// odometry to it.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NonFinite`] for a NaN or infinite component.
+    fn set_pose(&mut self, pose: Pose) -> Result<(), Error>;
+
+    /// The radius of the body (in meters).
+    fn radius(&self) -> Real;
+
+    /// The distance between the wheels (in meters).
+    fn wheel_base(&self) -> Real;
+
+    /// Commands wheel speeds (in m/s); the robot applies its own quantisation and limits.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NonFinite`] for a NaN speed (an infinite one is clamped to the limit).
+    fn set_wheel_speeds(&mut self, speeds: WheelSpeeds) -> Result<(), Error>;
+
+    /// Commands a velocity set-point, converted to wheel speeds with
+    /// [`Robot::wheel_base`].
+    ///
+    /// # Errors
+    ///
+    /// As [`Robot::set_wheel_speeds`].
+    fn set_velocity(&mut self, set_point: VelocitySetPoint) -> Result<(), Error> {
+        self.set_wheel_speeds(set_point.to_wheel_speeds(self.wheel_base()))
+    }
+
+    /// The wheel speeds the robot is commanded to reach (after quantisation and limits,
+    /// in m/s).
+    fn commanded_wheel_speeds(&self) -> WheelSpeeds;
+
+    /// The wheel speeds of the last step (in m/s), after acceleration limits and motor
+    /// noise.
+    fn wheel_speeds(&self) -> WheelSpeeds;
+
+    /// Moves the robot for `dt` seconds against `world`, then senses.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NonFinite`] or [`Error::NonPositive`] for a bad `dt`; the robot is then
+    /// unchanged.
+    fn advance(&mut self, dt: Real, world: &dyn Geometry) -> Result<(), Error>;
+
+    /// Takes a new set of proximity readings at the current pose.
+    fn sense(&mut self, world: &dyn Geometry);
+
+    /// The last proximity readings, one per sensor (raw counts, higher = closer).
+    fn proximity(&self) -> &[u16];
+
+    /// The pose the robot believes it has, from its wheel encoders.
+    fn odometry(&self) -> Pose;
+
+    /// The contacts of the last [`Robot::advance`].
+    fn contacts(&self) -> &[ContactEvent];
+
+    /// The fastest a wheel can turn (in m/s).
+    fn max_wheel_speed(&self) -> Real;
+
+    /// How well the robot's body reflects other robots' IR light, in [0, 1] (1 =
+    /// white); 0.5 unless the robot says otherwise.
+    fn reflectivity(&self) -> Real {
+        0.5
+    }
+}
+
+macro_rules! forward_robot {
+    ($($ty:ty),*) => {$(
+        impl<T: Robot + ?Sized> Robot for $ty {
+            fn pose(&self) -> Pose { (**self).pose() }
+            fn set_pose(&mut self, pose: Pose) -> Result<(), Error> { (**self).set_pose(pose) }
+            fn radius(&self) -> Real { (**self).radius() }
+            fn wheel_base(&self) -> Real { (**self).wheel_base() }
+            fn set_wheel_speeds(&mut self, speeds: WheelSpeeds) -> Result<(), Error> { (**self).set_wheel_speeds(speeds) }
+            fn set_velocity(&mut self, set_point: VelocitySetPoint) -> Result<(), Error> { (**self).set_velocity(set_point) }
+            fn commanded_wheel_speeds(&self) -> WheelSpeeds { (**self).commanded_wheel_speeds() }
+            fn wheel_speeds(&self) -> WheelSpeeds { (**self).wheel_speeds() }
+            fn advance(&mut self, dt: Real, world: &dyn Geometry) -> Result<(), Error> { (**self).advance(dt, world) }
+            fn sense(&mut self, world: &dyn Geometry) { (**self).sense(world) }
+            fn proximity(&self) -> &[u16] { (**self).proximity() }
+            fn odometry(&self) -> Pose { (**self).odometry() }
+            fn contacts(&self) -> &[ContactEvent] { (**self).contacts() }
+            fn max_wheel_speed(&self) -> Real { (**self).max_wheel_speed() }
+            fn reflectivity(&self) -> Real { (**self).reflectivity() }
+        }
+    )*};
+}
+
+forward_robot!(&mut T, Box<T>);
+
+/// The pose reached from `pose` when the wheels travel `left` and `right` meters at
+/// constant speeds, on wheels `wheel_base` meters apart: the exact arc (not an Euler
+/// step). Also returns the chord, the straight displacement of the centre.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::robot::arc_step;
+/// use sweep_core::Pose;
+/// // Half a turn on a circle of radius 1 m: the centre ends 2 m to the left.
+/// let b = 0.1;
+/// let half = std::f64::consts::PI;
+/// let (p, _) = arc_step(&Pose::default(), half * (1.0 - b / 2.0), half * (1.0 + b / 2.0), b);
+/// assert!(p.x.abs() < 1e-12 && (p.y - 2.0).abs() < 1e-12);
+/// ```
+#[must_use]
+pub fn arc_step(pose: &Pose, left: Real, right: Real, wheel_base: Real) -> (Pose, Vector2) {
+    let dtheta = (right - left) / wheel_base;
+    let s = 0.5 * (left + right);
+    let h = 0.5 * dtheta;
+    // chord = s · sin(h)/h; for |h| ≤ 0.1 its Taylor series to h⁸, whose remainder
+    // (< h¹⁰/10!) is below f64 resolution
+    let sinc = if h.abs() <= 0.1 {
+        let h2 = h * h;
+        1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0)))
+    } else {
+        h.sin() / h
+    };
+    let chord = s * sinc;
+    let (sn, cs) = (pose.theta + h).sin_cos();
+    let d = Vector2::new(chord * cs, chord * sn);
+    (
+        Pose::new(pose.x + d.x, pose.y + d.y, pose.theta + dtheta),
+        d,
+    )
+}
+
+/// A test double: an ideal differential-drive disc that moves by exact arcs, never
+/// slips, senses nothing (no sensors) and stops dead at the first contact.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::robot::{GhostRobot, Robot};
+/// use sweep_core::{OpenSpace, Pose, WheelSpeeds};
+///
+/// let mut r = GhostRobot::new(Pose::default(), 0.05, 0.1, 1.0).unwrap();
+/// r.set_wheel_speeds(WheelSpeeds::new(0.5, 0.5)).unwrap();
+/// r.advance(2.0, &OpenSpace).unwrap();
+/// assert!((r.pose().x - 1.0).abs() < 1e-12);
+/// assert_eq!(r.odometry(), r.pose());
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct GhostRobot {
+    pose: Pose,
+    radius: Real,
+    wheel_base: Real,
+    max_speed: Real,
+    command: WheelSpeeds,
+    contacts: Vec<ContactEvent>,
+}
+
+impl GhostRobot {
+    /// A ghost at `pose` with a body of `radius` meters, wheels `wheel_base` meters
+    /// apart and wheel speeds limited to `max_speed` m/s.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NonFinite`] or [`Error::NonPositive`] for a bad number.
+    pub fn new(pose: Pose, radius: Real, wheel_base: Real, max_speed: Real) -> Result<Self, Error> {
+        require_finite("pose x", pose.x)?;
+        require_finite("pose y", pose.y)?;
+        require_finite("pose theta", pose.theta)?;
+        Ok(Self {
+            pose,
+            radius: require_positive("radius", radius)?,
+            wheel_base: require_positive("wheel base", wheel_base)?,
+            max_speed: require_positive("max speed", max_speed)?,
+            command: WheelSpeeds::default(),
+            contacts: Vec::new(),
+        })
+    }
+}
+
+impl Robot for GhostRobot {
+    fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    fn set_pose(&mut self, pose: Pose) -> Result<(), Error> {
+        require_finite("pose x", pose.x)?;
+        require_finite("pose y", pose.y)?;
+        require_finite("pose theta", pose.theta)?;
+        self.pose = pose;
+        Ok(())
+    }
+
+    fn radius(&self) -> Real {
+        self.radius
+    }
+
+    fn wheel_base(&self) -> Real {
+        self.wheel_base
+    }
+
+    fn set_wheel_speeds(&mut self, speeds: WheelSpeeds) -> Result<(), Error> {
+        if speeds.left.is_nan() || speeds.right.is_nan() {
+            return Err(Error::NonFinite {
+                what: "wheel speed",
+                value: Real::NAN,
+            });
+        }
+        let m = self.max_speed;
+        self.command = WheelSpeeds::new(speeds.left.clamp(-m, m), speeds.right.clamp(-m, m));
+        Ok(())
+    }
+
+    fn commanded_wheel_speeds(&self) -> WheelSpeeds {
+        self.command
+    }
+
+    fn wheel_speeds(&self) -> WheelSpeeds {
+        self.command
+    }
+
+    fn advance(&mut self, dt: Real, world: &dyn Geometry) -> Result<(), Error> {
+        require_positive("time step", dt)?;
+        self.contacts.clear();
+        let (end, d) = arc_step(
+            &self.pose,
+            self.command.left * dt,
+            self.command.right * dt,
+            self.wheel_base,
+        );
+        let len = d.norm();
+        if len > 0.0 {
+            if let Some(hit) = world.cast_disc(self.pose.position(), self.radius, d, len) {
+                let dir = d / len;
+                let t = (hit.distance - 1e-7).max(0.0);
+                let c = self.pose.position() + dir * t;
+                self.contacts.push(ContactEvent {
+                    point: c - hit.normal * self.radius,
+                    normal: hit.normal,
+                    surface: hit.surface,
+                });
+                self.pose = Pose::new(c.x, c.y, end.theta);
+                return Ok(());
+            }
+        }
+        self.pose = end;
+        Ok(())
+    }
+
+    fn sense(&mut self, _world: &dyn Geometry) {}
+
+    fn proximity(&self) -> &[u16] {
+        &[]
+    }
+
+    fn odometry(&self) -> Pose {
+        self.pose
+    }
+
+    fn contacts(&self) -> &[ContactEvent] {
+        &self.contacts
+    }
+
+    fn max_wheel_speed(&self) -> Real {
+        self.max_speed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::local::{LocalGeometry, Patch, Primitive};
+    use crate::shape::Rect;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn arc_matches_circle() {
+        // Wheels 0.1 m apart turning about a centre 0.5 m to the left: radius 0.5.
+        let b = 0.1;
+        let angle = 1.0;
+        let (p, _) = arc_step(&Pose::default(), angle * 0.45, angle * 0.55, b);
+        assert_relative_eq!(p.x, 0.5 * angle.sin(), epsilon = 1e-12);
+        assert_relative_eq!(p.y, 0.5 * (1.0 - angle.cos()), epsilon = 1e-12);
+        assert_relative_eq!(p.theta, angle, epsilon = 1e-12);
+        // In-place turn: no displacement.
+        let (p, d) = arc_step(&Pose::default(), -0.05, 0.05, b);
+        assert_eq!(d.norm(), 0.0);
+        assert_relative_eq!(p.theta, 1.0);
+    }
+
+    #[test]
+    fn ghost_stops_at_a_wall() {
+        let wall = Patch {
+            primitive: Primitive::Segment {
+                a: Point2::new(1.0, -1.0),
+                b: Point2::new(1.0, 1.0),
+            },
+            reflectivity: 1.0,
+            surface: Surface::Wall,
+        };
+        let region = Rect::new(Point2::new(-3.0, -3.0), Point2::new(3.0, 3.0)).unwrap();
+        let world = LocalGeometry::new(region, vec![wall]);
+        let mut r: Box<dyn Robot> =
+            Box::new(GhostRobot::new(Pose::default(), 0.1, 0.1, 2.0).unwrap());
+        r.set_velocity(VelocitySetPoint::new(1.0, 0.0)).unwrap();
+        r.advance(2.0, &world).unwrap();
+        assert!(r.pose().x < 0.9 && r.pose().x > 0.9 - 1e-6);
+        assert_eq!(r.contacts().len(), 1);
+        assert!(world.disc_is_free(r.pose().position(), 0.1));
+        assert!(r.advance(Real::NAN, &world).is_err());
+        assert!(
+            r.set_wheel_speeds(WheelSpeeds::new(Real::NAN, 0.0))
+                .is_err()
+        );
+    }
+}

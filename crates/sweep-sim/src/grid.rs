@@ -1,0 +1,131 @@
+//! The broad phase for robot–robot queries: a uniform grid of robot indices, updated
+//! incrementally as robots move, so a robot meets only its neighbours (cost linear in
+//! the number of robots, not quadratic).
+
+use sweep_core::{Point2, Real, Rect};
+
+/// A uniform grid over a rectangle; points outside fall into the border cells.
+#[derive(Debug, Clone)]
+pub(crate) struct Grid {
+    origin: Point2,
+    cell: Real,
+    columns: usize,
+    rows: usize,
+    cells: Vec<Vec<u32>>,
+    cell_of: Vec<usize>,
+}
+
+/// At most this many cells along a side.
+const MAX_SIDE: usize = 4096;
+
+impl Grid {
+    /// A grid over `bounds` with cells of about `cell` meters.
+    pub(crate) fn new(bounds: Rect, cell: Real) -> Self {
+        let finite = [bounds.min.x, bounds.min.y, bounds.max.x, bounds.max.y]
+            .iter()
+            .all(|v| v.is_finite())
+            && bounds.width() < 1e9
+            && bounds.height() < 1e9;
+        let (origin, w, h) = if finite {
+            (
+                bounds.min,
+                bounds.width().max(0.0),
+                bounds.height().max(0.0),
+            )
+        } else {
+            (Point2::origin(), 0.0, 0.0)
+        };
+        let cell = cell
+            .max(w / MAX_SIDE as Real)
+            .max(h / MAX_SIDE as Real)
+            .max(1e-6);
+        let columns = ((w / cell).ceil() as usize).clamp(1, MAX_SIDE);
+        let rows = ((h / cell).ceil() as usize).clamp(1, MAX_SIDE);
+        Self {
+            origin,
+            cell,
+            columns,
+            rows,
+            cells: vec![Vec::new(); columns * rows],
+            cell_of: Vec::new(),
+        }
+    }
+
+    fn coords(&self, p: Point2) -> (usize, usize) {
+        let cx = (p.x - self.origin.x) / self.cell;
+        let cy = (p.y - self.origin.y) / self.cell;
+        // truncation is the floor for v ≥ 0; NaN and negatives go to cell 0
+        let clamp = |v: Real, n: usize| {
+            if v > 0.0 { (v as usize).min(n - 1) } else { 0 }
+        };
+        (clamp(cx, self.columns), clamp(cy, self.rows))
+    }
+
+    fn index(&self, p: Point2) -> usize {
+        let (x, y) = self.coords(p);
+        y * self.columns + x
+    }
+
+    /// Adds robot `id` (the next index) at `p`.
+    pub(crate) fn insert(&mut self, id: usize, p: Point2) {
+        debug_assert_eq!(id, self.cell_of.len());
+        let c = self.index(p);
+        self.cells[c].push(id as u32);
+        self.cell_of.push(c);
+    }
+
+    /// Moves robot `id` to `p`.
+    pub(crate) fn update(&mut self, id: usize, p: Point2) {
+        let c = self.index(p);
+        let old = self.cell_of[id];
+        if c != old {
+            let list = &mut self.cells[old];
+            if let Some(k) = list.iter().position(|&r| r as usize == id) {
+                list.remove(k);
+            }
+            self.cells[c].push(id as u32);
+            self.cell_of[id] = c;
+        }
+    }
+
+    /// Calls `visit` with every robot whose cell meets `region` grown by `margin`.
+    pub(crate) fn for_each_near(&self, region: &Rect, margin: Real, mut visit: impl FnMut(usize)) {
+        let lo = self.coords(Point2::new(region.min.x - margin, region.min.y - margin));
+        let hi = self.coords(Point2::new(region.max.x + margin, region.max.y + margin));
+        for y in lo.1..=hi.1 {
+            for x in lo.0..=hi.0 {
+                for &r in &self.cells[y * self.columns + x] {
+                    visit(r as usize);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_neighbours_only() {
+        let bounds = Rect::new(Point2::new(0.0, 0.0), Point2::new(10.0, 10.0)).unwrap();
+        let mut g = Grid::new(bounds, 1.0);
+        g.insert(0, Point2::new(0.5, 0.5));
+        g.insert(1, Point2::new(5.5, 5.5));
+        g.insert(2, Point2::new(20.0, -3.0)); // outside: a border cell
+        let near = |g: &Grid, x: Real, y: Real| {
+            let r =
+                Rect::new(Point2::new(x - 0.1, y - 0.1), Point2::new(x + 0.1, y + 0.1)).unwrap();
+            let mut v = Vec::new();
+            g.for_each_near(&r, 0.0, |i| v.push(i));
+            v
+        };
+        assert_eq!(near(&g, 0.5, 0.5), vec![0]);
+        assert_eq!(near(&g, 9.9, 0.1), vec![2]);
+        g.update(1, Point2::new(0.7, 0.2));
+        let mut v = near(&g, 0.5, 0.5);
+        v.sort_unstable();
+        assert_eq!(v, vec![0, 1]);
+        assert!(near(&g, 5.5, 5.5).is_empty());
+    }
+}

@@ -1,0 +1,54 @@
+//! The simulation of `sweep`: many robots in a world with a fixed time step, one seeded
+//! ChaCha RNG stream per robot and per controller, bit-for-bit reproducible for a seed.
+//!
+//! - [`Simulation`] steps robots ([`sweep_core::Robot`], e.g. the
+//!   [`Khepera`](sweep_khepera::Khepera)) driven by [`Controller`]s. Robots meet walls,
+//!   furniture and each other, never passing through; robot–robot queries go through a
+//!   uniform grid, so the cost grows about linearly with the number of robots.
+//! - [`Trace`] records poses, odometry, commands, readings and bumps (serde), and draws
+//!   the trajectories over the world as SVG.
+//! - [`BumpAndTurn`] is the simple reactive controller of the examples and benchmarks;
+//!   [`Scripted`] replays commands (the test double).
+//!
+//! # Quick Start
+//!
+//! ```
+//! use sweep_khepera::KheperaParams;
+//! use sweep_sim::{BumpAndTurn, SimConfig, Simulation, arena};
+//! use sweep_core::{Pose, Robot};
+//!
+//! // The paper's smallest arena, 400 × 500 mm, with two Kheperas for 10 s.
+//! let world = arena(0.4, 0.5, Vec::new()).unwrap();
+//! let config = SimConfig { dt: 0.01, seed: 7, record_every: 10 };
+//! let mut sim = Simulation::new(world, config).unwrap();
+//! for (x, y) in [(0.1, 0.1), (0.3, 0.4)] {
+//!     sim.add_khepera(KheperaParams::khepera_ii(), Pose::new(x, y, 1.0), BumpAndTurn::default())
+//!         .unwrap();
+//! }
+//! sim.run_for(10.0).unwrap();
+//! let (a, b) = (sim.robots()[0].pose(), sim.robots()[1].pose());
+//! assert!((a.position() - b.position()).norm() >= 0.07 - 1e-9); // never overlapping
+//!
+//! let trace = sim.take_trace().unwrap();
+//! let svg = trace.to_svg(sim.world(), sweep_world::SvgOptions { scale: 1000.0, ..Default::default() });
+//! assert!(svg.contains("<polyline"));
+//! ```
+//!
+//! # Crate features
+//!
+//! None.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+#![doc(test(attr(deny(warnings))))]
+
+pub mod controller;
+pub mod error;
+mod grid;
+mod scene;
+pub mod sim;
+pub mod trace;
+
+pub use controller::{BumpAndTurn, Command, Controller, Percept, Scripted};
+pub use error::Error;
+pub use sim::{SimConfig, Simulation, arena, robot_rng};
+pub use trace::{Frame, RobotFrame, Trace};
