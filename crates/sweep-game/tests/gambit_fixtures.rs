@@ -5,6 +5,10 @@
 //! `enumpure` (`pure_nash`), the team optima of identical-interest games, and for
 //! two-player games `enummixed` and `lcp` (exact rationals, rounded to 9 decimals).
 //! `tools/validate_gambit.py` regenerates them.
+//!
+//! Lemke–Howson must reach exactly the equilibria Gambit's `lcp` reports, degenerate games
+//! included: both resolve ties in the ratio test by the same lexicographic rule (see
+//! `LemkeHowson`), so the sets of accessible equilibria coincide.
 
 use std::path::Path;
 
@@ -13,10 +17,10 @@ use sweep_game::algo::{LemkeHowson, PureNash, VertexEnumeration, max_regret, tea
 use sweep_game::nfg::{self, NfgForm};
 use sweep_game::prelude::*;
 
-/// Degenerate games among the fixtures where Gambit's `lcp` and our Lemke–Howson reach
-/// different (valid) sets of equilibria: with ties, the path taken depends on the
-/// degeneracy-resolution rule. Both sets are checked to be subsets of `enummixed` instead.
-const LCP_DIFFERS: [&str; 4] = [
+/// Degenerate fixtures where the degeneracy rule matters: with the earlier rule (smallest
+/// instead of largest ratio in the slack columns on a tie) Lemke–Howson reached other sets
+/// of equilibria than `lcp` here. They must be present and agree exactly, like all others.
+const DEGENERATE: [&str; 4] = [
     "game_N2_K5_S101",
     "game_N2_K6_S2_team",
     "game_N2_K6_S3_team",
@@ -58,7 +62,7 @@ fn gambit_fixtures_agree() {
         names.len()
     );
     let limits = Limits::default();
-    let (mut two_player, mut team, mut differing) = (0, 0, 0);
+    let (mut two_player, mut team, mut degenerate) = (0, 0, 0);
     for path in &names {
         let text = std::fs::read_to_string(path).unwrap();
         let file = nfg::parse(&text, &limits).unwrap();
@@ -102,25 +106,18 @@ fn gambit_fixtures_agree() {
             let em = mixed_lists(em);
             assert!(same_set(&ours, &em), "enummixed {}", path.display());
             let lh = LemkeHowson::all().solve(game, &limits).unwrap().mixed();
+            for p in &lh {
+                assert!(max_regret(game, p, &limits).unwrap() < 1e-9);
+            }
             let lh: Vec<Vec<Vec<f64>>> = lh.iter().map(|p| p.probabilities().to_vec()).collect();
             let lcp = mixed_lists(&expected["lcp"]);
-            let name = path.file_stem().unwrap().to_str().unwrap();
-            if LCP_DIFFERS.contains(&name) {
-                differing += 1;
-                assert!(
-                    !same_set(&lh, &lcp),
-                    "{name} now agrees with lcp: update the list"
-                );
-                assert!(
-                    !lh.is_empty() && subset(&lh, &em) && subset(&lcp, &em),
-                    "{name}"
-                );
-            } else {
-                assert!(same_set(&lh, &lcp), "lcp {}", path.display());
+            assert!(same_set(&lh, &lcp), "lcp {}", path.display());
+            if DEGENERATE.contains(&path.file_stem().unwrap().to_str().unwrap()) {
+                degenerate += 1;
             }
         }
     }
-    assert_eq!(differing, LCP_DIFFERS.len());
+    assert_eq!(degenerate, DEGENERATE.len());
     assert!(
         two_player >= 10 && team >= 10,
         "{two_player} two-player, {team} team fixtures"

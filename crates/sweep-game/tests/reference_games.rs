@@ -152,6 +152,70 @@ fn battle_of_the_sexes_has_two_pure_and_one_mixed() {
     assert_eq!(s.mixed()[0].as_pure(1e-12), Some(vec![0, 0]));
 }
 
+/// Degenerate 2 × 2 games where the set of Lemke–Howson-accessible equilibria depends on
+/// the degeneracy rule; the expected sets are what Gambit 16.7's `lcp` reports
+/// (`pygambit.nash.lcp_solve(game, rational=True)`), in exact rationals.
+#[test]
+fn degenerate_lemke_howson_matches_gambit_lcp() {
+    let sorted = |g: &DenseGame| {
+        let mut v: Vec<Vec<Vec<f64>>> = LemkeHowson::all()
+            .solve(g, &limits())
+            .unwrap()
+            .mixed()
+            .iter()
+            .map(|p| p.probabilities().to_vec())
+            .collect();
+        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        v
+    };
+    let check = |got: &[Vec<Vec<f64>>], want: &[[[f64; 2]; 2]]| {
+        assert_eq!(got.len(), want.len(), "{got:?}");
+        for (p, w) in got.iter().zip(want) {
+            for (row, wrow) in p.iter().zip(w) {
+                for (x, y) in row.iter().zip(wrow) {
+                    assert_relative_eq!(*x, *y, epsilon = 1e-12);
+                }
+            }
+        }
+    };
+    // the column player is indifferent against the first row; Gambit's lcp reaches all
+    // three extreme equilibria, also the end ((1, 0), (1/3, 2/3)) of the segment of
+    // equilibria with the first row
+    let g = DenseGame::from_bimatrix(
+        &[vec![0.0, 1.0], vec![2.0, 0.0]],
+        &[vec![1.0, 1.0], vec![1.0, 0.0]],
+    )
+    .unwrap();
+    check(
+        &sorted(&g),
+        &[
+            [[0.0, 1.0], [0.0, 1.0]],
+            [[1.0, 0.0], [1.0 / 3.0, 2.0 / 3.0]],
+            [[1.0, 0.0], [1.0, 0.0]],
+        ],
+    );
+    // the row player is indifferent against the second column: two extreme equilibria,
+    // but the Lemke–Howson paths of Gambit's degeneracy rule meet only
+    // ((1/2, 1/2), (0, 1)); the pure ((0, 1), (0, 1)) is not accessible
+    let g = DenseGame::from_bimatrix(
+        &[vec![2.0, 1.0], vec![0.0, 1.0]],
+        &[vec![1.0, 2.0], vec![2.0, 1.0]],
+    )
+    .unwrap();
+    check(&sorted(&g), &[[[0.5, 0.5], [0.0, 1.0]]]);
+    assert_eq!(
+        VertexEnumeration
+            .solve(&g, &limits())
+            .unwrap()
+            .mixed()
+            .len(),
+        2
+    );
+    for p in LemkeHowson::all().solve(&g, &limits()).unwrap().mixed() {
+        assert!(max_regret(&g, &p, &limits()).unwrap() <= 1e-12);
+    }
+}
+
 #[test]
 fn rock_paper_scissors_is_uniform() {
     let g = rock_paper_scissors();

@@ -468,6 +468,25 @@ pub enum LemkeHowsonStart {
 /// ones. Equilibria are reported to the callback in the order found, and returned
 /// sorted lexicographically when the search completes. An iteration is one pivot.
 ///
+/// Paths, labels and the degeneracy rule are those of Gambit's `lcp` on a strategic
+/// game (`NashLcpStrategySolver::AllLemke` in `src/solvers/lcp/nfglcp.cc`,
+/// `LHTableau::LemkePath` and `LemkeTableau::ExitIndex` in `src/solvers/linalg/`), so
+/// [`LemkeHowson::all`] reaches the same equilibria as Gambit's `lcp`, degenerate games
+/// included: the row player's tableau `r + A y = 1` and the column player's
+/// `Bᵀx + s = 1`, label `i < n` for the row player's action i (`x_i` or `r_i`) and `n + j`
+/// for the column player's action j (`s_j` or `y_j`); dropping a label enters its
+/// variable where it is nonbasic, and each leaving label's complement enters next, until
+/// the dropped label leaves. The leaving row is the one with the smallest ratio
+/// rhs / pivot; ties are broken by the slack columns of that tableau in label order,
+/// keeping the rows with the *largest* ratio column / pivot — the lexicographic rule for
+/// the right-hand side perturbed to `1 − (ε, ε², …)`. (The other sign, `1 + (ε, ε², …)`,
+/// is equally valid but takes other paths in degenerate games and reaches other sets of
+/// equilibria.) Unlike Gambit, an equilibrium reached by several complementary bases
+/// (a degenerate point) is reported once, and the payoffs are rescaled per player rather
+/// than shifted by one constant common to both players; that shift changed no set of
+/// equilibria in any game tested and is poorly conditioned in floating point
+/// (`docs/validation.md`).
+///
 /// # Examples
 ///
 /// ```
@@ -551,7 +570,10 @@ impl Tableau {
         self.basis.contains(&label)
     }
 
-    /// Lexicographic minimum ratio row for entering column `e`.
+    /// Leaving row for entering column `e`, as Gambit's `LemkeTableau::ExitIndex`: among
+    /// rows with a positive pivot, the smallest ratio rhs / pivot; on a tie, for each slack
+    /// column in label order, the largest ratio column / pivot (the lexicographic rule for
+    /// the right-hand side `1 − (ε, ε², …)`).
     #[allow(
         clippy::many_single_char_names,
         reason = "matrix code in the textbook notation (n, m, i, j, k)"
@@ -568,12 +590,14 @@ impl Tableau {
                 Some(b) => {
                     let q = self.at(b, e);
                     let mut choice = b;
+                    // key 0 is the rhs (smallest ratio wins), keys 1.. the slack columns
+                    // (largest ratio wins)
                     let keys = std::iter::once(self.vars).chain(self.slack.iter().copied());
-                    for c in keys {
+                    for (k, c) in keys.enumerate() {
                         let x = self.at(r, c) / p;
                         let y = self.at(b, c) / q;
                         if (x - y).abs() > 1e-12 * (1.0 + x.abs().max(y.abs())) {
-                            if x < y {
+                            if (x < y) == (k == 0) {
                                 choice = r;
                             }
                             break;
