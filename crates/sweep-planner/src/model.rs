@@ -165,6 +165,16 @@ pub fn distances_to_nearest(
 /// The nodes reachable over usable edges from any of `starts` (dense index).
 #[must_use]
 pub fn reachable_from(world: &dyn Topology, starts: impl Iterator<Item = NodeId>) -> Vec<bool> {
+    reachable_entering(world, starts, |_| true)
+}
+
+/// The nodes reachable over usable edges from any of `starts`, entering only nodes for
+/// which `enters` holds (dense index; the starts count as reached).
+pub(crate) fn reachable_entering(
+    world: &dyn Topology,
+    starts: impl Iterator<Item = NodeId>,
+    enters: impl Fn(NodeId) -> bool,
+) -> Vec<bool> {
     let sectors = world.sector_count();
     let mut seen = vec![false; world.node_count()];
     let mut stack = Vec::new();
@@ -177,7 +187,7 @@ pub fn reachable_from(world: &dyn Topology, starts: impl Iterator<Item = NodeId>
     while let Some(u) = stack.pop() {
         for nb in world.neighbours(u) {
             let v = nb.node.dense_index(sectors);
-            if !seen[v] {
+            if !seen[v] && enters(nb.node) {
                 seen[v] = true;
                 stack.push(nb.node);
             }

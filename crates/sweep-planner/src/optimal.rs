@@ -15,35 +15,6 @@ use sweep_core::{
 /// needs them.
 pub const RELIABLE_DOOR: f64 = 0.5;
 
-/// The nodes reachable from `starts` over usable edges, entering only the doors marked
-/// in `doors` (dense index).
-fn reachable_through(
-    world: &dyn Topology,
-    starts: impl Iterator<Item = NodeId>,
-    doors: &[bool],
-) -> Vec<bool> {
-    let sectors = world.sector_count();
-    let mut seen = vec![false; world.node_count()];
-    let mut stack: Vec<NodeId> = Vec::new();
-    for s in starts {
-        if world.contains(s) && !seen[s.dense_index(sectors)] {
-            seen[s.dense_index(sectors)] = true;
-            stack.push(s);
-        }
-    }
-    while let Some(u) = stack.pop() {
-        for nb in world.neighbours(u) {
-            let v = nb.node.dense_index(sectors);
-            let open = nb.node.door().is_none_or(|d| doors[d.index()]);
-            if open && !seen[v] {
-                seen[v] = true;
-                stack.push(nb.node);
-            }
-        }
-    }
-    seen
-}
-
 /// The doors a joint-state search counts on — seen open, or not seen and open with
 /// o ≥ [`RELIABLE_DOOR`]; all usable ones if some dirty goal cannot be reached without
 /// the others — and the nodes the working robots reach through them.
@@ -66,7 +37,9 @@ pub(crate) fn counted_doors(world: &dyn Topology, state: &MissionState) -> (Vec<
         })
         .collect();
     let everywhere = crate::model::reachable_from(world, starts());
-    let reliably = reachable_through(world, starts(), &reliable);
+    let reliably = crate::model::reachable_entering(world, starts(), |n| {
+        n.door().is_none_or(|d| reliable[d.index()])
+    });
     let all_reliable = state
         .uncleaned_goals()
         .all(|g| !everywhere[g.index()] || reliably[g.index()]);
