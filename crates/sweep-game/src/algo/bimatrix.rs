@@ -189,7 +189,7 @@ impl<G: Game + ?Sized> Solver<G> for SupportEnumeration {
                         stop = Some(t);
                         return false;
                     }
-                    if let Some(p) = try_supports(&bm, rows, cols, k) {
+                    if let Some(p) = try_supports(&bm, rows, cols) {
                         match col.offer(p) {
                             Ok(None) => {}
                             Ok(Some(t)) => {
@@ -217,22 +217,23 @@ impl<G: Game + ?Sized> Solver<G> for SupportEnumeration {
     }
 }
 
-/// Solves the indifference system for supports `rows`, `cols` (both of size `k`).
-#[allow(
-    clippy::many_single_char_names,
-    reason = "matrix code in the textbook notation (n, m, i, j, k)"
-)]
-fn try_supports(bm: &Bimatrix, rows: u64, cols: u64, k: usize) -> Option<MixedProfile> {
-    let (n, m) = (bm.n, bm.m);
-    let ri: Vec<usize> = bits(rows).collect();
-    let cj: Vec<usize> = bits(cols).collect();
+/// The mix over `other` (a strategy of `len` actions, zero off `other`) that makes the
+/// player choosing among `own` indifferent, with `cost(own action, other action)`:
+/// solves `C y − v = 0` on `own`, `Σ y = 1`. Returns the mix and the common cost v, or
+/// `None` when the system is singular or a weight is negative.
+fn indifference_mix(
+    own: &[usize],
+    other: &[usize],
+    len: usize,
+    cost: impl Fn(usize, usize) -> f64,
+) -> Option<(Vec<f64>, f64)> {
+    let k = own.len();
     let d = k + 1;
-    // y on cols makes the row player indifferent on rows: A_IJ y - v = 0, Σ y = 1
     let mut mat = vec![0.0; d * d];
     let mut rhs = vec![0.0; d];
-    for (r, &i) in ri.iter().enumerate() {
-        for (c, &j) in cj.iter().enumerate() {
-            mat[r * d + c] = bm.a(i, j);
+    for (r, &i) in own.iter().enumerate() {
+        for (c, &j) in other.iter().enumerate() {
+            mat[r * d + c] = cost(i, j);
         }
         mat[r * d + k] = -1.0;
     }
@@ -241,36 +242,29 @@ fn try_supports(bm: &Bimatrix, rows: u64, cols: u64, k: usize) -> Option<MixedPr
     }
     rhs[k] = 1.0;
     solve(&mut mat, &mut rhs, d)?;
-    let v = rhs[k];
-    let mut y = vec![0.0; m];
-    for (c, &j) in cj.iter().enumerate() {
+    let mut mix = vec![0.0; len];
+    for (c, &j) in other.iter().enumerate() {
         if rhs[c] < -TOLERANCE {
             return None;
         }
-        y[j] = rhs[c];
+        mix[j] = rhs[c];
     }
-    // x on rows makes the column player indifferent on cols
-    let mut mat = vec![0.0; d * d];
-    let mut rhs = vec![0.0; d];
-    for (c, &j) in cj.iter().enumerate() {
-        for (r, &i) in ri.iter().enumerate() {
-            mat[c * d + r] = bm.b(i, j);
-        }
-        mat[c * d + k] = -1.0;
-    }
-    for r in 0..k {
-        mat[k * d + r] = 1.0;
-    }
-    rhs[k] = 1.0;
-    solve(&mut mat, &mut rhs, d)?;
-    let u = rhs[k];
-    let mut x = vec![0.0; n];
-    for (r, &i) in ri.iter().enumerate() {
-        if rhs[r] < -TOLERANCE {
-            return None;
-        }
-        x[i] = rhs[r];
-    }
+    Some((mix, rhs[k]))
+}
+
+/// Solves the indifference system for supports `rows`, `cols` (both of size `k`).
+#[allow(
+    clippy::many_single_char_names,
+    reason = "matrix code in the textbook notation (n, m, i, j, k)"
+)]
+fn try_supports(bm: &Bimatrix, rows: u64, cols: u64) -> Option<MixedProfile> {
+    let (n, m) = (bm.n, bm.m);
+    let ri: Vec<usize> = bits(rows).collect();
+    let cj: Vec<usize> = bits(cols).collect();
+    // y on cols makes the row player indifferent on rows, x on rows the column player
+    // on cols
+    let (y, v) = indifference_mix(&ri, &cj, m, |i, j| bm.a(i, j))?;
+    let (x, u) = indifference_mix(&cj, &ri, n, |j, i| bm.b(i, j))?;
     // no profitable deviation outside the supports
     for i in 0..n {
         let ay: f64 = (0..m).map(|j| bm.a(i, j) * y[j]).sum();
