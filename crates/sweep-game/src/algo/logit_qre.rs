@@ -1,5 +1,6 @@
 //! N-player mixed equilibria by tracing the logit quantal-response branch.
 
+use crate::algo::pure_nash::PureNash;
 use crate::error::Error;
 use crate::game::Game;
 use crate::profile::MixedProfile;
@@ -24,8 +25,11 @@ use super::regret::max_regret;
 /// and whenever the run stops, Newton's method on the equilibrium equations restricted to
 /// the current support "polishes" the profile; the better of the two is reported. If λ
 /// passes
-/// `max_lambda`, the step size collapses, or a limit is hit, the last profile is still
-/// reported with its (larger) regret, and the termination says why
+/// `max_lambda` or the step size collapses (the trace stalls — rare: about one random
+/// game in several hundred), the first pure equilibrium is reported instead when the
+/// game has one (found by [`PureNash`] within the limits; it is exact). Otherwise, or when
+/// a limit is hit, the last profile is still reported with its (larger) regret, and the
+/// termination says why
 /// ([`Termination::Stalled`], [`Termination::IterationLimit`], [`Termination::TimeLimit`]).
 /// An iteration is one continuation step.
 ///
@@ -340,6 +344,16 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
                 let r = max_regret(game, &p, limits)?;
                 if r < regret {
                     (profile, regret) = (p, r);
+                }
+            }
+            // A stalled trace falls back to a pure equilibrium (exact) where one exists:
+            // the lexicographically first.
+            if regret > target && t == Termination::Stalled {
+                if let Ok(pure) = PureNash.solve(game, limits) {
+                    if let Some(p) = pure.pure().first() {
+                        profile = MixedProfile::pure(game, p)?;
+                        regret = max_regret(game, &profile, limits)?;
+                    }
                 }
             }
             let t = if regret <= target {
