@@ -35,6 +35,9 @@ pub struct CoverageGrid {
     width: Real,
     free: Vec<bool>,
     swept: Vec<u32>,
+    /// The number of the last sweep call that touched each cell.
+    stamps: Vec<u32>,
+    sweeps: u32,
     covered_cells: usize,
     free_cells: usize,
     path_length: Real,
@@ -110,6 +113,8 @@ impl CoverageGrid {
             width,
             free,
             swept: vec![0; columns * rows],
+            stamps: vec![0; columns * rows],
+            sweeps: 1,
             covered_cells: 0,
             free_cells,
             path_length: 0.0,
@@ -129,22 +134,23 @@ impl CoverageGrid {
     }
 
     /// Records the footprint moving straight from `from` to `to`: every free cell whose
-    /// centre lies within half the width of the segment is swept.
+    /// centre lies within half the width of the segment is swept. A cell that the
+    /// previous call also swept is not counted as a new pass (see [`CoverageGrid::passes`]).
     ///
     /// # Complexity
     ///
-    /// O(cells in the segment's bounding box); no allocation.
+    /// O(rows of the segment's bounding box + cells swept): each row's span of the
+    /// footprint is solved in closed form; no allocation.
     pub fn sweep(&mut self, from: Point2, to: Point2) {
         if !(from.x.is_finite() && from.y.is_finite() && to.x.is_finite() && to.y.is_finite()) {
             return;
         }
+        self.sweeps = self.sweeps.wrapping_add(1).max(2);
+        let stamp = self.sweeps;
         let half = 0.5 * self.width;
         self.path_length += sweep_core::nalgebra::distance(&from, &to);
-        let to_cell = |v: Real, origin: Real, n: usize| -> usize {
-            (((v - origin) / self.cell).floor().max(0.0) as usize).min(n.saturating_sub(1))
-        };
-        let (lo_x, hi_x) = (from.x.min(to.x) - half, from.x.max(to.x) + half);
         let (lo_y, hi_y) = (from.y.min(to.y) - half, from.y.max(to.y) + half);
+        let (lo_x, hi_x) = (from.x.min(to.x) - half, from.x.max(to.x) + half);
         if hi_x < self.bounds.min.x
             || lo_x > self.bounds.max.x
             || hi_y < self.bounds.min.y
@@ -152,39 +158,136 @@ impl CoverageGrid {
         {
             return;
         }
-        let (c0, c1) = (
-            to_cell(lo_x, self.bounds.min.x, self.columns),
-            to_cell(hi_x, self.bounds.min.x, self.columns),
-        );
-        let (r0, r1) = (
-            to_cell(lo_y, self.bounds.min.y, self.rows),
-            to_cell(hi_y, self.bounds.min.y, self.rows),
-        );
+        // cells whose centre coordinate lies in [lo, hi] along an axis of n cells
+        let span = |lo: Real, hi: Real, origin: Real, n: usize| -> Option<(usize, usize)> {
+            let a = ((lo - origin) / self.cell - 0.5).ceil().max(0.0);
+            let b = ((hi - origin) / self.cell - 0.5).floor();
+            if b < a || n == 0 {
+                return None;
+            }
+            Some((a as usize, (b as usize).min(n - 1)))
+        };
+        let Some((r0, r1)) = span(lo_y, hi_y, self.bounds.min.y, self.rows) else {
+            return;
+        };
         let d = to - from;
-        let len2 = d.norm_squared();
+        let len = d.norm();
         let half2 = half * half;
+        // the band between the end caps: |n·(p − from)| ≤ half, 0 ≤ u·(p − from) ≤ len
+        let (u, n) = if len > 0.0 {
+            let u = d / len;
+            (u, sweep_core::Vector2::new(-u.y, u.x))
+        } else {
+            (sweep_core::Vector2::zeros(), sweep_core::Vector2::zeros())
+        };
         for r in r0..=r1 {
             let y = self.bounds.min.y + (r as Real + 0.5) * self.cell;
-            for c in c0..=c1 {
-                let x = self.bounds.min.x + (c as Real + 0.5) * self.cell;
-                let p = Point2::new(x, y);
-                let t = if len2 > 0.0 {
-                    ((p - from).dot(&d) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
+            let (mut lo, mut hi) = (Real::INFINITY, Real::NEG_INFINITY);
+            for c in [from, to] {
+                let dy = y - c.y;
+                if dy * dy <= half2 {
+                    let s = (half2 - dy * dy).sqrt();
+                    lo = lo.min(c.x - s);
+                    hi = hi.max(c.x + s);
+                }
+            }
+            if len > 0.0 {
+                // a·x + b ∈ [min, max] for x, per constraint
+                let solve = |a: Real, b: Real, min: Real, max: Real| -> Option<(Real, Real)> {
+                    if a.abs() < 1e-12 {
+                        return (b >= min && b <= max)
+                            .then_some((Real::NEG_INFINITY, Real::INFINITY));
+                    }
+                    let (p, q) = ((min - b) / a, (max - b) / a);
+                    Some((p.min(q), p.max(q)))
                 };
-                let q = from + d * t;
-                if (p - q).norm_squared() <= half2 {
-                    let i = r * self.columns + c;
-                    if self.free[i] {
-                        if self.swept[i] == 0 {
-                            self.covered_cells += 1;
-                        }
-                        self.swept[i] = self.swept[i].saturating_add(1);
+                let dy = y - from.y;
+                let across = solve(n.x, n.y * dy - n.x * from.x, -half, half);
+                let along = solve(u.x, u.y * dy - u.x * from.x, 0.0, len);
+                if let (Some(a), Some(b)) = (across, along) {
+                    let (l, h) = (a.0.max(b.0), a.1.min(b.1));
+                    if l <= h {
+                        lo = lo.min(l);
+                        hi = hi.max(h);
                     }
                 }
             }
+            let Some((c0, c1)) = span(lo, hi, self.bounds.min.x, self.columns) else {
+                continue;
+            };
+            let row = r * self.columns;
+            for i in row + c0..=row + c1 {
+                if self.free[i] {
+                    if self.swept[i] == 0 {
+                        self.covered_cells += 1;
+                    }
+                    if self.stamps[i] != stamp - 1 {
+                        self.swept[i] = self.swept[i].saturating_add(1);
+                    }
+                    self.stamps[i] = stamp;
+                }
+            }
         }
+    }
+
+    /// How many separate passes of the footprint swept the cell containing `p` (a pass
+    /// is a run of consecutive [`CoverageGrid::sweep`] calls that all touch the cell);
+    /// 0 outside the grid or for a cell never swept.
+    #[must_use]
+    pub fn passes(&self, p: Point2) -> u32 {
+        self.index(p).map_or(0, |i| self.swept[i])
+    }
+
+    /// The pass count of every cell, row by row from the bottom (`min.y`), each row
+    /// from `min.x`: [`CoverageGrid::columns`] × [`CoverageGrid::rows`] values, for heat
+    /// maps.
+    #[must_use]
+    pub fn pass_counts(&self) -> &[u32] {
+        &self.swept
+    }
+
+    /// Whether each cell is floor (not furniture), in the order of
+    /// [`CoverageGrid::pass_counts`].
+    #[must_use]
+    pub fn free_cells(&self) -> &[bool] {
+        &self.free
+    }
+
+    /// Cells per row.
+    #[must_use]
+    pub fn columns(&self) -> usize {
+        self.columns
+    }
+
+    /// Rows of cells.
+    #[must_use]
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// The rectangle the grid covers.
+    #[must_use]
+    pub fn bounds(&self) -> Rect {
+        self.bounds
+    }
+
+    /// covered / free area (0 for a grid without free cells).
+    #[must_use]
+    pub fn coverage(&self) -> Real {
+        if self.free_cells == 0 {
+            0.0
+        } else {
+            self.covered_cells as Real / self.free_cells as Real
+        }
+    }
+
+    fn index(&self, p: Point2) -> Option<usize> {
+        if !self.bounds.contains(&p) {
+            return None;
+        }
+        let c = (((p.x - self.bounds.min.x) / self.cell) as usize).min(self.columns - 1);
+        let r = (((p.y - self.bounds.min.y) / self.cell) as usize).min(self.rows - 1);
+        Some(r * self.columns + c)
     }
 
     /// Free area swept (in square meters).
@@ -208,12 +311,7 @@ impl CoverageGrid {
     /// Whether the cell containing `p` has been swept.
     #[must_use]
     pub fn is_swept(&self, p: Point2) -> bool {
-        if !self.bounds.contains(&p) {
-            return false;
-        }
-        let c = (((p.x - self.bounds.min.x) / self.cell) as usize).min(self.columns - 1);
-        let r = (((p.y - self.bounds.min.y) / self.cell) as usize).min(self.rows - 1);
-        self.swept[r * self.columns + c] > 0
+        self.passes(p) > 0
     }
 
     /// The run's figures after `time` seconds at a top speed of `speed` m/s.
@@ -287,6 +385,52 @@ mod tests {
             "{}",
             m.efficiency
         );
+    }
+
+    #[test]
+    fn one_pass_in_many_steps_counts_once_and_a_return_twice() {
+        let mut g = CoverageGrid::new(arena(), 0.005, 0.07, |_| true).unwrap();
+        for k in 0..100 {
+            let x = 0.1 + 0.004 * f64::from(k);
+            g.sweep(Point2::new(x, 0.25), Point2::new(x + 0.004, 0.25));
+        }
+        assert_eq!(g.passes(Point2::new(0.3, 0.25)), 1);
+        assert_eq!(g.passes(Point2::new(0.3, 0.4)), 0);
+        // standing still keeps the pass going
+        g.sweep(Point2::new(0.5, 0.25), Point2::new(0.5, 0.25));
+        assert_eq!(g.passes(Point2::new(0.49, 0.25)), 1);
+        g.sweep(Point2::new(0.5, 0.26), Point2::new(0.1, 0.26));
+        g.sweep(Point2::new(0.1, 0.26), Point2::new(0.1, 0.26));
+        g.sweep(Point2::new(0.1, 0.25), Point2::new(0.5, 0.25));
+        assert_eq!(g.passes(Point2::new(0.3, 0.25)), 3);
+        assert_eq!(g.pass_counts().len(), g.columns() * g.rows());
+        assert_eq!(g.free_cells().len(), g.columns() * g.rows());
+    }
+
+    proptest::proptest! {
+        /// The closed-form row spans sweep exactly the cells whose centre is within half
+        /// the width of the segment (up to rounding at the boundary).
+        #[test]
+        fn spans_equal_the_distance_test(
+            x0 in -0.1f64..0.9, y0 in -0.1f64..0.6, x1 in -0.1f64..0.9, y1 in -0.1f64..0.6,
+            width in 0.001f64..0.2,
+        ) {
+            let mut g = CoverageGrid::new(arena(), 0.01, width, |_| true).unwrap();
+            let (a, b) = (Point2::new(x0, y0), Point2::new(x1, y1));
+            g.sweep(a, b);
+            let d = b - a;
+            for r in 0..g.rows() {
+                for c in 0..g.columns() {
+                    let p = Point2::new((c as f64 + 0.5) * 0.01, (r as f64 + 0.5) * 0.01);
+                    let t = if d.norm_squared() > 0.0 { ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
+                    let dist = (p - (a + d * t)).norm();
+                    let swept = g.passes(p) > 0;
+                    if (dist - width / 2.0).abs() > 1e-9 {
+                        proptest::prop_assert_eq!(swept, dist < width / 2.0, "cell ({}, {}) at {}", c, r, dist);
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -10,6 +10,9 @@ pub enum Error {
     /// A bad robot parameter.
     #[error(transparent)]
     Khepera(#[from] sweep_khepera::Error),
+    /// A bad coverage grid.
+    #[error(transparent)]
+    Coverage(#[from] sweep_coverage::Error),
     /// A world that does not validate.
     #[error(transparent)]
     World(#[from] sweep_world::Error),

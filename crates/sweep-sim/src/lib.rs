@@ -42,6 +42,7 @@
 #![doc(test(attr(deny(warnings))))]
 
 pub mod controller;
+pub mod coverage;
 pub mod error;
 mod grid;
 mod scene;
@@ -49,6 +50,7 @@ pub mod sim;
 pub mod trace;
 
 pub use controller::{BumpAndTurn, Command, Controller, Percept, Scripted};
+pub use coverage::{CoverageController, CoverageRun, CoverageRunConfig, run_coverage};
 pub use error::Error;
 pub use sim::{SimConfig, Simulation, arena, robot_rng};
 pub use trace::{Frame, RobotFrame, Trace};
