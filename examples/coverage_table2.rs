@@ -1,28 +1,54 @@
 //! The paper's Table 2 experiment (§5.2): a Khepera II covering four arenas for 60 s with
-//! the random walk (algorithm I) and the hybrid spiral (algorithm II), R seeds each, from
-//! random start poses, from the centre and from near a wall. Prints, per arena,
-//! strategy and start, the mean, standard deviation and 95 % confidence interval of the
-//! area covered (cm²), the efficiency η and the redundancy ρ, beside the paper's numbers,
-//! and for each of the paper's claims whether our simulation supports it (one-sided
-//! Welch's t-test at the 5 % level).
+//! every coverage strategy of sweep-coverage — the paper's random walk (algorithm I) and
+//! hybrid spiral (algorithm II), and the others — R seeds each, from random start poses,
+//! from the centre and from near a wall. Prints, per arena, strategy and start, the mean,
+//! standard deviation and 95 % confidence interval of the area covered (cm²), the
+//! efficiency η and the redundancy ρ, beside the paper's numbers; for each of the paper's
+//! claims whether our simulation supports it (one-sided Welch's t-test at the 5 % level,
+//! with a bootstrap 95 % CI of the difference); and writes pictures (a trajectory and
+//! heat map per arena and strategy, a coverage-over-time plot per arena) to a folder.
 //!
-//! Run with `cargo run --release --example coverage_table2 -- [--runs R] [--seconds 60] [--json]`.
+//! Run with `cargo run --release --example coverage_table2 -- [--runs R] [--seconds 60]
+//! [--json] [--pictures DIR]` (pictures default to `coverage_table2/`; `--pictures none`
+//! skips them).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde_json::json;
-use sweep::core::{CoveragePercept, CoverageStrategy, Geometry, Point2, Pose, Robot};
-use sweep::coverage::stats::{summary, welch_greater};
-use sweep::coverage::{CoverageGrid, HybridSpiral, RandomWalk};
-use sweep::khepera::{Khepera, KheperaParams};
-use sweep::world::{FurnitureSpec, SectorSpec, ShapeSpec, World, WorldSpec};
+use std::collections::HashMap;
+use sweep::core::{CoverageStrategy, Geometry, Point2, Pose};
+use sweep::coverage::stats::{bootstrap_difference_ci95, summary, welch_greater};
+use sweep::coverage::{HybridSpiral, RandomWalk};
+use sweep::khepera::KheperaParams;
+use sweep::sim::coverage::{CoverageRun, CoverageRunConfig, CoverageSample, run_coverage};
+use sweep::sim::picture::coverage_plot_svg;
+use sweep::world::{FurnitureSpec, SectorSpec, ShapeSpec, SvgOptions, World, WorldSpec};
 
 const DT: f64 = 0.01;
-
-/// Makes a fresh strategy for one run.
-type MakeStrategy = fn() -> Box<dyn CoverageStrategy>;
 const CELL: f64 = 0.005;
+/// The strategies' forward speed (m/s): 10 Khepera speed units. The paper gives none.
+const SPEED: f64 = 0.08;
+
+/// Makes a fresh strategy for one run from the world and the start pose (the map-based
+/// planner reads the map).
+type MakeStrategy = fn(&World, Pose) -> Box<dyn CoverageStrategy>;
+
+/// The strategies, with the paper's column for the two it has.
+fn strategies() -> Vec<(&'static str, MakeStrategy, Option<usize>)> {
+    vec![
+        (
+            "random walk",
+            |_, _| Box::new(RandomWalk::default()),
+            Some(0),
+        ),
+        (
+            "hybrid spiral",
+            |_, _| Box::new(HybridSpiral::default()),
+            Some(1),
+        ),
+    ]
+}
 
 /// The paper's four arenas (meters). Obstacle positions are ours (the paper does not
 /// give them): one 10 × 10 cm block right of centre; five 5.48 × 5.48 cm blocks
@@ -85,7 +111,7 @@ fn arenas() -> Vec<(&'static str, World, [f64; 2])> {
     ]
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 enum Start {
     Random,
     Centre,
@@ -144,51 +170,72 @@ fn start_pose(world: &World, start: Start, rng: &mut ChaCha8Rng) -> Pose {
     }
 }
 
-/// One run: covered cm², η, ρ.
-fn run(
-    world: &World,
-    strategy: &mut dyn CoverageStrategy,
-    start: Start,
-    seed: u64,
-    seconds: f64,
-) -> (f64, f64, f64) {
+/// One run.
+fn run(world: &World, make: MakeStrategy, start: Start, seed: u64, seconds: f64) -> CoverageRun {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let pose = start_pose(world, start, &mut rng);
-    let params = KheperaParams::khepera_ii();
-    let mut robot = Khepera::new(params, pose, seed ^ 0x9e37_79b9).expect("a valid Khepera");
-    let width = 2.0 * robot.radius();
-    let mut grid = CoverageGrid::new(world.bounds(), CELL, width, |p| {
-        !world.furniture().iter().any(|f| f.shape.contains(p))
-    })
-    .expect("a valid grid");
-    strategy.reset();
-    let steps = (seconds / DT).round() as usize;
-    for k in 0..steps {
-        robot.sense(world);
-        let bumped = !robot.contacts().is_empty();
-        let percept = CoveragePercept {
-            proximity: robot.proximity(),
-            odometry: robot.odometry(),
-            bumped,
-            time: k as f64 * DT,
-            dt: DT,
-        };
-        let v = strategy.command(&percept, &mut rng);
-        let _ = robot.set_velocity(v);
-        let before = robot.pose().position();
-        if robot.advance(DT, world).is_err() {
-            break;
-        }
-        grid.sweep(before, robot.pose().position());
-    }
-    let m = grid.metrics(0.08, seconds);
-    (m.covered_area * 1e4, m.efficiency, m.redundancy)
+    let mut strategy = make(world, pose);
+    let config = CoverageRunConfig {
+        dt: DT,
+        seconds,
+        cell: CELL,
+        reference_speed: SPEED,
+        path_every: 10,
+        seed: seed ^ 0x9e37_79b9,
+        ..CoverageRunConfig::default()
+    };
+    run_coverage(
+        world,
+        KheperaParams::khepera_ii(),
+        pose,
+        &mut *strategy,
+        &config,
+    )
+    .expect("a valid run")
 }
 
+fn slug(text: &str) -> String {
+    let mut s: String = text
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    while s.contains("__") {
+        s = s.replace("__", "_");
+    }
+    s.trim_matches('_').to_owned()
+}
+
+/// The mean covered area over time of several runs sampled alike.
+fn mean_series(runs: &[CoverageRun]) -> Vec<CoverageSample> {
+    let n = runs.iter().map(|r| r.series.len()).min().unwrap_or(0);
+    (0..n)
+        .map(|k| CoverageSample {
+            time: runs[0].series[k].time,
+            covered_area: runs.iter().map(|r| r.series[k].covered_area).sum::<f64>()
+                / runs.len() as f64,
+        })
+        .collect()
+}
+
+struct Claim {
+    text: &'static str,
+    /// (arena, strategy, start) of the sample that should be larger, then the smaller.
+    greater: (&'static str, &'static str, Start),
+    smaller: (&'static str, &'static str, Start),
+}
+
+#[allow(clippy::too_many_lines)]
 fn main() -> Result<(), String> {
     let mut runs = 100usize;
     let mut seconds = 60.0f64;
     let mut json_out = false;
+    let mut pictures = Some(std::path::PathBuf::from("coverage_table2"));
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -206,97 +253,195 @@ fn main() -> Result<(), String> {
                     .filter(|s: &f64| *s > 0.0 && *s <= 3600.0)
                     .ok_or("--seconds needs a number in (0, 3600]")?;
             }
+            "--pictures" => {
+                let dir = args.next().ok_or("--pictures needs a folder (or none)")?;
+                pictures = (dir != "none").then(|| dir.into());
+            }
             "--json" => json_out = true,
             other => {
                 return Err(format!(
-                    "unknown argument {other}; usage: coverage_table2 [--runs R] [--seconds 60] [--json]"
+                    "unknown argument {other}; usage: coverage_table2 [--runs R] [--seconds 60] [--json] [--pictures DIR|none]"
                 ));
             }
         }
     }
-    let strategies: [(&str, MakeStrategy); 2] = [
-        ("random walk", || Box::new(RandomWalk::default())),
-        ("hybrid spiral", || Box::new(HybridSpiral::default())),
-    ];
+    let clock = std::time::Instant::now();
+    let strategies = strategies();
+    let arenas = arenas();
+    // every (arena, strategy, start, seed) in parallel
+    let jobs: Vec<(usize, usize, Start, u64)> = (0..arenas.len())
+        .flat_map(|a| {
+            (0..strategies.len()).flat_map(move |s| {
+                [Start::Random, Start::Centre, Start::NearWall]
+                    .into_iter()
+                    .flat_map(move |st| (0..runs as u64).map(move |seed| (a, s, st, seed)))
+            })
+        })
+        .collect();
+    let results: Vec<CoverageRun> = jobs
+        .par_iter()
+        .map(|&(a, s, st, seed)| run(&arenas[a].1, strategies[s].1, st, seed, seconds))
+        .collect();
+    let elapsed = clock.elapsed().as_secs_f64();
+    let mut by_key: HashMap<(usize, usize, Start), Vec<&CoverageRun>> = HashMap::new();
+    for (job, r) in jobs.iter().zip(&results) {
+        by_key.entry((job.0, job.1, job.2)).or_default().push(r);
+    }
     let mut rows = Vec::new();
-    let mut samples: std::collections::HashMap<(String, String, &str), Vec<f64>> =
-        std::collections::HashMap::new();
-    for (arena, world, paper) in arenas() {
-        for (si, (strategy, make)) in strategies.iter().enumerate() {
+    let mut samples: HashMap<(&str, &str, Start), Vec<f64>> = HashMap::new();
+    if !json_out {
+        println!(
+            "Table 2: cm² covered in {seconds} s by a Khepera II at {:.0} mm/s, {runs} runs each (5 mm grid, 70 mm footprint)",
+            SPEED * 1e3
+        );
+    }
+    for (ai, (arena, _, paper)) in arenas.iter().enumerate() {
+        for (si, (strategy, _, column)) in strategies.iter().enumerate() {
             for start in [Start::Random, Start::Centre, Start::NearWall] {
-                let results: Vec<(f64, f64, f64)> = (0..runs as u64)
-                    .into_par_iter()
-                    .map(|seed| run(&world, &mut *make(), start, seed, seconds))
-                    .collect();
-                let cm2: Vec<f64> = results.iter().map(|r| r.0).collect();
+                let group = &by_key[&(ai, si, start)];
+                let cm2: Vec<f64> = group.iter().map(|r| r.metrics.covered_area * 1e4).collect();
                 let s = summary(&cm2).ok_or("no runs")?;
-                let eta = results.iter().map(|r| r.1).sum::<f64>() / results.len() as f64;
-                let rho = results.iter().map(|r| r.2).sum::<f64>() / results.len() as f64;
+                let mean = |f: fn(&CoverageRun) -> f64| {
+                    group.iter().map(|r| f(r)).sum::<f64>() / group.len() as f64
+                };
+                let eta = mean(|r| r.metrics.efficiency);
+                let rho = mean(|r| r.metrics.redundancy);
+                let coverage = mean(|r| r.metrics.coverage);
+                let contacts = mean(|r| r.visible_contacts as f64);
+                let stall = mean(|r| r.longest_stall);
+                let paper_cm2 = column.map(|c| paper[c]);
                 if !json_out {
                     println!(
-                        "{arena:<32} {strategy:<14} {:<9} {:>7.0} ± {:>5.0} cm²  CI [{:>6.0}, {:>6.0}]  η {:.2}  ρ {:.2}  paper {:>5.0}",
+                        "{arena:<31} {strategy:<15} {:<9} {:>6.0} ± {:>4.0} cm²  CI [{:>5.0}, {:>5.0}]  {:>3.0} %  η {:.2}  ρ {:.2}  paper {}",
                         start.name(),
                         s.mean,
                         s.sd,
                         s.ci95[0],
                         s.ci95[1],
+                        coverage * 100.0,
                         eta,
                         rho,
-                        paper[si]
+                        paper_cm2.map_or_else(|| "—".to_owned(), |p| format!("{p:.0}"))
                     );
                 }
                 rows.push(json!({"arena": arena, "strategy": strategy, "start": start.name(), "runs": runs,
-                    "mean_cm2": s.mean, "sd_cm2": s.sd, "ci95_cm2": s.ci95, "eta": eta, "rho": rho, "paper_cm2": paper[si]}));
-                samples.insert(
-                    (arena.to_owned(), (*strategy).to_owned(), start.name()),
-                    cm2,
-                );
+                    "mean_cm2": s.mean, "sd_cm2": s.sd, "ci95_cm2": s.ci95, "eta": eta, "rho": rho,
+                    "coverage": coverage, "visible_contacts": contacts, "longest_stall_s": stall,
+                    "paper_cm2": paper_cm2}));
+                samples.insert((arena, strategy, start), cm2);
             }
         }
     }
-    let get = |a: &str, s: &str, st: &str| {
-        samples
-            .get(&(a.to_owned(), s.to_owned(), st))
-            .cloned()
-            .unwrap_or_default()
-    };
     let claims = [
-        (
-            "spiral beats random in the larger empty arena (800x500, random starts)",
-            get("800x500 empty", "hybrid spiral", "random"),
-            get("800x500 empty", "random walk", "random"),
-        ),
-        (
-            "random beats spiral among obstacles (five obstacles, random starts)",
-            get("800x500 five obstacles 150 cm2", "random walk", "random"),
-            get("800x500 five obstacles 150 cm2", "hybrid spiral", "random"),
-        ),
-        (
-            "the spiral is best from the centre (800x500 empty: centre vs near a wall)",
-            get("800x500 empty", "hybrid spiral", "centre"),
-            get("800x500 empty", "hybrid spiral", "near wall"),
-        ),
+        Claim {
+            text: "spiral beats random in the larger empty arena (800x500, random starts)",
+            greater: ("800x500 empty", "hybrid spiral", Start::Random),
+            smaller: ("800x500 empty", "random walk", Start::Random),
+        },
+        Claim {
+            text: "random beats spiral among obstacles (five obstacles, random starts)",
+            greater: (
+                "800x500 five obstacles 150 cm2",
+                "random walk",
+                Start::Random,
+            ),
+            smaller: (
+                "800x500 five obstacles 150 cm2",
+                "hybrid spiral",
+                Start::Random,
+            ),
+        },
+        Claim {
+            text: "random beats spiral among obstacles (one obstacle, random starts)",
+            greater: ("800x500 one obstacle 100 cm2", "random walk", Start::Random),
+            smaller: (
+                "800x500 one obstacle 100 cm2",
+                "hybrid spiral",
+                Start::Random,
+            ),
+        },
+        Claim {
+            text: "the spiral is best from the centre (800x500 empty: centre vs near a wall)",
+            greater: ("800x500 empty", "hybrid spiral", Start::Centre),
+            smaller: ("800x500 empty", "hybrid spiral", Start::NearWall),
+        },
+        Claim {
+            text: "the spiral is best from the centre (800x500 empty: centre vs random starts)",
+            greater: ("800x500 empty", "hybrid spiral", Start::Centre),
+            smaller: ("800x500 empty", "hybrid spiral", Start::Random),
+        },
     ];
     let mut claim_rows = Vec::new();
-    for (claim, a, b) in claims {
+    for (k, claim) in claims.iter().enumerate() {
+        let get = |key: &(&'static str, &'static str, Start)| {
+            samples.get(key).cloned().unwrap_or_default()
+        };
+        let (a, b) = (get(&claim.greater), get(&claim.smaller));
         let (t, df, p) = welch_greater(&a, &b).unwrap_or((0.0, 0.0, 1.0));
+        let ci = bootstrap_difference_ci95(&a, &b, 10_000, k as u64).unwrap_or([0.0, 0.0]);
         let supported = p < 0.05;
         if !json_out {
             println!(
-                "claim: {claim}: {} (Welch's t = {t:.2}, df = {df:.1}, one-sided p = {p:.2e})",
+                "claim: {}: {} (Welch's t = {t:.2}, df = {df:.1}, one-sided p = {p:.2e}; difference {:.0} cm², bootstrap 95 % CI [{:.0}, {:.0}])",
+                claim.text,
                 if supported {
                     "supported"
                 } else {
                     "NOT supported"
-                }
+                },
+                summary(&a).map_or(0.0, |s| s.mean) - summary(&b).map_or(0.0, |s| s.mean),
+                ci[0],
+                ci[1]
             );
         }
-        claim_rows.push(json!({"claim": claim, "supported": supported, "p_value": p, "test": "one-sided Welch's t-test, 5 % level", "t": t, "df": df}));
+        claim_rows.push(json!({"claim": claim.text, "supported": supported, "p_value": p,
+            "test": "one-sided Welch's t-test, 5 % level", "t": t, "df": df,
+            "difference_ci95_cm2": ci, "difference_test": "percentile bootstrap, 10,000 resamples"}));
+    }
+    if let Some(dir) = &pictures {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for (ai, (arena, world, _)) in arenas.iter().enumerate() {
+            let mut curves = Vec::new();
+            for (si, (strategy, _, _)) in strategies.iter().enumerate() {
+                let group = &by_key[&(ai, si, Start::Random)];
+                let first = group[0];
+                let svg = first.to_svg(
+                    world,
+                    SvgOptions {
+                        scale: 1200.0,
+                        margin: 24.0,
+                        labels: false,
+                    },
+                );
+                let file = dir.join(format!("{}_{}.svg", slug(arena), slug(strategy)));
+                std::fs::write(&file, svg).map_err(|e| format!("{}: {e}", file.display()))?;
+                let owned: Vec<CoverageRun> = group.iter().map(|r| (*r).clone()).collect();
+                curves.push(((*strategy).to_owned(), mean_series(&owned)));
+            }
+            let free = by_key[&(ai, 0, Start::Random)][0].metrics.free_area;
+            let plot = coverage_plot_svg(
+                &format!("{arena}: mean covered area, {runs} random starts"),
+                &curves,
+                free,
+            );
+            let file = dir.join(format!("{}_coverage_time.svg", slug(arena)));
+            std::fs::write(&file, plot).map_err(|e| format!("{}: {e}", file.display()))?;
+        }
+        if !json_out {
+            println!("pictures: {}/", dir.display());
+        }
     }
     if json_out {
         println!(
             "{}",
-            json!({"seconds": seconds, "dt": DT, "cell_m": CELL, "rows": rows, "claims": claim_rows})
+            json!({"seconds": seconds, "dt": DT, "cell_m": CELL, "speed_m_s": SPEED,
+                "elapsed_s": elapsed, "rows": rows, "claims": claim_rows})
+        );
+    } else {
+        println!(
+            "{} runs of {seconds} s simulated in {elapsed:.1} s ({} threads)",
+            results.len(),
+            rayon::current_num_threads()
         );
     }
     Ok(())

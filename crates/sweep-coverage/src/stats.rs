@@ -77,6 +77,45 @@ pub fn welch_greater(a: &[f64], b: &[f64]) -> Option<(f64, f64, f64)> {
     Some((t, df, 1.0 - t_cdf(t, df)))
 }
 
+/// A percentile-bootstrap 95 % confidence interval of mean(a) − mean(b): `resamples`
+/// resamples of each sample drawn with replacement from a ChaCha8 stream of `seed`
+/// (same seed, same interval). `None` when either sample is empty or `resamples` is 0.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_coverage::stats::bootstrap_difference_ci95;
+/// let a = [5.1, 4.9, 5.3, 5.2, 4.8, 5.0];
+/// let b = [4.0, 4.2, 3.9, 4.1, 4.3, 4.0];
+/// let [lo, hi] = bootstrap_difference_ci95(&a, &b, 2000, 7).unwrap();
+/// assert!(lo > 0.6 && hi < 1.4 && lo < hi);
+/// ```
+#[must_use]
+pub fn bootstrap_difference_ci95(
+    a: &[f64],
+    b: &[f64],
+    resamples: usize,
+    seed: u64,
+) -> Option<[f64; 2]> {
+    use rand::{Rng, SeedableRng};
+    if a.is_empty() || b.is_empty() || resamples == 0 {
+        return None;
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mean_of_resample = |xs: &[f64], rng: &mut rand_chacha::ChaCha8Rng| {
+        (0..xs.len())
+            .map(|_| xs[rng.random_range(0..xs.len())])
+            .sum::<f64>()
+            / xs.len() as f64
+    };
+    let mut diffs: Vec<f64> = (0..resamples)
+        .map(|_| mean_of_resample(a, &mut rng) - mean_of_resample(b, &mut rng))
+        .collect();
+    diffs.sort_by(f64::total_cmp);
+    let at = |q: f64| diffs[((q * (resamples - 1) as f64).round() as usize).min(resamples - 1)];
+    Some([at(0.025), at(0.975)])
+}
+
 /// Student's t cumulative distribution function with `df` degrees of freedom.
 #[must_use]
 pub fn t_cdf(t: f64, df: f64) -> f64 {

@@ -7,6 +7,9 @@
 //!   uniform grid, so the cost grows about linearly with the number of robots.
 //! - [`Trace`] records poses, odometry, commands, readings and bumps (serde), and draws
 //!   the trajectories over the world as SVG.
+//! - [`run_coverage`] runs one robot with a coverage strategy on the coverage grid
+//!   (the paper's Table 2 harness); [`picture`] draws its heat map and coverage-over-time
+//!   plots; [`CoverageController`] drives a simulated robot with any strategy.
 //! - [`BumpAndTurn`] is the simple reactive controller of the examples and benchmarks;
 //!   [`Scripted`] replays commands (the test double).
 //!
@@ -45,6 +48,7 @@ pub mod controller;
 pub mod coverage;
 pub mod error;
 mod grid;
+pub mod picture;
 mod scene;
 pub mod sim;
 pub mod trace;
