@@ -44,6 +44,7 @@
 #![warn(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
 
+pub mod animation;
 pub mod controller;
 pub mod coverage;
 pub mod error;
