@@ -53,6 +53,54 @@ pub struct WorldSpec {
     pub starts: Vec<String>,
 }
 
+impl WorldSpec {
+    /// The same world with every length multiplied by `factor` (sectors, centres, doors,
+    /// furniture), e.g. the paper's 15 × 10 m office at 1/5 scale for Khepera-sized
+    /// robots. Probabilities, cluttering and reflectivities are kept. The result is
+    /// validated when it is built into a world.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use sweep_world::World;
+    /// let small = World::from_spec(&World::paper_office().to_spec().scaled(0.2)).unwrap();
+    /// assert!((small.bounds().width() - 3.0).abs() < 1e-9);
+    /// ```
+    #[must_use]
+    pub fn scaled(&self, factor: f64) -> Self {
+        let p = |v: [f64; 2]| [v[0] * factor, v[1] * factor];
+        let mut out = self.clone();
+        for s in &mut out.sectors {
+            s.top_left = p(s.top_left);
+            s.bottom_right = p(s.bottom_right);
+            s.centre = s.centre.map(p);
+        }
+        for d in &mut out.doors {
+            d.centre = p(d.centre);
+            d.radius *= factor;
+        }
+        for f in &mut out.furniture {
+            f.shape = match &f.shape {
+                ShapeSpec::Rectangle {
+                    top_left,
+                    bottom_right,
+                } => ShapeSpec::Rectangle {
+                    top_left: p(*top_left),
+                    bottom_right: p(*bottom_right),
+                },
+                ShapeSpec::Circle { centre, radius } => ShapeSpec::Circle {
+                    centre: p(*centre),
+                    radius: radius * factor,
+                },
+                ShapeSpec::ConvexPolygon { points } => ShapeSpec::ConvexPolygon {
+                    points: points.iter().map(|&v| p(v)).collect(),
+                },
+            };
+        }
+        out
+    }
+}
+
 /// A sector: an axis-aligned rectangle given by the paper's top-left and bottom-right
 /// corners (y up), a centre point and a cluttering coefficient.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
