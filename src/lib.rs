@@ -7,6 +7,7 @@
 //! |---|---|---|
 //! | [`core`] | `sweep-core` | ids, poses, operators, and the traits that join the parts |
 //! | [`world`] | `sweep-world` | the two-layer workspace model, files, the paper's office |
+//! | [`behaviour`] | `sweep-behaviour` | the six behaviours, the arbiters, the operator executor |
 //! | [`coverage`] | `sweep-coverage` | surface-covering strategies and the coverage measure |
 //! | [`game`] | `sweep-game` | N-player normal-form games, Nash equilibria, Gambit files |
 //! | [`planner`] | `sweep-planner` | the game-based planner, baselines, the mission runner |
@@ -30,6 +31,8 @@
 
 pub mod prelude;
 
+#[doc(inline)]
+pub use sweep_behaviour as behaviour;
 #[doc(inline)]
 pub use sweep_core as core;
 #[doc(inline)]

@@ -32,6 +32,7 @@
 #![warn(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
 
+pub mod behaviour;
 pub mod coverage;
 pub mod error;
 pub mod geometry;
@@ -46,6 +47,7 @@ pub mod robot;
 pub mod shape;
 pub mod topology;
 
+pub use behaviour::{Arbiter, Behaviour, BehaviourPercept, Decision, Goal};
 pub use coverage::{CoveragePercept, CoverageStrategy};
 pub use error::Error;
 pub use geometry::{DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};

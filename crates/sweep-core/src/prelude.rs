@@ -1,6 +1,8 @@
 //! The traits and the most used types, for a glob import: `use sweep_core::prelude::*;`.
 
 #[doc(no_inline)]
+pub use crate::behaviour::{Arbiter, Behaviour, BehaviourPercept, Decision, Goal};
+#[doc(no_inline)]
 pub use crate::coverage::{CoveragePercept, CoverageStrategy};
 #[doc(no_inline)]
 pub use crate::geometry::{DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};

@@ -1,0 +1,313 @@
+//! Priority 6: cover a region with a coverage strategy.
+
+use crate::error::{Error, check};
+use crate::motion::{bearing_to, steer};
+use crate::sensing::{Ambient, SensorLayout, clearance_factor};
+use rand_core::RngCore;
+use serde::{Deserialize, Serialize};
+use sweep_core::{
+    Behaviour, BehaviourPercept, CoveragePercept, CoverageStrategy, Goal, Point2, Real, Rect,
+    Vector2, VelocitySetPoint,
+};
+
+/// The parameters of [`Cover`]; `docs/behaviour.md` explains the defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CoverParams {
+    /// Which sensors point where (for the virtual wall's readings).
+    pub layout: SensorLayout,
+    /// The virtual wall lies this many body radii inside the region's boundary, measured
+    /// to the robot's rim. Default 0: the rim may reach the boundary, as at a real wall,
+    /// but the robot never crosses an open doorway.
+    pub margin_radii: Real,
+    /// A sensor reads the virtual wall when it is within this distance (in meters).
+    /// Default 0.03: as close as a real wall makes the paper's strategies turn (their
+    /// threshold is about 32 mm).
+    pub virtual_range: Real,
+    /// What a sensor reads at the virtual wall (counts). Default 600.
+    pub virtual_level: u16,
+    /// The strategy's set-points are multiplied by this (to run a strategy tuned for one
+    /// robot on a faster one). Default 1.
+    pub speed_scale: Real,
+    /// Largest turning rate (in rad/s) when steering back into a region the robot has
+    /// left. Default 1.5.
+    pub turn_rate: Real,
+    /// The strategy's forward speed is cut from this front or diagonal level (counts above
+    /// ambient) … Default 80 (about 10 cm from a white surface): a strategy tuned for a
+    /// slow robot then meets obstacles slowly on a fast one.
+    pub slow_level: u16,
+    /// … down to `slow_floor` of it at this level. Default 250.
+    pub stop_level: u16,
+    /// See `slow_level`. Default 0.3.
+    pub slow_floor: Real,
+    /// The cap on a sensor's learnt ambient level (counts). Default 160.
+    pub ambient_cap: u16,
+}
+
+impl Default for CoverParams {
+    fn default() -> Self {
+        Self {
+            layout: SensorLayout::khepera_ii(),
+            margin_radii: 0.0,
+            virtual_range: 0.03,
+            virtual_level: 600,
+            speed_scale: 1.0,
+            turn_rate: 1.5,
+            slow_level: 80,
+            stop_level: 250,
+            slow_floor: 0.3,
+            ambient_cap: 160,
+        }
+    }
+}
+
+impl CoverParams {
+    /// Checks every parameter.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming the first bad one.
+    pub fn validate(&self) -> Result<(), Error> {
+        self.layout.validate()?;
+        check(
+            "margin_radii",
+            self.margin_radii,
+            self.margin_radii >= 0.0,
+            "must be >= 0",
+        )?;
+        check(
+            "virtual_range",
+            self.virtual_range,
+            self.virtual_range >= 0.0,
+            "must be >= 0",
+        )?;
+        check(
+            "speed_scale",
+            self.speed_scale,
+            self.speed_scale > 0.0,
+            "must be positive",
+        )?;
+        check(
+            "turn_rate",
+            self.turn_rate,
+            self.turn_rate > 0.0,
+            "must be positive",
+        )?;
+        check(
+            "slow_floor",
+            self.slow_floor,
+            self.slow_floor > 0.0 && self.slow_floor <= 1.0,
+            "must be in (0, 1]",
+        )
+    }
+}
+
+/// Cover a region ([`Goal::Cover`]) with any [`CoverageStrategy`] (the paper's random walk
+/// or hybrid spiral from `sweep-coverage`, or your own), run through its trait. The
+/// region's boundary is a virtual wall: the strategy sees it in its proximity readings
+/// (each sensor reads [`CoverParams::virtual_level`] when the boundary is within
+/// [`CoverParams::virtual_range`] along its axis), so it turns away from an open doorway
+/// as from a wall; a robot whose estimate is outside the region anyway steers back to its
+/// centre. Silent for other goals.
+///
+/// # Examples
+///
+/// ```
+/// use rand::SeedableRng;
+/// use sweep_behaviour::Cover;
+/// use sweep_core::{Behaviour, BehaviourPercept, CoveragePercept, CoverageStrategy, Goal, Point2, Pose, Rect, VelocitySetPoint};
+///
+/// /// Drives on as long as nothing reads above 300.
+/// #[derive(Debug)]
+/// struct Straight;
+/// impl CoverageStrategy for Straight {
+///     fn name(&self) -> String { "straight".into() }
+///     fn reset(&mut self) {}
+///     fn command(&mut self, p: &CoveragePercept<'_>, _: &mut dyn rand_core::RngCore) -> VelocitySetPoint {
+///         if p.proximity.iter().any(|&r| r > 300) { VelocitySetPoint::new(0.0, 1.0) } else { VelocitySetPoint::new(0.1, 0.0) }
+///     }
+/// }
+/// let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 2.0)).unwrap();
+/// let goal = Goal::Cover { region: room };
+/// let mut cover = Cover::new(Box::new(Straight), Default::default()).unwrap();
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let at = |x| BehaviourPercept {
+///     proximity: &[0; 8], pose: Pose::new(x, 1.0, 0.0), bumped: false, bump_bearing: None,
+///     time: 0.0, dt: 0.02, goal: &goal, radius: 0.17, max_speed: 0.3,
+///     last_command: VelocitySetPoint::STOP,
+/// };
+/// assert_eq!(cover.opinion(&at(1.0), &mut rng).unwrap().linear, 0.1);
+/// // 2 cm from the region's east edge, nothing real in sight: the virtual wall turns it.
+/// assert_eq!(cover.opinion(&at(2.0 - 0.17 - 0.02), &mut rng).unwrap().linear, 0.0);
+/// ```
+pub struct Cover {
+    strategy: Box<dyn CoverageStrategy>,
+    params: CoverParams,
+    readings: Vec<u16>,
+    ambient: Ambient,
+    watch: Vec<usize>,
+}
+
+impl std::fmt::Debug for Cover {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Cover")
+            .field("strategy", &self.strategy.name())
+            .field("params", &self.params)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Cover {
+    /// Covers with `strategy`.
+    ///
+    /// # Errors
+    ///
+    /// As [`CoverParams::validate`].
+    pub fn new(strategy: Box<dyn CoverageStrategy>, params: CoverParams) -> Result<Self, Error> {
+        params.validate()?;
+        let l = &params.layout;
+        let watch = l
+            .front
+            .iter()
+            .chain(&l.left)
+            .chain(&l.right)
+            .copied()
+            .filter(|&i| {
+                l.bearings
+                    .get(i)
+                    .is_some_and(|b| b.abs() < 50f64.to_radians())
+            })
+            .collect();
+        Ok(Self {
+            strategy,
+            ambient: Ambient::new(params.ambient_cap),
+            params,
+            readings: Vec::new(),
+            watch,
+        })
+    }
+
+    /// The parameters.
+    #[must_use]
+    pub fn params(&self) -> &CoverParams {
+        &self.params
+    }
+
+    /// The coverage strategy.
+    #[must_use]
+    pub fn strategy(&self) -> &dyn CoverageStrategy {
+        &*self.strategy
+    }
+
+    /// Adds the virtual wall to the readings in `self.readings`.
+    fn add_virtual_wall(&mut self, percept: &BehaviourPercept<'_>, region: &Rect) {
+        let p = &self.params;
+        let r = percept.radius;
+        let inset = p.margin_radii * r;
+        let pose = &percept.pose;
+        for (i, &bearing) in p.layout.bearings.iter().enumerate() {
+            let Some(slot) = self.readings.get_mut(i) else {
+                break;
+            };
+            let local = Vector2::new(bearing.cos(), bearing.sin());
+            let dir = pose.transform_vector(&local);
+            let origin = pose.position() + dir * r;
+            let d = exit_distance(region, inset, origin, dir);
+            if d <= p.virtual_range {
+                *slot = (*slot).max(p.virtual_level);
+            }
+        }
+    }
+}
+
+/// How far a ray from `origin` along unit `dir` travels before it leaves `region` shrunk
+/// by `inset` on every side (0 when `origin` is already outside).
+fn exit_distance(region: &Rect, inset: Real, origin: Point2, dir: Vector2) -> Real {
+    let (lo, hi) = (
+        Point2::new(region.min.x + inset, region.min.y + inset),
+        Point2::new(region.max.x - inset, region.max.y - inset),
+    );
+    if origin.x < lo.x || origin.x > hi.x || origin.y < lo.y || origin.y > hi.y {
+        return 0.0;
+    }
+    let axis = |o: Real, d: Real, lo: Real, hi: Real| -> Real {
+        if d > 0.0 {
+            (hi - o) / d
+        } else if d < 0.0 {
+            (lo - o) / d
+        } else {
+            Real::INFINITY
+        }
+    };
+    axis(origin.x, dir.x, lo.x, hi.x).min(axis(origin.y, dir.y, lo.y, hi.y))
+}
+
+impl Behaviour for Cover {
+    fn name(&self) -> &'static str {
+        "cover"
+    }
+
+    fn reset(&mut self) {
+        self.strategy.reset();
+    }
+
+    fn opinion(
+        &mut self,
+        percept: &BehaviourPercept<'_>,
+        rng: &mut dyn RngCore,
+    ) -> Option<VelocitySetPoint> {
+        let Goal::Cover { region } = percept.goal else {
+            return None;
+        };
+        if !percept.is_valid() {
+            return Some(VelocitySetPoint::STOP);
+        }
+        let p = &self.params;
+        let here = percept.pose.position();
+        if !region.contains(&here) {
+            // Outside the region (the estimate crossed the virtual wall): back to the middle.
+            let bearing = bearing_to(&percept.pose, &region.centre());
+            let speed = 0.5 * percept.max_speed;
+            return Some(steer(bearing, speed, 2.0, p.turn_rate, 0.5));
+        }
+        self.readings.clear();
+        self.readings.extend_from_slice(percept.proximity);
+        self.add_virtual_wall(percept, region);
+        let view = CoveragePercept {
+            proximity: &self.readings,
+            ..percept.coverage_percept()
+        };
+        let v = self.strategy.command(&view, rng);
+        self.ambient.update(percept.proximity);
+        let p = &self.params;
+        let front = self.ambient.max_level(percept.proximity, &self.watch);
+        let k = p.speed_scale;
+        let slow = if v.linear > 0.0 {
+            clearance_factor(front, p.slow_level, p.stop_level, p.slow_floor)
+        } else {
+            1.0
+        };
+        let v = VelocitySetPoint::new(v.linear * k * slow, v.angular * k);
+        if v.linear.is_finite() && v.angular.is_finite() {
+            Some(v)
+        } else {
+            Some(VelocitySetPoint::STOP)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exit_distance_along_each_axis() {
+        let r = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 1.0)).unwrap();
+        let o = Point2::new(1.0, 0.5);
+        assert!((exit_distance(&r, 0.0, o, Vector2::x()) - 1.0).abs() < 1e-12);
+        assert!((exit_distance(&r, 0.1, o, -Vector2::y()) - 0.4).abs() < 1e-12);
+        assert_eq!(
+            exit_distance(&r, 0.0, Point2::new(3.0, 0.5), Vector2::x()),
+            0.0
+        );
+    }
+}

@@ -1,0 +1,280 @@
+//! From operator to goal: where, on the map, an operator sends the robot.
+
+use crate::error::Error;
+use sweep_core::{
+    DoorAttributes, DoorId, Goal, NodeId, Operator, Point2, Pose, Real, Rect, SectorId, Topology,
+    Vector2,
+};
+
+/// Two coordinates this close (in meters) are on one wall.
+const SAME_LINE: Real = 1e-6;
+
+/// Resolves `operator` into the [`Goal`] the behaviours steer toward, from the map (only
+/// through [`Topology`]: sector rectangles and centres, door circles and their sectors),
+/// the robot's pose estimate `pose` and its body `radius` (in meters).
+///
+/// - `FindDoor(D)`: reach the point on D's axis (the normal of the wall D sits on) on the
+///   robot's side, `a = max(r_D / 2, 1.25 radius)` (at most `0.9 r_D`) from D's centre,
+///   within `r_D − a` (at least a quarter radius): the robot is then inside D's circle.
+/// - `TraverseDoor(D, S)`: pass D from the same approach point to the far point
+///   `min(r_D + 2 radius, depth of S − 1.5 radius)` beyond D's centre inside S, within one
+///   radius.
+/// - `GoTo(S1, S2)`: a waypoint at the middle of the edge S1 and S2 share (when their
+///   rectangles touch), then S2's centre; end anywhere in the square around S2's centre of
+///   half-side `max(min(width, height) / 4, 2 radius)`, clipped to S2.
+/// - `Wait()`: stop. `Clean(S)`: cover S's rectangle.
+///
+/// # Errors
+///
+/// [`Error::NoSuchObject`] for an object the map does not have, [`Error::Unresolvable`]
+/// when the door does not join the sector (TraverseDoor) or the robot's sector (`FindDoor`
+/// from a sector of neither side is resolved from the nearer side), [`Error::Goal`] for a
+/// non-finite pose or radius.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_behaviour::resolve_goal;
+/// use sweep_core::{Circle, DoorAttributes, DoorId, DoorState, Goal, NodeId, Neighbour, Operator};
+/// use sweep_core::{Point2, Pose, Real, Rect, SectorAttributes, SectorId, Topology};
+///
+/// /// A room above a corridor, joined by one door at (1, 2) on the wall y = 2.
+/// struct Two;
+/// impl Topology for Two {
+///     fn sector_count(&self) -> usize { 2 }
+///     fn door_count(&self) -> usize { 1 }
+///     fn name(&self, _: NodeId) -> Option<&str> { None }
+///     fn sector(&self, id: SectorId) -> Option<SectorAttributes> {
+///         let (lo, hi) = if id.0 == 0 { (0.0, 2.0) } else { (2.0, 6.0) };
+///         let rect = Rect::new(Point2::new(0.0, lo), Point2::new(4.0, hi)).ok()?;
+///         (id.0 < 2).then(|| SectorAttributes { rect, centre: rect.centre(), cluttering: 0.0 })
+///     }
+///     fn door(&self, id: DoorId) -> Option<DoorAttributes> {
+///         (id.0 == 0).then(|| DoorAttributes {
+///             circle: Circle { centre: Point2::new(1.0, 2.0), radius: 0.45 },
+///             open_probability: 1.0, state: DoorState::Unknown, sectors: [SectorId(0), SectorId(1)],
+///         })
+///     }
+///     fn neighbours(&self, _: NodeId) -> &[Neighbour] { &[] }
+///     fn shortest_path_cost(&self, _: NodeId, _: NodeId) -> Option<Real> { None }
+///     fn shortest_path(&self, _: NodeId, _: NodeId) -> Option<Vec<NodeId>> { None }
+/// }
+///
+/// let pose = Pose::new(1.0, 1.0, 0.0); // in the corridor, below the door
+/// let goal = resolve_goal(&Two, Operator::TraverseDoor(DoorId(0), SectorId(1)), &pose, 0.17).unwrap();
+/// let Goal::PassDoor { from, to, .. } = goal else { unreachable!() };
+/// assert!(from.y < 2.0 && to.y > 2.0 + 0.45); // from the corridor side to beyond the circle
+/// ```
+pub fn resolve_goal<T: Topology + ?Sized>(
+    topology: &T,
+    operator: Operator,
+    pose: &Pose,
+    radius: Real,
+) -> Result<Goal, Error> {
+    sweep_core::error::require_finite("pose x", pose.x)?;
+    sweep_core::error::require_finite("pose y", pose.y)?;
+    sweep_core::error::require_positive("robot radius", radius)?;
+    let here = pose.position();
+    let sector = |s: SectorId| {
+        topology.sector(s).ok_or(Error::NoSuchObject {
+            operator,
+            node: NodeId::Sector(s),
+        })
+    };
+    let door = |d: DoorId| {
+        topology.door(d).ok_or(Error::NoSuchObject {
+            operator,
+            node: NodeId::Door(d),
+        })
+    };
+    let goal = match operator {
+        Operator::Wait => Goal::Stop,
+        Operator::Clean(s) => Goal::Cover {
+            region: sector(s)?.rect,
+        },
+        Operator::FindDoor(d) => {
+            let attrs = door(d)?;
+            let [a, b] = attrs.sectors;
+            let (ra, rb) = (sector(a)?.rect, sector(b)?.rect);
+            // The robot's side: the sector holding it, else the nearer one.
+            let near = if ra.contains(&here) {
+                a
+            } else if rb.contains(&here) {
+                b
+            } else if distance_to_rect(&ra, here) <= distance_to_rect(&rb, here) {
+                a
+            } else {
+                b
+            };
+            let far = attrs.other_side(near).unwrap_or(b);
+            let n = door_axis(topology, &attrs, far, operator)?;
+            let approach = approach_depth(attrs.circle.radius, radius);
+            Goal::Reach {
+                waypoints: vec![attrs.circle.centre - n * approach],
+                tolerance: (attrs.circle.radius - approach).max(0.25 * radius),
+            }
+        }
+        Operator::TraverseDoor(d, s) => {
+            let attrs = door(d)?;
+            if !attrs.sectors.contains(&s) {
+                return Err(Error::Unresolvable {
+                    operator,
+                    reason: "the door does not open into that sector",
+                });
+            }
+            let target = sector(s)?.rect;
+            let n = door_axis(topology, &attrs, s, operator)?;
+            let c = attrs.circle.centre;
+            let depth = depth_along(&target, c, n);
+            let far = (attrs.circle.radius + 2.0 * radius).min(depth - 1.5 * radius);
+            if far <= 0.0 {
+                return Err(Error::Unresolvable {
+                    operator,
+                    reason: "the sector is too shallow for the robot beyond the door",
+                });
+            }
+            Goal::PassDoor {
+                door: attrs.circle,
+                from: c - n * approach_depth(attrs.circle.radius, radius),
+                to: c + n * far,
+                tolerance: radius,
+            }
+        }
+        Operator::GoTo(s1, s2) => {
+            let (a, b) = (sector(s1)?, sector(s2)?);
+            let mut waypoints = Vec::with_capacity(2);
+            if let Some(mid) = shared_edge_middle(&a.rect, &b.rect) {
+                waypoints.push(mid);
+            }
+            waypoints.push(b.centre);
+            let r = b.rect;
+            let half = (r.width().min(r.height()) / 4.0).max(2.0 * radius);
+            let lo = Point2::new(
+                (b.centre.x - half).max(r.min.x),
+                (b.centre.y - half).max(r.min.y),
+            );
+            let hi = Point2::new(
+                (b.centre.x + half).min(r.max.x),
+                (b.centre.y + half).min(r.max.y),
+            );
+            Goal::ReachRegion {
+                region: Rect::new(lo, hi)?,
+                waypoints,
+            }
+        }
+    };
+    goal.validate()?;
+    Ok(goal)
+}
+
+/// How far from the door's centre, on the near side, the approach point lies.
+fn approach_depth(door_radius: Real, radius: Real) -> Real {
+    (0.5 * door_radius)
+        .max(1.25 * radius)
+        .min(0.9 * door_radius)
+}
+
+/// The unit normal of the wall the door sits on, pointing into sector `into`.
+fn door_axis<T: Topology + ?Sized>(
+    topology: &T,
+    door: &DoorAttributes,
+    into: SectorId,
+    operator: Operator,
+) -> Result<Vector2, Error> {
+    let from = door.other_side(into).ok_or(Error::Unresolvable {
+        operator,
+        reason: "the door does not join that sector",
+    })?;
+    let (Some(a), Some(b)) = (topology.sector(from), topology.sector(into)) else {
+        return Err(Error::Unresolvable {
+            operator,
+            reason: "a sector of the door is missing",
+        });
+    };
+    let (ra, rb) = (a.rect, b.rect);
+    let n = if (ra.max.x - rb.min.x).abs() < SAME_LINE {
+        Vector2::x()
+    } else if (rb.max.x - ra.min.x).abs() < SAME_LINE {
+        -Vector2::x()
+    } else if (ra.max.y - rb.min.y).abs() < SAME_LINE {
+        Vector2::y()
+    } else if (rb.max.y - ra.min.y).abs() < SAME_LINE {
+        -Vector2::y()
+    } else {
+        // Not on a shared wall: the dominant axis of the way between the centres.
+        let d = b.centre - a.centre;
+        if d.x.abs() >= d.y.abs() {
+            Vector2::x() * d.x.signum()
+        } else {
+            Vector2::y() * d.y.signum()
+        }
+    };
+    if n.norm() > 0.0 {
+        Ok(n)
+    } else {
+        Err(Error::Unresolvable {
+            operator,
+            reason: "the door's sectors share a centre",
+        })
+    }
+}
+
+/// How far a ray from `origin` along the axis-parallel unit `n` runs inside `rect`.
+fn depth_along(rect: &Rect, origin: Point2, n: Vector2) -> Real {
+    if n.x > 0.5 {
+        rect.max.x - origin.x
+    } else if n.x < -0.5 {
+        origin.x - rect.min.x
+    } else if n.y > 0.5 {
+        rect.max.y - origin.y
+    } else {
+        origin.y - rect.min.y
+    }
+}
+
+/// The middle of the edge two touching rectangles share, if they do.
+fn shared_edge_middle(a: &Rect, b: &Rect) -> Option<Point2> {
+    let overlap = |lo1: Real, hi1: Real, lo2: Real, hi2: Real| {
+        let (lo, hi) = (lo1.max(lo2), hi1.min(hi2));
+        (hi > lo).then_some(0.5 * (lo + hi))
+    };
+    if (a.max.x - b.min.x).abs() < SAME_LINE || (b.max.x - a.min.x).abs() < SAME_LINE {
+        let x = if (a.max.x - b.min.x).abs() < SAME_LINE {
+            a.max.x
+        } else {
+            a.min.x
+        };
+        return overlap(a.min.y, a.max.y, b.min.y, b.max.y).map(|y| Point2::new(x, y));
+    }
+    if (a.max.y - b.min.y).abs() < SAME_LINE || (b.max.y - a.min.y).abs() < SAME_LINE {
+        let y = if (a.max.y - b.min.y).abs() < SAME_LINE {
+            a.max.y
+        } else {
+            a.min.y
+        };
+        return overlap(a.min.x, a.max.x, b.min.x, b.max.x).map(|x| Point2::new(x, y));
+    }
+    None
+}
+
+fn distance_to_rect(r: &Rect, p: Point2) -> Real {
+    let dx = (r.min.x - p.x).max(0.0).max(p.x - r.max.x);
+    let dy = (r.min.y - p.y).max(0.0).max(p.y - r.max.y);
+    dx.hypot(dy)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shared_edges() {
+        let a = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 2.0)).unwrap();
+        let b = Rect::new(Point2::new(2.0, 1.0), Point2::new(4.0, 5.0)).unwrap();
+        assert_eq!(shared_edge_middle(&a, &b), Some(Point2::new(2.0, 1.5)));
+        assert_eq!(shared_edge_middle(&b, &a), Some(Point2::new(2.0, 1.5)));
+        let c = Rect::new(Point2::new(5.0, 0.0), Point2::new(6.0, 1.0)).unwrap();
+        assert_eq!(shared_edge_middle(&a, &c), None);
+        assert_eq!(depth_along(&b, Point2::new(2.0, 3.0), Vector2::x()), 2.0);
+    }
+}
