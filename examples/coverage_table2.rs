@@ -9,8 +9,9 @@
 //! heat map per arena and strategy, a coverage-over-time plot per arena) to a folder.
 //!
 //! Run with `cargo run --release --example coverage_table2 -- [--runs R] [--seconds 60]
-//! [--json] [--pictures DIR]` (pictures default to `coverage_table2/`; `--pictures none`
-//! skips them).
+//! [--json] [--pictures DIR] [--starts all|random]` (pictures default to
+//! `coverage_table2/`; `--pictures none` skips them; `--starts random` runs only the
+//! random starts, without which the start-point claims are not tested).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -19,7 +20,9 @@ use serde_json::json;
 use std::collections::HashMap;
 use sweep::core::{CoverageStrategy, Geometry, Point2, Pose};
 use sweep::coverage::stats::{bootstrap_difference_ci95, summary, welch_greater};
-use sweep::coverage::{HybridSpiral, RandomWalk};
+use sweep::coverage::{
+    Boustrophedon, Composite, HybridSpiral, RandomWalk, SpiralStc, SpiralStcParams, WallFollow,
+};
 use sweep::khepera::KheperaParams;
 use sweep::sim::coverage::{CoverageRun, CoverageRunConfig, CoverageSample, run_coverage};
 use sweep::sim::picture::coverage_plot_svg;
@@ -46,6 +49,29 @@ fn strategies() -> Vec<(&'static str, MakeStrategy, Option<usize>)> {
             "hybrid spiral",
             |_, _| Box::new(HybridSpiral::default()),
             Some(1),
+        ),
+        ("wall follow", |_, _| Box::new(WallFollow::default()), None),
+        (
+            "boustrophedon",
+            |_, _| Box::new(Boustrophedon::default()),
+            None,
+        ),
+        ("composite", |_, _| Box::new(Composite::default()), None),
+        (
+            "spiral-STC (map)",
+            |world, start| {
+                Box::new(
+                    SpiralStc::new(
+                        world,
+                        world.bounds(),
+                        start,
+                        0.035,
+                        SpiralStcParams::default(),
+                    )
+                    .expect("a free start in a valid arena"),
+                )
+            },
+            None,
         ),
     ]
 }
@@ -236,6 +262,7 @@ fn main() -> Result<(), String> {
     let mut seconds = 60.0f64;
     let mut json_out = false;
     let mut pictures = Some(std::path::PathBuf::from("coverage_table2"));
+    let mut starts = vec![Start::Random, Start::Centre, Start::NearWall];
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -257,10 +284,17 @@ fn main() -> Result<(), String> {
                 let dir = args.next().ok_or("--pictures needs a folder (or none)")?;
                 pictures = (dir != "none").then(|| dir.into());
             }
+            "--starts" => {
+                starts = match args.next().as_deref() {
+                    Some("all") => vec![Start::Random, Start::Centre, Start::NearWall],
+                    Some("random") => vec![Start::Random],
+                    _ => return Err("--starts needs all or random".into()),
+                };
+            }
             "--json" => json_out = true,
             other => {
                 return Err(format!(
-                    "unknown argument {other}; usage: coverage_table2 [--runs R] [--seconds 60] [--json] [--pictures DIR|none]"
+                    "unknown argument {other}; usage: coverage_table2 [--runs R] [--seconds 60] [--json] [--pictures DIR|none] [--starts all|random]"
                 ));
             }
         }
@@ -269,15 +303,14 @@ fn main() -> Result<(), String> {
     let strategies = strategies();
     let arenas = arenas();
     // every (arena, strategy, start, seed) in parallel
-    let jobs: Vec<(usize, usize, Start, u64)> = (0..arenas.len())
-        .flat_map(|a| {
-            (0..strategies.len()).flat_map(move |s| {
-                [Start::Random, Start::Centre, Start::NearWall]
-                    .into_iter()
-                    .flat_map(move |st| (0..runs as u64).map(move |seed| (a, s, st, seed)))
-            })
-        })
-        .collect();
+    let mut jobs: Vec<(usize, usize, Start, u64)> = Vec::new();
+    for a in 0..arenas.len() {
+        for s in 0..strategies.len() {
+            for &st in &starts {
+                jobs.extend((0..runs as u64).map(|seed| (a, s, st, seed)));
+            }
+        }
+    }
     let results: Vec<CoverageRun> = jobs
         .par_iter()
         .map(|&(a, s, st, seed)| run(&arenas[a].1, strategies[s].1, st, seed, seconds))
@@ -297,7 +330,7 @@ fn main() -> Result<(), String> {
     }
     for (ai, (arena, _, paper)) in arenas.iter().enumerate() {
         for (si, (strategy, _, column)) in strategies.iter().enumerate() {
-            for start in [Start::Random, Start::Centre, Start::NearWall] {
+            for &start in &starts {
                 let group = &by_key[&(ai, si, start)];
                 let cm2: Vec<f64> = group.iter().map(|r| r.metrics.covered_area * 1e4).collect();
                 let s = summary(&cm2).ok_or("no runs")?;
@@ -312,7 +345,7 @@ fn main() -> Result<(), String> {
                 let paper_cm2 = column.map(|c| paper[c]);
                 if !json_out {
                     println!(
-                        "{arena:<31} {strategy:<15} {:<9} {:>6.0} ± {:>4.0} cm²  CI [{:>5.0}, {:>5.0}]  {:>3.0} %  η {:.2}  ρ {:.2}  paper {}",
+                        "{arena:<31} {strategy:<16} {:<9} {:>6.0} ± {:>4.0} cm²  CI [{:>5.0}, {:>5.0}]  {:>3.0} %  η {:.2}  ρ {:.2}  paper {}",
                         start.name(),
                         s.mean,
                         s.sd,
@@ -377,6 +410,18 @@ fn main() -> Result<(), String> {
             samples.get(key).cloned().unwrap_or_default()
         };
         let (a, b) = (get(&claim.greater), get(&claim.smaller));
+        if a.is_empty() || b.is_empty() {
+            if !json_out {
+                println!(
+                    "claim: {}: not tested (its starts were not run: --starts all)",
+                    claim.text
+                );
+            }
+            claim_rows.push(
+                json!({"claim": claim.text, "supported": false, "tested": false, "p_value": null}),
+            );
+            continue;
+        }
         let (t, df, p) = welch_greater(&a, &b).unwrap_or((0.0, 0.0, 1.0));
         let ci = bootstrap_difference_ci95(&a, &b, 10_000, k as u64).unwrap_or([0.0, 0.0]);
         let supported = p < 0.05;
@@ -394,7 +439,7 @@ fn main() -> Result<(), String> {
                 ci[1]
             );
         }
-        claim_rows.push(json!({"claim": claim.text, "supported": supported, "p_value": p,
+        claim_rows.push(json!({"claim": claim.text, "supported": supported, "tested": true, "p_value": p,
             "test": "one-sided Welch's t-test, 5 % level", "t": t, "df": df,
             "difference_ci95_cm2": ci, "difference_test": "percentile bootstrap, 10,000 resamples"}));
     }

@@ -3,9 +3,12 @@
 //!
 //! Strategies implement sweep-core's [`CoverageStrategy`](sweep_core::CoverageStrategy):
 //! proximity readings, odometry and a bump flag in, a velocity set-point out, with all
-//! randomness from the RNG they are handed. The measure, [`CoverageGrid`], rasterises the
-//! footprint on a fine grid and reports covered area, coverage, redundancy and
-//! efficiency against the physical limit.
+//! randomness from the RNG they are handed: the paper's [`RandomWalk`] and
+//! [`HybridSpiral`], and beyond the paper [`WallFollow`] (edge cleaning, with offset
+//! laps), [`Boustrophedon`] (back-and-forth lanes on odometry) and [`Composite`]
+//! (spiral, wall following and bouncing in turn, as commercial vacuums do). The
+//! measure, [`CoverageGrid`], rasterises the footprint on a fine grid and reports
+//! covered area, coverage, redundancy and efficiency against the physical limit.
 //!
 //! # Quick Start
 //!
@@ -38,14 +41,22 @@
 #![warn(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
 
+pub mod boustrophedon;
+pub mod composite;
 pub mod error;
 pub mod grid;
 mod motion;
 pub mod random_walk;
 pub mod spiral;
 pub mod stats;
+pub mod stc;
+pub mod wall_follow;
 
+pub use boustrophedon::{Boustrophedon, BoustrophedonParams};
+pub use composite::{Composite, CompositeParams, CompositePhase};
 pub use error::Error;
 pub use grid::{CoverageGrid, CoverageMetrics, MAX_CELLS};
 pub use random_walk::{RandomWalk, RandomWalkParams};
 pub use spiral::{HybridSpiral, HybridSpiralParams};
+pub use stc::{AfterCoverage, SpiralStc, SpiralStcParams, StcProgress};
+pub use wall_follow::{WallFollow, WallFollowParams, WallSide};

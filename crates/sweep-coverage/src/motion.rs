@@ -139,3 +139,69 @@ impl Baseline {
         self.ambient.clear();
     }
 }
+
+impl Side {
+    /// The other side.
+    pub(crate) fn opposite(self) -> Self {
+        match self {
+            Self::Left => Self::Right,
+            Self::Right => Self::Left,
+        }
+    }
+}
+
+impl Baseline {
+    /// The reading of sensor `i` above its ambient level (0 for a missing sensor).
+    pub(crate) fn above(&self, proximity: &[u16], i: usize) -> u16 {
+        match (proximity.get(i), self.ambient.get(i)) {
+            (Some(&v), Some(&a)) => v.saturating_sub(a),
+            _ => 0,
+        }
+    }
+
+    /// The largest reading above ambient among `sensors`.
+    pub(crate) fn max_above(&self, proximity: &[u16], sensors: &[usize]) -> u16 {
+        sensors
+            .iter()
+            .map(|&i| self.above(proximity, i))
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// The ambient levels learnt so far (one per sensor; empty before the first tick).
+    pub(crate) fn ambient(&self) -> &[u16] {
+        &self.ambient
+    }
+}
+
+/// Turning in place to an absolute odometry heading (in radians), the short way round;
+/// it gives up after twice the time it should take.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TurnTo {
+    heading: Real,
+    elapsed: Real,
+    budget: Real,
+}
+
+impl TurnTo {
+    /// A turn from `pose` to `heading` at `rate` rad/s.
+    pub(crate) fn new(heading: Real, rate: Real, pose: &Pose) -> Self {
+        let angle = wrap_angle(heading - pose.theta).abs();
+        Self {
+            heading,
+            elapsed: 0.0,
+            budget: 2.0 * angle / rate + 0.5,
+        }
+    }
+
+    /// The set-point for this tick, or `None` when the heading is reached.
+    pub(crate) fn step(&mut self, pose: &Pose, rate: Real, dt: Real) -> Option<VelocitySetPoint> {
+        let error = wrap_angle(self.heading - pose.theta);
+        self.elapsed += dt;
+        if error.abs() <= 0.5 * rate * dt || self.elapsed > self.budget {
+            return None;
+        }
+        let w = rate.min(error.abs() / dt.max(1e-9));
+        Some(VelocitySetPoint::new(0.0, w.copysign(error)))
+    }
+}

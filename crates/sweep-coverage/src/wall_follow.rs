@@ -1,0 +1,845 @@
+//! Wall following (edge cleaning): find a wall, follow it at a set distance on one side,
+//! around inside and outside corners, and after a lap sweep offset laps further in.
+
+use crate::error::{Error, check};
+use crate::motion::{Baseline, Side, Turn};
+use rand::Rng;
+use rand::RngCore;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+use sweep_core::math::wrap_angle;
+use sweep_core::{CoveragePercept, CoverageStrategy, Pose, Real, VelocitySetPoint};
+
+/// The side the wall is kept on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum WallSide {
+    /// The wall on the left (sensors 0 and 1); the robot goes clockwise round a room.
+    Left,
+    /// The wall on the right (sensors 5 and 4), the usual choice of vacuum robots; the
+    /// robot goes counter-clockwise round a room and clockwise round furniture.
+    #[default]
+    Right,
+}
+
+impl WallSide {
+    fn side(self) -> Side {
+        match self {
+            Self::Left => Side::Left,
+            Self::Right => Side::Right,
+        }
+    }
+
+    /// The side sensor and the diagonal one on this side (Khepera II indices).
+    fn sensors(self) -> [usize; 2] {
+        match self {
+            Self::Left => [0, 1],
+            Self::Right => [5, 4],
+        }
+    }
+}
+
+/// The parameters of [`WallFollow`]; `docs/coverage.md` justifies the defaults.
+///
+/// Readings are counts above each sensor's learnt ambient level. The *side reading* is
+/// the sum of the side sensor and the diagonal one on the wall's side (5 + 4 for a
+/// right-hand wall, 0 + 1 for a left-hand one): the diagonal sensor makes it rise as
+/// soon as the robot points toward the wall, which damps the controller.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WallFollowParams {
+    /// Forward speed (in m/s). Default 0.08.
+    pub speed: Real,
+    /// The side the wall is kept on. Default right.
+    pub side: WallSide,
+    /// While looking for a wall, a reading of a sensor 0–5 above this is a wall found
+    /// (counts). Default 250, about 30 mm, as the random walk's threshold.
+    pub find_threshold: u16,
+    /// While following, a reading of a front sensor (2, 3) above this is an inside
+    /// corner: turn in place away from the wall (counts). Default 400: about 15 mm
+    /// between the body and the wall ahead.
+    pub front_threshold: u16,
+    /// The turn in place at an inside corner ends when both front sensors (2, 3) read
+    /// less than this (counts). Default 150: the wall ahead is 30 mm or more away.
+    pub front_clear: u16,
+    /// The side reading kept by the controller (counts). Default 620: the robot
+    /// parallel to a white wall 10 mm from its body (side 441 + diagonal 178 counts).
+    pub target: u16,
+    /// Proportional gain (in rad/s per count). Default 0.004: 200 counts off (about 10°
+    /// toward the wall) turns at 0.8 rad/s.
+    pub kp: Real,
+    /// Derivative gain (in rad/s per count/s). Default 0.0003.
+    pub kd: Real,
+    /// Time constant of the low-pass filter on the side reading before the derivative
+    /// (in seconds). Default 0.03: three ticks, against the 10-count sensor noise.
+    pub filter_time: Real,
+    /// The largest turning rate the controller commands (in rad/s); the forward speed
+    /// falls linearly to 0 as the command reaches it, and is 0 while the side reading
+    /// is above 1.5 × `target` (the body all but touching). Default 2: a wall 5 mm away
+    /// (side reading ≈ 950) all but stops the robot while it turns away.
+    pub max_turn_rate: Real,
+    /// The controller never turns toward the wall on an arc tighter than this (in
+    /// meters): the side sensors do not see a corner beside the body, so a tight turn
+    /// toward a corner ahead would cut it. Default 0.15.
+    pub min_follow_radius: Real,
+    /// A side reading below this means the wall is lost: an outside corner (counts).
+    /// Default 150: the wall is 40 mm or more from the body.
+    pub lost_threshold: u16,
+    /// After losing the wall, drive straight this far before arcing toward it (in
+    /// meters), so that the body clears the corner. Default 0.02.
+    pub corner_advance: Real,
+    /// Radius of the arc toward the lost wall (in meters). Default 0.05: the body's
+    /// centre goes round the corner 15 mm outside the body's radius.
+    pub corner_radius: Real,
+    /// Turning this much along the arc without meeting the wall again ends the search:
+    /// straight on to find another wall (in radians). Default 3π/2: more than any
+    /// corner needs, less than a circle on the spot.
+    pub max_search_turn: Real,
+    /// Turning rate in place (in rad/s). Default 1.5.
+    pub turn_rate: Real,
+    /// A lap is closed when the odometry comes back within this distance of where the
+    /// wall was first met (in meters). Default 0.06: the odometry drift of a lap of a
+    /// few meters is well inside it.
+    pub lap_radius: Real,
+    /// The shortest lap: the distance followed before a lap can close (in meters).
+    /// Default 0.3: more than the way round a 55 mm block (about 0.6 m would be the
+    /// path), so that the start does not close a lap at once.
+    pub min_lap_length: Real,
+    /// A lap that has not closed after this distance is taken as closed (in meters).
+    /// Default 6: longer than the perimeter of any Table 2 arena; against odometry
+    /// drift past `lap_radius`.
+    pub max_lap_length: Real,
+    /// How many offset laps to drive after a lap round a room, each one lane further
+    /// in, on odometry (0 = none). Default 3: in the Table 2 arenas the fourth would
+    /// overlap the first ones.
+    pub offset_laps: u32,
+    /// The offset between successive laps (in meters). Default 0.065, a little under the
+    /// 70 mm cleaning width, as the spiral's spacing.
+    pub lane_spacing: Real,
+    /// Look-ahead distance of the path follower on the offset laps (in meters). Default
+    /// 0.04.
+    pub lookahead: Real,
+    /// After a lap round furniture, or when the laps are done, turn away from the wall
+    /// by an angle drawn uniformly from [min, max] (in radians) and look for another
+    /// wall. Default [π/4, 3π/4].
+    pub leave_turn_min: Real,
+    /// See `leave_turn_min`.
+    pub leave_turn_max: Real,
+}
+
+impl Default for WallFollowParams {
+    fn default() -> Self {
+        Self {
+            speed: 0.08,
+            side: WallSide::Right,
+            find_threshold: 250,
+            front_threshold: 400,
+            front_clear: 150,
+            target: 620,
+            kp: 0.004,
+            kd: 0.0003,
+            filter_time: 0.03,
+            max_turn_rate: 2.0,
+            min_follow_radius: 0.15,
+            lost_threshold: 150,
+            corner_advance: 0.02,
+            corner_radius: 0.05,
+            max_search_turn: 1.5 * PI,
+            turn_rate: 1.5,
+            lap_radius: 0.06,
+            min_lap_length: 0.3,
+            max_lap_length: 6.0,
+            offset_laps: 3,
+            lane_spacing: 0.065,
+            lookahead: 0.04,
+            leave_turn_min: FRAC_PI_4,
+            leave_turn_max: 3.0 * FRAC_PI_4,
+        }
+    }
+}
+
+impl WallFollowParams {
+    /// The sign of a turn toward the wall (−1 for a right-hand wall).
+    pub(crate) fn side_sign(&self) -> Real {
+        self.side.side().sign()
+    }
+
+    /// Checks every parameter.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming the first bad one.
+    pub fn validate(&self) -> Result<(), Error> {
+        let positive = [
+            ("speed", self.speed),
+            ("kp", self.kp),
+            ("max_turn_rate", self.max_turn_rate),
+            ("corner_radius", self.corner_radius),
+            ("min_follow_radius", self.min_follow_radius),
+            ("max_search_turn", self.max_search_turn),
+            ("turn_rate", self.turn_rate),
+            ("lap_radius", self.lap_radius),
+            ("lane_spacing", self.lane_spacing),
+            ("lookahead", self.lookahead),
+        ];
+        for (name, v) in positive {
+            check(name, v, v > 0.0, "must be positive")?;
+        }
+        let non_negative = [
+            ("kd", self.kd),
+            ("filter_time", self.filter_time),
+            ("corner_advance", self.corner_advance),
+            ("min_lap_length", self.min_lap_length),
+            ("leave_turn_min", self.leave_turn_min),
+        ];
+        for (name, v) in non_negative {
+            check(name, v, v >= 0.0, "must be >= 0")?;
+        }
+        check(
+            "max_lap_length",
+            self.max_lap_length,
+            self.max_lap_length >= self.min_lap_length,
+            "must be >= min_lap_length",
+        )?;
+        check(
+            "leave_turn_max",
+            self.leave_turn_max,
+            self.leave_turn_max >= self.leave_turn_min,
+            "must be >= leave_turn_min",
+        )?;
+        check(
+            "target",
+            f64::from(self.target),
+            self.target > self.lost_threshold,
+            "must be above lost_threshold",
+        )?;
+        check(
+            "front_clear",
+            f64::from(self.front_clear),
+            self.front_clear <= self.front_threshold,
+            "must be <= front_threshold",
+        )
+    }
+}
+
+/// What the wall follower is doing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Mode {
+    /// Straight on until a wall is seen.
+    Seek,
+    /// Turning in place away from the wall until the way ahead is clear (a wall met
+    /// ahead, or an inside corner).
+    Inside,
+    /// Following the wall with the controller.
+    Follow,
+    /// The wall is lost (an outside corner): straight for `corner_advance`, then an arc
+    /// toward the wall.
+    Corner { start: Pose, turned: Real },
+    /// Driving an offset lap on odometry: index of the next path point.
+    Offset { next: usize },
+    /// Turning away from the wall before looking for another.
+    Leave(Turn),
+}
+
+/// The lap being driven: where the wall was met, how far the robot has gone along it
+/// and how much it has turned, and the path on odometry.
+#[derive(Debug, Clone, PartialEq, Default)]
+struct Lap {
+    origin: Option<Pose>,
+    length: Real,
+    turned: Real,
+    /// Odometry poses every centimetre.
+    path: Vec<Pose>,
+}
+
+impl Lap {
+    fn start(&mut self, pose: Pose) {
+        self.origin = Some(pose);
+        self.length = 0.0;
+        self.turned = 0.0;
+        self.path.clear();
+        self.path.push(pose);
+    }
+
+    fn record(&mut self, last: &Pose, pose: &Pose) {
+        if self.origin.is_none() {
+            return;
+        }
+        self.length += (pose.x - last.x).hypot(pose.y - last.y);
+        self.turned += wrap_angle(pose.theta - last.theta);
+        if self
+            .path
+            .last()
+            .is_none_or(|p| (pose.x - p.x).hypot(pose.y - p.y) >= 0.01)
+        {
+            self.path.push(*pose);
+        }
+    }
+}
+
+/// Wall following for edge cleaning: drive straight until something is sensed, turn
+/// in place to put it on the chosen side, then keep the side reading at a target with
+/// a PD controller; turn in place at inside corners (a wall ahead), and at outside
+/// corners (the wall lost) drive a little further and arc toward the wall until it is
+/// seen again.
+///
+/// Laps are tracked on odometry. A lap closes when the robot is back near where it met
+/// the wall. If it turned, in all, a full turn toward the wall, it went round furniture:
+/// it turns away and looks for another wall. If it went round the room, it drives up to
+/// [`WallFollowParams::offset_laps`] laps more, each one lane further in, following the
+/// first lap's path shifted on odometry (a loop of the shifted path at an inside corner
+/// is cut off); a wall met on the way starts a new lap there. When the offset laps are
+/// done it turns away by a random angle and looks for another wall. An arc that finds
+/// no wall after [`WallFollowParams::max_search_turn`] ends in a straight search, so
+/// the robot never circles on the spot.
+///
+/// # Examples
+///
+/// ```
+/// use rand::SeedableRng;
+/// use sweep_core::{CoveragePercept, CoverageStrategy, Pose};
+/// use sweep_coverage::WallFollow;
+///
+/// let mut follow = WallFollow::default();
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let clear = [0u16; 8];
+/// let p = CoveragePercept { proximity: &clear, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
+/// let v = follow.command(&p, &mut rng);
+/// assert_eq!((v.linear, v.angular), (0.08, 0.0)); // no wall yet: straight on
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct WallFollow {
+    params: WallFollowParams,
+    mode: Mode,
+    baseline: Baseline,
+    /// The side reading, low-pass filtered, and its filtered rate (counts, counts/s).
+    filtered: Option<Real>,
+    last_pose: Option<Pose>,
+    lap: Lap,
+    /// The offset lap being driven (1, 2, …) and its path.
+    offset: u32,
+    offset_path: Vec<Pose>,
+    /// How many inside corners the robot has turned (for strategies built on it).
+    corners: u64,
+    /// Distance followed since the controller last took over (in meters).
+    run: Real,
+}
+
+/// A lap starts once the controller has followed the wall this far without a corner
+/// (in meters), so that it starts on a steady stretch, not in a corner.
+const LAP_START_RUN: Real = 0.05;
+
+impl Default for WallFollow {
+    fn default() -> Self {
+        Self::from_valid(WallFollowParams::default())
+    }
+}
+
+impl WallFollow {
+    /// A wall follower with `params`.
+    ///
+    /// # Errors
+    ///
+    /// As [`WallFollowParams::validate`].
+    pub fn new(params: WallFollowParams) -> Result<Self, Error> {
+        params.validate()?;
+        Ok(Self::from_valid(params))
+    }
+
+    fn from_valid(params: WallFollowParams) -> Self {
+        Self {
+            params,
+            mode: Mode::Seek,
+            baseline: Baseline::default(),
+            filtered: None,
+            last_pose: None,
+            lap: Lap::default(),
+            offset: 0,
+            offset_path: Vec::new(),
+            corners: 0,
+            run: 0.0,
+        }
+    }
+
+    /// The parameters.
+    #[must_use]
+    pub fn params(&self) -> &WallFollowParams {
+        &self.params
+    }
+
+    /// How many inside corners (walls met ahead while following) it has turned.
+    #[must_use]
+    pub fn inside_corners(&self) -> u64 {
+        self.corners
+    }
+
+    /// Whether it is following a wall (with the controller) right now.
+    #[must_use]
+    pub fn is_following(&self) -> bool {
+        matches!(self.mode, Mode::Follow)
+    }
+
+    /// Whether it is turning in place at a wall met ahead.
+    #[must_use]
+    pub fn is_turning_at_wall(&self) -> bool {
+        matches!(self.mode, Mode::Inside)
+    }
+
+    /// Distance followed since the controller last took over (in meters).
+    pub(crate) fn followed(&self) -> Real {
+        self.run
+    }
+
+    /// Starts over looking for a wall, keeping the learnt ambient levels.
+    pub(crate) fn restart(&mut self) {
+        let baseline = std::mem::take(&mut self.baseline);
+        *self = Self::from_valid(self.params);
+        self.baseline = baseline;
+    }
+
+    fn side_reading(&self, proximity: &[u16]) -> u16 {
+        self.params
+            .side
+            .sensors()
+            .iter()
+            .map(|&i| self.baseline.above(proximity, i))
+            .fold(0u16, u16::saturating_add)
+    }
+
+    /// The offset path of lap `k`: the recorded lap shifted `k` lanes away from the
+    /// wall, without the points that come closer than the shift to the lap itself (the
+    /// loops a shifted path makes at inside corners).
+    fn offset_path(&self, k: u32) -> Vec<Pose> {
+        let shift = f64::from(k) * self.params.lane_spacing;
+        let away = -self.params.side.side().sign();
+        let path = &self.lap.path;
+        let min2 = (0.9 * shift).powi(2);
+        path.iter()
+            .map(|p| {
+                let (s, c) = p.theta.sin_cos();
+                Pose::new(p.x - away * shift * s, p.y + away * shift * c, p.theta)
+            })
+            .filter(|q| {
+                path.iter()
+                    .all(|p| (p.x - q.x).powi(2) + (p.y - q.y).powi(2) >= min2)
+            })
+            .collect()
+    }
+
+    /// What to do once a lap has closed.
+    fn lap_closed(&mut self, pose: &Pose, rng: &mut dyn RngCore) -> Mode {
+        let p = self.params;
+        let toward = p.side.side().sign();
+        let island = self.lap.turned * toward > PI;
+        if !island && self.offset < p.offset_laps {
+            self.offset += 1;
+            let path = self.offset_path(self.offset);
+            if path.len() >= 10 {
+                self.offset_path = path;
+                self.lap.origin = None;
+                return Mode::Offset {
+                    next: self.nearest_start(pose),
+                };
+            }
+        }
+        self.leave(pose, rng)
+    }
+
+    fn leave(&mut self, pose: &Pose, rng: &mut dyn RngCore) -> Mode {
+        let p = self.params;
+        self.lap.origin = None;
+        self.offset = 0;
+        let angle = rng.random_range(p.leave_turn_min..=p.leave_turn_max);
+        Mode::Leave(Turn::new(
+            p.side.side().opposite(),
+            angle,
+            p.turn_rate,
+            pose,
+        ))
+    }
+
+    fn pd(&mut self, y: Real, dt: Real) -> VelocitySetPoint {
+        let p = self.params;
+        let alpha = dt / (p.filter_time + dt);
+        let previous = self.filtered.unwrap_or(y);
+        let filtered = previous + alpha * (y - previous);
+        self.filtered = Some(filtered);
+        let rate = (filtered - previous) / dt.max(1e-9);
+        let error = y - f64::from(p.target);
+        // Too close (error > 0) turns away from the wall.
+        let away = -p.side.side().sign();
+        let w = (p.kp * error + p.kd * rate).clamp(-p.max_turn_rate, p.max_turn_rate);
+        let v = if y > 1.5 * f64::from(p.target) {
+            // Touching or nearly: turn away in place.
+            0.0
+        } else {
+            p.speed * (1.0 - w.abs() / p.max_turn_rate).max(0.0)
+        };
+        // Toward the wall (w < 0): no tighter than the smallest radius.
+        let w = w.max(-v / p.min_follow_radius);
+        VelocitySetPoint::new(v, away * w)
+    }
+
+    /// Where to join the offset path: its point nearest to `pose` among its first
+    /// fifth (the robot is back where the lap started).
+    fn nearest_start(&self, pose: &Pose) -> usize {
+        let d2 = |q: &Pose| (q.x - pose.x).powi(2) + (q.y - pose.y).powi(2);
+        let n = self.offset_path.len().div_ceil(5);
+        (0..n)
+            .min_by(|&a, &b| d2(&self.offset_path[a]).total_cmp(&d2(&self.offset_path[b])))
+            .unwrap_or(0)
+    }
+
+    /// Pure pursuit along the offset path; `None` at its end.
+    fn pursue(&mut self, pose: &Pose, next: &mut usize) -> Option<VelocitySetPoint> {
+        let p = self.params;
+        let path = &self.offset_path;
+        while *next < path.len()
+            && (path[*next].x - pose.x).hypot(path[*next].y - pose.y) < p.lookahead
+        {
+            *next += 1;
+        }
+        let target = path.get(*next)?;
+        let bearing = wrap_angle((target.y - pose.y).atan2(target.x - pose.x) - pose.theta);
+        if bearing.abs() > FRAC_PI_2 {
+            return Some(VelocitySetPoint::new(0.0, p.turn_rate.copysign(bearing)));
+        }
+        let distance = (target.x - pose.x).hypot(target.y - pose.y);
+        let w = (2.0 * p.speed * bearing.sin() / distance.max(1e-3))
+            .clamp(-p.max_turn_rate, p.max_turn_rate);
+        Some(VelocitySetPoint::new(
+            p.speed * (1.0 - w.abs() / p.max_turn_rate).max(0.0),
+            w,
+        ))
+    }
+}
+
+impl CoverageStrategy for WallFollow {
+    fn name(&self) -> String {
+        "wall follow".to_owned()
+    }
+
+    fn reset(&mut self) {
+        *self = Self::from_valid(self.params);
+    }
+
+    #[allow(
+        clippy::too_many_lines,
+        reason = "one state machine, read top to bottom"
+    )]
+    fn command(
+        &mut self,
+        percept: &CoveragePercept<'_>,
+        rng: &mut dyn RngCore,
+    ) -> VelocitySetPoint {
+        let p = self.params;
+        let pose = percept.odometry;
+        let dt = percept.dt;
+        self.baseline.update(percept.proximity);
+        let prox = percept.proximity;
+        let last = self.last_pose.replace(pose).unwrap_or(pose);
+        self.lap.record(&last, &pose);
+        let y = self.side_reading(prox);
+        let ahead = self.baseline.max_above(prox, &[2, 3]);
+        let toward = p.side.side().sign();
+        let on_wall = matches!(self.mode, Mode::Follow | Mode::Inside | Mode::Corner { .. });
+        if let (true, Some(origin)) = (on_wall, self.lap.origin) {
+            let back = (pose.x - origin.x).hypot(pose.y - origin.y) < p.lap_radius;
+            if (back && self.lap.length > p.min_lap_length) || self.lap.length > p.max_lap_length {
+                self.mode = self.lap_closed(&pose, rng);
+            }
+        }
+        // Each arm either returns a set-point or moves to another mode and goes round
+        // again (at most a few times per tick).
+        for _ in 0..6 {
+            match self.mode {
+                Mode::Seek => {
+                    // Sensors 0 and 5 too: a wall grazed on either side is a wall.
+                    let found = percept.bumped
+                        || self
+                            .baseline
+                            .sees(prox, &[0, 1, 2, 3, 4, 5], p.find_threshold);
+                    if found {
+                        self.mode = Mode::Inside;
+                        continue;
+                    }
+                    if y > p.target / 2 {
+                        self.run = 0.0;
+                        self.mode = Mode::Follow;
+                        continue;
+                    }
+                    return VelocitySetPoint::new(p.speed, 0.0);
+                }
+                Mode::Inside => {
+                    if ahead >= p.front_clear || (percept.bumped && y < p.lost_threshold) {
+                        return VelocitySetPoint::new(0.0, -toward * p.turn_rate);
+                    }
+                    self.mode = Mode::Follow;
+                    self.filtered = None;
+                    self.run = 0.0;
+                }
+                Mode::Follow => {
+                    if ahead > p.front_threshold || percept.bumped {
+                        self.corners += 1;
+                        self.mode = Mode::Inside;
+                        continue;
+                    }
+                    self.run += (pose.x - last.x).hypot(pose.y - last.y);
+                    if self.lap.origin.is_none() && self.run >= LAP_START_RUN {
+                        self.lap.start(pose);
+                    }
+                    if y < p.lost_threshold {
+                        self.mode = Mode::Corner {
+                            start: pose,
+                            turned: 0.0,
+                        };
+                        continue;
+                    }
+                    return self.pd(f64::from(y), dt);
+                }
+                Mode::Corner { start, turned } => {
+                    if ahead > p.front_threshold || percept.bumped {
+                        self.mode = Mode::Inside;
+                        continue;
+                    }
+                    if y > 2 * p.lost_threshold {
+                        self.mode = Mode::Follow;
+                        self.filtered = None;
+                        self.run = 0.0;
+                        continue;
+                    }
+                    let gone = (pose.x - start.x).hypot(pose.y - start.y);
+                    if gone < p.corner_advance && turned == 0.0 {
+                        return VelocitySetPoint::new(p.speed, 0.0);
+                    }
+                    let turned = turned + wrap_angle(pose.theta - last.theta).abs();
+                    if turned > p.max_search_turn {
+                        self.lap.origin = None;
+                        self.mode = Mode::Seek;
+                        continue;
+                    }
+                    self.mode = Mode::Corner {
+                        start,
+                        turned: turned.max(1e-9),
+                    };
+                    return VelocitySetPoint::new(p.speed, toward * p.speed / p.corner_radius);
+                }
+                Mode::Offset { mut next } => {
+                    if percept.bumped || self.baseline.sees(prox, &[1, 2, 3, 4], p.front_threshold)
+                    {
+                        // A wall on the way: follow it, a new lap.
+                        self.lap.origin = None;
+                        self.mode = Mode::Inside;
+                        continue;
+                    }
+                    if let Some(v) = self.pursue(&pose, &mut next) {
+                        self.mode = Mode::Offset { next };
+                        return v;
+                    }
+                    // The offset lap is done: the next one, or leave.
+                    let path = self.offset_path(self.offset + 1);
+                    if self.offset < p.offset_laps && path.len() >= 10 {
+                        self.offset += 1;
+                        self.offset_path = path;
+                        self.mode = Mode::Offset {
+                            next: self.nearest_start(&pose),
+                        };
+                        continue;
+                    }
+                    self.mode = self.leave(&pose, rng);
+                }
+                Mode::Leave(mut turn) => {
+                    if let Some(v) = turn.step(&pose, p.turn_rate, dt) {
+                        self.mode = Mode::Leave(turn);
+                        return v;
+                    }
+                    self.mode = Mode::Seek;
+                    // Straight on: the wall just left must not count as found.
+                    return VelocitySetPoint::new(p.speed, 0.0);
+                }
+            }
+        }
+        VelocitySetPoint::STOP
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+    use std::f64::consts::TAU;
+
+    fn percept(proximity: &[u16], pose: Pose) -> CoveragePercept<'_> {
+        CoveragePercept {
+            proximity,
+            odometry: pose,
+            bumped: false,
+            time: 0.0,
+            dt: 0.01,
+        }
+    }
+
+    #[test]
+    fn a_wall_ahead_makes_it_turn_away_from_the_following_side() {
+        let mut f = WallFollow::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        let pose = Pose::default();
+        assert_eq!(f.command(&percept(&clear, pose), &mut rng).linear, 0.08);
+        let ahead = [100, 280, 600, 600, 270, 80, 0, 0];
+        let v = f.command(&percept(&ahead, pose), &mut rng);
+        assert_eq!(v.linear, 0.0);
+        assert!(v.angular > 0.0, "right-hand wall: turns left");
+        let mut left = WallFollow::new(WallFollowParams {
+            side: WallSide::Left,
+            ..WallFollowParams::default()
+        })
+        .unwrap();
+        left.command(&percept(&clear, pose), &mut rng);
+        assert!(left.command(&percept(&ahead, pose), &mut rng).angular < 0.0);
+    }
+
+    #[test]
+    fn the_controller_steers_toward_a_far_wall_and_away_from_a_near_one() {
+        let mut f = WallFollow::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        f.command(&percept(&clear, Pose::default()), &mut rng);
+        // Right wall about 7 mm away (readings from the simulated Khepera): too close.
+        let near = [0, 0, 0, 0, 200, 550, 0, 0];
+        let v = f.command(&percept(&near, Pose::default()), &mut rng);
+        assert!(v.linear > 0.0 && v.angular > 0.0, "{v:?}");
+        // Touching: turns away in place.
+        let touching = [0, 0, 0, 0, 300, 1000, 0, 0];
+        let v = f.command(&percept(&touching, Pose::default()), &mut rng);
+        assert!(v.linear == 0.0 && v.angular > 0.0, "{v:?}");
+        // 20 mm away: too far, steer right.
+        let far = [0, 0, 0, 0, 122, 252, 0, 0];
+        let mut v = f.command(&percept(&far, Pose::default()), &mut rng);
+        for _ in 0..5 {
+            v = f.command(&percept(&far, Pose::default()), &mut rng);
+        }
+        assert!(v.linear > 0.0 && v.angular < 0.0, "{v:?}");
+    }
+
+    /// Drives the follower round a lap on synthetic percepts: the right wall at the
+    /// target all the way, the odometry on a circle that turns left, a full turn.
+    #[test]
+    fn a_lap_round_a_room_starts_an_offset_lap_and_one_round_furniture_leaves() {
+        for (turn_sign, expect_offset) in [(1.0, true), (-1.0, false)] {
+            let mut f = WallFollow::default();
+            let mut rng = ChaCha8Rng::seed_from_u64(0);
+            let clear = [0u16; 8];
+            let wall = [0, 0, 0, 0, 178, 441, 0, 0];
+            f.command(&percept(&clear, Pose::default()), &mut rng);
+            let radius = 0.2;
+            let mut saw_offset = false;
+            let mut saw_leave = false;
+            for k in 0..3_000 {
+                let a = f64::from(k) * 0.004 * turn_sign;
+                let pose = Pose::new(
+                    radius * a.sin() * turn_sign,
+                    radius * (1.0 - a.cos()) * turn_sign,
+                    a,
+                );
+                f.command(&percept(&wall, pose), &mut rng);
+                saw_offset |= matches!(f.mode, Mode::Offset { .. });
+                saw_leave |= matches!(f.mode, Mode::Leave(_));
+                if saw_offset || saw_leave {
+                    break;
+                }
+            }
+            assert_eq!(saw_offset, expect_offset);
+            assert_eq!(saw_leave, !expect_offset);
+        }
+    }
+
+    #[test]
+    fn an_arc_that_finds_no_wall_ends_in_a_straight_search() {
+        let mut f = WallFollow::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        let wall = [0, 0, 0, 0, 178, 441, 0, 0];
+        let mut pose = Pose::default();
+        f.command(&percept(&clear, pose), &mut rng);
+        f.command(&percept(&wall, pose), &mut rng);
+        assert!(f.is_following());
+        // The wall vanishes: advance, arc right, then after 3π/2 go straight.
+        let mut straight_after_arc = false;
+        let mut arced = 0.0;
+        for _ in 0..5_000 {
+            let v = f.command(&percept(&clear, pose), &mut rng);
+            pose.theta += v.angular * 0.01;
+            pose = pose.advanced(v.linear * 0.01, 0.0);
+            if v.angular < 0.0 {
+                arced += -v.angular * 0.01;
+            }
+            if arced > PI && v.angular == 0.0 {
+                straight_after_arc = true;
+                break;
+            }
+        }
+        assert!(straight_after_arc);
+        assert!(arced < TAU, "{arced}");
+    }
+
+    #[test]
+    fn the_offset_path_is_shifted_inward_and_loses_its_corner_loops() {
+        let mut f = WallFollow::default();
+        // A square lap, counter-clockwise (right-hand wall outside), 10 mm steps,
+        // turning in place at the corners.
+        let mut path = Vec::new();
+        let mut pose = Pose::default();
+        for _ in 0..4 {
+            for _ in 0..30 {
+                path.push(pose);
+                pose = pose.advanced(0.01, 0.0);
+            }
+            for k in 0..9 {
+                path.push(Pose::new(
+                    pose.x,
+                    pose.y,
+                    pose.theta + f64::from(k) * 0.1745,
+                ));
+            }
+            pose = Pose::new(pose.x, pose.y, pose.theta + FRAC_PI_2);
+        }
+        f.lap.path = path;
+        let inner = f.offset_path(1);
+        assert!(!inner.is_empty());
+        for q in &inner {
+            // Inside the square, at least 0.9 lanes from each side.
+            assert!(
+                q.x > 0.058 && q.x < 0.3 - 0.058 && q.y > 0.058 && q.y < 0.3 - 0.058,
+                "{q:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn bad_parameters_are_refused() {
+        for p in [
+            WallFollowParams {
+                speed: 0.0,
+                ..WallFollowParams::default()
+            },
+            WallFollowParams {
+                target: 100,
+                ..WallFollowParams::default()
+            },
+            WallFollowParams {
+                leave_turn_max: 0.1,
+                ..WallFollowParams::default()
+            },
+            WallFollowParams {
+                kd: f64::NAN,
+                ..WallFollowParams::default()
+            },
+        ] {
+            assert!(matches!(
+                WallFollow::new(p),
+                Err(Error::InvalidParameter { .. })
+            ));
+        }
+    }
+}
