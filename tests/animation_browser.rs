@@ -70,7 +70,12 @@ fn the_animation_plays_in_headless_chromium() {
         sim.run_for(0.1).unwrap();
         frames.push(AnimationFrame {
             time: sim.time(),
-            poses: sim.robots().iter().map(|r| r.pose()).collect(),
+            poses: sim
+                .robots()
+                .iter()
+                .map(AsRef::as_ref)
+                .map(Robot::pose)
+                .collect(),
             labels: vec![format!("bump and turn #{}", k / 50), "wander".into()],
         });
     }
@@ -79,7 +84,7 @@ fn the_animation_plays_in_headless_chromium() {
         "two Kheperas",
         &[0.035, 0.035],
         &frames,
-        SvgOptions {
+        &SvgOptions {
             scale: 1200.0,
             ..SvgOptions::default()
         },

@@ -42,7 +42,7 @@ pub const MAX_FRAMES: usize = 20_000;
 ///         labels: vec!["GT(S8, S7)".into()],
 ///     })
 ///     .collect();
-/// let html = animation_html(&office, "a robot in the corridor", &[0.17], &frames, SvgOptions::default(), None);
+/// let html = animation_html(&office, "a robot in the corridor", &[0.17], &frames, &SvgOptions::default(), None);
 /// assert!(html.starts_with("<!DOCTYPE html>") && html.contains("GT(S8, S7)"));
 /// assert!(!html.contains("http://") || html.contains("http://www.w3.org/2000/svg")); // no network
 /// ```
@@ -52,7 +52,7 @@ pub fn animation_html(
     title: &str,
     radii: &[Real],
     frames: &[AnimationFrame],
-    options: SvgOptions,
+    options: &SvgOptions,
     heat: Option<&CoverageGrid>,
 ) -> String {
     let mut canvas = SvgCanvas::new(world.bounds(), options.clone());
@@ -231,7 +231,7 @@ mod tests {
             "t",
             &[0.17, 0.17],
             &frames(50_000),
-            SvgOptions::default(),
+            &SvgOptions::default(),
             None,
         );
         assert_eq!(html.matches("CL(S1)").count(), 1);
@@ -250,7 +250,7 @@ mod tests {
     #[test]
     fn titles_are_escaped() {
         let office = World::paper_office();
-        let html = animation_html(&office, "<b>&", &[0.17], &[], SvgOptions::default(), None);
+        let html = animation_html(&office, "<b>&", &[0.17], &[], &SvgOptions::default(), None);
         assert!(html.contains("&lt;b&gt;&amp;") && !html.contains("<b>&"));
     }
 }

@@ -13,6 +13,12 @@ pub enum Error {
     /// A bad coverage grid.
     #[error(transparent)]
     Coverage(#[from] sweep_coverage::Error),
+    /// A bad executor parameter or goal.
+    #[error(transparent)]
+    Behaviour(#[from] sweep_behaviour::Error),
+    /// The planner failed.
+    #[error("planner: {0}")]
+    Planner(String),
     /// A world that does not validate.
     #[error(transparent)]
     World(#[from] sweep_world::Error),

@@ -10,6 +10,11 @@
 //! - [`run_coverage`] runs one robot with a coverage strategy on the coverage grid
 //!   (the paper's Table 2 harness); [`picture`] draws its heat map and coverage-over-time
 //!   plots; [`CoverageController`] drives a simulated robot with any strategy.
+//! - [`hybrid::run_hybrid`] runs the paper's whole hybrid system: the planner chooses
+//!   operators, each robot's behaviour-based executor carries them out on its sensors
+//!   and the [`localisation`] layer's pose estimate, and the planner replans when a robot
+//!   finishes or fails; doors, furniture and breakdowns happen on the floor as
+//!   [`hybrid::MissionEvent`]s. [`animation`] writes a self-contained HTML page of a run.
 //! - [`BumpAndTurn`] is the simple reactive controller of the examples and benchmarks;
 //!   [`Scripted`] replays commands (the test double).
 //!
@@ -49,6 +54,8 @@ pub mod controller;
 pub mod coverage;
 pub mod error;
 mod grid;
+pub mod hybrid;
+pub mod localisation;
 pub mod picture;
 mod scene;
 pub mod sim;

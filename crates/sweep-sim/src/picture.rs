@@ -37,39 +37,54 @@ fn heat_colour(passes: u32, max: u32) -> String {
 
 /// Draws `grid`'s pass counts on `canvas`: unswept floor stays as the canvas has it,
 /// swept cells from pale yellow (once) to dark red (`max_passes` or more; `None` = the
-/// grid's largest count, capped at 8). Returns the count the darkest colour stands for.
+/// 90th percentile of the drawn blocks, so a few hot spots do not wash out the rest).
+/// Fine grids are drawn in blocks of several cells, each showing the mean pass count of
+/// its swept cells. Returns the count the darkest colour stands for.
 pub fn draw_heat_map(canvas: &mut SvgCanvas, grid: &CoverageGrid, max_passes: Option<u32>) -> u32 {
     let counts = grid.pass_counts();
     let (columns, rows) = (grid.columns(), grid.rows());
-    let max = max_passes
-        .unwrap_or_else(|| counts.iter().copied().max().unwrap_or(1).min(8))
-        .max(1);
     let block = columns.max(rows).div_ceil(MAX_HEAT_BLOCKS).max(1);
     let cell = grid.cell();
     let origin = grid.bounds().min;
-    let mut r = 0;
-    while r < rows {
-        let mut c = 0;
-        while c < columns {
-            let mut most = 0;
+    // (row, column, mean passes) of every block with a swept cell
+    let mut blocks = Vec::new();
+    for r in (0..rows).step_by(block) {
+        for c in (0..columns).step_by(block) {
+            let (mut sum, mut n) = (0u64, 0u64);
             for rr in r..(r + block).min(rows) {
                 for cc in c..(c + block).min(columns) {
-                    most = most.max(counts[rr * columns + cc]);
+                    let v = counts[rr * columns + cc];
+                    if v > 0 {
+                        sum += u64::from(v);
+                        n += 1;
+                    }
                 }
             }
-            if most > 0 {
-                let min = Point2::new(origin.x + c as Real * cell, origin.y + r as Real * cell);
-                let size = block as Real * cell;
-                let rect = Rect {
-                    min,
-                    max: Point2::new(min.x + size, min.y + size),
-                };
-                canvas.rect(&rect, &heat_colour(most, max), 0.85);
+            if n > 0 {
+                blocks.push((r, c, (sum as Real / n as Real).round().max(1.0) as u32));
             }
-            c += block;
         }
-        r += block;
     }
+    let max = max_passes
+        .unwrap_or_else(|| {
+            let mut v: Vec<u32> = blocks.iter().map(|b| b.2).collect();
+            v.sort_unstable();
+            v.get((v.len() * 9 / 10).min(v.len().saturating_sub(1)))
+                .copied()
+                .unwrap_or(1)
+        })
+        .max(1);
+    canvas.raw(r#"<g shape-rendering="crispEdges">"#);
+    for (r, c, passes) in blocks {
+        let min = Point2::new(origin.x + c as Real * cell, origin.y + r as Real * cell);
+        let size = block as Real * cell;
+        let rect = Rect {
+            min,
+            max: Point2::new(min.x + size, min.y + size),
+        };
+        canvas.rect(&rect, &heat_colour(passes, max), 0.85);
+    }
+    canvas.raw("</g>");
     max
 }
 

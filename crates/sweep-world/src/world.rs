@@ -61,7 +61,8 @@ impl Door {
 }
 
 /// The outline of a piece of furniture.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum FurnitureShape {
     /// An axis-aligned rectangle.
     Rectangle(Rect),

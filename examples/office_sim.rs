@@ -1,0 +1,440 @@
+//! The paper's scenario end to end (§2, §5): three vacuum robots in the 15 × 10 m office
+//! of fig. 8, the one-step Nash planner choosing operators, each robot's behaviour-based
+//! executor carrying them out with its IR sensors, doors open or closed as sampled from
+//! their probabilities, furniture the planner does not know. Prints the operator table in
+//! the paper's Table 1 notation and the metrics, and writes `office_run.svg` (the
+//! trajectories over the coverage heat map) and `office_run.html` (an animation).
+//!
+//! Run with `cargo run --release --example office_sim -- [--seed S] [--json]
+//! [--khepera] [--close DOOR@SECONDS]... [--break ROBOT@SECONDS]... [--strategy NAME]
+//! [--perfect-localisation] [--max-seconds S] [--no-files]`.
+//!
+//! `--khepera` runs Khepera IIs in the office scaled down to 1/5 (3 × 2 m);
+//! `--close D2,3@120` closes a door mid-run, `--break 1@60` breaks robot 1 (counted
+//! from 0) down; `--strategy` picks the coverage strategy of `Clean`: `random` (the
+//! default: the paper's random walk at the robot's cruise speed), or `boustrophedon`,
+//! `spiral`, `composite`, `wall` with their Khepera-tuned defaults (80 mm/s, lanes of
+//! 65 mm), which are slow for a vacuum.
+
+use serde_json::json;
+use std::process::ExitCode;
+use sweep::core::{CoverageStrategy, DoorState, Point2, Pose, Real, Topology};
+use sweep::coverage::{Boustrophedon, Composite, HybridSpiral, RandomWalk, WallFollow};
+use sweep::khepera::KheperaParams;
+use sweep::planner::OneStepNash;
+use sweep::sim::animation::animation_html;
+use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, run_hybrid};
+use sweep::sim::picture::{PALETTE, draw_heat_map};
+use sweep::world::{SvgCanvas, SvgOptions, World};
+
+/// The command line (flags are independent switches).
+#[allow(clippy::struct_excessive_bools)]
+struct Args {
+    seed: u64,
+    json: bool,
+    khepera: bool,
+    closes: Vec<(String, Real)>,
+    breaks: Vec<(usize, Real)>,
+    strategy: String,
+    files: bool,
+    perfect_localisation: bool,
+    max_seconds: Real,
+}
+
+fn parse() -> Result<Args, String> {
+    let mut a = Args {
+        seed: 1,
+        json: false,
+        khepera: false,
+        closes: Vec::new(),
+        breaks: Vec::new(),
+        strategy: "random".into(),
+        files: true,
+        perfect_localisation: false,
+        max_seconds: 20_000.0,
+    };
+    let mut it = std::env::args().skip(1);
+    let at = |v: &str| -> Result<(String, Real), String> {
+        let (what, when) = v
+            .split_once('@')
+            .ok_or(format!("{v}: expected WHAT@SECONDS"))?;
+        let t: Real = when.parse().map_err(|_| format!("{v}: bad time"))?;
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(format!("{v}: the time must be >= 0"));
+        }
+        Ok((what.to_owned(), t))
+    };
+    while let Some(arg) = it.next() {
+        match arg.as_str() {
+            "--seed" => {
+                a.seed = it
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .ok_or("--seed needs a number")?;
+            }
+            "--json" => a.json = true,
+            "--khepera" => a.khepera = true,
+            "--no-files" => a.files = false,
+            "--perfect-localisation" => a.perfect_localisation = true,
+            "--max-seconds" => {
+                a.max_seconds = it
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .filter(|v: &Real| v.is_finite() && *v > 0.0)
+                    .ok_or("--max-seconds needs a positive number")?;
+            }
+            "--close" => a
+                .closes
+                .push(at(&it.next().ok_or("--close needs DOOR@SECONDS")?)?),
+            "--break" => {
+                let (r, t) = at(&it.next().ok_or("--break needs ROBOT@SECONDS")?)?;
+                a.breaks
+                    .push((r.parse().map_err(|_| format!("--break {r}: bad robot"))?, t));
+            }
+            "--strategy" => {
+                a.strategy = it.next().ok_or("--strategy needs a name")?;
+                if !["random", "boustrophedon", "spiral", "composite", "wall"]
+                    .contains(&a.strategy.as_str())
+                {
+                    return Err(format!("--strategy {}: unknown", a.strategy));
+                }
+            }
+            other => {
+                return Err(format!(
+                    "unknown argument {other}; usage: office_sim [--seed S] [--json] [--khepera] [--close DOOR@S]... [--break ROBOT@S]... [--strategy random|boustrophedon|spiral|composite|wall] [--perfect-localisation] [--no-files]"
+                ));
+            }
+        }
+    }
+    Ok(a)
+}
+
+/// A free start pose near the centre of `sector`, on rings around it.
+fn start_in(world: &World, sector: &str, radius: Real) -> Result<Pose, String> {
+    let id = world
+        .sector_id(sector)
+        .ok_or(format!("no sector {sector}"))?;
+    let c = world.sectors()[id.index()].centre;
+    for ring in 0..400 {
+        for k in 0..16 {
+            let a = f64::from(k) * std::f64::consts::TAU / 16.0;
+            let d = radius * 0.25 * f64::from(ring);
+            let p = Point2::new(c.x + d * a.cos(), c.y + d * a.sin());
+            if world.sector_at(p) == Some(id)
+                && sweep::core::Geometry::disc_is_free(world, p, radius + 0.02)
+            {
+                return Ok(Pose::new(p.x, p.y, 0.0));
+            }
+        }
+    }
+    Err(format!("no free start in {sector}"))
+}
+
+fn print_tables(world: &World, report: &HybridReport, robots: usize) {
+    println!(
+        "Operators in the paper's notation, by planning round (… = still busy with an earlier one):"
+    );
+    print!("{:>5} {:>8}", "round", "t (s)");
+    for r in 0..robots {
+        print!("  {:<20}", format!("R{}", r + 1));
+    }
+    println!();
+    let mut waits = 0usize;
+    for round in 1..=report.rounds {
+        let ops: Vec<_> = report
+            .operators
+            .iter()
+            .filter(|o| o.round == round)
+            .collect();
+        let Some(first) = ops.first() else { continue };
+        // Rounds in which every robot asked only waits are folded into one line.
+        if ops
+            .iter()
+            .all(|o| o.operator == sweep::core::Operator::Wait)
+        {
+            waits += 1;
+            if round < report.rounds {
+                continue;
+            }
+        }
+        if waits > 0 {
+            println!(
+                "{:>5} {:>8}  ({waits} rounds in which the idle robots wait: W())",
+                "…", ""
+            );
+            waits = 0;
+            if ops
+                .iter()
+                .all(|o| o.operator == sweep::core::Operator::Wait)
+            {
+                continue;
+            }
+        }
+        print!("{round:>5} {:>8.1}", first.start);
+        for r in 0..robots {
+            let cell = ops.iter().find(|o| o.robot == r).map_or_else(
+                || "…".to_owned(),
+                |o| {
+                    if o.outcome == "succeeded" || o.outcome == "replanned" {
+                        o.notation.clone()
+                    } else {
+                        format!("{} ✗{}", o.notation, o.outcome)
+                    }
+                },
+            );
+            print!("  {cell:<20}");
+        }
+        println!();
+    }
+    if waits > 0 {
+        println!(
+            "{:>5} {:>8}  ({waits} rounds in which the idle robots wait: W())",
+            "…", ""
+        );
+    }
+    println!();
+    println!("Sectors:");
+    for s in &report.sectors {
+        println!(
+            "  {:<4} coverage {:>5.1} % ({:>5.1} % of all its floor)  {}{}",
+            s.id,
+            s.coverage * 100.0,
+            s.floor_coverage * 100.0,
+            if s.cleaned { "cleaned" } else { "not cleaned" },
+            match (s.cleaned_by, s.cleaned_at) {
+                (Some(r), Some(t)) => format!(" by R{} at {t:.0} s", r + 1),
+                _ if !s.reachable => " (unreachable)".to_owned(),
+                _ => String::new(),
+            }
+        );
+    }
+    println!("Robots:");
+    for (i, r) in report.robots.iter().enumerate() {
+        println!(
+            "  R{}: {:>7.1} m driven, {:>6.1} s idle, {:>8.0} J, {} operators, {} failed{}",
+            i + 1,
+            r.distance_m,
+            r.idle_s,
+            r.energy_j,
+            r.operators,
+            r.failures,
+            if r.broken { ", broken down" } else { "" }
+        );
+    }
+    let closed: Vec<&str> = world
+        .door_ids()
+        .filter(|d| !report.doors_open[d.index()])
+        .filter_map(|d| world.name(d.into()))
+        .collect();
+    println!(
+        "Doors closed from the start: {}",
+        if closed.is_empty() {
+            "none".to_owned()
+        } else {
+            closed.join(", ")
+        }
+    );
+    for (t, e) in &report.events {
+        println!("  event at {t:.1} s: {e:?}");
+    }
+    println!(
+        "{} in {:.0} s of simulated time ({} planning rounds){}",
+        if report.completed {
+            "completed"
+        } else {
+            "NOT completed"
+        },
+        report.sim_seconds,
+        report.rounds,
+        if report.unreachable.is_empty() {
+            String::new()
+        } else {
+            format!("; unreachable: {}", report.unreachable.join(", "))
+        }
+    );
+}
+
+fn pictures(world: &World, report: &HybridReport, radius: Real, scale: Real) -> (String, String) {
+    // The floor as it was: doors open or closed.
+    let mut floor = world.clone();
+    for d in world.door_ids() {
+        let state = if report.doors_open[d.index()] {
+            DoorState::Open
+        } else {
+            DoorState::Closed
+        };
+        let _ = floor.set_door_state(d, state);
+    }
+    let options = SvgOptions {
+        scale,
+        ..SvgOptions::default()
+    };
+    let mut canvas = SvgCanvas::new(floor.bounds(), options.clone());
+    canvas.draw_world(&floor);
+    if let Some(grid) = &report.grid {
+        draw_heat_map(&mut canvas, grid, None);
+    }
+    let robots = report.robots.len();
+    for i in 0..robots {
+        let path: Vec<Point2> = report
+            .frames
+            .iter()
+            .filter_map(|f| f.poses.get(i).map(Pose::position))
+            .collect();
+        let colour = PALETTE[i % PALETTE.len()];
+        canvas.polyline(&path, colour, 1.5);
+        if let Some(p) = path.first() {
+            canvas.circle(*p, radius, "none", colour);
+        }
+        if let Some(p) = path.last() {
+            canvas.circle(*p, radius, colour, colour);
+        }
+    }
+    let svg = canvas.finish();
+    let html = animation_html(
+        &floor,
+        "sweep: the paper's office, three robots",
+        &vec![radius; robots],
+        &report.frames,
+        &options,
+        report.grid.as_ref(),
+    );
+    (svg, html)
+}
+
+fn main() -> ExitCode {
+    let args = match parse() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let (world, robot, scale) = if args.khepera {
+        let spec = World::paper_office().to_spec().scaled(0.2);
+        (
+            World::from_spec(&spec).expect("the scaled office is valid"),
+            KheperaParams::khepera_ii(),
+            300.0,
+        )
+    } else {
+        (World::paper_office(), KheperaParams::vacuum(), 60.0)
+    };
+    let radius = robot.radius;
+    let starts: Result<Vec<Pose>, String> = world
+        .starts()
+        .iter()
+        .map(|&s| start_in(&world, world.name(s.into()).unwrap_or("?"), radius))
+        .collect();
+    let starts = match starts {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let mut events = Vec::new();
+    for (door, at) in &args.closes {
+        let Some(d) = world.door_id(door) else {
+            eprintln!("--close: no door {door}");
+            return ExitCode::from(2);
+        };
+        events.push(MissionEvent::DoorCloses { at: *at, door: d });
+    }
+    for &(robot, at) in &args.breaks {
+        if robot >= starts.len() {
+            eprintln!("--break: no robot {robot} (0..{})", starts.len());
+            return ExitCode::from(2);
+        }
+        events.push(MissionEvent::RobotBreaksDown { at, robot });
+    }
+    let strategy = args.strategy.clone();
+    let cruise = if args.khepera { 0.08 } else { 0.25 };
+    let make = move |_robot: usize| -> Box<dyn CoverageStrategy> {
+        match strategy.as_str() {
+            "boustrophedon" => Box::new(Boustrophedon::default()),
+            "spiral" => Box::new(HybridSpiral::default()),
+            "composite" => Box::new(Composite::default()),
+            "wall" => Box::new(WallFollow::default()),
+            _ => Box::new(
+                RandomWalk::new(sweep::coverage::RandomWalkParams {
+                    speed: cruise,
+                    ..Default::default()
+                })
+                .expect("valid"),
+            ),
+        }
+    };
+    let config = HybridConfig {
+        seed: args.seed,
+        robot,
+        max_seconds: args.max_seconds,
+        localisation: if args.perfect_localisation {
+            sweep::sim::localisation::LocalisationParams::perfect()
+        } else {
+            sweep::sim::localisation::LocalisationParams::default()
+        },
+        ..HybridConfig::default()
+    };
+    let clock = std::time::Instant::now();
+    let mut planner = OneStepNash::default();
+    let report = match run_hybrid(&world, &mut planner, &starts, &make, &events, &config) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("the run failed: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let wall = clock.elapsed().as_secs_f64();
+    if args.files {
+        let (svg, html) = pictures(&world, &report, radius, scale);
+        for (name, text) in [("office_run.svg", svg), ("office_run.html", html)] {
+            if let Err(e) = std::fs::write(name, text) {
+                eprintln!("{name}: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    if args.json {
+        let out = json!({
+            "completed": report.completed,
+            "sim_seconds": report.sim_seconds,
+            "wall_seconds": wall,
+            "real_time_factor": report.sim_seconds / wall.max(1e-9),
+            "seed": args.seed,
+            "rounds": report.rounds,
+            "unreachable": report.unreachable,
+            "sectors": report.sectors.iter().map(|s| json!({
+                "id": s.id, "coverage": s.coverage, "floor_coverage": s.floor_coverage, "cleaned": s.cleaned,
+                "reachable": s.reachable, "cleaned_by": s.cleaned_by, "cleaned_at": s.cleaned_at,
+            })).collect::<Vec<_>>(),
+            "robots": report.robots.iter().map(|r| json!({
+                "distance_m": r.distance_m, "idle_s": r.idle_s, "energy_j": r.energy_j,
+                "operators": r.operators, "failures": r.failures, "broken": r.broken,
+            })).collect::<Vec<_>>(),
+            "operators": report.operators.iter().map(|o| json!({
+                "robot": o.robot, "round": o.round, "start": o.start, "end": o.end,
+                "operator": o.notation, "outcome": o.outcome,
+            })).collect::<Vec<_>>(),
+            "doors_open": world.door_ids().map(|d| json!({
+                "id": world.name(d.into()), "open": report.doors_open[d.index()]
+            })).collect::<Vec<_>>(),
+        });
+        println!("{out}");
+    } else {
+        print_tables(&world, &report, starts.len());
+        println!(
+            "simulated {:.0} s in {wall:.2} s of wall time: {:.0}× real time",
+            report.sim_seconds,
+            report.sim_seconds / wall.max(1e-9)
+        );
+        if args.files {
+            println!("wrote office_run.svg and office_run.html");
+        }
+    }
+    if report.completed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}

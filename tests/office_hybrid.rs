@@ -1,0 +1,216 @@
+//! The whole hybrid system end to end (planner → executor → robot → sensors →
+//! coverage) in the paper's office with three vacuum robots: it finishes with every
+//! sector covered, survives a door closing and a robot breaking down, is reproducible by
+//! seed, and never oscillates between operators on random offices.
+
+use sweep::core::{CoverageStrategy, Geometry, Operator, Point2, Pose, Real, Topology};
+use sweep::coverage::{RandomWalk, RandomWalkParams};
+use sweep::planner::OneStepNash;
+use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, run_hybrid};
+use sweep::world::{OfficeGenerator, World};
+
+/// A free start near the centre of each of the world's start sectors.
+fn starts(world: &World, radius: Real) -> Vec<Pose> {
+    world
+        .starts()
+        .iter()
+        .map(|&s| {
+            let c = world.sectors()[s.index()].centre;
+            (0..400)
+                .flat_map(|ring| (0..16).map(move |k| (ring, k)))
+                .map(|(ring, k)| {
+                    let a = f64::from(k) * std::f64::consts::TAU / 16.0;
+                    let d = radius * 0.25 * f64::from(ring);
+                    Point2::new(c.x + d * a.cos(), c.y + d * a.sin())
+                })
+                .find(|&p| world.sector_at(p) == Some(s) && world.disc_is_free(p, radius + 0.02))
+                .map(|p| Pose::new(p.x, p.y, 0.0))
+                .expect("a free start")
+        })
+        .collect()
+}
+
+/// The paper's random walk at the vacuum's speed (the executor's Cover behaviour keeps
+/// it inside the sector and slows it near what the sensors see).
+fn coverage(_: usize) -> Box<dyn CoverageStrategy> {
+    Box::new(
+        RandomWalk::new(RandomWalkParams {
+            speed: 0.25,
+            ..RandomWalkParams::default()
+        })
+        .expect("valid parameters"),
+    )
+}
+
+fn run(world: &World, events: &[MissionEvent], config: &HybridConfig) -> HybridReport {
+    let mut planner = OneStepNash::default();
+    let starts = starts(world, config.robot.radius);
+    run_hybrid(world, &mut planner, &starts, &coverage, events, config).expect("a valid run")
+}
+
+/// Every door open, so that every sector is reachable whatever the seed.
+fn all_open(world: &World) -> HybridConfig {
+    HybridConfig {
+        seed: 1,
+        doors_open: Some(
+            world
+                .door_ids()
+                .map(|d| world.door(d).is_some_and(|a| a.open_probability > 0.5))
+                .collect(),
+        ),
+        frame_every: 0.0,
+        ..HybridConfig::default()
+    }
+}
+
+fn assert_reachable_sectors_covered(report: &HybridReport, at_least: Real) {
+    assert!(report.completed, "not completed: {report:#?}");
+    for s in &report.sectors {
+        if s.reachable {
+            assert!(s.cleaned, "{} not cleaned", s.id);
+            assert!(
+                s.coverage >= at_least,
+                "{} covered {:.1} % < {:.0} %",
+                s.id,
+                s.coverage * 100.0,
+                at_least * 100.0
+            );
+        }
+    }
+}
+
+#[test]
+fn the_paper_office_is_completed_with_every_sector_covered() {
+    let office = World::paper_office();
+    let report = run(&office, &[], &all_open(&office));
+    assert_reachable_sectors_covered(&report, 0.9);
+    // D3,6 is (almost surely) closed and the others open: all twelve sectors reachable.
+    assert!(report.sectors.iter().all(|s| s.reachable));
+    assert!(report.unreachable.is_empty());
+    assert!(
+        report
+            .robots
+            .iter()
+            .all(|r| r.distance_m > 10.0 && !r.broken)
+    );
+}
+
+#[test]
+fn with_d23_closed_mid_run_every_reachable_sector_is_still_cleaned() {
+    let office = World::paper_office();
+    let d23 = office.door_id("D2,3").unwrap();
+    let events = [MissionEvent::DoorCloses {
+        at: 30.0,
+        door: d23,
+    }];
+    let report = run(&office, &events, &all_open(&office));
+    assert_eq!(report.events.len(), 1, "the door closed");
+    assert_reachable_sectors_covered(&report, 0.9);
+    // S3 is still reachable through D3,4.
+    assert!(
+        report
+            .sectors
+            .iter()
+            .find(|s| s.id == "S3")
+            .unwrap()
+            .cleaned
+    );
+}
+
+#[test]
+fn with_one_robot_broken_after_a_minute_the_other_two_finish() {
+    let office = World::paper_office();
+    let events = [MissionEvent::RobotBreaksDown { at: 60.0, robot: 0 }];
+    let report = run(&office, &events, &all_open(&office));
+    assert!(report.robots[0].broken);
+    assert!(!report.robots[1].broken && !report.robots[2].broken);
+    assert_reachable_sectors_covered(&report, 0.9);
+    // Nothing the broken robot did after it broke.
+    assert!(
+        report
+            .operators
+            .iter()
+            .filter(|o| o.robot == 0)
+            .all(|o| o.start <= 60.0 + 1e-9)
+    );
+}
+
+#[test]
+fn the_same_seed_gives_the_same_run() {
+    let office = World::paper_office();
+    let config = HybridConfig {
+        seed: 4,
+        max_seconds: 300.0,
+        frame_every: 1.0,
+        ..HybridConfig::default()
+    };
+    let a = run(&office, &[], &config);
+    let b = run(&office, &[], &config);
+    assert_eq!(a.operators, b.operators);
+    assert_eq!(a.frames, b.frames);
+    assert_eq!(a.robots, b.robots);
+    let c = run(&office, &[], &HybridConfig { seed: 5, ..config });
+    assert_ne!(a.frames, c.frames, "another seed, another run");
+}
+
+/// The number of times a robot switched between the same two operators (A B A B …)
+/// without anything succeeding in between, at most.
+fn longest_oscillation(report: &HybridReport, robot: usize) -> usize {
+    let ops: Vec<(&Operator, bool)> = report
+        .operators
+        .iter()
+        .filter(|o| o.robot == robot && o.operator != Operator::Wait)
+        .map(|o| (&o.operator, o.outcome == "succeeded"))
+        .collect();
+    let (mut best, mut run) = (0, 0);
+    for w in ops.windows(3) {
+        let alternating = w[0].0 == w[2].0 && w[0].0 != w[1].0;
+        let progress = w
+            .iter()
+            .any(|(op, ok)| *ok && matches!(op, Operator::Clean(_)));
+        if alternating && !progress {
+            run += 1;
+            best = best.max(run);
+        } else {
+            run = 0;
+        }
+    }
+    best
+}
+
+#[test]
+fn no_robot_oscillates_between_two_operators_on_random_offices() {
+    for seed in 0..4 {
+        let office = OfficeGenerator {
+            robots: 2,
+            ..OfficeGenerator::new(6, seed)
+        }
+        .generate()
+        .expect("a generated office");
+        let config = HybridConfig {
+            seed,
+            max_seconds: 3000.0,
+            frame_every: 0.0,
+            ..HybridConfig::default()
+        };
+        let world_starts = starts(&office, config.robot.radius);
+        let mut planner = OneStepNash::default();
+        let report = run_hybrid(
+            &office,
+            &mut planner,
+            &world_starts,
+            &coverage,
+            &[],
+            &config,
+        )
+        .expect("a valid run");
+        for r in 0..world_starts.len() {
+            let n = longest_oscillation(&report, r);
+            assert!(
+                n <= 4,
+                "seed {seed}: robot {r} oscillated {n} times: {:#?}",
+                report.operators
+            );
+        }
+    }
+}
