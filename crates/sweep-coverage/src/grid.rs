@@ -408,6 +408,28 @@ mod tests {
     }
 
     proptest::proptest! {
+        /// A straight pass of length L sweeps the footprint's stadium, width × L plus the
+        /// two half-disc end caps, to within one cell's width along its outline: every
+        /// boundary point of the raster is within half a cell of the true one, so the
+        /// area is off by at most half a cell times the perimeter.
+        #[test]
+        fn a_straight_pass_sweeps_width_times_length(
+            x0 in 0.1f64..0.3, y0 in 0.1f64..0.4, length in 0.0f64..0.4, angle in 0.0f64..std::f64::consts::TAU,
+            width in 0.02f64..0.1, cell in 0.002f64..0.01,
+        ) {
+            let big = Rect::new(Point2::new(-1.0, -1.0), Point2::new(2.0, 2.0)).unwrap();
+            let mut g = CoverageGrid::new(big, cell, width, |_| true).unwrap();
+            let a = Point2::new(x0, y0);
+            let b = a + sweep_core::Vector2::new(angle.cos(), angle.sin()) * length;
+            g.sweep(a, b);
+            let r = width / 2.0;
+            let exact = width * length + std::f64::consts::PI * r * r;
+            let perimeter = 2.0 * length + std::f64::consts::TAU * r;
+            let err = (g.covered_area() - exact).abs();
+            proptest::prop_assert!(err <= 0.5 * cell * perimeter + cell * cell, "area {} vs {}", g.covered_area(), exact);
+            proptest::prop_assert!((g.path_length() - length).abs() < 1e-12);
+        }
+
         /// The closed-form row spans sweep exactly the cells whose centre is within half
         /// the width of the segment (up to rounding at the boundary).
         #[test]
