@@ -86,8 +86,8 @@ fn starts(world: &World) -> Vec<(&'static str, Pose)> {
     ]
 }
 
-fn plan(map: &World, start: Pose, params: SpiralStcParams) -> SpiralStc {
-    SpiralStc::new(map, map.bounds(), start, RADIUS, params).unwrap()
+fn plan(map: &World, start: Pose, params: &SpiralStcParams) -> SpiralStc {
+    SpiralStc::new(map, map.bounds(), start, RADIUS, *params).unwrap()
 }
 
 fn run(world: &World, stc: &mut SpiralStc, start: Pose, seed: u64, seconds: f64) -> CoverageRun {
@@ -113,7 +113,7 @@ fn table2_arenas_high_coverage_no_contact_monotone() {
     for (a, (name, world)) in arenas().into_iter().enumerate() {
         for (start_name, start) in starts(&world) {
             for seed in [1, 2] {
-                let mut stc = plan(&world, start, SpiralStcParams::default());
+                let mut stc = plan(&world, start, &SpiralStcParams::default());
                 let r = run(&world, &mut stc, start, seed, 60.0);
                 let m = r.metrics;
                 println!(
@@ -143,14 +143,14 @@ fn same_seed_same_run_other_seed_other_run() {
     let (_, world) = arenas().swap_remove(3);
     let start = starts(&world)[2].1;
     let go = |seed| {
-        let mut stc = plan(&world, start, SpiralStcParams::default());
+        let mut stc = plan(&world, start, &SpiralStcParams::default());
         let r = run(&world, &mut stc, start, seed, 30.0);
         (r.metrics, r.path)
     };
     assert_eq!(go(7), go(7));
     assert_ne!(go(7).1, go(8).1);
     // reset() starts the same plan over: a second run of one planner is the first.
-    let mut stc = plan(&world, start, SpiralStcParams::default());
+    let mut stc = plan(&world, start, &SpiralStcParams::default());
     let a = run(&world, &mut stc, start, 7, 30.0);
     let b = run(&world, &mut stc, start, 7, 30.0);
     assert_eq!(a.path, b.path);
@@ -161,7 +161,7 @@ fn it_finishes_the_region_and_stops() {
     const FINISHED: [f64; 4] = [0.9, 0.9, 0.84, 0.77];
     for (a, (name, world)) in arenas().into_iter().enumerate() {
         let start = starts(&world)[0].1;
-        let mut stc = plan(&world, start, SpiralStcParams::default());
+        let mut stc = plan(&world, start, &SpiralStcParams::default());
         let r = run(&world, &mut stc, start, 3, 150.0);
         let p = stc.progress();
         println!(
@@ -187,7 +187,7 @@ fn unmapped_furniture_is_avoided_or_bumped_and_the_run_still_finishes() {
     for (reflectivity, seen) in [(0.9, true), (0.05, false)] {
         let world = arena(0.8, 0.5, vec![block(0, 0.58, 0.25, 0.1, reflectivity)]).unwrap();
         for (start_name, start) in starts(&world) {
-            let mut stc = plan(&map, start, SpiralStcParams::default());
+            let mut stc = plan(&map, start, &SpiralStcParams::default());
             let r = run(&world, &mut stc, start, 5, 180.0);
             let p = stc.progress();
             println!(
@@ -214,8 +214,8 @@ fn a_random_walk_can_take_over_when_done() {
         after: AfterCoverage::RandomWalk,
         ..SpiralStcParams::default()
     };
-    let mut stop = plan(&world, start, SpiralStcParams::default());
-    let mut walk = plan(&world, start, params);
+    let mut stop = plan(&world, start, &SpiralStcParams::default());
+    let mut walk = plan(&world, start, &params);
     let a = run(&world, &mut stop, start, 4, 90.0);
     let b = run(&world, &mut walk, start, 4, 90.0);
     assert!(walk.progress().done);

@@ -3,11 +3,11 @@
 //! sector covered, survives a door closing and a robot breaking down, is reproducible by
 //! seed, and never oscillates between operators on random offices.
 
-use sweep::core::{CoverageStrategy, Geometry, Operator, Point2, Pose, Real, Topology};
+use sweep::core::{CoverageStrategy, Geometry, Operator, Point2, Pose, Real, Rect, Topology};
 use sweep::coverage::{RandomWalk, RandomWalkParams};
 use sweep::planner::OneStepNash;
 use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, run_hybrid};
-use sweep::world::{OfficeGenerator, World};
+use sweep::world::{FurnitureShape, OfficeGenerator, World};
 
 /// A free start near the centre of each of the world's start sectors.
 fn starts(world: &World, radius: Real) -> Vec<Pose> {
@@ -133,6 +133,23 @@ fn with_one_robot_broken_after_a_minute_the_other_two_finish() {
             .filter(|o| o.robot == 0)
             .all(|o| o.start <= 60.0 + 1e-9)
     );
+}
+
+#[test]
+fn with_a_desk_moved_early_the_team_still_covers_every_sector() {
+    let office = World::paper_office();
+    let desk = office.furniture_id("desk S12").unwrap();
+    let to = FurnitureShape::Rectangle(
+        Rect::new(Point2::new(12.6, 1.2), Point2::new(13.8, 2.4)).unwrap(),
+    );
+    let events = [MissionEvent::FurnitureMoves {
+        at: 20.0,
+        furniture: desk,
+        to,
+    }];
+    let report = run(&office, &events, &all_open(&office));
+    assert_eq!(report.events.len(), 1, "the desk moved");
+    assert_reachable_sectors_covered(&report, 0.9);
 }
 
 #[test]

@@ -412,9 +412,10 @@ where
         .map(|_| RefCell::new(WorldCache::default()))
         .collect();
     let width = 2.0 * members.first().map_or(0.17, |m| m.robot.radius());
-    let furniture_free = |w: &World, p: Point2| !w.furniture().iter().any(|f| f.shape.contains(p));
+    // Every cell of a sector can be swept: furniture may move during the run, so what is
+    // floor is decided at the end, from where the furniture stands then.
     let mut coverage = CoverageGrid::new(floor.bounds(), config.coverage_cell, width, |p| {
-        world.sector_at(p).is_some() && furniture_free(world, p)
+        world.sector_at(p).is_some()
     })?;
 
     // The mission.
@@ -867,7 +868,8 @@ fn mission_over(map: &World, state: &MissionState, members: &[Member]) -> bool {
 }
 
 /// Per sector: the share of its *coverable* floor swept, and the share of all its floor
-/// swept. Floor is a cell inside the sector and outside furniture; coverable floor is
+/// swept. Floor is a cell inside the sector and outside the furniture where it stands at
+/// the end; coverable floor is
 /// floor the footprint can reach — within one body radius of a point where the whole
 /// body fits (`floor.disc_is_free`) — so the strip behind a desk narrower than the
 /// robot does not count against it.
@@ -922,8 +924,9 @@ fn sector_coverage(
             }
         }
     }
+    let under_furniture = |p: Point2| floor.furniture().iter().any(|f| f.shape.contains(p));
     for (i, (&f, &passes)) in grid.free_cells().iter().zip(grid.pass_counts()).enumerate() {
-        if !f {
+        if !f || under_furniture(centre_of(i)) {
             continue;
         }
         if let Some(s) = world.sector_at(centre_of(i)) {
