@@ -175,7 +175,10 @@ const slider = document.getElementById("slider"), speed = document.getElementByI
 document.getElementById("play").onclick = () => {{ playing = !playing; document.getElementById("play").textContent = playing ? "pause" : "play"; last = null; }};
 slider.oninput = () => {{ t = parseFloat(slider.value); draw(t); }};
 document.getElementById("heat").onchange = (e) => {{ document.getElementById("heatlayer").style.display = e.target.checked ? "" : "none"; }};
-function tick(now) {{
+// A timer rather than requestAnimationFrame: it also runs in a headless browser's
+// virtual time, and 30 updates a second are plenty for a plan view.
+function tick() {{
+  const now = performance.now();
   if (playing && last !== null) {{
     t += (now - last) / 1000 * parseFloat(speed.value);
     if (t > {end:.3}) t = 0;
@@ -183,10 +186,9 @@ function tick(now) {{
     draw(t);
   }}
   last = now;
-  requestAnimationFrame(tick);
 }}
 draw(0);
-requestAnimationFrame(tick);
+setInterval(tick, 33);
 </script>
 </body></html>
 "##,
