@@ -2,7 +2,7 @@
 //! kept on odometry.
 
 use crate::error::{Error, check};
-use crate::motion::{Baseline, Drive, Side, Turn, TurnTo};
+use crate::motion::{Baseline, Breakout, Drive, Explored, Side, Turn, TurnTo};
 use crate::wall_follow::{WallFollow, WallFollowParams};
 use rand::Rng;
 use rand::RngCore;
@@ -87,8 +87,23 @@ pub struct BoustrophedonParams {
     /// A lane longer than this ends as if blocked (in meters): a guard against a lane
     /// that never meets a wall. Default 5.
     pub max_lane_length: Real,
+    /// The robot keeps a coarse grid, on its own odometry, of the cells of this side it
+    /// has been in (in meters). Default 0.03, as the wall follower's: every new lane
+    /// (65 mm over) enters new cells; 0.05 cost 1 % in the small Table 2 arena.
+    pub breakout_cell: Real,
+    /// Having entered no new cell for this long, in any phase, the robot breaks out: a
+    /// random turn (π/2 to π, either way), straight on `breakout_distance`, then a new
+    /// corner search (in seconds; 0 = never). Default 6: a lane across the Table 2
+    /// arenas takes 5–10 s and enters new cells all the way, a lane end under 2 s; it
+    /// catches a corner search going round in a pocket between furniture and a wall.
+    /// At 5 s it also broke off a corner search along swept walls in the small empty
+    /// arena that would have led to new lanes (one start in ten lost 8 % there).
+    pub breakout_time: Real,
+    /// The straight drive of a breakout (in meters). Default 0.15, as the wall
+    /// follower's.
+    pub breakout_distance: Real,
     /// The wall follower that finds the corner the lanes start from; its offset laps
-    /// are not used.
+    /// are not used, nor its own breakout (the boustrophedon's watches every phase).
     pub wall: WallFollowParams,
 }
 
@@ -114,8 +129,12 @@ impl Default for BoustrophedonParams {
             square_time: 1.0,
             square_gain: 0.004,
             max_correction: 0.15,
+            breakout_cell: 0.03,
+            breakout_time: 6.0,
+            breakout_distance: 0.15,
             wall: WallFollowParams {
                 offset_laps: 0,
+                breakout_time: 0.0,
                 ..WallFollowParams::default()
             },
         }
@@ -137,6 +156,7 @@ impl BoustrophedonParams {
             ("turn_rate", self.turn_rate),
             ("max_lane_length", self.max_lane_length),
             ("square_gain", self.square_gain),
+            ("breakout_cell", self.breakout_cell),
         ];
         for (name, v) in positive {
             check(name, v, v > 0.0, "must be positive")?;
@@ -145,6 +165,8 @@ impl BoustrophedonParams {
             ("square_time", self.square_time),
             ("min_wall_run", self.min_wall_run),
             ("max_correction", self.max_correction),
+            ("breakout_time", self.breakout_time),
+            ("breakout_distance", self.breakout_distance),
         ] {
             check(name, v, v >= 0.0, "must be >= 0")?;
         }
@@ -210,6 +232,8 @@ enum Phase {
     Shift { start: Pose },
     /// A random turn before looking for a new corner.
     Restart(Turn),
+    /// Breaking out after no new ground for `breakout_time`, then a new corner search.
+    Breakout(Breakout),
 }
 
 /// Back-and-forth lanes on odometry, from a corner.
@@ -229,7 +253,9 @@ enum Phase {
 /// and corrects all headings by it (when it is small: a slanted face of furniture is
 /// ignored). A shift blocked before a fifth of its length means the sweep has reached
 /// the far side (or furniture): the robot turns by a random angle and looks for a new
-/// corner, and lanes start over from there.
+/// corner, and lanes start over from there. Having entered no new cell of a coarse grid
+/// on its odometry for [`BoustrophedonParams::breakout_time`], in any phase, it breaks
+/// out (a random turn, a straight drive) and looks for a new corner.
 ///
 /// # Examples
 ///
@@ -256,6 +282,8 @@ pub struct Boustrophedon {
     shift_heading: Real,
     /// Lanes driven since the last corner.
     lanes: u64,
+    /// Where it has been, for the breakout.
+    explored: Explored,
 }
 
 impl Default for Boustrophedon {
@@ -285,6 +313,7 @@ impl Boustrophedon {
             lane_heading: 0.0,
             shift_heading: 0.0,
             lanes: 0,
+            explored: Explored::default(),
         }
     }
 
@@ -411,6 +440,13 @@ impl CoverageStrategy for Boustrophedon {
         let pose = percept.odometry;
         let dt = percept.dt;
         self.baseline.update(percept.proximity);
+        if self
+            .explored
+            .stalled(&pose, p.breakout_cell, p.breakout_time, percept.time)
+            && !matches!(self.phase, Phase::Breakout(_))
+        {
+            self.phase = Phase::Breakout(Breakout::new(&pose, p.turn_rate, rng));
+        }
         for _ in 0..6 {
             match self.phase {
                 Phase::FindCorner => {
@@ -497,6 +533,23 @@ impl CoverageStrategy for Boustrophedon {
                         continue;
                     }
                     self.phase = self.restart(&pose, rng);
+                }
+                Phase::Breakout(mut breakout) => {
+                    let blocked = self.blocked(percept);
+                    if let Some(v) = breakout.step(
+                        &pose,
+                        blocked,
+                        p.breakout_distance,
+                        p.speed,
+                        p.turn_rate,
+                        dt,
+                        rng,
+                    ) {
+                        self.phase = Phase::Breakout(breakout);
+                        return v;
+                    }
+                    self.follower.restart();
+                    self.phase = Phase::FindCorner;
                 }
                 Phase::Restart(mut turn) => {
                     if let Some(v) = turn.step(&pose, p.turn_rate, dt) {
@@ -605,6 +658,41 @@ mod tests {
         b.phase = Phase::Shift { start: pose };
         b.command(&percept(&ahead, pose), &mut rng);
         assert!(matches!(b.phase, Phase::Restart(_)), "{:?}", b.phase);
+    }
+
+    #[test]
+    fn no_new_ground_for_the_patience_breaks_out_then_looks_for_a_corner() {
+        let mut b = Boustrophedon::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        let pose = Pose::default();
+        // Held in one place (lanes that go nowhere, a robot wedged): 6 s, then out.
+        b.phase = Phase::Lane { start: pose };
+        let mut t = 0.0;
+        while !matches!(b.phase, Phase::Breakout(_)) {
+            let p = CoveragePercept {
+                time: t,
+                ..percept(&clear, pose)
+            };
+            b.command(&p, &mut rng);
+            t += 0.01;
+            assert!(t < 7.0, "no breakout");
+        }
+        assert!(t > 6.0, "{t}");
+        let mut pose = pose;
+        for k in 0..1_000 {
+            let p = CoveragePercept {
+                time: t + f64::from(k) * 0.01,
+                ..percept(&clear, pose)
+            };
+            let v = b.command(&p, &mut rng);
+            pose = step(pose, v);
+            if matches!(b.phase, Phase::FindCorner) {
+                break;
+            }
+        }
+        assert!(matches!(b.phase, Phase::FindCorner), "{:?}", b.phase);
+        assert!((pose.x.hypot(pose.y) - 0.15).abs() < 0.01, "{pose:?}");
     }
 
     #[test]

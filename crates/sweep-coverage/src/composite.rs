@@ -2,7 +2,7 @@
 //! then bouncing, over and over, each phase a strategy of its own behind the trait.
 
 use crate::error::{Error, check};
-use crate::motion::Baseline;
+use crate::motion::{Baseline, Explored};
 use crate::random_walk::{RandomWalk, RandomWalkParams};
 use crate::spiral::{HybridSpiral, HybridSpiralParams};
 use crate::wall_follow::{WallFollow, WallFollowParams};
@@ -27,9 +27,19 @@ pub struct CompositeParams {
     /// than this above its ambient level, or a bump (counts). Default 250, as the
     /// spiral's own obstacle threshold, so the wall follower starts at that obstacle.
     pub obstacle_threshold: u16,
-    /// The spiral phase's parameters.
+    /// The composite keeps a coarse grid, on the odometry, of the cells of this side the
+    /// robot has been in (in meters). Default 0.03, as the strategies' own.
+    pub breakout_cell: Real,
+    /// Having entered no new cell for this long, whatever the phase, the composite
+    /// moves on to the next phase (in seconds; 0 = never). Default 5, as the wall
+    /// follower's and the boustrophedon's breakout: a phase going round in circles (a wall follower round
+    /// a pocket between furniture and a wall, a spiral held there) gives way to the
+    /// next, whose different rules take the robot elsewhere.
+    pub breakout_time: Real,
+    /// The spiral phase's parameters (its own breakout is off by default).
     pub spiral: HybridSpiralParams,
-    /// The wall-following phase's parameters (offset laps off: the phase is short).
+    /// The wall-following phase's parameters (offset laps off: the phase is short; its
+    /// own breakout off: the composite's covers it).
     pub wall: WallFollowParams,
     /// The bouncing phase's parameters.
     pub bounce: RandomWalkParams,
@@ -42,9 +52,12 @@ impl Default for CompositeParams {
             wall_time: 20.0,
             bounce_time: 15.0,
             obstacle_threshold: 250,
+            breakout_cell: 0.03,
+            breakout_time: 5.0,
             spiral: HybridSpiralParams::default(),
             wall: WallFollowParams {
                 offset_laps: 0,
+                breakout_time: 0.0,
                 ..WallFollowParams::default()
             },
             bounce: RandomWalkParams::default(),
@@ -66,6 +79,18 @@ impl CompositeParams {
         ] {
             check(name, v, v > 0.0, "must be positive")?;
         }
+        check(
+            "breakout_cell",
+            self.breakout_cell,
+            self.breakout_cell > 0.0,
+            "must be positive",
+        )?;
+        check(
+            "breakout_time",
+            self.breakout_time,
+            self.breakout_time >= 0.0,
+            "must be >= 0",
+        )?;
         self.spiral.validate()?;
         self.wall.validate()?;
         self.bounce.validate()
@@ -97,7 +122,9 @@ impl std::fmt::Debug for CompositePhase {
 /// obstacle (at most `spiral_time`), wall following for `wall_time`, bouncing for
 /// `bounce_time`, as commercial vacuum robots do (spiral, edge cleaning, bounce).
 ///
-/// Each phase is any [`CoverageStrategy`], driven through the trait. A phase starts
+/// Each phase is any [`CoverageStrategy`], driven through the trait. Having entered no
+/// new cell of a coarse grid on the odometry for [`CompositeParams::breakout_time`],
+/// whatever the phase, the composite moves on to the next phase. A phase starts
 /// fresh: its strategy is reset and then shown the ambient readings the composite has
 /// learnt, so that it does not take a wall it is started beside for background.
 ///
@@ -124,6 +151,11 @@ pub struct Composite {
     current: usize,
     /// When the current phase started (in seconds), `None` before the first tick.
     started: Option<Real>,
+    /// The breakout's cell (in meters) and patience (in seconds; 0 = never).
+    breakout_cell: Real,
+    breakout_time: Real,
+    /// Where the robot has been, over all phases.
+    explored: Explored,
 }
 
 impl Default for Composite {
@@ -167,11 +199,15 @@ impl Composite {
             baseline: Baseline::default(),
             current: 0,
             started: None,
+            breakout_cell: p.breakout_cell,
+            breakout_time: p.breakout_time,
+            explored: Explored::default(),
         }
     }
 
     /// Any cycle of phases; an obstacle is a front reading (sensors 1–4) more than
-    /// `obstacle_threshold` counts above ambient, or a bump.
+    /// `obstacle_threshold` counts above ambient, or a bump. The breakout has
+    /// [`CompositeParams`]' defaults; [`Composite::with_breakout`] changes it.
     ///
     /// # Errors
     ///
@@ -187,6 +223,7 @@ impl Composite {
             !phases.is_empty(),
             "at least one is needed",
         )?;
+        let defaults = CompositeParams::default();
         for phase in &phases {
             check(
                 "phase seconds",
@@ -201,7 +238,25 @@ impl Composite {
             baseline: Baseline::default(),
             current: 0,
             started: None,
+            breakout_cell: defaults.breakout_cell,
+            breakout_time: defaults.breakout_time,
+            explored: Explored::default(),
         })
+    }
+
+    /// The same composite with another breakout: after `seconds` (0 = never) without
+    /// entering a new cell of side `cell` (in meters) on the odometry, it moves on to
+    /// the next phase.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for a cell that is not positive or a negative time.
+    pub fn with_breakout(mut self, cell: Real, seconds: Real) -> Result<Self, Error> {
+        check("breakout_cell", cell, cell > 0.0, "must be positive")?;
+        check("breakout_time", seconds, seconds >= 0.0, "must be >= 0")?;
+        self.breakout_cell = cell;
+        self.breakout_time = seconds;
+        Ok(self)
     }
 
     /// The index of the phase running now.
@@ -242,6 +297,7 @@ impl CoverageStrategy for Composite {
         self.baseline.clear();
         self.current = 0;
         self.started = None;
+        self.explored = Explored::default();
         for phase in &mut self.phases {
             phase.strategy.reset();
         }
@@ -253,6 +309,12 @@ impl CoverageStrategy for Composite {
         rng: &mut dyn RngCore,
     ) -> VelocitySetPoint {
         self.baseline.update(percept.proximity);
+        let stalled = self.explored.stalled(
+            &percept.odometry,
+            self.breakout_cell,
+            self.breakout_time,
+            percept.time,
+        );
         let Some(started) = self.started else {
             self.enter(0, percept, rng);
             return self.phases[0].strategy.command(percept, rng);
@@ -262,7 +324,10 @@ impl CoverageStrategy for Composite {
             || self
                 .baseline
                 .sees(percept.proximity, &[1, 2, 3, 4], self.obstacle_threshold);
-        if percept.time - started >= phase.seconds || (phase.ends_at_obstacle && obstacle) {
+        if stalled
+            || percept.time - started >= phase.seconds
+            || (phase.ends_at_obstacle && obstacle)
+        {
             let next = (self.current + 1) % self.phases.len();
             self.enter(next, percept, rng);
         }
@@ -289,7 +354,8 @@ mod tests {
 
     #[test]
     fn the_spiral_ends_at_an_obstacle_and_the_others_by_time() {
-        let mut c = Composite::default();
+        // The odometry stands still here, so the breakout is off.
+        let mut c = Composite::default().with_breakout(0.05, 0.0).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         let clear = [50u16; 8];
         let ahead = [100, 330, 650, 650, 320, 100, 50, 50];
@@ -310,6 +376,34 @@ mod tests {
         // Without an obstacle the spiral ends after 15 s.
         c.command(&percept(&clear, 52.0), &mut rng);
         assert_eq!(c.phase(), 1);
+    }
+
+    #[test]
+    fn no_new_ground_for_the_patience_moves_on_to_the_next_phase() {
+        // The odometry stands still (a robot held in a pocket): after 5 s the phase
+        // gives way, long before the wall phase's 20 s are up.
+        let mut c = Composite::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [50u16; 8];
+        let ahead = [100, 330, 650, 650, 320, 100, 50, 50];
+        c.command(&percept(&clear, 0.0), &mut rng);
+        c.command(&percept(&ahead, 0.5), &mut rng);
+        assert_eq!(c.phase(), 1);
+        let mut t = 0.5;
+        while c.phase() == 1 {
+            t += 0.01;
+            c.command(&percept(&clear, t), &mut rng);
+            assert!(t < 10.0, "still in the wall phase");
+        }
+        assert_eq!(c.phase(), 2);
+        assert!((4.9..5.1).contains(&t), "{t}");
+        // Turned off, the phase runs its time.
+        let mut c = Composite::default().with_breakout(0.05, 0.0).unwrap();
+        c.command(&percept(&clear, 0.0), &mut rng);
+        c.command(&percept(&ahead, 0.5), &mut rng);
+        c.command(&percept(&clear, 20.0), &mut rng);
+        assert_eq!(c.phase(), 1);
+        assert!(Composite::default().with_breakout(-1.0, 5.0).is_err());
     }
 
     #[test]

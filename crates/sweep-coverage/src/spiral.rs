@@ -1,9 +1,11 @@
 //! The paper's algorithm II: the hybrid spiral (§4.3, fig. 6–7).
 
 use crate::error::{Error, check};
-use crate::motion::{Baseline, Drive, Turn, away_from_obstacle};
+use crate::motion::{Baseline, Breakout, Drive, Explored, Side, Turn, away_from_obstacle};
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+use sweep_core::math::wrap_angle;
 use sweep_core::{CoveragePercept, CoverageStrategy, Real, VelocitySetPoint};
 
 /// The parameters of [`HybridSpiral`]; `docs/coverage.md` justifies the defaults.
@@ -41,6 +43,21 @@ pub struct HybridSpiralParams {
     pub escape_distance: Real,
     /// Turning rate when turning in place (in rad/s). Default 1.5.
     pub turn_rate: Real,
+    /// The robot keeps a coarse grid, on its own odometry, of the cells of this side it
+    /// has been in (in meters), for the breakout. Default 0.03, as the other
+    /// strategies'.
+    pub breakout_cell: Real,
+    /// Having entered no new cell for this long, the robot breaks out: a random turn
+    /// (π/2 to π, either way), straight on `breakout_distance`, then room is looked for
+    /// again (in seconds; 0 = never). Default 0, off: a new spiral that starts on swept
+    /// ground sweeps its first loops there for several seconds before it reaches new
+    /// ground, and breaking it off there cost 2–12 % of the area in the Table 2 arenas
+    /// at 5 s; the escape's turning on until the way is clear already keeps the spiral
+    /// from being held in pockets.
+    pub breakout_time: Real,
+    /// The straight drive of a breakout (in meters). Default 0.15: about two body
+    /// widths, out of a pocket between a 10 cm piece of furniture and the walls.
+    pub breakout_distance: Real,
 }
 
 impl Default for HybridSpiralParams {
@@ -58,6 +75,9 @@ impl Default for HybridSpiralParams {
             escape_angle: 0.75 * std::f64::consts::PI,
             escape_distance: 0.10,
             turn_rate: 1.5,
+            breakout_cell: 0.03,
+            breakout_time: 0.0,
+            breakout_distance: 0.15,
         }
     }
 }
@@ -94,6 +114,24 @@ impl HybridSpiralParams {
             self.turn_rate,
             self.turn_rate > 0.0,
             "must be positive",
+        )?;
+        check(
+            "breakout_cell",
+            self.breakout_cell,
+            self.breakout_cell > 0.0,
+            "must be positive",
+        )?;
+        check(
+            "breakout_time",
+            self.breakout_time,
+            self.breakout_time >= 0.0,
+            "must be >= 0",
+        )?;
+        check(
+            "breakout_distance",
+            self.breakout_distance,
+            self.breakout_distance >= 0.0,
+            "must be >= 0",
         )
     }
 }
@@ -106,14 +144,25 @@ enum State {
     Spiral { radius: Real },
     /// Turning away from an obstacle.
     Turning(Turn),
+    /// Blocked again before getting away: turning on the same way until the way ahead
+    /// is clear, at most a full turn (radians turned so far, last heading).
+    Clearing {
+        side: Side,
+        turned: Real,
+        last: Real,
+    },
     /// Moving away before spiralling again.
     Away(Drive),
+    /// Breaking out after no new ground for `breakout_time`.
+    Breakout(Breakout),
 }
 
 /// Algorithm II of the paper: if there is room, spiral outward clockwise with a growing
 /// radius until an obstacle is sensed; then stop, choose the side away from it from the
 /// readings, turn by a set angle, move away for a set distance, and spiral again.
-/// Without room it drives straight on until there is room or an obstacle.
+/// Without room it drives straight on until there is room or an obstacle. An obstacle
+/// met again before the escape drive is done makes it turn on the same way until the
+/// way ahead is clear.
 ///
 /// # Examples
 ///
@@ -134,6 +183,11 @@ pub struct HybridSpiral {
     params: HybridSpiralParams,
     state: State,
     baseline: Baseline,
+    /// The side of the last escape turn while the robot has not yet got away (its
+    /// escape drive not completed): a new obstacle then turns the same way again.
+    escaping: Option<Side>,
+    /// Where it has been, for the breakout.
+    explored: Explored,
 }
 
 impl Default for HybridSpiral {
@@ -142,6 +196,8 @@ impl Default for HybridSpiral {
             params: HybridSpiralParams::default(),
             state: State::Forward,
             baseline: Baseline::default(),
+            escaping: None,
+            explored: Explored::default(),
         }
     }
 }
@@ -158,6 +214,8 @@ impl HybridSpiral {
             params,
             state: State::Forward,
             baseline: Baseline::default(),
+            escaping: None,
+            explored: Explored::default(),
         })
     }
 
@@ -176,12 +234,14 @@ impl CoverageStrategy for HybridSpiral {
     fn reset(&mut self) {
         self.state = State::Forward;
         self.baseline.clear();
+        self.escaping = None;
+        self.explored = Explored::default();
     }
 
     fn command(
         &mut self,
         percept: &CoveragePercept<'_>,
-        _rng: &mut dyn RngCore,
+        rng: &mut dyn RngCore,
     ) -> VelocitySetPoint {
         let p = self.params;
         let pose = percept.odometry;
@@ -190,9 +250,40 @@ impl CoverageStrategy for HybridSpiral {
             || self
                 .baseline
                 .sees(percept.proximity, &p.front_sensors, p.obstacle_threshold);
+        if self
+            .explored
+            .stalled(&pose, p.breakout_cell, p.breakout_time, percept.time)
+            && !matches!(self.state, State::Breakout(_))
+        {
+            self.escaping = None;
+            self.state = State::Breakout(Breakout::new(&pose, p.turn_rate, rng));
+        }
+        if let State::Breakout(breakout) = &mut self.state {
+            let step = breakout.step(
+                &pose,
+                blocked,
+                p.breakout_distance,
+                p.speed,
+                p.turn_rate,
+                percept.dt,
+                rng,
+            );
+            if let Some(v) = step {
+                return v;
+            }
+            self.state = State::Forward;
+        }
         if let State::Turning(turn) = &mut self.state {
             if let Some(v) = turn.step(&pose, p.turn_rate, percept.dt) {
                 return v;
+            }
+            self.state = State::Away(Drive::new(p.escape_distance, p.speed, &pose));
+        }
+        if let State::Clearing { side, turned, last } = &mut self.state {
+            *turned += wrap_angle(pose.theta - *last).abs();
+            *last = pose.theta;
+            if blocked && *turned < TAU {
+                return VelocitySetPoint::new(0.0, side.sign() * p.turn_rate);
             }
             self.state = State::Away(Drive::new(p.escape_distance, p.speed, &pose));
         }
@@ -201,11 +292,26 @@ impl CoverageStrategy for HybridSpiral {
                 if let Some(v) = drive.step(&pose, p.speed, percept.dt) {
                     return v;
                 }
+                // Got away: the next obstacle chooses its side afresh.
+                self.escaping = None;
             }
             self.state = State::Forward;
         }
         if blocked {
+            if let Some(side) = self.escaping {
+                // Blocked again before getting away: turn on the same way until the way
+                // is clear; another set angle, or a side chosen afresh, swung a robot
+                // between a block and a wall back and forth between two blocked
+                // headings for good.
+                self.state = State::Clearing {
+                    side,
+                    turned: 0.0,
+                    last: pose.theta,
+                };
+                return VelocitySetPoint::new(0.0, side.sign() * p.turn_rate);
+            }
             let side = away_from_obstacle(percept.proximity, &p.left_sensors, &p.right_sensors);
+            self.escaping = Some(side);
             let mut turn = Turn::new(side, p.escape_angle, p.turn_rate, &pose);
             let v = turn
                 .step(&pose, p.turn_rate, percept.dt)
@@ -316,6 +422,67 @@ mod tests {
             "{}",
             pose.theta
         );
+    }
+
+    #[test]
+    fn blocked_again_before_getting_away_it_turns_on_the_same_way_until_clear() {
+        let mut s = HybridSpiral::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        let right_wall = [0, 0, 100, 400, 600, 700, 0, 0];
+        let left_wall = [700, 600, 400, 100, 0, 0, 0, 0];
+        let mut pose = Pose::default();
+        s.command(&percept(&clear, pose), &mut rng);
+        // Wall on the right: the escape turns left.
+        let mut v = s.command(&percept(&right_wall, pose), &mut rng);
+        assert!(v.angular > 0.0);
+        // Finish the turn, then meet a wall on the left at once: the old rule turned
+        // right, back toward the first wall; now it turns on left, until clear.
+        for _ in 0..1_000 {
+            pose.theta += v.angular * 0.01;
+            v = s.command(&percept(&clear, pose), &mut rng);
+            if v.linear > 0.0 {
+                break;
+            }
+        }
+        assert!(v.linear > 0.0 && v.angular == 0.0, "moving away: {v:?}");
+        for _ in 0..50 {
+            let v = s.command(&percept(&left_wall, pose), &mut rng);
+            assert!(v.linear == 0.0 && v.angular > 0.0, "{v:?}");
+            pose.theta += v.angular * 0.01;
+        }
+        // Clear: it moves away.
+        let v = s.command(&percept(&clear, pose), &mut rng);
+        assert!(v.linear > 0.0 && v.angular == 0.0, "{v:?}");
+    }
+
+    #[test]
+    fn circling_on_old_ground_breaks_out() {
+        // A spiral held to a 3 cm circle on odometry (the robot going round in a
+        // pocket): the breakout, when on, turns in place after 5 s without a new cell.
+        let mut s = HybridSpiral::new(HybridSpiralParams {
+            breakout_time: 5.0,
+            ..HybridSpiralParams::default()
+        })
+        .unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        let mut first_stop = None;
+        for k in 0..1_000 {
+            let a = f64::from(k) * 0.05;
+            let pose = Pose::new(0.03 * a.sin(), 0.03 * (1.0 - a.cos()), -a);
+            let p = CoveragePercept {
+                time: f64::from(k) * 0.01,
+                ..percept(&clear, pose)
+            };
+            if s.command(&p, &mut rng).linear == 0.0 {
+                first_stop = Some(p.time);
+                break;
+            }
+        }
+        let t = first_stop.expect("a breakout");
+        assert!((5.0..6.3).contains(&t), "{t}");
+        assert!(matches!(s.state, State::Breakout(_)));
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! around inside and outside corners, and after a lap sweep offset laps further in.
 
 use crate::error::{Error, check};
-use crate::motion::{Baseline, Side, Turn};
+use crate::motion::{Baseline, Breakout, Explored, Side, Turn};
 use rand::Rng;
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
@@ -37,6 +37,14 @@ impl WallSide {
             Self::Right => [5, 4],
         }
     }
+
+    /// The side sensor and the diagonal one on the other side, away from the wall.
+    fn far_sensors(self) -> [usize; 2] {
+        match self {
+            Self::Left => [5, 4],
+            Self::Right => [0, 1],
+        }
+    }
 }
 
 /// The parameters of [`WallFollow`]; `docs/coverage.md` justifies the defaults.
@@ -58,9 +66,19 @@ pub struct WallFollowParams {
     /// corner: turn in place away from the wall (counts). Default 400: about 15 mm
     /// between the body and the wall ahead.
     pub front_threshold: u16,
-    /// The turn in place at an inside corner ends when both front sensors (2, 3) read
-    /// less than this (counts). Default 150: the wall ahead is 30 mm or more away.
+    /// The turn in place at an inside corner ends when both front sensors (2, 3), and
+    /// the diagonal sensor on the other side (1 for a right-hand wall), read less than
+    /// this (counts). Default 150: the wall ahead is 30 mm or more away.
     pub front_clear: u16,
+    /// While following, a reading of a sensor on the side away from the wall (0 or 1
+    /// for a right-hand wall) above this means the way between the wall and something
+    /// on the other side is too narrow: it is taken as an inside corner, the robot turns
+    /// away from the wall until the other thing is behind it and follows that instead
+    /// (counts). Default 400, about 15 mm from the body as `front_threshold`: a gap
+    /// under about 95 mm (the 70 mm body, the 10 mm kept from the wall and 15 mm) is
+    /// not squeezed into; before, the robot pushed into gaps narrower than its body and
+    /// stayed wedged there.
+    pub narrow_threshold: u16,
     /// The side reading kept by the controller (counts). Default 620: the robot
     /// parallel to a white wall 10 mm from its body (side 441 + diagonal 178 counts).
     pub target: u16,
@@ -124,6 +142,23 @@ pub struct WallFollowParams {
     pub leave_turn_min: Real,
     /// See `leave_turn_min`.
     pub leave_turn_max: Real,
+    /// The robot keeps a coarse grid, on its own odometry, of the cells of this side it
+    /// has been in (in meters). Default 0.03: under half the 65 mm between offset laps,
+    /// so every new lap enters new cells, and coarse enough that a lap re-run on
+    /// drifted odometry (a few millimetres per lap) enters none; 0.05 fired on old
+    /// ground late in runs that still found new strips, and cost 1 % in the small
+    /// Table 2 arena.
+    pub breakout_cell: Real,
+    /// Having entered no new cell for this long, the robot breaks out: it turns by a
+    /// random angle (π/2 to π, either way), drives straight `breakout_distance` (turning
+    /// again at random if the way is blocked at once), and looks for a wall afresh (in
+    /// seconds; 0 = never). Default 5: 40 cm of path, more than a lap round the largest
+    /// furniture of the Table 2 arenas; it catches the robot lapping a small block
+    /// whose laps never close, or going round in a pocket between furniture and a wall.
+    pub breakout_time: Real,
+    /// The straight drive of a breakout (in meters). Default 0.15: about two body
+    /// widths, out of a pocket between a 10 cm piece of furniture and the walls.
+    pub breakout_distance: Real,
 }
 
 impl Default for WallFollowParams {
@@ -134,6 +169,7 @@ impl Default for WallFollowParams {
             find_threshold: 250,
             front_threshold: 400,
             front_clear: 150,
+            narrow_threshold: 400,
             target: 620,
             kp: 0.004,
             kd: 0.0003,
@@ -153,6 +189,9 @@ impl Default for WallFollowParams {
             lookahead: 0.04,
             leave_turn_min: FRAC_PI_4,
             leave_turn_max: 3.0 * FRAC_PI_4,
+            breakout_cell: 0.03,
+            breakout_time: 5.0,
+            breakout_distance: 0.15,
         }
     }
 }
@@ -180,6 +219,7 @@ impl WallFollowParams {
             ("lap_radius", self.lap_radius),
             ("lane_spacing", self.lane_spacing),
             ("lookahead", self.lookahead),
+            ("breakout_cell", self.breakout_cell),
         ];
         for (name, v) in positive {
             check(name, v, v > 0.0, "must be positive")?;
@@ -190,6 +230,8 @@ impl WallFollowParams {
             ("corner_advance", self.corner_advance),
             ("min_lap_length", self.min_lap_length),
             ("leave_turn_min", self.leave_turn_min),
+            ("breakout_time", self.breakout_time),
+            ("breakout_distance", self.breakout_distance),
         ];
         for (name, v) in non_negative {
             check(name, v, v >= 0.0, "must be >= 0")?;
@@ -238,6 +280,8 @@ enum Mode {
     Offset { next: usize },
     /// Turning away from the wall before looking for another.
     Leave(Turn),
+    /// Breaking out after no new ground for `breakout_time`.
+    Breakout(Breakout),
 }
 
 /// The lap being driven: where the wall was met, how far the robot has gone along it
@@ -292,6 +336,12 @@ impl Lap {
 /// no wall after [`WallFollowParams::max_search_turn`] ends in a straight search, so
 /// the robot never circles on the spot.
 ///
+/// Something close on the other side while following
+/// ([`WallFollowParams::narrow_threshold`]) closes the way like a wall ahead: the robot
+/// does not squeeze into a gap narrower than its body. And having entered no new cell
+/// of a coarse grid on its odometry for [`WallFollowParams::breakout_time`], it breaks
+/// out (a random turn, a straight drive) and looks for a wall afresh.
+///
 /// # Examples
 ///
 /// ```
@@ -322,6 +372,8 @@ pub struct WallFollow {
     corners: u64,
     /// Distance followed since the controller last took over (in meters).
     run: Real,
+    /// Where it has been, for the breakout.
+    explored: Explored,
 }
 
 /// A lap starts once the controller has followed the wall this far without a corner
@@ -357,6 +409,7 @@ impl WallFollow {
             offset_path: Vec::new(),
             corners: 0,
             run: 0.0,
+            explored: Explored::default(),
         }
     }
 
@@ -389,11 +442,20 @@ impl WallFollow {
         self.run
     }
 
-    /// Starts over looking for a wall, keeping the learnt ambient levels.
+    /// Starts over looking for a wall, keeping the learnt ambient levels and where it
+    /// has been.
     pub(crate) fn restart(&mut self) {
         let baseline = std::mem::take(&mut self.baseline);
+        let explored = std::mem::take(&mut self.explored);
         *self = Self::from_valid(self.params);
         self.baseline = baseline;
+        self.explored = explored;
+    }
+
+    /// Whether it is breaking out of a place it kept going round.
+    #[must_use]
+    pub fn is_breaking_out(&self) -> bool {
+        matches!(self.mode, Mode::Breakout(_))
     }
 
     fn side_reading(&self, proximity: &[u16]) -> u16 {
@@ -540,8 +602,25 @@ impl CoverageStrategy for WallFollow {
         self.lap.record(&last, &pose);
         let y = self.side_reading(prox);
         let ahead = self.baseline.max_above(prox, &[2, 3]);
+        let [far_side, far_diagonal] = p.side.far_sensors();
+        let narrow = self.baseline.max_above(prox, &[far_side, far_diagonal]) > p.narrow_threshold;
+        // The turn away from the wall goes on until the other side's diagonal is clear
+        // too and its side sensor no longer narrow: what closed the way in is then
+        // behind the robot.
+        let turning_clear = ahead < p.front_clear
+            && self.baseline.above(prox, far_diagonal) < p.front_clear
+            && self.baseline.above(prox, far_side) <= p.narrow_threshold;
         let toward = p.side.side().sign();
         let on_wall = matches!(self.mode, Mode::Follow | Mode::Inside | Mode::Corner { .. });
+        if self
+            .explored
+            .stalled(&pose, p.breakout_cell, p.breakout_time, percept.time)
+            && !matches!(self.mode, Mode::Breakout(_))
+        {
+            self.lap.origin = None;
+            self.offset = 0;
+            self.mode = Mode::Breakout(Breakout::new(&pose, p.turn_rate, rng));
+        }
         if let (true, Some(origin)) = (on_wall, self.lap.origin) {
             let back = (pose.x - origin.x).hypot(pose.y - origin.y) < p.lap_radius;
             if (back && self.lap.length > p.min_lap_length) || self.lap.length > p.max_lap_length {
@@ -570,7 +649,7 @@ impl CoverageStrategy for WallFollow {
                     return VelocitySetPoint::new(p.speed, 0.0);
                 }
                 Mode::Inside => {
-                    if ahead >= p.front_clear || (percept.bumped && y < p.lost_threshold) {
+                    if !turning_clear || (percept.bumped && y < p.lost_threshold) {
                         return VelocitySetPoint::new(0.0, -toward * p.turn_rate);
                     }
                     self.mode = Mode::Follow;
@@ -578,7 +657,7 @@ impl CoverageStrategy for WallFollow {
                     self.run = 0.0;
                 }
                 Mode::Follow => {
-                    if ahead > p.front_threshold || percept.bumped {
+                    if ahead > p.front_threshold || narrow || percept.bumped {
                         self.corners += 1;
                         self.mode = Mode::Inside;
                         continue;
@@ -597,7 +676,7 @@ impl CoverageStrategy for WallFollow {
                     return self.pd(f64::from(y), dt);
                 }
                 Mode::Corner { start, turned } => {
-                    if ahead > p.front_threshold || percept.bumped {
+                    if ahead > p.front_threshold || narrow || percept.bumped {
                         self.mode = Mode::Inside;
                         continue;
                     }
@@ -646,6 +725,23 @@ impl CoverageStrategy for WallFollow {
                         continue;
                     }
                     self.mode = self.leave(&pose, rng);
+                }
+                Mode::Breakout(mut breakout) => {
+                    let blocked = percept.bumped
+                        || self.baseline.sees(prox, &[1, 2, 3, 4], p.front_threshold);
+                    if let Some(v) = breakout.step(
+                        &pose,
+                        blocked,
+                        p.breakout_distance,
+                        p.speed,
+                        p.turn_rate,
+                        dt,
+                        rng,
+                    ) {
+                        self.mode = Mode::Breakout(breakout);
+                        return v;
+                    }
+                    self.mode = Mode::Seek;
                 }
                 Mode::Leave(mut turn) => {
                     if let Some(v) = turn.step(&pose, p.turn_rate, dt) {
@@ -814,6 +910,89 @@ mod tests {
                 "{q:?}"
             );
         }
+    }
+
+    #[test]
+    fn a_narrowing_way_is_an_inside_corner_turned_until_the_other_side_is_behind() {
+        let mut f = WallFollow::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        let wall = [0, 0, 0, 0, 178, 441, 0, 0];
+        let pose = Pose::default();
+        f.command(&percept(&clear, pose), &mut rng);
+        f.command(&percept(&wall, pose), &mut rng);
+        assert!(f.is_following());
+        // Something close on the left too, nothing ahead: the gap is too narrow.
+        let narrow = [700, 450, 0, 0, 178, 441, 0, 0];
+        let v = f.command(&percept(&narrow, pose), &mut rng);
+        assert!(f.is_turning_at_wall());
+        assert!(
+            v.linear == 0.0 && v.angular > 0.0,
+            "turns left, away from the wall: {v:?}"
+        );
+        // Turning on while the left diagonal still sees it ...
+        let turning = [100, 300, 100, 0, 178, 441, 0, 0];
+        assert!(f.command(&percept(&turning, pose), &mut rng).angular > 0.0);
+        assert!(f.is_turning_at_wall());
+        // ... and following once it is behind (on the right, the side followed).
+        f.command(&percept(&wall, pose), &mut rng);
+        assert!(f.is_following());
+    }
+
+    #[test]
+    fn going_round_the_same_cells_breaks_out_with_a_random_turn_and_a_drive() {
+        let mut f = WallFollow::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        let wall = [0, 0, 0, 0, 178, 441, 0, 0];
+        f.command(&percept(&clear, Pose::default()), &mut rng);
+        // Round a 3 cm circle with the wall on the right, on odometry: the lap is too
+        // short to close, so only the breakout ends it.
+        let mut broke_out = None;
+        for k in 0..1_000 {
+            let a = f64::from(k) * 0.05;
+            let pose = Pose::new(0.03 * a.sin(), 0.03 * (1.0 - a.cos()), a);
+            let p = CoveragePercept {
+                time: f64::from(k) * 0.01,
+                ..percept(&wall, pose)
+            };
+            f.command(&p, &mut rng);
+            if f.is_breaking_out() {
+                broke_out = Some(p.time);
+                break;
+            }
+        }
+        let t = broke_out.expect("a breakout");
+        assert!((5.0..6.3).contains(&t), "{t}");
+        // It turns in place, then drives straight, then looks for a wall.
+        let mut pose = Pose::default();
+        let mut phases: Vec<&str> = Vec::new();
+        for k in 0..2_000 {
+            let p = CoveragePercept {
+                time: 6.0 + f64::from(k) * 0.01,
+                ..percept(&clear, pose)
+            };
+            let v = f.command(&p, &mut rng);
+            let phase = match (f.is_breaking_out(), v.linear == 0.0) {
+                (true, true) => "turn",
+                (true, false) => "drive",
+                (false, _) => "seek",
+            };
+            if phases.last() != Some(&phase) {
+                phases.push(phase);
+            }
+            pose = Pose::new(pose.x, pose.y, pose.theta + v.angular * 0.01)
+                .advanced(v.linear * 0.01, 0.0);
+        }
+        assert_eq!(phases, ["turn", "drive", "seek"]);
+        let params = WallFollowParams::default();
+        assert!(
+            WallFollow::new(WallFollowParams {
+                breakout_cell: 0.0,
+                ..params
+            })
+            .is_err()
+        );
     }
 
     #[test]
