@@ -33,6 +33,21 @@ pub enum Primitive {
     },
 }
 
+impl Primitive {
+    /// How far the ray from `origin` along the unit vector `dir` travels before it meets
+    /// the primitive, if within `max_distance` meters (the normal is not computed).
+    #[inline]
+    #[must_use]
+    pub fn ray_distance(&self, origin: Point2, dir: Vector2, max_distance: Real) -> Option<Real> {
+        match *self {
+            Self::Segment { a, b } => ray_segment(origin, dir, a, b, max_distance),
+            Self::Circle { centre, radius } => {
+                ray_circle(origin, dir, centre, radius, max_distance)
+            }
+        }
+    }
+}
+
 /// One piece of surface: a primitive with the reflectivity and identity of what it
 /// belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -44,6 +59,10 @@ pub struct Patch {
     /// What it belongs to.
     pub surface: Surface,
 }
+
+/// How much farther than the sweep's reach (in meters) a patch must be for
+/// [`LocalGeometry::cast_disc`] to skip it.
+const SWEEP_SLACK: Real = 1e-9;
 
 /// The closest point of segment `a`–`b` to `p`.
 fn closest_on_segment(a: Point2, b: Point2, p: Point2) -> Point2 {
@@ -142,28 +161,35 @@ impl Patch {
     #[inline]
     #[must_use]
     pub fn ray_distance(&self, origin: Point2, dir: Vector2, max_distance: Real) -> Option<Real> {
-        match self.primitive {
-            Primitive::Segment { a, b } => ray_segment(origin, dir, a, b, max_distance),
-            Primitive::Circle { centre, radius } => {
-                ray_circle(origin, dir, centre, radius, max_distance)
-            }
-        }
+        self.primitive.ray_distance(origin, dir, max_distance)
     }
 
     /// The squared distance (in square meters) from `p` to the patch's bounding
-    /// rectangle: a cheap lower bound of the squared distance to the patch.
+    /// rectangle: a cheap lower bound of the squared distance to the patch (NaN, never
+    /// a bound to rely on, for a NaN patch or point).
     #[inline]
     #[must_use]
     pub fn bounding_distance_squared(&self, p: Point2) -> Real {
-        let (lo, hi) = match self.primitive {
-            Primitive::Segment { a, b } => (a.inf(&b), a.sup(&b)),
+        // plain comparisons (one instruction each, unlike f64::min and f64::max)
+        let (lo_x, hi_x, lo_y, hi_y) = match self.primitive {
+            Primitive::Segment { a, b } => {
+                let (lo_x, hi_x) = if a.x <= b.x { (a.x, b.x) } else { (b.x, a.x) };
+                let (lo_y, hi_y) = if a.y <= b.y { (a.y, b.y) } else { (b.y, a.y) };
+                (lo_x, hi_x, lo_y, hi_y)
+            }
             Primitive::Circle { centre, radius } => (
-                centre - Vector2::repeat(radius),
-                centre + Vector2::repeat(radius),
+                centre.x - radius,
+                centre.x + radius,
+                centre.y - radius,
+                centre.y + radius,
             ),
         };
-        let dx = (lo.x - p.x).max(p.x - hi.x).max(0.0);
-        let dy = (lo.y - p.y).max(p.y - hi.y).max(0.0);
+        let gap = |lo: Real, hi: Real, v: Real| {
+            let (below, above) = (lo - v, v - hi);
+            let d = if below > above { below } else { above };
+            if d <= 0.0 { 0.0 } else { d }
+        };
+        let (dx, dy) = (gap(lo_x, hi_x, p.x), gap(lo_y, hi_y, p.y));
         dx * dx + dy * dy
     }
 
@@ -353,6 +379,17 @@ impl LocalGeometry {
         &mut self.patches
     }
 
+    /// Whether every patch's bounding rectangle lies farther than `distance` from `p`
+    /// (and so every patch): a disc of radius r that moves at most l from `p` meets no
+    /// patch when this holds for r + l.
+    #[must_use]
+    pub fn all_farther_than(&self, p: Point2, distance: Real) -> bool {
+        let d2 = distance * distance;
+        self.patches
+            .iter()
+            .all(|q| q.bounding_distance_squared(p) > d2)
+    }
+
     /// The first patch a ray meets: like [`Geometry::cast_ray`] with a unit `dir`, over
     /// the patches whose index is in `subset` (all when `None`).
     #[must_use]
@@ -403,11 +440,20 @@ fn nearest_ray_hit<'a>(
 
 fn unit(direction: Vector2) -> Option<Vector2> {
     let n = direction.norm();
-    (n.is_finite() && n > 0.0).then(|| direction / n)
+    positive_finite(n).then(|| direction / n)
 }
 
+/// Whether both coordinates are finite (as float comparisons: cheaper than
+/// `is_finite`'s bit tests).
+#[inline]
 fn finite(p: Point2) -> bool {
-    p.x.is_finite() && p.y.is_finite()
+    p.x.abs() < Real::INFINITY && p.y.abs() < Real::INFINITY
+}
+
+/// Whether `v` is finite and positive.
+#[inline]
+fn positive_finite(v: Real) -> bool {
+    v > 0.0 && v < Real::INFINITY
 }
 
 impl Geometry for LocalGeometry {
@@ -455,16 +501,22 @@ impl Geometry for LocalGeometry {
         max_distance: Real,
     ) -> Option<DiscCastHit> {
         let dir = unit(direction)?;
-        if !(finite(centre) && radius.is_finite() && radius > 0.0)
-            || max_distance.is_nan()
-            || max_distance < 0.0
-            || max_distance.is_infinite()
+        if !(finite(centre)
+            && positive_finite(radius)
+            && (0.0..Real::INFINITY).contains(&max_distance))
         {
             return None;
         }
         let mut best: Option<DiscCastHit> = None;
         for p in &self.patches {
             let limit = best.map_or(max_distance, |b| b.distance);
+            // Every point the disc covers while moving `limit` lies within radius + limit
+            // of the centre: a patch whose bounding box is farther cannot be met (the
+            // slack covers rounding).
+            let reach = radius + limit + SWEEP_SLACK;
+            if p.bounding_distance_squared(centre) > reach * reach {
+                continue;
+            }
             if let Some((t, normal)) = p.cast_disc(centre, radius, dir, limit) {
                 if best.is_none_or(|b| t < b.distance) {
                     best = Some(DiscCastHit {

@@ -3,41 +3,149 @@
 
 use crate::error::Error;
 use crate::params::{Background, KheperaParams};
-use rand::{Rng, SeedableRng};
+use crate::trig::sin_cos;
+use crate::ziggurat::standard_normal;
+use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rand_distr::StandardNormal;
 use sweep_core::error::require_positive;
-use sweep_core::local::{LocalGeometry, Patch, Primitive};
-use sweep_core::robot::{ContactEvent, Robot, arc_step};
+use sweep_core::local::{LocalGeometry, Primitive};
+use sweep_core::robot::{ContactEvent, Robot};
 use sweep_core::{Geometry, Point2, Pose, RayHit, Real, Rect, Vector2, WheelSpeeds};
 
 /// How far the body stays back from a surface it stops at (in meters), so rounding
 /// never leaves it inside.
 const SKIN: Real = 1e-9;
 
+/// How much farther than the body's radius plus its motion (in meters) every surface
+/// must be for a step to skip the sweep (covers rounding).
+const SWEEP_CLEARANCE: Real = 1e-9;
+
 /// At most this many slides along surfaces in one step.
 const MAX_SLIDES: usize = 3;
 
-/// A patch within the sensors' reach in this step, with its bounding box and, for a
-/// segment, its line (a point and the unit normal).
+/// A patch within the sensors' reach in this step, moved into the robot frame (x
+/// forward, y left, origin at the centre).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct NearPatch {
-    patch: Patch,
+    shape: NearShape,
     /// 1 / (floor + (1 − floor) ρ): the reflectivity rule's distance factor.
     inv_f: Real,
-    lo: Point2,
-    hi: Point2,
-    line: Option<(Point2, Vector2)>,
 }
 
-/// An [`IrResponse`](crate::IrResponse) prepared for evaluation: a table with each
-/// segment's slope, so a reading costs no division.
+/// A [`NearPatch`]'s shape, robot frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum NearShape {
+    /// A segment of positive length from `a` to `b`: its unit normal `n` and unit
+    /// direction `t` (`b − a` over its length `len`), and the offsets `na` = n·a and
+    /// `ta` = t·a of its line.
+    Line {
+        a: Point2,
+        b: Point2,
+        n: Vector2,
+        t: Vector2,
+        len: Real,
+        na: Real,
+        ta: Real,
+    },
+    /// A circle, or a segment of no length, with its bounding box.
+    Other {
+        primitive: Primitive,
+        lo: Point2,
+        hi: Point2,
+    },
+}
+
+/// An [`IrResponse::Table`](crate::IrResponse::Table) prepared for evaluation: each
+/// segment's slope, so a reading costs no division, and a bucket index into the rows.
+#[derive(Debug, Clone, PartialEq)]
+struct Table {
+    /// Rows (distance, value, slope to the next row; the last row's slope is the taper
+    /// to 0 at the range), after a flat row 1 m before the first (the first row's value
+    /// applies below it) and before a sentinel row at distance +∞.
+    rows: Vec<(Real, Real, Real)>,
+    /// The range.
+    range: Real,
+    /// [`BUCKETS`] / range: a distance's bucket is ⌊distance × scale⌋.
+    scale: Real,
+    /// For each bucket j, the last row whose own bucket is below j (0 if none): every
+    /// distance of bucket j lies beyond it, and below every row of a later bucket.
+    buckets: [u8; BUCKETS],
+    /// Whether no bucket holds two rows: then the row that applies is the bucket's row
+    /// or the next one, with no walk.
+    sparse: bool,
+}
+
+impl Table {
+    fn new(rows: &[(Real, Real)], range: Real) -> Self {
+        let mut out = Vec::with_capacity(rows.len() + 2);
+        if let Some(&(d0, v0)) = rows.first() {
+            out.push((d0 - 1.0, v0, 0.0));
+        }
+        for (i, &(d, v)) in rows.iter().enumerate() {
+            let slope = match rows.get(i + 1) {
+                Some(&(dn, vn)) => (vn - v) / (dn - d),
+                None if range > d => -v / (range - d),
+                None => 0.0,
+            };
+            out.push((d, v, slope));
+        }
+        let scale = BUCKETS as Real / range;
+        let bucket_of = |d: Real| (d * scale) as u32 as usize;
+        let mut buckets = [0u8; BUCKETS];
+        let mut small = u8::try_from(out.len()).is_ok();
+        for (j, b) in buckets.iter_mut().enumerate() {
+            let k = out.iter().rposition(|r| bucket_of(r.0) < j).unwrap_or(0);
+            small &= u8::try_from(k).is_ok();
+            *b = k as u8;
+        }
+        // (a distance's bucket is clamped to the last one, so rows are too)
+        let clamped = |d: Real| bucket_of(d).min(BUCKETS - 1);
+        let sparse = small && out.windows(2).all(|w| clamped(w[0].0) != clamped(w[1].0));
+        if out.is_empty() {
+            out.push((0.0, 0.0, 0.0)); // no rows (refused by validation): reads 0
+        }
+        out.push((Real::INFINITY, 0.0, 0.0));
+        Self {
+            rows: out,
+            range,
+            scale,
+            buckets,
+            sparse,
+        }
+    }
+
+    /// As [`IrResponse::value`](crate::IrResponse::value).
+    #[allow(clippy::inline_always, reason = "in the ray loop, measured")]
+    #[inline(always)]
+    fn value(&self, distance: Real) -> Real {
+        if distance >= self.range {
+            return 0.0;
+        }
+        // The last row below `distance` (the flat row 0, which also serves distances
+        // below it): its bucket's row is below it (the bucket of a distance is
+        // monotone in it); walk forward over the rows of its own bucket (at most one
+        // when sparse); the sentinel row stops the walk.
+        let j = ((distance * self.scale) as u32 as usize).min(BUCKETS - 1);
+        let mut k = usize::from(self.buckets[j]);
+        if self.sparse {
+            if self.rows.get(k + 1).is_some_and(|r| r.0 < distance) {
+                k += 1;
+            }
+        } else {
+            while self.rows.get(k + 1).is_some_and(|r| r.0 < distance) {
+                k += 1;
+            }
+        }
+        let (d, v, slope) = self.rows[k];
+        (v + slope * (distance - d)).max(0.0)
+    }
+}
+
+/// An [`IrResponse`](crate::IrResponse) prepared for evaluation.
 #[derive(Debug, Clone, PartialEq)]
 enum Response {
-    /// Rows (distance, value, slope to the next row; the last row's slope is the
-    /// taper to 0 at the range), the range, and a bucket index: for bucket j of width
-    /// range / [`BUCKETS`], the last row whose distance is below j × width.
-    Table(Vec<(Real, Real, Real)>, Real, Vec<u16>),
+    /// A table.
+    Table(Table),
     /// Enki's closed form (m (c − x0²), x0, c) and the range.
     Enki(Real, Real, Real, Real),
 }
@@ -45,68 +153,156 @@ enum Response {
 impl Response {
     fn new(response: &crate::IrResponse, range: Real) -> Self {
         match response {
-            crate::IrResponse::Table(rows) => {
-                let mut out = Vec::with_capacity(rows.len());
-                for (i, &(d, v)) in rows.iter().enumerate() {
-                    let slope = match rows.get(i + 1) {
-                        Some(&(dn, vn)) => (vn - v) / (dn - d),
-                        None if range > d => -v / (range - d),
-                        None => 0.0,
-                    };
-                    out.push((d, v, slope));
-                }
-                let width = range / BUCKETS as Real;
-                let buckets = (0..BUCKETS)
-                    .map(|j| {
-                        let at = j as Real * width;
-                        out.iter().rposition(|r| r.0 < at).unwrap_or(0) as u16
-                    })
-                    .collect();
-                Self::Table(out, range, buckets)
-            }
+            crate::IrResponse::Table(rows) => Self::Table(Table::new(rows, range)),
             crate::IrResponse::Enki { m, x0, c } => Self::Enki(m * (c - x0 * x0), *x0, *c, range),
         }
     }
 
     /// As [`IrResponse::value`](crate::IrResponse::value).
-    #[inline]
+    #[allow(clippy::inline_always, reason = "in the ray loop, measured")]
+    #[inline(always)]
     fn value(&self, distance: Real) -> Real {
         match self {
-            Self::Table(rows, range, buckets) => {
-                if distance >= *range {
-                    return 0.0;
-                }
-                let Some(&(d0, v0, _)) = rows.first() else {
-                    return 0.0;
-                };
-                if distance <= d0 {
-                    return v0;
-                }
-                // the last row below `distance`: start at its bucket's, walk forward
-                let j = ((distance * (BUCKETS as Real / range)) as usize).min(BUCKETS - 1);
-                let mut k = buckets.get(j).map_or(0, |&k| usize::from(k));
-                while k + 1 < rows.len() && rows[k + 1].0 < distance {
-                    k += 1;
-                }
-                let row = rows[k];
-                (row.1 + row.2 * (distance - row.0)).max(0.0)
-            }
-            Self::Enki(k, x0, c, range) => {
-                if distance >= *range {
-                    return 0.0;
-                }
-                let x = distance.max(0.0);
-                k / (x * x - 2.0 * x0 * x + c)
-            }
+            Self::Table(t) => t.value(distance),
+            &Self::Enki(k, x0, c, range) => enki(k, x0, c, range, distance),
         }
     }
 }
+
+/// Enki's closed form, prepared as in [`Response::Enki`].
+#[allow(clippy::inline_always, reason = "in the ray loop, measured")]
+#[inline(always)]
+fn enki(k: Real, x0: Real, c: Real, range: Real, distance: Real) -> Real {
+    if distance >= range {
+        return 0.0;
+    }
+    let x = distance.max(0.0);
+    k / (x * x - 2.0 * x0 * x + c)
+}
+
+/// A sensor–segment pair is skipped when no ray meets the line within range by this
+/// factor of margin (the per-ray tests then decide exactly).
+const REACH_SLACK: Real = 1.0 - 1e-9;
 
 /// Buckets of the prepared response table's index.
 const BUCKETS: usize = 64;
 
 /// The fast sensing path handles up to this many sensors.
 const MAX_FAST_SENSORS: usize = 16;
+
+/// The fast sensing path handles up to this many rays per sensor.
+const MAX_FAST_RAYS: usize = 8;
+
+/// Each sensor's response before background and noise, into `out`: for each ray of its
+/// fan (`N` rays a sensor, robot frame), the nearest hit among `near` within `range`
+/// through `response` at the hit's distance × the ray's cosine to the axis × the patch's
+/// reflectivity factor, weighted.
+///
+/// A segment is cast against as a line. A sensor at signed distance h from it skips it
+/// when farther than `range`, when its rays all head away from the line or reach it
+/// only beyond `range`, or when it lies beyond the segment's ends by more than `range`
+/// (no ray can reach it then). A ray with g = ray · normal meets the line at t = −h / g
+/// when h g ≤ 0, inside the segment when the hit's coordinate along it is within its
+/// length, and counts when t is not beyond the nearest hit so far.
+fn ray_sums<const N: usize>(
+    near: &[NearPatch],
+    sensors: &[Point2],
+    rays: &[RayProfile],
+    range: Real,
+    response: &Response,
+    out: &mut [Real],
+) {
+    let range2 = range * range;
+    for ((&o, fan), out) in sensors.iter().zip(rays.chunks_exact(N)).zip(out) {
+        let Ok(fan) = <&[RayProfile; N]>::try_from(fan) else {
+            continue; // (chunks_exact gives N)
+        };
+        let mut best = [range; N];
+        let mut inv = [0.0; N];
+        for np in near {
+            match np.shape {
+                NearShape::Line {
+                    a,
+                    b,
+                    n,
+                    t,
+                    len,
+                    na,
+                    ta,
+                } => {
+                    let h = o.x * n.x + o.y * n.y - na;
+                    if h.abs() > range {
+                        continue;
+                    }
+                    // g of each ray; a ray meets the line within range only if
+                    // −h g ≥ h² / range (h g ≤ 0 and |h| ≤ range |g|)
+                    let g: [Real; N] = std::array::from_fn(|j| fan[j].dir.dot(&n));
+                    let toward = g.iter().fold(Real::NEG_INFINITY, |m, &g| m.max(-h * g));
+                    if toward * range < h * h * REACH_SLACK {
+                        continue;
+                    }
+                    let u = o.x * t.x + o.y * t.y - ta;
+                    if u < -range || u > len + range {
+                        continue;
+                    }
+                    for j in 0..N {
+                        let (d, g) = (fan[j].dir, g[j]);
+                        if h * g > 0.0 {
+                            continue; // heading away from the line
+                        }
+                        if g == 0.0 {
+                            // along the line: the general routine settles it
+                            if let Some(tt) = along_line(a, b, o, d, best[j]) {
+                                best[j] = tt;
+                                inv[j] = np.inv_f;
+                            }
+                            continue;
+                        }
+                        if h.abs() > best[j] * g.abs() {
+                            continue; // meets the line beyond the nearest hit so far
+                        }
+                        let tt = -h / g;
+                        let along = u + tt * (d.x * t.x + d.y * t.y);
+                        if along < 0.0 || along > len {
+                            continue;
+                        }
+                        if tt < best[j] {
+                            best[j] = tt;
+                        }
+                        inv[j] = np.inv_f;
+                    }
+                }
+                NearShape::Other { primitive, lo, hi } => {
+                    let dx = (lo.x - o.x).max(o.x - hi.x).max(0.0);
+                    let dy = (lo.y - o.y).max(o.y - hi.y).max(0.0);
+                    if dx * dx + dy * dy > range2 {
+                        continue;
+                    }
+                    for j in 0..N {
+                        if let Some(tt) = primitive.ray_distance(o, fan[j].dir, best[j]) {
+                            best[j] = tt;
+                            inv[j] = np.inv_f;
+                        }
+                    }
+                }
+            }
+        }
+        let mut sum = 0.0;
+        for j in 0..N {
+            if inv[j] > 0.0 {
+                sum += fan[j].weight * response.value(best[j] * fan[j].cos * inv[j]);
+            }
+        }
+        *out = sum;
+    }
+}
+
+/// A ray parallel to the segment `a`–`b` (rare: left out of the hot loop).
+#[cold]
+#[inline(never)]
+fn along_line(a: Point2, b: Point2, o: Point2, d: Vector2, max: Real) -> Option<Real> {
+    Primitive::Segment { a, b }.ray_distance(o, d, max)
+}
 
 /// One ray of a sensor's fan, in the robot frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -146,9 +342,16 @@ struct RayProfile {
 pub struct Khepera {
     params: KheperaParams,
     pose: Pose,
+    /// sin and cos of `pose.theta` ([`sin_cos`]).
+    heading: (Real, Real),
     odometry: Pose,
+    /// sin and cos of `odometry.theta` ([`sin_cos`]).
+    odometry_heading: (Real, Real),
     /// Commanded speeds after quantisation and limits (m/s).
     command: WheelSpeeds,
+    /// The speeds last given to `set_wheel_speeds`, of which `command` is the
+    /// quantisation (NaN before the first command).
+    requested: WheelSpeeds,
     /// Speeds after the acceleration limit, before noise (m/s).
     speed: WheelSpeeds,
     /// Speeds of the last step, with motor noise (m/s).
@@ -162,17 +365,15 @@ pub struct Khepera {
     rays: Vec<RayProfile>,
     /// How far from the centre any sensor ray reaches (in meters).
     sensor_reach: Real,
-    /// Each sensor's axis (unit, robot frame).
-    axes: Vec<Vector2>,
-    /// cos and sin of the fan's half aperture.
-    cos_half: Real,
-    sin_half: Real,
+    /// Each sensor's position, robot frame.
+    sensors: Vec<Point2>,
     /// The largest speed in whole units (quantisation).
     max_units: Real,
     /// The response, prepared.
     response: Response,
     rng: ChaCha8Rng,
     local: LocalGeometry,
+    /// The patches within the sensors' reach (robot frame).
     near: Vec<NearPatch>,
 }
 
@@ -233,12 +434,7 @@ impl Khepera {
                 })
                 .collect(),
         };
-        let axes = ir
-            .mounts
-            .iter()
-            .map(|m| Vector2::new(m.angle.cos(), m.angle.sin()))
-            .collect();
-        let (sin_half, cos_half) = ir.half_aperture.sin_cos();
+        let sensors = ir.mounts.iter().map(|m| m.position).collect();
         let max_units = if params.speed_unit > 0.0 {
             (params.max_speed / params.speed_unit + 1e-9).floor()
         } else {
@@ -247,15 +443,16 @@ impl Khepera {
         let response = Response::new(&ir.response, ir.range);
         let mut k = Self {
             response,
-            axes,
-            cos_half,
-            sin_half,
+            sensors,
             max_units,
             readings: vec![0; ir.mounts.len()],
             background,
             pose,
+            heading: sin_cos(pose.theta),
             odometry: pose,
+            odometry_heading: sin_cos(pose.theta),
             command: WheelSpeeds::default(),
+            requested: WheelSpeeds::new(Real::NAN, Real::NAN),
             speed: WheelSpeeds::default(),
             last_speed: WheelSpeeds::default(),
             travel: [0.0; 2],
@@ -344,78 +541,47 @@ impl Khepera {
     }
 
     fn gaussian(&mut self) -> Real {
-        self.rng.sample(StandardNormal)
+        standard_normal(&mut self.rng)
+    }
+
+    /// A sample of U[low, high) from the robot's RNG, as `rng.random_range(low..high)`
+    /// draws it.
+    #[inline]
+    fn uniform(&mut self, low: Real, high: Real) -> Real {
+        let bits = self.rng.next_u64();
+        // 52 random bits as a float in [1, 2), minus 1: [0, 1)
+        let u = Real::from_bits((bits >> 12) | (1023 << 52)) - 1.0;
+        u * (high - low) + low
     }
 
     /// Moves the disc from the current position by `chord`, stopping at contacts and
     /// sliding along what it meets; records the contacts.
     fn move_disc<G: Geometry + ?Sized>(&mut self, geo: &G, chord: Vector2) -> Point2 {
-        let r = self.params.radius;
-        let start = self.pose.position();
-        let mut pos = start;
-        let mut rem = chord;
-        let mut touched = false;
-        for _ in 0..MAX_SLIDES {
-            let len = rem.norm();
-            if len <= 0.0 {
-                break;
-            }
-            let Some(hit) = geo.cast_disc(pos, r, rem, len) else {
-                pos += rem;
-                break;
-            };
-            touched = true;
-            let dir = rem / len;
-            let t = (hit.distance - SKIN).max(0.0).min(len);
-            pos += dir * t;
-            let mut normal = hit.normal;
-            if hit.distance <= 1e-6 {
-                // Already touching: a contact query gives the surface's normal more
-                // reliably than a sweep of length ~0 does.
-                if let Some(c) = geo.disc_contact(pos, r + 1e-6) {
-                    if c.normal.dot(&dir) < 0.0 {
-                        normal = c.normal;
-                    }
-                }
-            }
-            self.contacts.push(ContactEvent {
-                point: pos - normal * r,
-                normal,
-                surface: hit.surface,
-            });
-            let left = dir * (len - t);
-            let into = left.dot(&normal);
-            rem = if into < 0.0 {
-                left - normal * into
-            } else {
-                left
-            };
-        }
-        // A step that met something ends where the body is free, or does not move.
-        if touched && geo.disc_contact(pos, r).is_some_and(|c| c.depth > SKIN) {
-            return start;
-        }
-        pos
+        let (r, start) = (self.params.radius, self.pose.position());
+        sweep_disc(geo, r, start, chord, &mut self.contacts)
     }
 
     /// New readings from ray casts through `cast` (origin, unit direction, max
     /// distance): the generic path, for worlds that cannot list their surfaces.
     fn sense_with(&mut self, mut cast: impl FnMut(Point2, Vector2, Real) -> Option<RayHit>) {
         let per = self.params.ir.rays as usize;
-        let (s, c) = self.pose.theta.sin_cos();
-        for i in 0..self.readings.len() {
-            let ir = &self.params.ir;
-            let origin = self.pose.transform_point(&ir.mounts[i].position);
+        let (s, c) = self.heading;
+        let (px, py) = (self.pose.x, self.pose.y);
+        let mut values = Vec::with_capacity(self.readings.len());
+        for (p, fan) in self.sensors.iter().zip(self.rays.chunks_exact(per)) {
+            let range = self.params.ir.range;
+            let origin = Point2::new(px + c * p.x - s * p.y, py + s * p.x + c * p.y);
             let mut value = 0.0;
-            for ray in &self.rays[i * per..(i + 1) * per] {
+            for ray in fan {
                 let dir =
                     Vector2::new(c * ray.dir.x - s * ray.dir.y, s * ray.dir.x + c * ray.dir.y);
-                if let Some(hit) = cast(origin, dir, ir.range) {
+                if let Some(hit) = cast(origin, dir, range) {
                     value += ray.weight * self.ray_value(hit.distance, ray.cos, hit.reflectivity);
                 }
             }
-            self.finish_reading(i, value);
+            values.push(value);
         }
+        self.finish(&values);
     }
 
     /// The response to one ray's hit at `distance` meters on a surface of
@@ -427,138 +593,123 @@ impl Khepera {
         self.response.value(distance * cos / f)
     }
 
-    /// Adds background and noise to sensor `i`'s value, saturates and stores it.
-    #[inline]
-    fn finish_reading(&mut self, i: usize, value: Real) {
+    /// Adds background and noise to each sensor's value (`values`, in sensor order),
+    /// saturates and stores the readings.
+    #[allow(clippy::inline_always, reason = "once a step, measured")]
+    #[inline(always)]
+    fn finish(&mut self, values: &[Real]) {
         let ir = &self.params.ir;
         let (nc, nr) = (ir.noise_counts, ir.noise_relative);
-        let mut reading = self.background[i] + value;
-        if nc > 0.0 || nr > 0.0 {
-            let sigma = if nr > 0.0 {
-                (nc * nc + (nr * value) * (nr * value)).sqrt()
-            } else {
-                nc
-            };
-            let g: Real = self.rng.sample(StandardNormal);
-            reading += g * sigma;
+        // round half up of a value clamped to [0, saturation]: r + ½ capped at
+        // saturation + ½, then truncated (the conversion saturates below at 0, and
+        // takes NaN to 0)
+        let top = f64::from(ir.saturation) + 0.5;
+        let round = |r: Real| {
+            let v = r + 0.5;
+            (if v > top { top } else { v }) as u16
+        };
+        let readings = self.readings.iter_mut().zip(&self.background).zip(values);
+        if nr > 0.0 {
+            for ((reading, &b), &value) in readings {
+                let sigma = (nc * nc + (nr * value) * (nr * value)).sqrt();
+                *reading = round(b + value + standard_normal(&mut self.rng) * sigma);
+            }
+        } else if nc > 0.0 {
+            for ((reading, &b), &value) in readings {
+                *reading = round(b + value + standard_normal(&mut self.rng) * nc);
+            }
+        } else {
+            for ((reading, &b), &value) in readings {
+                *reading = round(b + value);
+            }
         }
-        // round half up of a value clamped to [0, saturation]
-        self.readings[i] = (reading.clamp(0.0, f64::from(ir.saturation)) + 0.5) as u16;
     }
 
-    /// Senses through a local patch set: each sensor ray-casts only the patches that
-    /// its fan can reach (within range of its bounding box, and for a segment, with
-    /// its line in front of the fan within range).
-    fn sense_local(&mut self, local: &LocalGeometry) {
-        let patches = local.patches();
-        let centre = self.pose.position();
+    /// Senses through the local patch set (`self.local`), in the robot frame: the
+    /// patches within the sensors' reach are moved into it once, so the sensors'
+    /// positions and rays are constants, and each ray is cast against each patch that
+    /// its sensor can reach ([`ray_sums`]).
+    fn sense_local(&mut self) {
+        let n = self.readings.len();
+        let per = self.params.ir.rays as usize;
+        if n > MAX_FAST_SENSORS || per > MAX_FAST_RAYS {
+            // more sensors or rays than the fixed buffers hold: the general path
+            let local = std::mem::take(&mut self.local);
+            self.sense_with(|o, d, m| local.cast_ray_among(None, o, d, m));
+            self.local = local;
+            return;
+        }
+        let (px, py) = (self.pose.x, self.pose.y);
+        let centre = Point2::new(px, py);
         let reach2 = self.sensor_reach * self.sensor_reach;
+        let (s, c) = self.heading;
+        // world frame to robot frame
+        let to_robot = |p: Point2| {
+            let (dx, dy) = (p.x - px, p.y - py);
+            Point2::new(c * dx + s * dy, c * dy - s * dx)
+        };
+        let floor = self.params.ir.reflectivity_floor;
         let near = &mut self.near;
         near.clear();
-        for p in patches {
+        for p in self.local.patches() {
             if p.bounding_distance_squared(centre) > reach2 {
                 continue;
             }
-            let b = p.bounding_rect();
-            let line = match p.primitive {
+            let inv_f = 1.0 / (floor + (1.0 - floor) * p.reflectivity.clamp(0.0, 1.0));
+            let shape = match p.primitive {
                 Primitive::Segment { a, b } => {
+                    let (a, b) = (to_robot(a), to_robot(b));
                     let e = b - a;
                     let len = e.norm();
-                    (len > 0.0).then(|| (a, Vector2::new(-e.y, e.x) / len))
-                }
-                Primitive::Circle { .. } => None,
-            };
-            let floor = self.params.ir.reflectivity_floor;
-            near.push(NearPatch {
-                inv_f: 1.0 / (floor + (1.0 - floor) * p.reflectivity.clamp(0.0, 1.0)),
-                patch: *p,
-                lo: b.min,
-                hi: b.max,
-                line,
-            });
-        }
-        let n = self.readings.len();
-        if near.is_empty() {
-            for i in 0..n {
-                self.finish_reading(i, 0.0);
-            }
-            return;
-        }
-        let ir = &self.params.ir;
-        let per = ir.rays as usize;
-        let range = ir.range;
-        let range2 = range * range;
-        let (ch, sh) = (self.cos_half, self.sin_half);
-        let (s, c) = self.pose.theta.sin_cos();
-        let (px, py) = (self.pose.x, self.pose.y);
-        let mut values = [0.0; MAX_FAST_SENSORS];
-        let mut mine = [0u8; 16];
-        for (i, (mount, (a, fan))) in ir
-            .mounts
-            .iter()
-            .zip(self.axes.iter().zip(self.rays.chunks_exact(per)))
-            .enumerate()
-            .take(MAX_FAST_SENSORS)
-        {
-            let p = mount.position;
-            let origin = Point2::new(px + c * p.x - s * p.y, py + s * p.x + c * p.y);
-            let axis = Vector2::new(c * a.x - s * a.y, s * a.x + c * a.y);
-            let mut count = 0;
-            for (k, np) in near.iter().enumerate().take(mine.len()) {
-                let dx = (np.lo.x - origin.x).max(origin.x - np.hi.x).max(0.0);
-                let dy = (np.lo.y - origin.y).max(origin.y - np.hi.y).max(0.0);
-                if dx * dx + dy * dy > range2 {
-                    continue;
-                }
-                if let Some((point, normal)) = np.line {
-                    let h = (origin - point).dot(&normal);
-                    let n = if h < 0.0 { -normal } else { normal };
-                    let cos_phi = -axis.dot(&n);
-                    let best = if cos_phi >= ch {
-                        1.0
+                    if len > 0.0 {
+                        let t = e / len;
+                        let n = Vector2::new(-t.y, t.x);
+                        NearShape::Line {
+                            a,
+                            b,
+                            n,
+                            t,
+                            len,
+                            na: a.coords.dot(&n),
+                            ta: a.coords.dot(&t),
+                        }
                     } else {
-                        cos_phi * ch + axis.perp(&n).abs() * sh
-                    };
-                    if best <= 0.0 || h.abs() > range * best + 1e-12 {
-                        continue;
-                    }
-                }
-                mine[count] = k as u8;
-                count += 1;
-            }
-            if count == 0 {
-                continue;
-            }
-            let mut value = 0.0;
-            for ray in fan {
-                let dir =
-                    Vector2::new(c * ray.dir.x - s * ray.dir.y, s * ray.dir.x + c * ray.dir.y);
-                let mut best = range;
-                let mut seen: Option<Real> = None;
-                for &k in &mine[..count] {
-                    let np = &near[k as usize];
-                    if let Some(t) = np.patch.ray_distance(origin, dir, best) {
-                        if seen.is_none() || t < best {
-                            best = t;
-                            seen = Some(np.inv_f);
+                        NearShape::Other {
+                            primitive: Primitive::Segment { a, b },
+                            lo: a,
+                            hi: a,
                         }
                     }
                 }
-                if let Some(inv_f) = seen {
-                    value += ray.weight * self.response.value(best * ray.cos * inv_f);
+                Primitive::Circle { centre, radius } => {
+                    let q = to_robot(centre);
+                    let r = Vector2::repeat(radius);
+                    NearShape::Other {
+                        primitive: Primitive::Circle { centre: q, radius },
+                        lo: q - r,
+                        hi: q + r,
+                    }
                 }
-            }
-            values[i] = value;
+            };
+            near.push(NearPatch { shape, inv_f });
         }
-        let fits = n <= MAX_FAST_SENSORS && near.len() <= mine.len();
-        if fits {
-            for (i, &v) in values.iter().enumerate().take(n) {
-                self.finish_reading(i, v);
+        let mut values = [0.0; MAX_FAST_SENSORS];
+        let values = &mut values[..n];
+        if !near.is_empty() {
+            let range = self.params.ir.range;
+            let (near, sensors, rays, r) = (&self.near, &self.sensors, &self.rays, &self.response);
+            match per {
+                1 => ray_sums::<1>(near, sensors, rays, range, r, values),
+                2 => ray_sums::<2>(near, sensors, rays, range, r, values),
+                3 => ray_sums::<3>(near, sensors, rays, range, r, values),
+                4 => ray_sums::<4>(near, sensors, rays, range, r, values),
+                5 => ray_sums::<5>(near, sensors, rays, range, r, values),
+                6 => ray_sums::<6>(near, sensors, rays, range, r, values),
+                7 => ray_sums::<7>(near, sensors, rays, range, r, values),
+                _ => ray_sums::<MAX_FAST_RAYS>(near, sensors, rays, range, r, values),
             }
-        } else {
-            // more sensors or nearby patches than the fixed buffers hold: the general path
-            self.sense_with(|o, d, m| local.cast_ray_among(None, o, d, m));
         }
+        self.finish(values);
     }
 
     fn square(&self, half: Real) -> Rect {
@@ -568,6 +719,100 @@ impl Khepera {
             max: Point2::new(c.x + half, c.y + half),
         }
     }
+}
+
+/// Moves a disc of radius `r` from `start` by `chord` through `geo`, stopping at contacts
+/// and sliding along what it meets; records the contacts in `contacts`.
+fn sweep_disc<G: Geometry + ?Sized>(
+    geo: &G,
+    r: Real,
+    start: Point2,
+    chord: Vector2,
+    contacts: &mut Vec<ContactEvent>,
+) -> Point2 {
+    let mut pos = start;
+    let mut rem = chord;
+    let mut touched = false;
+    for _ in 0..MAX_SLIDES {
+        let len = rem.norm();
+        if len <= 0.0 {
+            break;
+        }
+        let Some(hit) = geo.cast_disc(pos, r, rem, len) else {
+            pos += rem;
+            break;
+        };
+        touched = true;
+        let dir = rem / len;
+        let t = (hit.distance - SKIN).max(0.0).min(len);
+        pos += dir * t;
+        let mut normal = hit.normal;
+        if hit.distance <= 1e-6 {
+            // Already touching: a contact query gives the surface's normal more
+            // reliably than a sweep of length ~0 does.
+            if let Some(c) = geo.disc_contact(pos, r + 1e-6) {
+                if c.normal.dot(&dir) < 0.0 {
+                    normal = c.normal;
+                }
+            }
+        }
+        contacts.push(ContactEvent {
+            point: pos - normal * r,
+            normal,
+            surface: hit.surface,
+        });
+        let left = dir * (len - t);
+        let into = left.dot(&normal);
+        rem = if into < 0.0 {
+            left - normal * into
+        } else {
+            left
+        };
+    }
+    // A step that met something ends where the body is free, or does not move.
+    if touched && geo.disc_contact(pos, r).is_some_and(|c| c.depth > SKIN) {
+        return start;
+    }
+    pos
+}
+
+/// [`arc_step`](sweep_core::robot::arc_step) from `pose` whose heading's sine and
+/// cosine are `(sin, cos)`: the same arc, with the chord's direction θ + h rotated from
+/// θ by h (h = half the turn) instead of a new `sin_cos`. For |h| ≤ 0.1 sin h and cos h
+/// are their Taylor series, whose remainders are below f64 resolution.
+fn arc_from(
+    pose: &Pose,
+    (sin, cos): (Real, Real),
+    left: Real,
+    right: Real,
+    wheel_base: Real,
+) -> (Pose, Vector2) {
+    let dtheta = (right - left) / wheel_base;
+    let h = 0.5 * dtheta;
+    let (sinc, sh, ch) = if h == 0.0 {
+        (1.0, 0.0, 1.0) // straight: what the series give, without evaluating them
+    } else if h.abs() <= 0.1 {
+        // sin(h)/h = Σ (−h²)ᵏ / (2k+1)!, cos h = Σ (−h²)ᵏ / (2k)!
+        let h2 = h * h;
+        let sinc = 1.0
+            + h2 * (-1.0 / 6.0
+                + h2 * (1.0 / 120.0 + h2 * (-1.0 / 5040.0 + h2 * (1.0 / 362_880.0))));
+        let ch = 1.0
+            + h2 * (-0.5
+                + h2 * (1.0 / 24.0
+                    + h2 * (-1.0 / 720.0 + h2 * (1.0 / 40_320.0 - h2 * (1.0 / 3_628_800.0)))));
+        (sinc, h * sinc, ch)
+    } else {
+        let (sh, ch) = sin_cos(h);
+        (sh / h, sh, ch)
+    };
+    let chord = 0.5 * (left + right) * sinc;
+    let (sn, cs) = (sin * ch + cos * sh, cos * ch - sin * sh);
+    let d = Vector2::new(chord * cs, chord * sn);
+    (
+        Pose::new(pose.x + d.x, pose.y + d.y, pose.theta + dtheta),
+        d,
+    )
 }
 
 /// The heading kept in [−π, π] (small headings keep sin and cos fast and exact).
@@ -601,7 +846,9 @@ impl Robot for Khepera {
     fn set_pose(&mut self, pose: Pose) -> Result<(), sweep_core::Error> {
         check_pose(pose)?;
         self.pose = pose;
+        self.heading = sin_cos(pose.theta);
         self.odometry = pose;
+        self.odometry_heading = self.heading;
         Ok(())
     }
 
@@ -622,7 +869,14 @@ impl Robot for Khepera {
                 });
             }
         }
+        // the same request (bit for bit) quantises to the same command
+        if speeds.left.to_bits() == self.requested.left.to_bits()
+            && speeds.right.to_bits() == self.requested.right.to_bits()
+        {
+            return Ok(());
+        }
         self.command = WheelSpeeds::new(self.quantise(speeds.left), self.quantise(speeds.right));
+        self.requested = speeds;
         Ok(())
     }
 
@@ -649,8 +903,8 @@ impl Robot for Khepera {
         let mut wheel = self.speed;
         if p.motor_noise > 0.0 && (wheel.left != 0.0 || wheel.right != 0.0) {
             let a = p.motor_noise;
-            wheel.left *= self.rng.random_range(1.0 - a..1.0 + a);
-            wheel.right *= self.rng.random_range(1.0 - a..1.0 + a);
+            wheel.left *= self.uniform(1.0 - a, 1.0 + a);
+            wheel.right *= self.uniform(1.0 - a, 1.0 + a);
         }
         self.last_speed = wheel;
         // Encoders count the wheels' rotation.
@@ -666,49 +920,65 @@ impl Robot for Khepera {
             gr += slip * dr.abs().sqrt() * self.gaussian();
         }
         let b = self.params.wheel_base;
-        let (mut end, chord) = arc_step(&self.pose, gl, gr, b);
+        let (mut end, chord) = arc_from(&self.pose, self.heading, gl, gr, b);
         end.theta = wrap(end.theta);
+        let heading = if end.theta.to_bits() == self.pose.theta.to_bits() {
+            self.heading
+        } else {
+            sin_cos(end.theta)
+        };
         // One query for the surfaces near the robot covers the motion and the sensing.
         let reach = self.sensor_reach.max(self.params.radius) + gl.abs().max(gr.abs()) + 1e-6;
         let region = self.square(reach);
-        let mut local = std::mem::take(&mut self.local);
-        local.reset(region);
-        if world.surfaces_in(&region, local.patches_mut()) {
-            let at = self.move_disc(&local, chord);
+        self.local.reset(region);
+        if world.surfaces_in(&region, self.local.patches_mut()) {
+            let (r, start) = (self.params.radius, self.pose.position());
+            let clear = r + chord.norm() + SWEEP_CLEARANCE;
+            let at = if self.local.all_farther_than(start, clear) {
+                // nothing within reach of the swept body: it moves freely, as a sweep
+                // that meets nothing moves it
+                start + chord
+            } else {
+                sweep_disc(&self.local, r, start, chord, &mut self.contacts)
+            };
             self.pose = Pose::new(at.x, at.y, end.theta);
-            self.sense_local(&local);
+            self.heading = heading;
+            self.sense_local();
         } else {
             let at = self.move_disc(world, chord);
             self.pose = Pose::new(at.x, at.y, end.theta);
+            self.heading = heading;
             self.sense_with(|o, d, m| world.cast_ray(o, d, m));
         }
-        self.local = local;
         // Odometry integrates whole pulses.
         let counted = [floor(self.travel[0] + 1e-6), floor(self.travel[1] + 1e-6)];
         let delta = [counted[0] - self.pulses[0], counted[1] - self.pulses[1]];
         self.pulses = counted;
         if delta != [0, 0] {
-            let (odo, _) = arc_step(
+            let (odo, _) = arc_from(
                 &self.odometry,
+                self.odometry_heading,
                 delta[0] as Real * pulse,
                 delta[1] as Real * pulse,
                 b,
             );
-            self.odometry = Pose::new(odo.x, odo.y, wrap(odo.theta));
+            let theta = wrap(odo.theta);
+            if theta.to_bits() != self.odometry.theta.to_bits() {
+                self.odometry_heading = sin_cos(theta);
+            }
+            self.odometry = Pose::new(odo.x, odo.y, theta);
         }
         Ok(())
     }
 
     fn sense(&mut self, world: &dyn Geometry) {
         let region = self.square(self.sensor_reach + 1e-6);
-        let mut local = std::mem::take(&mut self.local);
-        local.reset(region);
-        if world.surfaces_in(&region, local.patches_mut()) {
-            self.sense_local(&local);
+        self.local.reset(region);
+        if world.surfaces_in(&region, self.local.patches_mut()) {
+            self.sense_local();
         } else {
             self.sense_with(|o, d, m| world.cast_ray(o, d, m));
         }
-        self.local = local;
     }
 
     fn proximity(&self) -> &[u16] {
@@ -737,6 +1007,7 @@ mod tests {
     use super::*;
     use sweep_core::OpenSpace;
     use sweep_core::Surface;
+    use sweep_core::local::Patch;
 
     fn wall_at(x: Real, reflectivity: Real) -> LocalGeometry {
         let region = Rect::new(Point2::new(-10.0, -10.0), Point2::new(10.0, 10.0)).unwrap();
@@ -755,14 +1026,23 @@ mod tests {
 
     #[test]
     fn prepared_response_matches_the_parameters() {
+        // a dense table: several rows a bucket, looked up by walking
+        let dense = (1..100)
+            .map(|i| (f64::from(i) * 1e-3, 1000.0 / f64::from(i)))
+            .collect();
         for response in [
             crate::IrResponse::k_team(),
             crate::IrResponse::webots(),
             crate::IrResponse::enki(),
+            crate::IrResponse::Table(dense),
         ] {
             let fast = Response::new(&response, 0.12);
-            for i in 0..1400 {
-                let d = f64::from(i) * 1e-4;
+            if let (crate::IrResponse::Table(rows), Response::Table(t)) = (&response, &fast) {
+                // one bucket is 1.875 mm: only the dense table needs the walk
+                assert_eq!(t.sparse, rows.len() < 20);
+            }
+            for i in 0..14_000 {
+                let d = f64::from(i) * 1e-5;
                 let (a, b) = (response.value(d, 0.12), fast.value(d));
                 assert!((a - b).abs() < 1e-9, "{response:?} at {d}: {a} vs {b}");
             }
@@ -786,6 +1066,31 @@ mod tests {
         );
         assert!(k.advance(0.0, &OpenSpace).is_err());
         assert!(k.advance(Real::NAN, &OpenSpace).is_err());
+        // a repeated request keeps its command; NaN is refused even as a first request
+        for _ in 0..2 {
+            k.set_wheel_speeds(WheelSpeeds::new(0.0831, -0.0121))
+                .unwrap();
+            let c = k.commanded_wheel_speeds();
+            assert!((c.left - 0.080).abs() < 1e-12 && (c.right + 0.016).abs() < 1e-12);
+        }
+        let mut fresh = Khepera::new(KheperaParams::khepera_ii(), Pose::default(), 1).unwrap();
+        let nan = WheelSpeeds::new(Real::NAN, Real::NAN);
+        assert!(fresh.set_wheel_speeds(nan).is_err());
+    }
+
+    #[test]
+    fn noise_draws_as_rand_does() {
+        // the motor noise as `random_range`, the slip and IR noise as `StandardNormal`
+        let rng = ChaCha8Rng::seed_from_u64(4);
+        let params = KheperaParams::khepera_ii().noise_free();
+        let mut k = Khepera::with_rng(params, Pose::default(), rng.clone()).unwrap();
+        let mut rng = rng;
+        for _ in 0..10_000 {
+            let (a, b): (Real, Real) = (k.uniform(0.95, 1.05), rng.random_range(0.95..1.05));
+            assert_eq!(a.to_bits(), b.to_bits());
+            let g: Real = rng.sample(rand_distr::StandardNormal);
+            assert_eq!(k.gaussian().to_bits(), g.to_bits());
+        }
     }
 
     #[test]

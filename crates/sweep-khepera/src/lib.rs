@@ -62,6 +62,8 @@
 pub mod error;
 pub mod khepera;
 pub mod params;
+mod trig;
+mod ziggurat;
 
 pub use error::Error;
 pub use khepera::Khepera;

@@ -8,11 +8,17 @@ use sweep_core::{Point2, Real, Rect};
 #[derive(Debug, Clone)]
 pub(crate) struct Grid {
     origin: Point2,
-    cell: Real,
+    /// 1 / the cell size (a point's cell is ⌊(p − origin) / cell⌋, computed as a
+    /// product: monotone in p, which is all the queries need).
+    inv_cell: Real,
+    /// The last column's and row's indices, as reals.
+    last: (Real, Real),
     columns: usize,
-    rows: usize,
     cells: Vec<Vec<u32>>,
     cell_of: Vec<usize>,
+    /// Where a lone robot moved to since its cell was last filed (its cell is not
+    /// needed while it is alone: see [`Grid::for_each_near`]).
+    lone_at: Option<Point2>,
 }
 
 /// At most this many cells along a side.
@@ -43,22 +49,29 @@ impl Grid {
         let rows = ((h / cell).ceil() as usize).clamp(1, MAX_SIDE);
         Self {
             origin,
-            cell,
+            inv_cell: 1.0 / cell,
+            last: ((columns - 1) as Real, (rows - 1) as Real),
             columns,
-            rows,
             cells: vec![Vec::new(); columns * rows],
             cell_of: Vec::new(),
+            lone_at: None,
         }
     }
 
+    #[inline]
     fn coords(&self, p: Point2) -> (usize, usize) {
-        let cx = (p.x - self.origin.x) / self.cell;
-        let cy = (p.y - self.origin.y) / self.cell;
-        // truncation is the floor for v ≥ 0; NaN and negatives go to cell 0
-        let clamp = |v: Real, n: usize| {
-            if v > 0.0 { (v as usize).min(n - 1) } else { 0 }
+        let cx = (p.x - self.origin.x) * self.inv_cell;
+        let cy = (p.y - self.origin.y) * self.inv_cell;
+        // truncation is the floor for v ≥ 0; NaN and negatives go to cell 0, the far
+        // side to the last cell (sides are at most MAX_SIDE cells, so u32 holds them)
+        let clamp = |v: Real, last: Real| {
+            if v > 0.0 {
+                (if v < last { v } else { last }) as u32 as usize
+            } else {
+                0
+            }
         };
-        (clamp(cx, self.columns), clamp(cy, self.rows))
+        (clamp(cx, self.last.0), clamp(cy, self.last.1))
     }
 
     fn index(&self, p: Point2) -> usize {
@@ -69,6 +82,10 @@ impl Grid {
     /// Adds robot `id` (the next index) at `p`.
     pub(crate) fn insert(&mut self, id: usize, p: Point2) {
         debug_assert_eq!(id, self.cell_of.len());
+        if let Some(at) = self.lone_at.take() {
+            // no longer alone: file the first robot where it is
+            self.refile(0, at);
+        }
         let c = self.index(p);
         self.cells[c].push(id as u32);
         self.cell_of.push(c);
@@ -76,6 +93,15 @@ impl Grid {
 
     /// Moves robot `id` to `p`.
     pub(crate) fn update(&mut self, id: usize, p: Point2) {
+        if self.cell_of.len() == 1 {
+            self.lone_at = Some(p);
+        } else {
+            self.refile(id, p);
+        }
+    }
+
+    /// Puts robot `id` into the cell of `p`.
+    fn refile(&mut self, id: usize, p: Point2) {
         let c = self.index(p);
         let old = self.cell_of[id];
         if c != old {
@@ -88,13 +114,21 @@ impl Grid {
         }
     }
 
-    /// Calls `visit` with every robot whose cell meets `region` grown by `margin`.
+    /// Calls `visit` with every robot whose cell meets `region` grown by `margin`, cell
+    /// by cell (rows, then columns), each cell's robots in the order they entered it; a
+    /// lone robot is visited without the cell test (a broad phase: callers test the
+    /// bodies themselves).
     pub(crate) fn for_each_near(&self, region: &Rect, margin: Real, mut visit: impl FnMut(usize)) {
+        if self.cell_of.len() == 1 {
+            visit(0);
+            return;
+        }
         let lo = self.coords(Point2::new(region.min.x - margin, region.min.y - margin));
         let hi = self.coords(Point2::new(region.max.x + margin, region.max.y + margin));
         for y in lo.1..=hi.1 {
-            for x in lo.0..=hi.0 {
-                for &r in &self.cells[y * self.columns + x] {
+            let row = y * self.columns;
+            for cell in &self.cells[row + lo.0..=row + hi.0] {
+                for &r in cell {
                     visit(r as usize);
                 }
             }
@@ -127,5 +161,27 @@ mod tests {
         v.sort_unstable();
         assert_eq!(v, vec![0, 1]);
         assert!(near(&g, 5.5, 5.5).is_empty());
+    }
+
+    #[test]
+    fn a_lone_robot_is_filed_when_another_comes() {
+        let bounds = Rect::new(Point2::new(0.0, 0.0), Point2::new(10.0, 10.0)).unwrap();
+        let mut g = Grid::new(bounds, 1.0);
+        g.insert(0, Point2::new(0.5, 0.5));
+        g.update(0, Point2::new(7.5, 7.5));
+        let all = Rect::new(Point2::new(0.0, 0.0), Point2::new(10.0, 10.0)).unwrap();
+        let mut v = Vec::new();
+        g.for_each_near(&all, 0.0, |i| v.push(i));
+        assert_eq!(v, vec![0]);
+        g.insert(1, Point2::new(0.5, 0.5));
+        let near = |g: &Grid, x: Real, y: Real| {
+            let r =
+                Rect::new(Point2::new(x - 0.1, y - 0.1), Point2::new(x + 0.1, y + 0.1)).unwrap();
+            let mut v = Vec::new();
+            g.for_each_near(&r, 0.0, |i| v.push(i));
+            v
+        };
+        assert_eq!(near(&g, 7.5, 7.5), vec![0]);
+        assert_eq!(near(&g, 0.5, 0.5), vec![1]);
     }
 }
