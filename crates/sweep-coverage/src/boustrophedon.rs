@@ -571,15 +571,7 @@ mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
-    fn percept(proximity: &[u16], pose: Pose) -> CoveragePercept<'_> {
-        CoveragePercept {
-            proximity,
-            odometry: pose,
-            bumped: false,
-            time: 0.0,
-            dt: 0.01,
-        }
-    }
+    use crate::motion::test_percept as percept;
 
     /// Integrates a set-point on perfect odometry.
     fn step(pose: Pose, v: VelocitySetPoint) -> Pose {

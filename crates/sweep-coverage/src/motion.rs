@@ -344,6 +344,19 @@ impl Breakout {
     }
 }
 
+/// A percept for the strategies' unit tests: `proximity` at `pose`, no bump, at time 0
+/// with a 10 ms period.
+#[cfg(test)]
+pub(crate) fn test_percept(proximity: &[u16], pose: Pose) -> sweep_core::CoveragePercept<'_> {
+    sweep_core::CoveragePercept {
+        proximity,
+        odometry: pose,
+        bumped: false,
+        time: 0.0,
+        dt: 0.01,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

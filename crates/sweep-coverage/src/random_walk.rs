@@ -188,15 +188,7 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
     use sweep_core::Pose;
 
-    fn percept(proximity: &[u16], pose: Pose) -> CoveragePercept<'_> {
-        CoveragePercept {
-            proximity,
-            odometry: pose,
-            bumped: false,
-            time: 0.0,
-            dt: 0.01,
-        }
-    }
+    use crate::motion::test_percept as percept;
 
     #[test]
     fn an_obstacle_on_the_left_makes_it_turn_right_then_go_on() {

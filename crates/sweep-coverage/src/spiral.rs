@@ -352,15 +352,7 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
     use sweep_core::Pose;
 
-    fn percept(proximity: &[u16], pose: Pose) -> CoveragePercept<'_> {
-        CoveragePercept {
-            proximity,
-            odometry: pose,
-            bumped: false,
-            time: 0.0,
-            dt: 0.01,
-        }
-    }
+    use crate::motion::test_percept as percept;
 
     #[test]
     fn in_the_open_the_radius_grows_by_the_spacing_per_turn() {

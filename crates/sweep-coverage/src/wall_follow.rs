@@ -765,15 +765,7 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
     use std::f64::consts::TAU;
 
-    fn percept(proximity: &[u16], pose: Pose) -> CoveragePercept<'_> {
-        CoveragePercept {
-            proximity,
-            odometry: pose,
-            bumped: false,
-            time: 0.0,
-            dt: 0.01,
-        }
-    }
+    use crate::motion::test_percept as percept;
 
     #[test]
     fn a_wall_ahead_makes_it_turn_away_from_the_following_side() {

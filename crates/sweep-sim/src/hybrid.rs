@@ -257,7 +257,6 @@ struct Member {
     broken: bool,
     failures_in_row: usize,
     report: RobotReport,
-    last_command: VelocitySetPoint,
 }
 
 /// Makes the coverage strategy a robot runs for `Clean(S)`.
@@ -400,7 +399,6 @@ where
                 failures: 0,
                 broken: false,
             },
-            last_command: VelocitySetPoint::default(),
         });
     }
     let max_radius = bodies.iter().map(|b| b.radius).fold(0.0, Real::max);
@@ -721,7 +719,6 @@ where
                     }
                 }
             }
-            m.last_command = v;
             m.robot.set_velocity(v)?;
         }
         if all_waiting && !need_plan && step % ((5.0 / dt).round() as u64).max(1) == 0 {
