@@ -1,6 +1,7 @@
 //! The strategies beyond the paper — wall following, boustrophedon, the composite — on
 //! the simulated Khepera II in the paper's four Table 2 arenas: more time covers more
-//! area, the robot sees walls and furniture before it touches them (contacts are rare),
+//! area (the paper's random walk and spiral too), the robot sees walls and furniture
+//! before it touches them (no contacts, all five reactive strategies),
 //! runs are reproducible by seed, and the boustrophedon reaches η ≥ 0.9 in the empty
 //! 400 × 500 mm arena in 60 s.
 //!
@@ -10,7 +11,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sweep::core::{CoverageStrategy, Geometry, Point2, Pose};
-use sweep::coverage::{Boustrophedon, Composite, WallFollow};
+use sweep::coverage::{Boustrophedon, Composite, HybridSpiral, RandomWalk, WallFollow};
 use sweep::khepera::KheperaParams;
 use sweep::sim::coverage::{CoverageRun, CoverageRunConfig, run_coverage};
 use sweep::world::{FurnitureSpec, ShapeSpec, World};
@@ -69,6 +70,16 @@ fn strategies() -> [(&'static str, Make); 3] {
     ]
 }
 
+/// The paper's two reactive strategies and the three above.
+fn all_strategies() -> Vec<(&'static str, Make)> {
+    let mut all: Vec<(&'static str, Make)> = vec![
+        ("random walk", || Box::new(RandomWalk::default())),
+        ("hybrid spiral", || Box::new(HybridSpiral::default())),
+    ];
+    all.extend(strategies());
+    all
+}
+
 /// A random free start pose (5 mm clear of everything), drawn from `seed`.
 fn start(world: &World, seed: u64) -> Pose {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
@@ -102,14 +113,17 @@ fn run(world: &World, make: Make, seed: u64, seconds: f64) -> CoverageRun {
     .expect("a valid run")
 }
 
-/// More time, more area; and contacts with walls and furniture the sensors see are
-/// rare: at most 2 % of the steps (1.2 s of a minute). The wall follower, which hugs
-/// small blocks, touches their corners now and then; the others hardly ever touch.
+/// More time, more area; and no contact with walls or furniture the sensors see. Over
+/// 480 runs of 60 s (40 starts × 4 arenas × 3 strategies) a handful touched, 60 steps
+/// in all, every one at a block corner in the blind arc of the flank (experiments.md),
+/// and 0 steps in 160 runs of the random walk and the spiral; these 40 runs of 40 s
+/// touch nothing, and a regression to grazing corners (tens to
+/// hundreds of steps a run before) fails at once. A lone grazing step is allowed.
 #[test]
-fn every_strategy_covers_more_with_time_and_rarely_touches_in_every_arena() {
+fn every_strategy_covers_more_with_time_and_does_not_touch_in_every_arena() {
     let seconds = 40.0;
     for (arena, world) in arenas() {
-        for (name, make) in strategies() {
+        for (name, make) in all_strategies() {
             for seed in [1, 2] {
                 let r = run(&world, make, seed, seconds);
                 let areas: Vec<f64> = r.series.iter().map(|s| s.covered_area).collect();
@@ -125,9 +139,8 @@ fn every_strategy_covers_more_with_time_and_rarely_touches_in_every_arena() {
                     at(20),
                     at(40)
                 );
-                let steps = (seconds / 0.01) as usize;
                 assert!(
-                    r.visible_contacts * 50 <= steps,
+                    r.visible_contacts <= 1,
                     "{name} in {arena}, seed {seed}: {} steps in contact",
                     r.visible_contacts
                 );
@@ -185,15 +198,7 @@ fn table() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(20);
-    let mut all: Vec<(&str, Make)> = vec![
-        ("random walk", || {
-            Box::new(sweep::coverage::RandomWalk::default())
-        }),
-        ("hybrid spiral", || {
-            Box::new(sweep::coverage::HybridSpiral::default())
-        }),
-    ];
-    all.extend(strategies());
+    let all = all_strategies();
     for (arena, world) in arenas() {
         for &(name, make) in &all {
             let runs: Vec<CoverageRun> = (0..seeds).map(|s| run(&world, make, s, 60.0)).collect();

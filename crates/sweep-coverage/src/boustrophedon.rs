@@ -42,7 +42,17 @@ pub struct BoustrophedonParams {
     /// A side reading (sensor 0 or 5) above this steers the robot away from a wall
     /// beside the lane (counts). Default 700: closer than about 5 mm.
     pub side_threshold: u16,
-    /// The turning rate away from a wall beside the lane (in rad/s). Default 0.5.
+    /// A diagonal reading (sensor 1 or 4) above this, with no wall ahead (the front
+    /// sensors below `slow_threshold`), steers the robot away from that side like
+    /// `side_threshold`: the lane runs along a face of furniture ahead with the body
+    /// within about 3 mm of its line, and would graze its corner, which the side sensor
+    /// cannot see beside the body (counts). Default 260: the diagonal reads 328 with
+    /// the body 0.5 mm off the face's line, 269 at 3 mm, 178 at 10 mm. With a wall
+    /// ahead both diagonals rise and the lane end handles it; 230 cost 1 % of the area
+    /// in the small empty arena.
+    pub diagonal_clear_threshold: u16,
+    /// The turning rate away from a wall beside the lane (in rad/s). Default 0.5; the
+    /// lane heading's pull is then only away from the wall.
     pub side_turn_rate: Real,
     /// The distance between lanes (in meters). Default 0.065: 5 mm under the 70 mm
     /// cleaning width, so lanes overlap; the lane ends square up to the walls, which
@@ -116,6 +126,7 @@ impl Default for BoustrophedonParams {
             stop_threshold: 750,
             diagonal_threshold: 500,
             side_threshold: 700,
+            diagonal_clear_threshold: 260,
             side_turn_rate: 0.5,
             lane_spacing: 0.065,
             min_shift_fraction: 0.2,
@@ -346,11 +357,23 @@ impl Boustrophedon {
         let near = self.baseline.max_above(prox, &[2, 3]) > p.slow_threshold;
         let v = if near { p.creep_speed } else { p.speed };
         let mut w = p.heading_gain * wrap_angle(heading - percept.odometry.theta);
-        if self.baseline.above(prox, 5) > p.side_threshold {
-            w += p.side_turn_rate;
+        // Something close beside the lane (or a face ahead to one side the body would
+        // run along within a few millimetres, while no wall is ahead): steer away, and
+        // let the lane heading pull only away from it.
+        let diagonal = if near {
+            u16::MAX
+        } else {
+            p.diagonal_clear_threshold
+        };
+        if self.baseline.above(prox, 5) > p.side_threshold
+            || self.baseline.above(prox, 4) > diagonal
+        {
+            w = w.max(0.0) + p.side_turn_rate;
         }
-        if self.baseline.above(prox, 0) > p.side_threshold {
-            w -= p.side_turn_rate;
+        if self.baseline.above(prox, 0) > p.side_threshold
+            || self.baseline.above(prox, 1) > diagonal
+        {
+            w = w.min(0.0) - p.side_turn_rate;
         }
         VelocitySetPoint::new(v, w.clamp(-p.turn_rate, p.turn_rate))
     }
@@ -535,7 +558,9 @@ impl CoverageStrategy for Boustrophedon {
                     self.phase = self.restart(&pose, rng);
                 }
                 Phase::Breakout(mut breakout) => {
-                    let blocked = self.blocked(percept);
+                    // A wall grazed beside the straight drive blocks it too.
+                    let blocked = self.blocked(percept)
+                        || self.baseline.max_above(percept.proximity, &[0, 5]) > p.side_threshold;
                     if let Some(v) = breakout.step(
                         &pose,
                         blocked,

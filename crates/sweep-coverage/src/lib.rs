@@ -56,6 +56,7 @@ pub use boustrophedon::{Boustrophedon, BoustrophedonParams};
 pub use composite::{Composite, CompositeParams, CompositePhase};
 pub use error::Error;
 pub use grid::{CoverageGrid, CoverageMetrics, MAX_CELLS};
+pub use motion::MAX_AMBIENT;
 pub use random_walk::{RandomWalk, RandomWalkParams};
 pub use spiral::{HybridSpiral, HybridSpiralParams};
 pub use stc::{AfterCoverage, SpiralStc, SpiralStcParams, StcProgress};

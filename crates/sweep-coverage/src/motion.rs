@@ -110,9 +110,19 @@ impl Drive {
     }
 }
 
+/// The highest ambient level a strategy learns for a sensor (in counts): the Khepera
+/// II's background offsets are at most 150 counts (20–150, `KHEPERA.md`). The level is
+/// the smallest reading seen, which the 20-count noise soon pulls below the true
+/// offset; the cap only matters when the first readings already see something (a
+/// robot started beside a wall), and there it keeps the wall from being taken for the
+/// background.
+pub const MAX_AMBIENT: u16 = 150;
+
 /// Each sensor's ambient level, learnt as the smallest reading it has given: real IR
 /// sensors read 20–150 counts with nothing in sight, different for every unit, so
-/// thresholds are counted above this level rather than from zero.
+/// thresholds are counted above this level rather than from zero. The level learnt never
+/// exceeds [`MAX_AMBIENT`]: a robot started beside a wall would otherwise learn the
+/// wall as the background and then steer into it.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct Baseline {
     ambient: Vec<u16>,
@@ -122,7 +132,7 @@ impl Baseline {
     /// Learns from `proximity` and returns each reading above the ambient level.
     pub(crate) fn update(&mut self, proximity: &[u16]) {
         if self.ambient.len() != proximity.len() {
-            self.ambient = proximity.to_vec();
+            self.ambient = proximity.iter().map(|&v| v.min(MAX_AMBIENT)).collect();
         }
         for (a, &v) in self.ambient.iter_mut().zip(proximity) {
             *a = (*a).min(v);
@@ -362,6 +372,24 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn the_ambient_level_is_the_smallest_reading_but_never_above_the_cap() {
+        let mut b = Baseline::default();
+        // Started beside a wall on the right: sensors 4 and 5 see it from the first tick.
+        b.update(&[60, 40, 30, 30, 290, 900, 50, 70]);
+        b.update(&[55, 45, 35, 25, 300, 880, 45, 75]);
+        assert_eq!(
+            b.ambient(),
+            &[55, 40, 30, 25, MAX_AMBIENT, MAX_AMBIENT, 45, 70]
+        );
+        // The wall still counts as seen, far above ambient.
+        assert_eq!(
+            b.above(&[55, 40, 30, 25, 290, 900, 45, 70], 5),
+            900 - MAX_AMBIENT
+        );
+        assert!(b.sees(&[55, 40, 30, 25, 290, 900, 45, 70], &[5], 600));
+    }
 
     #[test]
     fn the_watch_fires_only_after_the_patience_without_a_new_cell_and_then_rearms() {

@@ -16,6 +16,12 @@ pub struct HybridSpiralParams {
     /// A front reading more than this above the sensor's learnt ambient level is an
     /// obstacle (counts). Default 250, as for the random walk.
     pub obstacle_threshold: u16,
+    /// A reading of a side sensor (0 or 5) more than this above its ambient level is an
+    /// obstacle too (counts). Default 500: about 7 mm from the body. The spiral turns
+    /// toward its right side all the time and the move-away drive may run along a
+    /// wall; the front sensors alone let both press a flank into a block corner (20
+    /// contact steps a run among the five Table 2 blocks before).
+    pub side_threshold: u16,
     /// "Enough room to spiral": every sensor in `room_sensors` reads at most this above
     /// its ambient level (counts). Default 120: nothing within about 55 mm of a white
     /// surface.
@@ -65,6 +71,7 @@ impl Default for HybridSpiralParams {
         Self {
             speed: 0.08,
             obstacle_threshold: 250,
+            side_threshold: 500,
             room_threshold: 120,
             front_sensors: [1, 2, 3, 4],
             room_sensors: [0, 1, 2, 3, 4, 5],
@@ -249,7 +256,10 @@ impl CoverageStrategy for HybridSpiral {
         let blocked = percept.bumped
             || self
                 .baseline
-                .sees(percept.proximity, &p.front_sensors, p.obstacle_threshold);
+                .sees(percept.proximity, &p.front_sensors, p.obstacle_threshold)
+            || self
+                .baseline
+                .sees(percept.proximity, &[0, 5], p.side_threshold);
         if self
             .explored
             .stalled(&pose, p.breakout_cell, p.breakout_time, percept.time)

@@ -79,6 +79,14 @@ pub struct WallFollowParams {
     /// not squeezed into; before, the robot pushed into gaps narrower than its body and
     /// stayed wedged there.
     pub narrow_threshold: u16,
+    /// On an offset lap, a reading of the side sensor on the wall's side (5 for a
+    /// right-hand wall) above this is a wall beside the body, met like a wall ahead
+    /// (counts); on the other side `narrow_threshold` does it, and on a breakout's
+    /// straight drive any of sensors 0–5 above `front_threshold`. Default 700: about
+    /// 5 mm (713 counts beside a white wall); the lap's own wall, 10 mm away as an
+    /// offset lap starts, reads 441. Without these an offset lap pursued on drifted
+    /// odometry ran its flank along a wall into the next corner.
+    pub side_touch_threshold: u16,
     /// The side reading kept by the controller (counts). Default 620: the robot
     /// parallel to a white wall 10 mm from its body (side 441 + diagonal 178 counts).
     pub target: u16,
@@ -95,6 +103,24 @@ pub struct WallFollowParams {
     /// is above 1.5 × `target` (the body all but touching). Default 2: a wall 5 mm away
     /// (side reading ≈ 950) all but stops the robot while it turns away.
     pub max_turn_rate: Real,
+    /// While following, a reading of the diagonal sensor on the wall's side (4 for a
+    /// right-hand wall) above this is a corner of furniture ahead beside the body: the
+    /// robot turns in place away from the wall until the diagonal reads less, then
+    /// follows on (counts). Default 330: beside a parallel white wall it reads 178 at
+    /// 10 mm and 238 at 5 mm; running along a face ahead with the body 1 mm off its line
+    /// it reads about 320, so a corner the body would graze is turned from before the
+    /// side sensor, which cannot see beside the body, loses it. 400 let the wall
+    /// follower graze block corners three times as often in the five-obstacle arena,
+    /// 280 cost 1 % of the area.
+    pub corner_threshold: u16,
+    /// While following, a reading of the diagonal sensor on the wall's side below this
+    /// means the wall ends ahead (an outside corner): the controller does not turn
+    /// toward the wall until the wall is lost and the corner manoeuvre takes over
+    /// (counts). Default 60: beside a parallel wall the diagonal reads 178 at 10 mm and
+    /// 79 at 30 mm. The side sensor looks 69° right of ahead and cannot see the body's
+    /// flank behind it; turning toward a corner passing there cut it (most of the
+    /// contacts round furniture before this rule).
+    pub wall_end_threshold: u16,
     /// The controller never turns toward the wall on an arc tighter than this (in
     /// meters): the side sensors do not see a corner beside the body, so a tight turn
     /// toward a corner ahead would cut it. Default 0.15.
@@ -170,11 +196,14 @@ impl Default for WallFollowParams {
             front_threshold: 400,
             front_clear: 150,
             narrow_threshold: 400,
+            side_touch_threshold: 700,
             target: 620,
             kp: 0.004,
             kd: 0.0003,
             filter_time: 0.03,
             max_turn_rate: 2.0,
+            corner_threshold: 330,
+            wall_end_threshold: 60,
             min_follow_radius: 0.15,
             lost_threshold: 150,
             corner_advance: 0.02,
@@ -253,6 +282,12 @@ impl WallFollowParams {
             f64::from(self.target),
             self.target > self.lost_threshold,
             "must be above lost_threshold",
+        )?;
+        check(
+            "corner_threshold",
+            f64::from(self.corner_threshold),
+            self.corner_threshold > self.wall_end_threshold,
+            "must be above wall_end_threshold",
         )?;
         check(
             "front_clear",
@@ -519,7 +554,7 @@ impl WallFollow {
         ))
     }
 
-    fn pd(&mut self, y: Real, dt: Real) -> VelocitySetPoint {
+    fn pd(&mut self, y: Real, diagonal: Real, dt: Real) -> VelocitySetPoint {
         let p = self.params;
         let alpha = dt / (p.filter_time + dt);
         let previous = self.filtered.unwrap_or(y);
@@ -538,6 +573,12 @@ impl WallFollow {
         };
         // Toward the wall (w < 0): no tighter than the smallest radius.
         let w = w.max(-v / p.min_follow_radius);
+        // The wall ends ahead (an outside corner): no turn toward it until it is lost.
+        let w = if diagonal < f64::from(p.wall_end_threshold) {
+            w.max(0.0)
+        } else {
+            w
+        };
         VelocitySetPoint::new(v, away * w)
     }
 
@@ -649,7 +690,7 @@ impl CoverageStrategy for WallFollow {
                     return VelocitySetPoint::new(p.speed, 0.0);
                 }
                 Mode::Inside => {
-                    if !turning_clear || (percept.bumped && y < p.lost_threshold) {
+                    if !turning_clear || percept.bumped {
                         return VelocitySetPoint::new(0.0, -toward * p.turn_rate);
                     }
                     self.mode = Mode::Follow;
@@ -657,6 +698,7 @@ impl CoverageStrategy for WallFollow {
                     self.run = 0.0;
                 }
                 Mode::Follow => {
+                    let diagonal = self.baseline.above(prox, p.side.sensors()[1]);
                     if ahead > p.front_threshold || narrow || percept.bumped {
                         self.corners += 1;
                         self.mode = Mode::Inside;
@@ -673,7 +715,13 @@ impl CoverageStrategy for WallFollow {
                         };
                         continue;
                     }
-                    return self.pd(f64::from(y), dt);
+                    let v = self.pd(f64::from(y), f64::from(diagonal), dt);
+                    if diagonal > p.corner_threshold {
+                        // A corner ahead beside the body: turn away in place until the
+                        // diagonal sensor reads less, then follow on.
+                        return VelocitySetPoint::new(0.0, -toward * p.turn_rate);
+                    }
+                    return v;
                 }
                 Mode::Corner { start, turned } => {
                     if ahead > p.front_threshold || narrow || percept.bumped {
@@ -703,7 +751,11 @@ impl CoverageStrategy for WallFollow {
                     return VelocitySetPoint::new(p.speed, toward * p.speed / p.corner_radius);
                 }
                 Mode::Offset { mut next } => {
-                    if percept.bumped || self.baseline.sees(prox, &[1, 2, 3, 4], p.front_threshold)
+                    let [near_side, _] = p.side.sensors();
+                    if percept.bumped
+                        || narrow
+                        || self.baseline.sees(prox, &[1, 2, 3, 4], p.front_threshold)
+                        || self.baseline.above(prox, near_side) > p.side_touch_threshold
                     {
                         // A wall on the way: follow it, a new lap.
                         self.lap.origin = None;
@@ -728,7 +780,9 @@ impl CoverageStrategy for WallFollow {
                 }
                 Mode::Breakout(mut breakout) => {
                     let blocked = percept.bumped
-                        || self.baseline.sees(prox, &[1, 2, 3, 4], p.front_threshold);
+                        || self
+                            .baseline
+                            .sees(prox, &[0, 1, 2, 3, 4, 5], p.front_threshold);
                     if let Some(v) = breakout.step(
                         &pose,
                         blocked,
@@ -808,6 +862,70 @@ mod tests {
             v = f.command(&percept(&far, Pose::default()), &mut rng);
         }
         assert!(v.linear > 0.0 && v.angular < 0.0, "{v:?}");
+    }
+
+    #[test]
+    fn a_wall_ending_ahead_is_not_turned_toward_and_a_corner_ahead_is_turned_from() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        let start = |f: &mut WallFollow, rng: &mut ChaCha8Rng| {
+            f.command(&percept(&clear, Pose::default()), rng);
+            f.command(
+                &percept(&[0, 0, 0, 0, 178, 441, 0, 0], Pose::default()),
+                rng,
+            );
+            assert!(f.is_following());
+        };
+        // The wall 20 mm away along its length (diagonal 122): steer toward it.
+        let mut f = WallFollow::default();
+        start(&mut f, &mut rng);
+        let mut v = VelocitySetPoint::STOP;
+        for _ in 0..30 {
+            v = f.command(
+                &percept(&[0, 0, 0, 0, 122, 252, 0, 0], Pose::default()),
+                &mut rng,
+            );
+        }
+        assert!(v.linear > 0.0 && v.angular < 0.0, "{v:?}");
+        // The same side reading with the diagonal blind (the wall ends ahead): straight.
+        let mut f = WallFollow::default();
+        start(&mut f, &mut rng);
+        for _ in 0..30 {
+            v = f.command(
+                &percept(&[0, 0, 0, 0, 20, 252, 0, 0], Pose::default()),
+                &mut rng,
+            );
+        }
+        assert!(v.linear > 0.0 && v.angular == 0.0, "{v:?}");
+        // A corner ahead beside the body on the diagonal: turn away (left) in place.
+        let mut f = WallFollow::default();
+        start(&mut f, &mut rng);
+        let v = f.command(
+            &percept(&[0, 0, 0, 0, 350, 200, 0, 0], Pose::default()),
+            &mut rng,
+        );
+        assert!(v.linear == 0.0 && v.angular > 0.0, "{v:?}");
+        assert!(f.is_following());
+    }
+
+    #[test]
+    fn a_bump_while_following_turns_away_until_it_clears() {
+        let mut f = WallFollow::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        let wall = [0, 0, 0, 0, 178, 441, 0, 0];
+        f.command(&percept(&clear, Pose::default()), &mut rng);
+        f.command(&percept(&wall, Pose::default()), &mut rng);
+        let mut bumped = percept(&wall, Pose::default());
+        bumped.bumped = true;
+        // Front clear and the side reading steady: it used to fall back to following
+        // and stop on the spot, pressed against a corner beside it.
+        for _ in 0..3 {
+            let v = f.command(&bumped, &mut rng);
+            assert!(v.linear == 0.0 && v.angular > 0.0, "{v:?}");
+        }
+        let v = f.command(&percept(&wall, Pose::default()), &mut rng);
+        assert!(v.linear > 0.0, "{v:?}");
     }
 
     /// Drives the follower round a lap on synthetic percepts: the right wall at the
