@@ -110,8 +110,9 @@ pub struct WallFollowParams {
     /// 10 mm and 238 at 5 mm; running along a face ahead with the body 1 mm off its line
     /// it reads about 320, so a corner the body would graze is turned from before the
     /// side sensor, which cannot see beside the body, loses it. 400 let the wall
-    /// follower graze block corners three times as often in the five-obstacle arena,
-    /// 280 cost 1 % of the area.
+    /// follower graze block corners about four times as often among the five Table 2
+    /// blocks (13 steps against 3 in 40 runs); 280 gave the boustrophedon's corner
+    /// search more (47 steps against 20 in 40 one-block runs).
     pub corner_threshold: u16,
     /// While following, a reading of the diagonal sensor on the wall's side below this
     /// means the wall ends ahead (an outside corner): the controller does not turn
@@ -715,6 +716,7 @@ impl CoverageStrategy for WallFollow {
                         };
                         continue;
                     }
+                    // The controller runs either way, so that its filter keeps up.
                     let v = self.pd(f64::from(y), f64::from(diagonal), dt);
                     if diagonal > p.corner_threshold {
                         // A corner ahead beside the body: turn away in place until the
