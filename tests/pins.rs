@@ -1,0 +1,311 @@
+//! Behaviour pins: digests of whole runs that a refactor must not change, bit for bit.
+//!
+//! Each test runs a seeded simulation through the public API and folds everything it
+//! reports (times, poses, coverage, operator outcomes, as raw `f64` bits) into one
+//! 64-bit FNV-1a digest. A commit that moves a pin must say why in its message; the new
+//! value is printed by the failing assertion.
+//!
+//! - the office mission as `office_sim` runs it by default (seeds 1 and 7);
+//! - the Table 2 coverage runs of `coverage_table2` (six strategies × four arenas, random
+//!   starts, five seeds);
+//! - a 60 s single-Khepera bump-and-turn run as `sim_speed --robots 1` runs it.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use sweep::core::{CoverageStrategy, Geometry, Point2, Pose, Real, Robot};
+use sweep::coverage::{
+    Boustrophedon, Composite, HybridSpiral, RandomWalk, RandomWalkParams, SpiralStc,
+    SpiralStcParams, WallFollow,
+};
+use sweep::khepera::KheperaParams;
+use sweep::planner::OneStepNash;
+use sweep::sim::coverage::{CoverageRunConfig, run_coverage};
+use sweep::sim::hybrid::{HybridConfig, run_hybrid};
+use sweep::sim::{BumpAndTurn, SimConfig, Simulation, arena};
+use sweep::world::{FurnitureSpec, SectorSpec, ShapeSpec, World, WorldSpec};
+
+/// 64-bit FNV-1a.
+struct Digest(u64);
+
+impl Digest {
+    fn new() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+    fn bytes(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    fn real(&mut self, x: Real) {
+        self.bytes(&x.to_bits().to_le_bytes());
+    }
+    fn int(&mut self, x: u64) {
+        self.bytes(&x.to_le_bytes());
+    }
+    fn text(&mut self, s: &str) {
+        self.int(s.len() as u64);
+        self.bytes(s.as_bytes());
+    }
+    /// Text as it displays (the operator outcome: today a `String`, later a typed enum
+    /// whose `Display` gives the same words).
+    fn shown(&mut self, x: &impl std::fmt::Display) {
+        self.text(&x.to_string());
+    }
+    fn pose(&mut self, p: &Pose) {
+        self.real(p.x);
+        self.real(p.y);
+        self.real(p.theta);
+    }
+}
+
+/// A free start near the centre of `sector`, as `office_sim` places its robots.
+fn office_start(world: &World, sector: sweep::core::SectorId, radius: Real) -> Pose {
+    let c = world.sectors()[sector.index()].centre;
+    (0..400)
+        .flat_map(|ring| (0..16).map(move |k| (ring, k)))
+        .map(|(ring, k)| {
+            let a = f64::from(k) * std::f64::consts::TAU / 16.0;
+            let d = radius * 0.25 * f64::from(ring);
+            Point2::new(c.x + d * a.cos(), c.y + d * a.sin())
+        })
+        .find(|&p| world.sector_at(p) == Some(sector) && world.disc_is_free(p, radius + 0.02))
+        .map(|p| Pose::new(p.x, p.y, 0.0))
+        .expect("a free start")
+}
+
+/// `office_sim --seed SEED` (the paper office, three vacuums, one-step Nash, the random
+/// walk at 0.25 m/s), folded into a digest.
+fn office_digest(seed: u64) -> (u64, Real) {
+    let world = World::paper_office();
+    let robot = KheperaParams::vacuum();
+    let starts: Vec<Pose> = world
+        .starts()
+        .iter()
+        .map(|&s| office_start(&world, s, robot.radius))
+        .collect();
+    let make = |_: usize| -> Box<dyn CoverageStrategy> {
+        Box::new(
+            RandomWalk::new(RandomWalkParams {
+                speed: 0.25,
+                ..Default::default()
+            })
+            .expect("valid"),
+        )
+    };
+    let config = HybridConfig {
+        seed,
+        robot,
+        ..HybridConfig::default()
+    };
+    let mut planner = OneStepNash::default();
+    let report = run_hybrid(&world, &mut planner, &starts, &make, &[], &config).expect("a run");
+    let mut d = Digest::new();
+    d.int(u64::from(report.completed));
+    d.real(report.sim_seconds);
+    d.int(report.rounds as u64);
+    for o in &report.operators {
+        d.int(o.robot as u64);
+        d.int(o.round as u64);
+        d.real(o.start);
+        d.real(o.end);
+        d.text(&o.notation);
+        d.shown(&o.outcome);
+    }
+    for s in &report.sectors {
+        d.text(&s.id);
+        d.real(s.coverage);
+        d.real(s.floor_coverage);
+        d.int(u64::from(s.cleaned));
+    }
+    for r in &report.robots {
+        d.real(r.distance_m);
+        d.real(r.idle_s);
+        d.real(r.energy_j);
+    }
+    for f in &report.frames {
+        d.real(f.time);
+        for p in &f.poses {
+            d.pose(p);
+        }
+    }
+    (d.0, report.sim_seconds)
+}
+
+#[test]
+fn office_sim_seed_1_trace_is_pinned() {
+    let (digest, seconds) = office_digest(1);
+    assert_eq!(
+        digest, 0xddb6_3710_2776_84e2,
+        "office seed 1 ({seconds} s): digest {digest:#018x}"
+    );
+}
+
+#[test]
+fn office_sim_seed_7_trace_is_pinned() {
+    let (digest, seconds) = office_digest(7);
+    assert_eq!(
+        digest, 0xfb1a_689c_c073_d50d,
+        "office seed 7 ({seconds} s): digest {digest:#018x}"
+    );
+}
+
+/// The four arenas of `coverage_table2`.
+fn table2_arenas() -> Vec<World> {
+    let arena = |w: f64, h: f64, blocks: &[(f64, f64, f64)]| {
+        let spec = WorldSpec {
+            name: String::new(),
+            wall_reflectivity: 0.9,
+            sectors: vec![SectorSpec {
+                id: "arena".into(),
+                top_left: [0.0, h],
+                bottom_right: [w, 0.0],
+                centre: None,
+                cluttering: 0.0,
+            }],
+            doors: vec![],
+            links: vec![],
+            furniture: blocks
+                .iter()
+                .enumerate()
+                .map(|(i, &(x, y, side))| FurnitureSpec {
+                    id: format!("block {i}"),
+                    shape: ShapeSpec::Rectangle {
+                        top_left: [x - side / 2.0, y + side / 2.0],
+                        bottom_right: [x + side / 2.0, y - side / 2.0],
+                    },
+                    reflectivity: 0.9,
+                })
+                .collect(),
+            goals: None,
+            starts: vec![],
+        };
+        World::from_spec(&spec).expect("a valid arena")
+    };
+    let s5 = 30f64.sqrt() / 100.0;
+    vec![
+        arena(0.4, 0.5, &[]),
+        arena(0.8, 0.5, &[]),
+        arena(0.8, 0.5, &[(0.58, 0.25, 0.1)]),
+        arena(
+            0.8,
+            0.5,
+            &[
+                (0.2, 0.15, s5),
+                (0.2, 0.35, s5),
+                (0.4, 0.25, s5),
+                (0.6, 0.15, s5),
+                (0.6, 0.35, s5),
+            ],
+        ),
+    ]
+}
+
+/// A random free start, as `coverage_table2 --starts random` draws it.
+fn random_start(world: &World, rng: &mut ChaCha8Rng) -> Pose {
+    let b = world.bounds();
+    let r = 0.035;
+    loop {
+        let p = Point2::new(
+            rng.random_range(b.min.x + r..b.max.x - r),
+            rng.random_range(b.min.y + r..b.max.y - r),
+        );
+        if world.disc_is_free(p, r + 0.005) {
+            break Pose::new(
+                p.x,
+                p.y,
+                rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
+            );
+        }
+    }
+}
+
+fn table2_strategy(index: usize, world: &World, start: Pose) -> Box<dyn CoverageStrategy> {
+    match index {
+        0 => Box::new(RandomWalk::default()),
+        1 => Box::new(HybridSpiral::default()),
+        2 => Box::new(WallFollow::default()),
+        3 => Box::new(Boustrophedon::default()),
+        4 => Box::new(Composite::default()),
+        _ => Box::new(
+            SpiralStc::new(
+                world,
+                world.bounds(),
+                start,
+                0.035,
+                SpiralStcParams::default(),
+            )
+            .expect("a free start"),
+        ),
+    }
+}
+
+#[test]
+fn table2_rows_for_five_seeds_are_pinned() {
+    let mut d = Digest::new();
+    for world in table2_arenas() {
+        for strategy in 0..6 {
+            for seed in 0..5u64 {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                let pose = random_start(&world, &mut rng);
+                let mut s = table2_strategy(strategy, &world, pose);
+                let config = CoverageRunConfig {
+                    dt: 0.01,
+                    seconds: 60.0,
+                    cell: 0.005,
+                    reference_speed: 0.08,
+                    path_every: 10,
+                    seed: seed ^ 0x9e37_79b9,
+                    ..CoverageRunConfig::default()
+                };
+                let run = run_coverage(&world, KheperaParams::khepera_ii(), pose, &mut *s, &config)
+                    .expect("a run");
+                d.text(&run.strategy);
+                for sample in &run.series {
+                    d.real(sample.time);
+                    d.real(sample.covered_area);
+                }
+                d.int(run.visible_contacts as u64);
+                d.int(run.dark_contacts as u64);
+                for p in &run.path {
+                    d.pose(p);
+                }
+            }
+        }
+    }
+    assert_eq!(d.0, 0xec85_d87b_c46a_fb58, "Table 2 digest {:#018x}", d.0);
+}
+
+#[test]
+fn sim_speed_one_robot_60_s_is_pinned() {
+    let (width, height) = (0.4, 0.5);
+    let world = arena(width, height, Vec::new()).expect("a valid arena");
+    let config = SimConfig {
+        dt: 0.01,
+        seed: 1,
+        record_every: 0,
+    };
+    let mut sim = Simulation::new(world, config).expect("a valid config");
+    let mut place = ChaCha8Rng::seed_from_u64(1);
+    let jitter = (0.5 * width - 0.04).min(0.5 * height - 0.04).max(0.0);
+    let x = 0.5 * width + place.random_range(-jitter..=jitter);
+    let y = 0.5 * height + place.random_range(-jitter..=jitter);
+    let theta = place.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+    sim.add_khepera(
+        KheperaParams::khepera_ii(),
+        Pose::new(x, y, theta),
+        BumpAndTurn::default(),
+    )
+    .expect("a free start");
+    let mut d = Digest::new();
+    for _ in 0..60 {
+        sim.run_for(1.0).expect("a run");
+        let r = &sim.robots()[0];
+        d.pose(&r.pose());
+        d.pose(&r.odometry());
+        for &p in r.proximity() {
+            d.int(u64::from(p));
+        }
+    }
+    assert_eq!(d.0, 0x0e37_fa99_8cfe_11b5, "sim_speed digest {:#018x}", d.0);
+}
