@@ -23,7 +23,7 @@ use sweep::coverage::{Boustrophedon, Composite, HybridSpiral, RandomWalk, WallFo
 use sweep::khepera::KheperaParams;
 use sweep::planner::OneStepNash;
 use sweep::sim::animation::animation_html;
-use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, run_hybrid};
+use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, Outcome, run_hybrid};
 use sweep::sim::picture::{PALETTE, draw_heat_map};
 use sweep::world::{SvgCanvas, SvgOptions, World};
 
@@ -175,7 +175,7 @@ fn print_tables(world: &World, report: &HybridReport, robots: usize) {
             let cell = ops.iter().find(|o| o.robot == r).map_or_else(
                 || "…".to_owned(),
                 |o| {
-                    if o.outcome == "succeeded" || o.outcome == "replanned" {
+                    if matches!(o.outcome, Outcome::Succeeded | Outcome::Replanned) {
                         o.notation.clone()
                     } else {
                         format!("{} ✗{}", o.notation, o.outcome)

@@ -3,31 +3,16 @@
 //! sector covered, survives a door closing and a robot breaking down, is reproducible by
 //! seed, and never oscillates between operators on random offices.
 
-use sweep::core::{CoverageStrategy, Geometry, Operator, Point2, Pose, Real, Rect, Topology};
+use sweep::core::{CoverageStrategy, Operator, Point2, Pose, Real, Rect, Topology};
 use sweep::coverage::{RandomWalk, RandomWalkParams};
 use sweep::planner::OneStepNash;
-use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, run_hybrid};
+use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, Outcome, run_hybrid};
+use sweep::sim::mission::paper_office_starts;
 use sweep::world::{FurnitureShape, OfficeGenerator, World};
 
 /// A free start near the centre of each of the world's start sectors.
 fn starts(world: &World, radius: Real) -> Vec<Pose> {
-    world
-        .starts()
-        .iter()
-        .map(|&s| {
-            let c = world.sectors()[s.index()].centre;
-            (0..400)
-                .flat_map(|ring| (0..16).map(move |k| (ring, k)))
-                .map(|(ring, k)| {
-                    let a = f64::from(k) * std::f64::consts::TAU / 16.0;
-                    let d = radius * 0.25 * f64::from(ring);
-                    Point2::new(c.x + d * a.cos(), c.y + d * a.sin())
-                })
-                .find(|&p| world.sector_at(p) == Some(s) && world.disc_is_free(p, radius + 0.02))
-                .map(|p| Pose::new(p.x, p.y, 0.0))
-                .expect("a free start")
-        })
-        .collect()
+    paper_office_starts(world, radius).expect("a free start")
 }
 
 /// The paper's random walk at the vacuum's speed (the executor's Cover behaviour keeps
@@ -177,7 +162,7 @@ fn longest_oscillation(report: &HybridReport, robot: usize) -> usize {
         .operators
         .iter()
         .filter(|o| o.robot == robot && o.operator != Operator::Wait)
-        .map(|o| (&o.operator, o.outcome == "succeeded"))
+        .map(|o| (&o.operator, o.outcome == Outcome::Succeeded))
         .collect();
     let (mut best, mut run) = (0, 0);
     for w in ops.windows(3) {

@@ -21,6 +21,7 @@ use sweep::khepera::KheperaParams;
 use sweep::planner::OneStepNash;
 use sweep::sim::coverage::{CoverageRunConfig, run_coverage};
 use sweep::sim::hybrid::{HybridConfig, run_hybrid};
+use sweep::sim::mission::paper_office_starts;
 use sweep::sim::{BumpAndTurn, SimConfig, Simulation, arena};
 use sweep::world::{FurnitureSpec, SectorSpec, ShapeSpec, World, WorldSpec};
 
@@ -59,31 +60,12 @@ impl Digest {
     }
 }
 
-/// A free start near the centre of `sector`, as `office_sim` places its robots.
-fn office_start(world: &World, sector: sweep::core::SectorId, radius: Real) -> Pose {
-    let c = world.sectors()[sector.index()].centre;
-    (0..400)
-        .flat_map(|ring| (0..16).map(move |k| (ring, k)))
-        .map(|(ring, k)| {
-            let a = f64::from(k) * std::f64::consts::TAU / 16.0;
-            let d = radius * 0.25 * f64::from(ring);
-            Point2::new(c.x + d * a.cos(), c.y + d * a.sin())
-        })
-        .find(|&p| world.sector_at(p) == Some(sector) && world.disc_is_free(p, radius + 0.02))
-        .map(|p| Pose::new(p.x, p.y, 0.0))
-        .expect("a free start")
-}
-
 /// `office_sim --seed SEED` (the paper office, three vacuums, one-step Nash, the random
 /// walk at 0.25 m/s), folded into a digest.
 fn office_digest(seed: u64) -> (u64, Real) {
     let world = World::paper_office();
     let robot = KheperaParams::vacuum();
-    let starts: Vec<Pose> = world
-        .starts()
-        .iter()
-        .map(|&s| office_start(&world, s, robot.radius))
-        .collect();
+    let starts = paper_office_starts(&world, robot.radius).expect("free starts");
     let make = |_: usize| -> Box<dyn CoverageStrategy> {
         Box::new(
             RandomWalk::new(RandomWalkParams {

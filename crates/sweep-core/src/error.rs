@@ -20,6 +20,12 @@ pub enum Error {
         /// The value given.
         value: f64,
     },
+    /// An optional capability the implementation does not have.
+    #[error("{what} is not supported by this implementation")]
+    Unsupported {
+        /// Which capability.
+        what: &'static str,
+    },
 }
 
 /// Checks that `value` is finite, naming it `what` in the error.

@@ -109,7 +109,20 @@ pub trait Geometry {
         let _ = (region, out);
         false
     }
+
+    /// Whether `p` lies inside (or on) a solid obstacle: floor nobody can clean, such as
+    /// the ground under furniture or an occupied map cell. Walls of zero thickness do not
+    /// make floor beside them occupied. The default asks whether a disc of
+    /// [`OCCUPIED_PROBE`] radius at `p` touches anything; worlds that know their
+    /// obstacles' interiors override it with an exact test.
+    fn occupied(&self, p: Point2) -> bool {
+        self.disc_contact(p, OCCUPIED_PROBE).is_some()
+    }
 }
+
+/// The radius of the probe disc of the default [`Geometry::occupied`] (in meters): one
+/// micrometre.
+pub const OCCUPIED_PROBE: Real = 1e-6;
 
 macro_rules! forward_geometry {
     ($($ty:ty),*) => {$(
@@ -126,6 +139,7 @@ macro_rules! forward_geometry {
             fn bounds(&self) -> Rect { (**self).bounds() }
             fn disc_is_free(&self, centre: Point2, radius: Real) -> bool { (**self).disc_is_free(centre, radius) }
             fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool { (**self).surfaces_in(region, out) }
+            fn occupied(&self, p: Point2) -> bool { (**self).occupied(p) }
         }
     )*};
 }

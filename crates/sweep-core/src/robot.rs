@@ -24,21 +24,17 @@ pub struct ContactEvent {
 
 /// A mobile robot with a disc-shaped body and a differential drive.
 ///
-/// Required: the state accessors, [`Robot::set_wheel_speeds`], [`Robot::advance`] and
-/// [`Robot::sense`]. Commands are held until replaced; [`Robot::advance`] moves the
+/// Seven methods are required — the body ([`Robot::pose`], [`Robot::radius`],
+/// [`Robot::wheel_base`], [`Robot::max_wheel_speed`]), the drive
+/// ([`Robot::set_wheel_speeds`], [`Robot::wheel_speeds`]) and [`Robot::advance`] — and
+/// the rest are provided, so a robot implements only what it has: one without proximity
+/// sensors keeps the empty [`Robot::proximity`], one without encoders the perfect
+/// [`Robot::odometry`]. Commands are held until replaced; [`Robot::advance`] moves the
 /// robot for `dt` seconds against `world` (never into any surface), updates odometry,
 /// records the contacts of that step and takes a new set of proximity readings.
 pub trait Robot {
     /// The true pose (world frame).
     fn pose(&self) -> Pose;
-
-    /// Puts the robot at `pose` (teleport: no motion, no contact check), resetting its
-    /// odometry to it.
-    ///
-    /// # Errors
-    ///
-    /// [`Error::NonFinite`] for a NaN or infinite component.
-    fn set_pose(&mut self, pose: Pose) -> Result<(), Error>;
 
     /// The radius of the body (in meters).
     fn radius(&self) -> Real;
@@ -46,26 +42,15 @@ pub trait Robot {
     /// The distance between the wheels (in meters).
     fn wheel_base(&self) -> Real;
 
+    /// The fastest a wheel can turn (in m/s).
+    fn max_wheel_speed(&self) -> Real;
+
     /// Commands wheel speeds (in m/s); the robot applies its own quantisation and limits.
     ///
     /// # Errors
     ///
     /// [`Error::NonFinite`] for a NaN speed (an infinite one is clamped to the limit).
     fn set_wheel_speeds(&mut self, speeds: WheelSpeeds) -> Result<(), Error>;
-
-    /// Commands a velocity set-point, converted to wheel speeds with
-    /// [`Robot::wheel_base`].
-    ///
-    /// # Errors
-    ///
-    /// As [`Robot::set_wheel_speeds`].
-    fn set_velocity(&mut self, set_point: VelocitySetPoint) -> Result<(), Error> {
-        self.set_wheel_speeds(set_point.to_wheel_speeds(self.wheel_base()))
-    }
-
-    /// The wheel speeds the robot is commanded to reach (after quantisation and limits,
-    /// in m/s).
-    fn commanded_wheel_speeds(&self) -> WheelSpeeds;
 
     /// The wheel speeds of the last step (in m/s), after acceleration limits and motor
     /// noise.
@@ -79,20 +64,65 @@ pub trait Robot {
     /// unchanged.
     fn advance(&mut self, dt: Real, world: &dyn Geometry) -> Result<(), Error>;
 
-    /// Takes a new set of proximity readings at the current pose.
-    fn sense(&mut self, world: &dyn Geometry);
+    /// A short name for tables and traces ("Khepera II", "vacuum", …). Default "robot".
+    #[allow(clippy::unnecessary_literal_bound)] // implementations may return their own field
+    fn name(&self) -> &str {
+        "robot"
+    }
 
-    /// The last proximity readings, one per sensor (raw counts, higher = closer).
-    fn proximity(&self) -> &[u16];
+    /// Puts the robot at `pose` (teleport: no motion, no contact check), resetting its
+    /// odometry to it.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NonFinite`] for a NaN or infinite component; the default refuses with
+    /// [`Error::Unsupported`].
+    fn set_pose(&mut self, pose: Pose) -> Result<(), Error> {
+        let _ = pose;
+        Err(Error::Unsupported {
+            what: "teleporting (set_pose)",
+        })
+    }
 
-    /// The pose the robot believes it has, from its wheel encoders.
-    fn odometry(&self) -> Pose;
+    /// Commands a velocity set-point, converted to wheel speeds with
+    /// [`Robot::wheel_base`].
+    ///
+    /// # Errors
+    ///
+    /// As [`Robot::set_wheel_speeds`].
+    fn set_velocity(&mut self, set_point: VelocitySetPoint) -> Result<(), Error> {
+        self.set_wheel_speeds(set_point.to_wheel_speeds(self.wheel_base()))
+    }
 
-    /// The contacts of the last [`Robot::advance`].
-    fn contacts(&self) -> &[ContactEvent];
+    /// The wheel speeds the robot is commanded to reach (after quantisation and limits,
+    /// in m/s). Default: [`Robot::wheel_speeds`] (a robot that reaches its command at
+    /// once).
+    fn commanded_wheel_speeds(&self) -> WheelSpeeds {
+        self.wheel_speeds()
+    }
 
-    /// The fastest a wheel can turn (in m/s).
-    fn max_wheel_speed(&self) -> Real;
+    /// Takes a new set of proximity readings at the current pose. Default: nothing (a
+    /// robot without proximity sensors).
+    fn sense(&mut self, world: &dyn Geometry) {
+        let _ = world;
+    }
+
+    /// The last proximity readings, one per sensor (raw counts, higher =
+    /// closer). Default: none.
+    fn proximity(&self) -> &[u16] {
+        &[]
+    }
+
+    /// The pose the robot believes it has, from its wheel encoders. Default: the true
+    /// pose (perfect odometry).
+    fn odometry(&self) -> Pose {
+        self.pose()
+    }
+
+    /// The contacts of the last [`Robot::advance`]. Default: none reported.
+    fn contacts(&self) -> &[ContactEvent] {
+        &[]
+    }
 
     /// How well the robot's body reflects other robots' IR light, in [0, 1] (1 =
     /// white); 0.5 unless the robot says otherwise.
@@ -119,6 +149,7 @@ macro_rules! forward_robot {
             fn contacts(&self) -> &[ContactEvent] { (**self).contacts() }
             fn max_wheel_speed(&self) -> Real { (**self).max_wheel_speed() }
             fn reflectivity(&self) -> Real { (**self).reflectivity() }
+            fn name(&self) -> &str { (**self).name() }
         }
     )*};
 }

@@ -150,6 +150,20 @@ pub trait Topology {
             .chain(self.door_ids().map(NodeId::Door))
             .find(|&n| self.name(n) == Some(name))
     }
+
+    /// The sector that holds `p` (world frame), if any. The default returns the first
+    /// sector whose rectangle contains `p`; a world whose sectors are not rectangles (a
+    /// segmented map) or that has a spatial index overrides it.
+    fn sector_at(&self, p: Point2) -> Option<SectorId> {
+        self.sector_ids()
+            .find(|&s| self.sector(s).is_some_and(|a| a.rect.contains(&p)))
+    }
+
+    /// The goal sectors of a mission (`M_G`); empty means every sector. The default is
+    /// empty.
+    fn goals(&self) -> &[SectorId] {
+        &[]
+    }
 }
 
 macro_rules! forward_topology {
@@ -169,6 +183,8 @@ macro_rules! forward_topology {
             }
             fn edge_weight(&self, a: NodeId, b: NodeId) -> Option<Real> { (**self).edge_weight(a, b) }
             fn find(&self, name: &str) -> Option<NodeId> { (**self).find(name) }
+            fn sector_at(&self, p: Point2) -> Option<SectorId> { (**self).sector_at(p) }
+            fn goals(&self) -> &[SectorId] { (**self).goals() }
         }
     )*};
 }

@@ -1,7 +1,7 @@
 //! Errors of the simulation.
 
 /// What went wrong setting up or running a simulation.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// A bad number (a NaN time step, a negative radius…).
@@ -16,9 +16,39 @@ pub enum Error {
     /// A bad executor parameter or goal.
     #[error(transparent)]
     Behaviour(#[from] sweep_behaviour::Error),
-    /// The planner failed.
-    #[error("planner: {0}")]
-    Planner(String),
+    /// The planner failed; its own error is the source.
+    #[error("the planner {planner:?} failed")]
+    Planner {
+        /// The planner's name.
+        planner: String,
+        /// What the planner said.
+        #[source]
+        source: std::sync::Arc<dyn std::error::Error + Send + Sync>,
+    },
+    /// The robot factory could not make a robot; its error is the source.
+    #[error("robot {robot} could not be made")]
+    Robot {
+        /// The robot's index.
+        robot: usize,
+        /// What the factory said.
+        #[source]
+        source: std::sync::Arc<dyn std::error::Error + Send + Sync>,
+    },
+    /// An event names something the world does not have (a door, a piece of furniture,
+    /// or a furniture mover for a world without one).
+    #[error("an event names {kind} {index}, which the world does not have")]
+    NoSuchTarget {
+        /// What kind of thing.
+        kind: &'static str,
+        /// Its index.
+        index: usize,
+    },
+    /// No free start pose in a start sector.
+    #[error("no free start pose in sector {sector}")]
+    NoFreeStart {
+        /// The sector's name.
+        sector: String,
+    },
     /// A world that does not validate.
     #[error(transparent)]
     World(#[from] sweep_world::Error),

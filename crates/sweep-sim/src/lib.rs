@@ -56,6 +56,7 @@ pub mod error;
 mod grid;
 pub mod hybrid;
 pub mod localisation;
+pub mod mission;
 pub mod picture;
 mod scene;
 pub mod sim;

@@ -540,6 +540,11 @@ impl Geometry for World {
     fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool {
         self.geometric_layer().surfaces_in(region, out)
     }
+
+    /// Exact: `p` is inside (or on) a piece of furniture where it stands now.
+    fn occupied(&self, p: Point2) -> bool {
+        self.furniture().iter().any(|f| f.shape.contains(p))
+    }
 }
 
 #[cfg(test)]

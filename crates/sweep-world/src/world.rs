@@ -877,6 +877,14 @@ impl Topology for World {
     fn find(&self, name: &str) -> Option<NodeId> {
         self.names.get(name).copied()
     }
+
+    fn sector_at(&self, p: Point2) -> Option<SectorId> {
+        World::sector_at(self, p)
+    }
+
+    fn goals(&self) -> &[SectorId] {
+        World::goals(self)
+    }
 }
 
 impl sweep_core::DoorObservation for World {

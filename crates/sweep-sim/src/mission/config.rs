@@ -1,0 +1,130 @@
+//! How a mission is run: the step, the seed, the localisation layer, the executor's
+//! parameters, the coverage target, doors, limits, outputs and the power model. Every
+//! default is a `pub const` of this module, which the docs cite.
+
+use crate::localisation::LocalisationParams;
+use serde::{Deserialize, Serialize};
+use sweep_behaviour::ExecutorParams;
+use sweep_core::Real;
+
+/// The default step (in seconds): 50 Hz control, as the paper's robots.
+pub const DEFAULT_DT: Real = 0.02;
+/// The default coverage a robot's own estimate must reach to end a `Clean`.
+pub const DEFAULT_CLEAN_TARGET: Real = 0.97;
+/// The default cell of the ground-truth coverage grid (in meters).
+pub const DEFAULT_COVERAGE_CELL: Real = 0.02;
+/// The default limit of simulated time (in seconds).
+pub const DEFAULT_MAX_SECONDS: Real = 20_000.0;
+/// The default period of animation frames (in seconds).
+pub const DEFAULT_FRAME_EVERY: Real = 0.5;
+/// The default number of failures in a row after which an operator's target is given up.
+pub const DEFAULT_GIVE_UP_AFTER: usize = 3;
+/// How often the planner is asked again while every robot waits (in seconds).
+pub const IDLE_REPLAN_EVERY: Real = 5.0;
+
+/// A robot's power draw, for the energy figures (the vacuum's defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PowerModel {
+    /// Electronics and sensors, always on while the robot works (in watts). Default 3.
+    pub base_w: Real,
+    /// The suction and brushes, on while the robot works (in watts). Default 30, a
+    /// small robot vacuum's fan.
+    pub suction_w: Real,
+    /// Driving, per m/s of forward speed (in watts per m/s). Default 20.
+    pub drive_w_per_m_s: Real,
+}
+
+impl Default for PowerModel {
+    fn default() -> Self {
+        Self {
+            base_w: 3.0,
+            suction_w: 30.0,
+            drive_w_per_m_s: 20.0,
+        }
+    }
+}
+
+/// How a mission is run (the robots themselves come from the builder's robot factory).
+///
+/// # Examples
+///
+/// ```
+/// use sweep_sim::mission::MissionConfig;
+/// let mut config = MissionConfig::default();
+/// config.seed = 7;
+/// config.frame_every = 0.0; // no animation frames
+/// assert_eq!(config.dt, sweep_sim::mission::DEFAULT_DT);
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub struct MissionConfig {
+    /// The step (in seconds). Default [`DEFAULT_DT`].
+    pub dt: Real,
+    /// The seed of everything random the mission draws: doors (unless given), fixes,
+    /// behaviours. The robots' own noise is seeded by the robot factory. Default 0.
+    pub seed: u64,
+    /// The localisation layer. Default [`LocalisationParams::default`].
+    pub localisation: LocalisationParams,
+    /// The executor's parameters; `None` = [`ExecutorParams::new`] for the robot's
+    /// radius and top speed, with `clean_target` as its coverage target. Default `None`.
+    pub executor: Option<ExecutorParams>,
+    /// The coverage a robot's own estimate must reach to end a `Clean` when `executor` is
+    /// `None`. Default [`DEFAULT_CLEAN_TARGET`]: the estimate (coarse cells of half a body
+    /// radius, counted swept when their centre is, on a noisy pose) runs a few points
+    /// above the truth.
+    pub clean_target: Real,
+    /// Which doors are open on the floor, by door index; `None` = sampled from each
+    /// door's probability of being open with the seed. Default `None`.
+    pub doors_open: Option<Vec<bool>>,
+    /// Whether the start sectors count as cleaned (the paper's `M_V = X_init`); a
+    /// physical run cleans them too. Default `false`.
+    pub starts_cleaned: bool,
+    /// The coverage grid's cell (in meters). Default [`DEFAULT_COVERAGE_CELL`].
+    pub coverage_cell: Real,
+    /// Give up after this much simulated time (in seconds). Default
+    /// [`DEFAULT_MAX_SECONDS`].
+    pub max_seconds: Real,
+    /// How often an animation frame is recorded (in seconds; 0 = never). Default
+    /// [`DEFAULT_FRAME_EVERY`].
+    pub frame_every: Real,
+    /// After this many failures in a row of one robot, the operator's target is given up
+    /// (a door taken as closed, a sector as cleaned as far as it goes, a robot that cannot
+    /// move as broken down). Default [`DEFAULT_GIVE_UP_AFTER`].
+    pub give_up_after: usize,
+    /// The power model.
+    pub power: PowerModel,
+}
+
+impl Default for MissionConfig {
+    fn default() -> Self {
+        Self {
+            dt: DEFAULT_DT,
+            seed: 0,
+            localisation: LocalisationParams::default(),
+            executor: None,
+            clean_target: DEFAULT_CLEAN_TARGET,
+            doors_open: None,
+            starts_cleaned: false,
+            coverage_cell: DEFAULT_COVERAGE_CELL,
+            max_seconds: DEFAULT_MAX_SECONDS,
+            frame_every: DEFAULT_FRAME_EVERY,
+            give_up_after: DEFAULT_GIVE_UP_AFTER,
+            power: PowerModel::default(),
+        }
+    }
+}
+
+impl MissionConfig {
+    /// Checks the numbers.
+    ///
+    /// # Errors
+    ///
+    /// [`sweep_core::Error`] for a step, coverage cell or time limit that is not a
+    /// positive (finite) number, or a bad localisation layer.
+    pub fn validate(&self) -> Result<(), sweep_core::Error> {
+        sweep_core::error::require_positive("time step", self.dt)?;
+        sweep_core::error::require_positive("coverage cell", self.coverage_cell)?;
+        sweep_core::error::require_finite("max seconds", self.max_seconds)?;
+        self.localisation.validate()
+    }
+}

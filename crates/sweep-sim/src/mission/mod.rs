@@ -1,0 +1,465 @@
+//! The whole hybrid system of the paper (§2, fig. 1) as one generic, stepwise
+//! [`Mission`]: the planner chooses operators, each robot's behaviour-based executor
+//! carries its operator out on a simulated robot with proximity sensors, the coverage
+//! grid measures what was cleaned, and the planner replans whenever a robot finishes or
+//! fails its operator.
+//!
+//! The mission is generic over every part, each behind a core trait:
+//! - the world `W`: any [`Topology`] + [`Geometry`] + [`DoorObservation`] + [`Clone`]
+//!   (sweep-world's `World`, a segmented map, your own);
+//! - the robots `R`: any [`Robot`], made by a factory `(robot index, start pose) → R`;
+//! - the planner `P`: any [`Planner`];
+//! - each robot's executor: its behaviours and its [`sweep_core::Arbiter`], from a
+//!   factory ([`MissionBuilder::executor`], [`MissionBuilder::arbiter`]);
+//! - the coverage strategy of each `Clean`: any [`sweep_core::CoverageStrategy`], from a
+//!   factory ([`MissionBuilder::coverage`]).
+//!
+//! Two copies of the world take part: the *map* — the planner's topology, where doors
+//! start unknown and become open or closed as robots find them so — and the *floor*, the
+//! physical world the robots move in, where every door is open or closed from the start
+//! (sampled from its probability of being open, or given) and furniture sits that the
+//! planner does not know. Scheduled [`MissionEvent`]s close doors, move furniture and
+//! break robots; between steps, [`Mission::close_door`] and [`Mission::stop_robot`] do the
+//! same at once.
+//!
+//! # Examples
+//!
+//! The paper's office with today's defaults (three vacuums, the one-step Nash planner,
+//! the fixed-priority arbiter, the random walk for `Clean`), stepped by hand:
+//!
+//! ```
+//! use sweep_sim::mission::{MissionBuilder, StepEvent};
+//! let mut mission = MissionBuilder::paper_office()?.seed(3).build()?;
+//! let mut started = 0;
+//! for _ in 0..50 {
+//!     for event in mission.step()? {
+//!         if let StepEvent::OperatorStarted { .. } = event {
+//!             started += 1;
+//!         }
+//!     }
+//! }
+//! assert_eq!(started, 3); // one operator per robot in the first round
+//! assert_eq!(mission.poses().count(), 3);
+//! assert!(mission.time() > 0.9);
+//! # Ok::<(), sweep_sim::Error>(())
+//! ```
+
+mod builder;
+mod config;
+mod defaults;
+mod event;
+mod report;
+mod tick;
+
+pub use builder::{
+    MakeCoverage, MakeExecutor, MakeRobot, MissionBuilder, MoveFurniture, RobotFactoryError, Spawn,
+};
+pub use config::{
+    DEFAULT_CLEAN_TARGET, DEFAULT_COVERAGE_CELL, DEFAULT_DT, DEFAULT_FRAME_EVERY,
+    DEFAULT_GIVE_UP_AFTER, DEFAULT_MAX_SECONDS, IDLE_REPLAN_EVERY, MissionConfig, PowerModel,
+};
+pub use defaults::{
+    DEFAULT_CRUISE_SPEED, free_start_near, paper_office_starts, world_furniture_mover,
+};
+pub use event::{MissionEvent, Outcome, StepEvent};
+pub use report::{MissionReport, OperatorRecord, RobotReport, SectorReport};
+
+use crate::animation::AnimationFrame;
+use crate::error::Error;
+use crate::grid::Grid;
+use crate::localisation::Localisation;
+use crate::scene::{Body, Scene, WorldCache};
+use core::cell::RefCell;
+use rand_chacha::ChaCha8Rng;
+use sweep_behaviour::Executor;
+use sweep_core::{
+    DoorId, DoorObservation, DoorState, Geometry, MissionState, NodeId, Operator, Planner, Pose,
+    Real, Robot, RobotNode, SectorId, Topology,
+};
+use sweep_coverage::CoverageGrid;
+
+/// A robot's task: what it is doing and since when.
+#[derive(Debug, Clone, Copy)]
+struct Task {
+    operator: Operator,
+    round: usize,
+    start: Real,
+}
+
+/// One robot of the team and everything the mission keeps of it.
+struct Member<R> {
+    robot: R,
+    localisation: Localisation,
+    executor: Executor,
+    rng: ChaCha8Rng,
+    node: RobotNode,
+    task: Option<Task>,
+    broken: bool,
+    failures_in_row: usize,
+    report: RobotReport,
+}
+
+/// The bodies of the robots as the others see them, their broad phase and each robot's
+/// cache of world patches.
+struct Physics {
+    bodies: Vec<Body>,
+    grid: Grid,
+    caches: Vec<RefCell<WorldCache>>,
+    max_radius: Real,
+}
+
+impl Physics {
+    /// What robot `me` meets during its step: `floor` and every other robot.
+    fn scene<'a, G: Geometry + ?Sized>(&'a self, floor: &'a G, me: usize) -> Scene<'a, G> {
+        Scene {
+            world: floor,
+            cache: &self.caches[me],
+            grid: &self.grid,
+            bodies: &self.bodies,
+            max_radius: self.max_radius,
+            me,
+        }
+    }
+
+    /// Drops every robot's cached world patches (the floor changed).
+    fn forget_world(&self) {
+        for c in &self.caches {
+            *c.borrow_mut() = WorldCache::default();
+        }
+    }
+}
+
+/// The clock: steps taken, the limit, and the frame period in steps.
+#[derive(Debug, Clone, Copy)]
+struct Clock {
+    step: u64,
+    steps: u64,
+    frame_steps: u64,
+    idle_replan_steps: u64,
+    /// Simulated time (in seconds) at the end of the last step.
+    time: Real,
+    finished: bool,
+}
+
+/// What the mission has recorded so far.
+#[derive(Debug, Default)]
+struct Log {
+    operators: Vec<OperatorRecord>,
+    rounds: usize,
+    events: Vec<(Real, MissionEvent)>,
+    frames: Vec<AnimationFrame>,
+}
+
+/// The whole hybrid mission, generic over the world `W`, the robots `R` and the planner
+/// `P`; built by a [`MissionBuilder`], advanced by [`Mission::step`] or [`Mission::run`].
+///
+/// Between steps everything is readable — poses, coverage so far, the current plan, the
+/// map — and a door can be closed or a robot stopped.
+pub struct Mission<W, R, P> {
+    floor: W,
+    map: W,
+    planner: P,
+    members: Vec<Member<R>>,
+    physics: Physics,
+    coverage: CoverageGrid,
+    state: MissionState,
+    cleaned_by: Vec<Option<(usize, Real)>>,
+    log: Log,
+    doors_open: Vec<bool>,
+    /// Scheduled events, latest first (popped from the back in time order).
+    pending: Vec<MissionEvent>,
+    config: MissionConfig,
+    clock: Clock,
+    need_plan: bool,
+    /// The robots' cleaning width (in meters): the first robot's diameter.
+    width: Real,
+    move_furniture: Option<MoveFurniture<W>>,
+}
+
+impl<W, R, P> core::fmt::Debug for Mission<W, R, P> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Mission")
+            .field("robots", &self.members.len())
+            .field("time", &self.clock.time)
+            .field("rounds", &self.log.rounds)
+            .field("finished", &self.clock.finished)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<W, R, P> Mission<W, R, P>
+where
+    W: Topology + Geometry + DoorObservation + Clone,
+    R: Robot,
+    P: Planner,
+{
+    /// Simulated time (in seconds) at the end of the last step.
+    #[must_use]
+    pub fn time(&self) -> Real {
+        self.clock.time
+    }
+
+    /// The time of the next step (in seconds): when what is done between steps happens.
+    fn now(&self) -> Real {
+        self.clock.step as Real * self.config.dt
+    }
+
+    /// Whether the mission is over (nothing left to do, or the time limit).
+    #[must_use]
+    pub fn is_finished(&self) -> bool {
+        self.clock.finished
+    }
+
+    /// The number of robots.
+    #[must_use]
+    pub fn robot_count(&self) -> usize {
+        self.members.len()
+    }
+
+    /// Robot `i`, if there is one.
+    #[must_use]
+    pub fn robot(&self, i: usize) -> Option<&R> {
+        self.members.get(i).map(|m| &m.robot)
+    }
+
+    /// Every robot's true pose.
+    pub fn poses(&self) -> impl Iterator<Item = Pose> + '_ {
+        self.members.iter().map(|m| m.robot.pose())
+    }
+
+    /// Every robot's pose estimate (the localisation layer's).
+    pub fn estimates(&self) -> impl Iterator<Item = Pose> + '_ {
+        self.members.iter().map(|m| m.localisation.estimate())
+    }
+
+    /// The operator each robot is carrying out (`None`: nothing, or out of the mission).
+    pub fn plan(&self) -> impl Iterator<Item = Option<Operator>> + '_ {
+        self.members.iter().map(|m| {
+            if m.broken {
+                None
+            } else {
+                m.task.map(|t| t.operator)
+            }
+        })
+    }
+
+    /// Whether robot `i` is out of the mission (broken down, stopped, failed too often).
+    #[must_use]
+    pub fn is_broken(&self, i: usize) -> bool {
+        self.members.get(i).is_some_and(|m| m.broken)
+    }
+
+    /// The ground-truth coverage grid so far (every pass of every working robot).
+    #[must_use]
+    pub fn coverage(&self) -> &CoverageGrid {
+        &self.coverage
+    }
+
+    /// The mission state the planner sees: robots' nodes and cleaned sectors.
+    #[must_use]
+    pub fn state(&self) -> &MissionState {
+        &self.state
+    }
+
+    /// The planner's map (doors as the robots have found them).
+    #[must_use]
+    pub fn map(&self) -> &W {
+        &self.map
+    }
+
+    /// The floor the robots move in (doors as they are).
+    #[must_use]
+    pub fn floor(&self) -> &W {
+        &self.floor
+    }
+
+    /// Changes the floor between steps (e.g. moves furniture your way); the robots'
+    /// cached views of it are dropped. The map (the planner's view) is not changed.
+    pub fn edit_floor<T>(&mut self, edit: impl FnOnce(&mut W) -> T) -> T {
+        let out = edit(&mut self.floor);
+        self.physics.forget_world();
+        out
+    }
+
+    /// The planner.
+    #[must_use]
+    pub fn planner(&self) -> &P {
+        &self.planner
+    }
+
+    /// The configuration.
+    #[must_use]
+    pub fn config(&self) -> &MissionConfig {
+        &self.config
+    }
+
+    /// Operators ended so far.
+    #[must_use]
+    pub fn operators(&self) -> &[OperatorRecord] {
+        &self.log.operators
+    }
+
+    /// Closes `door` on the floor now (the map learns it when a robot finds it so).
+    /// Returns `false`, and changes nothing, when a robot stands in the door's circle or
+    /// the world has no such door.
+    pub fn close_door(&mut self, door: DoorId) -> bool {
+        let Some(circle) = self.floor.door(door).map(|a| a.circle) else {
+            return false;
+        };
+        let blocked = self
+            .physics
+            .bodies
+            .iter()
+            .any(|b| (b.centre - circle.centre).norm() < b.radius + circle.radius);
+        if blocked {
+            return false;
+        }
+        self.floor.observe_door(door, DoorState::Closed);
+        self.physics.forget_world();
+        true
+    }
+
+    /// Takes robot `i` out of the mission now (it stops where it is; the others take
+    /// over its work). Returns `false` when there is no such robot or it is out already.
+    pub fn stop_robot(&mut self, i: usize) -> bool {
+        let time = self.now();
+        let Some(m) = self.members.get_mut(i) else {
+            return false;
+        };
+        if m.broken {
+            return false;
+        }
+        if let Some(task) = m.task.take() {
+            self.log.operators.push(OperatorRecord {
+                robot: i,
+                round: task.round,
+                start: task.start,
+                end: time,
+                operator: task.operator,
+                notation: task.operator.notation(&self.map).to_string(),
+                outcome: Outcome::BrokenDown,
+            });
+        }
+        m.broken = true;
+        m.report.broken = true;
+        m.node.active = false;
+        self.need_plan = true;
+        true
+    }
+
+    /// Schedules `event` (it takes effect at the first step at or after its time).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NoSuchTarget`] for a door or furniture the world does not have, or a
+    /// furniture move on a world without a furniture mover.
+    pub fn schedule(&mut self, event: MissionEvent) -> Result<(), Error> {
+        builder::check_event(&self.floor, self.move_furniture, &event)?;
+        // kept latest first, events of one time in the order given
+        self.pending.reverse();
+        self.pending.push(event);
+        self.pending.sort_by(|a, b| a.at().total_cmp(&b.at()));
+        self.pending.reverse();
+        Ok(())
+    }
+
+    /// Steps until the mission is over, then reports.
+    ///
+    /// # Errors
+    ///
+    /// As [`Mission::step`].
+    pub fn run(mut self) -> Result<MissionReport, Error> {
+        while !self.clock.finished {
+            self.step()?;
+        }
+        Ok(self.into_report())
+    }
+
+    /// Which sectors a working robot can reach on the map (by sector index).
+    fn reachable_sectors(&self) -> Vec<bool> {
+        let starts = self
+            .members
+            .iter()
+            .filter(|m| !m.broken)
+            .map(|m| m.node.node);
+        let dense = sweep_planner::model::reachable_from(&self.map, starts);
+        self.map
+            .sector_ids()
+            .map(|s| {
+                dense
+                    .get(NodeId::Sector(s).dense_index(self.map.sector_count()))
+                    .copied()
+                    .unwrap_or(false)
+            })
+            .collect()
+    }
+
+    /// The uncleaned goals no working robot can reach.
+    fn unreachable_goals(&self) -> Vec<SectorId> {
+        let reachable = self.reachable_sectors();
+        self.state
+            .uncleaned_goals()
+            .filter(|s| !reachable.get(s.index()).copied().unwrap_or(false))
+            .collect()
+    }
+
+    /// The report of the mission so far (complete once [`Mission::is_finished`]).
+    #[must_use]
+    pub fn report(&self) -> MissionReport {
+        let reachable = self.reachable_sectors();
+        let completed = self.report_completed();
+        let unreachable = self
+            .unreachable_goals()
+            .into_iter()
+            .map(|s| self.map.name(s.into()).unwrap_or("?").to_owned())
+            .collect();
+        let per_sector =
+            report::sector_coverage(&self.map, &self.floor, &self.coverage, 0.5 * self.width);
+        let sectors = self
+            .map
+            .sector_ids()
+            .map(|s| SectorReport {
+                id: self.map.name(s.into()).unwrap_or("?").to_owned(),
+                coverage: per_sector[s.index()].0,
+                floor_coverage: per_sector[s.index()].1,
+                cleaned: self.state.cleaned[s.index()],
+                reachable: reachable.get(s.index()).copied().unwrap_or(false),
+                cleaned_by: self.cleaned_by[s.index()].map(|c| c.0),
+                cleaned_at: self.cleaned_by[s.index()].map(|c| c.1),
+            })
+            .collect();
+        MissionReport {
+            completed,
+            sim_seconds: self.clock.time,
+            sectors,
+            robots: self
+                .members
+                .iter()
+                .map(|m| RobotReport {
+                    broken: m.broken,
+                    ..m.report.clone()
+                })
+                .collect(),
+            operators: self.log.operators.clone(),
+            rounds: self.log.rounds,
+            unreachable,
+            doors_open: self.doors_open.clone(),
+            events: self.log.events.clone(),
+            frames: self.log.frames.clone(),
+            grid: Some(self.coverage.clone()),
+        }
+    }
+
+    /// The report, consuming the mission (no copies of the logs).
+    #[must_use]
+    pub fn into_report(mut self) -> MissionReport {
+        let mut report = MissionReport {
+            operators: std::mem::take(&mut self.log.operators),
+            frames: std::mem::take(&mut self.log.frames),
+            events: std::mem::take(&mut self.log.events),
+            ..self.report()
+        };
+        report.grid = Some(self.coverage);
+        report
+    }
+}

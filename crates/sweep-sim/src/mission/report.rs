@@ -1,0 +1,191 @@
+//! What a mission did: per sector, per robot, per operator, and the coverage accounting
+//! at the end.
+
+use crate::animation::AnimationFrame;
+use crate::mission::event::{MissionEvent, Outcome};
+use serde::{Deserialize, Serialize};
+use sweep_core::{Geometry, Operator, Point2, Real, Topology};
+use sweep_coverage::CoverageGrid;
+
+/// One operator as a robot carried it out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OperatorRecord {
+    /// The robot.
+    pub robot: usize,
+    /// The planning round that gave it.
+    pub round: usize,
+    /// When it started and ended (in seconds).
+    pub start: Real,
+    /// See `start`.
+    pub end: Real,
+    /// The operator.
+    pub operator: Operator,
+    /// In the paper's Table 1 notation, e.g. `TD(D4,5, S5)`.
+    pub notation: String,
+    /// How it ended.
+    pub outcome: Outcome,
+}
+
+/// The figures of one sector.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SectorReport {
+    /// Its name, e.g. "S1".
+    pub id: String,
+    /// Share of its coverable floor the robots swept (true poses): floor the footprint
+    /// can reach, i.e. within one body radius of a point where the whole body fits.
+    pub coverage: Real,
+    /// Share of all its floor (outside furniture) swept, reachable or not.
+    pub floor_coverage: Real,
+    /// Whether the planner counts it cleaned.
+    pub cleaned: bool,
+    /// Whether a working robot could still reach it at the end (on the map).
+    pub reachable: bool,
+    /// The robot whose Clean finished it.
+    pub cleaned_by: Option<usize>,
+    /// When that Clean ended (in seconds).
+    pub cleaned_at: Option<Real>,
+}
+
+/// The figures of one robot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotReport {
+    /// Distance driven (true pose, in meters).
+    pub distance_m: Real,
+    /// Time spent waiting or with nothing to do while working (in seconds).
+    pub idle_s: Real,
+    /// Energy used (in joules), from the power model.
+    pub energy_j: Real,
+    /// Operators started.
+    pub operators: usize,
+    /// Operators failed.
+    pub failures: usize,
+    /// Whether it broke down (or was taken out after failing too often).
+    pub broken: bool,
+}
+
+impl RobotReport {
+    pub(crate) const NEW: Self = Self {
+        distance_m: 0.0,
+        idle_s: 0.0,
+        energy_j: 0.0,
+        operators: 0,
+        failures: 0,
+        broken: false,
+    };
+}
+
+/// What a mission did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MissionReport {
+    /// Every goal sector a working robot can reach is cleaned and no robot is busy. A
+    /// mission whose robots all broke down with goal sectors left dirty has not
+    /// completed (those sectors are listed in `unreachable`).
+    pub completed: bool,
+    /// Simulated time at the end (in seconds).
+    pub sim_seconds: Real,
+    /// Per sector.
+    pub sectors: Vec<SectorReport>,
+    /// Per robot.
+    pub robots: Vec<RobotReport>,
+    /// Every operator carried out, in order of end.
+    pub operators: Vec<OperatorRecord>,
+    /// Planning rounds.
+    pub rounds: usize,
+    /// Goal sectors left dirty because no working robot can reach them.
+    pub unreachable: Vec<String>,
+    /// Which doors were open on the floor at the start (by door index).
+    pub doors_open: Vec<bool>,
+    /// Events applied, with the time they took effect.
+    pub events: Vec<(Real, MissionEvent)>,
+    /// Animation frames.
+    pub frames: Vec<AnimationFrame>,
+    /// The coverage grid of the whole floor.
+    #[serde(skip)]
+    pub grid: Option<CoverageGrid>,
+}
+
+/// Per sector: the share of its *coverable* floor swept, and the share of all its floor
+/// swept. Floor is a cell inside a sector (`map.sector_at`) and not
+/// [`Geometry::occupied`] on the floor at the end (furniture may have moved); coverable
+/// floor is floor the footprint can reach — within one body radius of a point where the
+/// whole body fits (`floor.disc_is_free`) — so the strip behind a desk narrower than the
+/// robot does not count against it.
+pub(crate) fn sector_coverage<T, G>(
+    map: &T,
+    floor: &G,
+    grid: &CoverageGrid,
+    radius: Real,
+) -> Vec<(Real, Real)>
+where
+    T: Topology + ?Sized,
+    G: Geometry + ?Sized,
+{
+    let n = map.sector_count();
+    let (mut free, mut swept) = (vec![0usize; n], vec![0usize; n]);
+    let (mut coverable, mut swept_coverable) = (vec![0usize; n], vec![0usize; n]);
+    let (columns, rows, cell, origin) =
+        (grid.columns(), grid.rows(), grid.cell(), grid.bounds().min);
+    let centre_of = |i: usize| {
+        Point2::new(
+            origin.x + ((i % columns) as Real + 0.5) * cell,
+            origin.y + ((i / columns) as Real + 0.5) * cell,
+        )
+    };
+    // where the body fits, then grown by one radius
+    let fits: Vec<bool> = (0..columns * rows)
+        .map(|i| grid.free_cells()[i] && floor.disc_is_free(centre_of(i), radius))
+        .collect();
+    let reach = (radius / cell).ceil() as isize;
+    let stencil: Vec<(isize, isize)> = (-reach..=reach)
+        .flat_map(|dy| (-reach..=reach).map(move |dx| (dx, dy)))
+        .filter(|&(dx, dy)| {
+            let (x, y) = (dx as Real * cell, dy as Real * cell);
+            x * x + y * y <= radius * radius
+        })
+        .collect();
+    // Cells where the body fits are reachable; only those at the edge of that set (a
+    // neighbour where it does not fit) can reach further, so only they are grown.
+    let mut reachable = fits.clone();
+    let edge = |i: usize| {
+        let (c, r) = (i % columns, i / columns);
+        (c > 0 && !fits[i - 1])
+            || (c + 1 < columns && !fits[i + 1])
+            || (r > 0 && !fits[i - columns])
+            || (r + 1 < rows && !fits[i + columns])
+    };
+    for (i, _) in fits.iter().enumerate().filter(|&(i, f)| *f && edge(i)) {
+        let (c, r) = (
+            isize::try_from(i % columns).unwrap_or(isize::MAX),
+            isize::try_from(i / columns).unwrap_or(isize::MAX),
+        );
+        for &(dx, dy) in &stencil {
+            let (x, y) = (c + dx, r + dy);
+            if x >= 0 && y >= 0 && (x as usize) < columns && (y as usize) < rows {
+                reachable[y as usize * columns + x as usize] = true;
+            }
+        }
+    }
+    for (i, (&f, &passes)) in grid.free_cells().iter().zip(grid.pass_counts()).enumerate() {
+        if !f || floor.occupied(centre_of(i)) {
+            continue;
+        }
+        if let Some(s) = map.sector_at(centre_of(i)) {
+            let k = s.index();
+            free[k] += 1;
+            swept[k] += usize::from(passes > 0);
+            if reachable[i] {
+                coverable[k] += 1;
+                swept_coverable[k] += usize::from(passes > 0);
+            }
+        }
+    }
+    let share = |a: usize, b: usize| if b > 0 { a as Real / b as Real } else { 1.0 };
+    (0..n)
+        .map(|k| {
+            (
+                share(swept_coverable[k], coverable[k]),
+                share(swept[k], free[k]),
+            )
+        })
+        .collect()
+}

@@ -1,0 +1,429 @@
+//! One step of the mission: due events → plan (when a robot finished or failed) →
+//! execute (executor → arbiter → set-point) → drive (robot → sensors) → cover.
+
+use super::{Member, Mission, MissionEvent, OperatorRecord, Outcome, StepEvent, Task};
+use crate::animation::AnimationFrame;
+use crate::error::Error;
+use sweep_behaviour::{Failure, Observation, Status, resolve_goal};
+use sweep_core::{
+    DoorObservation, DoorState, Geometry, NodeId, Operator, Planner, Real, Robot, RobotNode,
+    Topology, VelocitySetPoint,
+};
+
+impl<W, R, P> Mission<W, R, P>
+where
+    W: Topology + Geometry + DoorObservation + Clone,
+    R: Robot,
+    P: Planner,
+{
+    /// Advances the mission by one step and returns what happened in it. A finished
+    /// mission does nothing and returns nothing.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Planner`] when the planner fails (the error keeps the planner's own as
+    /// its source); [`Error::Behaviour`] for an operator the executor cannot carry out
+    /// (a goal outside the map); [`Error::Core`] from the robot; [`Error::World`] or
+    /// [`Error::NoSuchTarget`] from a furniture move.
+    pub fn step(&mut self) -> Result<Vec<StepEvent>, Error> {
+        let mut events = Vec::new();
+        if self.clock.finished {
+            return Ok(events);
+        }
+        if self.clock.step >= self.clock.steps {
+            self.finish(&mut events);
+            return Ok(events);
+        }
+        let step = self.clock.step;
+        let dt = self.config.dt;
+        let time = step as Real * dt;
+        self.apply_due_events(time, &mut events)?;
+        if self.need_plan {
+            self.need_plan = false;
+            if self.nothing_left_to_do() {
+                self.clock.time = time;
+                self.finish(&mut events);
+                return Ok(events);
+            }
+            self.plan_round(time, &mut events)?;
+        }
+        let all_waiting = self.execute(time, &mut events)?;
+        if all_waiting && !self.need_plan && step % self.clock.idle_replan_steps == 0 {
+            // Everyone waits and nobody will finish anything: ask again now and then
+            // (a robot broke down, a door was found closed…), and stop when nothing is
+            // left to do.
+            self.need_plan = true;
+        }
+        self.drive()?;
+        if self.clock.frame_steps > 0 && step % self.clock.frame_steps == 0 {
+            self.record_frame(time);
+        }
+        self.clock.step += 1;
+        self.clock.time = time + dt;
+        if self.clock.step >= self.clock.steps {
+            self.finish(&mut events);
+        }
+        Ok(events)
+    }
+
+    fn finish(&mut self, events: &mut Vec<StepEvent>) {
+        if !self.clock.finished {
+            self.clock.finished = true;
+            events.push(StepEvent::Finished {
+                completed: self.report_completed(),
+            });
+        }
+    }
+
+    /// Whether the mission counts as completed now (see [`super::MissionReport`]).
+    pub(super) fn report_completed(&self) -> bool {
+        let working = self.members.iter().any(|m| !m.broken);
+        let all_cleaned = self.state.uncleaned_goals().next().is_none();
+        (working || all_cleaned)
+            && self.unreachable_goals().len() == self.state.uncleaned_goals().count()
+            && self
+                .members
+                .iter()
+                .all(|m| m.broken || m.task.is_none_or(|t| matches!(t.operator, Operator::Wait)))
+    }
+
+    /// Applies the scheduled events that are due and can happen now; one that cannot
+    /// (a robot in the way) waits, and later events wait behind it.
+    fn apply_due_events(&mut self, time: Real, events: &mut Vec<StepEvent>) -> Result<(), Error> {
+        while let Some(e) = self.pending.last() {
+            if e.at() > time {
+                break;
+            }
+            let applied = match e {
+                MissionEvent::DoorCloses { door, .. } => self.close_door(*door),
+                MissionEvent::FurnitureMoves { furniture, to, .. } => {
+                    let bounds = to.bounding_rect();
+                    let blocked = self.physics.bodies.iter().any(|b| {
+                        b.centre.x + b.radius >= bounds.min.x
+                            && b.centre.x - b.radius <= bounds.max.x
+                            && b.centre.y + b.radius >= bounds.min.y
+                            && b.centre.y - b.radius <= bounds.max.y
+                    });
+                    if blocked {
+                        false
+                    } else if let Some(mover) = self.move_furniture {
+                        (mover.apply)(&mut self.floor, *furniture, to)?;
+                        self.physics.forget_world();
+                        true
+                    } else {
+                        return Err(Error::NoSuchTarget {
+                            kind: "furniture mover",
+                            index: furniture.index(),
+                        });
+                    }
+                }
+                MissionEvent::RobotBreaksDown { robot, .. } => {
+                    let robot = *robot;
+                    if self.stop_robot(robot) {
+                        events.push(StepEvent::RobotFailed { robot });
+                    }
+                    true
+                }
+            };
+            if !applied {
+                break; // try again next step; later events wait behind it
+            }
+            let Some(e) = self.pending.pop() else { break };
+            self.log.events.push((time, e.clone()));
+            events.push(StepEvent::Applied(e));
+        }
+        Ok(())
+    }
+
+    /// Whether nothing is left to do: every goal a working robot can reach is cleaned and
+    /// no robot is busy.
+    fn nothing_left_to_do(&self) -> bool {
+        let busy = self.members.iter().any(|m| {
+            !m.broken
+                && m.task
+                    .is_some_and(|t| !matches!(t.operator, Operator::Wait))
+        });
+        !busy && self.unreachable_goals().len() == self.state.uncleaned_goals().count()
+    }
+
+    /// One planning round: robots that wait (or have nothing to do) get new operators;
+    /// busy ones are planned as if at their operator's destination, but keep it.
+    fn plan_round(&mut self, time: Real, events: &mut Vec<StepEvent>) -> Result<(), Error> {
+        self.log.rounds += 1;
+        let round = self.log.rounds;
+        let mut planning = self.state.clone();
+        for (i, m) in self.members.iter().enumerate() {
+            let idle = !m.broken && m.task.is_none_or(|t| matches!(t.operator, Operator::Wait));
+            planning.robots[i] = if idle {
+                m.node
+            } else if let Some(t) = &m.task {
+                if let Operator::Clean(s) = t.operator {
+                    planning.cleaned[s.index()] = true;
+                }
+                RobotNode {
+                    node: t.operator.destination(m.node.node),
+                    came_from: m.node.node.sector(),
+                    active: false,
+                }
+            } else {
+                RobotNode {
+                    active: false,
+                    ..m.node
+                }
+            };
+        }
+        let ops = self
+            .planner
+            .plan(&self.map, &planning)
+            .map_err(|e| Error::Planner {
+                planner: self.planner.name(),
+                source: std::sync::Arc::new(e),
+            })?;
+        for (i, m) in self.members.iter_mut().enumerate() {
+            if !planning.robots[i].active {
+                continue;
+            }
+            let op = ops.get(i).copied().unwrap_or(Operator::Wait);
+            if let Some(old) = m.task.take() {
+                // a Wait ends with the new round
+                self.log.operators.push(OperatorRecord {
+                    robot: i,
+                    round: old.round,
+                    start: old.start,
+                    end: time,
+                    operator: old.operator,
+                    notation: old.operator.notation(&self.map).to_string(),
+                    outcome: Outcome::Replanned,
+                });
+                events.push(StepEvent::OperatorEnded {
+                    robot: i,
+                    operator: old.operator,
+                    outcome: Outcome::Replanned,
+                });
+            }
+            let estimate = m.localisation.estimate();
+            let goal = resolve_goal(&self.map, op, &estimate, m.robot.radius())?;
+            m.executor.start_at(op, goal, &estimate, time)?;
+            m.report.operators += 1;
+            m.task = Some(Task {
+                operator: op,
+                round,
+                start: time,
+            });
+            events.push(StepEvent::OperatorStarted {
+                robot: i,
+                operator: op,
+                round,
+            });
+        }
+        Ok(())
+    }
+
+    /// Every robot decides on what it sensed at the end of the last step and is given
+    /// its set-point. Returns whether every working robot waits.
+    fn execute(&mut self, time: Real, events: &mut Vec<StepEvent>) -> Result<bool, Error> {
+        let dt = self.config.dt;
+        let mut all_waiting = true;
+        for i in 0..self.members.len() {
+            let m = &mut self.members[i];
+            let pose = m.robot.pose();
+            let estimate = m.localisation.update(dt, pose, m.robot.odometry());
+            let mut v = VelocitySetPoint::default();
+            if !m.broken {
+                let waiting = m.task.is_none_or(|t| matches!(t.operator, Operator::Wait));
+                if waiting {
+                    m.report.idle_s += dt;
+                } else {
+                    all_waiting = false;
+                }
+                let contacts = m.robot.contacts();
+                let observation = Observation {
+                    proximity: m.robot.proximity(),
+                    pose: estimate,
+                    bumped: !contacts.is_empty(),
+                    bump_bearing: sweep_core::behaviour::bump_bearing(contacts, &estimate),
+                    time,
+                    dt,
+                };
+                let out = m.executor.step(&observation, &mut m.rng)?;
+                v = out.set_point;
+                match out.status {
+                    Status::Running | Status::Idle => {}
+                    Status::Succeeded => self.succeeded(i, time, events),
+                    Status::Failed(failure) => self.failed(i, failure, time, events),
+                }
+            }
+            self.members[i].robot.set_velocity(v)?;
+        }
+        Ok(all_waiting)
+    }
+
+    /// Robot `i`'s operator succeeded: the map and the mission state follow.
+    fn succeeded(&mut self, i: usize, time: Real, events: &mut Vec<StepEvent>) {
+        let m = &mut self.members[i];
+        let Some(task) = m.task.take() else { return };
+        m.failures_in_row = 0;
+        if let Operator::TraverseDoor(d, s) = task.operator {
+            let passes_door = m.node.came_from != Some(s);
+            if passes_door
+                && self
+                    .map
+                    .door(d)
+                    .is_some_and(|a| a.state == DoorState::Unknown)
+            {
+                self.map.observe_door(d, DoorState::Open);
+            }
+        }
+        if let Operator::Clean(s) = task.operator {
+            if !self.state.cleaned[s.index()] {
+                self.state.cleaned[s.index()] = true;
+                self.cleaned_by[s.index()] = Some((i, time));
+                events.push(StepEvent::SectorCleaned {
+                    sector: s,
+                    robot: i,
+                });
+            }
+        }
+        m.node = advance_node(m.node, task.operator);
+        self.end_task(i, task, time, Outcome::Succeeded, events);
+        self.need_plan = true;
+    }
+
+    /// Robot `i`'s operator failed: a closed door goes on the map; after
+    /// `give_up_after` failures in a row the target is given up (a door taken as closed,
+    /// a sector as cleaned as far as it goes) or the robot taken out of the mission.
+    fn failed(&mut self, i: usize, failure: Failure, time: Real, events: &mut Vec<StepEvent>) {
+        let give_up_after = self.config.give_up_after;
+        let m = &mut self.members[i];
+        let Some(task) = m.task.take() else { return };
+        m.report.failures += 1;
+        m.failures_in_row += 1;
+        let give_up = m.failures_in_row >= give_up_after;
+        let mut closed = None;
+        match (task.operator, failure) {
+            (Operator::TraverseDoor(d, s), Failure::DoorClosed) if m.node.came_from != Some(s) => {
+                closed = Some(d);
+            }
+            (Operator::FindDoor(d), Failure::DoorClosed) => closed = Some(d),
+            (Operator::FindDoor(d) | Operator::TraverseDoor(d, _), _) if give_up => {
+                // a door that cannot be passed counts as closed
+                closed = Some(d);
+                m.failures_in_row = 0;
+            }
+            (Operator::Clean(s), _) if give_up => {
+                // cleaned as far as it goes
+                if !self.state.cleaned[s.index()] {
+                    self.state.cleaned[s.index()] = true;
+                    self.cleaned_by[s.index()] = Some((i, time));
+                    events.push(StepEvent::SectorCleaned {
+                        sector: s,
+                        robot: i,
+                    });
+                }
+                m.failures_in_row = 0;
+            }
+            (_, _) if give_up => {
+                m.broken = true;
+                m.report.broken = true;
+                m.node.active = false;
+                events.push(StepEvent::RobotFailed { robot: i });
+            }
+            _ => {}
+        }
+        if let Some(door) = closed {
+            self.map.observe_door(door, DoorState::Closed);
+            events.push(StepEvent::DoorFoundClosed { robot: i, door });
+        }
+        self.end_task(i, task, time, failure.into(), events);
+        self.need_plan = true;
+    }
+
+    fn end_task(
+        &mut self,
+        robot: usize,
+        task: Task,
+        time: Real,
+        outcome: Outcome,
+        events: &mut Vec<StepEvent>,
+    ) {
+        self.log.operators.push(OperatorRecord {
+            robot,
+            round: task.round,
+            start: task.start,
+            end: time,
+            operator: task.operator,
+            notation: task.operator.notation(&self.map).to_string(),
+            outcome,
+        });
+        events.push(StepEvent::OperatorEnded {
+            robot,
+            operator: task.operator,
+            outcome,
+        });
+    }
+
+    /// Every robot moves for one step against the floor and the other robots, then
+    /// senses; working robots sweep the coverage grid and use energy.
+    fn drive(&mut self) -> Result<(), Error> {
+        let dt = self.config.dt;
+        for i in 0..self.members.len() {
+            let m: &mut Member<R> = &mut self.members[i];
+            let before = m.robot.pose().position();
+            if m.broken {
+                m.robot.set_velocity(VelocitySetPoint::default())?;
+            }
+            m.robot.advance(dt, &self.physics.scene(&self.floor, i))?;
+            let after = m.robot.pose().position();
+            self.physics.bodies[i].centre = after;
+            self.physics.grid.update(i, after);
+            let moved = (after - before).norm();
+            m.report.distance_m += moved;
+            if !m.broken {
+                self.coverage.sweep(before, after);
+                let p = &self.config.power;
+                m.report.energy_j += (p.base_w + p.suction_w + p.drive_w_per_m_s * moved / dt) * dt;
+            }
+        }
+        Ok(())
+    }
+
+    fn record_frame(&mut self, time: Real) {
+        let map = &self.map;
+        self.log.frames.push(AnimationFrame {
+            time,
+            poses: self.members.iter().map(|m| m.robot.pose()).collect(),
+            labels: self
+                .members
+                .iter()
+                .map(|m| {
+                    if m.broken {
+                        "broken down".to_owned()
+                    } else {
+                        m.task.as_ref().map_or_else(
+                            || "idle".to_owned(),
+                            |t| t.operator.notation(map).to_string(),
+                        )
+                    }
+                })
+                .collect(),
+        });
+    }
+}
+
+/// The node a robot is in after `operator` succeeded (the paper's eq. 5), with where it
+/// came from when it stands in a door.
+pub(super) fn advance_node(node: RobotNode, operator: Operator) -> RobotNode {
+    match operator {
+        Operator::FindDoor(d) => RobotNode {
+            node: NodeId::Door(d),
+            came_from: node.node.sector(),
+            active: node.active,
+        },
+        Operator::TraverseDoor(_, s) | Operator::GoTo(_, s) => RobotNode {
+            node: NodeId::Sector(s),
+            came_from: None,
+            active: node.active,
+        },
+        Operator::Wait | Operator::Clean(_) => node,
+    }
+}
