@@ -640,3 +640,21 @@ fn the_office_with_another_coverage_strategy_completes() {
     });
     assert_done(&report, 0.75);
 }
+
+#[test]
+fn the_office_with_another_robot_completes() {
+    let report = office_with(|b| {
+        let mut config = office_config();
+        let mut params = ExecutorParams::new(DiscBot::RADIUS, DiscBot::MAX_SPEED).unwrap();
+        params.layout = DiscBot::layout();
+        params.coverage_target = config.clean_target;
+        config.executor = Some(params);
+        b.robots(disc_bot)
+            .config(config)
+            .build()
+            .expect("a mission")
+            .run()
+            .expect("a run")
+    });
+    assert_done(&report, 0.75);
+}

@@ -1,7 +1,8 @@
 //! Coverage runs: one robot covering a world with a [`CoverageStrategy`], measured on a
 //! [`CoverageGrid`] — the harness of the paper's Table 2 experiment (§5.2).
 //!
-//! [`run_coverage`] steps a [`Khepera`] against the world with a fixed step (through the
+//! [`run_coverage`] steps a [`Khepera`] in a sweep-world `World` (and [`run_coverage_with`]
+//! any [`Robot`] in any [`Geometry`]) against the world with a fixed step (through the
 //! same per-robot surface cache as [`Simulation`](crate::Simulation)), hands the
 //! strategy the readings, odometry and bump flag each tick, sweeps the true footprint on
 //! the grid and records the covered area over time, the path, the contacts (split into
@@ -17,7 +18,9 @@ use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use sweep_core::error::{require_finite, require_positive};
-use sweep_core::{CoveragePercept, CoverageStrategy, Geometry, Point2, Pose, Real, Robot, Surface};
+use sweep_core::{
+    ContactEvent, CoveragePercept, CoverageStrategy, Geometry, Point2, Pose, Real, Robot, Surface,
+};
 use sweep_coverage::{CoverageGrid, CoverageMetrics};
 use sweep_khepera::{Khepera, KheperaParams};
 use sweep_world::World;
@@ -133,6 +136,52 @@ pub fn run_coverage(
     strategy: &mut dyn CoverageStrategy,
     config: &CoverageRunConfig,
 ) -> Result<CoverageRun, Error> {
+    check_config(config)?;
+    let khepera = Khepera::with_rng(robot, start, ChaCha8Rng::seed_from_u64(config.seed))?;
+    let dark = |c: &ContactEvent| match c.surface {
+        Surface::Furniture(id) => world
+            .furniture()
+            .get(id.index())
+            .is_some_and(|f| f.reflectivity <= DARK_REFLECTIVITY),
+        _ => false,
+    };
+    cover(world, floor_of(world), khepera, strategy, config, dark)
+}
+
+/// A coverage run in any world with any robot: `robot` starts where it stands and
+/// covers `world` with `strategy` for `config.seconds`. Floor is every cell that is not
+/// [`Geometry::occupied`]; a contact is with dark furniture when a ray from the robot's
+/// centre to the contact point meets a surface of reflectivity at most
+/// [`DARK_REFLECTIVITY`]. [`run_coverage`] is this for sweep-world's `World` and the
+/// Khepera model.
+///
+/// # Errors
+///
+/// As [`run_coverage`].
+pub fn run_coverage_with<G, R>(
+    world: &G,
+    robot: R,
+    strategy: &mut dyn CoverageStrategy,
+    config: &CoverageRunConfig,
+) -> Result<CoverageRun, Error>
+where
+    G: Geometry + ?Sized,
+    R: Robot,
+{
+    check_config(config)?;
+    let dark = |c: &ContactEvent| {
+        let from = c.point + c.normal * PROBE_BACK;
+        world
+            .cast_ray(from, c.point - from, 2.0 * PROBE_BACK)
+            .is_some_and(|h| h.reflectivity <= DARK_REFLECTIVITY)
+    };
+    cover(world, |p| !world.occupied(p), robot, strategy, config, dark)
+}
+
+/// How far back from a contact point its reflectivity probe starts (in meters).
+const PROBE_BACK: Real = 0.01;
+
+fn check_config(config: &CoverageRunConfig) -> Result<(), Error> {
     require_positive("time step", config.dt)?;
     require_finite("duration", config.seconds)?;
     require_positive("sampling period", config.sample_every)?;
@@ -144,10 +193,26 @@ pub fn run_coverage(
         }
         .into());
     }
+    Ok(())
+}
+
+/// The run itself, for any world, floor test, robot and dark-contact test.
+fn cover<G, R>(
+    world: &G,
+    floor: impl Fn(Point2) -> bool,
+    mut robot: R,
+    strategy: &mut dyn CoverageStrategy,
+    config: &CoverageRunConfig,
+    dark: impl Fn(&ContactEvent) -> bool,
+) -> Result<CoverageRun, Error>
+where
+    G: Geometry + ?Sized,
+    R: Robot,
+{
+    let start = robot.pose();
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     rng.set_stream(1);
-    let mut khepera = Khepera::with_rng(robot, start, ChaCha8Rng::seed_from_u64(config.seed))?;
-    let (centre, radius) = (start.position(), khepera.radius());
+    let (centre, radius) = (start.position(), robot.radius());
     if !world.disc_is_free(centre, radius) {
         return Err(Error::RobotInObstacle {
             robot: 0,
@@ -156,7 +221,7 @@ pub fn run_coverage(
         });
     }
     let width = config.width.unwrap_or(2.0 * radius);
-    let mut grid = CoverageGrid::new(world.bounds(), config.cell, width, floor_of(world))?;
+    let mut grid = CoverageGrid::new(world.bounds(), config.cell, width, floor)?;
     let cache = RefCell::new(WorldCache::default());
     let cells = Grid::new(world.bounds(), 1.0);
     let scene = Scene {
@@ -168,7 +233,7 @@ pub fn run_coverage(
         me: 0,
     };
     strategy.reset();
-    khepera.sense(&scene);
+    robot.sense(&scene);
     let steps = (config.seconds / config.dt).round() as u64;
     let sample_steps = ((config.sample_every / config.dt).round() as u64).max(1);
     let mut series = vec![CoverageSample {
@@ -181,28 +246,22 @@ pub fn run_coverage(
     let mut bumped = false;
     for k in 0..steps {
         let percept = CoveragePercept {
-            proximity: khepera.proximity(),
-            odometry: khepera.odometry(),
+            proximity: robot.proximity(),
+            odometry: robot.odometry(),
             bumped,
             time: k as Real * config.dt,
             dt: config.dt,
         };
         let v = strategy.command(&percept, &mut rng);
-        khepera.set_velocity(v)?;
-        let before = khepera.pose().position();
-        khepera.advance(config.dt, &scene)?;
-        let after = khepera.pose().position();
+        robot.set_velocity(v)?;
+        let before = robot.pose().position();
+        robot.advance(config.dt, &scene)?;
+        let after = robot.pose().position();
         grid.sweep(before, after);
-        let contacts = khepera.contacts();
+        let contacts = robot.contacts();
         bumped = !contacts.is_empty();
         if bumped {
-            let dark = contacts.iter().all(|c| match c.surface {
-                Surface::Furniture(id) => world
-                    .furniture()
-                    .get(id.index())
-                    .is_some_and(|f| f.reflectivity <= DARK_REFLECTIVITY),
-                _ => false,
-            });
+            let dark = contacts.iter().all(&dark);
             if dark {
                 dark_contacts += 1;
             } else {
@@ -224,7 +283,7 @@ pub fn run_coverage(
             });
         }
         if config.path_every > 0 && step % config.path_every == 0 {
-            path.push(khepera.pose());
+            path.push(robot.pose());
         }
     }
     Ok(CoverageRun {
@@ -279,6 +338,33 @@ mod tests {
 
     fn arena() -> World {
         crate::arena(0.4, 0.5, Vec::new()).unwrap()
+    }
+
+    #[test]
+    fn the_generic_run_is_the_world_run_for_a_khepera() {
+        let config = CoverageRunConfig {
+            seconds: 10.0,
+            seed: 9,
+            ..Default::default()
+        };
+        let start = Pose::new(0.2, 0.2, 0.5);
+        let world = crate::arena(0.4, 0.5, Vec::new()).unwrap();
+        let params = KheperaParams::khepera_ii();
+        let a = run_coverage(
+            &world,
+            params.clone(),
+            start,
+            &mut RandomWalk::default(),
+            &config,
+        )
+        .unwrap();
+        let khepera = Khepera::with_rng(params, start, ChaCha8Rng::seed_from_u64(9)).unwrap();
+        let b = run_coverage_with(&world, khepera, &mut RandomWalk::default(), &config).unwrap();
+        assert_eq!(a, b);
+        // any robot: the core's test double, which has no sensors
+        let ghost = sweep_core::robot::GhostRobot::new(start, 0.035, 0.05, 0.1).unwrap();
+        let c = run_coverage_with(&world, ghost, &mut RandomWalk::default(), &config).unwrap();
+        assert!(c.metrics.covered_area > 0.0);
     }
 
     #[test]

@@ -7,14 +7,20 @@
 //!   uniform grid, so the cost grows about linearly with the number of robots.
 //! - [`Trace`] records poses, odometry, commands, readings and bumps (serde), and draws
 //!   the trajectories over the world as SVG.
-//! - [`run_coverage`] runs one robot with a coverage strategy on the coverage grid
-//!   (the paper's Table 2 harness); [`picture`] draws its heat map and coverage-over-time
-//!   plots; [`CoverageController`] drives a simulated robot with any strategy.
-//! - [`hybrid::run_hybrid`] runs the paper's whole hybrid system: the planner chooses
-//!   operators, each robot's behaviour-based executor carries them out on its sensors
-//!   and the [`localisation`] layer's pose estimate, and the planner replans when a robot
-//!   finishes or fails; doors, furniture and breakdowns happen on the floor as
-//!   [`hybrid::MissionEvent`]s. [`animation`] writes a self-contained HTML page of a run.
+//! - [`run_coverage`] runs one Khepera with a coverage strategy on the coverage grid
+//!   (the paper's Table 2 harness), [`run_coverage_with`] any robot in any world;
+//!   [`picture`] draws its heat map and coverage-over-time plots; [`CoverageController`]
+//!   drives a simulated robot with any strategy.
+//! - [`mission::Mission`] is the paper's whole hybrid system, generic over the world,
+//!   the robots, the planner, the executors' behaviours and arbiter, and the coverage
+//!   strategy: the planner chooses operators, each robot's behaviour-based executor
+//!   carries them out on its sensors and the [`localisation`] layer's pose estimate, and
+//!   the planner replans when a robot finishes or fails; doors, furniture and breakdowns
+//!   happen on the floor as [`mission::MissionEvent`]s. It is stepwise
+//!   ([`mission::Mission::step`] returns what happened) and built by
+//!   [`mission::MissionBuilder`] (`MissionBuilder::paper_office()` gives the defaults in
+//!   one line). [`hybrid::run_hybrid`] is its one-call wrapper for sweep-world's `World`
+//!   and the Khepera model. [`animation`] writes a self-contained HTML page of a run.
 //! - [`BumpAndTurn`] is the simple reactive controller of the examples and benchmarks;
 //!   [`Scripted`] replays commands (the test double).
 //!
@@ -63,7 +69,9 @@ pub mod sim;
 pub mod trace;
 
 pub use controller::{BumpAndTurn, Command, Controller, Percept, Scripted};
-pub use coverage::{CoverageController, CoverageRun, CoverageRunConfig, run_coverage};
+pub use coverage::{
+    CoverageController, CoverageRun, CoverageRunConfig, run_coverage, run_coverage_with,
+};
 pub use error::Error;
 pub use sim::{SimConfig, Simulation, arena, robot_rng};
 pub use trace::{Frame, RobotFrame, Trace};

@@ -1,0 +1,194 @@
+//! Bring your own robot: the paper's office mission (the default world, planner,
+//! arbiter and coverage) with a robot written here — a 34 cm disc with perfect
+//! odometry, no wheel dynamics, and five proximity sensors of its own (a linear
+//! response over 20 cm) — instead of the Khepera model. Prints who cleaned what and how
+//! long it took.
+//!
+//! Run with `cargo run --release --example custom_robot -- [--seed S]`.
+
+use std::process::ExitCode;
+use sweep::behaviour::{ExecutorParams, SensorLayout};
+use sweep::core::robot::arc_step;
+use sweep::core::{
+    ContactEvent, Error as CoreError, Geometry, Pose, Real, Robot, Vector2, WheelSpeeds,
+};
+use sweep::sim::mission::{MissionBuilder, MissionConfig, RobotFactoryError, Spawn};
+
+/// Where the sensors point (robot frame, degrees, counter-clockwise from ahead).
+const BEARINGS_DEG: [Real; 5] = [70.0, 30.0, 0.0, -30.0, -70.0];
+/// The sensors' range (in meters).
+const RANGE: Real = 0.2;
+
+/// A disc robot: unicycle kinematics, stops at whatever it would hit.
+#[derive(Debug)]
+struct DiscRobot {
+    pose: Pose,
+    speeds: WheelSpeeds,
+    readings: [u16; 5],
+    contacts: Vec<ContactEvent>,
+}
+
+impl DiscRobot {
+    const RADIUS: Real = 0.17;
+    const WHEEL_BASE: Real = 0.25;
+    const MAX_SPEED: Real = 0.3;
+
+    /// The sensor layout the behaviours read.
+    fn layout() -> SensorLayout {
+        SensorLayout {
+            bearings: BEARINGS_DEG.iter().map(|d| d.to_radians()).collect(),
+            front: vec![2],
+            left: vec![0, 1],
+            right: vec![3, 4],
+        }
+    }
+}
+
+impl Robot for DiscRobot {
+    fn pose(&self) -> Pose {
+        self.pose
+    }
+    fn radius(&self) -> Real {
+        Self::RADIUS
+    }
+    fn wheel_base(&self) -> Real {
+        Self::WHEEL_BASE
+    }
+    fn max_wheel_speed(&self) -> Real {
+        Self::MAX_SPEED
+    }
+    fn set_wheel_speeds(&mut self, speeds: WheelSpeeds) -> Result<(), CoreError> {
+        if speeds.left.is_nan() || speeds.right.is_nan() {
+            return Err(CoreError::NonFinite {
+                what: "wheel speed",
+                value: Real::NAN,
+            });
+        }
+        let m = Self::MAX_SPEED;
+        self.speeds = WheelSpeeds::new(speeds.left.clamp(-m, m), speeds.right.clamp(-m, m));
+        Ok(())
+    }
+    fn wheel_speeds(&self) -> WheelSpeeds {
+        self.speeds
+    }
+    fn advance(&mut self, dt: Real, world: &dyn Geometry) -> Result<(), CoreError> {
+        sweep::core::error::require_positive("time step", dt)?;
+        self.contacts.clear();
+        let (end, chord) = arc_step(
+            &self.pose,
+            self.speeds.left * dt,
+            self.speeds.right * dt,
+            Self::WHEEL_BASE,
+        );
+        let len = chord.norm();
+        let from = self.pose.position();
+        self.pose = end;
+        if len > 0.0 {
+            if let Some(hit) = world.cast_disc(from, Self::RADIUS, chord, len) {
+                let c = from + chord / len * (hit.distance - 1e-7).max(0.0);
+                self.contacts.push(ContactEvent {
+                    point: c - hit.normal * Self::RADIUS,
+                    normal: hit.normal,
+                    surface: hit.surface,
+                });
+                self.pose = Pose::new(c.x, c.y, end.theta);
+            }
+        }
+        self.sense(world);
+        Ok(())
+    }
+    fn name(&self) -> &'static str {
+        "disc robot"
+    }
+    fn sense(&mut self, world: &dyn Geometry) {
+        for (reading, bearing) in self.readings.iter_mut().zip(BEARINGS_DEG) {
+            let a = self.pose.theta + bearing.to_radians();
+            let dir = Vector2::new(a.cos(), a.sin());
+            let origin = self.pose.position() + dir * Self::RADIUS;
+            let d = world
+                .cast_ray(origin, dir, RANGE)
+                .map_or(RANGE, |h| h.distance);
+            // 1023 counts at contact, an ambient 40 at the range, linear between
+            *reading = (40.0 + 983.0 * (1.0 - d / RANGE)).round() as u16;
+        }
+    }
+    fn proximity(&self) -> &[u16] {
+        &self.readings
+    }
+    fn contacts(&self) -> &[ContactEvent] {
+        &self.contacts
+    }
+}
+
+/// The robot factory the mission calls once per start pose.
+#[allow(clippy::unnecessary_wraps)] // a factory may fail; this one cannot
+fn make_robot(spawn: Spawn) -> Result<DiscRobot, RobotFactoryError> {
+    Ok(DiscRobot {
+        pose: spawn.pose,
+        speeds: WheelSpeeds::default(),
+        readings: [40; 5],
+        contacts: Vec::new(),
+    })
+}
+
+fn main() -> ExitCode {
+    let mut seed = 1;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        if let ("--seed", Some(Ok(s))) = (a.as_str(), args.next().map(|v| v.parse::<u64>())) {
+            seed = s;
+        } else {
+            eprintln!("usage: custom_robot [--seed S]");
+            return ExitCode::from(2);
+        }
+    }
+    let mut config = MissionConfig::default();
+    config.seed = seed;
+    config.frame_every = 0.0;
+    let Ok(mut params) = ExecutorParams::new(DiscRobot::RADIUS, DiscRobot::MAX_SPEED) else {
+        return ExitCode::FAILURE;
+    };
+    params.layout = DiscRobot::layout();
+    params.coverage_target = config.clean_target;
+    config.executor = Some(params);
+    let clock = std::time::Instant::now();
+    let report = MissionBuilder::paper_office()
+        .map(|b| b.robots(make_robot).config(config))
+        .and_then(MissionBuilder::build)
+        .and_then(sweep::sim::mission::Mission::run);
+    let report = match report {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("the mission failed: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    println!(
+        "three disc robots, paper office, seed {seed}: {} after {:.0} s simulated ({:.1} s wall)",
+        if report.completed {
+            "completed"
+        } else {
+            "NOT completed"
+        },
+        report.sim_seconds,
+        clock.elapsed().as_secs_f64()
+    );
+    println!("sector  covered  cleaned by  at (s)");
+    for s in &report.sectors {
+        println!(
+            "{:<6}  {:>6.1} %  {:>10}  {:>6}",
+            s.id,
+            100.0 * s.coverage,
+            s.cleaned_by.map_or("-".into(), |r| format!("robot {r}")),
+            s.cleaned_at.map_or("-".into(), |t| format!("{t:.0}"))
+        );
+    }
+    if !report.unreachable.is_empty() {
+        println!("unreachable: {}", report.unreachable.join(", "));
+    }
+    if report.completed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
