@@ -100,61 +100,16 @@ pub fn optimal_plan(
     state_budget: usize,
 ) -> Result<OptimalPlan, Error> {
     let sectors = world.sector_count();
-    let nodes = world.node_count();
     let (passable, reachable) = counted_doors(world, state);
     let enters = |to: NodeId| to.door().is_none_or(|d| passable[d.index()]);
     let (goals, unreachable): (Vec<SectorId>, Vec<SectorId>) =
         state.uncleaned_goals().partition(|g| reachable[g.index()]);
     let words = goals.len().div_ceil(64).max(1);
-    // Hop distances from every dirty goal to every node.
-    let hops: Vec<Vec<u32>> = goals
-        .iter()
-        .map(|&g| {
-            let mut h = vec![u32::MAX; nodes];
-            let mut queue = VecDeque::from([g.index()]);
-            h[g.index()] = 0;
-            while let Some(u) = queue.pop_front() {
-                for nb in world.neighbours(NodeId::from_dense_index(u, sectors)) {
-                    let v = nb.node.dense_index(sectors);
-                    if h[v] == u32::MAX && enters(nb.node) {
-                        h[v] = h[u] + 1;
-                        queue.push_back(v);
-                    }
-                }
-            }
-            h
-        })
-        .collect();
-    let goal_slot = |s: SectorId| goals.binary_search(&s).ok();
     let active: Vec<bool> = state.robots.iter().map(|r| r.active).collect();
-    let working = active.iter().filter(|a| **a).count().max(1) as u32;
-    let heuristic = |key: &Key| -> u32 {
-        let mut worst = 0;
-        let mut dirty: u32 = 0;
-        for (k, h) in hops.iter().enumerate() {
-            if key.cleaned[k / 64] >> (k % 64) & 1 == 1 {
-                continue;
-            }
-            dirty += 1;
-            let nearest = key
-                .robots
-                .iter()
-                .zip(&active)
-                .filter(|(_, a)| **a)
-                .map(|(&(node, back), _)| {
-                    let direct = h[node as usize];
-                    let via_back = if back == NO_SECTOR {
-                        u32::MAX
-                    } else {
-                        h[back as usize].saturating_add(1)
-                    };
-                    direct.min(via_back)
-                })
-                .min()
-                .unwrap_or(u32::MAX);
-            worst = worst.max(nearest.saturating_add(1));
-        }
-        worst.max(dirty.div_ceil(working))
+    let heuristic = Heuristic {
+        hops: goal_hops(world, &goals, &enters),
+        working: active.iter().filter(|a| **a).count().max(1) as u32,
+        active: active.clone(),
     };
     let start = Key {
         robots: state
@@ -170,35 +125,19 @@ pub fn optimal_plan(
         cleaned: vec![0; words].into_boxed_slice(),
     };
     let done = |key: &Key| (0..goals.len()).all(|k| key.cleaned[k / 64] >> (k % 64) & 1 == 1);
-    let path_to = |parents: &[(u32, Box<[Operator]>)], id: u32| {
-        let mut steps = Vec::new();
-        let mut at = id;
-        while parents[at as usize].0 != u32::MAX {
-            steps.push(parents[at as usize].1.to_vec());
-            at = parents[at as usize].0;
-        }
-        steps.reverse();
-        steps
-    };
-    // Stored states: key, parent, joint operator that led here, depth.
-    let mut keys: Vec<Key> = vec![start.clone()];
-    let mut parents: Vec<(u32, Box<[Operator]>)> = vec![(u32::MAX, Box::new([]))];
-    let mut depth: Vec<u32> = vec![0];
-    let mut index: HashMap<Key, u32> = HashMap::from([(start.clone(), 0)]);
-    let mut open = BinaryHeap::from([(Reverse(heuristic(&start)), 0u32, 0u32)]);
-    let mut closed = vec![false];
+    let mut search = Search::new(start, &heuristic);
     let mut per_robot: Vec<Vec<RobotOption>> = Vec::new();
-    while let Some((_, _, id)) = open.pop() {
+    while let Some((_, _, id)) = search.open.pop() {
         let id_usize = id as usize;
-        if closed[id_usize] {
+        if search.closed[id_usize] {
             continue;
         }
-        closed[id_usize] = true;
-        let key = keys[id_usize].clone();
+        search.closed[id_usize] = true;
+        let key = search.keys[id_usize].clone();
         if done(&key) {
             return Ok(OptimalPlan {
-                steps: path_to(&parents, id),
-                states_stored: keys.len(),
+                steps: search.path_to(id),
+                states_stored: search.keys.len(),
                 unreachable,
             });
         }
@@ -218,26 +157,7 @@ pub fn optimal_plan(
                 came_from: (back != NO_SECTOR).then_some(SectorId(back)),
                 active: active[r],
             };
-            let options = admissible(world, &view, &robot)
-                .into_iter()
-                .filter(|op| {
-                    enters(op.destination(robot.node)) || op.destination(robot.node) == robot.node
-                })
-                .map(|op| {
-                    let to = op.destination(robot.node);
-                    let came_from = match (robot.node, to) {
-                        (NodeId::Sector(s), NodeId::Door(_)) => s.0,
-                        (NodeId::Door(_), NodeId::Door(_)) => back,
-                        _ => NO_SECTOR,
-                    };
-                    let cleans = match op {
-                        Operator::Clean(s) => goal_slot(s),
-                        _ => None,
-                    };
-                    (op, (to.dense_index(sectors) as u32, came_from), cleans)
-                })
-                .collect();
-            per_robot.push(options);
+            per_robot.push(robot_options(world, &view, &robot, back, &goals, &enters));
         }
         // Enumerate the joint actions (odometer over the robots' option lists).
         let mut choice = vec![0usize; per_robot.len()];
@@ -255,58 +175,8 @@ pub fn optimal_plan(
                 robots: robots.into_boxed_slice(),
                 cleaned,
             };
-            let g = depth[id_usize] + 1;
-            match index.entry(next) {
-                Entry::Occupied(slot) => {
-                    // Found again by a shorter path before it was expanded: re-link.
-                    let other = *slot.get() as usize;
-                    if !closed[other] && g < depth[other] {
-                        let ops: Box<[Operator]> = choice
-                            .iter()
-                            .enumerate()
-                            .map(|(r, &c)| per_robot[r][c].0)
-                            .collect();
-                        parents[other] = (id, ops);
-                        depth[other] = g;
-                        open.push((Reverse(g + heuristic(slot.key())), g, other as u32));
-                    }
-                }
-                Entry::Vacant(slot) => {
-                    if keys.len() >= state_budget {
-                        return Err(Error::BudgetExceeded {
-                            what: "joint states of the optimal search",
-                            limit: state_budget,
-                        });
-                    }
-                    let new_id = keys.len() as u32;
-                    let h = heuristic(slot.key());
-                    keys.push(slot.key().clone());
-                    slot.insert(new_id);
-                    let ops: Box<[Operator]> = choice
-                        .iter()
-                        .enumerate()
-                        .map(|(r, &c)| per_robot[r][c].0)
-                        .collect();
-                    parents.push((id, ops));
-                    depth.push(g);
-                    closed.push(false);
-                    open.push((Reverse(g + h), g, new_id));
-                }
-            }
-            // Advance the odometer.
-            let mut r = 0;
-            loop {
-                if r == choice.len() {
-                    break;
-                }
-                choice[r] += 1;
-                if choice[r] < per_robot[r].len() {
-                    break;
-                }
-                choice[r] = 0;
-                r += 1;
-            }
-            if r == choice.len() {
+            search.offer(next, id, &choice, &per_robot, &heuristic, state_budget)?;
+            if !advance_odometer(&mut choice, &per_robot) {
                 break;
             }
         }
@@ -315,9 +185,207 @@ pub fn optimal_plan(
     // only reached when there was nothing to clean.
     Ok(OptimalPlan {
         steps: Vec::new(),
-        states_stored: keys.len(),
+        states_stored: search.keys.len(),
         unreachable,
     })
+}
+
+/// Hop distances (over usable edges, entering only nodes `enters` allows) from every
+/// dirty goal to every node, by dense index.
+fn goal_hops(
+    world: &dyn Topology,
+    goals: &[SectorId],
+    enters: &dyn Fn(NodeId) -> bool,
+) -> Vec<Vec<u32>> {
+    let sectors = world.sector_count();
+    let nodes = world.node_count();
+    goals
+        .iter()
+        .map(|&g| {
+            let mut h = vec![u32::MAX; nodes];
+            let mut queue = VecDeque::from([g.index()]);
+            h[g.index()] = 0;
+            while let Some(u) = queue.pop_front() {
+                for nb in world.neighbours(NodeId::from_dense_index(u, sectors)) {
+                    let v = nb.node.dense_index(sectors);
+                    if h[v] == u32::MAX && enters(nb.node) {
+                        h[v] = h[u] + 1;
+                        queue.push_back(v);
+                    }
+                }
+            }
+            h
+        })
+        .collect()
+}
+
+/// The search's admissible heuristic: the most steps any single dirty goal needs (hops
+/// of its nearest working robot, plus one to clean it), and the dirty goals shared among
+/// the working robots.
+struct Heuristic {
+    hops: Vec<Vec<u32>>,
+    active: Vec<bool>,
+    working: u32,
+}
+
+impl Heuristic {
+    fn of(&self, key: &Key) -> u32 {
+        let mut worst = 0;
+        let mut dirty: u32 = 0;
+        for (k, h) in self.hops.iter().enumerate() {
+            if key.cleaned[k / 64] >> (k % 64) & 1 == 1 {
+                continue;
+            }
+            dirty += 1;
+            let nearest = key
+                .robots
+                .iter()
+                .zip(&self.active)
+                .filter(|(_, a)| **a)
+                .map(|(&(node, back), _)| {
+                    let direct = h[node as usize];
+                    let via_back = if back == NO_SECTOR {
+                        u32::MAX
+                    } else {
+                        h[back as usize].saturating_add(1)
+                    };
+                    direct.min(via_back)
+                })
+                .min()
+                .unwrap_or(u32::MAX);
+            worst = worst.max(nearest.saturating_add(1));
+        }
+        worst.max(dirty.div_ceil(self.working))
+    }
+}
+
+/// One robot's options from where it stands: its admissible operators whose
+/// destination the search may enter, with the position after each and the goal slot
+/// it cleans.
+fn robot_options(
+    world: &dyn Topology,
+    view: &MissionState,
+    robot: &RobotNode,
+    back: u32,
+    goals: &[SectorId],
+    enters: &dyn Fn(NodeId) -> bool,
+) -> Vec<RobotOption> {
+    let sectors = world.sector_count();
+    admissible(world, view, robot)
+        .into_iter()
+        .filter(|op| enters(op.destination(robot.node)) || op.destination(robot.node) == robot.node)
+        .map(|op| {
+            let to = op.destination(robot.node);
+            let came_from = match (robot.node, to) {
+                (NodeId::Sector(s), NodeId::Door(_)) => s.0,
+                (NodeId::Door(_), NodeId::Door(_)) => back,
+                _ => NO_SECTOR,
+            };
+            let cleans = match op {
+                Operator::Clean(s) => goals.binary_search(&s).ok(),
+                _ => None,
+            };
+            (op, (to.dense_index(sectors) as u32, came_from), cleans)
+        })
+        .collect()
+}
+
+/// Advances the odometer `choice` over the robots' option lists; `false` once it has
+/// wrapped around (every joint action seen).
+fn advance_odometer(choice: &mut [usize], per_robot: &[Vec<RobotOption>]) -> bool {
+    for (r, c) in choice.iter_mut().enumerate() {
+        *c += 1;
+        if *c < per_robot[r].len() {
+            return true;
+        }
+        *c = 0;
+    }
+    false
+}
+
+/// The A* search's stored states: key, parent and the joint operator that led there,
+/// depth, whether expanded, and the open list.
+struct Search {
+    keys: Vec<Key>,
+    parents: Vec<(u32, Box<[Operator]>)>,
+    depth: Vec<u32>,
+    index: HashMap<Key, u32>,
+    open: BinaryHeap<(Reverse<u32>, u32, u32)>,
+    closed: Vec<bool>,
+}
+
+impl Search {
+    fn new(start: Key, heuristic: &Heuristic) -> Self {
+        Self {
+            keys: vec![start.clone()],
+            parents: vec![(u32::MAX, Box::new([]))],
+            depth: vec![0],
+            open: BinaryHeap::from([(Reverse(heuristic.of(&start)), 0u32, 0u32)]),
+            index: HashMap::from([(start, 0)]),
+            closed: vec![false],
+        }
+    }
+
+    /// The joint operators from the start to state `id`.
+    fn path_to(&self, id: u32) -> Vec<Vec<Operator>> {
+        let mut steps = Vec::new();
+        let mut at = id;
+        while self.parents[at as usize].0 != u32::MAX {
+            steps.push(self.parents[at as usize].1.to_vec());
+            at = self.parents[at as usize].0;
+        }
+        steps.reverse();
+        steps
+    }
+
+    /// State `next`, reached from `id` by the joint action `choice`: stored if new,
+    /// re-linked if found again by a shorter path before it was expanded.
+    fn offer(
+        &mut self,
+        next: Key,
+        id: u32,
+        choice: &[usize],
+        per_robot: &[Vec<RobotOption>],
+        heuristic: &Heuristic,
+        state_budget: usize,
+    ) -> Result<(), Error> {
+        let g = self.depth[id as usize] + 1;
+        let ops = || -> Box<[Operator]> {
+            choice
+                .iter()
+                .enumerate()
+                .map(|(r, &c)| per_robot[r][c].0)
+                .collect()
+        };
+        match self.index.entry(next) {
+            Entry::Occupied(slot) => {
+                let other = *slot.get() as usize;
+                if !self.closed[other] && g < self.depth[other] {
+                    self.parents[other] = (id, ops());
+                    self.depth[other] = g;
+                    self.open
+                        .push((Reverse(g + heuristic.of(slot.key())), g, other as u32));
+                }
+            }
+            Entry::Vacant(slot) => {
+                if self.keys.len() >= state_budget {
+                    return Err(Error::BudgetExceeded {
+                        what: "joint states of the optimal search",
+                        limit: state_budget,
+                    });
+                }
+                let new_id = self.keys.len() as u32;
+                let h = heuristic.of(slot.key());
+                self.keys.push(slot.key().clone());
+                slot.insert(new_id);
+                self.parents.push((id, ops()));
+                self.depth.push(g);
+                self.closed.push(false);
+                self.open.push((Reverse(g + h), g, new_id));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The optimal baseline as a planner: it searches once, then replays the plan while the
