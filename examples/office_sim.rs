@@ -211,9 +211,11 @@ fn print_tables(world: &World, report: &HybridReport, robots: usize) {
     println!("Robots:");
     for (i, r) in report.robots.iter().enumerate() {
         println!(
-            "  R{}: {:>7.1} m driven, {:>6.1} s idle, {:>8.0} J, {} operators, {} failed{}",
+            "  R{}: {:>7.1} m driven, {:>6.1} s travel, {:>6.1} s cleaning, {:>6.1} s idle, {:>8.0} J, {} operators, {} failed{}",
             i + 1,
             r.distance_m,
+            r.travel_s,
+            r.cleaning_s,
             r.idle_s,
             r.energy_j,
             r.operators,
@@ -251,6 +253,12 @@ fn print_tables(world: &World, report: &HybridReport, robots: usize) {
         } else {
             format!("; unreachable: {}", report.unreachable.join(", "))
         }
+    );
+    println!(
+        "physical bound {:.0} s (coverable goal floor ÷ Σ width × cleaning speed): makespan {:.2}× the bound; redundancy {:.1} % of the swept floor swept more than once",
+        report.bound_seconds,
+        report.makespan_ratio,
+        100.0 * report.redundancy
     );
 }
 
@@ -368,6 +376,7 @@ fn main() -> ExitCode {
     let config = HybridConfig {
         seed: args.seed,
         robot,
+        cleaning_speed: Some(cruise),
         max_seconds: args.max_seconds,
         localisation: if args.perfect_localisation {
             sweep::sim::localisation::LocalisationParams::perfect()
@@ -399,6 +408,9 @@ fn main() -> ExitCode {
         let out = json!({
             "completed": report.completed,
             "sim_seconds": report.sim_seconds,
+            "bound_seconds": report.bound_seconds,
+            "makespan_ratio": report.makespan_ratio,
+            "redundancy": report.redundancy,
             "wall_seconds": wall,
             "real_time_factor": report.sim_seconds / wall.max(1e-9),
             "seed": args.seed,
@@ -409,7 +421,8 @@ fn main() -> ExitCode {
                 "reachable": s.reachable, "cleaned_by": s.cleaned_by, "cleaned_at": s.cleaned_at,
             })).collect::<Vec<_>>(),
             "robots": report.robots.iter().map(|r| json!({
-                "distance_m": r.distance_m, "idle_s": r.idle_s, "energy_j": r.energy_j,
+                "distance_m": r.distance_m, "idle_s": r.idle_s, "travel_s": r.travel_s,
+                "cleaning_s": r.cleaning_s, "energy_j": r.energy_j,
                 "operators": r.operators, "failures": r.failures, "broken": r.broken,
             })).collect::<Vec<_>>(),
             "operators": report.operators.iter().map(|o| json!({

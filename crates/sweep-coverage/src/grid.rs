@@ -4,6 +4,9 @@ use crate::error::{Error, check};
 use serde::{Deserialize, Serialize};
 use sweep_core::{Point2, Real, Rect};
 
+/// The most footprints [`CoverageGrid::sweep_by`] tells apart (robot indices below it).
+pub const MAX_SWEEPERS: usize = 1 << 16;
+
 /// The largest grid [`CoverageGrid::new`] builds (cells).
 pub const MAX_CELLS: usize = 200_000_000;
 
@@ -38,6 +41,8 @@ pub struct CoverageGrid {
     /// The number of the last sweep call that touched each cell.
     stamps: Vec<u32>,
     sweeps: u32,
+    /// Each sweeper's last stamp (see [`CoverageGrid::sweep_by`]).
+    last_stamps: Vec<u32>,
     covered_cells: usize,
     free_cells: usize,
     path_length: Real,
@@ -115,6 +120,7 @@ impl CoverageGrid {
             swept: vec![0; columns * rows],
             stamps: vec![0; columns * rows],
             sweeps: 1,
+            last_stamps: vec![1],
             covered_cells: 0,
             free_cells,
             path_length: 0.0,
@@ -142,11 +148,30 @@ impl CoverageGrid {
     /// O(rows of the segment's bounding box + cells swept): each row's span of the
     /// footprint is solved in closed form; no allocation.
     pub fn sweep(&mut self, from: Point2, to: Point2) {
+        self.sweep_by(0, from, to);
+    }
+
+    /// As [`CoverageGrid::sweep`], for one of several footprints sweeping the same grid
+    /// (the robots of a team, by index): a cell that *this* sweeper's previous call also
+    /// swept is not a new pass, whatever the others swept in between. Sweepers past
+    /// [`MAX_SWEEPERS`] count every call as a new pass.
+    ///
+    /// # Complexity
+    ///
+    /// As [`CoverageGrid::sweep`].
+    pub fn sweep_by(&mut self, sweeper: usize, from: Point2, to: Point2) {
         if !(from.x.is_finite() && from.y.is_finite() && to.x.is_finite() && to.y.is_finite()) {
             return;
         }
         self.sweeps = self.sweeps.wrapping_add(1).max(2);
         let stamp = self.sweeps;
+        if sweeper < MAX_SWEEPERS && sweeper >= self.last_stamps.len() {
+            self.last_stamps.resize(sweeper + 1, 1);
+        }
+        let previous = match self.last_stamps.get_mut(sweeper) {
+            Some(last) => std::mem::replace(last, stamp),
+            None => 0,
+        };
         let half = 0.5 * self.width;
         self.path_length += sweep_core::nalgebra::distance(&from, &to);
         let (lo_y, hi_y) = (from.y.min(to.y) - half, from.y.max(to.y) + half);
@@ -221,7 +246,7 @@ impl CoverageGrid {
                     if self.swept[i] == 0 {
                         self.covered_cells += 1;
                     }
-                    if self.stamps[i] != stamp - 1 {
+                    if self.stamps[i] != previous || previous == 0 {
                         self.swept[i] = self.swept[i].saturating_add(1);
                     }
                     self.stamps[i] = stamp;
@@ -385,6 +410,26 @@ mod tests {
             "{}",
             m.efficiency
         );
+    }
+
+    #[test]
+    fn interleaved_sweepers_keep_their_own_passes() {
+        let bounds = Rect::new(Point2::new(0.0, 0.0), Point2::new(1.0, 0.5)).unwrap();
+        let mut g = CoverageGrid::new(bounds, 0.01, 0.07, |_| true).unwrap();
+        for k in 0..40 {
+            let x = 0.1 + 0.01 * f64::from(k);
+            g.sweep_by(0, Point2::new(x, 0.1), Point2::new(x + 0.01, 0.1));
+            g.sweep_by(1, Point2::new(x, 0.4), Point2::new(x + 0.01, 0.4));
+        }
+        assert_eq!(g.passes(Point2::new(0.3, 0.1)), 1);
+        assert_eq!(g.passes(Point2::new(0.3, 0.4)), 1);
+        // robot 1 crossing robot 0's lane is a second pass there
+        g.sweep_by(1, Point2::new(0.3, 0.0), Point2::new(0.3, 0.2));
+        assert_eq!(g.passes(Point2::new(0.3, 0.1)), 2);
+        // a sweeper past the limit counts every call
+        g.sweep_by(usize::MAX, Point2::new(0.8, 0.25), Point2::new(0.81, 0.25));
+        g.sweep_by(usize::MAX, Point2::new(0.81, 0.25), Point2::new(0.82, 0.25));
+        assert_eq!(g.passes(Point2::new(0.81, 0.25)), 2);
     }
 
     #[test]

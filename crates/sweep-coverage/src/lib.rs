@@ -55,7 +55,7 @@ pub mod wall_follow;
 pub use boustrophedon::{Boustrophedon, BoustrophedonParams};
 pub use composite::{Composite, CompositeParams, CompositePhase};
 pub use error::Error;
-pub use grid::{CoverageGrid, CoverageMetrics, MAX_CELLS};
+pub use grid::{CoverageGrid, CoverageMetrics, MAX_CELLS, MAX_SWEEPERS};
 pub use motion::MAX_AMBIENT;
 pub use random_walk::{RandomWalk, RandomWalkParams};
 pub use spiral::{HybridSpiral, HybridSpiralParams};

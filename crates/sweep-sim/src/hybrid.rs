@@ -50,6 +50,8 @@ pub struct HybridConfig {
     pub give_up_after: usize,
     /// The power model.
     pub power: PowerModel,
+    /// As [`MissionConfig::cleaning_speed`].
+    pub cleaning_speed: Option<Real>,
 }
 
 impl Default for HybridConfig {
@@ -69,6 +71,7 @@ impl Default for HybridConfig {
             frame_every: m.frame_every,
             give_up_after: m.give_up_after,
             power: m.power,
+            cleaning_speed: m.cleaning_speed,
         }
     }
 }
@@ -90,6 +93,7 @@ impl HybridConfig {
             frame_every: self.frame_every,
             give_up_after: self.give_up_after,
             power: self.power,
+            cleaning_speed: self.cleaning_speed,
         }
     }
 }

@@ -93,6 +93,11 @@ pub struct MissionConfig {
     pub give_up_after: usize,
     /// The power model.
     pub power: PowerModel,
+    /// The speed (in m/s) a robot cleans at, for the physical bound of the report
+    /// ([`crate::mission::MissionReport::bound_seconds`]); `None` = each robot's top
+    /// wheel speed. Default `None`; [`crate::mission::MissionBuilder::paper_office`] sets
+    /// the default `Clean`'s speed, [`crate::mission::DEFAULT_CRUISE_SPEED`].
+    pub cleaning_speed: Option<Real>,
 }
 
 impl Default for MissionConfig {
@@ -110,6 +115,7 @@ impl Default for MissionConfig {
             frame_every: DEFAULT_FRAME_EVERY,
             give_up_after: DEFAULT_GIVE_UP_AFTER,
             power: PowerModel::default(),
+            cleaning_speed: None,
         }
     }
 }

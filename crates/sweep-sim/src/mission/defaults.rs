@@ -119,8 +119,11 @@ impl MissionBuilder<World, Khepera, OneStepNash> {
         })
         .starts(starts)
         .furniture_mover(world_furniture_mover());
+        let mut config = builder.config.clone();
+        config.cleaning_speed = Some(cruise_speed);
         Ok(MissionBuilder {
             make_coverage: random_walk_at(cruise_speed),
+            config,
             ..builder
         })
     }

@@ -413,8 +413,33 @@ where
             .into_iter()
             .map(|s| self.map.name(s.into()).unwrap_or("?").to_owned())
             .collect();
-        let per_sector =
+        let tally =
             report::sector_coverage(&self.map, &self.floor, &self.coverage, 0.5 * self.width);
+        let per_sector = &tally.shares;
+        let goal_floor: Real = self
+            .state
+            .goal
+            .iter()
+            .zip(&tally.coverable_area)
+            .filter(|(g, _)| **g)
+            .map(|(_, a)| a)
+            .sum();
+        let sweep_rate: Real = self
+            .members
+            .iter()
+            .map(|m| {
+                let speed = self
+                    .config
+                    .cleaning_speed
+                    .unwrap_or_else(|| m.robot.max_wheel_speed());
+                2.0 * m.robot.radius() * speed
+            })
+            .sum();
+        let bound_seconds = if sweep_rate > 0.0 {
+            goal_floor / sweep_rate
+        } else {
+            Real::INFINITY
+        };
         let sectors = self
             .map
             .sector_ids()
@@ -431,6 +456,13 @@ where
         MissionReport {
             completed,
             sim_seconds: self.clock.time,
+            bound_seconds,
+            makespan_ratio: if bound_seconds > 0.0 {
+                self.clock.time / bound_seconds
+            } else {
+                Real::INFINITY
+            },
+            redundancy: tally.redundancy,
             sectors,
             robots: self
                 .members
@@ -463,3 +495,6 @@ where
         report
     }
 }
+
+#[cfg(test)]
+mod tests;

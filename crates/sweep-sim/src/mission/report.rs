@@ -53,6 +53,10 @@ pub struct RobotReport {
     pub distance_m: Real,
     /// Time spent waiting or with nothing to do while working (in seconds).
     pub idle_s: Real,
+    /// Time spent on FindDoor, TraverseDoor and GoTo (in seconds).
+    pub travel_s: Real,
+    /// Time spent on Clean (in seconds).
+    pub cleaning_s: Real,
     /// Energy used (in joules), from the power model.
     pub energy_j: Real,
     /// Operators started.
@@ -67,6 +71,8 @@ impl RobotReport {
     pub(crate) const NEW: Self = Self {
         distance_m: 0.0,
         idle_s: 0.0,
+        travel_s: 0.0,
+        cleaning_s: 0.0,
         energy_j: 0.0,
         operators: 0,
         failures: 0,
@@ -83,6 +89,18 @@ pub struct MissionReport {
     pub completed: bool,
     /// Simulated time at the end (in seconds).
     pub sim_seconds: Real,
+    /// The physical bound of the makespan (in seconds): the coverable floor of the goal
+    /// sectors ÷ Σ over robots of cleaning width (the body's diameter) × cleaning speed
+    /// ([`crate::mission::MissionConfig::cleaning_speed`], else the robot's top wheel
+    /// speed). No team sweeps its floor faster, even with no travel, no overlap and no
+    /// waiting.
+    pub bound_seconds: Real,
+    /// `sim_seconds / bound_seconds` (1 would be the physical limit).
+    pub makespan_ratio: Real,
+    /// Floor swept more than once ÷ floor swept (0 = no cell swept twice), over the
+    /// floor of every sector; passes are counted per robot (a robot's consecutive steps
+    /// over a cell are one pass).
+    pub redundancy: Real,
     /// Per sector.
     pub sectors: Vec<SectorReport>,
     /// Per robot.
@@ -115,7 +133,7 @@ pub(crate) fn sector_coverage<T, G>(
     floor: &G,
     grid: &CoverageGrid,
     radius: Real,
-) -> Vec<(Real, Real)>
+) -> FloorTally
 where
     T: Topology + ?Sized,
     G: Geometry + ?Sized,
@@ -123,6 +141,7 @@ where
     let n = map.sector_count();
     let (mut free, mut swept) = (vec![0usize; n], vec![0usize; n]);
     let (mut coverable, mut swept_coverable) = (vec![0usize; n], vec![0usize; n]);
+    let (mut swept_cells, mut swept_twice) = (0usize, 0usize);
     let (columns, rows, cell, origin) =
         (grid.columns(), grid.rows(), grid.cell(), grid.bounds().min);
     let centre_of = |i: usize| {
@@ -173,6 +192,8 @@ where
             let k = s.index();
             free[k] += 1;
             swept[k] += usize::from(passes > 0);
+            swept_cells += usize::from(passes > 0);
+            swept_twice += usize::from(passes > 1);
             if reachable[i] {
                 coverable[k] += 1;
                 swept_coverable[k] += usize::from(passes > 0);
@@ -180,12 +201,30 @@ where
         }
     }
     let share = |a: usize, b: usize| if b > 0 { a as Real / b as Real } else { 1.0 };
-    (0..n)
-        .map(|k| {
-            (
-                share(swept_coverable[k], coverable[k]),
-                share(swept[k], free[k]),
-            )
-        })
-        .collect()
+    FloorTally {
+        shares: (0..n)
+            .map(|k| {
+                (
+                    share(swept_coverable[k], coverable[k]),
+                    share(swept[k], free[k]),
+                )
+            })
+            .collect(),
+        coverable_area: coverable.iter().map(|&c| c as Real * cell * cell).collect(),
+        redundancy: if swept_cells > 0 {
+            swept_twice as Real / swept_cells as Real
+        } else {
+            0.0
+        },
+    }
+}
+
+/// The floor accounting at the end of a mission.
+pub(crate) struct FloorTally {
+    /// Per sector: the share of its coverable floor swept, and of all its floor.
+    pub(crate) shares: Vec<(Real, Real)>,
+    /// Per sector: its coverable floor (in square meters).
+    pub(crate) coverable_area: Vec<Real>,
+    /// Floor swept more than once ÷ floor swept.
+    pub(crate) redundancy: Real,
 }

@@ -231,9 +231,12 @@ where
             let mut v = VelocitySetPoint::default();
             if !m.broken {
                 let waiting = m.task.is_none_or(|t| matches!(t.operator, Operator::Wait));
-                if waiting {
-                    m.report.idle_s += dt;
-                } else {
+                match m.task.map(|t| t.operator) {
+                    None | Some(Operator::Wait) => m.report.idle_s += dt,
+                    Some(Operator::Clean(_)) => m.report.cleaning_s += dt,
+                    Some(_) => m.report.travel_s += dt,
+                }
+                if !waiting {
                     all_waiting = false;
                 }
                 let contacts = m.robot.contacts();
@@ -379,7 +382,7 @@ where
             let moved = (after - before).norm();
             m.report.distance_m += moved;
             if !m.broken {
-                self.coverage.sweep(before, after);
+                self.coverage.sweep_by(i, before, after);
                 let p = &self.config.power;
                 m.report.energy_j += (p.base_w + p.suction_w + p.drive_w_per_m_s * moved / dt) * dt;
             }
