@@ -5,11 +5,13 @@ use super::*;
 fn short_office(
     seconds: Real,
 ) -> Mission<sweep_world::World, sweep_khepera::Khepera, sweep_planner::OneStepNash> {
-    let mut config = MissionConfig::default();
-    config.seed = 4;
-    config.max_seconds = seconds;
-    config.frame_every = 0.0;
-    config.cleaning_speed = Some(DEFAULT_CRUISE_SPEED);
+    let config = MissionConfig {
+        seed: 4,
+        max_seconds: seconds,
+        frame_every: 0.0,
+        cleaning_speed: Some(DEFAULT_CRUISE_SPEED),
+        ..MissionConfig::default()
+    };
     MissionBuilder::paper_office()
         .unwrap()
         .config(config)
