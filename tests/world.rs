@@ -685,3 +685,25 @@ fn observed_doors_update_paths_as_a_fresh_build_would() {
         }
     }
 }
+
+/// `Geometry::occupied` through the obstacle index answers as testing every piece.
+#[test]
+fn occupied_agrees_with_every_piece_of_furniture() {
+    use rand::{Rng, SeedableRng};
+    for seed in 0..4 {
+        let world = OfficeGenerator::new(40, seed).generate().unwrap();
+        let b = sweep::core::Geometry::bounds(&world);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut inside = 0;
+        for _ in 0..20_000 {
+            let p = Point2::new(
+                rng.random_range(b.min.x..b.max.x),
+                rng.random_range(b.min.y..b.max.y),
+            );
+            let slow = world.furniture().iter().any(|f| f.shape.contains(p));
+            assert_eq!(sweep::core::Geometry::occupied(&world, p), slow, "{p:?}");
+            inside += usize::from(slow);
+        }
+        assert!(inside > 0, "the test must hit some furniture");
+    }
+}

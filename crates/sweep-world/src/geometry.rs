@@ -425,6 +425,18 @@ impl GeometricLayer {
         })
     }
 
+    /// Whether `inside(i)` holds for a piece of furniture `i` whose bounding box holds
+    /// `p`; the candidates are found through the obstacle index in O(log n).
+    fn any_furniture_near(&self, p: Point2, mut inside: impl FnMut(usize) -> bool) -> bool {
+        let aabb = Aabb::new(p, p).loosened(EPSILON);
+        self.obstacle_index.intersect_aabb(&aabb).any(|leaf| {
+            match self.obstacles[leaf as usize].surface {
+                Surface::Furniture(id) => inside(id.index()),
+                _ => false,
+            }
+        })
+    }
+
     fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
         if !(centre.x.is_finite() && centre.y.is_finite() && radius.is_finite() && radius > 0.0) {
             return None;
@@ -541,9 +553,12 @@ impl Geometry for World {
         self.geometric_layer().surfaces_in(region, out)
     }
 
-    /// Exact: `p` is inside (or on) a piece of furniture where it stands now.
+    /// Exact: `p` is inside (or on) a piece of furniture where it stands now; only the
+    /// pieces the obstacle index finds near `p` are tested (O(log n)).
     fn occupied(&self, p: Point2) -> bool {
-        self.furniture().iter().any(|f| f.shape.contains(p))
+        let furniture = self.furniture();
+        self.geometric_layer()
+            .any_furniture_near(p, |i| furniture.get(i).is_some_and(|f| f.shape.contains(p)))
     }
 }
 
