@@ -53,22 +53,77 @@ where
         .map(|p| Pose::new(p.x, p.y, 0.0))
 }
 
+/// One free start pose per entry of `sectors` (a sector may be named several times) for
+/// robots of `radius`: each the first point near the sector's centre, as
+/// [`free_start_near`] searches, that also keeps 2 cm clear of the robots placed before
+/// it.
+///
+/// # Errors
+///
+/// [`Error::NoFreeStart`] naming the first sector with no room left for a robot.
+///
+/// # Complexity
+///
+/// O(robots × rings searched); the robots placed so far are looked up in a hash grid.
+pub fn free_starts<W>(world: &W, sectors: &[SectorId], radius: Real) -> Result<Vec<Pose>, Error>
+where
+    W: Topology + Geometry + ?Sized,
+{
+    let spacing = 2.0 * radius + 0.02;
+    let key = |p: Point2| {
+        (
+            (p.x / spacing).floor() as i64,
+            (p.y / spacing).floor() as i64,
+        )
+    };
+    let mut placed: std::collections::HashMap<(i64, i64), Vec<Point2>> =
+        std::collections::HashMap::new();
+    let mut poses = Vec::with_capacity(sectors.len());
+    for &sector in sectors {
+        let clear_of_others = |p: Point2| {
+            let (kx, ky) = key(p);
+            (-1..=1).all(|dx| {
+                (-1..=1).all(|dy| {
+                    placed
+                        .get(&(kx + dx, ky + dy))
+                        .is_none_or(|v| v.iter().all(|q| (p - q).norm() >= spacing))
+                })
+            })
+        };
+        let pose = world.sector(sector).and_then(|a| {
+            let c = a.centre;
+            (0..400)
+                .flat_map(|ring| (0..16).map(move |k| (ring, k)))
+                .map(|(ring, k)| {
+                    let angle = f64::from(k) * std::f64::consts::TAU / 16.0;
+                    let d = radius * 0.25 * f64::from(ring);
+                    Point2::new(c.x + d * angle.cos(), c.y + d * angle.sin())
+                })
+                .find(|&p| {
+                    world.sector_at(p) == Some(sector)
+                        && world.disc_is_free(p, radius + 0.02)
+                        && clear_of_others(p)
+                })
+        });
+        let Some(p) = pose else {
+            return Err(Error::NoFreeStart {
+                sector: world.name(sector.into()).unwrap_or("?").to_owned(),
+            });
+        };
+        placed.entry(key(p)).or_default().push(p);
+        poses.push(Pose::new(p.x, p.y, 0.0));
+    }
+    Ok(poses)
+}
+
 /// One free start pose per start sector of `world` ([`World::starts`]), as
-/// [`free_start_near`] finds them.
+/// [`free_starts`] finds them.
 ///
 /// # Errors
 ///
 /// [`Error::NoFreeStart`] naming the first sector with no room for the robot.
 pub fn paper_office_starts(world: &World, radius: Real) -> Result<Vec<Pose>, Error> {
-    world
-        .starts()
-        .iter()
-        .map(|&s| {
-            free_start_near(world, s, radius).ok_or_else(|| Error::NoFreeStart {
-                sector: world.name(s.into()).unwrap_or("?").to_owned(),
-            })
-        })
-        .collect()
+    free_starts(world, world.starts(), radius)
 }
 
 /// The furniture mover of sweep-world's [`World`] ([`World::set_furniture_shape`]).
@@ -97,8 +152,9 @@ impl MissionBuilder<World, Khepera, OneStepNash> {
         )
     }
 
-    /// The defaults in `world`: one robot of `robot` in each start sector, the random
-    /// walk at `cruise_speed` (in m/s), the one-step Nash planner.
+    /// The defaults in `world` (e.g. one from [`sweep_world::OfficeGenerator`]): one robot
+    /// of `robot` in each start sector ([`World::starts`]), the random walk at
+    /// `cruise_speed` (in m/s), the one-step Nash planner.
     ///
     /// # Errors
     ///

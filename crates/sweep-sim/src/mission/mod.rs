@@ -59,7 +59,7 @@ pub use config::{
     DEFAULT_GIVE_UP_AFTER, DEFAULT_MAX_SECONDS, IDLE_REPLAN_EVERY, MissionConfig, PowerModel,
 };
 pub use defaults::{
-    DEFAULT_CRUISE_SPEED, free_start_near, paper_office_starts, world_furniture_mover,
+    DEFAULT_CRUISE_SPEED, free_start_near, free_starts, paper_office_starts, world_furniture_mover,
 };
 pub use event::{MissionEvent, Outcome, StepEvent};
 pub use report::{MissionReport, OperatorRecord, RobotReport, SectorReport};

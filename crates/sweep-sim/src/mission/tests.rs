@@ -90,3 +90,30 @@ fn a_door_closes_between_steps_unless_a_robot_stands_in_it() {
     );
     assert!(!mission.close_door(DoorId(999)));
 }
+
+#[test]
+fn free_starts_place_many_robots_in_one_sector_apart() {
+    let world = sweep_world::World::paper_office();
+    let s1 = world.sector_id("S1").unwrap();
+    let radius = 0.17;
+    let poses = free_starts(&world, &[s1; 12], radius).unwrap();
+    for (i, p) in poses.iter().enumerate() {
+        assert_eq!(world.sector_at(p.position()), Some(s1));
+        assert!(world.disc_is_free(p.position(), radius));
+        for q in &poses[..i] {
+            assert!((p.position() - q.position()).norm() >= 2.0 * radius + 0.02 - 1e-12);
+        }
+    }
+    // a mission takes them all
+    let mission = MissionBuilder::paper_office()
+        .unwrap()
+        .starts(poses)
+        .build()
+        .unwrap();
+    assert_eq!(mission.robot_count(), 12);
+    // more robots than a room holds is a clear error
+    assert!(matches!(
+        free_starts(&world, &[s1; 2000], radius),
+        Err(Error::NoFreeStart { .. })
+    ));
+}
