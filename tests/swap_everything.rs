@@ -37,6 +37,7 @@ struct TwoRooms {
     doorway: Vec<usize>,
     door_state: DoorState,
     neighbours: Vec<Vec<Neighbour>>,
+    goals: Vec<SectorId>,
 }
 
 impl TwoRooms {
@@ -60,6 +61,7 @@ impl TwoRooms {
             doorway,
             door_state: DoorState::Unknown,
             neighbours: Vec::new(),
+            goals: Vec::new(),
         };
         world.rebuild();
         world
@@ -172,6 +174,9 @@ impl Topology for TwoRooms {
         let door = NodeId::Door(DoorId(0));
         (self.edge_weight(from, door).is_some() && self.edge_weight(door, to).is_some())
             .then(|| vec![from, door, to])
+    }
+    fn goals(&self) -> &[SectorId] {
+        &self.goals
     }
 }
 
@@ -657,4 +662,89 @@ fn the_office_with_another_robot_completes() {
             .expect("a run")
     });
     assert_done(&report, 0.75);
+}
+
+/// Always the way back: robot 0 finds the door from room A, then traverses it back into
+/// A (the only thing admissible once the door is found closed), then cleans A; robot 1
+/// waits.
+#[derive(Debug, Default)]
+struct BackThroughTheDoor {
+    tried: bool,
+}
+
+impl Planner for BackThroughTheDoor {
+    type Error = Infallible;
+
+    fn name(&self) -> String {
+        "back through the door".into()
+    }
+
+    fn plan(
+        &mut self,
+        _: &dyn Topology,
+        state: &MissionState,
+    ) -> Result<Vec<Operator>, Infallible> {
+        let a = SectorId(0);
+        let first = match state.robots[0].node {
+            NodeId::Sector(_) if !self.tried => {
+                self.tried = true;
+                Operator::FindDoor(DoorId(0))
+            }
+            NodeId::Door(d) => Operator::TraverseDoor(d, a),
+            NodeId::Sector(s) if state.is_uncleaned_goal(s) => Operator::Clean(s),
+            NodeId::Sector(_) => Operator::Wait,
+        };
+        Ok(std::iter::once(first)
+            .chain(std::iter::repeat(Operator::Wait))
+            .take(state.robots.len())
+            .collect())
+    }
+}
+
+/// A robot standing in a doorway keeps failing to traverse back into the room it came
+/// from, because a stopped robot stands on the traversal's goal point. Giving up on the
+/// door used to mark it closed and reset the count, so the same traversal could be
+/// planned again (with a second robot busy at the time, until the time limit: the
+/// 100-robot office's livelock); there is nothing to plan around on the way back, so the
+/// robot is now taken out after `give_up_after` tries.
+#[test]
+fn a_traversal_that_can_never_succeed_ends_the_mission() {
+    let mut config = MissionConfig::default();
+    config.seed = 3;
+    config.dt = 0.05;
+    config.max_seconds = 3_000.0;
+    config.frame_every = 0.0;
+    config.doors_open = Some(vec![true]);
+    let mut params = ExecutorParams::new(DiscBot::RADIUS, DiscBot::MAX_SPEED).unwrap();
+    params.layout = DiscBot::layout();
+    config.executor = Some(params);
+    let mut world = TwoRooms::new();
+    world.goals = vec![SectorId(0)];
+    let mut mission = MissionBuilder::new(world, BackThroughTheDoor::default(), disc_bot)
+        // robot 1 stands where TraverseDoor(DAB, A) ends, 0.5 m inside A
+        .starts(vec![Pose::new(0.5, 1.0, 0.0), Pose::new(1.47, 1.0, 0.0)])
+        .coverage(|_| Box::new(BumpTurn::default()))
+        .config(config)
+        .build()
+        .expect("a valid mission");
+    assert!(mission.stop_robot(1));
+    let report = mission.run().expect("a run");
+    assert!(
+        report.sim_seconds < 1_500.0,
+        "ran to {} s: {:?}",
+        report.sim_seconds,
+        report
+            .operators
+            .iter()
+            .map(|o| format!("{} {}", o.notation, o.outcome))
+            .collect::<Vec<_>>()
+    );
+    let tries = report
+        .operators
+        .iter()
+        .filter(|o| o.robot == 0 && matches!(o.operator, Operator::TraverseDoor(..)))
+        .count();
+    assert_eq!(tries, 3);
+    assert!(report.robots[0].broken);
+    assert!(!report.completed, "room A is left dirty");
 }

@@ -444,6 +444,7 @@ where
                 task: None,
                 broken: false,
                 failures_in_row: 0,
+                failures_since_success: 0,
                 report: RobotReport::NEW,
             });
         }

@@ -78,6 +78,11 @@ use sweep_core::{
 };
 use sweep_coverage::CoverageGrid;
 
+/// After this many failed operators with no success between, a robot is taken out of
+/// the mission: whatever holds it (a doorway it shares, a trap its behaviours cannot
+/// leave), retrying forever would keep the mission from ending.
+pub const MAX_FAILURES_SINCE_SUCCESS: usize = 12;
+
 /// A robot's task: what it is doing and since when.
 #[derive(Debug, Clone, Copy)]
 struct Task {
@@ -96,6 +101,8 @@ struct Member<R> {
     task: Option<Task>,
     broken: bool,
     failures_in_row: usize,
+    /// Failures since the last success (see [`MAX_FAILURES_SINCE_SUCCESS`]).
+    failures_since_success: usize,
     report: RobotReport,
 }
 

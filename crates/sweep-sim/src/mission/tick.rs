@@ -1,13 +1,16 @@
 //! One step of the mission: due events → plan (when a robot finished or failed) →
 //! execute (executor → arbiter → set-point) → drive (robot → sensors) → cover.
 
-use super::{Member, Mission, MissionEvent, OperatorRecord, Outcome, StepEvent, Task};
+use super::{
+    MAX_FAILURES_SINCE_SUCCESS, Member, Mission, MissionEvent, OperatorRecord, Outcome, StepEvent,
+    Task,
+};
 use crate::animation::AnimationFrame;
 use crate::error::Error;
 use sweep_behaviour::{Failure, Observation, Status, resolve_goal};
 use sweep_core::{
     DoorObservation, DoorState, Geometry, NodeId, Operator, Planner, Real, Robot, RobotNode,
-    Topology, VelocitySetPoint,
+    SectorId, Topology, VelocitySetPoint,
 };
 
 impl<W, R, P> Mission<W, R, P>
@@ -79,12 +82,7 @@ where
     pub(super) fn report_completed(&self) -> bool {
         let working = self.members.iter().any(|m| !m.broken);
         let all_cleaned = self.state.uncleaned_goals().next().is_none();
-        (working || all_cleaned)
-            && self.unreachable_goals().len() == self.state.uncleaned_goals().count()
-            && self
-                .members
-                .iter()
-                .all(|m| m.broken || m.task.is_none_or(|t| matches!(t.operator, Operator::Wait)))
+        (working || all_cleaned) && self.nothing_left_to_do()
     }
 
     /// Applies the scheduled events that are due and can happen now; one that cannot
@@ -136,14 +134,21 @@ where
     }
 
     /// Whether nothing is left to do: every goal a working robot can reach is cleaned and
-    /// no robot is busy.
+    /// no working robot is cleaning. Robots still travelling do not hold the mission up:
+    /// a trip can no longer change what is clean or what can be reached (two robots that
+    /// kept each other out of a doorway with every room clean used to run to the time
+    /// limit).
     fn nothing_left_to_do(&self) -> bool {
-        let busy = self.members.iter().any(|m| {
+        !self.cleaning() && self.unreachable_goals().len() == self.state.uncleaned_goals().count()
+    }
+
+    /// Whether a working robot is carrying out a `Clean`.
+    fn cleaning(&self) -> bool {
+        self.members.iter().any(|m| {
             !m.broken
                 && m.task
-                    .is_some_and(|t| !matches!(t.operator, Operator::Wait))
-        });
-        !busy && self.unreachable_goals().len() == self.state.uncleaned_goals().count()
+                    .is_some_and(|t| matches!(t.operator, Operator::Clean(_)))
+        })
     }
 
     /// One planning round: robots that wait (or have nothing to do) get new operators;
@@ -266,6 +271,7 @@ where
         let m = &mut self.members[i];
         let Some(task) = m.task.take() else { return };
         m.failures_in_row = 0;
+        m.failures_since_success = 0;
         if let Operator::TraverseDoor(d, s) = task.operator {
             let passes_door = m.node.came_from != Some(s);
             if passes_door
@@ -292,22 +298,36 @@ where
         self.need_plan = true;
     }
 
-    /// Robot `i`'s operator failed: a closed door goes on the map; after
-    /// `give_up_after` failures in a row the target is given up (a door taken as closed,
-    /// a sector as cleaned as far as it goes) or the robot taken out of the mission.
+    /// Robot `i`'s operator failed. A traversal that failed with the robot already
+    /// beyond the door, in the target sector (two robots holding each other off the
+    /// same goal point), has done what it was for: the robot is there. Otherwise a
+    /// closed door goes on the map; after `give_up_after` failures in a row the target
+    /// is given up (a door taken as closed, a sector as cleaned as far as it goes) or,
+    /// where there is nothing to plan around (a `GoTo`, the way back through the door the
+    /// robot stands in), the robot is taken out of the mission — as it is after
+    /// [`MAX_FAILURES_SINCE_SUCCESS`] failures with no success between, so no failure
+    /// loops forever.
     fn failed(&mut self, i: usize, failure: Failure, time: Real, events: &mut Vec<StepEvent>) {
+        if self.traversed_anyway(i, failure) {
+            self.succeeded(i, time, events);
+            return;
+        }
         let give_up_after = self.config.give_up_after;
         let m = &mut self.members[i];
         let Some(task) = m.task.take() else { return };
         m.report.failures += 1;
         m.failures_in_row += 1;
+        m.failures_since_success += 1;
         let give_up = m.failures_in_row >= give_up_after;
+        let going_back = |s: SectorId| m.node.came_from == Some(s);
         let mut closed = None;
+        let mut take_out = m.failures_since_success >= MAX_FAILURES_SINCE_SUCCESS;
         match (task.operator, failure) {
-            (Operator::TraverseDoor(d, s), Failure::DoorClosed) if m.node.came_from != Some(s) => {
+            (Operator::TraverseDoor(d, s), Failure::DoorClosed) if !going_back(s) => {
                 closed = Some(d);
             }
             (Operator::FindDoor(d), Failure::DoorClosed) => closed = Some(d),
+            (Operator::TraverseDoor(_, s), _) if give_up && going_back(s) => take_out = true,
             (Operator::FindDoor(d) | Operator::TraverseDoor(d, _), _) if give_up => {
                 // a door that cannot be passed counts as closed
                 closed = Some(d);
@@ -325,13 +345,14 @@ where
                 }
                 m.failures_in_row = 0;
             }
-            (_, _) if give_up => {
-                m.broken = true;
-                m.report.broken = true;
-                m.node.active = false;
-                events.push(StepEvent::RobotFailed { robot: i });
-            }
+            (_, _) if give_up => take_out = true,
             _ => {}
+        }
+        if take_out {
+            m.broken = true;
+            m.report.broken = true;
+            m.node.active = false;
+            events.push(StepEvent::RobotFailed { robot: i });
         }
         if let Some(door) = closed {
             self.map.observe_door(door, DoorState::Closed);
@@ -339,6 +360,25 @@ where
         }
         self.end_task(i, task, time, failure.into(), events);
         self.need_plan = true;
+    }
+
+    /// Whether robot `i`'s failed operator is a `TraverseDoor(D, S)` (not held by a
+    /// closed door) whose robot stands, by its own estimate, in `S` and clear of `D`'s
+    /// circle: through the door already.
+    fn traversed_anyway(&self, i: usize, failure: Failure) -> bool {
+        let m = &self.members[i];
+        let Some(Operator::TraverseDoor(d, s)) = m.task.map(|t| t.operator) else {
+            return false;
+        };
+        if failure == Failure::DoorClosed {
+            return false;
+        }
+        let here = m.localisation.estimate().position();
+        let Some(door) = self.map.door(d) else {
+            return false;
+        };
+        self.map.sector_at(here) == Some(s)
+            && (here - door.circle.centre).norm() > door.circle.radius + m.robot.radius()
     }
 
     fn end_task(
