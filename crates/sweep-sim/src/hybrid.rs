@@ -94,6 +94,7 @@ impl HybridConfig {
             give_up_after: self.give_up_after,
             power: self.power,
             cleaning_speed: self.cleaning_speed,
+            ..MissionConfig::default()
         }
     }
 }

@@ -19,6 +19,11 @@ pub const DEFAULT_MAX_SECONDS: Real = 20_000.0;
 pub const DEFAULT_FRAME_EVERY: Real = 0.5;
 /// The default number of failures in a row after which an operator's target is given up.
 pub const DEFAULT_GIVE_UP_AFTER: usize = 3;
+/// The most robot poses the animation frames of a mission hold (frames × robots): past
+/// it every other frame is dropped and frames are taken half as often, so memory stays
+/// bounded however long the run (1,000,000 poses ≈ 24 MB, plus the labels).
+pub const MAX_FRAME_POSES: usize = 1_000_000;
+
 /// How often the planner is asked again while every robot waits (in seconds).
 pub const IDLE_REPLAN_EVERY: Real = 5.0;
 
@@ -85,7 +90,8 @@ pub struct MissionConfig {
     /// [`DEFAULT_MAX_SECONDS`].
     pub max_seconds: Real,
     /// How often an animation frame is recorded (in seconds; 0 = never). Default
-    /// [`DEFAULT_FRAME_EVERY`].
+    /// [`DEFAULT_FRAME_EVERY`]. A long run takes them less often (see
+    /// `max_frame_poses`).
     pub frame_every: Real,
     /// After this many failures in a row of one robot, the operator's target is given up
     /// (a door taken as closed, a sector as cleaned as far as it goes, a robot that cannot
@@ -98,6 +104,9 @@ pub struct MissionConfig {
     /// wheel speed. Default `None`; [`crate::mission::MissionBuilder::paper_office`] sets
     /// the default `Clean`'s speed, [`crate::mission::DEFAULT_CRUISE_SPEED`].
     pub cleaning_speed: Option<Real>,
+    /// The most robot poses the animation frames hold (frames × robots). Default
+    /// [`MAX_FRAME_POSES`].
+    pub max_frame_poses: usize,
 }
 
 impl Default for MissionConfig {
@@ -116,6 +125,7 @@ impl Default for MissionConfig {
             give_up_after: DEFAULT_GIVE_UP_AFTER,
             power: PowerModel::default(),
             cleaning_speed: None,
+            max_frame_poses: MAX_FRAME_POSES,
         }
     }
 }

@@ -56,7 +56,8 @@ pub use builder::{
 };
 pub use config::{
     DEFAULT_CLEAN_TARGET, DEFAULT_COVERAGE_CELL, DEFAULT_DT, DEFAULT_FRAME_EVERY,
-    DEFAULT_GIVE_UP_AFTER, DEFAULT_MAX_SECONDS, IDLE_REPLAN_EVERY, MissionConfig, PowerModel,
+    DEFAULT_GIVE_UP_AFTER, DEFAULT_MAX_SECONDS, IDLE_REPLAN_EVERY, MAX_FRAME_POSES, MissionConfig,
+    PowerModel,
 };
 pub use defaults::{
     DEFAULT_CRUISE_SPEED, free_start_near, free_starts, paper_office_starts, world_furniture_mover,

@@ -117,3 +117,34 @@ fn free_starts_place_many_robots_in_one_sector_apart() {
         Err(Error::NoFreeStart { .. })
     ));
 }
+
+#[test]
+fn frames_are_thinned_to_their_cap() {
+    let config = MissionConfig {
+        seed: 4,
+        max_seconds: 60.0,
+        frame_every: 0.5,
+        max_frame_poses: 30,
+        ..MissionConfig::default()
+    };
+    let report = MissionBuilder::paper_office()
+        .unwrap()
+        .config(config)
+        .build()
+        .unwrap()
+        .run()
+        .unwrap();
+    let frames = &report.frames;
+    assert!(
+        frames.len() <= 10 && frames.len() >= 5,
+        "{} frames",
+        frames.len()
+    );
+    assert_eq!(frames[0].time, 0.0);
+    let gaps: Vec<Real> = frames.windows(2).map(|w| w[1].time - w[0].time).collect();
+    assert!(
+        gaps.iter().all(|g| (g - gaps[0]).abs() < 1e-9),
+        "even: {gaps:?}"
+    );
+    assert!(frames.last().unwrap().time > 30.0, "they span the run");
+}

@@ -431,6 +431,19 @@ where
     }
 
     fn record_frame(&mut self, time: Real) {
+        let cap = (self.config.max_frame_poses / self.members.len().max(1)).max(2);
+        if self.log.frames.len() >= cap {
+            // every other frame, and half as often from now on
+            let mut k = 0;
+            self.log.frames.retain(|_| {
+                k += 1;
+                k % 2 == 1
+            });
+            self.clock.frame_steps = self.clock.frame_steps.saturating_mul(2);
+            if self.clock.step % self.clock.frame_steps != 0 {
+                return;
+            }
+        }
         let map = &self.map;
         self.log.frames.push(AnimationFrame {
             time,
