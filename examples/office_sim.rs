@@ -175,10 +175,12 @@ fn print_tables(world: &World, report: &HybridReport, robots: usize) {
             let cell = ops.iter().find(|o| o.robot == r).map_or_else(
                 || "…".to_owned(),
                 |o| {
-                    if matches!(o.outcome, Outcome::Succeeded | Outcome::Replanned) {
-                        o.notation.clone()
+                    if o.repeats > 1 {
+                        format!("{}×{} to {:.0} s", o.notation(world), o.repeats, o.end)
+                    } else if matches!(o.outcome, Outcome::Succeeded | Outcome::Replanned) {
+                        o.notation(world)
                     } else {
-                        format!("{} ✗{}", o.notation, o.outcome)
+                        format!("{} ✗{}", o.notation(world), o.outcome)
                     }
                 },
             );
@@ -427,7 +429,7 @@ fn main() -> ExitCode {
             })).collect::<Vec<_>>(),
             "operators": report.operators.iter().map(|o| json!({
                 "robot": o.robot, "round": o.round, "start": o.start, "end": o.end,
-                "operator": o.notation, "outcome": o.outcome,
+                "operator": o.notation(&world), "outcome": o.outcome, "repeats": o.repeats,
             })).collect::<Vec<_>>(),
             "doors_open": world.door_ids().map(|d| json!({
                 "id": world.name(d.into()), "open": report.doors_open[d.index()]

@@ -91,8 +91,9 @@ fn office_digest(seed: u64) -> (u64, Real) {
         d.int(o.round as u64);
         d.real(o.start);
         d.real(o.end);
-        d.text(&o.notation);
+        d.text(&o.notation(&world));
         d.shown(&o.outcome);
+        d.int(u64::from(o.repeats));
     }
     for s in &report.sectors {
         d.text(&s.id);
@@ -118,7 +119,7 @@ fn office_digest(seed: u64) -> (u64, Real) {
 fn office_sim_seed_1_trace_is_pinned() {
     let (digest, seconds) = office_digest(1);
     assert_eq!(
-        digest, 0xddb6_3710_2776_84e2,
+        digest, 0x6ea8_82d2_642f_befa,
         "office seed 1 ({seconds} s): digest {digest:#018x}"
     );
 }
@@ -127,7 +128,7 @@ fn office_sim_seed_1_trace_is_pinned() {
 fn office_sim_seed_7_trace_is_pinned() {
     let (digest, seconds) = office_digest(7);
     assert_eq!(
-        digest, 0xfb1a_689c_c073_d50d,
+        digest, 0x3dd8_65e3_fd63_dd28,
         "office seed 7 ({seconds} s): digest {digest:#018x}"
     );
 }

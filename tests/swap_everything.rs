@@ -736,7 +736,7 @@ fn a_traversal_that_can_never_succeed_ends_the_mission() {
         report
             .operators
             .iter()
-            .map(|o| format!("{} {}", o.notation, o.outcome))
+            .map(|o| format!("{:?} {}", o.operator, o.outcome))
             .collect::<Vec<_>>()
     );
     let tries = report

@@ -153,9 +153,42 @@ struct Clock {
 #[derive(Debug, Default)]
 struct Log {
     operators: Vec<OperatorRecord>,
+    /// Each robot's last record (index into `operators`), to merge back-to-back Waits.
+    last_record: Vec<Option<usize>>,
     rounds: usize,
     events: Vec<(Real, MissionEvent)>,
     frames: Vec<AnimationFrame>,
+}
+
+impl Log {
+    /// Records that `robot`'s `task` ended at `end` with `outcome`; a Wait that follows
+    /// the robot's last record, itself a Wait that ended at most `gap` seconds before this
+    /// one began (the step in which the robot asked for a new plan), extends it.
+    fn record(&mut self, robot: usize, task: Task, end: Real, outcome: Outcome, gap: Real) {
+        if self.last_record.len() <= robot {
+            self.last_record.resize(robot + 1, None);
+        }
+        if task.operator == Operator::Wait {
+            if let Some(last) = self.last_record[robot].and_then(|k| self.operators.get_mut(k)) {
+                if last.operator == Operator::Wait && task.start - last.end <= gap {
+                    last.end = end;
+                    last.outcome = outcome;
+                    last.repeats = last.repeats.saturating_add(1);
+                    return;
+                }
+            }
+        }
+        self.last_record[robot] = Some(self.operators.len());
+        self.operators.push(OperatorRecord {
+            robot,
+            round: task.round,
+            start: task.start,
+            end,
+            operator: task.operator,
+            outcome,
+            repeats: 1,
+        });
+    }
 }
 
 /// The whole hybrid mission, generic over the world `W`, the robots `R` and the planner
@@ -338,15 +371,8 @@ where
             return false;
         }
         if let Some(task) = m.task.take() {
-            self.log.operators.push(OperatorRecord {
-                robot: i,
-                round: task.round,
-                start: task.start,
-                end: time,
-                operator: task.operator,
-                notation: task.operator.notation(&self.map).to_string(),
-                outcome: Outcome::BrokenDown,
-            });
+            self.log
+                .record(i, task, time, Outcome::BrokenDown, 1.5 * self.config.dt);
         }
         m.broken = true;
         m.report.broken = true;

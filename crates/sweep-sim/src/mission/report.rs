@@ -7,8 +7,9 @@ use serde::{Deserialize, Serialize};
 use sweep_core::{Geometry, Operator, Point2, Real, Topology};
 use sweep_coverage::CoverageGrid;
 
-/// One operator as a robot carried it out.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One operator as a robot carried it out; a run of Waits of one robot, back to back, is
+/// one record (`repeats` of them), so a long idle spell costs one record.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OperatorRecord {
     /// The robot.
     pub robot: usize,
@@ -20,10 +21,20 @@ pub struct OperatorRecord {
     pub end: Real,
     /// The operator.
     pub operator: Operator,
-    /// In the paper's Table 1 notation, e.g. `TD(D4,5, S5)`.
-    pub notation: String,
-    /// How it ended.
+    /// How it ended (for merged Waits: how the last one ended).
     pub outcome: Outcome,
+    /// How many operators this record stands for: 1, or the number of back-to-back
+    /// Waits merged into it.
+    pub repeats: u32,
+}
+
+impl OperatorRecord {
+    /// The operator in the paper's Table 1 notation, e.g. `TD(D4,5, S5)`, with the names
+    /// of `topology`.
+    #[must_use]
+    pub fn notation<T: Topology + ?Sized>(&self, topology: &T) -> String {
+        self.operator.notation(topology).to_string()
+    }
 }
 
 /// The figures of one sector.

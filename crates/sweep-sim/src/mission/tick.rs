@@ -1,10 +1,7 @@
 //! One step of the mission: due events → plan (when a robot finished or failed) →
 //! execute (executor → arbiter → set-point) → drive (robot → sensors) → cover.
 
-use super::{
-    MAX_FAILURES_SINCE_SUCCESS, Member, Mission, MissionEvent, OperatorRecord, Outcome, StepEvent,
-    Task,
-};
+use super::{MAX_FAILURES_SINCE_SUCCESS, Member, Mission, MissionEvent, Outcome, StepEvent, Task};
 use crate::animation::AnimationFrame;
 use crate::error::Error;
 use sweep_behaviour::{Failure, Observation, Status, resolve_goal};
@@ -191,15 +188,8 @@ where
             let op = ops.get(i).copied().unwrap_or(Operator::Wait);
             if let Some(old) = m.task.take() {
                 // a Wait ends with the new round
-                self.log.operators.push(OperatorRecord {
-                    robot: i,
-                    round: old.round,
-                    start: old.start,
-                    end: time,
-                    operator: old.operator,
-                    notation: old.operator.notation(&self.map).to_string(),
-                    outcome: Outcome::Replanned,
-                });
+                self.log
+                    .record(i, old, time, Outcome::Replanned, 1.5 * self.config.dt);
                 events.push(StepEvent::OperatorEnded {
                     robot: i,
                     operator: old.operator,
@@ -389,15 +379,8 @@ where
         outcome: Outcome,
         events: &mut Vec<StepEvent>,
     ) {
-        self.log.operators.push(OperatorRecord {
-            robot,
-            round: task.round,
-            start: task.start,
-            end: time,
-            operator: task.operator,
-            notation: task.operator.notation(&self.map).to_string(),
-            outcome,
-        });
+        self.log
+            .record(robot, task, time, outcome, 1.5 * self.config.dt);
         events.push(StepEvent::OperatorEnded {
             robot,
             operator: task.operator,
