@@ -2,6 +2,8 @@
 //! incrementally as robots move, so a robot meets only its neighbours (cost linear in
 //! the number of robots, not quadratic).
 
+use crate::scene::Body;
+use std::collections::HashMap;
 use sweep_core::{Point2, Real, Rect};
 
 /// A uniform grid over a rectangle; points outside fall into the border cells.
@@ -136,9 +138,111 @@ impl Grid {
     }
 }
 
+/// Robots' bodies hashed by square cells of at least twice the largest radius, for the
+/// overlap test of a robot being placed: unbounded (any world size, any spread), so a
+/// new robot meets only the bodies of the 3 × 3 cells around it.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct BodyHash {
+    cell: Real,
+    cells: HashMap<(i64, i64), Vec<u32>>,
+    /// Bodies filed (the rest are filed on the next query).
+    filed: usize,
+}
+
+impl BodyHash {
+    fn key(&self, p: Point2) -> (i64, i64) {
+        // `as` saturates: far or NaN points share the border keys, which is only slower
+        (
+            (p.x / self.cell).floor() as i64,
+            (p.y / self.cell).floor() as i64,
+        )
+    }
+
+    /// Forgets every filing (the bodies moved).
+    pub(crate) fn clear(&mut self) {
+        if self.filed == 0 {
+            return;
+        }
+        self.cells.clear();
+        self.filed = 0;
+    }
+
+    /// The first body (by index) that a disc at `c` of radius `r` overlaps, among
+    /// `bodies`, whose radii are at most `max_radius`.
+    pub(crate) fn first_overlap(
+        &mut self,
+        bodies: &[Body],
+        max_radius: Real,
+        c: Point2,
+        r: Real,
+    ) -> Option<usize> {
+        let need = 2.0 * max_radius.max(r);
+        if need > self.cell || self.filed > bodies.len() {
+            self.cell = need.max(2.0 * self.cell).max(1e-9);
+            self.clear();
+        }
+        for (i, b) in bodies.iter().enumerate().skip(self.filed) {
+            let k = self.key(b.centre);
+            self.cells.entry(k).or_default().push(i as u32);
+        }
+        self.filed = bodies.len();
+        let (kx, ky) = self.key(c);
+        let mut first: Option<usize> = None;
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                let k = (kx.saturating_add(dx), ky.saturating_add(dy));
+                for &i in self.cells.get(&k).map_or(&[][..], Vec::as_slice) {
+                    let b = &bodies[i as usize];
+                    if (b.centre - c).norm() < b.radius + r
+                        && first.is_none_or(|f| (i as usize) < f)
+                    {
+                        first = Some(i as usize);
+                    }
+                }
+            }
+        }
+        first
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_body_hash_finds_the_first_overlap_only() {
+        let body = |x: Real, y: Real, radius: Real| Body {
+            centre: Point2::new(x, y),
+            radius,
+            reflectivity: 0.5,
+        };
+        let mut bodies = vec![body(0.0, 0.0, 0.1), body(1e5, -1e5, 0.1)];
+        let mut h = BodyHash::default();
+        assert_eq!(
+            h.first_overlap(&bodies, 0.1, Point2::new(0.15, 0.0), 0.1),
+            Some(0)
+        );
+        assert_eq!(
+            h.first_overlap(&bodies, 0.1, Point2::new(0.25, 0.0), 0.1),
+            None
+        );
+        assert_eq!(
+            h.first_overlap(&bodies, 0.1, Point2::new(1e5, -1e5), 0.01),
+            Some(1)
+        );
+        // a big newcomer re-files with larger cells and still sees both small ones
+        bodies.push(body(3.0, 0.0, 0.1));
+        assert_eq!(
+            h.first_overlap(&bodies, 0.1, Point2::new(2.0, 0.0), 2.5),
+            Some(0)
+        );
+        bodies.truncate(1);
+        h.clear();
+        assert_eq!(
+            h.first_overlap(&bodies, 0.1, Point2::new(3.0, 0.0), 0.1),
+            None
+        );
+    }
 
     #[test]
     fn finds_neighbours_only() {

@@ -3,7 +3,7 @@
 
 use crate::controller::{Command, Controller, Percept};
 use crate::error::Error;
-use crate::grid::Grid;
+use crate::grid::{BodyHash, Grid};
 use crate::scene::{Body, Scene, WorldCache};
 use crate::trace::{Frame, RobotFrame, Trace};
 use core::cell::RefCell;
@@ -113,6 +113,8 @@ pub struct Simulation<G: Geometry> {
     bodies: Vec<Body>,
     caches: Vec<RefCell<WorldCache>>,
     grid: Grid,
+    /// The bodies by cell for placing robots (cleared when they move).
+    placement: BodyHash,
     cell: Real,
     max_radius: Real,
     steps: u64,
@@ -147,6 +149,7 @@ impl<G: Geometry> Simulation<G> {
         });
         Ok(Self {
             grid: Grid::new(world.bounds(), cell),
+            placement: BodyHash::default(),
             world,
             config,
             robots: Vec::new(),
@@ -184,9 +187,8 @@ impl<G: Geometry> Simulation<G> {
             });
         }
         if let Some(other) = self
-            .bodies
-            .iter()
-            .position(|b| (b.centre - c).norm() < b.radius + r)
+            .placement
+            .first_overlap(&self.bodies, self.max_radius, c, r)
         {
             return Err(Error::RobotsOverlap {
                 robot: index,
@@ -294,6 +296,7 @@ impl<G: Geometry> Simulation<G> {
             self.grid.update(i, c);
         }
         self.steps += 1;
+        self.placement.clear();
         if let Some(t) = &mut self.trace {
             if self.steps % self.config.record_every == 0 {
                 t.frames.push(Frame {

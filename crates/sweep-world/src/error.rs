@@ -27,8 +27,8 @@ pub enum Error {
     /// The world has no sector.
     #[error("the world has no sector")]
     NoSectors,
-    /// An object has an empty id.
-    #[error("{kind} number {index} has an empty id")]
+    /// An object has an empty id, or one of only white space.
+    #[error("{kind} number {index} has an empty or blank id")]
     EmptyId {
         /// "sector", "door" or "furniture".
         kind: &'static str,
@@ -113,8 +113,9 @@ pub enum Error {
         /// The other.
         b: String,
     },
-    /// A door's probability of being open is outside [0, 1].
-    #[error("door {door:?} has open probability {value}, outside [0, 1]")]
+    /// A door's probability of being open is neither 0 nor in [10⁻⁶, 1] (see
+    /// [`crate::validate::MIN_OPEN_PROBABILITY`]).
+    #[error("door {door:?} has open probability {value:?}: it must be 0 or in [1e-6, 1]")]
     ProbabilityOutOfRange {
         /// The door.
         door: String,
@@ -131,7 +132,7 @@ pub enum Error {
     },
     /// A number is NaN, infinite, negative where it must not be, or beyond the world's
     /// coordinate range.
-    #[error("{object:?} has invalid {field}: {value} ({reason})")]
+    #[error("{object:?} has invalid {field}: {value:?} ({reason})")]
     InvalidNumber {
         /// The object.
         object: String,
@@ -155,6 +156,24 @@ pub enum Error {
         a: String,
         /// The other.
         b: String,
+    },
+    /// Two doors between the same sectors have overlapping openings (one door written
+    /// twice, or two doors in one opening).
+    #[error("doors {a:?} and {b:?} overlap: their openings share a piece of wall")]
+    OverlappingDoors {
+        /// One door.
+        a: String,
+        /// The other.
+        b: String,
+    },
+    /// The goal list is given but empty: nothing to clean.
+    #[error("the goal list is empty (leave it out to make every sector a goal)")]
+    NoGoals,
+    /// A sector is named twice in the goal list.
+    #[error("goal sector {goal:?} is listed more than once")]
+    DuplicateGoal {
+        /// The goal.
+        goal: String,
     },
     /// A piece of furniture is not wholly inside the sectors.
     #[error("furniture {furniture:?} lies (partly) outside every sector")]

@@ -39,6 +39,7 @@
 pub mod error;
 pub mod generator;
 pub mod geometry;
+pub mod lint;
 mod office;
 mod paths;
 pub mod spec;
@@ -50,6 +51,7 @@ pub mod world;
 pub use error::Error;
 pub use generator::OfficeGenerator;
 pub use geometry::WallSegment;
+pub use lint::Warning;
 pub use spec::{DoorSpec, FurnitureSpec, SectorSpec, ShapeSpec, WorldSpec};
 pub use svg::{SvgCanvas, SvgOptions};
 pub use weight::{DistanceWeight, WeightRule};

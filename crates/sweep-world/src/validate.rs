@@ -3,15 +3,32 @@
 use crate::error::Error;
 use crate::spec::{ShapeSpec, WorldSpec};
 use crate::world::{Door, FurnitureShape, Sector, World};
-use std::collections::{HashMap, HashSet};
+use core::cmp::{Ordering, Reverse};
+use std::collections::{BTreeSet, BinaryHeap, HashMap, HashSet};
 use sweep_core::{DoorId, NodeId, Point2, Rect, SectorId, Topology};
 
 /// Coordinates beyond this magnitude (in meters) are refused, so that no area or
-/// distance computed from them overflows.
+/// distance computed from them overflows: every point lies in the square
+/// [−10⁶, 10⁶]², so a size (width, height, radius) may reach 2 · 10⁶ m.
 pub const MAX_COORDINATE: f64 = 1.0e6;
 
 /// Tolerance (in meters) for "on the wall" and "shares a boundary".
 pub const EPSILON: f64 = 1.0e-7;
+
+/// The smallest size (in meters) of anything in a world: a sector's width and height, a
+/// door's radius, a furniture's width, height or radius (0.1 mm, a thousand times
+/// [`EPSILON`]). Smaller objects are slivers or specks that the tolerances cannot tell
+/// apart from nothing, and are refused.
+pub const MIN_SIZE: f64 = 1.0e-4;
+
+/// The largest cluttering coefficient: with it and the smallest non-zero open
+/// probability, every edge weight and path cost of the default rule stays finite.
+pub const MAX_CLUTTERING: f64 = 1.0e6;
+
+/// The smallest non-zero open probability of a door (an open probability is 0 or in
+/// [10⁻⁶, 1]): the default rule divides by it, and a smaller one would make the edge's
+/// weight overflow to infinity, which means "no edge".
+pub const MIN_OPEN_PROBABILITY: f64 = 1.0e-6;
 
 /// Checks ids are non-empty and unique; maps sector and door ids to nodes.
 pub(crate) fn ids(spec: &WorldSpec) -> Result<HashMap<String, NodeId>, Error> {
@@ -21,7 +38,7 @@ pub(crate) fn ids(spec: &WorldSpec) -> Result<HashMap<String, NodeId>, Error> {
     let mut names = HashMap::with_capacity(spec.sectors.len() + spec.doors.len());
     let mut seen = HashSet::with_capacity(spec.furniture.len());
     let check = |kind, index, id: &str| {
-        if id.is_empty() {
+        if id.trim().is_empty() {
             Err(Error::EmptyId { kind, index })
         } else {
             Ok(())
@@ -55,36 +72,52 @@ pub(crate) fn ids(spec: &WorldSpec) -> Result<HashMap<String, NodeId>, Error> {
     Ok(names)
 }
 
-fn coordinate(object: &str, field: &'static str, value: f64) -> Result<(), Error> {
-    let reason = if value.is_nan() {
-        "not a number"
-    } else if value.is_infinite() {
-        "infinite"
-    } else if value.abs() > MAX_COORDINATE {
-        "beyond the coordinate range of ±1e6 m"
-    } else {
-        return Ok(());
-    };
-    Err(Error::InvalidNumber {
-        object: object.to_owned(),
-        field,
-        value,
-        reason,
-    })
-}
-
-fn positive(object: &str, field: &'static str, value: f64) -> Result<(), Error> {
-    coordinate(object, field, value)?;
-    if value > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidNumber {
+/// `Ok` when `reason` is `None`, else the [`Error::InvalidNumber`] it names.
+fn invalid(
+    object: &str,
+    field: &'static str,
+    value: f64,
+    reason: Option<&'static str>,
+) -> Result<(), Error> {
+    match reason {
+        None => Ok(()),
+        Some(reason) => Err(Error::InvalidNumber {
             object: object.to_owned(),
             field,
             value,
-            reason: "must be positive",
-        })
+            reason,
+        }),
     }
+}
+
+fn coordinate(object: &str, field: &'static str, value: f64) -> Result<(), Error> {
+    let reason = if value.is_nan() {
+        Some("not a number")
+    } else if value.is_infinite() {
+        Some("infinite")
+    } else if value.abs() > MAX_COORDINATE {
+        Some("beyond the coordinate range of ±1e6 m")
+    } else {
+        None
+    };
+    invalid(object, field, value, reason)
+}
+
+/// A size: finite, at least [`MIN_SIZE`] and at most twice [`MAX_COORDINATE`] (the
+/// coordinates' range; a difference of two valid coordinates always is).
+fn size(object: &str, field: &'static str, value: f64) -> Result<(), Error> {
+    let reason = if value.is_nan() {
+        Some("not a number")
+    } else if value <= 0.0 {
+        Some("must be positive")
+    } else if value < MIN_SIZE {
+        Some("below the smallest size of 1e-4 m")
+    } else if value > 2.0 * MAX_COORDINATE {
+        Some("beyond the largest size of 2e6 m")
+    } else {
+        None
+    };
+    invalid(object, field, value, reason)
 }
 
 fn corners(object: &str, top_left: [f64; 2], bottom_right: [f64; 2]) -> Result<(), Error> {
@@ -92,8 +125,8 @@ fn corners(object: &str, top_left: [f64; 2], bottom_right: [f64; 2]) -> Result<(
     coordinate(object, "top_left y", top_left[1])?;
     coordinate(object, "bottom_right x", bottom_right[0])?;
     coordinate(object, "bottom_right y", bottom_right[1])?;
-    positive(object, "width", bottom_right[0] - top_left[0])?;
-    positive(object, "height", top_left[1] - bottom_right[1])
+    size(object, "width", bottom_right[0] - top_left[0])?;
+    size(object, "height", top_left[1] - bottom_right[1])
 }
 
 fn reflectivity(object: &str, value: f64) -> Result<(), Error> {
@@ -126,25 +159,20 @@ pub(crate) fn numbers(spec: &WorldSpec) -> Result<(), Error> {
                 });
             }
         }
-        if !(s.cluttering.is_finite() && s.cluttering >= 0.0) {
+        if !(s.cluttering >= 0.0 && s.cluttering <= MAX_CLUTTERING) {
             return Err(Error::InvalidNumber {
                 object: s.id.clone(),
                 field: "cluttering",
                 value: s.cluttering,
-                reason: "must be finite and >= 0",
+                reason: "must be in [0, 1e6]",
             });
         }
     }
     for d in &spec.doors {
         coordinate(&d.id, "centre x", d.centre[0])?;
         coordinate(&d.id, "centre y", d.centre[1])?;
-        positive(&d.id, "radius", d.radius)?;
-        if !(0.0..=1.0).contains(&d.open_probability) {
-            return Err(Error::ProbabilityOutOfRange {
-                door: d.id.clone(),
-                value: d.open_probability,
-            });
-        }
+        size(&d.id, "radius", d.radius)?;
+        open_probability(&d.id, d.open_probability)?;
     }
     for f in &spec.furniture {
         reflectivity(&f.id, f.reflectivity)?;
@@ -156,7 +184,7 @@ pub(crate) fn numbers(spec: &WorldSpec) -> Result<(), Error> {
             ShapeSpec::Circle { centre, radius } => {
                 coordinate(&f.id, "centre x", centre[0])?;
                 coordinate(&f.id, "centre y", centre[1])?;
-                positive(&f.id, "radius", *radius)?;
+                size(&f.id, "radius", *radius)?;
             }
             ShapeSpec::ConvexPolygon { points } => {
                 for p in points {
@@ -169,6 +197,18 @@ pub(crate) fn numbers(spec: &WorldSpec) -> Result<(), Error> {
         }
     }
     Ok(())
+}
+
+/// Checks an open probability is 0 or in [[`MIN_OPEN_PROBABILITY`], 1].
+pub(crate) fn open_probability(door: &str, value: f64) -> Result<(), Error> {
+    if value == 0.0 || (MIN_OPEN_PROBABILITY..=1.0).contains(&value) {
+        Ok(())
+    } else {
+        Err(Error::ProbabilityOutOfRange {
+            door: door.to_owned(),
+            value,
+        })
+    }
 }
 
 /// The signed area of a polygon (positive when counter-clockwise).
@@ -193,6 +233,20 @@ fn convex(name: &str, points: &[Point2]) -> Result<(), Error> {
     let area = polygon_signed_area(points);
     if area.abs() <= EPSILON * EPSILON || !area.is_finite() {
         return Err(bad());
+    }
+    // A convex polygon's smallest width is at least its area over its diameter, and
+    // the diameter is at most the bounding box's diagonal.
+    let (lo, hi) = points
+        .iter()
+        .fold((points[0], points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let width = area.abs() / (hi - lo).norm();
+    if width < 0.5 * MIN_SIZE {
+        return Err(Error::InvalidNumber {
+            object: name.to_owned(),
+            field: "width",
+            value: width,
+            reason: "a sliver: thinner than the smallest size of 1e-4 m",
+        });
     }
     let sign = area.signum();
     // Every turn goes the same way (collinear points allowed), and the boundary winds
@@ -248,31 +302,138 @@ pub(crate) fn furniture_shape(name: &str, shape: &FurnitureShape) -> Result<(), 
     numbers(&probe)
 }
 
+/// A key that orders reals totally (for the sweep's ordered set).
+#[derive(Debug, Clone, Copy)]
+struct Key(f64, usize);
+
+impl PartialEq for Key {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Key {}
+
+impl PartialOrd for Key {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Key {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.0.total_cmp(&other.0).then(self.1.cmp(&other.1))
+    }
+}
+
 /// Checks no two sectors overlap (sharing a boundary is fine), by sweeping along x.
+///
+/// Sectors are taken in order of their left side. The active ones (whose right side is
+/// more than [`EPSILON`] past the current left side) overlap the new one in x, so they
+/// must be disjoint in y: kept in an ordered set by their bottom, the only candidate
+/// is the last one that starts below the new sector's top. Needs sizes above
+/// 2 [`EPSILON`] (see [`MIN_SIZE`]).
 ///
 /// # Complexity
 ///
-/// O(n log n + k) for n sectors and k pairs whose x-ranges overlap.
+/// O(n log n) for n sectors, however they are placed.
 pub(crate) fn sectors_disjoint(sectors: &[Sector]) -> Result<(), Error> {
+    let overlap = |i: usize, j: usize| {
+        let (r, o) = (&sectors[i].rect, &sectors[j].rect);
+        let w = r.max.x.min(o.max.x) - r.min.x.max(o.min.x);
+        let h = r.max.y.min(o.max.y) - r.min.y.max(o.min.y);
+        w > EPSILON && h > EPSILON
+    };
     let mut order: Vec<usize> = (0..sectors.len()).collect();
     order.sort_by(|&a, &b| sectors[a].rect.min.x.total_cmp(&sectors[b].rect.min.x));
-    let mut active: Vec<usize> = Vec::new();
+    // the active sectors by bottom, and by right side (a min-heap) to retire them
+    let mut active: BTreeSet<Key> = BTreeSet::new();
+    let mut ends: BinaryHeap<Reverse<Key>> = BinaryHeap::new();
     for &i in &order {
         let r = &sectors[i].rect;
-        active.retain(|&j| sectors[j].rect.max.x > r.min.x + EPSILON);
-        for &j in &active {
-            let o = &sectors[j].rect;
-            let w = r.max.x.min(o.max.x) - r.min.x.max(o.min.x);
-            let h = r.max.y.min(o.max.y) - r.min.y.max(o.min.y);
-            if w > EPSILON && h > EPSILON {
-                let (a, b) = if i < j { (i, j) } else { (j, i) };
+        while let Some(Reverse(Key(right, j))) = ends.peek().copied() {
+            if right > r.min.x + EPSILON {
+                break;
+            }
+            ends.pop();
+            active.remove(&Key(sectors[j].rect.min.y, j));
+        }
+        let below_top = active
+            .range(..Key(r.max.y - EPSILON, 0))
+            .next_back()
+            .copied();
+        if let Some(Key(_, j)) = below_top {
+            if overlap(i, j) {
+                let (a, b) = (i.min(j), i.max(j));
                 return Err(Error::OverlappingSectors {
                     a: sectors[a].name.clone(),
                     b: sectors[b].name.clone(),
                 });
             }
         }
-        active.push(i);
+        active.insert(Key(r.min.y, i));
+        ends.push(Reverse(Key(r.max.x, i)));
+    }
+    Ok(())
+}
+
+/// Checks no two doors between the same two sectors have openings that overlap (an
+/// identical door written twice, or two doors in one opening).
+///
+/// # Complexity
+///
+/// O(n log n) for n doors.
+pub(crate) fn doors_apart(sectors: &[Sector], doors: &[Door]) -> Result<(), Error> {
+    // (pair of sectors, position along their wall, radius, door)
+    let mut along: Vec<((SectorId, SectorId), f64, f64, usize)> = doors
+        .iter()
+        .enumerate()
+        .map(|(k, d)| {
+            let [a, b] = d.sectors;
+            let vertical = shared_boundary(&sectors[a.index()].rect, &sectors[b.index()].rect)
+                .is_some_and(|w| w.vertical);
+            let c = d.circle.centre;
+            (
+                (a.min(b), a.max(b)),
+                if vertical { c.y } else { c.x },
+                d.circle.radius,
+                k,
+            )
+        })
+        .collect();
+    along.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    // the door reaching furthest along the wall so far, per run of one pair
+    let mut reach: Option<((SectorId, SectorId), f64, usize)> = None;
+    for &(pair, at, radius, k) in &along {
+        if let Some((p, end, j)) = reach {
+            if p == pair && at - radius < end - EPSILON {
+                let (a, b) = (j.min(k), j.max(k));
+                return Err(Error::OverlappingDoors {
+                    a: doors[a].name.clone(),
+                    b: doors[b].name.clone(),
+                });
+            }
+        }
+        match reach {
+            Some((p, end, _)) if p == pair && end >= at + radius => {}
+            _ => reach = Some((pair, at + radius, k)),
+        }
+    }
+    Ok(())
+}
+
+/// Checks the goal list is not empty and names each sector at most once.
+pub(crate) fn goals_distinct(sectors: &[Sector], goals: &[SectorId]) -> Result<(), Error> {
+    if goals.is_empty() {
+        return Err(Error::NoGoals);
+    }
+    let mut seen = vec![false; sectors.len()];
+    for g in goals {
+        if std::mem::replace(&mut seen[g.index()], true) {
+            return Err(Error::DuplicateGoal {
+                goal: sectors[g.index()].name.clone(),
+            });
+        }
     }
     Ok(())
 }

@@ -365,6 +365,8 @@ impl World {
         validate::sectors_disjoint(&sectors)?;
         validate::links_adjacent(&sectors, &links)?;
         validate::doors_on_shared_walls(&sectors, &doors)?;
+        validate::doors_apart(&sectors, &doors)?;
+        validate::goals_distinct(&sectors, &goals)?;
         let mut world = Self {
             name: spec.name.clone(),
             wall_reflectivity: spec.wall_reflectivity,
@@ -579,15 +581,10 @@ impl World {
     /// # Errors
     ///
     /// [`Error::NoSuchObject`] for an unknown door, [`Error::ProbabilityOutOfRange`]
-    /// for a value outside [0, 1] (or NaN).
+    /// for a value that is neither 0 nor in [10⁻⁶, 1] (or NaN).
     pub fn set_door_open_probability(&mut self, door: DoorId, p: Real) -> Result<(), Error> {
         let d = self.door_mut(door)?;
-        if !(0.0..=1.0).contains(&p) {
-            return Err(Error::ProbabilityOutOfRange {
-                door: d.name.clone(),
-                value: p,
-            });
-        }
+        validate::open_probability(&d.name, p)?;
         d.open_probability = p;
         self.reweigh_door(door)
     }
