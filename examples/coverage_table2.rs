@@ -11,7 +11,15 @@
 //! Run with `cargo run --release --example coverage_table2 -- [--runs R] [--seconds 60]
 //! [--json] [--pictures DIR] [--starts all|random]` (pictures default to
 //! `coverage_table2/`; `--pictures none` skips them; `--starts random` runs only the
-//! random starts, without which the start-point claims are not tested).
+//! random starts, without which the start-point claims are not tested). `--help`
+//! lists the flags; a progress bar shows on a terminal (not with `--json`). A run whose
+//! results would not fit in 2 GiB (`--runs` × `--seconds` too large) is refused.
+
+#[path = "cli/coverage_table2.rs"]
+mod cli;
+#[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[path = "cli/common.rs"]
+mod common;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -238,7 +246,7 @@ fn slug(text: &str) -> String {
 }
 
 /// The mean covered area over time of several runs sampled alike.
-fn mean_series(runs: &[CoverageRun]) -> Vec<CoverageSample> {
+fn mean_series(runs: &[&RunSummary]) -> Vec<CoverageSample> {
     let n = runs.iter().map(|r| r.series.len()).min().unwrap_or(0);
     (0..n)
         .map(|k| CoverageSample {
@@ -249,6 +257,35 @@ fn mean_series(runs: &[CoverageRun]) -> Vec<CoverageSample> {
         .collect()
 }
 
+/// What the tables and plots need of one run (a whole run, with its path and grid, is
+/// kept only for the pictures' first random start).
+struct RunSummary {
+    covered_area: f64,
+    efficiency: f64,
+    redundancy: f64,
+    coverage: f64,
+    visible_contacts: usize,
+    longest_stall: f64,
+    series: Vec<CoverageSample>,
+}
+
+impl RunSummary {
+    fn of(run: &CoverageRun) -> Self {
+        Self {
+            covered_area: run.metrics.covered_area,
+            efficiency: run.metrics.efficiency,
+            redundancy: run.metrics.redundancy,
+            coverage: run.metrics.coverage,
+            visible_contacts: run.visible_contacts,
+            longest_stall: run.longest_stall,
+            series: run.series.clone(),
+        }
+    }
+}
+
+/// The most memory the runs' results may take.
+const MAX_RESULT_BYTES: usize = 2 << 30;
+
 struct Claim {
     text: &'static str,
     /// (arena, strategy, start) of the sample that should be larger, then the smaller.
@@ -258,47 +295,16 @@ struct Claim {
 
 #[allow(clippy::too_many_lines)]
 fn main() -> Result<(), String> {
-    let mut runs = 100usize;
-    let mut seconds = 60.0f64;
-    let mut json_out = false;
-    let mut pictures = Some(std::path::PathBuf::from("coverage_table2"));
-    let mut starts = vec![Start::Random, Start::Centre, Start::NearWall];
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--runs" => {
-                runs = args
-                    .next()
-                    .and_then(|v| v.parse().ok())
-                    .filter(|&r| r >= 2)
-                    .ok_or("--runs needs a number >= 2")?;
-            }
-            "--seconds" => {
-                seconds = args
-                    .next()
-                    .and_then(|v| v.parse().ok())
-                    .filter(|s: &f64| *s > 0.0 && *s <= 3600.0)
-                    .ok_or("--seconds needs a number in (0, 3600]")?;
-            }
-            "--pictures" => {
-                let dir = args.next().ok_or("--pictures needs a folder (or none)")?;
-                pictures = (dir != "none").then(|| dir.into());
-            }
-            "--starts" => {
-                starts = match args.next().as_deref() {
-                    Some("all") => vec![Start::Random, Start::Centre, Start::NearWall],
-                    Some("random") => vec![Start::Random],
-                    _ => return Err("--starts needs all or random".into()),
-                };
-            }
-            "--json" => json_out = true,
-            other => {
-                return Err(format!(
-                    "unknown argument {other}; usage: coverage_table2 [--runs R] [--seconds 60] [--json] [--pictures DIR|none] [--starts all|random]"
-                ));
-            }
-        }
-    }
+    let args = <cli::Args as clap::Parser>::parse();
+    // at most cli::MAX_RUNS (clap checks)
+    let runs = usize::try_from(args.runs).unwrap_or(cli::MAX_RUNS);
+    let seconds = args.seconds;
+    let json_out = args.json;
+    let pictures = args.pictures_dir();
+    let starts = match args.starts {
+        cli::Starts::All => vec![Start::Random, Start::Centre, Start::NearWall],
+        cli::Starts::Random => vec![Start::Random],
+    };
     let clock = std::time::Instant::now();
     let strategies = strategies();
     let arenas = arenas();
@@ -311,14 +317,37 @@ fn main() -> Result<(), String> {
             }
         }
     }
-    let results: Vec<CoverageRun> = jobs
+    // one sample a second (CoverageRunConfig's default) and the summary's fields
+    let per_run = (seconds.ceil() as usize + 2) * size_of::<CoverageSample>()
+        + size_of::<RunSummary>()
+        + size_of::<(usize, usize, Start, u64)>();
+    if jobs.len().saturating_mul(per_run) > MAX_RESULT_BYTES {
+        return Err(format!(
+            "{} runs of {seconds} s would keep about {} MiB of results, beyond the limit of {} MiB: use fewer --runs or --seconds",
+            jobs.len(),
+            jobs.len().saturating_mul(per_run) >> 20,
+            MAX_RESULT_BYTES >> 20
+        ));
+    }
+    let bar = common::progress(jobs.len() as u64, json_out, "runs");
+    let results: Vec<(RunSummary, Option<CoverageRun>)> = jobs
         .par_iter()
-        .map(|&(a, s, st, seed)| run(&arenas[a].1, strategies[s].1, st, seed, seconds))
+        .map(|&(a, s, st, seed)| {
+            let r = run(&arenas[a].1, strategies[s].1, st, seed, seconds);
+            bar.inc(1);
+            let keep = st == Start::Random && seed == 0;
+            (RunSummary::of(&r), keep.then_some(r))
+        })
         .collect();
+    bar.finish_and_clear();
     let elapsed = clock.elapsed().as_secs_f64();
-    let mut by_key: HashMap<(usize, usize, Start), Vec<&CoverageRun>> = HashMap::new();
-    for (job, r) in jobs.iter().zip(&results) {
+    let mut by_key: HashMap<(usize, usize, Start), Vec<&RunSummary>> = HashMap::new();
+    let mut first_random: HashMap<(usize, usize), &CoverageRun> = HashMap::new();
+    for (job, (r, whole)) in jobs.iter().zip(&results) {
         by_key.entry((job.0, job.1, job.2)).or_default().push(r);
+        if let Some(w) = whole {
+            first_random.insert((job.0, job.1), w);
+        }
     }
     let mut rows = Vec::new();
     let mut samples: HashMap<(&str, &str, Start), Vec<f64>> = HashMap::new();
@@ -332,14 +361,14 @@ fn main() -> Result<(), String> {
         for (si, (strategy, _, column)) in strategies.iter().enumerate() {
             for &start in &starts {
                 let group = &by_key[&(ai, si, start)];
-                let cm2: Vec<f64> = group.iter().map(|r| r.metrics.covered_area * 1e4).collect();
+                let cm2: Vec<f64> = group.iter().map(|r| r.covered_area * 1e4).collect();
                 let s = summary(&cm2).ok_or("no runs")?;
-                let mean = |f: fn(&CoverageRun) -> f64| {
+                let mean = |f: fn(&RunSummary) -> f64| {
                     group.iter().map(|r| f(r)).sum::<f64>() / group.len() as f64
                 };
-                let eta = mean(|r| r.metrics.efficiency);
-                let rho = mean(|r| r.metrics.redundancy);
-                let coverage = mean(|r| r.metrics.coverage);
+                let eta = mean(|r| r.efficiency);
+                let rho = mean(|r| r.redundancy);
+                let coverage = mean(|r| r.coverage);
                 let contacts = mean(|r| r.visible_contacts as f64);
                 let stall = mean(|r| r.longest_stall);
                 let paper_cm2 = column.map(|c| paper[c]);
@@ -449,7 +478,7 @@ fn main() -> Result<(), String> {
             let mut curves = Vec::new();
             for (si, (strategy, _, _)) in strategies.iter().enumerate() {
                 let group = &by_key[&(ai, si, Start::Random)];
-                let first = group[0];
+                let first = first_random[&(ai, si)];
                 let svg = first.to_svg(
                     world,
                     SvgOptions {
@@ -460,10 +489,9 @@ fn main() -> Result<(), String> {
                 );
                 let file = dir.join(format!("{}_{}.svg", slug(arena), slug(strategy)));
                 std::fs::write(&file, svg).map_err(|e| format!("{}: {e}", file.display()))?;
-                let owned: Vec<CoverageRun> = group.iter().map(|r| (*r).clone()).collect();
-                curves.push(((*strategy).to_owned(), mean_series(&owned)));
+                curves.push(((*strategy).to_owned(), mean_series(group)));
             }
-            let free = by_key[&(ai, 0, Start::Random)][0].metrics.free_area;
+            let free = first_random[&(ai, 0)].metrics.free_area;
             let plot = coverage_plot_svg(
                 &format!("{arena}: mean covered area, {runs} random starts"),
                 &curves,

@@ -3,7 +3,13 @@
 //! sensors read at a few poses next to the east wall (noise off, then on), then runs,
 //! prints a summary and writes the trajectory over the arena to `khepera.svg`.
 //!
-//! Run with `cargo run --example khepera`.
+//! Run with `cargo run --example khepera` (no arguments; `--help` says so).
+
+#[path = "cli/khepera.rs"]
+mod cli;
+#[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[path = "cli/common.rs"]
+mod common;
 
 use sweep::core::math::wrap_angle;
 use sweep::khepera::{Khepera, KheperaParams};
@@ -12,6 +18,7 @@ use sweep::sim::{BumpAndTurn, SimConfig, Simulation, arena};
 use sweep::world::SvgOptions;
 
 fn main() {
+    let cli::Args {} = <cli::Args as clap::Parser>::parse();
     let world = arena(0.4, 0.5, Vec::new()).expect("a valid arena");
 
     println!(

@@ -7,7 +7,14 @@
 //! Doors are drawn open or closed from their probabilities with `--seed` (default 1);
 //! every planner meets the same doors.
 //!
-//! Run with `cargo run --release --example office [-- --seed S] [--json]`.
+//! Run with `cargo run --release --example office [-- --seed S] [--json]`; `--help`
+//! lists the flags.
+
+#[path = "cli/office.rs"]
+mod cli;
+#[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[path = "cli/common.rs"]
+mod common;
 
 use std::process::ExitCode;
 use sweep::core::{MissionState, NodeId, Planner, Topology};
@@ -19,37 +26,6 @@ use sweep::world::World;
 
 /// The paper's Table 1 takes 11 steps.
 const PAPER_STEPS: usize = 11;
-
-struct Args {
-    seed: u64,
-    json: bool,
-}
-
-fn parse_args() -> Result<Args, String> {
-    let mut args = Args {
-        seed: 1,
-        json: false,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--json" => args.json = true,
-            "--seed" => {
-                let v = it.next().ok_or("--seed needs a value")?;
-                args.seed = v
-                    .parse()
-                    .map_err(|_| format!("--seed: not a number: {v}"))?;
-            }
-            "-h" | "--help" => return Err("usage: office [--seed S] [--json]".to_owned()),
-            other => {
-                return Err(format!(
-                    "unknown argument {other}; usage: office [--seed S] [--json]"
-                ));
-            }
-        }
-    }
-    Ok(args)
-}
 
 fn print_world(office: &World) {
     let b = office.bounds();
@@ -150,13 +126,7 @@ fn summary(report: &MissionReport) -> serde_json::Value {
 }
 
 fn main() -> ExitCode {
-    let args = match parse_args() {
-        Ok(a) => a,
-        Err(e) => {
-            eprintln!("{e}");
-            return ExitCode::from(2);
-        }
-    };
+    let args = <cli::Args as clap::Parser>::parse();
     let office = World::paper_office();
     let doors = DoorTruth::sample(&office, args.seed);
     let state = MissionState::new(office.sector_count(), office.goals(), office.starts(), true);

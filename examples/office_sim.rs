@@ -14,7 +14,13 @@
 //! from 0) down; `--strategy` picks the coverage strategy of `Clean`: `random` (the
 //! default: the paper's random walk at the robot's cruise speed), or `boustrophedon`,
 //! `spiral`, `composite`, `wall` with their Khepera-tuned defaults (80 mm/s, lanes of
-//! 65 mm), which are slow for a vacuum.
+//! 65 mm), which are slow for a vacuum. `--help` lists every flag.
+
+#[path = "cli/office_sim.rs"]
+mod cli;
+#[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[path = "cli/common.rs"]
+mod common;
 
 use serde_json::json;
 use std::process::ExitCode;
@@ -41,72 +47,25 @@ struct Args {
     max_seconds: Real,
 }
 
+/// The command line, checked by clap (`--help` answers, a bad flag exits 2 with the
+/// usage).
+#[allow(
+    clippy::unnecessary_wraps,
+    reason = "main expects a Result; clap exits on errors itself"
+)]
 fn parse() -> Result<Args, String> {
-    let mut a = Args {
-        seed: 1,
-        json: false,
-        khepera: false,
-        closes: Vec::new(),
-        breaks: Vec::new(),
-        strategy: "random".into(),
-        files: true,
-        perfect_localisation: false,
-        max_seconds: 20_000.0,
-    };
-    let mut it = std::env::args().skip(1);
-    let at = |v: &str| -> Result<(String, Real), String> {
-        let (what, when) = v
-            .split_once('@')
-            .ok_or(format!("{v}: expected WHAT@SECONDS"))?;
-        let t: Real = when.parse().map_err(|_| format!("{v}: bad time"))?;
-        if !(t.is_finite() && t >= 0.0) {
-            return Err(format!("{v}: the time must be >= 0"));
-        }
-        Ok((what.to_owned(), t))
-    };
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--seed" => {
-                a.seed = it
-                    .next()
-                    .and_then(|v| v.parse().ok())
-                    .ok_or("--seed needs a number")?;
-            }
-            "--json" => a.json = true,
-            "--khepera" => a.khepera = true,
-            "--no-files" => a.files = false,
-            "--perfect-localisation" => a.perfect_localisation = true,
-            "--max-seconds" => {
-                a.max_seconds = it
-                    .next()
-                    .and_then(|v| v.parse().ok())
-                    .filter(|v: &Real| v.is_finite() && *v > 0.0)
-                    .ok_or("--max-seconds needs a positive number")?;
-            }
-            "--close" => a
-                .closes
-                .push(at(&it.next().ok_or("--close needs DOOR@SECONDS")?)?),
-            "--break" => {
-                let (r, t) = at(&it.next().ok_or("--break needs ROBOT@SECONDS")?)?;
-                a.breaks
-                    .push((r.parse().map_err(|_| format!("--break {r}: bad robot"))?, t));
-            }
-            "--strategy" => {
-                a.strategy = it.next().ok_or("--strategy needs a name")?;
-                if !["random", "boustrophedon", "spiral", "composite", "wall"]
-                    .contains(&a.strategy.as_str())
-                {
-                    return Err(format!("--strategy {}: unknown", a.strategy));
-                }
-            }
-            other => {
-                return Err(format!(
-                    "unknown argument {other}; usage: office_sim [--seed S] [--json] [--khepera] [--close DOOR@S]... [--break ROBOT@S]... [--strategy random|boustrophedon|spiral|composite|wall] [--perfect-localisation] [--no-files]"
-                ));
-            }
-        }
-    }
-    Ok(a)
+    let c = <cli::Cli as clap::Parser>::parse();
+    Ok(Args {
+        seed: c.seed,
+        json: c.json,
+        khepera: c.khepera,
+        closes: c.closes,
+        breaks: c.breaks,
+        strategy: c.strategy.name().to_owned(),
+        files: !c.no_files,
+        perfect_localisation: c.perfect_localisation,
+        max_seconds: c.max_seconds,
+    })
 }
 
 /// A free start pose near the centre of `sector`, on rings around it.

@@ -4,8 +4,16 @@
 //! mission of 100 robots on 1,000 sectors. Exhaustive enumeration is tried where it
 //! fits and reported refused where it does not.
 //!
-//! Run with `cargo run --release --example plan_scaling [-- --json]`.
+//! Run with `cargo run --release --example plan_scaling [-- --json]`; `--help` lists
+//! the flags.
 
+#[path = "cli/plan_scaling.rs"]
+mod cli;
+#[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[path = "cli/common.rs"]
+mod common;
+
+use clap::Parser;
 use std::time::Instant;
 use sweep::core::{MissionState, Planner, SectorId, Topology};
 use sweep::planner::{DoorTruth, Formulation, MissionConfig, OneStepNash, StepSolver, run_mission};
@@ -36,7 +44,7 @@ fn spread_starts(world: &World, robots: usize) -> Vec<SectorId> {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let json = std::env::args().any(|a| a == "--json");
+    let json = cli::Args::parse().json;
     let mut cases = Vec::new();
     let worlds: Vec<(World, usize)> = vec![
         (World::paper_office(), 3),

@@ -6,6 +6,13 @@
 //! Run with `cargo run --release --example sim_speed -- --robots 1000 --seconds 10 --json`;
 //! `--json` prints one JSON object:
 //! `{"robots": N, "seconds": T, "dt": 0.01, "robot_steps_per_second": r, "real_time_factor": f}`.
+//! `--help` lists the flags; at most 1,000,000 robots.
+
+#[path = "cli/sim_speed.rs"]
+mod cli;
+#[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[path = "cli/common.rs"]
+mod common;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -15,70 +22,30 @@ use sweep::core::{Pose, Robot};
 use sweep::khepera::KheperaParams;
 use sweep::sim::{BumpAndTurn, SimConfig, Simulation, arena};
 
-struct Args {
-    robots: usize,
-    seconds: f64,
-    json: bool,
-    seed: u64,
-}
-
-fn parse() -> Result<Args, String> {
-    let mut args = Args {
-        robots: 1,
-        seconds: 10.0,
-        json: false,
-        seed: 1,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value"));
-        match a.as_str() {
-            "--robots" => {
-                args.robots = value("--robots")?
-                    .parse()
-                    .map_err(|e| format!("--robots: {e}"))?;
-            }
-            "--seconds" => {
-                args.seconds = value("--seconds")?
-                    .parse()
-                    .map_err(|e| format!("--seconds: {e}"))?;
-            }
-            "--seed" => {
-                args.seed = value("--seed")?
-                    .parse()
-                    .map_err(|e| format!("--seed: {e}"))?;
-            }
-            "--json" => args.json = true,
-            other => return Err(format!("unknown argument {other}")),
-        }
-    }
-    if args.robots == 0 || !(args.seconds.is_finite() && args.seconds > 0.0) {
-        return Err("--robots must be ≥ 1 and --seconds positive".to_owned());
-    }
-    Ok(args)
-}
-
 fn main() -> ExitCode {
-    let args = match parse() {
-        Ok(a) => a,
+    let args = <cli::Args as clap::Parser>::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!(
-                "sim_speed: {e}\nusage: sim_speed [--robots N] [--seconds T] [--seed S] [--json]"
-            );
-            return ExitCode::from(2);
+            eprintln!("sim_speed: {e}");
+            ExitCode::FAILURE
         }
-    };
-    let n = args.robots;
+    }
+}
+
+fn run(args: &cli::Args) -> Result<(), sweep::sim::Error> {
+    // at most MAX_ROBOTS (clap checks), so this fits
+    let n = usize::try_from(args.robots).unwrap_or(usize::MAX);
     let side = (n as f64).sqrt();
     let (width, height) = (0.4 * side, 0.5 * side);
-    let world = arena(width, height, Vec::new()).expect("a valid arena");
+    let world = arena(width, height, Vec::new())?;
     let dt = 0.01;
     let config = SimConfig {
         dt,
         seed: args.seed,
         record_every: 0,
     };
-    let mut sim = Simulation::new(world, config).expect("a valid config");
+    let mut sim = Simulation::new(world, config)?;
     let columns = side.ceil() as usize;
     let rows = n.div_ceil(columns);
     let (cw, ch) = (width / columns as f64, height / rows as f64);
@@ -93,11 +60,10 @@ fn main() -> ExitCode {
             KheperaParams::khepera_ii(),
             Pose::new(x, y, theta),
             BumpAndTurn::default(),
-        )
-        .expect("a free start");
+        )?;
     }
     let start = Instant::now();
-    let steps = sim.run_for(args.seconds).expect("a run");
+    let steps = sim.run_for(args.seconds)?;
     let elapsed = start.elapsed().as_secs_f64();
     let robot_steps = (n as u64 * steps) as f64;
     let rate = robot_steps / elapsed;
@@ -114,5 +80,5 @@ fn main() -> ExitCode {
             args.seconds
         );
     }
-    ExitCode::SUCCESS
+    Ok(())
 }

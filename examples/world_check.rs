@@ -1,19 +1,27 @@
 //! Checks a world file: prints a one-line summary of a valid world and exits 0, or the
 //! validation error (naming the offending object) and exits 1. Never panics, whatever
-//! the file holds.
+//! the file holds. A valid world's warnings (`World::lint`: furniture blocking a door
+//! or filling a goal sector, goals only blocked doors lead to) follow the summary, one
+//! `warning:` line each; `--deny-warnings` makes them exit 1 too.
 //!
-//! Run with `cargo run --example world_check -- examples/data/paper_office.json`.
+//! Run with `cargo run --example world_check -- examples/data/paper_office.json`;
+//! `--help` lists the flags.
 
+#[path = "cli/world_check.rs"]
+mod cli;
+#[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[path = "cli/common.rs"]
+mod common;
+
+use clap::Parser;
 use std::process::ExitCode;
 use sweep::prelude::*;
 use sweep::world::World;
 
 fn main() -> ExitCode {
-    let Some(path) = std::env::args().nth(1) else {
-        eprintln!("usage: world_check FILE.json");
-        return ExitCode::from(2);
-    };
-    match World::load(&path) {
+    let args = cli::Args::parse();
+    let path = args.file.display();
+    match World::load(&args.file) {
         Ok(world) => {
             let b = world.bounds();
             println!(
@@ -27,7 +35,15 @@ fn main() -> ExitCode {
                 b.width(),
                 b.height()
             );
-            ExitCode::SUCCESS
+            let warnings = world.lint();
+            for w in &warnings {
+                println!("{path}: warning: {w}");
+            }
+            if args.deny_warnings && !warnings.is_empty() {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::SUCCESS
+            }
         }
         Err(e) => {
             println!("{path}: invalid: {e}");

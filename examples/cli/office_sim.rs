@@ -1,0 +1,74 @@
+//! The command line of `office_sim`.
+
+use clap::{Parser, ValueEnum};
+
+/// The coverage strategy of the `Clean` operator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Strategy {
+    /// The paper's random walk at the robot's cruise speed.
+    Random,
+    /// Back-and-forth lanes (Khepera-tuned: 80 mm/s, 65 mm lanes).
+    Boustrophedon,
+    /// The paper's hybrid spiral.
+    Spiral,
+    /// Spiral, lanes and wall following combined.
+    Composite,
+    /// Wall following.
+    Wall,
+}
+
+impl Strategy {
+    /// Its name on the command line and in the JSON.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Self::Random => "random",
+            Self::Boustrophedon => "boustrophedon",
+            Self::Spiral => "spiral",
+            Self::Composite => "composite",
+            Self::Wall => "wall",
+        }
+    }
+}
+
+/// The paper's scenario end to end: three vacuum robots in the paper's office, the
+/// one-step Nash planner choosing operators, behaviour-based executors carrying them out;
+/// writes `office_run.svg` and `office_run.html`.
+#[derive(Debug, Parser)]
+#[command(name = "office_sim")]
+#[allow(clippy::struct_excessive_bools, reason = "independent switches")]
+pub(crate) struct Cli {
+    /// The seed of the doors, the noise and the strategies.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Print one JSON object instead of the tables.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Khepera IIs in the office scaled down to 1/5 (3 × 2 m).
+    #[arg(long)]
+    pub(crate) khepera: bool,
+    /// Close a door mid-run, e.g. `D2,3@120` (repeatable).
+    #[arg(long = "close", value_name = "DOOR@SECONDS", value_parser = crate::common::at)]
+    pub(crate) closes: Vec<(String, f64)>,
+    /// Break robot ROBOT (counted from 0) down at SECONDS, e.g. `1@60` (repeatable).
+    #[arg(long = "break", value_name = "ROBOT@SECONDS", value_parser = robot_at)]
+    pub(crate) breaks: Vec<(usize, f64)>,
+    /// The coverage strategy of `Clean`.
+    #[arg(long, value_enum, default_value_t = Strategy::Random)]
+    pub(crate) strategy: Strategy,
+    /// The robots know their poses exactly (no localisation layer).
+    #[arg(long)]
+    pub(crate) perfect_localisation: bool,
+    /// Give up after this many simulated seconds (> 0).
+    #[arg(long, default_value_t = 20_000.0, value_parser = crate::common::positive)]
+    pub(crate) max_seconds: f64,
+    /// Write no SVG or HTML file.
+    #[arg(long)]
+    pub(crate) no_files: bool,
+}
+
+/// `ROBOT@SECONDS`.
+fn robot_at(text: &str) -> Result<(usize, f64), String> {
+    let (r, t) = crate::common::at(text)?;
+    let robot = r.parse().map_err(|_| format!("{text}: bad robot {r:?}"))?;
+    Ok((robot, t))
+}

@@ -1,0 +1,166 @@
+//! The examples' command lines: every one answers `--help`, refuses an unknown flag
+//! with exit code 2, and keeps the flags scripts use. The `Args` structs live in
+//! `examples/cli/` and are included here by path, so no example is built or run.
+
+#![allow(dead_code, reason = "the included modules hold what the examples use")]
+
+#[path = "../examples/cli/common.rs"]
+mod common;
+#[path = "../examples/cli/coverage_table2.rs"]
+mod coverage_table2;
+#[path = "../examples/cli/khepera.rs"]
+mod khepera;
+#[path = "../examples/cli/office.rs"]
+mod office;
+#[path = "../examples/cli/office_sim.rs"]
+mod office_sim;
+#[path = "../examples/cli/plan_scaling.rs"]
+mod plan_scaling;
+#[path = "../examples/cli/pure_scaling.rs"]
+mod pure_scaling;
+#[path = "../examples/cli/sim_speed.rs"]
+mod sim_speed;
+#[path = "../examples/cli/world_check.rs"]
+mod world_check;
+
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser};
+
+/// `--help` prints help (exit 0) naming every `flags`; an unknown flag exits 2.
+fn check<P: Parser + CommandFactory + core::fmt::Debug>(name: &str, flags: &[&str]) {
+    P::command().debug_assert();
+    let help = P::try_parse_from([name, "--help"]).unwrap_err();
+    assert_eq!(help.kind(), ErrorKind::DisplayHelp, "{name}");
+    assert_eq!(help.exit_code(), 0);
+    let text = help.to_string();
+    for flag in flags {
+        assert!(text.contains(flag), "{name} --help lacks {flag}:\n{text}");
+    }
+    let bad = P::try_parse_from([name, "--no-such-flag"]).unwrap_err();
+    assert_eq!(bad.kind(), ErrorKind::UnknownArgument, "{name}");
+    assert_eq!(bad.exit_code(), 2);
+    assert!(bad.to_string().contains("Usage:"), "{name}");
+}
+
+#[test]
+fn every_example_answers_help_and_refuses_unknown_flags() {
+    check::<coverage_table2::Args>(
+        "coverage_table2",
+        &["--runs", "--seconds", "--json", "--pictures", "--starts"],
+    );
+    check::<khepera::Args>("khepera", &[]);
+    check::<office::Args>("office", &["--seed", "--json"]);
+    check::<office_sim::Cli>(
+        "office_sim",
+        &[
+            "--seed",
+            "--json",
+            "--khepera",
+            "--close",
+            "--break",
+            "--strategy",
+            "--perfect-localisation",
+            "--max-seconds",
+            "--no-files",
+        ],
+    );
+    check::<plan_scaling::Args>("plan_scaling", &["--json"]);
+    check::<pure_scaling::Args>("pure_scaling", &["PLAYERS ACTIONS"]);
+    check::<sim_speed::Args>("sim_speed", &["--robots", "--seconds", "--seed", "--json"]);
+    check::<world_check::Args>("world_check", &["FILE.json", "--deny-warnings"]);
+}
+
+#[test]
+fn the_flags_scripts_use_still_parse() {
+    let a = sim_speed::Args::try_parse_from([
+        "sim_speed",
+        "--robots",
+        "1000",
+        "--seconds",
+        "10",
+        "--json",
+        "--seed",
+        "3",
+    ])
+    .unwrap();
+    assert_eq!((a.robots, a.seconds, a.seed, a.json), (1000, 10.0, 3, true));
+    let a = coverage_table2::Args::try_parse_from([
+        "coverage_table2",
+        "--runs",
+        "5",
+        "--seconds",
+        "2",
+        "--pictures",
+        "none",
+        "--starts",
+        "random",
+        "--json",
+    ])
+    .unwrap();
+    assert_eq!((a.runs, a.seconds, a.json), (5, 2.0, true));
+    assert_eq!(a.pictures_dir(), None);
+    assert_eq!(a.starts, coverage_table2::Starts::Random);
+    let a = office_sim::Cli::try_parse_from([
+        "office_sim",
+        "--close",
+        "D2,3@120",
+        "--break",
+        "1@60",
+        "--break",
+        "0@0",
+        "--strategy",
+        "spiral",
+        "--no-files",
+        "--max-seconds",
+        "500",
+    ])
+    .unwrap();
+    assert_eq!(a.closes, vec![("D2,3".to_owned(), 120.0)]);
+    assert_eq!(a.breaks, vec![(1, 60.0), (0, 0.0)]);
+    assert_eq!(a.strategy.name(), "spiral");
+    assert!(a.no_files && !a.json);
+    let a = pure_scaling::Args::try_parse_from(["pure_scaling", "3", "5", "6", "5"]).unwrap();
+    assert_eq!(a.pairs().unwrap(), vec![(3, 5), (6, 5)]);
+    let a = world_check::Args::try_parse_from(["world_check", "w.json"]).unwrap();
+    assert_eq!(a.file, std::path::PathBuf::from("w.json"));
+}
+
+#[test]
+fn hostile_values_are_refused_with_exit_code_2() {
+    let refused = |e: clap::Error| {
+        assert_eq!(e.exit_code(), 2, "{e}");
+        e.kind()
+    };
+    // beyond the limits that once panicked or asked for terabytes
+    for robots in ["18446744073709551615", "0", "1000001", "-1"] {
+        let e = sim_speed::Args::try_parse_from(["sim_speed", "--robots", robots]).unwrap_err();
+        refused(e);
+    }
+    for runs in ["18446744073709551615", "100000000000", "1", "10001"] {
+        let e = coverage_table2::Args::try_parse_from(["c", "--runs", runs]).unwrap_err();
+        refused(e);
+    }
+    for seconds in ["nan", "inf", "0", "-1", "3601"] {
+        let e = coverage_table2::Args::try_parse_from(["c", "--seconds", seconds]).unwrap_err();
+        refused(e);
+    }
+    let e = office_sim::Cli::try_parse_from(["o", "--break", "x@1"]).unwrap_err();
+    refused(e);
+    let e = office_sim::Cli::try_parse_from(["o", "--close", "D@-1"]).unwrap_err();
+    refused(e);
+    let e = office_sim::Cli::try_parse_from(["o", "--strategy", "teleport"]).unwrap_err();
+    refused(e);
+    // an extra argument, a missing file
+    let e = world_check::Args::try_parse_from(["w", "a.json", "extra"]).unwrap_err();
+    assert_eq!(refused(e), ErrorKind::UnknownArgument);
+    let e = world_check::Args::try_parse_from(["w"]).unwrap_err();
+    assert_eq!(refused(e), ErrorKind::MissingRequiredArgument);
+    let e = plan_scaling::Args::try_parse_from(["p", "--help-me"]).unwrap_err();
+    refused(e);
+    let e = pure_scaling::Args::try_parse_from(["p", "0", "5"]).unwrap_err();
+    refused(e);
+    let a = pure_scaling::Args::try_parse_from(["p", "3", "5", "6"]).unwrap();
+    assert!(a.pairs().is_err());
+    let e = khepera::Args::try_parse_from(["k", "anything"]).unwrap_err();
+    refused(e);
+}
