@@ -389,3 +389,43 @@ impl<G: Geometry> Simulation<G> {
         self.trace.take()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::BumpAndTurn;
+
+    /// Robots on a 10 cm grid of a square arena of `side` m, in row order.
+    fn crowd(side: usize) -> Simulation<World> {
+        let world = arena(0.1 * side as Real, 0.1 * side as Real, Vec::new()).unwrap();
+        let mut sim = Simulation::new(world, SimConfig::default()).unwrap();
+        for i in 0..side * side {
+            let (x, y) = ((i % side) as Real, (i / side) as Real);
+            let pose = Pose::new(0.1 * x + 0.05, 0.1 * y + 0.05, 0.0);
+            sim.add_khepera(KheperaParams::khepera_ii(), pose, BumpAndTurn::default())
+                .unwrap();
+        }
+        sim
+    }
+
+    #[test]
+    fn placing_many_robots_finds_the_one_a_newcomer_overlaps() {
+        // 40,000 robots: quadratic placement took seconds here, the hash milliseconds
+        let mut sim = crowd(200);
+        assert_eq!(sim.robots().len(), 40_000);
+        let taken = Pose::new(0.1 * 123.0 + 0.09, 0.1 * 77.0 + 0.05, 0.0);
+        let e = sim
+            .add_khepera(KheperaParams::khepera_ii(), taken, BumpAndTurn::default())
+            .unwrap_err();
+        assert!(
+            matches!(e, Error::RobotsOverlap { robot: 40_000, other } if other == 77 * 200 + 123),
+            "{e}"
+        );
+        // after a step the bodies moved: the hash is filed anew
+        sim.step().unwrap();
+        assert!(
+            sim.add_khepera(KheperaParams::khepera_ii(), taken, BumpAndTurn::default())
+                .is_err()
+        );
+    }
+}

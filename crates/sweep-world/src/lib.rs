@@ -31,7 +31,10 @@
 //!
 //! # Crate features
 //!
-//! None. Units are meters and radians throughout.
+//! - `parallel` (default): [`World::compute_all_shortest_paths`] runs on every core with
+//!   rayon; without it, on one thread (same results).
+//!
+//! Units are meters and radians throughout.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![doc(test(attr(deny(warnings))))]

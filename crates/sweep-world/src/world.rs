@@ -781,24 +781,28 @@ impl World {
     ///
     /// # Complexity
     ///
-    /// O(V · (V + E) log V) time, spread over every core by rayon; V² × 12 bytes of
+    /// O(V · (V + E) log V) time, spread over every core by rayon with the `parallel`
+    /// feature (on by default); V² × 12 bytes of
     /// memory.
     #[allow(
         clippy::must_use_candidate,
         reason = "called for its effect on the cache"
     )]
     pub fn compute_all_shortest_paths(&self) -> usize {
-        use rayon::prelude::*;
         let n = self.adjacency.node_count();
-        // Below a few hundred nodes a thread pool costs more than it saves.
-        if n < 512 {
-            for i in 0..n {
-                let _ = self.paths.row(&self.adjacency, i);
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            // Below a few hundred nodes a thread pool costs more than it saves.
+            if n >= 512 {
+                (0..n).into_par_iter().for_each(|i| {
+                    let _ = self.paths.row(&self.adjacency, i);
+                });
+                return self.paths.heap_bytes();
             }
-        } else {
-            (0..n).into_par_iter().for_each(|i| {
-                let _ = self.paths.row(&self.adjacency, i);
-            });
+        }
+        for i in 0..n {
+            let _ = self.paths.row(&self.adjacency, i);
         }
         self.paths.heap_bytes()
     }
