@@ -161,8 +161,9 @@ impl<C: CostModel> Planner for OneStepNash<C> {
 }
 
 /// The one-step planner with a sweep-game solver of your choice: the step game is built
-/// as a dense [`TeamGame`] (team formulation) or as the [`SharedRewardGame`]
-/// (individual formulation), handed to `solver`, and among the pure equilibria it
+/// as a dense [`TeamGame`] (team formulation) or as the
+/// [`SharedRewardGame`](sweep_game::SharedRewardGame) (individual formulation), handed
+/// to `solver`, and among the pure equilibria it
 /// reports the one of least team cost is chosen (ties: the first reported). Exhaustive
 /// solvers see at most [`OneStepWithSolver::limits`] profiles.
 ///
