@@ -25,6 +25,11 @@ pub const MIN_SIZE: f64 = 1.0e-4;
 /// probability, every edge weight and path cost of the default rule stays finite.
 pub const MAX_CLUTTERING: f64 = 1.0e6;
 
+/// The most (piece of furniture, sector it touches) pairs a world may have: ten million,
+/// far beyond any floor plan (every piece of the largest generated office touches one
+/// or two sectors), and a bound on the time of checking and linting furniture.
+pub const MAX_FURNITURE_TOUCHES: usize = 10_000_000;
+
 /// The smallest non-zero open probability of a door (an open probability is 0 or in
 /// [10⁻⁶, 1]): the default rule divides by it, and a smaller one would make the edge's
 /// weight overflow to infinity, which means "no edge".
@@ -542,14 +547,29 @@ pub(crate) fn doors_on_shared_walls(sectors: &[Sector], doors: &[Door]) -> Resul
 
 /// Checks every piece of furniture lies inside the union of the sectors: the parts of
 /// its bounding rectangle inside the (disjoint) sectors add up to all of it.
+///
+/// # Errors
+///
+/// As well as [`Error::FurnitureOutsideSectors`], [`Error::TooLarge`] when the pieces
+/// touch more than [`MAX_FURNITURE_TOUCHES`] sectors in all (each piece costs the
+/// sectors it touches: without a bound, many pieces across many sectors would take
+/// quadratic time).
 pub(crate) fn furniture_inside(world: &World) -> Result<(), Error> {
+    let mut touches = 0usize;
     for f in world.furniture() {
         let r = f.shape.bounding_rect();
-        let covered: f64 = world
-            .geometric_layer()
-            .sectors_touching(&r)
-            .map(|s| world.sectors()[s.index()].rect.overlap_area(&r))
-            .sum();
+        let mut covered = 0.0;
+        for s in world.geometric_layer().sectors_touching(&r) {
+            touches += 1;
+            if touches > MAX_FURNITURE_TOUCHES {
+                return Err(Error::TooLarge {
+                    what: "sectors touched by furniture, counted per piece",
+                    requested: touches,
+                    limit: MAX_FURNITURE_TOUCHES,
+                });
+            }
+            covered += world.sectors()[s.index()].rect.overlap_area(&r);
+        }
         if covered < r.area() * (1.0 - 1e-9) {
             return Err(Error::FurnitureOutsideSectors {
                 furniture: f.name.clone(),

@@ -221,3 +221,30 @@ fn identical_or_overlapping_doors_are_refused() {
     s.doors.push(door("D2", "A", "B", [4.0, 2.8], 0.4));
     assert!(World::from_spec(&s).is_ok());
 }
+
+#[test]
+fn many_pieces_across_many_sectors_are_refused_not_slow() {
+    // 5,000 sectors in a column and 2,001 tall, thin pieces each across all of them:
+    // checking them would cost 10 million sector overlaps and grows quadratically
+    let mut s = column(5_000);
+    s.furniture = (0..2_001)
+        .map(|i| FurnitureSpec {
+            id: format!("pole {i}"),
+            shape: ShapeSpec::Rectangle {
+                top_left: [f64::from(i) * 4e-4, 5_000.0],
+                bottom_right: [f64::from(i) * 4e-4 + 2e-4, 0.0],
+            },
+            reflectivity: 0.5,
+        })
+        .collect();
+    assert!(matches!(
+        World::from_spec(&s).unwrap_err(),
+        Error::TooLarge {
+            limit: 10_000_000,
+            ..
+        }
+    ));
+    // a few such pieces are fine
+    s.furniture.truncate(3);
+    assert!(World::from_spec(&s).is_ok());
+}
