@@ -5,7 +5,7 @@
 //! fits and reported refused where it does not.
 //!
 //! Run with `cargo run --release --example plan_scaling [-- --json]`; `--help` lists
-//! the flags.
+//! the flags. A progress bar shows on a terminal (not with `--json`).
 
 #[path = "cli/plan_scaling.rs"]
 mod cli;
@@ -52,6 +52,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (OfficeGenerator::new(1_000, 1).generate()?, 100),
         (OfficeGenerator::new(10_000, 1).generate()?, 1_000),
     ];
+    // 3 solvers per world, then the mission
+    let bar = common::progress(3 * worlds.len() as u64 + 1, json, "cases");
     for (world, robots) in &worlds {
         let starts = if world.sector_count() == 12 {
             world.starts().to_vec()
@@ -85,7 +87,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
             };
             if !json {
-                match entry["step_seconds"].as_f64() {
+                bar.suspend(|| match entry["step_seconds"].as_f64() {
                     Some(t) => println!(
                         "{robots:>5} robots {:>6} sectors  {name:<26} {:>12.1} µs per step",
                         world.sector_count(),
@@ -96,8 +98,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         world.sector_count(),
                         entry["refused"]
                     ),
-                }
+                });
             }
+            bar.inc(1);
             cases.push(entry);
         }
     }
@@ -120,6 +123,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &MissionConfig::default(),
     )?;
     let mission_seconds = start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
     if json {
         println!(
             "{}",

@@ -150,6 +150,10 @@ fn hostile_values_are_refused_with_exit_code_2() {
     refused(e);
     let e = office_sim::Cli::try_parse_from(["o", "--strategy", "teleport"]).unwrap_err();
     refused(e);
+    for seconds in ["0", "1e300", "nan"] {
+        let e = office_sim::Cli::try_parse_from(["o", "--max-seconds", seconds]).unwrap_err();
+        refused(e);
+    }
     // an extra argument, a missing file
     let e = world_check::Args::try_parse_from(["w", "a.json", "extra"]).unwrap_err();
     assert_eq!(refused(e), ErrorKind::UnknownArgument);

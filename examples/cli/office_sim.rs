@@ -58,8 +58,8 @@ pub(crate) struct Cli {
     /// The robots know their poses exactly (no localisation layer).
     #[arg(long)]
     pub(crate) perfect_localisation: bool,
-    /// Give up after this many simulated seconds (> 0).
-    #[arg(long, default_value_t = 20_000.0, value_parser = crate::common::positive)]
+    /// Give up after this many simulated seconds (> 0, at most 1e6: 11.6 days).
+    #[arg(long, default_value_t = 20_000.0, value_parser = |s: &str| crate::common::positive_at_most(s, 1e6))]
     pub(crate) max_seconds: f64,
     /// Write no SVG or HTML file.
     #[arg(long)]
