@@ -609,3 +609,67 @@ pub(crate) fn goals_reachable(world: &World) -> Result<(), Error> {
         None => Ok(()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn sector(i: usize, x: f64, y: f64, w: f64, h: f64) -> Sector {
+        let rect = Rect::new(Point2::new(x, y), Point2::new(x + w, y + h)).unwrap();
+        Sector {
+            name: format!("S{i}"),
+            rect,
+            centre: rect.centre(),
+            cluttering: 0.0,
+        }
+    }
+
+    /// Whether any two sectors overlap, pair by pair.
+    fn brute_force(sectors: &[Sector]) -> bool {
+        (0..sectors.len()).any(|i| {
+            (0..i).any(|j| {
+                let (r, o) = (&sectors[i].rect, &sectors[j].rect);
+                let w = r.max.x.min(o.max.x) - r.min.x.max(o.min.x);
+                let h = r.max.y.min(o.max.y) - r.min.y.max(o.min.y);
+                w > EPSILON && h > EPSILON
+            })
+        })
+    }
+
+    proptest! {
+        /// The sweep finds an overlap exactly when one pair overlaps, on rectangles
+        /// snapped to a coarse grid (so shared sides, shared x coordinates and touching
+        /// corners are common) with a few nudged by less than the tolerance.
+        #[test]
+        fn the_sweep_agrees_with_brute_force(
+            boxes in proptest::collection::vec((0..12u8, 0..12u8, 1..5u8, 1..5u8, 0..4u8), 1..24)
+        ) {
+            let sectors: Vec<Sector> = boxes
+                .iter()
+                .enumerate()
+                .map(|(i, &(x, y, w, h, nudge))| {
+                    let d = f64::from(nudge) * 0.3 * EPSILON;
+                    sector(i, f64::from(x) + d, f64::from(y) - d, f64::from(w), f64::from(h))
+                })
+                .collect();
+            prop_assert_eq!(sectors_disjoint(&sectors).is_err(), brute_force(&sectors));
+        }
+    }
+
+    #[test]
+    fn the_reported_pair_overlaps() {
+        let sectors = [
+            sector(0, 0.0, 0.0, 1.0, 10.0),
+            sector(1, 0.0, 10.0, 1.0, 1.0),
+            sector(2, 0.5, 3.0, 2.0, 1.0),
+        ];
+        assert_eq!(
+            sectors_disjoint(&sectors),
+            Err(Error::OverlappingSectors {
+                a: "S0".into(),
+                b: "S2".into()
+            })
+        );
+    }
+}
