@@ -4,8 +4,16 @@
 //! mission of 100 robots on 1,000 sectors. Exhaustive enumeration is tried where it
 //! fits and reported refused where it does not.
 //!
-//! Run with `cargo run --release --example plan_scaling [-- --json]`.
+//! Run with `cargo run --release --example plan_scaling [-- --json]`; `--help` lists
+//! the flags. A progress bar shows on a terminal (not with `--json`).
 
+#[path = "cli/plan_scaling.rs"]
+mod cli;
+#[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[path = "cli/common.rs"]
+mod common;
+
+use clap::Parser;
 use std::time::Instant;
 use sweep::core::{MissionState, Planner, SectorId, Topology};
 use sweep::planner::{DoorTruth, Formulation, MissionConfig, OneStepNash, StepSolver, run_mission};
@@ -36,7 +44,7 @@ fn spread_starts(world: &World, robots: usize) -> Vec<SectorId> {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let json = std::env::args().any(|a| a == "--json");
+    let json = cli::Args::parse().json;
     let mut cases = Vec::new();
     let worlds: Vec<(World, usize)> = vec![
         (World::paper_office(), 3),
@@ -44,6 +52,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (OfficeGenerator::new(1_000, 1).generate()?, 100),
         (OfficeGenerator::new(10_000, 1).generate()?, 1_000),
     ];
+    // 3 solvers per world, then the mission
+    let bar = common::progress(3 * worlds.len() as u64 + 1, json, "cases");
     for (world, robots) in &worlds {
         let starts = if world.sector_count() == 12 {
             world.starts().to_vec()
@@ -77,7 +87,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
             };
             if !json {
-                match entry["step_seconds"].as_f64() {
+                bar.suspend(|| match entry["step_seconds"].as_f64() {
                     Some(t) => println!(
                         "{robots:>5} robots {:>6} sectors  {name:<26} {:>12.1} µs per step",
                         world.sector_count(),
@@ -88,8 +98,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         world.sector_count(),
                         entry["refused"]
                     ),
-                }
+                });
             }
+            bar.inc(1);
             cases.push(entry);
         }
     }
@@ -112,6 +123,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &MissionConfig::default(),
     )?;
     let mission_seconds = start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
     if json {
         println!(
             "{}",

@@ -3,7 +3,7 @@
 
 use crate::controller::{Command, Controller, Percept};
 use crate::error::Error;
-use crate::grid::Grid;
+use crate::grid::{BodyHash, Grid};
 use crate::scene::{Body, Scene, WorldCache};
 use crate::trace::{Frame, RobotFrame, Trace};
 use core::cell::RefCell;
@@ -113,6 +113,8 @@ pub struct Simulation<G: Geometry> {
     bodies: Vec<Body>,
     caches: Vec<RefCell<WorldCache>>,
     grid: Grid,
+    /// The bodies by cell for placing robots (cleared when they move).
+    placement: BodyHash,
     cell: Real,
     max_radius: Real,
     steps: u64,
@@ -147,6 +149,7 @@ impl<G: Geometry> Simulation<G> {
         });
         Ok(Self {
             grid: Grid::new(world.bounds(), cell),
+            placement: BodyHash::default(),
             world,
             config,
             robots: Vec::new(),
@@ -184,9 +187,8 @@ impl<G: Geometry> Simulation<G> {
             });
         }
         if let Some(other) = self
-            .bodies
-            .iter()
-            .position(|b| (b.centre - c).norm() < b.radius + r)
+            .placement
+            .first_overlap(&self.bodies, self.max_radius, c, r)
         {
             return Err(Error::RobotsOverlap {
                 robot: index,
@@ -294,6 +296,7 @@ impl<G: Geometry> Simulation<G> {
             self.grid.update(i, c);
         }
         self.steps += 1;
+        self.placement.clear();
         if let Some(t) = &mut self.trace {
             if self.steps % self.config.record_every == 0 {
                 t.frames.push(Frame {
@@ -384,5 +387,45 @@ impl<G: Geometry> Simulation<G> {
     /// Takes the trace out (recording stops).
     pub fn take_trace(&mut self) -> Option<Trace> {
         self.trace.take()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::BumpAndTurn;
+
+    /// Robots on a 10 cm grid of a square arena of `side` m, in row order.
+    fn crowd(side: usize) -> Simulation<World> {
+        let world = arena(0.1 * side as Real, 0.1 * side as Real, Vec::new()).unwrap();
+        let mut sim = Simulation::new(world, SimConfig::default()).unwrap();
+        for i in 0..side * side {
+            let (x, y) = ((i % side) as Real, (i / side) as Real);
+            let pose = Pose::new(0.1 * x + 0.05, 0.1 * y + 0.05, 0.0);
+            sim.add_khepera(KheperaParams::khepera_ii(), pose, BumpAndTurn::default())
+                .unwrap();
+        }
+        sim
+    }
+
+    #[test]
+    fn placing_many_robots_finds_the_one_a_newcomer_overlaps() {
+        // 40,000 robots: quadratic placement took seconds here, the hash milliseconds
+        let mut sim = crowd(200);
+        assert_eq!(sim.robots().len(), 40_000);
+        let taken = Pose::new(0.1 * 123.0 + 0.09, 0.1 * 77.0 + 0.05, 0.0);
+        let e = sim
+            .add_khepera(KheperaParams::khepera_ii(), taken, BumpAndTurn::default())
+            .unwrap_err();
+        assert!(
+            matches!(e, Error::RobotsOverlap { robot: 40_000, other } if other == 77 * 200 + 123),
+            "{e}"
+        );
+        // after a step the bodies moved: the hash is filed anew
+        sim.step().unwrap();
+        assert!(
+            sim.add_khepera(KheperaParams::khepera_ii(), taken, BumpAndTurn::default())
+                .is_err()
+        );
     }
 }

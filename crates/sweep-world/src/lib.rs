@@ -31,7 +31,10 @@
 //!
 //! # Crate features
 //!
-//! None. Units are meters and radians throughout.
+//! - `parallel` (default): [`World::compute_all_shortest_paths`] runs on every core with
+//!   rayon; without it, on one thread (same results).
+//!
+//! Units are meters and radians throughout.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
@@ -39,6 +42,7 @@
 pub mod error;
 pub mod generator;
 pub mod geometry;
+pub mod lint;
 mod office;
 mod paths;
 pub mod spec;
@@ -50,6 +54,7 @@ pub mod world;
 pub use error::Error;
 pub use generator::OfficeGenerator;
 pub use geometry::WallSegment;
+pub use lint::Warning;
 pub use spec::{DoorSpec, FurnitureSpec, SectorSpec, ShapeSpec, WorldSpec};
 pub use svg::{SvgCanvas, SvgOptions};
 pub use weight::{DistanceWeight, WeightRule};
