@@ -6,6 +6,9 @@
 //!
 //! Run with `cargo run --release --example custom_robot -- [--seed S]`.
 
+#[path = "cli/custom_robot.rs"]
+mod cli;
+
 use std::process::ExitCode;
 use sweep::behaviour::{ExecutorParams, SensorLayout};
 use sweep::core::robot::arc_step;
@@ -132,16 +135,7 @@ fn make_robot(spawn: Spawn) -> Result<DiscRobot, RobotFactoryError> {
 }
 
 fn main() -> ExitCode {
-    let mut seed = 1;
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        if let ("--seed", Some(Ok(s))) = (a.as_str(), args.next().map(|v| v.parse::<u64>())) {
-            seed = s;
-        } else {
-            eprintln!("usage: custom_robot [--seed S]");
-            return ExitCode::from(2);
-        }
-    }
+    let seed = <cli::Args as clap::Parser>::parse().seed;
     let mut config = MissionConfig::default();
     config.seed = seed;
     config.frame_every = 0.0;

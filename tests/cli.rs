@@ -8,6 +8,8 @@
 mod common;
 #[path = "../examples/cli/coverage_table2.rs"]
 mod coverage_table2;
+#[path = "../examples/cli/custom_robot.rs"]
+mod custom_robot;
 #[path = "../examples/cli/khepera.rs"]
 mod khepera;
 #[path = "../examples/cli/office.rs"]
@@ -48,6 +50,7 @@ fn every_example_answers_help_and_refuses_unknown_flags() {
         "coverage_table2",
         &["--runs", "--seconds", "--json", "--pictures", "--starts"],
     );
+    check::<custom_robot::Args>("custom_robot", &["--seed"]);
     check::<khepera::Args>("khepera", &[]);
     check::<office::Args>("office", &["--seed", "--json"]);
     check::<office_sim::Cli>(
