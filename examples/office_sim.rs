@@ -30,8 +30,9 @@ use sweep::khepera::KheperaParams;
 use sweep::planner::OneStepNash;
 use sweep::sim::animation::animation_html;
 use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, Outcome, run_hybrid};
+use sweep::sim::mission::free_starts;
 use sweep::sim::picture::{PALETTE, draw_heat_map};
-use sweep::world::{SvgCanvas, SvgOptions, World};
+use sweep::world::{OfficeGenerator, SvgCanvas, SvgOptions, World};
 
 /// The command line (flags are independent switches).
 #[allow(clippy::struct_excessive_bools)]
@@ -45,6 +46,8 @@ struct Args {
     files: bool,
     perfect_localisation: bool,
     max_seconds: Real,
+    generate: Option<usize>,
+    robots: Option<usize>,
 }
 
 /// The command line, checked by clap (`--help` answers, a bad flag exits 2 with the
@@ -65,31 +68,61 @@ fn parse() -> Result<Args, String> {
         files: !c.no_files,
         perfect_localisation: c.perfect_localisation,
         max_seconds: c.max_seconds,
+        generate: c.generate.map(|n| n as usize),
+        robots: c.robots.map(|n| n as usize),
     })
 }
 
-/// A free start pose near the centre of `sector`, on rings around it.
-fn start_in(world: &World, sector: &str, radius: Real) -> Result<Pose, String> {
-    let id = world
-        .sector_id(sector)
-        .ok_or(format!("no sector {sector}"))?;
-    let c = world.sectors()[id.index()].centre;
-    for ring in 0..400 {
-        for k in 0..16 {
-            let a = f64::from(k) * std::f64::consts::TAU / 16.0;
-            let d = radius * 0.25 * f64::from(ring);
-            let p = Point2::new(c.x + d * a.cos(), c.y + d * a.sin());
-            if world.sector_at(p) == Some(id)
-                && sweep::core::Geometry::disc_is_free(world, p, radius + 0.02)
-            {
-                return Ok(Pose::new(p.x, p.y, 0.0));
-            }
-        }
+/// The world of the run: the paper's office, its 1/5 model, or a generated office; the
+/// robots' parameters; pixels per metre for the pictures.
+fn world_of(args: &Args) -> Result<(World, KheperaParams, Real), String> {
+    let robots = args.robots.unwrap_or(3);
+    if let Some(sectors) = args.generate {
+        let mut generator = OfficeGenerator::new(sectors, args.seed);
+        generator.robots = robots.min(sectors);
+        let world = generator
+            .generate()
+            .map_err(|e| format!("--generate: {e}"))?;
+        let width = sweep::core::Geometry::bounds(&world).width().max(1.0);
+        let robot = if args.khepera {
+            KheperaParams::khepera_ii()
+        } else {
+            KheperaParams::vacuum()
+        };
+        return Ok((world, robot, (3000.0 / width).min(60.0)));
     }
-    Err(format!("no free start in {sector}"))
+    if args.khepera {
+        let spec = World::paper_office().to_spec().scaled(0.2);
+        let world = World::from_spec(&spec).map_err(|e| format!("the scaled office: {e}"))?;
+        Ok((world, KheperaParams::khepera_ii(), 300.0))
+    } else {
+        Ok((World::paper_office(), KheperaParams::vacuum(), 60.0))
+    }
+}
+
+/// One start pose per robot: the world's start sectors in turn, each robot clear of the
+/// others (`free_starts`).
+fn starts_of(world: &World, robots: Option<usize>, radius: Real) -> Result<Vec<Pose>, String> {
+    let sectors = world.starts();
+    if sectors.is_empty() {
+        return Err("the world has no start sectors".into());
+    }
+    let n = robots.unwrap_or(sectors.len());
+    let wanted: Vec<_> = (0..n).map(|i| sectors[i % sectors.len()]).collect();
+    free_starts(world, &wanted, radius).map_err(|e| e.to_string())
 }
 
 fn print_tables(world: &World, report: &HybridReport, robots: usize) {
+    if robots <= 12 {
+        print_operators(world, report, robots);
+    } else {
+        println!("(the operator table is left out for more than 12 robots: see --json)");
+    }
+    print_summary(world, report);
+}
+
+/// The operators in the paper's notation, one column per robot.
+fn print_operators(world: &World, report: &HybridReport, robots: usize) {
     println!(
         "Operators in the paper's notation, by planning round (… = still busy with an earlier one):"
     );
@@ -154,6 +187,10 @@ fn print_tables(world: &World, report: &HybridReport, robots: usize) {
         );
     }
     println!();
+}
+
+/// Sectors, robots, doors, events and the totals.
+fn print_summary(world: &World, report: &HybridReport) {
     println!("Sectors:");
     for s in &report.sectors {
         println!(
@@ -279,23 +316,15 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let (world, robot, scale) = if args.khepera {
-        let spec = World::paper_office().to_spec().scaled(0.2);
-        (
-            World::from_spec(&spec).expect("the scaled office is valid"),
-            KheperaParams::khepera_ii(),
-            300.0,
-        )
-    } else {
-        (World::paper_office(), KheperaParams::vacuum(), 60.0)
+    let (world, robot, scale) = match world_of(&args) {
+        Ok(w) => w,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::FAILURE;
+        }
     };
     let radius = robot.radius;
-    let starts: Result<Vec<Pose>, String> = world
-        .starts()
-        .iter()
-        .map(|&s| start_in(&world, world.name(s.into()).unwrap_or("?"), radius))
-        .collect();
-    let starts = match starts {
+    let starts = match starts_of(&world, args.robots, radius) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("{e}");

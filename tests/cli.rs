@@ -65,6 +65,8 @@ fn every_example_answers_help_and_refuses_unknown_flags() {
             "--perfect-localisation",
             "--max-seconds",
             "--no-files",
+            "--generate",
+            "--robots",
         ],
     );
     check::<plan_scaling::Args>("plan_scaling", &["--json"]);

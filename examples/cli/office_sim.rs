@@ -64,6 +64,14 @@ pub(crate) struct Cli {
     /// Write no SVG or HTML file.
     #[arg(long)]
     pub(crate) no_files: bool,
+    /// Run in a random office of SECTORS sectors from the library's generator (seeded
+    /// by `--seed`) instead of the paper's office.
+    #[arg(long, value_name = "SECTORS", value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub(crate) generate: Option<u64>,
+    /// The number of robots (default: one per start sector of the world, 3). More robots
+    /// than start sectors share them.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub(crate) robots: Option<u64>,
 }
 
 /// `ROBOT@SECONDS`.
