@@ -13,6 +13,7 @@
 //! | [`planner`] | `sweep-planner` | the game-based planner, baselines, the mission runner |
 //! | [`khepera`] | `sweep-khepera` | the Khepera II robot: drive, encoders, IR sensors, contact |
 //! | [`sim`] | `sweep-sim` | the multi-robot simulation loop, traces and their pictures |
+//! | [`map`] | `sweep-map` | occupancy-grid maps, room segmentation, doors, the grid as a world |
 //!
 //! # Quick Start
 //!
@@ -41,6 +42,8 @@ pub use sweep_coverage as coverage;
 pub use sweep_game as game;
 #[doc(inline)]
 pub use sweep_khepera as khepera;
+#[doc(inline)]
+pub use sweep_map as map;
 #[doc(inline)]
 pub use sweep_planner as planner;
 #[doc(inline)]

@@ -1,0 +1,497 @@
+//! A segmented map as a world: the grid's geometry, sectors from the rooms, doors from
+//! the passages between them, the sector–door graph and its shortest paths.
+
+use crate::doors::{self, FoundDoor};
+use crate::error::Error;
+use crate::geometry::{self, SolidCells};
+use crate::grid::{Cell, OccupancyGrid, clearance_of};
+use crate::segment::{Segmentation, components};
+use petgraph::graph::{NodeIndex, UnGraph};
+use sweep_core::local::Patch;
+use sweep_core::{
+    Circle, DiscCastHit, DiscContact, DoorAttributes, DoorId, DoorObservation, DoorState, Geometry,
+    Neighbour, NodeId, Point2, RayHit, Real, Rect, SectorAttributes, SectorId, Surface, Topology,
+    Vector2,
+};
+
+const NO_DOOR: u32 = u32::MAX;
+
+/// A sector of a segmented map: one room of the segmentation.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct MapSector {
+    /// "S1", "S2", … (label k is "Sk", sector id k − 1).
+    pub name: String,
+    /// The bounding box of the room's cells (in meters).
+    pub rect: Rect,
+    /// The room's most open point: its cell farthest from any obstacle (in meters).
+    pub centre: Point2,
+    /// Cluttering c: cells of the obstacles that stand inside the room (touching no
+    /// other room and not the map's border), over the room's cells plus those.
+    pub cluttering: Real,
+    /// Free area (in m²).
+    pub area: Real,
+}
+
+/// A door of a segmented map: a stretch of border between two rooms.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct MapDoor {
+    /// "Da,b" (with "_1", "_2", … when two rooms share several doors).
+    pub name: String,
+    /// The paper's door circle: centred on the border, radius half the width.
+    pub circle: Circle,
+    /// The width of the passage (in meters).
+    pub width: Real,
+    /// The two sectors it joins.
+    pub sectors: [SectorId; 2],
+    /// Prior probability of being open (default 1).
+    pub open_probability: Real,
+    /// What has been observed.
+    pub state: DoorState,
+    cells: Vec<usize>,
+}
+
+impl MapDoor {
+    /// The doorway cells (image indices) that become solid when the door is closed.
+    #[must_use]
+    pub fn cells(&self) -> &[usize] {
+        &self.cells
+    }
+
+    fn attributes(&self) -> DoorAttributes {
+        DoorAttributes {
+            circle: self.circle,
+            open_probability: self.open_probability,
+            state: self.state,
+            sectors: self.sectors,
+        }
+    }
+}
+
+/// A segmented occupancy grid: a world with [`Topology`], [`Geometry`] and
+/// [`DoorObservation`].
+///
+/// Edge weights follow DESIGN.md's rule: the distance between the sector's centre and
+/// the door's centre × (1 + c of the sector) ÷ the door's effective open probability;
+/// an edge at a closed door is absent, and its doorway cells are solid to the geometry
+/// (surface [`Surface::ClosedDoor`]). Shortest paths between all objects are computed
+/// on construction and after every door observation (Dijkstra from each node, petgraph).
+#[derive(Clone)]
+pub struct SegmentedMap {
+    grid: OccupancyGrid,
+    labels: Vec<u16>,
+    sectors: Vec<MapSector>,
+    doors: Vec<MapDoor>,
+    door_of_cell: Vec<u32>,
+    clearance: Vec<f32>,
+    neighbours: Vec<Vec<Neighbour>>,
+    cost: Vec<Real>,
+}
+
+impl core::fmt::Debug for SegmentedMap {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("SegmentedMap")
+            .field("width", &self.grid.width())
+            .field("height", &self.grid.height())
+            .field("resolution", &self.grid.resolution())
+            .field("sectors", &self.sectors)
+            .field("doors", &self.doors)
+            .finish_non_exhaustive()
+    }
+}
+
+impl SegmentedMap {
+    /// The world of `grid` segmented by `segmentation`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::SizeMismatch`] when the segmentation does not have the grid's size,
+    /// [`Error::NotEnoughSpace`] when it has no room.
+    pub fn new(grid: OccupancyGrid, segmentation: &Segmentation) -> Result<Self, Error> {
+        Self::from_labels(grid, &segmentation.labels)
+    }
+
+    /// The world of `grid` with room labels (image order, 0 = no room; they are
+    /// renumbered 1..=k by first cell). Labels on cells that are not free are ignored.
+    ///
+    /// # Errors
+    ///
+    /// As [`SegmentedMap::new`].
+    pub fn from_labels(grid: OccupancyGrid, labels: &[u16]) -> Result<Self, Error> {
+        let (w, h) = (grid.width(), grid.height());
+        if labels.len() != w * h {
+            return Err(Error::SizeMismatch {
+                what: "labels".into(),
+                got: (labels.len(), 1),
+                expected: (w, h),
+            });
+        }
+        let free = grid.free_mask();
+        let masked: Vec<u16> = labels
+            .iter()
+            .zip(&free)
+            .map(|(&l, &f)| if f { l } else { 0 })
+            .collect();
+        let seg = Segmentation::from_labels(w, h, masked)?;
+        if seg.room_count == 0 {
+            return Err(Error::NotEnoughSpace("the segmentation has no room".into()));
+        }
+        let labels = seg.labels;
+        let res = grid.resolution();
+        let found: Vec<FoundDoor> = doors::detect(&labels, w, h);
+        let mut door_of_cell = vec![NO_DOOR; w * h];
+        let mut solid_if_closed: Vec<bool> =
+            grid.cells().iter().map(|&c| c != Cell::Free).collect();
+        for (d, door) in found.iter().enumerate() {
+            for &i in &door.cells {
+                door_of_cell[i] = d as u32;
+                solid_if_closed[i] = true;
+            }
+        }
+        let clearance = clearance_of(&solid_if_closed, w, h);
+        let sectors = sectors_of(&grid, &labels, seg.room_count);
+        let mut names_used: std::collections::BTreeMap<(u16, u16), usize> =
+            std::collections::BTreeMap::new();
+        for d in &found {
+            *names_used.entry((d.rooms[0], d.rooms[1])).or_default() += 1;
+        }
+        let mut numbering: std::collections::BTreeMap<(u16, u16), usize> =
+            std::collections::BTreeMap::new();
+        let doors = found
+            .into_iter()
+            .map(|d| {
+                let key = (d.rooms[0], d.rooms[1]);
+                let k = numbering.entry(key).or_default();
+                *k += 1;
+                let base = format!("D{},{}", key.0, key.1);
+                let name = if names_used[&key] > 1 {
+                    format!("{base}_{k}")
+                } else {
+                    base
+                };
+                let width = d.width_cells * res;
+                MapDoor {
+                    name,
+                    circle: Circle {
+                        centre: grid.cell_centre(d.centre % w, d.centre / w),
+                        radius: 0.5 * width,
+                    },
+                    width,
+                    sectors: [
+                        SectorId(u32::from(key.0) - 1),
+                        SectorId(u32::from(key.1) - 1),
+                    ],
+                    open_probability: 1.0,
+                    state: DoorState::Unknown,
+                    cells: d.cells,
+                }
+            })
+            .collect();
+        let mut map = Self {
+            grid,
+            labels,
+            sectors,
+            doors,
+            door_of_cell,
+            clearance,
+            neighbours: Vec::new(),
+            cost: Vec::new(),
+        };
+        map.rebuild_graph();
+        Ok(map)
+    }
+
+    /// The underlying grid.
+    #[must_use]
+    pub fn grid(&self) -> &OccupancyGrid {
+        &self.grid
+    }
+
+    /// Room labels in image order (0 = no room, k = sector k − 1).
+    #[must_use]
+    pub fn labels(&self) -> &[u16] {
+        &self.labels
+    }
+
+    /// The sectors.
+    #[must_use]
+    pub fn sectors(&self) -> &[MapSector] {
+        &self.sectors
+    }
+
+    /// The doors.
+    #[must_use]
+    pub fn doors(&self) -> &[MapDoor] {
+        &self.doors
+    }
+
+    /// The sector whose room holds `p` (a label lookup, O(1)); `None` outside every room.
+    #[must_use]
+    pub fn sector_at(&self, p: Point2) -> Option<SectorId> {
+        let (col, row) = self.grid.cell_at(p)?;
+        let l = self.labels[row * self.grid.width() + col];
+        (l != 0).then(|| SectorId(u32::from(l) - 1))
+    }
+
+    /// Sets a door's prior probability of being open; `false` for an unknown door or a
+    /// probability outside [0, 1].
+    pub fn set_open_probability(&mut self, door: DoorId, probability: Real) -> bool {
+        let Some(d) = self.doors.get_mut(door.index()) else {
+            return false;
+        };
+        if !(0.0..=1.0).contains(&probability) {
+            return false;
+        }
+        d.open_probability = probability;
+        self.rebuild_graph();
+        true
+    }
+
+    fn rebuild_graph(&mut self) {
+        let s = self.sectors.len();
+        let n = s + self.doors.len();
+        let mut neighbours = vec![Vec::new(); n];
+        let mut graph: UnGraph<(), Real> = UnGraph::with_capacity(n, 2 * self.doors.len());
+        let nodes: Vec<NodeIndex> = (0..n).map(|_| graph.add_node(())).collect();
+        for (d, door) in self.doors.iter().enumerate() {
+            let o = door.attributes().effective_open_probability();
+            if o <= 0.0 {
+                continue;
+            }
+            for sector in door.sectors {
+                let sec = &self.sectors[sector.index()];
+                let weight = sweep_core::nalgebra::distance(&sec.centre, &door.circle.centre)
+                    * (1.0 + sec.cluttering)
+                    / o;
+                neighbours[sector.index()].push(Neighbour {
+                    node: NodeId::Door(DoorId(d as u32)),
+                    weight,
+                });
+                neighbours[s + d].push(Neighbour {
+                    node: NodeId::Sector(sector),
+                    weight,
+                });
+                graph.add_edge(nodes[sector.index()], nodes[s + d], weight);
+            }
+        }
+        let mut cost = vec![Real::INFINITY; n * n];
+        for from in 0..n {
+            let row = petgraph::algo::dijkstra(&graph, nodes[from], None, |e| *e.weight());
+            for (node, c) in row {
+                cost[from * n + node.index()] = c;
+            }
+        }
+        self.neighbours = neighbours;
+        self.cost = cost;
+    }
+
+    fn dense(&self, node: NodeId) -> Option<usize> {
+        self.contains(node)
+            .then(|| node.dense_index(self.sectors.len()))
+    }
+}
+
+/// Sectors from labels: bounding boxes, most open cells, clutter.
+fn sectors_of(grid: &OccupancyGrid, labels: &[u16], rooms: usize) -> Vec<MapSector> {
+    let (w, h) = (grid.width(), grid.height());
+    let res = grid.resolution();
+    let clearance = grid.clearance();
+    let mut bbox = vec![(usize::MAX, usize::MAX, 0usize, 0usize); rooms + 1];
+    let mut best = vec![(f32::NEG_INFINITY, 0usize); rooms + 1];
+    let mut cells = vec![0usize; rooms + 1];
+    for (i, &l) in labels.iter().enumerate() {
+        if l == 0 {
+            continue;
+        }
+        let l = usize::from(l);
+        let (x, y) = (i % w, i / w);
+        let b = &mut bbox[l];
+        *b = (b.0.min(x), b.1.min(y), b.2.max(x), b.3.max(y));
+        cells[l] += 1;
+        if clearance[i] > best[l].0 {
+            best[l] = (clearance[i], i);
+        }
+    }
+    // Obstacles standing inside one room: occupied components touching only that room.
+    let occupied: Vec<bool> = grid.cells().iter().map(|&c| c == Cell::Occupied).collect();
+    let (blob, sizes) = components(&occupied, w, h, true);
+    let mut owner = vec![0u32; sizes.len()]; // 0 unseen, room+1, or u32::MAX for many/border
+    for (i, &b) in blob.iter().enumerate() {
+        if b == 0 {
+            continue;
+        }
+        let (x, y) = (i % w, i / w);
+        let b = b as usize;
+        if x == 0 || y == 0 || x + 1 == w || y + 1 == h {
+            owner[b] = u32::MAX;
+            continue;
+        }
+        for j in [i - 1, i + 1, i - w, i + w] {
+            let c = grid.cells()[j];
+            if c == Cell::Unknown {
+                owner[b] = u32::MAX;
+            }
+            let l = u32::from(labels[j]);
+            if l != 0 && owner[b] != u32::MAX {
+                owner[b] = if owner[b] == 0 || owner[b] == l {
+                    l
+                } else {
+                    u32::MAX
+                };
+            }
+        }
+    }
+    let mut clutter = vec![0usize; rooms + 1];
+    for (b, &o) in owner.iter().enumerate().skip(1) {
+        if o != 0 && o != u32::MAX {
+            clutter[o as usize] += sizes[b];
+        }
+    }
+    (1..=rooms)
+        .map(|l| {
+            let (x0, y0, x1, y1) = bbox[l];
+            let min = grid.cell_centre(x0, y1) - Vector2::repeat(0.5 * res);
+            let max = grid.cell_centre(x1, y0) + Vector2::repeat(0.5 * res);
+            let c = best[l].1;
+            MapSector {
+                name: format!("S{l}"),
+                rect: Rect { min, max },
+                centre: grid.cell_centre(c % w, c / w),
+                cluttering: clutter[l] as Real / (cells[l] + clutter[l]).max(1) as Real,
+                area: cells[l] as Real * res * res,
+            }
+        })
+        .collect()
+}
+
+impl SolidCells for SegmentedMap {
+    fn grid(&self) -> &OccupancyGrid {
+        &self.grid
+    }
+
+    #[inline]
+    fn surface(&self, index: usize) -> Option<Surface> {
+        if self.grid.cells()[index] != Cell::Free {
+            return Some(Surface::Wall);
+        }
+        let d = self.door_of_cell[index];
+        (d != NO_DOOR && self.doors[d as usize].state == DoorState::Closed)
+            .then_some(Surface::ClosedDoor(DoorId(d)))
+    }
+
+    fn clearance(&self) -> &[f32] {
+        &self.clearance
+    }
+}
+
+impl Geometry for SegmentedMap {
+    fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
+        geometry::cast_ray(self, origin, direction, max_distance)
+    }
+
+    fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
+        geometry::disc_contact(self, centre, radius)
+    }
+
+    fn cast_disc(
+        &self,
+        centre: Point2,
+        radius: Real,
+        direction: Vector2,
+        max_distance: Real,
+    ) -> Option<DiscCastHit> {
+        geometry::cast_disc(self, centre, radius, direction, max_distance)
+    }
+
+    fn bounds(&self) -> Rect {
+        self.grid.bounds()
+    }
+
+    fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool {
+        geometry::surfaces_in(self, region, out)
+    }
+}
+
+impl Topology for SegmentedMap {
+    fn sector_count(&self) -> usize {
+        self.sectors.len()
+    }
+
+    fn door_count(&self) -> usize {
+        self.doors.len()
+    }
+
+    fn name(&self, node: NodeId) -> Option<&str> {
+        match node {
+            NodeId::Sector(s) => self.sectors.get(s.index()).map(|s| s.name.as_str()),
+            NodeId::Door(d) => self.doors.get(d.index()).map(|d| d.name.as_str()),
+        }
+    }
+
+    fn sector(&self, id: SectorId) -> Option<SectorAttributes> {
+        self.sectors.get(id.index()).map(|s| SectorAttributes {
+            rect: s.rect,
+            centre: s.centre,
+            cluttering: s.cluttering,
+        })
+    }
+
+    fn door(&self, id: DoorId) -> Option<DoorAttributes> {
+        self.doors.get(id.index()).map(MapDoor::attributes)
+    }
+
+    fn neighbours(&self, node: NodeId) -> &[Neighbour] {
+        self.dense(node).map_or(&[], |i| &self.neighbours[i])
+    }
+
+    fn shortest_path_cost(&self, from: NodeId, to: NodeId) -> Option<Real> {
+        let (a, b) = (self.dense(from)?, self.dense(to)?);
+        let c = self.cost[a * self.node_count() + b];
+        c.is_finite().then_some(c)
+    }
+
+    fn shortest_path(&self, from: NodeId, to: NodeId) -> Option<Vec<NodeId>> {
+        let total = self.shortest_path_cost(from, to)?;
+        let n = self.node_count();
+        let s = self.sectors.len();
+        let a = self.dense(from)?;
+        let mut at = self.dense(to)?;
+        let mut path = vec![to];
+        // Walk back from `to`: a predecessor u has cost(a, u) + w(u, at) = cost(a, at).
+        for _ in 0..n {
+            if at == a {
+                path.reverse();
+                return Some(path);
+            }
+            let here = self.cost[a * n + at];
+            let prev = self.neighbours[at]
+                .iter()
+                .map(|nb| (nb.node.dense_index(s), nb.weight))
+                .filter(|&(u, _)| self.cost[a * n + u].is_finite())
+                .min_by(|x, y| {
+                    let ex = (self.cost[a * n + x.0] + x.1 - here).abs();
+                    let ey = (self.cost[a * n + y.0] + y.1 - here).abs();
+                    ex.total_cmp(&ey)
+                        .then(self.cost[a * n + x.0].total_cmp(&self.cost[a * n + y.0]))
+                })?;
+            at = prev.0;
+            path.push(NodeId::from_dense_index(at, s));
+        }
+        let _ = total;
+        None
+    }
+}
+
+impl DoorObservation for SegmentedMap {
+    fn observe_door(&mut self, door: DoorId, state: DoorState) -> bool {
+        let Some(d) = self.doors.get_mut(door.index()) else {
+            return false;
+        };
+        if d.state != state {
+            d.state = state;
+            self.rebuild_graph();
+        }
+        true
+    }
+}
