@@ -12,6 +12,7 @@
 //! written as OUT.<method>.png).
 
 use clap::Parser;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -148,14 +149,15 @@ fn main() -> ExitCode {
                     );
                     if let (Some(rec), Some(prec)) = (r["recall"].as_f64(), r["precision"].as_f64())
                     {
-                        line += &format!(
+                        let _ = write!(
+                            line,
                             ", recall {:.1} %, precision {:.1} %",
                             100.0 * rec,
                             100.0 * prec
                         );
                     }
                     if let (Some(s), Some(d)) = (r["sectors"].as_u64(), r["doors"].as_u64()) {
-                        line += &format!(", {s} sectors, {d} doors");
+                        let _ = write!(line, ", {s} sectors, {d} doors");
                     }
                     println!("{line}");
                 }

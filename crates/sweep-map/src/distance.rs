@@ -19,35 +19,35 @@ pub(crate) fn squared_edt(
     features: bool,
 ) -> (Vec<f64>, Vec<u32>) {
     let n = width * height;
-    // Column pass: the nearest site row in each column, above or below.
+    // Column pass, row by row (cache friendly): the nearest site row in each column,
+    // first from above, then corrected from below.
     let mut nearest_row = vec![NO_SITE; n];
-    for x in 0..width {
-        let mut last = NO_SITE;
-        for y in 0..height {
-            if sites[y * width + x] {
-                last = y as u32;
+    let mut last = vec![NO_SITE; width];
+    for y in 0..height {
+        let row = &mut nearest_row[y * width..(y + 1) * width];
+        for (slot, &site) in last.iter_mut().zip(&sites[y * width..(y + 1) * width]) {
+            if site {
+                *slot = y as u32;
             }
-            nearest_row[y * width + x] = last;
         }
-        let mut next = NO_SITE;
-        for y in (0..height).rev() {
-            let i = y * width + x;
-            if sites[i] {
-                next = y as u32;
+        row.copy_from_slice(&last);
+    }
+    last.fill(NO_SITE);
+    for y in (0..height).rev() {
+        let yy = y as u32;
+        let row = y * width..(y + 1) * width;
+        for ((slot, &site), above) in last
+            .iter_mut()
+            .zip(&sites[row.clone()])
+            .zip(&mut nearest_row[row])
+        {
+            if site {
+                *slot = yy;
             }
-            let up = nearest_row[i];
-            let better = match (up, next) {
-                (NO_SITE, b) => b,
-                (a, NO_SITE) => a,
-                (a, b) => {
-                    if y as u32 - a <= b - y as u32 {
-                        a
-                    } else {
-                        b
-                    }
-                }
-            };
-            nearest_row[i] = better;
+            let below = *slot;
+            if below != NO_SITE && (*above == NO_SITE || below - yy < yy - *above) {
+                *above = below;
+            }
         }
     }
     // Row pass: lower envelope of the parabolas (x - x')² + dy(x')².

@@ -70,7 +70,13 @@ fn clearance_bound<S: SolidCells + ?Sized>(s: &S, p: Point2) -> Real {
     }
     let index = (g.height() - 1 - j as usize) * g.width() + i as usize;
     let c = Real::from(s.clearance()[index]);
-    ((c - std::f64::consts::SQRT_2) * g.resolution()).max(0.0)
+    // The outside of the grid is solid too.
+    let b = g.bounds();
+    let border = (p.x - b.min.x)
+        .min(b.max.x - p.x)
+        .min(p.y - b.min.y)
+        .min(b.max.y - p.y);
+    ((c - std::f64::consts::SQRT_2) * g.resolution()).clamp(0.0, border.max(0.0))
 }
 
 fn finite(p: Point2) -> bool {
@@ -118,12 +124,16 @@ pub(crate) fn cast_ray<S: SolidCells + ?Sized>(
         1.0 / d.y.abs()
     };
     // Distances (in cells along the ray) to the next vertical and horizontal lines.
-    let mut next_x = if d.x > 0.0 {
+    let mut next_x = if d.x == 0.0 {
+        Real::INFINITY
+    } else if d.x > 0.0 {
         (i as Real + 1.0 - u) * inv_x
     } else {
         (u - i as Real) * inv_x
     };
-    let mut next_y = if d.y > 0.0 {
+    let mut next_y = if d.y == 0.0 {
+        Real::INFINITY
+    } else if d.y > 0.0 {
         (j as Real + 1.0 - v) * inv_y
     } else {
         (v - j as Real) * inv_y

@@ -78,14 +78,17 @@ pub(crate) fn for_neighbours(
 
 /// Renumbers nonzero labels 1..=k in the order of their first cell; returns k.
 pub(crate) fn renumber(labels: &mut [u32]) -> usize {
-    let mut map: BTreeMap<u32, u32> = BTreeMap::new();
+    let max = labels.iter().copied().max().unwrap_or(0) as usize;
+    let mut map = vec![0u32; max + 1];
     let mut next = 0u32;
     for l in labels.iter_mut() {
         if *l != 0 {
-            *l = *map.entry(*l).or_insert_with(|| {
+            let slot = &mut map[*l as usize];
+            if *slot == 0 {
                 next += 1;
-                next
-            });
+                *slot = next;
+            }
+            *l = *slot;
         }
     }
     next as usize
@@ -94,7 +97,19 @@ pub(crate) fn renumber(labels: &mut [u32]) -> usize {
 /// Grows the labels into the unlabelled `free` cells, breadth first (4-connected), so
 /// each free cell joins the nearest room by path length.
 pub(crate) fn grow(labels: &mut [u32], free: &[bool], width: usize, height: usize) {
-    let mut queue: VecDeque<usize> = (0..labels.len()).filter(|&i| labels[i] != 0).collect();
+    // Seeds: labelled cells with an unlabelled free neighbour.
+    let mut queue: VecDeque<usize> = VecDeque::new();
+    for i in 0..labels.len() {
+        if labels[i] != 0 {
+            let mut frontier = false;
+            for_neighbours(i, width, height, false, |j| {
+                frontier |= free[j] && labels[j] == 0;
+            });
+            if frontier {
+                queue.push_back(i);
+            }
+        }
+    }
     while let Some(i) = queue.pop_front() {
         let l = labels[i];
         for_neighbours(i, width, height, false, |j| {

@@ -4,7 +4,7 @@
 
 use super::common::finish;
 use super::morphological::sweep_levels;
-use super::{RoomParams, Segmentation, Segmenter, cell_area};
+use super::{Crop, RoomParams, Segmentation, Segmenter, cell_area};
 use crate::distance::squared_edt;
 use crate::error::Error;
 use crate::grid::OccupancyGrid;
@@ -50,8 +50,8 @@ impl Segmenter for DistanceSegmenter {
 
     fn segment(&self, grid: &OccupancyGrid) -> Result<Segmentation, Error> {
         self.params.check()?;
-        let (w, h) = (grid.width(), grid.height());
-        let free = grid.free_mask();
+        let (crop, free) = Crop::of(grid);
+        let (w, h) = (crop.width, crop.height);
         let sites: Vec<bool> = free.iter().map(|f| !f).collect();
         let (d2, _) = squared_edt(&sites, w, h, false);
         // Distance in whole cells (level k keeps the cells farther than k).
@@ -104,6 +104,6 @@ impl Segmenter for DistanceSegmenter {
             level as usize >= best
         });
         let min_cells = (self.params.min_room_area / a).ceil() as usize;
-        Ok(finish(labels, &free, w, h, min_cells))
+        Ok(crop.expand(&finish(labels, &free, w, h, min_cells)))
     }
 }

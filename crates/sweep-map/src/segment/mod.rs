@@ -164,3 +164,84 @@ pub fn segmenter_by_name(name: &str) -> Result<Box<dyn Segmenter>, Error> {
 pub(crate) fn cell_area(grid: &OccupancyGrid) -> f64 {
     grid.resolution() * grid.resolution()
 }
+
+/// The free cells' bounding box plus a one-cell margin: segmenting only inside it gives
+/// the same result (the margin is all obstacle, so every distance is the same) on maps
+/// with wide unknown surroundings, at a fraction of the work.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Crop {
+    x0: usize,
+    y0: usize,
+    pub(crate) width: usize,
+    pub(crate) height: usize,
+    full_width: usize,
+    full_height: usize,
+}
+
+impl Crop {
+    /// The crop of `grid` and its free mask (image order, cropped).
+    pub(crate) fn of(grid: &OccupancyGrid) -> (Self, Vec<bool>) {
+        let (w, h) = (grid.width(), grid.height());
+        let cells = grid.cells();
+        let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
+        for y in 0..h {
+            let row = &cells[y * w..(y + 1) * w];
+            if let Some(first) = row.iter().position(|&c| c == crate::Cell::Free) {
+                let last = row
+                    .iter()
+                    .rposition(|&c| c == crate::Cell::Free)
+                    .unwrap_or(first);
+                x0 = x0.min(first);
+                x1 = x1.max(last);
+                y0 = y0.min(y);
+                y1 = y;
+            }
+        }
+        if x0 == usize::MAX {
+            let crop = Self {
+                x0: 0,
+                y0: 0,
+                width: 1,
+                height: 1,
+                full_width: w,
+                full_height: h,
+            };
+            return (crop, vec![false]);
+        }
+        let (x0, y0) = (x0.saturating_sub(1), y0.saturating_sub(1));
+        let (x1, y1) = ((x1 + 1).min(w - 1), (y1 + 1).min(h - 1));
+        let crop = Self {
+            x0,
+            y0,
+            width: x1 - x0 + 1,
+            height: y1 - y0 + 1,
+            full_width: w,
+            full_height: h,
+        };
+        let mut free = Vec::with_capacity(crop.width * crop.height);
+        for y in y0..=y1 {
+            free.extend(
+                cells[y * w + x0..=y * w + x1]
+                    .iter()
+                    .map(|&c| c == crate::Cell::Free),
+            );
+        }
+        (crop, free)
+    }
+
+    /// A segmentation of the crop placed back into the whole map.
+    pub(crate) fn expand(&self, seg: &Segmentation) -> Segmentation {
+        let mut labels = vec![0u16; self.full_width * self.full_height];
+        for y in 0..self.height {
+            let src = &seg.labels[y * self.width..(y + 1) * self.width];
+            let at = (self.y0 + y) * self.full_width + self.x0;
+            labels[at..at + self.width].copy_from_slice(src);
+        }
+        Segmentation {
+            width: self.full_width,
+            height: self.full_height,
+            labels,
+            room_count: seg.room_count,
+        }
+    }
+}

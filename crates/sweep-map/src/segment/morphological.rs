@@ -3,7 +3,7 @@
 //! the rooms grow back over the free space.
 
 use super::common::{finish, for_neighbours};
-use super::{RoomParams, Segmentation, Segmenter, cell_area};
+use super::{Crop, RoomParams, Segmentation, Segmenter, cell_area};
 use crate::distance::chessboard;
 use crate::error::Error;
 use crate::grid::OccupancyGrid;
@@ -96,8 +96,8 @@ impl Segmenter for MorphologicalSegmenter {
 
     fn segment(&self, grid: &OccupancyGrid) -> Result<Segmentation, Error> {
         self.params.check()?;
-        let (w, h) = (grid.width(), grid.height());
-        let free = grid.free_mask();
+        let (crop, free) = Crop::of(grid);
+        let (w, h) = (crop.width, crop.height);
         let mut depth: Vec<u16> = chessboard(&free, w, h)
             .into_iter()
             .map(|d| d.min(u32::from(u16::MAX - 1)) as u16)
@@ -120,6 +120,6 @@ impl Segmenter for MorphologicalSegmenter {
             }
         });
         let min_cells = (self.params.min_room_area / a).ceil() as usize;
-        Ok(finish(labels, &free, w, h, min_cells))
+        Ok(crop.expand(&finish(labels, &free, w, h, min_cells)))
     }
 }

@@ -4,7 +4,7 @@
 //! are rooms, and pieces too small to be rooms merge into a neighbour.
 
 use super::common::{components, finish, for_neighbours};
-use super::{RoomParams, Segmentation, Segmenter, cell_area};
+use super::{Crop, RoomParams, Segmentation, Segmenter, cell_area};
 use crate::distance::{NO_SITE, squared_edt};
 use crate::error::Error;
 use crate::grid::OccupancyGrid;
@@ -115,9 +115,9 @@ impl Segmenter for VoronoiSegmenter {
 
     fn segment(&self, grid: &OccupancyGrid) -> Result<Segmentation, Error> {
         self.params.check()?;
-        let (w, h) = (grid.width(), grid.height());
+        let (crop, free) = Crop::of(grid);
+        let (w, h) = (crop.width, crop.height);
         let res = grid.resolution();
-        let free = grid.free_mask();
         let sites: Vec<bool> = free.iter().map(|f| !f).collect();
         let (d2, feat) = squared_edt(&sites, w, h, true);
         let d: Vec<f64> = d2.iter().map(|v| v.sqrt()).collect();
@@ -129,8 +129,22 @@ impl Segmenter for VoronoiSegmenter {
             if !free[i] || d[i] < 1.5 || d[i] > max_half + 0.5 || feat[i] == NO_SITE {
                 continue;
             }
-            let (px, py) = ((i % w) as f64, (i / w) as f64);
+            // Quick test: a 4-neighbour's nearest obstacle is at least d away from ours.
             let (fx, fy) = pos(feat[i]);
+            let mut far = false;
+            for j in [i.wrapping_sub(1), i + 1, i.wrapping_sub(w), i + w] {
+                if let Some(&f) = feat.get(j)
+                    && f != NO_SITE
+                    && f != feat[i]
+                {
+                    let (gx, gy) = pos(f);
+                    far |= (gx - fx).powi(2) + (gy - fy).powi(2) >= d2[i];
+                }
+            }
+            if !far {
+                continue;
+            }
+            let (px, py) = ((i % w) as f64, (i / w) as f64);
             let (ax, ay) = (fx - px, fy - py);
             let mut best: Option<(f64, u32)> = None;
             for_neighbours(i, w, h, true, |j| {
@@ -207,6 +221,6 @@ impl Segmenter for VoronoiSegmenter {
         let (labels, _) = components(&pieces, w, h, true);
         let a = cell_area(grid);
         let min_cells = (self.params.min_room_area / a).ceil() as usize;
-        Ok(finish(labels, &free, w, h, min_cells))
+        Ok(crop.expand(&finish(labels, &free, w, h, min_cells)))
     }
 }

@@ -4,7 +4,7 @@
 //! floods merge into one room.
 
 use super::common::{finish, for_neighbours};
-use super::{RoomParams, Segmentation, Segmenter, cell_area};
+use super::{Crop, RoomParams, Segmentation, Segmenter, cell_area};
 use crate::distance::squared_edt;
 use crate::error::Error;
 use crate::grid::OccupancyGrid;
@@ -75,9 +75,9 @@ impl Segmenter for WatershedSegmenter {
                 format!("must be in (0, 1], got {}", self.constriction),
             ));
         }
-        let (w, h) = (grid.width(), grid.height());
+        let (crop, free) = Crop::of(grid);
+        let (w, h) = (crop.width, crop.height);
         let n = w * h;
-        let free = grid.free_mask();
         let sites: Vec<bool> = free.iter().map(|f| !f).collect();
         let (d2, _) = squared_edt(&sites, w, h, false);
         // Squared distances are whole numbers: a counting sort orders the cells.
@@ -146,6 +146,6 @@ impl Segmenter for WatershedSegmenter {
         }
         let a = cell_area(grid);
         let min_cells = (self.params.min_room_area / a).ceil() as usize;
-        Ok(finish(labels, &free, w, h, min_cells))
+        Ok(crop.expand(&finish(labels, &free, w, h, min_cells)))
     }
 }
