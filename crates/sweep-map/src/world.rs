@@ -76,7 +76,8 @@ impl MapDoor {
 /// the door's centre × (1 + c of the sector) ÷ the door's effective open probability;
 /// an edge at a closed door is absent, and its doorway cells are solid to the geometry
 /// (surface [`Surface::ClosedDoor`]). Shortest paths between all objects are computed
-/// on construction and after every door observation (Dijkstra from each node, petgraph).
+/// on first use, one Dijkstra row (petgraph) per source node, and forgotten when a door
+/// is observed.
 #[derive(Clone)]
 pub struct SegmentedMap {
     grid: OccupancyGrid,
@@ -86,7 +87,9 @@ pub struct SegmentedMap {
     door_of_cell: Vec<u32>,
     clearance: Vec<f32>,
     neighbours: Vec<Vec<Neighbour>>,
-    cost: Vec<Real>,
+    graph: UnGraph<(), Real>,
+    /// Dijkstra rows (cost from one source to every node), computed on first use.
+    rows: Vec<std::sync::OnceLock<Vec<Real>>>,
 }
 
 impl core::fmt::Debug for SegmentedMap {
@@ -196,7 +199,8 @@ impl SegmentedMap {
             door_of_cell,
             clearance,
             neighbours: Vec::new(),
-            cost: Vec::new(),
+            graph: UnGraph::default(),
+            rows: Vec::new(),
         };
         map.rebuild_graph();
         Ok(map)
@@ -275,15 +279,22 @@ impl SegmentedMap {
                 graph.add_edge(nodes[sector.index()], nodes[s + d], weight);
             }
         }
-        let mut cost = vec![Real::INFINITY; n * n];
-        for from in 0..n {
-            let row = petgraph::algo::dijkstra(&graph, nodes[from], None, |e| *e.weight());
-            for (node, c) in row {
-                cost[from * n + node.index()] = c;
-            }
-        }
         self.neighbours = neighbours;
-        self.cost = cost;
+        self.graph = graph;
+        self.rows = (0..n).map(|_| std::sync::OnceLock::new()).collect();
+    }
+
+    /// The cost from dense node `from` to every node (infinite when unreachable).
+    fn row(&self, from: usize) -> &[Real] {
+        self.rows[from].get_or_init(|| {
+            let mut cost = vec![Real::INFINITY; self.rows.len()];
+            let reached =
+                petgraph::algo::dijkstra(&self.graph, NodeIndex::new(from), None, |e| *e.weight());
+            for (node, c) in reached {
+                cost[node.index()] = c;
+            }
+            cost
+        })
     }
 
     fn dense(&self, node: NodeId) -> Option<usize> {
@@ -447,15 +458,16 @@ impl Topology for SegmentedMap {
 
     fn shortest_path_cost(&self, from: NodeId, to: NodeId) -> Option<Real> {
         let (a, b) = (self.dense(from)?, self.dense(to)?);
-        let c = self.cost[a * self.node_count() + b];
+        let c = self.row(a)[b];
         c.is_finite().then_some(c)
     }
 
     fn shortest_path(&self, from: NodeId, to: NodeId) -> Option<Vec<NodeId>> {
-        let total = self.shortest_path_cost(from, to)?;
+        self.shortest_path_cost(from, to)?;
         let n = self.node_count();
         let s = self.sectors.len();
         let a = self.dense(from)?;
+        let cost = self.row(a);
         let mut at = self.dense(to)?;
         let mut path = vec![to];
         // Walk back from `to`: a predecessor u has cost(a, u) + w(u, at) = cost(a, at).
@@ -464,21 +476,19 @@ impl Topology for SegmentedMap {
                 path.reverse();
                 return Some(path);
             }
-            let here = self.cost[a * n + at];
+            let here = cost[at];
             let prev = self.neighbours[at]
                 .iter()
                 .map(|nb| (nb.node.dense_index(s), nb.weight))
-                .filter(|&(u, _)| self.cost[a * n + u].is_finite())
+                .filter(|&(u, _)| cost[u].is_finite())
                 .min_by(|x, y| {
-                    let ex = (self.cost[a * n + x.0] + x.1 - here).abs();
-                    let ey = (self.cost[a * n + y.0] + y.1 - here).abs();
-                    ex.total_cmp(&ey)
-                        .then(self.cost[a * n + x.0].total_cmp(&self.cost[a * n + y.0]))
+                    let ex = (cost[x.0] + x.1 - here).abs();
+                    let ey = (cost[y.0] + y.1 - here).abs();
+                    ex.total_cmp(&ey).then(cost[x.0].total_cmp(&cost[y.0]))
                 })?;
             at = prev.0;
             path.push(NodeId::from_dense_index(at, s));
         }
-        let _ = total;
         None
     }
 }
