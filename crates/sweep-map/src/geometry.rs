@@ -217,6 +217,9 @@ fn cell_box(g: &OccupancyGrid, p: Point2, reach: Real) -> (i64, i64, i64, i64) {
     )
 }
 
+/// The most cells one disc query walks.
+const MAX_CELLS: i64 = 4_000_000;
+
 pub(crate) fn disc_contact<S: SolidCells + ?Sized>(
     s: &S,
     centre: Point2,
@@ -230,9 +233,16 @@ pub(crate) fn disc_contact<S: SolidCells + ?Sized>(
     }
     let g = s.grid();
     let (i0, j0, i1, j1) = cell_box(g, centre, radius);
-    // A disc far outside the grid: one contact with the nearest outside cell will do.
-    if (i1 - i0 + 1).saturating_mul(j1 - j0 + 1) > 4_000_000 {
-        return None;
+    // A disc over more than MAX_CELLS cells (radius > 1,000 cells) is not walked
+    // cell by cell: it touches something (the bound above says so), reported
+    // conservatively at its centre.
+    if (i1 - i0 + 1).saturating_mul(j1 - j0 + 1) > MAX_CELLS {
+        return Some(DiscContact {
+            point: centre,
+            normal: Vector2::x(),
+            depth: radius - clearance_bound(s, centre),
+            surface: Surface::Wall,
+        });
     }
     let mut best: Option<DiscContact> = None;
     for j in j0..=j1 {
@@ -365,6 +375,14 @@ pub(crate) fn cast_disc<S: SolidCells + ?Sized>(
             continue;
         }
         let (i0, j0, i1, j1) = cell_box(g, p, reach);
+        if (i1 - i0 + 1).saturating_mul(j1 - j0 + 1) > MAX_CELLS {
+            // A disc too large to walk (radius > 1,000 cells): conservatively blocked.
+            return Some(DiscCastHit {
+                distance: t,
+                normal: -d,
+                surface: Surface::Wall,
+            });
+        }
         for j in j0..=j1 {
             for i in i0..=i1 {
                 let Some(surface) = solid_at(s, i, j) else {
@@ -554,6 +572,22 @@ mod tests {
         let hit = g.cast_disc(Point2::new(0.2, 0.2), 0.1, d, 2.0).unwrap();
         let expected = (0.3 * std::f64::consts::SQRT_2) - 0.1;
         assert_relative_eq!(hit.distance, expected, epsilon = 1e-9);
+    }
+
+    #[test]
+    fn huge_discs_are_never_free() {
+        let g = room();
+        assert!(!g.disc_is_free(Point2::new(0.5, 0.5), 500.0));
+        assert!(
+            g.cast_disc(Point2::new(0.5, 0.5), 500.0, Vector2::x(), 1.0)
+                .is_some()
+        );
+        // Non-finite input is refused, not answered.
+        assert!(g.disc_contact(Point2::new(0.5, Real::NAN), 0.1).is_none());
+        assert!(
+            g.cast_disc(Point2::new(0.5, 0.5), 0.1, Vector2::x(), Real::INFINITY)
+                .is_none()
+        );
     }
 
     #[test]

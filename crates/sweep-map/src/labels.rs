@@ -45,7 +45,10 @@ pub fn write_label_image(
 pub fn read_label_image(path: impl AsRef<Path>) -> Result<(usize, usize, Vec<u16>), Error> {
     let path = path.as_ref();
     let options = crate::LoadOptions::default();
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = crate::ros::read_limited(
+        path,
+        options.max_pixels.saturating_mul(8).saturating_add(1 << 16),
+    )?;
     let err = |source| Error::Image {
         path: path.to_owned(),
         source,

@@ -206,6 +206,26 @@ impl SegmentedMap {
         Ok(map)
     }
 
+    /// Segments `grid` with `segmenter` and builds its world.
+    ///
+    /// # Errors
+    ///
+    /// What the segmenter reports, and as [`SegmentedMap::new`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use sweep_map::{FloorPlanGenerator, SegmentedMap, VoronoiSegmenter};
+    /// use sweep_core::Topology;
+    /// let plan = FloorPlanGenerator::new(1).generate().unwrap();
+    /// let map = SegmentedMap::segment(plan.plain, &VoronoiSegmenter::default()).unwrap();
+    /// assert!(map.sector_count() > 1);
+    /// ```
+    pub fn segment(grid: OccupancyGrid, segmenter: &impl crate::Segmenter) -> Result<Self, Error> {
+        let seg = segmenter.segment(&grid)?;
+        Self::new(grid, &seg)
+    }
+
     /// The underlying grid.
     #[must_use]
     pub fn grid(&self) -> &OccupancyGrid {
