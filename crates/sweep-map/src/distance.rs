@@ -5,7 +5,7 @@
 /// No site: the marker for "no nearest site" in a feature map.
 pub(crate) const NO_SITE: u32 = u32::MAX;
 
-/// Squared Euclidean distance (in cells², between cell centres) from every cell to the
+/// Squared Euclidean distance (in cells², between cell centres; exact below 4,096 cells) from every cell to the
 /// nearest `site` cell, in image order, and, when `features` is set, the index of that
 /// nearest site ([`NO_SITE`] when there is none; the distances are then infinite).
 ///
@@ -17,7 +17,7 @@ pub(crate) fn squared_edt(
     width: usize,
     height: usize,
     features: bool,
-) -> (Vec<f64>, Vec<u32>) {
+) -> (Vec<f32>, Vec<u32>) {
     let n = width * height;
     // Column pass, row by row (cache friendly): the nearest site row in each column,
     // first from above, then corrected from below.
@@ -51,7 +51,7 @@ pub(crate) fn squared_edt(
         }
     }
     // Row pass: lower envelope of the parabolas (x - x')² + dy(x')².
-    let mut d2 = vec![f64::INFINITY; n];
+    let mut d2 = vec![f32::INFINITY; n];
     let mut feature = if features {
         vec![NO_SITE; n]
     } else {
@@ -105,7 +105,8 @@ pub(crate) fn squared_edt(
             }
             let p = v[k];
             let dx = x as f64 - p as f64;
-            d2[row + x] = dx * dx + f[p];
+            // Whole numbers below 2^24 (distances under 4,096 cells) are exact in f32.
+            d2[row + x] = (dx * dx + f[p]) as f32;
             if features {
                 feature[row + x] = nearest_row[row + p] * width as u32 + p as u32;
             }
@@ -173,7 +174,7 @@ mod tests {
                     (sx - x).powi(2) + (sy - y).powi(2)
                 })
                 .fold(f64::INFINITY, f64::min);
-            assert_eq!(d2[i], best, "cell {i}");
+            assert_eq!(f64::from(d2[i]), best, "cell {i}");
             let f = feat[i] as usize;
             assert!(sites[f]);
             let (sx, sy) = ((f % w) as f64, (f / w) as f64);

@@ -246,13 +246,5 @@ impl OccupancyGrid {
 /// Distances (in cells) to the nearest `solid` cell centre, as f32.
 pub(crate) fn clearance_of(solid: &[bool], width: usize, height: usize) -> Vec<f32> {
     let (d2, _) = squared_edt(solid, width, height, false);
-    d2.iter()
-        .map(|&d| {
-            if d.is_finite() {
-                d.sqrt() as f32
-            } else {
-                f32::INFINITY
-            }
-        })
-        .collect()
+    d2.iter().map(|&d| d.sqrt()).collect()
 }

@@ -61,7 +61,7 @@ impl VoronoiSegmenter {
 }
 
 /// The largest distance value within `radius` cells of (x, y) (a square window).
-fn window_max(d: &[f64], w: usize, h: usize, x: f64, y: f64, radius: f64) -> f64 {
+fn window_max(d: &[f32], w: usize, h: usize, x: f64, y: f64, radius: f64) -> f64 {
     let (x0, x1) = (
         (x - radius).floor().max(0.0) as usize,
         ((x + radius).ceil() as usize).min(w - 1),
@@ -76,7 +76,7 @@ fn window_max(d: &[f64], w: usize, h: usize, x: f64, y: f64, radius: f64) -> f64
     let mut m: f64 = 0.0;
     for yy in y0..=y1 {
         for xx in x0..=x1 {
-            m = m.max(d[yy * w + xx]);
+            m = m.max(f64::from(d[yy * w + xx]));
         }
     }
     m
@@ -120,13 +120,13 @@ impl Segmenter for VoronoiSegmenter {
         let res = grid.resolution();
         let sites: Vec<bool> = free.iter().map(|f| !f).collect();
         let (d2, feat) = squared_edt(&sites, w, h, true);
-        let d: Vec<f64> = d2.iter().map(|v| v.sqrt()).collect();
+        let d: Vec<f32> = d2.iter().map(|v| v.sqrt()).collect();
         let pos = |i: u32| ((i as usize % w) as f64, (i as usize / w) as f64);
         let max_half = 0.5 * self.params.max_door_width / res;
         // Candidates: Voronoi cells narrow enough to be a door, with their second basis.
         let mut candidates: Vec<(usize, u32)> = Vec::new();
         for i in 0..free.len() {
-            if !free[i] || d[i] < 1.5 || d[i] > max_half + 0.5 || feat[i] == NO_SITE {
+            if !free[i] || d[i] < 1.5 || f64::from(d[i]) > max_half + 0.5 || feat[i] == NO_SITE {
                 continue;
             }
             // Quick test: a 4-neighbour's nearest obstacle is at least d away from ours.
@@ -138,7 +138,7 @@ impl Segmenter for VoronoiSegmenter {
                     && f != feat[i]
                 {
                     let (gx, gy) = pos(f);
-                    far |= (gx - fx).powi(2) + (gy - fy).powi(2) >= d2[i];
+                    far |= (gx - fx).powi(2) + (gy - fy).powi(2) >= f64::from(d2[i]);
                 }
             }
             if !far {
@@ -196,7 +196,7 @@ impl Segmenter for VoronoiSegmenter {
             let (cx, cy) = (bx - ax, by - ay);
             let len = (cx * cx + cy * cy).sqrt().max(1e-9);
             let (nx, ny) = (-cy / len, cx / len);
-            let reach = (2.0 * d[i]).max(0.5 / res);
+            let reach = (2.0 * f64::from(d[i])).max(0.5 / res);
             let look = |s: f64| {
                 window_max(
                     &d,
@@ -207,7 +207,7 @@ impl Segmenter for VoronoiSegmenter {
                     0.5 * reach,
                 )
             };
-            let need = d[i] + widen;
+            let need = f64::from(d[i]) + widen;
             if look(1.0) < need || look(-1.0) < need {
                 continue;
             }

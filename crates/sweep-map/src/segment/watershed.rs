@@ -85,7 +85,7 @@ impl Segmenter for WatershedSegmenter {
             .iter()
             .map(|&v| {
                 if v.is_finite() {
-                    v.min(f64::from(u32::MAX - 2)) as u32
+                    (v as u32).min(u32::MAX - 2)
                 } else {
                     u32::MAX - 2
                 }
