@@ -16,6 +16,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+use sweep::map::ros::{LoadOptions, decode_grey};
 use sweep::map::score::ground_truth_rooms;
 use sweep::map::segment::METHODS;
 use sweep::map::world_file::WorldFile;
@@ -65,12 +66,11 @@ fn run(args: &Args) -> Result<Vec<serde_json::Value>, Box<dyn std::error::Error>
     let (w, h) = (grid.width(), grid.height());
     let truth = match &args.gt {
         Some(gt) => {
-            let (gw, gh, grey) = sweep::map::read_label_image(gt)?;
+            let bytes = std::fs::read(gt).map_err(|e| format!("{}: {e}", gt.display()))?;
+            let (gw, gh, grey) = decode_grey(&bytes, gt, &LoadOptions::default())?;
             if (gw, gh) != (w, h) {
                 return Err(format!("{}: {gw} x {gh}, the map is {w} x {h}", gt.display()).into());
             }
-            // 16-bit read of an 8-bit image: back to 8 bits for the > 250 rule.
-            let grey: Vec<u8> = grey.iter().map(|&v| (v >> 8) as u8).collect();
             Some(ground_truth_rooms(&grey, w, h))
         }
         None => None,

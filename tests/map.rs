@@ -308,7 +308,7 @@ proptest! {
     #[test]
     fn disc_contact_agrees_with_the_cells(
         cells in proptest::collection::vec(prop_oneof![4 => Just(Cell::Free), 1 => Just(Cell::Occupied)], 64),
-        x in 0.0..0.8f64, y in 0.0..0.8f64, r in 0.01..0.2f64,
+        x in 0.0..0.8f64, y in 0.0..0.8f64, r in 0.01..0.2f64, angle in 0.0..std::f64::consts::TAU,
     ) {
         let grid = OccupancyGrid::from_cells(8, 8, 0.1, Point2::origin(), cells).unwrap();
         let p = Point2::new(x, y);
@@ -326,10 +326,15 @@ proptest! {
         prop_assert_eq!(!grid.disc_is_free(p, r), touching);
         // A disc sweep never ends inside an obstacle.
         if !touching {
-            let hit = grid.cast_disc(p, r, Vector2::new(1.0, 0.3), 1.0);
+            let dir = Vector2::new(angle.cos(), angle.sin());
+            let hit = grid.cast_disc(p, r, dir, 1.0);
             let travel = hit.map_or(1.0, |h| h.distance);
-            let end = p + Vector2::new(1.0, 0.3).normalize() * (travel - 1e-9).max(0.0);
+            let end = p + dir * (travel - 1e-9).max(0.0);
             prop_assert!(grid.disc_contact(end, r).is_none_or(|c| c.depth < 1e-6), "{hit:?}");
+            // And a hit is a touch: a little farther the disc overlaps something.
+            if let Some(h) = hit {
+                prop_assert!(!grid.disc_is_free(p + dir * (h.distance + 1e-6), r));
+            }
         }
     }
 }

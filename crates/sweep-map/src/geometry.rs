@@ -310,11 +310,13 @@ fn toi_square(
         }
         t_exit = t_exit.min(tb);
     }
-    if t_enter > t_exit || t_enter < 0.0 || t_enter > max {
+    if t_enter > t_exit || t_exit < 0.0 || t_enter > max {
         return None;
     }
-    let e = c + d * t_enter;
-    if (x0..=x1).contains(&e.x) || (y0..=y1).contains(&e.y) {
+    // A start inside the grown square but clear of the disc's reach lies in one of its
+    // corner regions: only that corner's circle can be met.
+    let e = c + d * t_enter.max(0.0);
+    if t_enter >= 0.0 && ((x0..=x1).contains(&e.x) || (y0..=y1).contains(&e.y)) {
         return Some((t_enter, normal));
     }
     // A rounded corner.
@@ -482,6 +484,7 @@ impl Geometry for OccupancyGrid {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+    use sweep_core::nalgebra;
 
     /// A 20 x 10 free grid at 0.1 m with a wall column at i = 15 and a block at (5, 5).
     fn room() -> OccupancyGrid {
@@ -572,6 +575,24 @@ mod tests {
         let hit = g.cast_disc(Point2::new(0.2, 0.2), 0.1, d, 2.0).unwrap();
         let expected = (0.3 * std::f64::consts::SQRT_2) - 0.1;
         assert_relative_eq!(hit.distance, expected, epsilon = 1e-9);
+    }
+
+    #[test]
+    fn sweep_from_inside_a_corner_region_meets_the_corner() {
+        // Found by the proptest: the start is within the radius of the square's
+        // grown box, though not of the square, and the disc moves toward its corner.
+        let mut cells = vec![Cell::Free; 64];
+        cells[23] = Cell::Occupied; // x in [0.7, 0.8], y in [0.5, 0.6]
+        let g = OccupancyGrid::from_cells(8, 8, 0.1, Point2::origin(), cells).unwrap();
+        let (p, r, d) = (Point2::new(0.614, 0.446), 0.1004, Vector2::new(1.0, 0.3));
+        let hit = g.cast_disc(p, r, d, 1.0).unwrap();
+        let at = p + d.normalize() * hit.distance;
+        assert_relative_eq!(
+            nalgebra::distance(&at, &Point2::new(0.7, 0.5)),
+            r,
+            epsilon = 1e-9
+        );
+        assert!(g.disc_contact(at - d.normalize() * 1e-9, r).is_none());
     }
 
     #[test]

@@ -36,7 +36,8 @@ pub fn write_label_image(
         })
 }
 
-/// Reads a label image (8- or 16-bit grey PNG or PGM) as `(width, height, labels)`.
+/// Reads a label image (16-bit grey PNG or PGM; 8-bit grey values are labels as they
+/// are) as `(width, height, labels)`.
 ///
 /// # Errors
 ///
@@ -66,5 +67,34 @@ pub fn read_label_image(path: impl AsRef<Path>) -> Result<(usize, usize, Vec<u16
         });
     }
     let img = image::load_from_memory(&bytes).map_err(err)?;
-    Ok((w as usize, h as usize, img.to_luma16().into_raw()))
+    // 8-bit labels are taken as they are (not scaled to 16 bits).
+    let labels = match img {
+        image::DynamicImage::ImageLuma8(g) => g.into_raw().into_iter().map(u16::from).collect(),
+        other => other.to_luma16().into_raw(),
+    };
+    Ok((w as usize, h as usize, labels))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_round_trip_in_16_and_8_bits() {
+        let dir = std::env::temp_dir().join(format!("sweep-map-labels-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let labels = vec![0, 1, 2, 300, 65_535, 7];
+        write_label_image(dir.join("l.png"), &labels, 3, 2).unwrap();
+        assert_eq!(read_label_image(dir.join("l.png")).unwrap(), (3, 2, labels));
+        image::GrayImage::from_raw(2, 1, vec![3, 250])
+            .unwrap()
+            .save(dir.join("g.png"))
+            .unwrap();
+        assert_eq!(
+            read_label_image(dir.join("g.png")).unwrap(),
+            (2, 1, vec![3, 250])
+        );
+        assert!(write_label_image(dir.join("x.png"), &[1, 2], 3, 2).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
