@@ -142,6 +142,7 @@ impl Run {
         let contacts = self.robot.contacts();
         let obs = Observation {
             proximity: self.robot.proximity(),
+            layout: self.robot.sensor_layout(),
             pose,
             bumped: !contacts.is_empty(),
             bump_bearing: bump_bearing(contacts, &self.robot.pose()),

@@ -11,13 +11,14 @@
 
 use rand::RngCore;
 use std::convert::Infallible;
-use sweep::behaviour::{ExecutorParams, SensorLayout};
+use sweep::behaviour::ExecutorParams;
 use sweep::core::robot::arc_step;
 use sweep::core::{
     Arbiter, Circle, ContactEvent, CoveragePercept, CoverageStrategy, Decision, DiscCastHit,
     DiscContact, DoorAttributes, DoorId, DoorObservation, DoorState, Error as CoreError, Geometry,
     MissionState, Neighbour, NodeId, Operator, Planner, Point2, Pose, RayHit, Real, Rect, Robot,
-    SectorAttributes, SectorId, Surface, Topology, Vector2, VelocitySetPoint, WheelSpeeds,
+    SectorAttributes, SectorId, Sensor, SensorLayout, Surface, Topology, Vector2, VelocitySetPoint,
+    WheelSpeeds,
 };
 use sweep::sim::mission::{MissionBuilder, MissionConfig, MissionReport, Spawn, StepEvent};
 
@@ -288,6 +289,7 @@ struct DiscBot {
     speeds: WheelSpeeds,
     readings: [u16; 6],
     contacts: Vec<ContactEvent>,
+    layout: SensorLayout,
 }
 
 impl DiscBot {
@@ -295,13 +297,18 @@ impl DiscBot {
     const WHEEL_BASE: Real = 0.18;
     const MAX_SPEED: Real = 0.3;
 
+    /// The six sensors on the rim, grouped by bearing: front 2, left 0 and 1, right 3
+    /// and 4, rear 5.
     fn layout() -> SensorLayout {
-        SensorLayout {
-            bearings: BEARINGS_DEG.iter().map(|d| d.to_radians()).collect(),
-            front: vec![2],
-            left: vec![0, 1],
-            right: vec![3, 4],
-        }
+        let sensors = BEARINGS_DEG
+            .iter()
+            .map(|d| {
+                let b = d.to_radians();
+                let rim = Point2::new(Self::RADIUS * b.cos(), Self::RADIUS * b.sin());
+                Sensor::new(rim, b, SENSOR_RANGE)
+            })
+            .collect();
+        SensorLayout::from_sensors(sensors).expect("a valid layout")
     }
 }
 
@@ -378,6 +385,9 @@ impl Robot for DiscBot {
     fn proximity(&self) -> &[u16] {
         &self.readings
     }
+    fn sensor_layout(&self) -> &SensorLayout {
+        &self.layout
+    }
     fn contacts(&self) -> &[ContactEvent] {
         &self.contacts
     }
@@ -391,6 +401,7 @@ fn disc_bot(spawn: Spawn) -> Result<DiscBot, Box<dyn std::error::Error + Send + 
         speeds: WheelSpeeds::default(),
         readings: [40; 6],
         contacts: Vec::new(),
+        layout: DiscBot::layout(),
     })
 }
 
@@ -545,7 +556,6 @@ fn a_mission_with_every_part_swapped_completes() {
     config.doors_open = Some(vec![true]);
     config.clean_target = 0.99;
     let mut params = ExecutorParams::new(DiscBot::RADIUS, DiscBot::MAX_SPEED).unwrap();
-    params.layout = DiscBot::layout();
     params.coverage_target = config.clean_target;
     config.executor = Some(params);
     let mut mission = MissionBuilder::new(TwoRooms::new(), NearestGoal, disc_bot)

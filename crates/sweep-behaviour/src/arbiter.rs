@@ -1,7 +1,7 @@
 //! The arbiters: the paper's fixed-priority arbiter, and a weighted fusion of the
 //! opinions to show how one arbiter is swapped for another.
 
-use crate::error::{Error, check};
+use crate::error::{Error, check, positive};
 use sweep_core::{Arbiter, Decision, Real, VelocitySetPoint};
 
 /// The paper's arbiter: the highest-priority behaviour with an opinion wins, every
@@ -89,7 +89,7 @@ impl WeightedFusion {
             "at least one weight",
         )?;
         for &w in &weights {
-            check("fusion weight", w, w > 0.0, "must be positive")?;
+            positive("fusion weight", w)?;
         }
         Ok(Self { weights })
     }

@@ -1,17 +1,15 @@
 //! Priority 1: avoid collision (emergency stop).
 
-use crate::error::{Error, check};
+use crate::error::{Error, fraction, positive};
 use crate::motion::Drive;
-use crate::sensing::{Ambient, SensorLayout};
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
+use sweep_core::sensor::{Ambient, SensorLayout};
 use sweep_core::{Behaviour, BehaviourPercept, Real, VelocitySetPoint};
 
 /// The parameters of [`AvoidCollision`]; `docs/behaviour.md` explains the defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AvoidCollisionParams {
-    /// Which sensors point where.
-    pub layout: SensorLayout,
     /// A front or diagonal sensor this far above its ambient level (counts) stops all
     /// forward motion. Default 350: about 25 mm from a white surface on the Khepera II's
     /// K-Team calibration, closer than every other behaviour lets the robot come.
@@ -30,7 +28,6 @@ pub struct AvoidCollisionParams {
 impl Default for AvoidCollisionParams {
     fn default() -> Self {
         Self {
-            layout: SensorLayout::khepera_ii(),
             stop_level: 350,
             back_off_radii: 0.3,
             back_off_fraction: 0.3,
@@ -47,25 +44,9 @@ impl AvoidCollisionParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        self.layout.validate()?;
-        check(
-            "back_off_radii",
-            self.back_off_radii,
-            self.back_off_radii > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "back_off_fraction",
-            self.back_off_fraction,
-            self.back_off_fraction > 0.0 && self.back_off_fraction <= 1.0,
-            "must be in (0, 1]",
-        )?;
-        check(
-            "turn_rate",
-            self.turn_rate,
-            self.turn_rate > 0.0,
-            "must be positive",
-        )
+        positive("back_off_radii", self.back_off_radii)?;
+        fraction("back_off_fraction", self.back_off_fraction)?;
+        positive("turn_rate", self.turn_rate)
     }
 }
 
@@ -82,8 +63,9 @@ impl AvoidCollisionParams {
 /// use sweep_core::{Behaviour, BehaviourPercept, Goal, Pose, VelocitySetPoint};
 /// let mut avoid = AvoidCollision::default();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// # let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
 /// let p = |proximity| BehaviourPercept {
-///     proximity, pose: Pose::default(), bumped: false, bump_bearing: None, time: 0.0,
+///     proximity, layout: &layout, pose: Pose::default(), bumped: false, bump_bearing: None, time: 0.0,
 ///     dt: 0.02, goal: &Goal::Stop, radius: 0.17, max_speed: 0.3,
 ///     last_command: VelocitySetPoint::STOP,
 /// };
@@ -98,7 +80,6 @@ pub struct AvoidCollision {
     params: AvoidCollisionParams,
     ambient: Ambient,
     backing: Option<Drive>,
-    watch: Vec<usize>,
 }
 
 impl Default for AvoidCollision {
@@ -119,26 +100,10 @@ impl AvoidCollision {
     }
 
     fn with(params: AvoidCollisionParams) -> Self {
-        let mut watch = params.layout.front.clone();
-        watch.extend(
-            params
-                .layout
-                .left
-                .iter()
-                .chain(&params.layout.right)
-                .filter(|&&i| {
-                    params
-                        .layout
-                        .bearings
-                        .get(i)
-                        .is_some_and(|b| b.abs() < 50f64.to_radians())
-                }),
-        );
         Self {
             ambient: Ambient::new(params.ambient_cap),
             params,
             backing: None,
-            watch,
         }
     }
 
@@ -148,9 +113,9 @@ impl AvoidCollision {
         &self.params
     }
 
-    fn turn_away(&self, proximity: &[u16]) -> Real {
-        let l = self.ambient.sum_level(proximity, &self.params.layout.left);
-        let r = self.ambient.sum_level(proximity, &self.params.layout.right);
+    fn turn_away(&self, proximity: &[u16], layout: &SensorLayout) -> Real {
+        let l = self.ambient.sum_level(proximity, layout.left());
+        let r = self.ambient.sum_level(proximity, layout.right());
         if l > r { -1.0 } else { 1.0 }
     }
 }
@@ -195,11 +160,13 @@ impl Behaviour for AvoidCollision {
             }
             self.backing = None;
         }
-        let front = self.ambient.max_level(percept.proximity, &self.watch);
+        let front = self
+            .ambient
+            .max_level(percept.proximity, percept.layout.ahead());
         if front >= p.stop_level {
             return Some(VelocitySetPoint::new(
                 0.0,
-                self.turn_away(percept.proximity) * p.turn_rate,
+                self.turn_away(percept.proximity, percept.layout) * p.turn_rate,
             ));
         }
         None

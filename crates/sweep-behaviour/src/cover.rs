@@ -1,10 +1,11 @@
 //! Priority 6: cover a region with a coverage strategy.
 
-use crate::error::{Error, check};
+use crate::error::{Error, fraction, non_negative, positive};
 use crate::motion::{bearing_to, steer};
-use crate::sensing::{Ambient, SensorLayout, clearance_factor};
+use crate::sensing::clearance_factor;
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
+use sweep_core::sensor::Ambient;
 use sweep_core::{
     Behaviour, BehaviourPercept, CoveragePercept, CoverageStrategy, Goal, Point2, Real, Rect,
     Vector2, VelocitySetPoint,
@@ -13,8 +14,6 @@ use sweep_core::{
 /// The parameters of [`Cover`]; `docs/behaviour.md` explains the defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CoverParams {
-    /// Which sensors point where (for the virtual wall's readings).
-    pub layout: SensorLayout,
     /// The virtual wall lies this many body radii inside the region's boundary, measured
     /// to the robot's rim. Default 0: the rim may reach the boundary, as at a real wall,
     /// but the robot never crosses an open doorway.
@@ -46,7 +45,6 @@ pub struct CoverParams {
 impl Default for CoverParams {
     fn default() -> Self {
         Self {
-            layout: SensorLayout::khepera_ii(),
             margin_radii: 0.0,
             virtual_range: 0.03,
             virtual_level: 600,
@@ -67,37 +65,11 @@ impl CoverParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        self.layout.validate()?;
-        check(
-            "margin_radii",
-            self.margin_radii,
-            self.margin_radii >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "virtual_range",
-            self.virtual_range,
-            self.virtual_range >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "speed_scale",
-            self.speed_scale,
-            self.speed_scale > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "turn_rate",
-            self.turn_rate,
-            self.turn_rate > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "slow_floor",
-            self.slow_floor,
-            self.slow_floor > 0.0 && self.slow_floor <= 1.0,
-            "must be in (0, 1]",
-        )
+        non_negative("margin_radii", self.margin_radii)?;
+        non_negative("virtual_range", self.virtual_range)?;
+        positive("speed_scale", self.speed_scale)?;
+        positive("turn_rate", self.turn_rate)?;
+        fraction("slow_floor", self.slow_floor)
     }
 }
 
@@ -130,8 +102,9 @@ impl CoverParams {
 /// let goal = Goal::Cover { region: room };
 /// let mut cover = Cover::new(Box::new(Straight), Default::default()).unwrap();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
 /// let at = |x| BehaviourPercept {
-///     proximity: &[0; 8], pose: Pose::new(x, 1.0, 0.0), bumped: false, bump_bearing: None,
+///     proximity: &[0; 8], layout: &layout, pose: Pose::new(x, 1.0, 0.0), bumped: false, bump_bearing: None,
 ///     time: 0.0, dt: 0.02, goal: &goal, radius: 0.17, max_speed: 0.3,
 ///     last_command: VelocitySetPoint::STOP,
 /// };
@@ -144,7 +117,6 @@ pub struct Cover {
     params: CoverParams,
     readings: Vec<u16>,
     ambient: Ambient,
-    watch: Vec<usize>,
 }
 
 impl std::fmt::Debug for Cover {
@@ -164,25 +136,11 @@ impl Cover {
     /// As [`CoverParams::validate`].
     pub fn new(strategy: Box<dyn CoverageStrategy>, params: CoverParams) -> Result<Self, Error> {
         params.validate()?;
-        let l = &params.layout;
-        let watch = l
-            .front
-            .iter()
-            .chain(&l.left)
-            .chain(&l.right)
-            .copied()
-            .filter(|&i| {
-                l.bearings
-                    .get(i)
-                    .is_some_and(|b| b.abs() < 50f64.to_radians())
-            })
-            .collect();
         Ok(Self {
             strategy,
             ambient: Ambient::new(params.ambient_cap),
             params,
             readings: Vec::new(),
-            watch,
         })
     }
 
@@ -204,11 +162,11 @@ impl Cover {
         let r = percept.radius;
         let inset = p.margin_radii * r;
         let pose = &percept.pose;
-        for (i, &bearing) in p.layout.bearings.iter().enumerate() {
+        for (i, sensor) in percept.layout.sensors().iter().enumerate() {
             let Some(slot) = self.readings.get_mut(i) else {
                 break;
             };
-            let local = Vector2::new(bearing.cos(), bearing.sin());
+            let local = Vector2::new(sensor.bearing.cos(), sensor.bearing.sin());
             let dir = pose.transform_vector(&local);
             let origin = pose.position() + dir * r;
             let d = exit_distance(region, inset, origin, dir);
@@ -279,7 +237,9 @@ impl Behaviour for Cover {
         let v = self.strategy.command(&view, rng);
         self.ambient.update(percept.proximity);
         let p = &self.params;
-        let front = self.ambient.max_level(percept.proximity, &self.watch);
+        let front = self
+            .ambient
+            .max_level(percept.proximity, percept.layout.ahead());
         let k = p.speed_scale;
         let slow = if v.linear > 0.0 {
             clearance_factor(front, p.slow_level, p.stop_level, p.slow_floor)

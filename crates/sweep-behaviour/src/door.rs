@@ -1,17 +1,16 @@
 //! Priority 3: traverse a door.
 
-use crate::error::{Error, check};
+use crate::error::{Error, check, fraction, positive};
 use crate::motion::{bearing_to, steer};
-use crate::sensing::{Ambient, SensorLayout, clearance_factor};
+use crate::sensing::clearance_factor;
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
+use sweep_core::sensor::Ambient;
 use sweep_core::{Behaviour, BehaviourPercept, Goal, Real, Vector2, VelocitySetPoint};
 
 /// The parameters of [`DoorTraversal`]; `docs/behaviour.md` explains the defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DoorTraversalParams {
-    /// Which sensors point where.
-    pub layout: SensorLayout,
     /// Crossing speed as a fraction of the top speed. Default 0.6: doors are narrow.
     pub cruise_fraction: Real,
     /// The robot starts across once its centre is this fraction of the free half-width
@@ -38,7 +37,6 @@ pub struct DoorTraversalParams {
 impl Default for DoorTraversalParams {
     fn default() -> Self {
         Self {
-            layout: SensorLayout::khepera_ii(),
             cruise_fraction: 0.6,
             lateral_fraction: 0.5,
             lookahead_radii: 1.5,
@@ -59,43 +57,12 @@ impl DoorTraversalParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        self.layout.validate()?;
-        check(
-            "cruise_fraction",
-            self.cruise_fraction,
-            self.cruise_fraction > 0.0 && self.cruise_fraction <= 1.0,
-            "must be in (0, 1]",
-        )?;
-        check(
-            "lateral_fraction",
-            self.lateral_fraction,
-            self.lateral_fraction > 0.0 && self.lateral_fraction <= 1.0,
-            "must be in (0, 1]",
-        )?;
-        check(
-            "lookahead_radii",
-            self.lookahead_radii,
-            self.lookahead_radii > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "heading_gain",
-            self.heading_gain,
-            self.heading_gain > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "turn_rate",
-            self.turn_rate,
-            self.turn_rate > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "turn_in_place",
-            self.turn_in_place,
-            self.turn_in_place > 0.0,
-            "must be positive",
-        )?;
+        fraction("cruise_fraction", self.cruise_fraction)?;
+        fraction("lateral_fraction", self.lateral_fraction)?;
+        positive("lookahead_radii", self.lookahead_radii)?;
+        positive("heading_gain", self.heading_gain)?;
+        positive("turn_rate", self.turn_rate)?;
+        positive("turn_in_place", self.turn_in_place)?;
         check(
             "stop_level",
             f64::from(self.stop_level),
@@ -123,8 +90,9 @@ impl DoorTraversalParams {
 /// };
 /// let mut door = DoorTraversal::default();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// # let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
 /// let p = BehaviourPercept {
-///     proximity: &[0; 8], pose: Pose::new(0.0, -0.25, std::f64::consts::FRAC_PI_2), bumped: false,
+///     proximity: &[0; 8], layout: &layout, pose: Pose::new(0.0, -0.25, std::f64::consts::FRAC_PI_2), bumped: false,
 ///     bump_bearing: None, time: 0.0, dt: 0.02, goal: &goal, radius: 0.17, max_speed: 0.3,
 ///     last_command: VelocitySetPoint::STOP,
 /// };
@@ -234,7 +202,9 @@ impl Behaviour for DoorTraversal {
             *from
         };
         let bearing = bearing_to(&percept.pose, &target);
-        let front = self.ambient.max_level(percept.proximity, &p.layout.front);
+        let front = self
+            .ambient
+            .max_level(percept.proximity, percept.layout.front());
         let cruise = p.cruise_fraction * percept.max_speed;
         // Slow down over the last two radii to the far point.
         let remaining = (to - percept.pose.position()).norm();
@@ -272,6 +242,7 @@ mod tests {
     fn percept<'a>(goal: &'a Goal, pose: Pose, proximity: &'a [u16]) -> BehaviourPercept<'a> {
         BehaviourPercept {
             proximity,
+            layout: crate::sensing::khepera(),
             pose,
             bumped: false,
             bump_bearing: None,

@@ -78,3 +78,23 @@ pub(crate) fn check(
         })
     }
 }
+
+/// Checks that `value` is finite and positive, naming it `name`.
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), Error> {
+    check(name, value, value > 0.0, "must be positive")
+}
+
+/// Checks that `value` is finite and not negative, naming it `name`.
+pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), Error> {
+    check(name, value, value >= 0.0, "must be >= 0")
+}
+
+/// Checks that `value` is in (0, 1], naming it `name`.
+pub(crate) fn fraction(name: &'static str, value: f64) -> Result<(), Error> {
+    check(
+        name,
+        value,
+        value > 0.0 && value <= 1.0,
+        "must be in (0, 1]",
+    )
+}

@@ -1,6 +1,6 @@
 //! Priority 2: escape from a trap.
 
-use crate::error::{Error, check};
+use crate::error::{Error, check, fraction, non_negative, positive};
 use crate::motion::{Drive, Turn};
 use rand::Rng;
 use rand_core::RngCore;
@@ -61,55 +61,25 @@ impl EscapeParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        check("window", self.window, self.window > 0.0, "must be positive")?;
-        check(
-            "trap_radii",
-            self.trap_radii,
-            self.trap_radii > 0.0,
-            "must be positive",
-        )?;
+        positive("window", self.window)?;
+        positive("trap_radii", self.trap_radii)?;
         check(
             "trap_bumps",
             self.trap_bumps as Real,
             (1..=MAX_BUMPS).contains(&self.trap_bumps),
             "must be in 1..=8",
         )?;
-        check(
-            "back_radii",
-            self.back_radii,
-            self.back_radii >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "back_fraction",
-            self.back_fraction,
-            self.back_fraction > 0.0 && self.back_fraction <= 1.0,
-            "must be in (0, 1]",
-        )?;
-        check(
-            "turn_min",
-            self.turn_min,
-            self.turn_min >= 0.0,
-            "must be >= 0",
-        )?;
+        non_negative("back_radii", self.back_radii)?;
+        fraction("back_fraction", self.back_fraction)?;
+        non_negative("turn_min", self.turn_min)?;
         check(
             "turn_max",
             self.turn_max,
             self.turn_max >= self.turn_min,
             "must be >= turn_min",
         )?;
-        check(
-            "turn_rate",
-            self.turn_rate,
-            self.turn_rate > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "trying_fraction",
-            self.trying_fraction,
-            self.trying_fraction >= 0.0,
-            "must be >= 0",
-        )
+        positive("turn_rate", self.turn_rate)?;
+        non_negative("trying_fraction", self.trying_fraction)
     }
 }
 
@@ -137,7 +107,7 @@ enum Phase {
 /// let mut said = None;
 /// for k in 0..350 {
 ///     let p = BehaviourPercept {
-///         proximity: &[0; 8], pose: Pose::default(), bumped: false, bump_bearing: None,
+///         proximity: &[0; 8], layout: sweep_core::SensorLayout::empty(), pose: Pose::default(), bumped: false, bump_bearing: None,
 ///         time: f64::from(k) * 0.02, dt: 0.02, goal: &Goal::Stop, radius: 0.17, max_speed: 0.3,
 ///         last_command: VelocitySetPoint::new(0.2, 0.0),
 ///     };
@@ -339,6 +309,7 @@ mod tests {
     ) -> BehaviourPercept<'static> {
         BehaviourPercept {
             proximity: &[0; 8],
+            layout: sweep_core::SensorLayout::empty(),
             pose,
             bumped,
             bump_bearing: bumped.then_some(0.0),

@@ -3,7 +3,7 @@
 //! can reach as far as the robot knows (its sensors found obstacles, and the region's
 //! boundary is a wall).
 
-use crate::error::{Error, check};
+use crate::error::{Error, check, positive};
 use sweep_core::{Point2, Real, Rect};
 
 /// The most cells a [`CoverageEstimate`] may have.
@@ -65,8 +65,8 @@ impl CoverageEstimate {
     /// [`Error::InvalidParameter`] for a non-positive or non-finite size, more cells than
     /// [`MAX_ESTIMATE_CELLS`], or a radius of more than 100 cells.
     pub fn new(region: Rect, cell: Real, radius: Real) -> Result<Self, Error> {
-        check("coverage cell", cell, cell > 0.0, "must be positive")?;
-        check("footprint radius", radius, radius > 0.0, "must be positive")?;
+        positive("coverage cell", cell)?;
+        positive("footprint radius", radius)?;
         check(
             "footprint radius in cells",
             radius / cell,

@@ -5,14 +5,14 @@ use crate::arbiter::FixedPriority;
 use crate::avoid::AvoidCollision;
 use crate::cover::{Cover, CoverParams};
 use crate::door::DoorTraversal;
-use crate::error::{Error, check};
+use crate::error::{Error, check, fraction, non_negative};
 use crate::escape::Escape;
 use crate::estimate::CoverageEstimate;
 use crate::go_to::GoToPoint;
-use crate::sensing::{Ambient, SensorLayout};
 use crate::wall::WallFollow;
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
+use sweep_core::sensor::{Ambient, SensorLayout};
 use sweep_core::{
     Arbiter, Behaviour, BehaviourPercept, CoverageStrategy, Goal, Operator, OperatorKind, Point2,
     Pose, Real, Vector2, VelocitySetPoint,
@@ -125,6 +125,10 @@ impl Status {
 pub struct Observation<'a> {
     /// The proximity readings (raw counts, see [`BehaviourPercept::proximity`]).
     pub proximity: &'a [u16],
+    /// Where the sensors are and which ones watch where: the robot's
+    /// [`Robot::sensor_layout`](sweep_core::Robot::sensor_layout) (unless
+    /// [`ExecutorParams::layout`] overrides it).
+    pub layout: &'a SensorLayout,
     /// The pose estimate (world frame): the robot knows nothing better.
     pub pose: Pose,
     /// Whether the body bumped into something during the last step.
@@ -159,8 +163,10 @@ pub struct ExecutorParams {
     pub max_speed: Real,
     /// Largest turning rate a set-point may ask (in rad/s). Default 4.
     pub max_turn_rate: Real,
-    /// Which sensors point where (for the door and occupancy watch).
-    pub layout: SensorLayout,
+    /// Which sensors point where, for every behaviour and the door and occupancy watch:
+    /// `None` (the default) reads the robot's own layout from each [`Observation`]; a
+    /// layout here overrides it.
+    pub layout: Option<SensorLayout>,
     /// The speed budgets assume (fraction of the top speed). Default 0.8.
     pub cruise_fraction: Real,
     /// An intermediate waypoint counts as passed within this many radii. Default 2.
@@ -217,7 +223,7 @@ impl ExecutorParams {
             radius,
             max_speed,
             max_turn_rate: 4.0,
-            layout: SensorLayout::khepera_ii(),
+            layout: None,
             cruise_fraction: 0.8,
             waypoint_radii: 2.0,
             stuck_time: 40.0,
@@ -259,7 +265,9 @@ impl ExecutorParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        self.layout.validate()?;
+        if let Some(layout) = &self.layout {
+            layout.validate()?;
+        }
         let positive = [
             ("radius", self.radius),
             ("max_speed", self.max_speed),
@@ -286,18 +294,8 @@ impl ExecutorParams {
         for (name, v) in non_negative {
             check(name, v, v >= 0.0, "must be >= 0")?;
         }
-        check(
-            "cruise_fraction",
-            self.cruise_fraction,
-            self.cruise_fraction > 0.0 && self.cruise_fraction <= 1.0,
-            "must be in (0, 1]",
-        )?;
-        check(
-            "coverage_target",
-            self.coverage_target,
-            self.coverage_target > 0.0 && self.coverage_target <= 1.0,
-            "must be in (0, 1]",
-        )
+        fraction("cruise_fraction", self.cruise_fraction)?;
+        fraction("coverage_target", self.coverage_target)
     }
 
     fn cruise(&self) -> Real {
@@ -338,7 +336,7 @@ struct Slot {
 /// let mut ex = Executor::new(ExecutorParams::vacuum(), Box::new(Idle)).unwrap();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 /// ex.start(Operator::Wait, Goal::Stop, 0.0).unwrap();
-/// let obs = |t| Observation { proximity: &[0; 8], pose: Pose::default(), bumped: false, bump_bearing: None, time: t, dt: 0.05 };
+/// let obs = |t| Observation { proximity: &[0; 8], layout: sweep_core::SensorLayout::empty(), pose: Pose::default(), bumped: false, bump_bearing: None, time: t, dt: 0.05 };
 /// let step = ex.step(&obs(0.05), &mut rng).unwrap();
 /// assert_eq!((step.set_point, step.status), (VelocitySetPoint::STOP, Status::Running));
 /// assert_eq!(ex.step(&obs(1.0), &mut rng).unwrap().status, Status::Succeeded);
@@ -395,13 +393,7 @@ impl Executor {
     ///
     /// As [`ExecutorParams::validate`].
     pub fn new(params: ExecutorParams, coverage: Box<dyn CoverageStrategy>) -> Result<Self, Error> {
-        let cover = Cover::new(
-            coverage,
-            CoverParams {
-                layout: params.layout.clone(),
-                ..CoverParams::default()
-            },
-        )?;
+        let cover = Cover::new(coverage, CoverParams::default())?;
         let behaviours: Vec<(Role, Box<dyn Behaviour>)> = vec![
             (Role::AvoidCollision, Box::new(AvoidCollision::default())),
             (Role::Escape, Box::new(Escape::default())),
@@ -600,7 +592,7 @@ impl Executor {
         budget: Real,
     ) -> Result<(), Error> {
         check("start time", time, true, "must be finite")?;
-        check("budget", budget, budget >= 0.0, "must be >= 0")?;
+        non_negative("budget", budget)?;
         goal.validate()?;
         let fits = matches!(
             (operator, &goal),
@@ -696,16 +688,38 @@ impl Executor {
             self.last_command = VelocitySetPoint::STOP;
             return Ok(stop(self.status));
         }
+        // The override is taken out for the tick, so that the behaviours can borrow it
+        // while the executor changes.
+        let own = self.params.layout.take();
+        let step = self.decide(operator, obs, own.as_ref().unwrap_or(obs.layout), rng);
+        self.params.layout = own;
+        Ok(step)
+    }
+
+    /// The tick of a running operator, with the sensors read through `layout`.
+    fn decide(
+        &mut self,
+        operator: Operator,
+        obs: &Observation<'_>,
+        layout: &SensorLayout,
+        rng: &mut dyn RngCore,
+    ) -> Step {
+        let stop = |status| Step {
+            set_point: VelocitySetPoint::STOP,
+            status,
+            winner: None,
+        };
         self.ambient.update(obs.proximity);
-        self.watch_coverage(obs);
-        if let Some(status) = self.judge(obs) {
+        self.watch_coverage(obs, layout);
+        if let Some(status) = self.judge(obs, layout) {
             self.status = status;
             self.last_command = VelocitySetPoint::STOP;
-            return Ok(stop(status));
+            return stop(status);
         }
         let kind = operator.kind();
         let percept = BehaviourPercept {
             proximity: obs.proximity,
+            layout,
             pose: obs.pose,
             bumped: obs.bumped,
             bump_bearing: obs.bump_bearing.filter(|b| b.is_finite()),
@@ -732,18 +746,18 @@ impl Executor {
             VelocitySetPoint::STOP
         };
         self.last_command = set_point;
-        Ok(Step {
+        Step {
             set_point,
             status: self.status,
             winner: decision
                 .winner
                 .and_then(|i| self.slots.get(i))
                 .map(|s| s.role),
-        })
+        }
     }
 
     /// Updates the coverage grid of a Clean.
-    fn watch_coverage(&mut self, obs: &Observation<'_>) {
+    fn watch_coverage(&mut self, obs: &Observation<'_>, layout: &SensorLayout) {
         let Some(estimate) = &mut self.estimate else {
             return;
         };
@@ -752,7 +766,8 @@ impl Executor {
         estimate.sweep(self.last_pose.unwrap_or(here), here);
         self.last_pose = Some(here);
         let r = p.radius;
-        for (i, &bearing) in p.layout.bearings.iter().enumerate() {
+        for (i, sensor) in layout.sensors().iter().enumerate() {
+            let bearing = sensor.bearing;
             if self.ambient.level(obs.proximity, i) >= p.occupied_level {
                 let local = Point2::new(
                     (r + p.occupied_range) * bearing.cos(),
@@ -776,7 +791,7 @@ impl Executor {
     }
 
     /// Success, failure, or `None` to go on.
-    fn judge(&mut self, obs: &Observation<'_>) -> Option<Status> {
+    fn judge(&mut self, obs: &Observation<'_>, layout: &SensorLayout) -> Option<Status> {
         let p = &self.params;
         let here = obs.pose.position();
         let elapsed = obs.time - self.started;
@@ -824,7 +839,8 @@ impl Executor {
         if elapsed >= self.budget {
             return Some(Status::Failed(Failure::Timeout));
         }
-        if door_held(&mut self.door_held_since, p, &self.ambient, &self.goal, obs) {
+        let front = self.ambient.max_level(obs.proximity, layout.front());
+        if door_held(&mut self.door_held_since, p, front, &self.goal, obs) {
             return Some(Status::Failed(Failure::DoorClosed));
         }
         if matches!(self.goal, Goal::Cover { .. }) {
@@ -861,7 +877,7 @@ fn remaining_way(next: &mut usize, tolerance: Real, waypoints: &[Point2], here: 
 fn door_held(
     held_since: &mut Option<Real>,
     p: &ExecutorParams,
-    ambient: &Ambient,
+    front: u16,
     goal: &Goal,
     obs: &Observation<'_>,
 ) -> bool {
@@ -875,7 +891,6 @@ fn door_held(
     let lateral = rel.dot(&Vector2::new(-n.y, n.x));
     let facing = obs.pose.heading().dot(&n) >= std::f64::consts::FRAC_1_SQRT_2;
     let at_door = s < 0.0 && s > -(p.radius + p.door_probe) && lateral.abs() < door.radius;
-    let front = ambient.max_level(obs.proximity, &p.layout.front);
     let bumped_ahead = obs.bumped
         && obs
             .bump_bearing

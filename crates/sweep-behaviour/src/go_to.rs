@@ -1,17 +1,16 @@
 //! Priority 4: go to a point.
 
-use crate::error::{Error, check};
+use crate::error::{Error, check, fraction, non_negative};
 use crate::motion::{bearing_to, steer};
-use crate::sensing::{Ambient, SensorLayout, clearance_factor};
+use crate::sensing::clearance_factor;
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
+use sweep_core::sensor::Ambient;
 use sweep_core::{Behaviour, BehaviourPercept, Goal, Point2, Real, VelocitySetPoint};
 
 /// The parameters of [`GoToPoint`]; `docs/behaviour.md` explains the defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GoToPointParams {
-    /// Which sensors point where.
-    pub layout: SensorLayout,
     /// Cruise speed as a fraction of the top speed. Default 0.8.
     pub cruise_fraction: Real,
     /// An intermediate waypoint counts as passed within this many body radii. Default 2.
@@ -48,7 +47,6 @@ pub struct GoToPointParams {
 impl Default for GoToPointParams {
     fn default() -> Self {
         Self {
-            layout: SensorLayout::khepera_ii(),
             cruise_fraction: 0.8,
             waypoint_radii: 2.0,
             heading_gain: 2.0,
@@ -73,7 +71,6 @@ impl GoToPointParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        self.layout.validate()?;
         let positive = [
             ("waypoint_radii", self.waypoint_radii),
             ("heading_gain", self.heading_gain),
@@ -86,18 +83,8 @@ impl GoToPointParams {
         for (name, v) in positive {
             check(name, v, v > 0.0, "must be positive")?;
         }
-        check(
-            "leave_radii",
-            self.leave_radii,
-            self.leave_radii >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "cruise_fraction",
-            self.cruise_fraction,
-            self.cruise_fraction > 0.0 && self.cruise_fraction <= 1.0,
-            "must be in (0, 1]",
-        )?;
+        non_negative("leave_radii", self.leave_radii)?;
+        fraction("cruise_fraction", self.cruise_fraction)?;
         check(
             "block_level",
             f64::from(self.block_level),
@@ -122,8 +109,9 @@ impl GoToPointParams {
 /// let goal = Goal::Reach { waypoints: vec![Point2::new(0.0, 2.0)], tolerance: 0.1 };
 /// let mut go = GoToPoint::default();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// # let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
 /// let p = BehaviourPercept {
-///     proximity: &[0; 8], pose: Pose::default(), bumped: false, bump_bearing: None,
+///     proximity: &[0; 8], layout: &layout, pose: Pose::default(), bumped: false, bump_bearing: None,
 ///     time: 0.0, dt: 0.02, goal: &goal, radius: 0.17, max_speed: 0.3,
 ///     last_command: VelocitySetPoint::STOP,
 /// };
@@ -223,7 +211,7 @@ impl Behaviour for GoToPoint {
         let bearing = bearing_to(&percept.pose, &target);
         let toward = self
             .ambient
-            .level_toward(percept.proximity, &p.layout, bearing, p.cone);
+            .level_toward(percept.proximity, percept.layout, bearing, p.cone);
         if let Some((met_at, since)) = self.blocked {
             let free = toward < p.free_level;
             let closer = distance < met_at - p.leave_radii * r;
@@ -269,6 +257,7 @@ mod tests {
     ) -> BehaviourPercept<'a> {
         BehaviourPercept {
             proximity,
+            layout: crate::sensing::khepera(),
             pose,
             bumped: false,
             bump_bearing: None,

@@ -49,7 +49,7 @@
 //! let mut t = 0.0;
 //! let status = loop {
 //!     t += dt;
-//!     let obs = Observation { proximity: &[0; 8], pose, bumped: false, bump_bearing: None, time: t, dt };
+//!     let obs = Observation { proximity: &[0; 8], layout: sweep_core::SensorLayout::empty(), pose, bumped: false, bump_bearing: None, time: t, dt };
 //!     let step = ex.step(&obs, &mut rng).unwrap();
 //!     if step.status != Status::Running { break step.status; }
 //!     // An ideal robot: integrate the set-point.
@@ -79,7 +79,7 @@ pub mod executor;
 pub mod go_to;
 mod motion;
 pub mod resolve;
-pub mod sensing;
+mod sensing;
 pub mod wall;
 
 pub use arbiter::{FixedPriority, WeightedFusion};
@@ -92,5 +92,5 @@ pub use estimate::{CoverageEstimate, MAX_ESTIMATE_CELLS};
 pub use executor::{Executor, ExecutorParams, Failure, Observation, Role, Status, Step};
 pub use go_to::{GoToPoint, GoToPointParams};
 pub use resolve::resolve_goal;
-pub use sensing::{Ambient, SensorLayout};
+pub use sweep_core::sensor::{Ambient, SensorLayout};
 pub use wall::{WallFollow, WallFollowParams, WallSide};

@@ -1,17 +1,15 @@
 //! Priority 5: follow a wall.
 
-use crate::error::{Error, check};
+use crate::error::{Error, fraction, non_negative, positive};
 use crate::motion::bearing_to;
-use crate::sensing::{Ambient, SensorLayout};
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
+use sweep_core::sensor::Ambient;
 use sweep_core::{Behaviour, BehaviourPercept, Goal, Real, VelocitySetPoint};
 
 /// The parameters of [`WallFollow`]; `docs/behaviour.md` explains the defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WallFollowParams {
-    /// Which sensors point where.
-    pub layout: SensorLayout,
     /// Speed along the wall as a fraction of the top speed. Default 0.5.
     pub cruise_fraction: Real,
     /// Engage when a front or side sensor reads this much above ambient (counts).
@@ -36,7 +34,6 @@ pub struct WallFollowParams {
 impl Default for WallFollowParams {
     fn default() -> Self {
         Self {
-            layout: SensorLayout::khepera_ii(),
             cruise_fraction: 0.5,
             engage_level: 150,
             follow_level: 200,
@@ -56,26 +53,10 @@ impl WallFollowParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        self.layout.validate()?;
-        check(
-            "cruise_fraction",
-            self.cruise_fraction,
-            self.cruise_fraction > 0.0 && self.cruise_fraction <= 1.0,
-            "must be in (0, 1]",
-        )?;
-        check("gain", self.gain, self.gain > 0.0, "must be positive")?;
-        check(
-            "turn_rate",
-            self.turn_rate,
-            self.turn_rate > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "lost_radii",
-            self.lost_radii,
-            self.lost_radii >= 0.0,
-            "must be >= 0",
-        )
+        fraction("cruise_fraction", self.cruise_fraction)?;
+        positive("gain", self.gain)?;
+        positive("turn_rate", self.turn_rate)?;
+        non_negative("lost_radii", self.lost_radii)
     }
 }
 
@@ -114,8 +95,9 @@ impl WallSide {
 /// let goal = Goal::Reach { waypoints: vec![Point2::new(3.0, 0.5)], tolerance: 0.1 };
 /// let mut wall = WallFollow::default();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// # let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
 /// let p = BehaviourPercept {
-///     proximity: &[0, 0, 500, 500, 0, 0, 0, 0], pose: Pose::default(), bumped: false,
+///     proximity: &[0, 0, 500, 500, 0, 0, 0, 0], layout: &layout, pose: Pose::default(), bumped: false,
 ///     bump_bearing: None, time: 0.0, dt: 0.02, goal: &goal, radius: 0.17, max_speed: 0.3,
 ///     last_command: VelocitySetPoint::STOP,
 /// };
@@ -196,10 +178,10 @@ impl Behaviour for WallFollow {
         }
         self.ambient.update(percept.proximity);
         let p = &self.params;
-        let l = &p.layout;
-        let front = self.ambient.max_level(percept.proximity, &l.front);
-        let left = self.ambient.max_level(percept.proximity, &l.left);
-        let right = self.ambient.max_level(percept.proximity, &l.right);
+        let l = percept.layout;
+        let front = self.ambient.max_level(percept.proximity, l.front());
+        let left = self.ambient.max_level(percept.proximity, l.left());
+        let right = self.ambient.max_level(percept.proximity, l.right());
         let here = percept.pose.position();
         let moved = self.last.map_or(0.0, |q| (here - q).norm());
         self.last = Some(here);
@@ -264,6 +246,7 @@ mod tests {
     fn percept<'a>(goal: &'a Goal, pose: Pose, proximity: &'a [u16]) -> BehaviourPercept<'a> {
         BehaviourPercept {
             proximity,
+            layout: crate::sensing::khepera(),
             pose,
             bumped: false,
             bump_bearing: None,

@@ -73,6 +73,7 @@ fn run(ex: &mut Executor) -> (Vec<Pose>, Status) {
     for k in 1..5000 {
         let obs = Observation {
             proximity: &[0; 8],
+            layout: sweep_core::SensorLayout::empty(),
             pose,
             bumped: false,
             bump_bearing: None,

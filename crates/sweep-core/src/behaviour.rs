@@ -12,6 +12,7 @@ use crate::error::{Error, require_finite, require_positive};
 use crate::math::{Point2, Pose, Real};
 use crate::motion::VelocitySetPoint;
 use crate::robot::ContactEvent;
+use crate::sensor::SensorLayout;
 use crate::shape::{Circle, Rect};
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
@@ -153,11 +154,12 @@ impl Goal {
 /// counter-clockwise positive).
 #[derive(Debug, Clone, Copy)]
 pub struct BehaviourPercept<'a> {
-    /// The proximity readings, one per sensor (raw counts, higher is closer). For a
-    /// Khepera II (and the vacuum preset): 8 values in 0..=1023, index 0 left 90°, 1 left
-    /// 45°, 2–3 front, 4 right 45°, 5 right 90°, 6–7 rear. Other robots may have other
-    /// counts.
+    /// The proximity readings, one per sensor (raw counts, higher is closer), in the
+    /// order of `layout`.
     pub proximity: &'a [u16],
+    /// Where the sensors are and which ones watch where (the robot's
+    /// [`Robot::sensor_layout`](crate::Robot::sensor_layout), or an override).
+    pub layout: &'a SensorLayout,
     /// The pose estimate (world frame, meters and radians).
     pub pose: Pose,
     /// Whether the body bumped into something during the last step.
@@ -185,6 +187,7 @@ impl<'a> BehaviourPercept<'a> {
     pub fn coverage_percept(&self) -> crate::coverage::CoveragePercept<'a> {
         crate::coverage::CoveragePercept {
             proximity: self.proximity,
+            layout: self.layout,
             odometry: self.pose,
             bumped: self.bumped,
             time: self.time,
@@ -343,7 +346,7 @@ impl<T: Arbiter + ?Sized> Arbiter for &mut T {
 /// # }
 /// let mut b = ConstantBehaviour::new("cruise", Some(VelocitySetPoint::new(0.1, 0.0)));
 /// let p = BehaviourPercept {
-///     proximity: &[], pose: Pose::default(), bumped: false, bump_bearing: None, time: 0.0,
+///     proximity: &[], layout: sweep_core::SensorLayout::empty(), pose: Pose::default(), bumped: false, bump_bearing: None, time: 0.0,
 ///     dt: 0.01, goal: &Goal::Stop, radius: 0.035, max_speed: 0.1,
 ///     last_command: VelocitySetPoint::STOP,
 /// };

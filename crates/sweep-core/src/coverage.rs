@@ -3,14 +3,18 @@
 
 use crate::math::{Pose, Real};
 use crate::motion::VelocitySetPoint;
+use crate::sensor::SensorLayout;
 use rand_core::RngCore;
 
 /// What a coverage strategy perceives at one control tick.
 #[derive(Debug, Clone, Copy)]
 pub struct CoveragePercept<'a> {
-    /// The proximity readings, one per sensor (for a Khepera II: 8 values in 0..=1023,
-    /// higher is closer; index 0 left … 2–3 front … 5 right, 6–7 rear).
+    /// The proximity readings, one per sensor (raw counts, higher is closer), in the
+    /// order of `layout`.
     pub proximity: &'a [u16],
+    /// Where the sensors are and which ones watch where (the robot's
+    /// [`Robot::sensor_layout`](crate::Robot::sensor_layout)).
+    pub layout: &'a SensorLayout,
     /// The odometry pose estimate (meters, radians).
     pub odometry: Pose,
     /// Whether the robot bumped into something since the last tick.

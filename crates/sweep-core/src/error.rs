@@ -20,6 +20,15 @@ pub enum Error {
         /// The value given.
         value: f64,
     },
+    /// A proximity sensor of a [`SensorLayout`](crate::sensor::SensorLayout) with a bad
+    /// number, or a group index naming no sensor.
+    #[error("sensor {index}: {what}")]
+    InvalidSensor {
+        /// The sensor's index (or the bad index itself).
+        index: usize,
+        /// What is wrong.
+        what: &'static str,
+    },
     /// An optional capability the implementation does not have.
     #[error("{what} is not supported by this implementation")]
     Unsupported {

@@ -44,8 +44,10 @@ pub mod operator;
 pub mod planning;
 pub mod prelude;
 pub mod robot;
+pub mod sensor;
 pub mod shape;
 pub mod topology;
+mod trig;
 
 pub use behaviour::{Arbiter, Behaviour, BehaviourPercept, Decision, Goal};
 pub use coverage::{CoveragePercept, CoverageStrategy};
@@ -58,6 +60,7 @@ pub use motion::{VelocitySetPoint, WheelSpeeds};
 pub use operator::{Operator, OperatorKind};
 pub use planning::{DoorObservation, MissionState, Planner, RobotNode};
 pub use robot::{ContactEvent, Robot};
+pub use sensor::{Ambient, Sensor, SensorLayout};
 pub use shape::{Circle, Rect};
 pub use topology::{DoorAttributes, DoorState, Neighbour, SectorAttributes, Topology};
 

@@ -5,6 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::trig::sin_cos;
+
 /// The scalar type of every quantity in `sweep`.
 pub type Real = f64;
 /// A point in the plane (in meters).

@@ -21,6 +21,8 @@ pub use crate::planning::{DoorObservation, MissionState, Planner, RobotNode};
 #[doc(no_inline)]
 pub use crate::robot::{ContactEvent, Robot};
 #[doc(no_inline)]
+pub use crate::sensor::SensorLayout;
+#[doc(no_inline)]
 pub use crate::shape::{Circle, Rect};
 #[doc(no_inline)]
 pub use crate::topology::{DoorAttributes, DoorState, Neighbour, SectorAttributes, Topology};

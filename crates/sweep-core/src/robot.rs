@@ -7,8 +7,9 @@
 
 use crate::error::{Error, require_finite, require_positive};
 use crate::geometry::{Geometry, Surface};
-use crate::math::{Point2, Pose, Real, Vector2};
+use crate::math::{Point2, Pose, Real, Vector2, sin_cos};
 use crate::motion::{VelocitySetPoint, WheelSpeeds};
+use crate::sensor::SensorLayout;
 use serde::{Deserialize, Serialize};
 
 /// A bump: the robot's body met an obstacle while moving into it.
@@ -28,8 +29,9 @@ pub struct ContactEvent {
 /// [`Robot::wheel_base`], [`Robot::max_wheel_speed`]), the drive
 /// ([`Robot::set_wheel_speeds`], [`Robot::wheel_speeds`]) and [`Robot::advance`] — and
 /// the rest are provided, so a robot implements only what it has: one without proximity
-/// sensors keeps the empty [`Robot::proximity`], one without encoders the perfect
-/// [`Robot::odometry`]. Commands are held until replaced; [`Robot::advance`] moves the
+/// sensors keeps the empty [`Robot::proximity`] and [`Robot::sensor_layout`], one
+/// without encoders the perfect [`Robot::odometry`]. A robot with sensors publishes
+/// their layout once, in [`Robot::sensor_layout`]. Commands are held until replaced; [`Robot::advance`] moves the
 /// robot for `dt` seconds against `world` (never into any surface), updates odometry,
 /// records the contacts of that step and takes a new set of proximity readings.
 pub trait Robot {
@@ -113,6 +115,13 @@ pub trait Robot {
         &[]
     }
 
+    /// Where the proximity sensors are and which ones watch ahead, left, right and
+    /// behind, in the order of [`Robot::proximity`]: what behaviours and coverage
+    /// strategies read the readings with. Default: no sensors.
+    fn sensor_layout(&self) -> &SensorLayout {
+        SensorLayout::empty()
+    }
+
     /// The pose the robot believes it has, from its wheel encoders. Default: the true
     /// pose (perfect odometry).
     fn odometry(&self) -> Pose {
@@ -145,6 +154,7 @@ macro_rules! forward_robot {
             fn advance(&mut self, dt: Real, world: &dyn Geometry) -> Result<(), Error> { (**self).advance(dt, world) }
             fn sense(&mut self, world: &dyn Geometry) { (**self).sense(world) }
             fn proximity(&self) -> &[u16] { (**self).proximity() }
+            fn sensor_layout(&self) -> &SensorLayout { (**self).sensor_layout() }
             fn odometry(&self) -> Pose { (**self).odometry() }
             fn contacts(&self) -> &[ContactEvent] { (**self).contacts() }
             fn max_wheel_speed(&self) -> Real { (**self).max_wheel_speed() }
@@ -173,19 +183,52 @@ forward_robot!(&mut T, Box<T>);
 /// ```
 #[must_use]
 pub fn arc_step(pose: &Pose, left: Real, right: Real, wheel_base: Real) -> (Pose, Vector2) {
+    arc_step_from(pose, sin_cos(pose.theta), left, right, wheel_base)
+}
+
+/// [`arc_step`] from `pose` whose heading's sine and cosine are known, `(sin, cos)`: the
+/// chord's direction θ + h (h = half the turn) is θ's rotated by h, not a new
+/// `sin_cos`. For |h| ≤ 0.1 sin h / h and cos h are their Taylor series, whose
+/// remainders are below f64 resolution; beyond, [`sin_cos`].
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::math::sin_cos;
+/// use sweep_core::robot::{arc_step, arc_step_from};
+/// use sweep_core::Pose;
+/// let pose = Pose::new(1.0, 2.0, 0.3);
+/// assert_eq!(arc_step_from(&pose, sin_cos(0.3), 0.01, 0.012, 0.052), arc_step(&pose, 0.01, 0.012, 0.052));
+/// ```
+#[must_use]
+pub fn arc_step_from(
+    pose: &Pose,
+    (sin, cos): (Real, Real),
+    left: Real,
+    right: Real,
+    wheel_base: Real,
+) -> (Pose, Vector2) {
     let dtheta = (right - left) / wheel_base;
-    let s = 0.5 * (left + right);
     let h = 0.5 * dtheta;
-    // chord = s · sin(h)/h; for |h| ≤ 0.1 its Taylor series to h⁸, whose remainder
-    // (< h¹⁰/10!) is below f64 resolution
-    let sinc = if h.abs() <= 0.1 {
+    let (sinc, sh, ch) = if h == 0.0 {
+        (1.0, 0.0, 1.0) // straight: what the series give, without evaluating them
+    } else if h.abs() <= 0.1 {
+        // sin(h)/h = Σ (−h²)ᵏ / (2k+1)!, cos h = Σ (−h²)ᵏ / (2k)!
         let h2 = h * h;
-        1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0)))
+        let sinc = 1.0
+            + h2 * (-1.0 / 6.0
+                + h2 * (1.0 / 120.0 + h2 * (-1.0 / 5040.0 + h2 * (1.0 / 362_880.0))));
+        let ch = 1.0
+            + h2 * (-0.5
+                + h2 * (1.0 / 24.0
+                    + h2 * (-1.0 / 720.0 + h2 * (1.0 / 40_320.0 - h2 * (1.0 / 3_628_800.0)))));
+        (sinc, h * sinc, ch)
     } else {
-        h.sin() / h
+        let (sh, ch) = sin_cos(h);
+        (sh / h, sh, ch)
     };
-    let chord = s * sinc;
-    let (sn, cs) = (pose.theta + h).sin_cos();
+    let chord = 0.5 * (left + right) * sinc;
+    let (sn, cs) = (sin * ch + cos * sh, cos * ch - sin * sh);
     let d = Vector2::new(chord * cs, chord * sn);
     (
         Pose::new(pose.x + d.x, pose.y + d.y, pose.theta + dtheta),

@@ -1,14 +1,15 @@
 //! Boustrophedon on odometry: back-and-forth lanes from a corner, with lane headings
 //! kept on odometry.
 
-use crate::error::{Error, check};
-use crate::motion::{Baseline, Breakout, Drive, Explored, Side, Turn, TurnTo};
+use crate::error::{Error, check, non_negative};
+use crate::motion::{Breakout, Drive, Explored, Turn, TurnTo, ambient, front_half, sides};
 use crate::wall_follow::{WallFollow, WallFollowParams};
 use rand::Rng;
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
 use sweep_core::math::wrap_angle;
+use sweep_core::sensor::{Ambient, Side};
 use sweep_core::{CoveragePercept, CoverageStrategy, Pose, Real, VelocitySetPoint};
 
 /// The slowest turn in place a Khepera makes: one speed unit (8 mm/s) per wheel on the
@@ -181,24 +182,14 @@ impl BoustrophedonParams {
         ] {
             check(name, v, v >= 0.0, "must be >= 0")?;
         }
-        check(
-            "side_turn_rate",
-            self.side_turn_rate,
-            self.side_turn_rate >= 0.0,
-            "must be >= 0",
-        )?;
+        non_negative("side_turn_rate", self.side_turn_rate)?;
         check(
             "min_shift_fraction",
             self.min_shift_fraction,
             (0.0..=1.0).contains(&self.min_shift_fraction),
             "must be in [0, 1]",
         )?;
-        check(
-            "restart_turn_min",
-            self.restart_turn_min,
-            self.restart_turn_min >= 0.0,
-            "must be >= 0",
-        )?;
+        non_negative("restart_turn_min", self.restart_turn_min)?;
         check(
             "restart_turn_max",
             self.restart_turn_max,
@@ -278,7 +269,8 @@ enum Phase {
 /// let mut sweep = Boustrophedon::default();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 /// let clear = [0u16; 8];
-/// let p = CoveragePercept { proximity: &clear, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
+/// # let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+/// let p = CoveragePercept { proximity: &clear, layout: &layout, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
 /// let v = sweep.command(&p, &mut rng);
 /// assert_eq!((v.linear, v.angular), (0.08, 0.0)); // looking for a wall: straight on
 /// ```
@@ -286,7 +278,7 @@ enum Phase {
 pub struct Boustrophedon {
     params: BoustrophedonParams,
     phase: Phase,
-    baseline: Baseline,
+    baseline: Ambient,
     follower: WallFollow,
     /// The heading of the next lane and of every shift (odometry, radians).
     lane_heading: Real,
@@ -319,7 +311,7 @@ impl Boustrophedon {
         Self {
             params,
             phase: Phase::FindCorner,
-            baseline: Baseline::default(),
+            baseline: ambient(),
             follower: WallFollow::new(params.wall).unwrap_or_default(),
             lane_heading: 0.0,
             shift_heading: 0.0,
@@ -343,18 +335,18 @@ impl Boustrophedon {
     /// Whether the way ahead ends the lane or the shift.
     fn blocked(&self, percept: &CoveragePercept<'_>) -> bool {
         let p = &self.params;
-        let prox = percept.proximity;
+        let (prox, l) = (percept.proximity, percept.layout);
         percept.bumped
-            || self.baseline.max_above(prox, &[2, 3]) > p.stop_threshold
-            || self.baseline.max_above(prox, &[1, 4]) > p.diagonal_threshold
+            || self.baseline.max_level(prox, l.front()) > p.stop_threshold
+            || self.baseline.max_level(prox, l.diagonals()) > p.diagonal_threshold
     }
 
     /// Straight on along `heading`, slowing near a wall ahead and keeping off walls
     /// beside.
     fn hold(&self, percept: &CoveragePercept<'_>, heading: Real) -> VelocitySetPoint {
         let p = &self.params;
-        let prox = percept.proximity;
-        let near = self.baseline.max_above(prox, &[2, 3]) > p.slow_threshold;
+        let (prox, l) = (percept.proximity, percept.layout);
+        let near = self.baseline.max_level(prox, l.front()) > p.slow_threshold;
         let v = if near { p.creep_speed } else { p.speed };
         let mut w = p.heading_gain * wrap_angle(heading - percept.odometry.theta);
         // Something close beside the lane (or a face ahead to one side the body would
@@ -365,13 +357,13 @@ impl Boustrophedon {
         } else {
             p.diagonal_clear_threshold
         };
-        if self.baseline.above(prox, 5) > p.side_threshold
-            || self.baseline.above(prox, 4) > diagonal
+        if self.baseline.max_level(prox, l.side_sensor(Side::Right)) > p.side_threshold
+            || self.baseline.max_level(prox, l.diagonal(Side::Right)) > diagonal
         {
             w = w.max(0.0) + p.side_turn_rate;
         }
-        if self.baseline.above(prox, 0) > p.side_threshold
-            || self.baseline.above(prox, 1) > diagonal
+        if self.baseline.max_level(prox, l.side_sensor(Side::Left)) > p.side_threshold
+            || self.baseline.max_level(prox, l.diagonal(Side::Left)) > diagonal
         {
             w = w.min(0.0) - p.side_turn_rate;
         }
@@ -387,12 +379,13 @@ impl Boustrophedon {
         corner: bool,
     ) -> Option<VelocitySetPoint> {
         let p = self.params;
-        let prox = percept.proximity;
+        let (prox, l) = (percept.proximity, percept.layout);
         let pose = percept.odometry;
-        let raw = f64::from(self.baseline.above(prox, 2)) - f64::from(self.baseline.above(prox, 3));
+        let front = |side| self.baseline.max_level(prox, front_half(l, side));
+        let raw = f64::from(front(Side::Left)) - f64::from(front(Side::Right));
         // Three-tick low-pass filter against the sensor noise.
         let d = difference.map_or(raw, |d| d + (raw - d) / 3.0);
-        let seen = self.baseline.max_above(prox, &[2, 3]) > p.slow_threshold;
+        let seen = self.baseline.max_level(prox, l.front()) > p.slow_threshold;
         let elapsed = elapsed + percept.dt;
         if seen
             && elapsed <= p.square_time
@@ -560,7 +553,11 @@ impl CoverageStrategy for Boustrophedon {
                 Phase::Breakout(mut breakout) => {
                     // A wall grazed beside the straight drive blocks it too.
                     let blocked = self.blocked(percept)
-                        || self.baseline.max_above(percept.proximity, &[0, 5]) > p.side_threshold;
+                        || self.baseline.sees(
+                            percept.proximity,
+                            sides(percept.layout),
+                            p.side_threshold,
+                        );
                     if let Some(v) = breakout.step(
                         &pose,
                         blocked,

@@ -1,14 +1,14 @@
 //! A composite in the manner of commercial vacuum robots: spiral, then wall following,
 //! then bouncing, over and over, each phase a strategy of its own behind the trait.
 
-use crate::error::{Error, check};
-use crate::motion::{Baseline, Explored};
+use crate::error::{Error, check, non_negative, positive};
+use crate::motion::{Explored, ambient};
 use crate::random_walk::{RandomWalk, RandomWalkParams};
 use crate::spiral::{HybridSpiral, HybridSpiralParams};
 use crate::wall_follow::{WallFollow, WallFollowParams};
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
-use sweep_core::{CoveragePercept, CoverageStrategy, Real, VelocitySetPoint};
+use sweep_core::{Ambient, CoveragePercept, CoverageStrategy, Real, VelocitySetPoint};
 
 /// The parameters of [`Composite`]'s default cycle; `docs/coverage.md` justifies the
 /// defaults.
@@ -79,18 +79,8 @@ impl CompositeParams {
         ] {
             check(name, v, v > 0.0, "must be positive")?;
         }
-        check(
-            "breakout_cell",
-            self.breakout_cell,
-            self.breakout_cell > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "breakout_time",
-            self.breakout_time,
-            self.breakout_time >= 0.0,
-            "must be >= 0",
-        )?;
+        positive("breakout_cell", self.breakout_cell)?;
+        non_negative("breakout_time", self.breakout_time)?;
         self.spiral.validate()?;
         self.wall.validate()?;
         self.bounce.validate()
@@ -138,7 +128,8 @@ impl std::fmt::Debug for CompositePhase {
 /// let mut vacuum = Composite::default();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 /// let clear = [0u16; 8];
-/// let p = CoveragePercept { proximity: &clear, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
+/// # let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+/// let p = CoveragePercept { proximity: &clear, layout: &layout, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
 /// let v = vacuum.command(&p, &mut rng);
 /// assert!(v.linear > 0.0 && v.angular < 0.0); // it starts with a clockwise spiral
 /// assert_eq!(vacuum.phase(), 0);
@@ -147,7 +138,7 @@ impl std::fmt::Debug for CompositePhase {
 pub struct Composite {
     phases: Vec<CompositePhase>,
     obstacle_threshold: u16,
-    baseline: Baseline,
+    baseline: Ambient,
     current: usize,
     /// When the current phase started (in seconds), `None` before the first tick.
     started: Option<Real>,
@@ -196,7 +187,7 @@ impl Composite {
         Self {
             phases,
             obstacle_threshold: p.obstacle_threshold,
-            baseline: Baseline::default(),
+            baseline: ambient(),
             current: 0,
             started: None,
             breakout_cell: p.breakout_cell,
@@ -225,17 +216,12 @@ impl Composite {
         )?;
         let defaults = CompositeParams::default();
         for phase in &phases {
-            check(
-                "phase seconds",
-                phase.seconds,
-                phase.seconds > 0.0,
-                "must be positive",
-            )?;
+            positive("phase seconds", phase.seconds)?;
         }
         Ok(Self {
             phases,
             obstacle_threshold,
-            baseline: Baseline::default(),
+            baseline: ambient(),
             current: 0,
             started: None,
             breakout_cell: defaults.breakout_cell,
@@ -252,8 +238,8 @@ impl Composite {
     ///
     /// [`Error::InvalidParameter`] for a cell that is not positive or a negative time.
     pub fn with_breakout(mut self, cell: Real, seconds: Real) -> Result<Self, Error> {
-        check("breakout_cell", cell, cell > 0.0, "must be positive")?;
-        check("breakout_time", seconds, seconds >= 0.0, "must be >= 0")?;
+        positive("breakout_cell", cell)?;
+        non_negative("breakout_time", seconds)?;
         self.breakout_cell = cell;
         self.breakout_time = seconds;
         Ok(self)
@@ -276,7 +262,7 @@ impl Composite {
     fn enter(&mut self, index: usize, percept: &CoveragePercept<'_>, rng: &mut dyn RngCore) {
         self.current = index;
         self.started = Some(percept.time);
-        let ambient = self.baseline.ambient().to_vec();
+        let ambient = self.baseline.levels().to_vec();
         let strategy = &mut self.phases[index].strategy;
         strategy.reset();
         let primer = CoveragePercept {
@@ -321,9 +307,11 @@ impl CoverageStrategy for Composite {
         };
         let phase = &self.phases[self.current];
         let obstacle = percept.bumped
-            || self
-                .baseline
-                .sees(percept.proximity, &[1, 2, 3, 4], self.obstacle_threshold);
+            || self.baseline.sees(
+                percept.proximity,
+                percept.layout.ahead(),
+                self.obstacle_threshold,
+            );
         if stalled
             || percept.time - started >= phase.seconds
             || (phase.ends_at_obstacle && obstacle)
@@ -345,6 +333,7 @@ mod tests {
     fn percept(proximity: &[u16], time: Real) -> CoveragePercept<'_> {
         CoveragePercept {
             proximity,
+            layout: crate::motion::khepera(),
             odometry: Pose::default(),
             bumped: false,
             time,

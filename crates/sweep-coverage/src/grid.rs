@@ -1,6 +1,6 @@
 //! The coverage measure: the area swept by the cleaning footprint on a fine grid.
 
-use crate::error::{Error, check};
+use crate::error::{Error, check, positive};
 use serde::{Deserialize, Serialize};
 use sweep_core::{Point2, Real, Rect};
 
@@ -75,8 +75,8 @@ impl CoverageGrid {
         width: Real,
         is_free: impl Fn(Point2) -> bool,
     ) -> Result<Self, Error> {
-        check("cell size", cell, cell > 0.0, "must be positive")?;
-        check("cleaning width", width, width > 0.0, "must be positive")?;
+        positive("cell size", cell)?;
+        positive("cleaning width", width)?;
         for v in [bounds.min.x, bounds.min.y, bounds.max.x, bounds.max.y] {
             check("grid bounds", v, true, "must be finite")?;
         }

@@ -23,8 +23,10 @@
 //! let mut spiral = HybridSpiral::default();
 //! let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 //! let (mut pose, dt, clear) = (Pose::default(), 0.01, [0u16; 8]);
+//! // A Khepera II's eight sensors, as the robot publishes them.
+//! let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
 //! for k in 0..1000 {
-//!     let p = CoveragePercept { proximity: &clear, odometry: pose, bumped: false, time: f64::from(k) * dt, dt };
+//!     let p = CoveragePercept { proximity: &clear, layout: &layout, odometry: pose, bumped: false, time: f64::from(k) * dt, dt };
 //!     let v = spiral.command(&p, &mut rng);
 //!     let next = Pose::new(pose.x, pose.y, pose.theta + v.angular * dt).advanced(v.linear * dt, 0.0);
 //!     grid.sweep(pose.position(), next.position());

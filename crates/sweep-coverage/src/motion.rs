@@ -6,41 +6,39 @@ use rand::{Rng, RngCore};
 use std::collections::HashSet;
 use std::f64::consts::{FRAC_PI_2, PI};
 use sweep_core::math::wrap_angle;
+use sweep_core::sensor::{Ambient, SensorLayout, Side};
 use sweep_core::{Pose, Real, VelocitySetPoint};
 
-/// Which way to turn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Side {
-    /// Counter-clockwise (positive ω).
-    Left,
-    /// Clockwise (negative ω).
-    Right,
-}
-
-impl Side {
-    pub(crate) fn sign(self) -> Real {
-        match self {
-            Self::Left => 1.0,
-            Self::Right => -1.0,
-        }
-    }
-}
-
-/// Chooses the side away from the obstacle: compares the left sensors' readings with
-/// the right ones (indices `left` and `right`) and turns away from the larger sum;
-/// ties turn right.
-pub(crate) fn away_from_obstacle(proximity: &[u16], left: &[usize], right: &[usize]) -> Side {
-    let sum = |idx: &[usize]| -> u32 {
-        idx.iter()
-            .filter_map(|&i| proximity.get(i))
+/// Chooses the side away from the obstacle: compares the raw readings of the sensors
+/// that look left of the robot's axis with those that look right
+/// ([`SensorLayout::half`]) and turns away from the larger sum; ties turn right.
+pub(crate) fn away_from_obstacle(proximity: &[u16], layout: &SensorLayout) -> Side {
+    let sum = |side| -> u32 {
+        layout
+            .half(side)
+            .filter_map(|i| proximity.get(i))
             .map(|&v| u32::from(v))
             .sum()
     };
-    if sum(left) > sum(right) {
+    if sum(Side::Left) > sum(Side::Right) {
         Side::Right
     } else {
         Side::Left
     }
+}
+
+/// The side sensor of each side ([`SensorLayout::side_sensor`]): left, then right.
+pub(crate) fn sides(layout: &SensorLayout) -> impl Iterator<Item = usize> {
+    layout
+        .side_sensor(Side::Left)
+        .into_iter()
+        .chain(layout.side_sensor(Side::Right))
+}
+
+/// The front sensors that look to `side` of the robot's axis (for a Khepera II: 2 on
+/// the left, 3 on the right).
+pub(crate) fn front_half(layout: &SensorLayout, side: Side) -> impl Iterator<Item = usize> {
+    layout.half(side).filter(|i| layout.front().contains(i))
 }
 
 /// Turning in place through `angle` radians, tracked on odometry.
@@ -118,74 +116,9 @@ impl Drive {
 /// background.
 pub const MAX_AMBIENT: u16 = 150;
 
-/// Each sensor's ambient level, learnt as the smallest reading it has given: real IR
-/// sensors read 20–150 counts with nothing in sight, different for every unit, so
-/// thresholds are counted above this level rather than from zero. The level learnt never
-/// exceeds [`MAX_AMBIENT`]: a robot started beside a wall would otherwise learn the
-/// wall as the background and then steer into it.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub(crate) struct Baseline {
-    ambient: Vec<u16>,
-}
-
-impl Baseline {
-    /// Learns from `proximity` and returns each reading above the ambient level.
-    pub(crate) fn update(&mut self, proximity: &[u16]) {
-        if self.ambient.len() != proximity.len() {
-            self.ambient = proximity.iter().map(|&v| v.min(MAX_AMBIENT)).collect();
-        }
-        for (a, &v) in self.ambient.iter_mut().zip(proximity) {
-            *a = (*a).min(v);
-        }
-    }
-
-    /// Whether any of `sensors` reads more than `margin` above its ambient level.
-    pub(crate) fn sees(&self, proximity: &[u16], sensors: &[usize], margin: u16) -> bool {
-        sensors
-            .iter()
-            .any(|&i| match (proximity.get(i), self.ambient.get(i)) {
-                (Some(&v), Some(&a)) => v.saturating_sub(a) > margin,
-                _ => false,
-            })
-    }
-
-    pub(crate) fn clear(&mut self) {
-        self.ambient.clear();
-    }
-}
-
-impl Side {
-    /// The other side.
-    pub(crate) fn opposite(self) -> Self {
-        match self {
-            Self::Left => Self::Right,
-            Self::Right => Self::Left,
-        }
-    }
-}
-
-impl Baseline {
-    /// The reading of sensor `i` above its ambient level (0 for a missing sensor).
-    pub(crate) fn above(&self, proximity: &[u16], i: usize) -> u16 {
-        match (proximity.get(i), self.ambient.get(i)) {
-            (Some(&v), Some(&a)) => v.saturating_sub(a),
-            _ => 0,
-        }
-    }
-
-    /// The largest reading above ambient among `sensors`.
-    pub(crate) fn max_above(&self, proximity: &[u16], sensors: &[usize]) -> u16 {
-        sensors
-            .iter()
-            .map(|&i| self.above(proximity, i))
-            .max()
-            .unwrap_or(0)
-    }
-
-    /// The ambient levels learnt so far (one per sensor; empty before the first tick).
-    pub(crate) fn ambient(&self) -> &[u16] {
-        &self.ambient
-    }
+/// A strategy's ambient learner: levels capped at [`MAX_AMBIENT`].
+pub(crate) fn ambient() -> Ambient {
+    Ambient::new(MAX_AMBIENT)
 }
 
 /// Turning in place to an absolute odometry heading (in radians), the short way round;
@@ -354,12 +287,24 @@ impl Breakout {
     }
 }
 
-/// A percept for the strategies' unit tests: `proximity` at `pose`, no bump, at time 0
-/// with a 10 ms period.
+/// The Khepera II's layout, as the robot publishes it, for the unit tests.
+#[cfg(test)]
+pub(crate) fn khepera() -> &'static SensorLayout {
+    static LAYOUT: std::sync::LazyLock<SensorLayout> = std::sync::LazyLock::new(|| {
+        sweep_khepera::IrParams::khepera_ii()
+            .layout()
+            .expect("the Khepera's layout")
+    });
+    &LAYOUT
+}
+
+/// A percept for the strategies' unit tests: `proximity` of a Khepera II at `pose`, no
+/// bump, at time 0 with a 10 ms period.
 #[cfg(test)]
 pub(crate) fn test_percept(proximity: &[u16], pose: Pose) -> sweep_core::CoveragePercept<'_> {
     sweep_core::CoveragePercept {
         proximity,
+        layout: khepera(),
         odometry: pose,
         bumped: false,
         time: 0.0,
@@ -372,24 +317,6 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
-
-    #[test]
-    fn the_ambient_level_is_the_smallest_reading_but_never_above_the_cap() {
-        let mut b = Baseline::default();
-        // Started beside a wall on the right: sensors 4 and 5 see it from the first tick.
-        b.update(&[60, 40, 30, 30, 290, 900, 50, 70]);
-        b.update(&[55, 45, 35, 25, 300, 880, 45, 75]);
-        assert_eq!(
-            b.ambient(),
-            &[55, 40, 30, 25, MAX_AMBIENT, MAX_AMBIENT, 45, 70]
-        );
-        // The wall still counts as seen, far above ambient.
-        assert_eq!(
-            b.above(&[55, 40, 30, 25, 290, 900, 45, 70], 5),
-            900 - MAX_AMBIENT
-        );
-        assert!(b.sees(&[55, 40, 30, 25, 290, 900, 45, 70], &[5], 600));
-    }
 
     #[test]
     fn the_watch_fires_only_after_the_patience_without_a_new_cell_and_then_rearms() {

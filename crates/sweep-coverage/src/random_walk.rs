@@ -1,11 +1,11 @@
 //! The paper's algorithm I: random walk (§4.3, fig. 4–5).
 
-use crate::error::{Error, check};
-use crate::motion::{Baseline, Side, Turn, away_from_obstacle};
+use crate::error::{Error, check, non_negative, positive};
+use crate::motion::{Turn, ambient, away_from_obstacle};
 use rand::Rng;
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
-use sweep_core::{CoveragePercept, CoverageStrategy, Real, VelocitySetPoint};
+use sweep_core::{Ambient, CoveragePercept, CoverageStrategy, Real, VelocitySetPoint};
 
 /// The parameters of [`RandomWalk`]; `docs/coverage.md` justifies the defaults.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -17,13 +17,6 @@ pub struct RandomWalkParams {
     /// white wall on the K-Team calibration, far above the noise. Each sensor's ambient
     /// level (20–150 counts on a real robot) is learnt as the smallest reading it gave.
     pub obstacle_threshold: u16,
-    /// The sensors that watch ahead. Default 1, 2, 3, 4 (front-left 45°, front-left,
-    /// front-right, front-right 45°).
-    pub front_sensors: [usize; 4],
-    /// Left and right sensors compared to choose the side. Default 0, 1, 2 and 3, 4, 5.
-    pub left_sensors: [usize; 3],
-    /// See `left_sensors`.
-    pub right_sensors: [usize; 3],
     /// The random turn is drawn uniformly from [min, max] (in radians). Default
     /// [π/6, π]: never a glancing turn that re-meets the wall at once, at most a U-turn.
     pub turn_min: Real,
@@ -38,9 +31,6 @@ impl Default for RandomWalkParams {
         Self {
             speed: 0.08,
             obstacle_threshold: 250,
-            front_sensors: [1, 2, 3, 4],
-            left_sensors: [0, 1, 2],
-            right_sensors: [3, 4, 5],
             turn_min: std::f64::consts::FRAC_PI_6,
             turn_max: std::f64::consts::PI,
             turn_rate: 1.5,
@@ -55,19 +45,9 @@ impl RandomWalkParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        check("speed", self.speed, self.speed > 0.0, "must be positive")?;
-        check(
-            "turn_rate",
-            self.turn_rate,
-            self.turn_rate > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "turn_min",
-            self.turn_min,
-            self.turn_min >= 0.0,
-            "must be >= 0",
-        )?;
+        positive("speed", self.speed)?;
+        positive("turn_rate", self.turn_rate)?;
+        non_negative("turn_min", self.turn_min)?;
         check(
             "turn_max",
             self.turn_max,
@@ -97,7 +77,8 @@ enum State {
 /// let mut walk = RandomWalk::default();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 /// let clear = [0u16; 8];
-/// let p = CoveragePercept { proximity: &clear, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
+/// # let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+/// let p = CoveragePercept { proximity: &clear, layout: &layout, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
 /// let v = walk.command(&p, &mut rng);
 /// assert_eq!((v.linear, v.angular), (0.08, 0.0)); // nothing ahead: straight on
 /// ```
@@ -105,7 +86,7 @@ enum State {
 pub struct RandomWalk {
     params: RandomWalkParams,
     state: State,
-    baseline: Baseline,
+    baseline: Ambient,
 }
 
 impl Default for RandomWalk {
@@ -113,7 +94,7 @@ impl Default for RandomWalk {
         Self {
             params: RandomWalkParams::default(),
             state: State::Forward,
-            baseline: Baseline::default(),
+            baseline: ambient(),
         }
     }
 }
@@ -129,7 +110,7 @@ impl RandomWalk {
         Ok(Self {
             params,
             state: State::Forward,
-            baseline: Baseline::default(),
+            baseline: ambient(),
         })
     }
 
@@ -164,13 +145,15 @@ impl CoverageStrategy for RandomWalk {
             self.state = State::Forward;
         }
         let blocked = percept.bumped
-            || self
-                .baseline
-                .sees(percept.proximity, &p.front_sensors, p.obstacle_threshold);
+            || self.baseline.sees(
+                percept.proximity,
+                percept.layout.ahead(),
+                p.obstacle_threshold,
+            );
         if !blocked {
             return VelocitySetPoint::new(p.speed, 0.0);
         }
-        let side: Side = away_from_obstacle(percept.proximity, &p.left_sensors, &p.right_sensors);
+        let side = away_from_obstacle(percept.proximity, percept.layout);
         let angle = rng.random_range(p.turn_min..=p.turn_max);
         let mut turn = Turn::new(side, angle, p.turn_rate, &percept.odometry);
         let v = turn

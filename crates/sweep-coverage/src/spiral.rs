@@ -1,11 +1,12 @@
 //! The paper's algorithm II: the hybrid spiral (§4.3, fig. 6–7).
 
-use crate::error::{Error, check};
-use crate::motion::{Baseline, Breakout, Drive, Explored, Side, Turn, away_from_obstacle};
+use crate::error::{Error, non_negative, positive};
+use crate::motion::{Breakout, Drive, Explored, Turn, ambient, away_from_obstacle, sides};
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 use sweep_core::math::wrap_angle;
+use sweep_core::sensor::{Ambient, Side};
 use sweep_core::{CoveragePercept, CoverageStrategy, Real, VelocitySetPoint};
 
 /// The parameters of [`HybridSpiral`]; `docs/coverage.md` justifies the defaults.
@@ -16,25 +17,17 @@ pub struct HybridSpiralParams {
     /// A front reading more than this above the sensor's learnt ambient level is an
     /// obstacle (counts). Default 250, as for the random walk.
     pub obstacle_threshold: u16,
-    /// A reading of a side sensor (0 or 5) more than this above its ambient level is an
+    /// A reading of a side sensor (the layout's
+    /// [`side_sensor`](sweep_core::SensorLayout::side_sensor)s) more than this above its ambient level is an
     /// obstacle too (counts). Default 500: about 7 mm from the body. The spiral turns
     /// toward its right side all the time and the move-away drive may run along a
     /// wall; the front sensors alone let both press a flank into a block corner (20
     /// contact steps a run among the five Table 2 blocks before).
     pub side_threshold: u16,
-    /// "Enough room to spiral": every sensor in `room_sensors` reads at most this above
+    /// "Enough room to spiral": every front, left and right sensor reads at most this above
     /// its ambient level (counts). Default 120: nothing within about 55 mm of a white
     /// surface.
     pub room_threshold: u16,
-    /// The sensors that watch ahead. Default 1, 2, 3, 4.
-    pub front_sensors: [usize; 4],
-    /// The sensors that must be quiet to start a spiral. Default 0..=5 (all but the
-    /// rear ones).
-    pub room_sensors: [usize; 6],
-    /// Left and right sensors compared to choose the side. Default 0, 1, 2 and 3, 4, 5.
-    pub left_sensors: [usize; 3],
-    /// See `left_sensors`.
-    pub right_sensors: [usize; 3],
     /// The radius the spiral starts with (in meters). Default 0.07, the cleaning width:
     /// the first loop sweeps a disc of 105 mm radius without the tight inner loops
     /// (radius under half the width) that only sweep what they swept already.
@@ -73,10 +66,6 @@ impl Default for HybridSpiralParams {
             obstacle_threshold: 250,
             side_threshold: 500,
             room_threshold: 120,
-            front_sensors: [1, 2, 3, 4],
-            room_sensors: [0, 1, 2, 3, 4, 5],
-            left_sensors: [0, 1, 2],
-            right_sensors: [3, 4, 5],
             initial_radius: 0.07,
             spacing: 0.065,
             escape_angle: 0.75 * std::f64::consts::PI,
@@ -96,50 +85,15 @@ impl HybridSpiralParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        check("speed", self.speed, self.speed > 0.0, "must be positive")?;
-        check(
-            "initial_radius",
-            self.initial_radius,
-            self.initial_radius > 0.0,
-            "must be positive",
-        )?;
-        check("spacing", self.spacing, self.spacing >= 0.0, "must be >= 0")?;
-        check(
-            "escape_angle",
-            self.escape_angle,
-            self.escape_angle >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "escape_distance",
-            self.escape_distance,
-            self.escape_distance >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "turn_rate",
-            self.turn_rate,
-            self.turn_rate > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "breakout_cell",
-            self.breakout_cell,
-            self.breakout_cell > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "breakout_time",
-            self.breakout_time,
-            self.breakout_time >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "breakout_distance",
-            self.breakout_distance,
-            self.breakout_distance >= 0.0,
-            "must be >= 0",
-        )
+        positive("speed", self.speed)?;
+        positive("initial_radius", self.initial_radius)?;
+        non_negative("spacing", self.spacing)?;
+        non_negative("escape_angle", self.escape_angle)?;
+        non_negative("escape_distance", self.escape_distance)?;
+        positive("turn_rate", self.turn_rate)?;
+        positive("breakout_cell", self.breakout_cell)?;
+        non_negative("breakout_time", self.breakout_time)?;
+        non_negative("breakout_distance", self.breakout_distance)
     }
 }
 
@@ -181,7 +135,8 @@ enum State {
 /// let mut spiral = HybridSpiral::default();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 /// let clear = [0u16; 8];
-/// let p = CoveragePercept { proximity: &clear, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
+/// # let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+/// let p = CoveragePercept { proximity: &clear, layout: &layout, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
 /// let v = spiral.command(&p, &mut rng);
 /// assert!(v.linear > 0.0 && v.angular < 0.0); // room: spiral clockwise
 /// ```
@@ -189,7 +144,7 @@ enum State {
 pub struct HybridSpiral {
     params: HybridSpiralParams,
     state: State,
-    baseline: Baseline,
+    baseline: Ambient,
     /// The side of the last escape turn while the robot has not yet got away (its
     /// escape drive not completed): a new obstacle then turns the same way again.
     escaping: Option<Side>,
@@ -202,7 +157,7 @@ impl Default for HybridSpiral {
         Self {
             params: HybridSpiralParams::default(),
             state: State::Forward,
-            baseline: Baseline::default(),
+            baseline: ambient(),
             escaping: None,
             explored: Explored::default(),
         }
@@ -220,7 +175,7 @@ impl HybridSpiral {
         Ok(Self {
             params,
             state: State::Forward,
-            baseline: Baseline::default(),
+            baseline: ambient(),
             escaping: None,
             explored: Explored::default(),
         })
@@ -254,12 +209,14 @@ impl CoverageStrategy for HybridSpiral {
         let pose = percept.odometry;
         self.baseline.update(percept.proximity);
         let blocked = percept.bumped
+            || self.baseline.sees(
+                percept.proximity,
+                percept.layout.ahead(),
+                p.obstacle_threshold,
+            )
             || self
                 .baseline
-                .sees(percept.proximity, &p.front_sensors, p.obstacle_threshold)
-            || self
-                .baseline
-                .sees(percept.proximity, &[0, 5], p.side_threshold);
+                .sees(percept.proximity, sides(percept.layout), p.side_threshold);
         if self
             .explored
             .stalled(&pose, p.breakout_cell, p.breakout_time, percept.time)
@@ -320,7 +277,7 @@ impl CoverageStrategy for HybridSpiral {
                 };
                 return VelocitySetPoint::new(0.0, side.sign() * p.turn_rate);
             }
-            let side = away_from_obstacle(percept.proximity, &p.left_sensors, &p.right_sensors);
+            let side = away_from_obstacle(percept.proximity, percept.layout);
             self.escaping = Some(side);
             let mut turn = Turn::new(side, p.escape_angle, p.turn_rate, &pose);
             let v = turn
@@ -329,9 +286,11 @@ impl CoverageStrategy for HybridSpiral {
             self.state = State::Turning(turn);
             return v;
         }
-        let room = !self
-            .baseline
-            .sees(percept.proximity, &p.room_sensors, p.room_threshold);
+        let room = !self.baseline.sees(
+            percept.proximity,
+            percept.layout.forward(),
+            p.room_threshold,
+        );
         match self.state {
             State::Spiral { radius } => {
                 // Archimedean spiral: the radius grows by `spacing` per revolution, i.e.

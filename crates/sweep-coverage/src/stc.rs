@@ -37,16 +37,16 @@
 //! nothing reachable is left the run is finished: the robot stops, or hands over to a
 //! random walk ([`AfterCoverage`]).
 
-use crate::error::{Error, check};
+use crate::error::{Error, check, fraction, non_negative, positive};
 use crate::random_walk::{RandomWalk, RandomWalkParams};
-use localise::{Ambient, Localiser};
+use localise::Localiser;
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 use sweep_core::math::wrap_angle;
 use sweep_core::{
-    CoveragePercept, CoverageStrategy, Geometry, Point2, Pose, Real, Rect, Vector2,
-    VelocitySetPoint,
+    Ambient, CoveragePercept, CoverageStrategy, Geometry, Point2, Pose, Real, Rect, SensorLayout,
+    Vector2, VelocitySetPoint,
 };
 
 mod localise;
@@ -107,28 +107,17 @@ pub struct SpiralStcParams {
     /// A front reading more than this above ambient stops the robot whatever the map
     /// says (counts). Default 800: about 12 mm from a white surface.
     pub guard_threshold: u16,
-    /// The sensors that watch ahead. Default 1, 2, 3, 4.
-    pub front_sensors: [usize; 4],
-    /// The sensors the guard watches: those that look where the body is going.
-    /// Default 2, 3 (straight ahead); the 45° ones see walls beside a turn.
-    pub guard_sensors: [usize; 2],
-    /// Each sensor's pointing angle in the robot frame (in radians), by index. Default
-    /// the Khepera II's: 63°, 34°, 0°, 0°, −36°, −69°, 180°, 180°.
-    pub sensor_bearings: [Real; 8],
-    /// Each sensor's position in the robot frame (in meters, x forward, y left).
-    /// Default the Khepera II's (KHEPERA.md).
-    pub sensor_positions: [[Real; 2]; 8],
     /// Correct the odometry with the IR readings against the map (default on). Needs a
     /// geometry that lists its surfaces ([`Geometry::surfaces_in`]); otherwise the
     /// robot runs on odometry alone.
     pub localise: bool,
     /// The sensors' calibration: (distance from the sensor in meters, counts above
-    /// background) for a white surface, distances increasing. Default the K-Team
-    /// manual's table, 1023 counts at 8 mm to 80 at 100 mm.
+    /// background) for a white surface, distances increasing; past the last row the
+    /// reading falls linearly to 0 at the sensor's range (its
+    /// [`Sensor::range`](sweep_core::Sensor::range) in the percept's layout, as are
+    /// where it sits and points). Default the K-Team manual's table, 1023 counts at 8 mm
+    /// to 80 at 100 mm.
     pub ir_table: [[Real; 2]; 9],
-    /// How far a sensor sees (in meters); the reading falls linearly to 0 here past the
-    /// table's last row. Default 0.12.
-    pub ir_range: Real,
     /// Half the opening of a sensor's cone (in radians). Default 15°.
     pub ir_half_aperture: Real,
     /// A surface of reflectivity ρ reads as a white one at distance d / (floor + (1 −
@@ -188,20 +177,6 @@ impl Default for SpiralStcParams {
             reach_tolerance: 0.01,
             obstacle_threshold: 250,
             guard_threshold: 800,
-            front_sensors: [1, 2, 3, 4],
-            guard_sensors: [2, 3],
-            sensor_bearings: [63.0, 34.0, 0.0, 0.0, -36.0, -69.0, 180.0, 180.0]
-                .map(Real::to_radians),
-            sensor_positions: [
-                [0.015, 0.027],
-                [0.022, 0.021],
-                [0.029, 0.007],
-                [0.029, -0.007],
-                [0.022, -0.021],
-                [0.015, -0.027],
-                [-0.029, -0.007],
-                [-0.029, 0.007],
-            ],
             localise: true,
             ir_table: [
                 [0.008, 1023.0],
@@ -214,7 +189,6 @@ impl Default for SpiralStcParams {
                 [0.080, 100.0],
                 [0.100, 80.0],
             ],
-            ir_range: 0.12,
             ir_half_aperture: 15f64.to_radians(),
             reflectivity_floor: 0.2,
             odometry_noise: 0.003,
@@ -242,27 +216,12 @@ impl SpiralStcParams {
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
         if let Some(s) = self.cell_size {
-            check("cell_size", s, s > 0.0, "must be positive")?;
+            positive("cell_size", s)?;
         }
-        check(
-            "clearance",
-            self.clearance,
-            self.clearance >= 0.0,
-            "must be >= 0",
-        )?;
-        check("speed", self.speed, self.speed > 0.0, "must be positive")?;
-        check(
-            "turn_rate",
-            self.turn_rate,
-            self.turn_rate > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "look_ahead",
-            self.look_ahead,
-            self.look_ahead > 0.0,
-            "must be positive",
-        )?;
+        non_negative("clearance", self.clearance)?;
+        positive("speed", self.speed)?;
+        positive("turn_rate", self.turn_rate)?;
+        positive("look_ahead", self.look_ahead)?;
         check(
             "turn_in_place_angle",
             self.turn_in_place_angle,
@@ -275,49 +234,12 @@ impl SpiralStcParams {
             self.align_tolerance > 0.0 && self.align_tolerance <= self.turn_in_place_angle,
             "must be in (0, turn_in_place_angle]",
         )?;
-        check(
-            "reach_tolerance",
-            self.reach_tolerance,
-            self.reach_tolerance > 0.0,
-            "must be positive",
-        )?;
-        for (i, b) in self.sensor_bearings.iter().enumerate() {
-            let _ = i;
-            check("sensor_bearings", *b, true, "must be finite")?;
-        }
-        check(
-            "expected_range",
-            self.expected_range,
-            self.expected_range >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "obstacle_distance",
-            self.obstacle_distance,
-            self.obstacle_distance >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "block_margin",
-            self.block_margin,
-            self.block_margin >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "back_off",
-            self.back_off,
-            self.back_off >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "waypoint_timeout",
-            self.waypoint_timeout,
-            self.waypoint_timeout > 0.0,
-            "must be positive",
-        )?;
-        for v in self.sensor_positions.iter().flatten() {
-            check("sensor_positions", *v, true, "must be finite")?;
-        }
+        positive("reach_tolerance", self.reach_tolerance)?;
+        non_negative("expected_range", self.expected_range)?;
+        non_negative("obstacle_distance", self.obstacle_distance)?;
+        non_negative("block_margin", self.block_margin)?;
+        non_negative("back_off", self.back_off)?;
+        positive("waypoint_timeout", self.waypoint_timeout)?;
         for w in self.ir_table.windows(2) {
             check(
                 "ir_table distance",
@@ -327,63 +249,22 @@ impl SpiralStcParams {
             )?;
         }
         for [d, v] in self.ir_table {
-            check("ir_table distance", d, d >= 0.0, "must be >= 0")?;
-            check("ir_table value", v, v >= 0.0, "must be >= 0")?;
+            non_negative("ir_table distance", d)?;
+            non_negative("ir_table value", v)?;
         }
-        check(
-            "ir_range",
-            self.ir_range,
-            self.ir_range > 0.0,
-            "must be positive",
-        )?;
         check(
             "ir_half_aperture",
             self.ir_half_aperture,
             (0.0..std::f64::consts::FRAC_PI_2).contains(&self.ir_half_aperture),
             "must be in [0, pi/2)",
         )?;
-        check(
-            "reflectivity_floor",
-            self.reflectivity_floor,
-            self.reflectivity_floor > 0.0 && self.reflectivity_floor <= 1.0,
-            "must be in (0, 1]",
-        )?;
-        check(
-            "odometry_noise",
-            self.odometry_noise,
-            self.odometry_noise >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "wheel_base",
-            self.wheel_base,
-            self.wheel_base > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "reading_noise",
-            self.reading_noise,
-            self.reading_noise > 0.0,
-            "must be positive",
-        )?;
-        check(
-            "reading_relative_noise",
-            self.reading_relative_noise,
-            self.reading_relative_noise >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "ambient_bias",
-            self.ambient_bias,
-            self.ambient_bias >= 0.0,
-            "must be >= 0",
-        )?;
-        check(
-            "min_signal",
-            self.min_signal,
-            self.min_signal >= 0.0,
-            "must be >= 0",
-        )?;
+        fraction("reflectivity_floor", self.reflectivity_floor)?;
+        non_negative("odometry_noise", self.odometry_noise)?;
+        positive("wheel_base", self.wheel_base)?;
+        positive("reading_noise", self.reading_noise)?;
+        non_negative("reading_relative_noise", self.reading_relative_noise)?;
+        non_negative("ambient_bias", self.ambient_bias)?;
+        non_negative("min_signal", self.min_signal)?;
         check(
             "guard_threshold",
             f64::from(self.guard_threshold),
@@ -623,7 +504,7 @@ struct Run {
 }
 
 impl Run {
-    fn new(cells: usize) -> Self {
+    fn new(cells: usize, max_ambient: u16) -> Self {
         Self {
             started: false,
             covered: vec![false; cells],
@@ -641,7 +522,7 @@ impl Run {
             turning: false,
             since: 0.0,
             done: false,
-            ambient: Ambient::default(),
+            ambient: Ambient::new(max_ambient),
             fallback: None,
         }
     }
@@ -702,7 +583,7 @@ impl SpiralStc {
         check("start x", start.x, true, "must be finite")?;
         check("start y", start.y, true, "must be finite")?;
         check("start theta", start.theta, true, "must be finite")?;
-        check("radius", radius, radius > 0.0, "must be positive")?;
+        positive("radius", radius)?;
         for v in [region.min.x, region.min.y, region.max.x, region.max.y] {
             check("region", v, true, "must be finite")?;
         }
@@ -828,7 +709,7 @@ impl SpiralStc {
         plan.order = circumnavigate(&plan, start_cell);
         Ok(Self {
             params,
-            run: Run::new(n),
+            run: Run::new(n, params.max_ambient),
             plan,
             start,
             localiser: Localiser::new(&params, patches, start),
@@ -1078,15 +959,20 @@ impl SpiralStc {
 
     /// Whether a front sensor sees something ahead the map does not explain; returns
     /// the estimated obstacle point.
-    fn unexpected_obstacle(&self, proximity: &[u16], pose: &Pose) -> Option<Point2> {
+    fn unexpected_obstacle(
+        &self,
+        proximity: &[u16],
+        layout: &SensorLayout,
+        pose: &Pose,
+    ) -> Option<Point2> {
         let p = &self.params;
         let r = self.plan.radius;
         let pos = pose.position();
-        for &s in &p.front_sensors {
-            if !self.run.ambient.sees(proximity, &[s], p.obstacle_threshold) {
+        for s in layout.ahead() {
+            if !self.run.ambient.sees(proximity, [s], p.obstacle_threshold) {
                 continue;
             }
-            let bearing = p.sensor_bearings.get(s).copied().unwrap_or(0.0);
+            let bearing = layout.bearing(s).unwrap_or(0.0);
             let step = 0.5 * self.plan.raster.res;
             let explained = [-0.26, 0.0, 0.26].iter().any(|da| {
                 let dir = Vector2::new(
@@ -1291,7 +1177,7 @@ impl CoverageStrategy for SpiralStc {
     }
 
     fn reset(&mut self) {
-        self.run = Run::new(self.plan.free.len());
+        self.run = Run::new(self.plan.free.len(), self.params.max_ambient);
         self.localiser.reset(self.start);
     }
 
@@ -1305,13 +1191,17 @@ impl CoverageStrategy for SpiralStc {
             return VelocitySetPoint::STOP;
         }
         let p = self.params;
-        self.run.ambient.update(percept.proximity, p.max_ambient);
+        self.run.ambient.update(percept.proximity);
         if !self.run.started {
             // The odometry frame is the map's: start the estimate at its first pose.
             self.localiser.reset(odometry);
         }
-        self.localiser
-            .update(odometry, percept.proximity, &self.run.ambient);
+        self.localiser.update(
+            odometry,
+            percept.proximity,
+            percept.layout,
+            &self.run.ambient,
+        );
         let pose = self.localiser.estimate();
         let pos = pose.position();
         if !self.run.started {
@@ -1403,7 +1293,7 @@ impl CoverageStrategy for SpiralStc {
         if self
             .run
             .ambient
-            .sees(percept.proximity, &p.guard_sensors, p.guard_threshold)
+            .sees(percept.proximity, percept.layout.front(), p.guard_threshold)
         {
             let c = self.centre(target);
             if (pos - c).norm() <= 0.5 * self.plan.lattice.pitch.x.min(self.plan.lattice.pitch.y) {
@@ -1420,7 +1310,7 @@ impl CoverageStrategy for SpiralStc {
             }
             return VelocitySetPoint::STOP;
         }
-        if let Some(obstacle) = self.unexpected_obstacle(percept.proximity, &pose) {
+        if let Some(obstacle) = self.unexpected_obstacle(percept.proximity, percept.layout, &pose) {
             if self.block_around(obstacle) == 0 {
                 self.block(target);
             }
@@ -1625,6 +1515,7 @@ mod tests {
         for k in 0..(seconds / dt) as usize {
             let p = CoveragePercept {
                 proximity: &clear,
+                layout: crate::motion::khepera(),
                 odometry: pose,
                 bumped: false,
                 time: k as Real * dt,
@@ -1670,6 +1561,7 @@ mod tests {
         let pose = Pose::new(0.045, 0.045, 0.0);
         let percept = |prox| CoveragePercept {
             proximity: prox,
+            layout: crate::motion::khepera(),
             odometry: pose,
             bumped: false,
             time: 0.0,
@@ -1684,6 +1576,7 @@ mod tests {
         let mut t = stc(&world, Pose::new(0.045, 0.25, std::f64::consts::PI));
         let west = CoveragePercept {
             proximity: &seen,
+            layout: crate::motion::khepera(),
             odometry: Pose::new(0.045, 0.25, std::f64::consts::PI),
             bumped: false,
             time: 0.0,
@@ -1705,6 +1598,7 @@ mod tests {
         for k in 0..200_000 {
             let p = CoveragePercept {
                 proximity: &clear,
+                layout: crate::motion::khepera(),
                 odometry: pose,
                 bumped: k % 50 == 49,
                 time: Real::from(k) * 0.01,

@@ -2,21 +2,24 @@
 //! around inside and outside corners, and after a lap sweep offset laps further in.
 
 use crate::error::{Error, check};
-use crate::motion::{Baseline, Breakout, Explored, Side, Turn};
+use crate::motion::{Breakout, Explored, Turn, ambient};
 use rand::Rng;
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use sweep_core::math::wrap_angle;
+use sweep_core::sensor::{Ambient, SensorLayout, Side};
 use sweep_core::{CoveragePercept, CoverageStrategy, Pose, Real, VelocitySetPoint};
 
 /// The side the wall is kept on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum WallSide {
-    /// The wall on the left (sensors 0 and 1); the robot goes clockwise round a room.
+    /// The wall on the left (a Khepera's sensors 0 and 1); the robot goes clockwise
+    /// round a room.
     Left,
-    /// The wall on the right (sensors 5 and 4), the usual choice of vacuum robots; the
+    /// The wall on the right (a Khepera's sensors 5 and 4), the usual choice of vacuum
+    /// robots; the
     /// robot goes counter-clockwise round a room and clockwise round furniture.
     #[default]
     Right,
@@ -30,20 +33,16 @@ impl WallSide {
         }
     }
 
-    /// The side sensor and the diagonal one on this side (Khepera II indices).
-    fn sensors(self) -> [usize; 2] {
-        match self {
-            Self::Left => [0, 1],
-            Self::Right => [5, 4],
-        }
+    /// The side sensor and the diagonal one of `layout` on this side.
+    fn sensors(self, layout: &SensorLayout) -> (Option<usize>, Option<usize>) {
+        let side = self.side();
+        (layout.side_sensor(side), layout.diagonal(side))
     }
 
     /// The side sensor and the diagonal one on the other side, away from the wall.
-    fn far_sensors(self) -> [usize; 2] {
-        match self {
-            Self::Left => [5, 4],
-            Self::Right => [0, 1],
-        }
+    fn far_sensors(self, layout: &SensorLayout) -> (Option<usize>, Option<usize>) {
+        let side = self.side().opposite();
+        (layout.side_sensor(side), layout.diagonal(side))
     }
 }
 
@@ -388,7 +387,8 @@ impl Lap {
 /// let mut follow = WallFollow::default();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 /// let clear = [0u16; 8];
-/// let p = CoveragePercept { proximity: &clear, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
+/// # let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+/// let p = CoveragePercept { proximity: &clear, layout: &layout, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
 /// let v = follow.command(&p, &mut rng);
 /// assert_eq!((v.linear, v.angular), (0.08, 0.0)); // no wall yet: straight on
 /// ```
@@ -396,7 +396,7 @@ impl Lap {
 pub struct WallFollow {
     params: WallFollowParams,
     mode: Mode,
-    baseline: Baseline,
+    baseline: Ambient,
     /// The side reading, low-pass filtered, and its filtered rate (counts, counts/s).
     filtered: Option<Real>,
     last_pose: Option<Pose>,
@@ -437,7 +437,7 @@ impl WallFollow {
         Self {
             params,
             mode: Mode::Seek,
-            baseline: Baseline::default(),
+            baseline: ambient(),
             filtered: None,
             last_pose: None,
             lap: Lap::default(),
@@ -494,12 +494,13 @@ impl WallFollow {
         matches!(self.mode, Mode::Breakout(_))
     }
 
-    fn side_reading(&self, proximity: &[u16]) -> u16 {
-        self.params
-            .side
-            .sensors()
-            .iter()
-            .map(|&i| self.baseline.above(proximity, i))
+    fn side_reading(&self, proximity: &[u16], layout: &SensorLayout) -> u16 {
+        let (side, diagonal) = self.params.side.sensors(layout);
+        // One sensor that is both (a layout with one on this side) counts once.
+        let diagonal = diagonal.filter(|&d| Some(d) != side);
+        side.into_iter()
+            .chain(diagonal)
+            .map(|i| self.baseline.level(proximity, i))
             .fold(0u16, u16::saturating_add)
     }
 
@@ -642,16 +643,20 @@ impl CoverageStrategy for WallFollow {
         let prox = percept.proximity;
         let last = self.last_pose.replace(pose).unwrap_or(pose);
         self.lap.record(&last, &pose);
-        let y = self.side_reading(prox);
-        let ahead = self.baseline.max_above(prox, &[2, 3]);
-        let [far_side, far_diagonal] = p.side.far_sensors();
-        let narrow = self.baseline.max_above(prox, &[far_side, far_diagonal]) > p.narrow_threshold;
+        let layout = percept.layout;
+        let y = self.side_reading(prox, layout);
+        let ahead = self.baseline.max_level(prox, layout.front());
+        let (far_side, far_diagonal) = p.side.far_sensors(layout);
+        let narrow = self
+            .baseline
+            .max_level(prox, far_side.into_iter().chain(far_diagonal))
+            > p.narrow_threshold;
         // The turn away from the wall goes on until the other side's diagonal is clear
         // too and its side sensor no longer narrow: what closed the way in is then
         // behind the robot.
         let turning_clear = ahead < p.front_clear
-            && self.baseline.above(prox, far_diagonal) < p.front_clear
-            && self.baseline.above(prox, far_side) <= p.narrow_threshold;
+            && self.baseline.max_level(prox, far_diagonal) < p.front_clear
+            && self.baseline.max_level(prox, far_side) <= p.narrow_threshold;
         let toward = p.side.side().sign();
         let on_wall = matches!(self.mode, Mode::Follow | Mode::Inside | Mode::Corner { .. });
         if self
@@ -676,9 +681,7 @@ impl CoverageStrategy for WallFollow {
                 Mode::Seek => {
                     // Sensors 0 and 5 too: a wall grazed on either side is a wall.
                     let found = percept.bumped
-                        || self
-                            .baseline
-                            .sees(prox, &[0, 1, 2, 3, 4, 5], p.find_threshold);
+                        || self.baseline.sees(prox, layout.forward(), p.find_threshold);
                     if found {
                         self.mode = Mode::Inside;
                         continue;
@@ -699,7 +702,7 @@ impl CoverageStrategy for WallFollow {
                     self.run = 0.0;
                 }
                 Mode::Follow => {
-                    let diagonal = self.baseline.above(prox, p.side.sensors()[1]);
+                    let diagonal = self.baseline.max_level(prox, p.side.sensors(layout).1);
                     if ahead > p.front_threshold || narrow || percept.bumped {
                         self.corners += 1;
                         self.mode = Mode::Inside;
@@ -753,11 +756,11 @@ impl CoverageStrategy for WallFollow {
                     return VelocitySetPoint::new(p.speed, toward * p.speed / p.corner_radius);
                 }
                 Mode::Offset { mut next } => {
-                    let [near_side, _] = p.side.sensors();
+                    let (near_side, _) = p.side.sensors(layout);
                     if percept.bumped
                         || narrow
-                        || self.baseline.sees(prox, &[1, 2, 3, 4], p.front_threshold)
-                        || self.baseline.above(prox, near_side) > p.side_touch_threshold
+                        || self.baseline.sees(prox, layout.ahead(), p.front_threshold)
+                        || self.baseline.max_level(prox, near_side) > p.side_touch_threshold
                     {
                         // A wall on the way: follow it, a new lap.
                         self.lap.origin = None;
@@ -784,7 +787,7 @@ impl CoverageStrategy for WallFollow {
                     let blocked = percept.bumped
                         || self
                             .baseline
-                            .sees(prox, &[0, 1, 2, 3, 4, 5], p.front_threshold);
+                            .sees(prox, layout.forward(), p.front_threshold);
                     if let Some(v) = breakout.step(
                         &pose,
                         blocked,

@@ -3,14 +3,14 @@
 
 use crate::error::Error;
 use crate::params::{Background, KheperaParams};
-use crate::trig::sin_cos;
 use crate::ziggurat::standard_normal;
 use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sweep_core::error::require_positive;
 use sweep_core::local::{LocalGeometry, Primitive};
-use sweep_core::robot::{ContactEvent, Robot};
-use sweep_core::{Geometry, Point2, Pose, RayHit, Real, Rect, Vector2, WheelSpeeds};
+use sweep_core::math::sin_cos;
+use sweep_core::robot::{ContactEvent, Robot, arc_step_from};
+use sweep_core::{Geometry, Point2, Pose, RayHit, Real, Rect, SensorLayout, Vector2, WheelSpeeds};
 
 /// How far the body stays back from a surface it stops at (in meters), so rounding
 /// never leaves it inside.
@@ -367,6 +367,8 @@ pub struct Khepera {
     sensor_reach: Real,
     /// Each sensor's position, robot frame.
     sensors: Vec<Point2>,
+    /// The sensors as published ([`Robot::sensor_layout`]).
+    layout: SensorLayout,
     /// The largest speed in whole units (quantisation).
     max_units: Real,
     /// The response, prepared.
@@ -435,6 +437,7 @@ impl Khepera {
                 .collect(),
         };
         let sensors = ir.mounts.iter().map(|m| m.position).collect();
+        let layout = ir.layout()?;
         let max_units = if params.speed_unit > 0.0 {
             (params.max_speed / params.speed_unit + 1e-9).floor()
         } else {
@@ -444,6 +447,7 @@ impl Khepera {
         let mut k = Self {
             response,
             sensors,
+            layout,
             max_units,
             readings: vec![0; ir.mounts.len()],
             background,
@@ -776,45 +780,6 @@ fn sweep_disc<G: Geometry + ?Sized>(
     pos
 }
 
-/// [`arc_step`](sweep_core::robot::arc_step) from `pose` whose heading's sine and
-/// cosine are `(sin, cos)`: the same arc, with the chord's direction θ + h rotated from
-/// θ by h (h = half the turn) instead of a new `sin_cos`. For |h| ≤ 0.1 sin h and cos h
-/// are their Taylor series, whose remainders are below f64 resolution.
-fn arc_from(
-    pose: &Pose,
-    (sin, cos): (Real, Real),
-    left: Real,
-    right: Real,
-    wheel_base: Real,
-) -> (Pose, Vector2) {
-    let dtheta = (right - left) / wheel_base;
-    let h = 0.5 * dtheta;
-    let (sinc, sh, ch) = if h == 0.0 {
-        (1.0, 0.0, 1.0) // straight: what the series give, without evaluating them
-    } else if h.abs() <= 0.1 {
-        // sin(h)/h = Σ (−h²)ᵏ / (2k+1)!, cos h = Σ (−h²)ᵏ / (2k)!
-        let h2 = h * h;
-        let sinc = 1.0
-            + h2 * (-1.0 / 6.0
-                + h2 * (1.0 / 120.0 + h2 * (-1.0 / 5040.0 + h2 * (1.0 / 362_880.0))));
-        let ch = 1.0
-            + h2 * (-0.5
-                + h2 * (1.0 / 24.0
-                    + h2 * (-1.0 / 720.0 + h2 * (1.0 / 40_320.0 - h2 * (1.0 / 3_628_800.0)))));
-        (sinc, h * sinc, ch)
-    } else {
-        let (sh, ch) = sin_cos(h);
-        (sh / h, sh, ch)
-    };
-    let chord = 0.5 * (left + right) * sinc;
-    let (sn, cs) = (sin * ch + cos * sh, cos * ch - sin * sh);
-    let d = Vector2::new(chord * cs, chord * sn);
-    (
-        Pose::new(pose.x + d.x, pose.y + d.y, pose.theta + dtheta),
-        d,
-    )
-}
-
 /// The heading kept in [−π, π] (small headings keep sin and cos fast and exact).
 fn wrap(theta: Real) -> Real {
     use std::f64::consts::PI;
@@ -920,7 +885,7 @@ impl Robot for Khepera {
             gr += slip * dr.abs().sqrt() * self.gaussian();
         }
         let b = self.params.wheel_base;
-        let (mut end, chord) = arc_from(&self.pose, self.heading, gl, gr, b);
+        let (mut end, chord) = arc_step_from(&self.pose, self.heading, gl, gr, b);
         end.theta = wrap(end.theta);
         let heading = if end.theta.to_bits() == self.pose.theta.to_bits() {
             self.heading
@@ -955,7 +920,7 @@ impl Robot for Khepera {
         let delta = [counted[0] - self.pulses[0], counted[1] - self.pulses[1]];
         self.pulses = counted;
         if delta != [0, 0] {
-            let (odo, _) = arc_from(
+            let (odo, _) = arc_step_from(
                 &self.odometry,
                 self.odometry_heading,
                 delta[0] as Real * pulse,
@@ -983,6 +948,10 @@ impl Robot for Khepera {
 
     fn proximity(&self) -> &[u16] {
         &self.readings
+    }
+
+    fn sensor_layout(&self) -> &SensorLayout {
+        &self.layout
     }
 
     fn odometry(&self) -> Pose {

@@ -62,7 +62,6 @@
 pub mod error;
 pub mod khepera;
 pub mod params;
-mod trig;
 mod ziggurat;
 
 pub use error::Error;

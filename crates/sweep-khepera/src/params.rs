@@ -4,7 +4,7 @@
 
 use crate::error::Error;
 use serde::{Deserialize, Serialize};
-use sweep_core::{Point2, Real};
+use sweep_core::{Point2, Real, Sensor, SensorLayout};
 
 /// Millimetres to meters.
 const MM: Real = 1e-3;
@@ -286,6 +286,33 @@ impl IrParams {
             noise_relative: 0.0,
             saturation: 1023,
         }
+    }
+
+    /// The sensors as the robot publishes them
+    /// ([`Robot::sensor_layout`](sweep_core::Robot::sensor_layout)): each mount's
+    /// position and angle, [`IrParams::range`], grouped by angle (within 20° of ahead
+    /// front, beyond 135° rear, the others left or right). For the Khepera II: front 2
+    /// and 3, left 0 and 1, right 4 and 5, rear 6 and 7.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Core`] for a non-finite mount or a non-positive range.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use sweep_khepera::IrParams;
+    /// let layout = IrParams::khepera_ii().layout().unwrap();
+    /// assert_eq!((layout.front(), layout.left(), layout.right(), layout.rear()),
+    ///            (&[2, 3][..], &[0, 1][..], &[4, 5][..], &[6, 7][..]));
+    /// ```
+    pub fn layout(&self) -> Result<SensorLayout, Error> {
+        let sensors = self
+            .mounts
+            .iter()
+            .map(|m| Sensor::new(m.position, m.angle, self.range))
+            .collect();
+        Ok(SensorLayout::from_sensors(sensors)?)
     }
 
     /// The same sensors without noise and with zero background offsets.

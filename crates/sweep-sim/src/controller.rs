@@ -15,6 +15,8 @@ pub struct Percept<'a> {
     pub dt: Real,
     /// The last proximity readings (raw counts, higher = closer).
     pub proximity: &'a [u16],
+    /// Where the sensors are ([`Robot::sensor_layout`](sweep_core::Robot::sensor_layout)).
+    pub layout: &'a sweep_core::SensorLayout,
     /// The odometry pose.
     pub odometry: Pose,
     /// The bumps of the last step.
@@ -174,6 +176,7 @@ mod tests {
             time: 0.0,
             dt: 0.01,
             proximity,
+            layout: sweep_core::SensorLayout::empty(),
             odometry: Pose::default(),
             contacts,
             wheel_base: 0.052,

@@ -182,6 +182,7 @@ pub fn run_coverage(
     for k in 0..steps {
         let percept = CoveragePercept {
             proximity: khepera.proximity(),
+            layout: khepera.sensor_layout(),
             odometry: khepera.odometry(),
             bumped,
             time: k as Real * config.dt,
@@ -263,6 +264,7 @@ impl<S: CoverageStrategy> Controller for CoverageController<S> {
     fn command(&mut self, percept: &Percept<'_>, rng: &mut dyn RngCore) -> Command {
         let p = CoveragePercept {
             proximity: percept.proximity,
+            layout: percept.layout,
             odometry: percept.odometry,
             bumped: !percept.contacts.is_empty(),
             time: percept.time,

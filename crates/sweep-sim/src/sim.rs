@@ -267,6 +267,7 @@ impl<G: Geometry> Simulation<G> {
                     time,
                     dt,
                     proximity: robot.proximity(),
+                    layout: robot.sensor_layout(),
                     odometry: robot.odometry(),
                     contacts: robot.contacts(),
                     wheel_base: robot.wheel_base(),

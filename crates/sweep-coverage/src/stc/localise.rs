@@ -5,46 +5,13 @@
 use super::SpiralStcParams;
 use sweep_core::math::wrap_angle;
 use sweep_core::nalgebra::{Matrix3, RowVector3, Vector3};
-use sweep_core::{Patch, Point2, Pose, Real, Vector2};
+use sweep_core::{Ambient, Patch, Pose, Real, Sensor, SensorLayout, Vector2};
 
-/// Each sensor's ambient level: the smallest reading it has given, capped at what a
-/// sensor's background can be, so a start beside a wall does not hide the wall.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub(super) struct Ambient {
-    levels: Vec<u16>,
-}
-
-impl Ambient {
-    pub(super) fn update(&mut self, proximity: &[u16], cap: u16) {
-        if self.levels.len() != proximity.len() {
-            self.levels = proximity.iter().map(|&v| v.min(cap)).collect();
-        }
-        for (a, &v) in self.levels.iter_mut().zip(proximity) {
-            *a = (*a).min(v);
-        }
-    }
-
-    /// The reading of sensor `i` above its ambient level (0 for a missing sensor).
-    pub(super) fn above(&self, proximity: &[u16], i: usize) -> u16 {
-        match (proximity.get(i), self.levels.get(i)) {
-            (Some(&v), Some(&a)) => v.saturating_sub(a),
-            _ => 0,
-        }
-    }
-
-    /// Whether any of `sensors` reads more than `margin` above ambient.
-    pub(super) fn sees(&self, proximity: &[u16], sensors: &[usize], margin: u16) -> bool {
-        sensors.iter().any(|&i| self.above(proximity, i) > margin)
-    }
-}
-
-/// The sensor model: where the sensors are and how a reading depends on distance.
+/// The sensor model: how a reading depends on distance (where each sensor sits, points
+/// and how far it sees come from the robot's layout).
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct SensorModel {
-    positions: [[Real; 2]; 8],
-    bearings: [Real; 8],
     table: [[Real; 2]; 9],
-    range: Real,
     fan: [(Real, Real, Real); 3],
     floor: Real,
 }
@@ -57,10 +24,7 @@ impl SensorModel {
         let w = (-0.5f64).exp();
         let total = 1.0 + 2.0 * w;
         Self {
-            positions: p.sensor_positions,
-            bearings: p.sensor_bearings,
             table: p.ir_table,
-            range: p.ir_range,
             fan: [
                 (-h, h.cos(), w / total),
                 (0.0, 1.0, 1.0 / total),
@@ -70,9 +34,10 @@ impl SensorModel {
         }
     }
 
-    /// Counts above background for a white surface `d` meters from the sensor.
-    fn response(&self, d: Real) -> Real {
-        if d >= self.range {
+    /// Counts above background for a white surface `d` meters from a sensor seeing
+    /// `range` meters.
+    fn response(&self, d: Real, range: Real) -> Real {
+        if d >= range {
             return 0.0;
         }
         let t = &self.table;
@@ -86,24 +51,23 @@ impl SensorModel {
             }
         }
         let [dl, vl] = t[t.len() - 1];
-        if self.range > dl {
-            vl * (self.range - d) / (self.range - dl)
+        if range > dl {
+            vl * (range - d) / (range - dl)
         } else {
             0.0
         }
     }
 
-    /// The reading of sensor `i` (counts above background) at `pose` among `patches`.
-    pub(super) fn predict(&self, pose: &Pose, i: usize, patches: &[Patch]) -> Real {
-        let [x, y] = self.positions[i];
-        let origin = pose.transform_point(&Point2::new(x, y));
+    /// The reading of `sensor` (counts above background) at `pose` among `patches`.
+    pub(super) fn predict(&self, pose: &Pose, sensor: &Sensor, patches: &[Patch]) -> Real {
+        let origin = pose.transform_point(&sensor.position);
         let mut value = 0.0;
         for &(a, cos, weight) in &self.fan {
-            let angle = pose.theta + self.bearings[i] + a;
+            let angle = pose.theta + sensor.bearing + a;
             let dir = Vector2::new(angle.cos(), angle.sin());
             let mut best: Option<(Real, Real)> = None;
             for patch in patches {
-                let max = best.map_or(self.range, |b| b.0);
+                let max = best.map_or(sensor.range, |b| b.0);
                 if let Some(t) = patch.ray_distance(origin, dir, max) {
                     if best.is_none_or(|b| t < b.0) {
                         best = Some((t, patch.reflectivity));
@@ -112,19 +76,10 @@ impl SensorModel {
             }
             if let Some((t, rho)) = best {
                 let f = self.floor + (1.0 - self.floor) * rho.clamp(0.0, 1.0);
-                value += weight * self.response(t * cos / f);
+                value += weight * self.response(t * cos / f, sensor.range);
             }
         }
         value
-    }
-
-    /// How far from the robot's centre the sensors reach (in meters).
-    fn reach(&self) -> Real {
-        self.positions
-            .iter()
-            .map(|[x, y]| x.hypot(*y))
-            .fold(0.0, Real::max)
-            + self.range
     }
 }
 
@@ -180,7 +135,13 @@ impl Localiser {
 
     /// Moves the estimate by the odometry's motion since the last tick, then corrects
     /// it with the readings (each above its ambient level, from `ambient`).
-    pub(super) fn update(&mut self, odometry: Pose, proximity: &[u16], ambient: &Ambient) {
+    pub(super) fn update(
+        &mut self,
+        odometry: Pose,
+        proximity: &[u16],
+        layout: &SensorLayout,
+        ambient: &Ambient,
+    ) {
         let Some(last) = self.last_odometry.replace(odometry) else {
             return;
         };
@@ -229,11 +190,11 @@ impl Localiser {
         if !self.enabled {
             return;
         }
-        self.correct(proximity, ambient);
+        self.correct(proximity, layout, ambient);
     }
 
-    fn correct(&mut self, proximity: &[u16], ambient: &Ambient) {
-        let reach = self.model.reach() + 0.02;
+    fn correct(&mut self, proximity: &[u16], layout: &SensorLayout, ambient: &Ambient) {
+        let reach = layout.reach() + 0.02;
         let at = self.estimate.position();
         self.near.clear();
         self.near.extend(
@@ -245,31 +206,31 @@ impl Localiser {
             return;
         }
         let near = std::mem::take(&mut self.near);
-        for i in 0..proximity.len().min(8) {
+        for (i, sensor) in layout.sensors().iter().enumerate().take(proximity.len()) {
             // A saturated reading says only "very close".
             if proximity[i] >= 1015 {
                 continue;
             }
-            let measured = (Real::from(ambient.above(proximity, i)) - self.ambient_bias).max(0.0);
+            let measured = (Real::from(ambient.level(proximity, i)) - self.ambient_bias).max(0.0);
             let x = self.estimate;
-            let predicted = self.model.predict(&x, i, &near);
+            let predicted = self.model.predict(&x, sensor, &near);
             if measured.max(predicted) < self.min_signal {
                 continue;
             }
             let (dp, da) = (1e-3, 1e-2);
             let gx = (self
                 .model
-                .predict(&Pose::new(x.x + dp, x.y, x.theta), i, &near)
+                .predict(&Pose::new(x.x + dp, x.y, x.theta), sensor, &near)
                 - predicted)
                 / dp;
             let gy = (self
                 .model
-                .predict(&Pose::new(x.x, x.y + dp, x.theta), i, &near)
+                .predict(&Pose::new(x.x, x.y + dp, x.theta), sensor, &near)
                 - predicted)
                 / dp;
             let gt = (self
                 .model
-                .predict(&Pose::new(x.x, x.y, x.theta + da), i, &near)
+                .predict(&Pose::new(x.x, x.y, x.theta + da), sensor, &near)
                 - predicted)
                 / da;
             let hm = RowVector3::new(gx, gy, gt);

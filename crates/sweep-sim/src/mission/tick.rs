@@ -239,6 +239,7 @@ where
                 let contacts = m.robot.contacts();
                 let observation = Observation {
                     proximity: m.robot.proximity(),
+                    layout: m.robot.sensor_layout(),
                     pose: estimate,
                     bumped: !contacts.is_empty(),
                     bump_bearing: sweep_core::behaviour::bump_bearing(contacts, &estimate),

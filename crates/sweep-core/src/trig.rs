@@ -83,9 +83,19 @@ fn exponent(x: f64) -> i32 {
     ((x.to_bits() >> 52) & 0x7ff) as i32
 }
 
-/// `(x.sin(), x.cos())`, each within one ulp.
+/// `(x.sin(), x.cos())`, each within one ulp, and the same bits on every platform
+/// (no libm call below 2²⁰ π/2): the robots' headings and arcs use it, so a seeded run
+/// is reproducible across machines.
+///
+/// # Examples
+///
+/// ```
+/// let (s, c) = sweep_core::math::sin_cos(1.0);
+/// assert!((s - 1f64.sin()).abs() < 1e-15 && (c - 1f64.cos()).abs() < 1e-15);
+/// ```
 #[inline]
-pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+#[must_use]
+pub fn sin_cos(x: f64) -> (f64, f64) {
     let ax = x.abs();
     if ax <= std::f64::consts::FRAC_PI_4 {
         if ax < 7.450_580_596_923_828e-9 {
