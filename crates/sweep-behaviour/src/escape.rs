@@ -1,10 +1,12 @@
 //! Priority 2: escape from a trap.
 
 use crate::error::{Error, check, fraction, non_negative, positive};
-use crate::motion::{Drive, Turn};
+use crate::motion::Drive;
 use rand::Rng;
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
+use sweep_core::motion::Turn;
+use sweep_core::sensor::Side;
 use sweep_core::{Behaviour, BehaviourPercept, Point2, Real, VelocitySetPoint};
 
 /// Pose samples kept over the trap window.
@@ -276,9 +278,13 @@ impl Behaviour for Escape {
                         Some(v) if !rear_bump => return Some(v),
                         _ => {
                             let angle = rng.random_range(p.turn_min..=p.turn_max);
-                            let side = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+                            let side = if rng.random_bool(0.5) {
+                                Side::Left
+                            } else {
+                                Side::Right
+                            };
                             self.phase =
-                                Phase::Turning(Turn::new(side * angle, p.turn_rate, &percept.pose));
+                                Phase::Turning(Turn::new(side, angle, p.turn_rate, &percept.pose));
                         }
                     }
                 }

@@ -28,43 +28,6 @@ pub(crate) fn steer(
     VelocitySetPoint::new(linear, angular)
 }
 
-/// Turning in place through a set angle, tracked on the pose estimate; gives up after
-/// twice the time it should take (a robot held fast).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Turn {
-    sign: Real,
-    remaining: Real,
-    last_heading: Real,
-    elapsed: Real,
-    budget: Real,
-}
-
-impl Turn {
-    /// A turn of `angle` radians (sign = side) at `rate` rad/s starting at `pose`.
-    pub(crate) fn new(angle: Real, rate: Real, pose: &Pose) -> Self {
-        Self {
-            sign: if angle >= 0.0 { 1.0 } else { -1.0 },
-            remaining: angle.abs(),
-            last_heading: pose.theta,
-            elapsed: 0.0,
-            budget: 2.0 * angle.abs() / rate + 0.5,
-        }
-    }
-
-    /// The set-point for this tick, `None` when done.
-    pub(crate) fn step(&mut self, pose: &Pose, rate: Real, dt: Real) -> Option<VelocitySetPoint> {
-        let turned = wrap_angle(pose.theta - self.last_heading) * self.sign;
-        self.last_heading = pose.theta;
-        self.remaining -= turned.max(0.0);
-        self.elapsed += dt;
-        if self.remaining <= 0.5 * rate * dt || self.elapsed > self.budget {
-            return None;
-        }
-        let w = rate.min(self.remaining / dt.max(1e-9));
-        Some(VelocitySetPoint::new(0.0, self.sign * w))
-    }
-}
-
 /// Driving straight (forward or back) for a distance, tracked on the pose estimate;
 /// gives up after twice the time it should take.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -115,19 +78,5 @@ mod tests {
         assert_eq!(v.angular, 1.5);
         let v = steer(0.0, 0.2, 2.0, 1.5, 0.8);
         assert_eq!((v.linear, v.angular), (0.2, 0.0));
-    }
-
-    #[test]
-    fn turn_ends_after_its_angle() {
-        let mut pose = Pose::default();
-        let mut t = Turn::new(-1.0, 1.0, &pose);
-        let mut n = 0;
-        while let Some(v) = t.step(&pose, 1.0, 0.01) {
-            assert!(v.angular < 0.0);
-            pose.theta += v.angular * 0.01;
-            n += 1;
-            assert!(n < 1000);
-        }
-        assert!((pose.theta + 1.0).abs() < 0.02);
     }
 }

@@ -6,6 +6,7 @@ use rand::{Rng, RngCore};
 use std::collections::HashSet;
 use std::f64::consts::{FRAC_PI_2, PI};
 use sweep_core::math::wrap_angle;
+pub(crate) use sweep_core::motion::Turn;
 use sweep_core::sensor::{Ambient, SensorLayout, Side};
 use sweep_core::{Pose, Real, VelocitySetPoint};
 
@@ -39,44 +40,6 @@ pub(crate) fn sides(layout: &SensorLayout) -> impl Iterator<Item = usize> {
 /// the left, 3 on the right).
 pub(crate) fn front_half(layout: &SensorLayout, side: Side) -> impl Iterator<Item = usize> {
     layout.half(side).filter(|i| layout.front().contains(i))
-}
-
-/// Turning in place through `angle` radians, tracked on odometry.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Turn {
-    side: Side,
-    remaining: Real,
-    last_heading: Real,
-    elapsed: Real,
-    budget: Real,
-}
-
-impl Turn {
-    /// A turn of `angle` (≥ 0) radians to `side` at `rate` rad/s from `pose`; it gives up
-    /// after twice the time it should take (a robot held fast by something).
-    pub(crate) fn new(side: Side, angle: Real, rate: Real, pose: &Pose) -> Self {
-        Self {
-            side,
-            remaining: angle.max(0.0),
-            last_heading: pose.theta,
-            elapsed: 0.0,
-            budget: 2.0 * angle.max(0.0) / rate + 0.5,
-        }
-    }
-
-    /// The set-point for this tick, or `None` when the turn is done.
-    pub(crate) fn step(&mut self, pose: &Pose, rate: Real, dt: Real) -> Option<VelocitySetPoint> {
-        let turned = wrap_angle(pose.theta - self.last_heading) * self.side.sign();
-        self.last_heading = pose.theta;
-        self.remaining -= turned.max(0.0);
-        self.elapsed += dt;
-        if self.remaining <= 0.5 * rate * dt || self.elapsed > self.budget {
-            return None;
-        }
-        // Slow down on the last tick so as not to overshoot.
-        let w = rate.min(self.remaining / dt.max(1e-9));
-        Some(VelocitySetPoint::new(0.0, self.side.sign() * w))
-    }
 }
 
 /// Driving straight for `distance` meters, tracked on odometry.
