@@ -27,23 +27,23 @@ pub struct BoustrophedonParams {
     /// Khepera speed units): 0.4 mm per 10 ms tick, so the stop lands within a
     /// millimetre of the threshold; 0.024 cost 1–2 % of the area in 60 s.
     pub creep_speed: Real,
-    /// A front reading (sensors 2, 3) above this slows the robot to `creep_speed`
-    /// (counts). Default 300: about 18 mm from the body.
+    /// A front reading (the layout's front sensors, a Khepera's 2 and 3) above this slows
+    /// the robot to `creep_speed` (counts). Default 300: about 18 mm from the body.
     pub slow_threshold: u16,
-    /// A front reading (sensors 2, 3) above this ends a lane or a shift (counts).
+    /// A front reading (a Khepera's 2, 3) above this ends a lane or a shift (counts).
     /// Default 750: about 7 mm between the body and the wall, so the lane ends leave a
     /// thin unswept strip (600, 10 mm, cost 1 % of the 400 × 500 mm arena); the
     /// saturated reading of a sensor with 150 counts of background is still 870 above
     /// its ambient level, and the noise is 10 counts.
     pub stop_threshold: u16,
-    /// A diagonal reading (sensors 1, 4) above this also ends a lane or a shift: a
+    /// A diagonal reading (a Khepera's 1, 4) above this also ends a lane or a shift: a
     /// corner of furniture ahead to one side (counts). Default 500: about 6 mm from the
     /// body, far above the 180–240 counts they read beside a parallel wall.
     pub diagonal_threshold: u16,
-    /// A side reading (sensor 0 or 5) above this steers the robot away from a wall
+    /// A side reading (a Khepera's 0 or 5) above this steers the robot away from a wall
     /// beside the lane (counts). Default 700: closer than about 5 mm.
     pub side_threshold: u16,
-    /// A diagonal reading (sensor 1 or 4) above this, with no wall ahead (the front
+    /// A diagonal reading (a Khepera's 1 or 4) above this, with no wall ahead (the front
     /// sensors below `slow_threshold`), steers the robot away from that side like
     /// `side_threshold`: the lane runs along a face of furniture ahead with the body
     /// within about 3 mm of its line, and would graze its corner, which the side sensor
@@ -80,15 +80,16 @@ pub struct BoustrophedonParams {
     /// has followed a wall this far (in meters): the wall first met, seen ahead as the
     /// follower turns onto it, is not a corner. Default 0.03.
     pub min_wall_run: Real,
-    /// At the first corner and at every lane end the robot squares up to the wall
-    /// ahead: it turns in place until its two front sensors (2, 3) read the same, within
-    /// this many counts (filtered). Default 12: about 1° at 10 mm from a flat wall.
+    /// At the first corner and at every lane end the robot squares up to the wall ahead: it
+    /// turns in place until its front sensors left and right of its axis (a Khepera's 2, 3)
+    /// read the same, within this many counts (filtered). Default 12: about 1° at 10 mm
+    /// from a flat wall.
     pub square_tolerance: u16,
     /// The longest time spent squaring up (in seconds). Default 1.
     pub square_time: Real,
-    /// Squaring-up gain (in rad/s per count of difference between sensors 2 and 3);
-    /// the rate is at least 0.31 rad/s (one Khepera speed unit per wheel). Default
-    /// 0.004: a 10° error (about 130 counts) turns at 0.5 rad/s.
+    /// Squaring-up gain (in rad/s per count of difference between the left and right front
+    /// sensors); the rate is at least 0.31 rad/s (one Khepera speed unit per wheel).
+    /// Default 0.004: a 10° error (about 130 counts) turns at 0.5 rad/s.
     pub square_gain: Real,
     /// At a lane end, a squared-up heading within this angle of the lane's heading
     /// corrects every lane heading by the difference, undoing the odometry's heading

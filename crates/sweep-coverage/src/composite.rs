@@ -23,18 +23,19 @@ pub struct CompositeParams {
     /// Length of the bouncing (random-walk) phase (in seconds). Default 15: it crosses
     /// the middle the spiral and the wall follower leave.
     pub bounce_time: Real,
-    /// The spiral phase ends at the first obstacle: a front sensor (1–4) reading more
-    /// than this above its ambient level, or a bump (counts). Default 250, as the
-    /// spiral's own obstacle threshold, so the wall follower starts at that obstacle.
+    /// The spiral phase ends at the first obstacle: a sensor watching ahead (a Khepera's
+    /// 1–4) reading more than this above its ambient level, or a bump (counts). Default
+    /// 250, as the spiral's own obstacle threshold, so the wall follower starts at that
+    /// obstacle.
     pub obstacle_threshold: u16,
     /// The composite keeps a coarse grid, on the odometry, of the cells of this side the
     /// robot has been in (in meters). Default 0.03, as the strategies' own.
     pub breakout_cell: Real,
-    /// Having entered no new cell for this long, whatever the phase, the composite
-    /// moves on to the next phase (in seconds; 0 = never). Default 5, as the wall
-    /// follower's and the boustrophedon's breakout: a phase going round in circles (a wall follower round
-    /// a pocket between furniture and a wall, a spiral held there) gives way to the
-    /// next, whose different rules take the robot elsewhere.
+    /// Having entered no new cell for this long, whatever the phase, the composite moves on
+    /// to the next phase (in seconds; 0 = never). Default 5, as the wall follower's and the
+    /// boustrophedon's breakout: a phase going round in circles (a wall follower round a
+    /// pocket between furniture and a wall, a spiral held there) gives way to the next,
+    /// whose different rules take the robot elsewhere.
     pub breakout_time: Real,
     /// The spiral phase's parameters (its own breakout is off by default).
     pub spiral: HybridSpiralParams,
@@ -196,9 +197,9 @@ impl Composite {
         }
     }
 
-    /// Any cycle of phases; an obstacle is a front reading (sensors 1–4) more than
-    /// `obstacle_threshold` counts above ambient, or a bump. The breakout has
-    /// [`CompositeParams`]' defaults; [`Composite::with_breakout`] changes it.
+    /// Any cycle of phases; an obstacle is a reading of a sensor watching ahead (a
+    /// Khepera's 1–4) more than `obstacle_threshold` counts above ambient, or a bump. The
+    /// breakout has [`CompositeParams`]' defaults; [`Composite::with_breakout`] changes it.
     ///
     /// # Errors
     ///

@@ -58,16 +58,17 @@ pub struct WallFollowParams {
     pub speed: Real,
     /// The side the wall is kept on. Default right.
     pub side: WallSide,
-    /// While looking for a wall, a reading of a sensor 0–5 above this is a wall found
-    /// (counts). Default 250, about 30 mm, as the random walk's threshold.
+    /// While looking for a wall, a reading of a front, left or right sensor (a Khepera's
+    /// 0–5) above this is a wall found (counts). Default 250, about 30 mm, as the random
+    /// walk's threshold.
     pub find_threshold: u16,
-    /// While following, a reading of a front sensor (2, 3) above this is an inside
-    /// corner: turn in place away from the wall (counts). Default 400: about 15 mm
+    /// While following, a reading of a front sensor (a Khepera's 2, 3) above this is an
+    /// inside corner: turn in place away from the wall (counts). Default 400: about 15 mm
     /// between the body and the wall ahead.
     pub front_threshold: u16,
-    /// The turn in place at an inside corner ends when both front sensors (2, 3), and
-    /// the diagonal sensor on the other side (1 for a right-hand wall), read less than
-    /// this (counts). Default 150: the wall ahead is 30 mm or more away.
+    /// The turn in place at an inside corner ends when both front sensors (a Khepera's 2,
+    /// 3), and the diagonal sensor on the other side (1 for a right-hand wall), read less
+    /// than this (counts). Default 150: the wall ahead is 30 mm or more away.
     pub front_clear: u16,
     /// While following, a reading of a sensor on the side away from the wall (0 or 1
     /// for a right-hand wall) above this means the way between the wall and something
@@ -80,11 +81,11 @@ pub struct WallFollowParams {
     pub narrow_threshold: u16,
     /// On an offset lap, a reading of the side sensor on the wall's side (5 for a
     /// right-hand wall) above this is a wall beside the body, met like a wall ahead
-    /// (counts); on the other side `narrow_threshold` does it, and on a breakout's
-    /// straight drive any of sensors 0–5 above `front_threshold`. Default 700: about
-    /// 5 mm (713 counts beside a white wall); the lap's own wall, 10 mm away as an
-    /// offset lap starts, reads 441. Without these an offset lap pursued on drifted
-    /// odometry ran its flank along a wall into the next corner.
+    /// (counts); on the other side `narrow_threshold` does it, and on a breakout's straight
+    /// drive any front, left or right sensor above `front_threshold`. Default 700: about 5
+    /// mm (713 counts beside a white wall); the lap's own wall, 10 mm away as an offset lap
+    /// starts, reads 441. Without these an offset lap pursued on drifted odometry ran its
+    /// flank along a wall into the next corner.
     pub side_touch_threshold: u16,
     /// The side reading kept by the controller (counts). Default 620: the robot
     /// parallel to a white wall 10 mm from its body (side 441 + diagonal 178 counts).
