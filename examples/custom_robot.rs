@@ -10,10 +10,10 @@
 mod cli;
 
 use std::process::ExitCode;
-use sweep::behaviour::{ExecutorParams, SensorLayout};
 use sweep::core::robot::arc_step;
 use sweep::core::{
-    ContactEvent, Error as CoreError, Geometry, Pose, Real, Robot, Vector2, WheelSpeeds,
+    ContactEvent, Error as CoreError, Geometry, Point2, Pose, Real, Robot, Sensor, SensorLayout,
+    Vector2, WheelSpeeds,
 };
 use sweep::sim::mission::{MissionBuilder, MissionConfig, RobotFactoryError, Spawn};
 
@@ -29,6 +29,7 @@ struct DiscRobot {
     speeds: WheelSpeeds,
     readings: [u16; 5],
     contacts: Vec<ContactEvent>,
+    layout: SensorLayout,
 }
 
 impl DiscRobot {
@@ -36,14 +37,18 @@ impl DiscRobot {
     const WHEEL_BASE: Real = 0.25;
     const MAX_SPEED: Real = 0.3;
 
-    /// The sensor layout the behaviours read.
+    /// Its five sensors on the rim, grouped by bearing (front 2, left 0 and 1, right 3
+    /// and 4): the layout it publishes, which the behaviours and strategies read.
     fn layout() -> SensorLayout {
-        SensorLayout {
-            bearings: BEARINGS_DEG.iter().map(|d| d.to_radians()).collect(),
-            front: vec![2],
-            left: vec![0, 1],
-            right: vec![3, 4],
-        }
+        let sensors = BEARINGS_DEG
+            .iter()
+            .map(|d| {
+                let b = d.to_radians();
+                let rim = Point2::new(Self::RADIUS * b.cos(), Self::RADIUS * b.sin());
+                Sensor::new(rim, b, RANGE)
+            })
+            .collect();
+        SensorLayout::from_sensors(sensors).expect("five finite sensors are a valid layout")
     }
 }
 
@@ -87,7 +92,13 @@ impl Robot for DiscRobot {
         let from = self.pose.position();
         self.pose = end;
         if len > 0.0 {
-            if let Some(hit) = world.cast_disc(from, Self::RADIUS, chord, len) {
+            let hit = world
+                .cast_disc(from, Self::RADIUS, chord, len)
+                // a surface it touches and moves away from does not hold it
+                .filter(|h| {
+                    chord.dot(&h.normal) < 0.0 || !world.disc_is_free(end.position(), Self::RADIUS)
+                });
+            if let Some(hit) = hit {
                 let c = from + chord / len * (hit.distance - 1e-7).max(0.0);
                 self.contacts.push(ContactEvent {
                     point: c - hit.normal * Self::RADIUS,
@@ -118,6 +129,9 @@ impl Robot for DiscRobot {
     fn proximity(&self) -> &[u16] {
         &self.readings
     }
+    fn sensor_layout(&self) -> &SensorLayout {
+        &self.layout
+    }
     fn contacts(&self) -> &[ContactEvent] {
         &self.contacts
     }
@@ -131,6 +145,7 @@ fn make_robot(spawn: Spawn) -> Result<DiscRobot, RobotFactoryError> {
         speeds: WheelSpeeds::default(),
         readings: [40; 5],
         contacts: Vec::new(),
+        layout: DiscRobot::layout(),
     })
 }
 
@@ -139,12 +154,6 @@ fn main() -> ExitCode {
     let mut config = MissionConfig::default();
     config.seed = seed;
     config.frame_every = 0.0;
-    let Ok(mut params) = ExecutorParams::new(DiscRobot::RADIUS, DiscRobot::MAX_SPEED) else {
-        return ExitCode::FAILURE;
-    };
-    params.layout = DiscRobot::layout();
-    params.coverage_target = config.clean_target;
-    config.executor = Some(params);
     let clock = std::time::Instant::now();
     let report = MissionBuilder::paper_office()
         .map(|b| b.robots(make_robot).config(config))

@@ -1,14 +1,15 @@
 //! Boustrophedon on odometry: back-and-forth lanes from a corner, with lane headings
 //! kept on odometry.
 
-use crate::error::{Error, check};
-use crate::motion::{Baseline, Breakout, Drive, Explored, Side, Turn, TurnTo};
+use crate::error::{Error, check, non_negative};
+use crate::motion::{Breakout, Drive, Explored, Turn, TurnTo, ambient, front_half, sides};
 use crate::wall_follow::{WallFollow, WallFollowParams};
 use rand::Rng;
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
 use sweep_core::math::wrap_angle;
+use sweep_core::sensor::{Ambient, Side};
 use sweep_core::{CoveragePercept, CoverageStrategy, Pose, Real, VelocitySetPoint};
 
 /// The slowest turn in place a Khepera makes: one speed unit (8 mm/s) per wheel on the
@@ -26,23 +27,23 @@ pub struct BoustrophedonParams {
     /// Khepera speed units): 0.4 mm per 10 ms tick, so the stop lands within a
     /// millimetre of the threshold; 0.024 cost 1–2 % of the area in 60 s.
     pub creep_speed: Real,
-    /// A front reading (sensors 2, 3) above this slows the robot to `creep_speed`
-    /// (counts). Default 300: about 18 mm from the body.
+    /// A front reading (the layout's front sensors, a Khepera's 2 and 3) above this slows
+    /// the robot to `creep_speed` (counts). Default 300: about 18 mm from the body.
     pub slow_threshold: u16,
-    /// A front reading (sensors 2, 3) above this ends a lane or a shift (counts).
+    /// A front reading (a Khepera's 2, 3) above this ends a lane or a shift (counts).
     /// Default 750: about 7 mm between the body and the wall, so the lane ends leave a
     /// thin unswept strip (600, 10 mm, cost 1 % of the 400 × 500 mm arena); the
     /// saturated reading of a sensor with 150 counts of background is still 870 above
     /// its ambient level, and the noise is 10 counts.
     pub stop_threshold: u16,
-    /// A diagonal reading (sensors 1, 4) above this also ends a lane or a shift: a
+    /// A diagonal reading (a Khepera's 1, 4) above this also ends a lane or a shift: a
     /// corner of furniture ahead to one side (counts). Default 500: about 6 mm from the
     /// body, far above the 180–240 counts they read beside a parallel wall.
     pub diagonal_threshold: u16,
-    /// A side reading (sensor 0 or 5) above this steers the robot away from a wall
+    /// A side reading (a Khepera's 0 or 5) above this steers the robot away from a wall
     /// beside the lane (counts). Default 700: closer than about 5 mm.
     pub side_threshold: u16,
-    /// A diagonal reading (sensor 1 or 4) above this, with no wall ahead (the front
+    /// A diagonal reading (a Khepera's 1 or 4) above this, with no wall ahead (the front
     /// sensors below `slow_threshold`), steers the robot away from that side like
     /// `side_threshold`: the lane runs along a face of furniture ahead with the body
     /// within about 3 mm of its line, and would graze its corner, which the side sensor
@@ -79,15 +80,16 @@ pub struct BoustrophedonParams {
     /// has followed a wall this far (in meters): the wall first met, seen ahead as the
     /// follower turns onto it, is not a corner. Default 0.03.
     pub min_wall_run: Real,
-    /// At the first corner and at every lane end the robot squares up to the wall
-    /// ahead: it turns in place until its two front sensors (2, 3) read the same, within
-    /// this many counts (filtered). Default 12: about 1° at 10 mm from a flat wall.
+    /// At the first corner and at every lane end the robot squares up to the wall ahead: it
+    /// turns in place until its front sensors left and right of its axis (a Khepera's 2, 3)
+    /// read the same, within this many counts (filtered). Default 12: about 1° at 10 mm
+    /// from a flat wall.
     pub square_tolerance: u16,
     /// The longest time spent squaring up (in seconds). Default 1.
     pub square_time: Real,
-    /// Squaring-up gain (in rad/s per count of difference between sensors 2 and 3);
-    /// the rate is at least 0.31 rad/s (one Khepera speed unit per wheel). Default
-    /// 0.004: a 10° error (about 130 counts) turns at 0.5 rad/s.
+    /// Squaring-up gain (in rad/s per count of difference between the left and right front
+    /// sensors); the rate is at least 0.31 rad/s (one Khepera speed unit per wheel).
+    /// Default 0.004: a 10° error (about 130 counts) turns at 0.5 rad/s.
     pub square_gain: Real,
     /// At a lane end, a squared-up heading within this angle of the lane's heading
     /// corrects every lane heading by the difference, undoing the odometry's heading
@@ -181,24 +183,14 @@ impl BoustrophedonParams {
         ] {
             check(name, v, v >= 0.0, "must be >= 0")?;
         }
-        check(
-            "side_turn_rate",
-            self.side_turn_rate,
-            self.side_turn_rate >= 0.0,
-            "must be >= 0",
-        )?;
+        non_negative("side_turn_rate", self.side_turn_rate)?;
         check(
             "min_shift_fraction",
             self.min_shift_fraction,
             (0.0..=1.0).contains(&self.min_shift_fraction),
             "must be in [0, 1]",
         )?;
-        check(
-            "restart_turn_min",
-            self.restart_turn_min,
-            self.restart_turn_min >= 0.0,
-            "must be >= 0",
-        )?;
+        non_negative("restart_turn_min", self.restart_turn_min)?;
         check(
             "restart_turn_max",
             self.restart_turn_max,
@@ -278,7 +270,8 @@ enum Phase {
 /// let mut sweep = Boustrophedon::default();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 /// let clear = [0u16; 8];
-/// let p = CoveragePercept { proximity: &clear, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
+/// # let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+/// let p = CoveragePercept { proximity: &clear, layout: &layout, odometry: Pose::default(), bumped: false, time: 0.0, dt: 0.01 };
 /// let v = sweep.command(&p, &mut rng);
 /// assert_eq!((v.linear, v.angular), (0.08, 0.0)); // looking for a wall: straight on
 /// ```
@@ -286,7 +279,7 @@ enum Phase {
 pub struct Boustrophedon {
     params: BoustrophedonParams,
     phase: Phase,
-    baseline: Baseline,
+    baseline: Ambient,
     follower: WallFollow,
     /// The heading of the next lane and of every shift (odometry, radians).
     lane_heading: Real,
@@ -319,7 +312,7 @@ impl Boustrophedon {
         Self {
             params,
             phase: Phase::FindCorner,
-            baseline: Baseline::default(),
+            baseline: ambient(),
             follower: WallFollow::new(params.wall).unwrap_or_default(),
             lane_heading: 0.0,
             shift_heading: 0.0,
@@ -343,18 +336,18 @@ impl Boustrophedon {
     /// Whether the way ahead ends the lane or the shift.
     fn blocked(&self, percept: &CoveragePercept<'_>) -> bool {
         let p = &self.params;
-        let prox = percept.proximity;
+        let (prox, l) = (percept.proximity, percept.layout);
         percept.bumped
-            || self.baseline.max_above(prox, &[2, 3]) > p.stop_threshold
-            || self.baseline.max_above(prox, &[1, 4]) > p.diagonal_threshold
+            || self.baseline.max_level(prox, l.front()) > p.stop_threshold
+            || self.baseline.max_level(prox, l.diagonals()) > p.diagonal_threshold
     }
 
     /// Straight on along `heading`, slowing near a wall ahead and keeping off walls
     /// beside.
     fn hold(&self, percept: &CoveragePercept<'_>, heading: Real) -> VelocitySetPoint {
         let p = &self.params;
-        let prox = percept.proximity;
-        let near = self.baseline.max_above(prox, &[2, 3]) > p.slow_threshold;
+        let (prox, l) = (percept.proximity, percept.layout);
+        let near = self.baseline.max_level(prox, l.front()) > p.slow_threshold;
         let v = if near { p.creep_speed } else { p.speed };
         let mut w = p.heading_gain * wrap_angle(heading - percept.odometry.theta);
         // Something close beside the lane (or a face ahead to one side the body would
@@ -365,13 +358,13 @@ impl Boustrophedon {
         } else {
             p.diagonal_clear_threshold
         };
-        if self.baseline.above(prox, 5) > p.side_threshold
-            || self.baseline.above(prox, 4) > diagonal
+        if self.baseline.max_level(prox, l.side_sensor(Side::Right)) > p.side_threshold
+            || self.baseline.max_level(prox, l.diagonal(Side::Right)) > diagonal
         {
             w = w.max(0.0) + p.side_turn_rate;
         }
-        if self.baseline.above(prox, 0) > p.side_threshold
-            || self.baseline.above(prox, 1) > diagonal
+        if self.baseline.max_level(prox, l.side_sensor(Side::Left)) > p.side_threshold
+            || self.baseline.max_level(prox, l.diagonal(Side::Left)) > diagonal
         {
             w = w.min(0.0) - p.side_turn_rate;
         }
@@ -387,12 +380,13 @@ impl Boustrophedon {
         corner: bool,
     ) -> Option<VelocitySetPoint> {
         let p = self.params;
-        let prox = percept.proximity;
+        let (prox, l) = (percept.proximity, percept.layout);
         let pose = percept.odometry;
-        let raw = f64::from(self.baseline.above(prox, 2)) - f64::from(self.baseline.above(prox, 3));
+        let front = |side| self.baseline.max_level(prox, front_half(l, side));
+        let raw = f64::from(front(Side::Left)) - f64::from(front(Side::Right));
         // Three-tick low-pass filter against the sensor noise.
         let d = difference.map_or(raw, |d| d + (raw - d) / 3.0);
-        let seen = self.baseline.max_above(prox, &[2, 3]) > p.slow_threshold;
+        let seen = self.baseline.max_level(prox, l.front()) > p.slow_threshold;
         let elapsed = elapsed + percept.dt;
         if seen
             && elapsed <= p.square_time
@@ -560,7 +554,11 @@ impl CoverageStrategy for Boustrophedon {
                 Phase::Breakout(mut breakout) => {
                     // A wall grazed beside the straight drive blocks it too.
                     let blocked = self.blocked(percept)
-                        || self.baseline.max_above(percept.proximity, &[0, 5]) > p.side_threshold;
+                        || self.baseline.sees(
+                            percept.proximity,
+                            sides(percept.layout),
+                            p.side_threshold,
+                        );
                     if let Some(v) = breakout.step(
                         &pose,
                         blocked,

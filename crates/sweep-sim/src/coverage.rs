@@ -247,6 +247,7 @@ where
     for k in 0..steps {
         let percept = CoveragePercept {
             proximity: robot.proximity(),
+            layout: robot.sensor_layout(),
             odometry: robot.odometry(),
             bumped,
             time: k as Real * config.dt,
@@ -322,6 +323,7 @@ impl<S: CoverageStrategy> Controller for CoverageController<S> {
     fn command(&mut self, percept: &Percept<'_>, rng: &mut dyn RngCore) -> Command {
         let p = CoveragePercept {
             proximity: percept.proximity,
+            layout: percept.layout,
             odometry: percept.odometry,
             bumped: !percept.contacts.is_empty(),
             time: percept.time,
