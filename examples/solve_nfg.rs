@@ -64,8 +64,38 @@ fn solve_fastest(game: &DenseGame, method: &str, repeat: usize) -> Result<Value,
     Ok(best)
 }
 
+/// The default time budget of a run (all methods together), in seconds.
+const DEFAULT_BUDGET_S: f64 = 10.0;
+
+/// Runs one method within what is left of the run's budget; a budget that runs out is
+/// noted in `out["budget_exhausted"]` (with the method and how many equilibria it had
+/// found) and yields `None`.
+fn within<T>(
+    out: &mut Value,
+    deadline: Instant,
+    f: impl FnOnce(&Limits) -> Result<T, Error>,
+) -> Result<Option<T>, Error> {
+    let left = deadline.saturating_duration_since(Instant::now());
+    match f(&Limits::default().with_time_limit(left)) {
+        Ok(v) => Ok(Some(v)),
+        Err(e @ Error::BudgetExhausted { .. }) => {
+            let Error::BudgetExhausted { method, found, .. } = &e else {
+                unreachable!()
+            };
+            let note = json!({"method": method, "found": found.len(), "error": e.to_string()});
+            match out.get_mut("budget_exhausted") {
+                Some(Value::Array(list)) => list.push(note),
+                _ => out["budget_exhausted"] = json!([note]),
+            }
+            Ok(None)
+        }
+        Err(e) => Err(e),
+    }
+}
+
 fn solve(game: &DenseGame, method: &str) -> Result<Value, Error> {
     let limits = Limits::default();
+    let deadline = Instant::now() + std::time::Duration::from_secs_f64(DEFAULT_BUDGET_S);
     let mut out = json!({
         "players": game.num_players(),
         "actions": game.actions(),
@@ -81,9 +111,15 @@ fn solve(game: &DenseGame, method: &str) -> Result<Value, Error> {
     }
     let mut worst_regret: f64 = 0.0;
     if matches!(method, "mixed" | "all") && game.num_players() == 2 {
-        let vertex = VertexEnumeration.solve(game, &limits)?.mixed();
-        let lh = LemkeHowson::all().solve(game, &limits)?.mixed();
-        let support = SupportEnumeration.solve(game, &limits)?.mixed();
+        let lh = within(&mut out, deadline, |l| LemkeHowson::all().solve(game, l))?
+            .map(|s| s.mixed())
+            .unwrap_or_default();
+        let vertex = within(&mut out, deadline, |l| VertexEnumeration.solve(game, l))?
+            .map(|s| s.mixed())
+            .unwrap_or_default();
+        let support = within(&mut out, deadline, |l| SupportEnumeration.solve(game, l))?
+            .map(|s| s.mixed())
+            .unwrap_or_default();
         for p in vertex.iter().chain(&lh).chain(&support) {
             worst_regret = worst_regret.max(max_regret(game, p, &limits)?);
         }

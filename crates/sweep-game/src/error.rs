@@ -1,5 +1,9 @@
 //! The crate's error type.
 
+use std::time::Duration;
+
+use crate::solver::{Budget, Equilibrium};
+
 /// Everything that can go wrong when building, reading or solving a game.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -17,6 +21,13 @@ pub enum Error {
     #[error("the game has more than {limit} pure profiles")]
     TooManyProfiles {
         /// The configured limit on the number of profiles.
+        limit: usize,
+    },
+    /// Players × profiles, the number of payoff entries to store, is over
+    /// [`crate::Limits::max_payoffs`] (or overflows `usize`).
+    #[error("the game has more than {limit} payoff entries (players x profiles)")]
+    TooManyPayoffs {
+        /// The configured limit.
         limit: usize,
     },
     /// A cost (or payoff, or reward) is NaN or infinite.
@@ -104,5 +115,32 @@ pub enum Error {
         column: usize,
         /// What was expected or found.
         message: String,
+    },
+    /// A budget of [`crate::Limits`] ran out before an exhaustive search finished.
+    #[error(
+        "{method}: the {budget} ran out after {iterations} iterations and {:.3} s; {} equilibria found so far",
+        elapsed.as_secs_f64(),
+        found.len()
+    )]
+    BudgetExhausted {
+        /// The solver's name ([`crate::Solver::name`]).
+        method: &'static str,
+        /// Which budget ran out.
+        budget: Budget,
+        /// Iterations used (the solver's unit).
+        iterations: u64,
+        /// Wall-clock time used.
+        elapsed: Duration,
+        /// Every equilibrium found before the budget ran out, in the order found.
+        found: Vec<Equilibrium>,
+    },
+    /// A solver's internal computation failed (e.g. a linear program reported an
+    /// unexpected status).
+    #[error("{method}: {reason}")]
+    Solver {
+        /// The solver's name.
+        method: &'static str,
+        /// What went wrong.
+        reason: String,
     },
 }

@@ -69,5 +69,7 @@ pub use game::{
 };
 
 pub use profile::{MixedProfile, PROBABILITY_TOLERANCE};
-pub use solver::{Equilibrium, Flow, Limits, Solution, Solver, Termination};
+pub use solver::{
+    Budget, DEFAULT_MAX_PAYOFFS, Equilibrium, Flow, Limits, Solution, Solver, Termination,
+};
 pub use space::{DEFAULT_MAX_PROFILES, ProfileSpace, Profiles, checked_profile_count};

@@ -305,17 +305,39 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// A count: plain decimal digits only (no sign), fitting a `usize`.
     fn count(&mut self, what: &str) -> Result<usize, Error> {
         let (line, column) = self.here()?;
         let w = self.word(what)?;
-        w.parse::<usize>()
-            .map_err(|_| err(line, column, format!("expected {what}, found '{w}'")))
+        if !w.bytes().all(|b| b.is_ascii_digit()) {
+            return Err(err(
+                line,
+                column,
+                format!("expected {what} (decimal digits), found '{w}'"),
+            ));
+        }
+        w.parse::<usize>().map_err(|_| {
+            err(
+                line,
+                column,
+                format!("expected {what}, found '{w}', which is too large"),
+            )
+        })
     }
 
     fn number(&mut self) -> Result<f64, Error> {
         let (line, column) = self.here()?;
         let w = self.word("a payoff")?;
-        parse_number(w).ok_or_else(|| err(line, column, format!("'{w}' is not a finite number")))
+        let v = parse_number(w)
+            .ok_or_else(|| err(line, column, format!("'{w}' is not a finite number")))?;
+        if v.abs() > MAX_PAYOFF_MAGNITUDE {
+            return Err(err(
+                line,
+                column,
+                format!("payoff '{w}' exceeds {MAX_PAYOFF_MAGNITUDE:e} in magnitude"),
+            ));
+        }
+        Ok(v)
     }
 }
 
@@ -341,13 +363,25 @@ fn parse_number(w: &str) -> Option<f64> {
     }
 }
 
+/// Payoffs larger than this in magnitude are refused: the solvers take differences and
+/// squares of payoffs and of sums of them, which must stay finite.
+pub const MAX_PAYOFF_MAGNITUDE: f64 = 1e100;
+
 /// Reads an `.nfg` file (either form), refusing more than `limits.max_profiles`
-/// profiles.
+/// profiles or `limits.max_payoffs` payoff entries.
+///
+/// Nothing is allocated on a header's word: the strategy counts are multiplied (with
+/// overflow checks) and compared with the limits before any name or payoff is stored,
+/// and names, payoffs and outcomes are stored only as they are read, so the memory used
+/// is bounded by a multiple of the file's size (and the limits).
 ///
 /// # Errors
 ///
 /// [`Error::Nfg`] with the 1-based line and column of the first offending token for a
-/// malformed file, [`Error::TooManyProfiles`] for a game over the limit.
+/// malformed file (a strategy count that is not plain decimal digits, an outcome with a
+/// trailing comma, a payoff that is not a finite number or exceeds
+/// [`MAX_PAYOFF_MAGNITUDE`]), [`Error::TooManyProfiles`] or [`Error::TooManyPayoffs`]
+/// for a game over the limits.
 ///
 /// # Complexity
 ///
@@ -356,35 +390,59 @@ pub fn parse(text: &str, limits: &Limits) -> Result<NfgFile, Error> {
     let mut parser = Parser::new(text);
     let header = parse_header(&mut parser)?;
     let n = header.players.len();
-    let actions: Vec<usize> = header.strategies.iter().map(Vec::len).collect();
+    let actions: Vec<usize> = match &header.strategies {
+        Strategies::Counts(c) => c.clone(),
+        Strategies::Names(names) => names.iter().map(Vec::len).collect(),
+    };
     let space = ProfileSpace::with_limit(&actions, limits.max_profiles)?;
-    let gambit = parse_payoffs(&mut parser, n, space.len())?;
+    let len = space.len();
+    let entries = len
+        .checked_mul(n)
+        .filter(|&e| e <= limits.max_payoffs)
+        .ok_or(Error::TooManyPayoffs {
+            limit: limits.max_payoffs,
+        })?;
+    let gambit = parse_payoffs(&mut parser, n, len, entries)?;
     if parser.peek()?.is_some() {
         return Err(parser.fail("expected end of file"));
     }
-    let len = space.len();
-    let mut costs = vec![0.0; len * n];
+    let mut costs = vec![0.0; entries];
     for r in 0..len {
         let g = space.to_gambit_index(r);
         for i in 0..n {
-            costs[i * len + r] = -gambit[g * n + i];
+            costs[i * len + r] = -gambit.payoff(g, i, n);
         }
     }
+    drop(gambit);
     let game = DenseGame::from_player_costs(space, costs)?;
+    // default names only now: the file has proved (by its payoffs) that it is this big
+    let strategies = match header.strategies {
+        Strategies::Names(names) => names,
+        Strategies::Counts(counts) => counts
+            .iter()
+            .map(|&k| (1..=k).map(|s| s.to_string()).collect())
+            .collect(),
+    };
     Ok(NfgFile {
         title: header.title,
         comment: header.comment,
         players: header.players,
-        strategies: header.strategies,
+        strategies,
         game,
     })
+}
+
+/// A header's strategies: counts (payoff-list form) or names (outcome-list form).
+enum Strategies {
+    Counts(Vec<usize>),
+    Names(Vec<Vec<String>>),
 }
 
 struct Header {
     title: String,
     comment: String,
     players: Vec<String>,
-    strategies: Vec<Vec<String>>,
+    strategies: Strategies,
 }
 
 fn parse_header(parser: &mut Parser<'_>) -> Result<Header, Error> {
@@ -419,27 +477,28 @@ fn parse_header(parser: &mut Parser<'_>) -> Result<Header, Error> {
         return Err(err(line, col, "the game has no players"));
     }
     parser.expect(Tok::Open, "'{' before the strategies")?;
-    let mut strategies: Vec<Vec<String>> = Vec::with_capacity(players.len());
     let named = parser.is(Tok::Open)?;
+    let mut names: Vec<Vec<String>> = Vec::new();
+    let mut counts: Vec<usize> = Vec::new();
     for player in 1..=players.len() {
         let (line, col) = parser.here()?;
         if named {
             parser.expect(Tok::Open, "'{' before a player's strategy names")?;
-            let mut names = Vec::new();
+            let mut own = Vec::new();
             while !parser.is(Tok::Close)? {
-                names.push(parser.string("a strategy name or '}'")?);
+                own.push(parser.string("a strategy name or '}'")?);
             }
             parser.next()?;
-            if names.is_empty() {
+            if own.is_empty() {
                 return Err(err(line, col, format!("player {player} has no strategies")));
             }
-            strategies.push(names);
+            names.push(own);
         } else {
             let k = parser.count("a number of strategies")?;
             if k == 0 {
                 return Err(err(line, col, format!("player {player} has no strategies")));
             }
-            strategies.push((1..=k).map(|s| s.to_string()).collect());
+            counts.push(k);
         }
     }
     parser.expect(Tok::Close, "'}' after the strategies")?;
@@ -452,25 +511,61 @@ fn parse_header(parser: &mut Parser<'_>) -> Result<Header, Error> {
         title,
         comment,
         players,
-        strategies,
+        strategies: if named {
+            Strategies::Names(names)
+        } else {
+            Strategies::Counts(counts)
+        },
     })
 }
 
-/// Payoffs in Gambit order: `out[g * n + i]` for Gambit profile index `g`.
-fn parse_payoffs(parser: &mut Parser<'_>, n: usize, len: usize) -> Result<Vec<f64>, Error> {
-    let mut gambit = vec![0.0; len * n];
-    if !parser.is(Tok::Open)? {
-        for v in &mut gambit {
-            *v = parser.number()?;
+/// The payoffs as read, in Gambit's profile order.
+enum GambitPayoffs {
+    /// `flat[g * n + i]` for Gambit profile index `g`.
+    Flat(Vec<f64>),
+    /// One outcome number per profile (0 = the null outcome), and the outcomes.
+    Outcomes {
+        of_profile: Vec<usize>,
+        outcomes: Vec<Vec<f64>>,
+    },
+}
+
+impl GambitPayoffs {
+    fn payoff(&self, g: usize, i: usize, n: usize) -> f64 {
+        match self {
+            Self::Flat(flat) => flat[g * n + i],
+            Self::Outcomes {
+                of_profile,
+                outcomes,
+            } => match of_profile[g] {
+                0 => 0.0,
+                o => outcomes[o - 1][i],
+            },
         }
-        return Ok(gambit);
+    }
+}
+
+/// Reads the payoffs of `len` profiles of `n` players (`entries = len · n`), storing
+/// each only once it is read.
+fn parse_payoffs(
+    parser: &mut Parser<'_>,
+    n: usize,
+    len: usize,
+    entries: usize,
+) -> Result<GambitPayoffs, Error> {
+    if !parser.is(Tok::Open)? {
+        let mut flat = Vec::new();
+        while flat.len() < entries {
+            flat.push(parser.number()?);
+        }
+        return Ok(GambitPayoffs::Flat(flat));
     }
     parser.next()?;
     let mut outcomes: Vec<Vec<f64>> = Vec::new();
     while parser.is(Tok::Open)? {
         parser.next()?;
         parser.string("an outcome name")?;
-        let mut pay = Vec::with_capacity(n);
+        let mut pay = Vec::new();
         while !parser.is(Tok::Close)? {
             if pay.len() == n {
                 return Err(parser.fail(format!("expected '}}' after {n} payoffs")));
@@ -478,6 +573,9 @@ fn parse_payoffs(parser: &mut Parser<'_>, n: usize, len: usize) -> Result<Vec<f6
             pay.push(parser.number()?);
             if parser.is(Tok::Comma)? {
                 parser.next()?;
+                if parser.is(Tok::Close)? {
+                    return Err(parser.fail("expected a payoff after ','"));
+                }
             }
         }
         if pay.len() != n {
@@ -487,7 +585,8 @@ fn parse_payoffs(parser: &mut Parser<'_>, n: usize, len: usize) -> Result<Vec<f6
         outcomes.push(pay);
     }
     parser.expect(Tok::Close, "'{' starting an outcome or '}'")?;
-    for g in 0..len {
+    let mut of_profile = Vec::new();
+    while of_profile.len() < len {
         let (line, col) = parser.here()?;
         let o = parser.count("an outcome number")?;
         if o > outcomes.len() {
@@ -497,11 +596,12 @@ fn parse_payoffs(parser: &mut Parser<'_>, n: usize, len: usize) -> Result<Vec<f6
                 format!("outcome {o} does not exist (there are {})", outcomes.len()),
             ));
         }
-        if o > 0 {
-            gambit[g * n..(g + 1) * n].copy_from_slice(&outcomes[o - 1]);
-        }
+        of_profile.push(o);
     }
-    Ok(gambit)
+    Ok(GambitPayoffs::Outcomes {
+        of_profile,
+        outcomes,
+    })
 }
 
 fn quote(s: &str) -> String {

@@ -8,7 +8,16 @@ use crate::game::Game;
 use crate::profile::MixedProfile;
 use crate::space::DEFAULT_MAX_PROFILES;
 
-/// Bounds on a solver run.
+/// Bounds on a solver run: the size of a game a solver accepts and the budgets it runs
+/// within.
+///
+/// The iteration and time budgets are checked by every solver between iterations.
+/// Exhaustive (exponential) methods — pure-profile and team enumeration, support and
+/// vertex enumeration, `enumpoly` — end with [`Error::BudgetExhausted`] when a budget runs
+/// out: the error names the budget and carries every equilibrium found so far (which the
+/// callback of [`Solver::solve_with`] has also seen as it was found). Iterative methods
+/// (Lemke–Howson, logit, Lyapunov, …) return their best candidate with
+/// [`Termination::IterationLimit`] or [`Termination::TimeLimit`] instead.
 ///
 /// # Examples
 ///
@@ -30,6 +39,32 @@ pub struct Limits {
     pub max_iterations: Option<u64>,
     /// Stop after this much wall-clock time (checked between iterations).
     pub time_limit: Option<Duration>,
+    /// Refuse games (and `.nfg` files) that would store more payoff entries than this:
+    /// players × profiles (default [`DEFAULT_MAX_PAYOFFS`], 1 GiB of `f64`).
+    pub max_payoffs: usize,
+}
+
+/// Default of [`Limits::max_payoffs`]: 2²⁷ entries, a two-player game at
+/// [`DEFAULT_MAX_PROFILES`].
+pub const DEFAULT_MAX_PAYOFFS: usize = 1 << 27;
+
+/// Which budget of [`Limits`] ran out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Budget {
+    /// [`Limits::max_iterations`], with its value.
+    Iterations(u64),
+    /// [`Limits::time_limit`], with its value.
+    Time(Duration),
+}
+
+impl std::fmt::Display for Budget {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Iterations(n) => write!(f, "iteration budget ({n} iterations)"),
+            Self::Time(t) => write!(f, "time budget ({} s)", t.as_secs_f64()),
+        }
+    }
 }
 
 impl Default for Limits {
@@ -38,6 +73,7 @@ impl Default for Limits {
             max_profiles: DEFAULT_MAX_PROFILES,
             max_iterations: None,
             time_limit: None,
+            max_payoffs: DEFAULT_MAX_PAYOFFS,
         }
     }
 }
@@ -47,6 +83,13 @@ impl Limits {
     #[must_use]
     pub fn with_max_profiles(mut self, max_profiles: usize) -> Self {
         self.max_profiles = max_profiles;
+        self
+    }
+
+    /// Sets [`Limits::max_payoffs`].
+    #[must_use]
+    pub fn with_max_payoffs(mut self, max_payoffs: usize) -> Self {
+        self.max_payoffs = max_payoffs;
         self
     }
 
@@ -302,6 +345,30 @@ impl<'a> Run<'a> {
         let flow = (self.callback)(&eq);
         self.equilibria.push(eq);
         (flow == Flow::Stop).then_some(Termination::Stopped)
+    }
+
+    /// Ends an exhaustive search: a budget termination becomes
+    /// [`Error::BudgetExhausted`] carrying what was found, anything else a [`Solution`].
+    pub(crate) fn finish_exhaustive(
+        self,
+        method: &'static str,
+        termination: Termination,
+    ) -> Result<Solution, Error> {
+        let budget = match termination {
+            Termination::IterationLimit => {
+                Budget::Iterations(self.limits.max_iterations.unwrap_or(self.iterations))
+            }
+            Termination::TimeLimit => Budget::Time(self.limits.time_limit.unwrap_or_default()),
+            t => return Ok(self.finish(t)),
+        };
+        let s = self.finish(termination);
+        Err(Error::BudgetExhausted {
+            method,
+            budget,
+            iterations: s.iterations,
+            elapsed: s.elapsed,
+            found: s.equilibria,
+        })
     }
 
     pub(crate) fn finish(self, termination: Termination) -> Solution {

@@ -390,12 +390,14 @@ fn limits_and_callbacks_stop_searches() {
         .solve(&g, &Limits::default().with_max_iterations(1))
         .unwrap();
     assert_eq!(s.termination, Termination::IterationLimit);
-    let s = SupportEnumeration
-        .solve(
-            &g,
-            &Limits::default().with_time_limit(std::time::Duration::ZERO),
-        )
-        .unwrap();
-    assert_eq!(s.termination, Termination::TimeLimit);
-    assert!(s.equilibria.is_empty());
+    let budget = Limits::default().with_time_limit(std::time::Duration::ZERO);
+    match SupportEnumeration.solve(&g, &budget) {
+        Err(Error::BudgetExhausted {
+            method: "support-enumeration",
+            budget: sweep_game::Budget::Time(t),
+            found,
+            ..
+        }) => assert!(t.is_zero() && found.is_empty()),
+        other => panic!("expected the time budget to run out, got {other:?}"),
+    }
 }

@@ -110,6 +110,16 @@ impl<'r, 'a, G: Game + ?Sized> Collector<'r, 'a, G> {
         }
         s
     }
+
+    /// As [`Collector::finish`] for an exhaustive method: a budget ends in
+    /// [`Error::BudgetExhausted`].
+    fn finish_exhaustive(self, method: &'static str, t: Termination) -> Result<Solution, Error> {
+        let mut s = self.run.finish_exhaustive(method, t)?;
+        if t == Termination::Complete {
+            sort_mixed(&mut s.equilibria);
+        }
+        Ok(s)
+    }
 }
 
 /// Sorts mixed equilibria lexicographically by their probability vectors.
@@ -210,10 +220,10 @@ impl<G: Game + ?Sized> Solver<G> for SupportEnumeration {
                 return Err(e);
             }
             if let Some(t) = stop {
-                return Ok(col.finish(t));
+                return col.finish_exhaustive("support-enumeration", t);
             }
         }
-        Ok(col.finish(Termination::Complete))
+        col.finish_exhaustive("support-enumeration", Termination::Complete)
     }
 }
 
@@ -395,9 +405,11 @@ fn vertices(
     }
 }
 
+const VERTEX: &str = "vertex-enumeration";
+
 impl<G: Game + ?Sized> Solver<G> for VertexEnumeration {
     fn name(&self) -> &'static str {
-        "vertex-enumeration"
+        VERTEX
     }
 
     fn solve_with(
@@ -413,13 +425,13 @@ impl<G: Game + ?Sized> Solver<G> for VertexEnumeration {
         let px = vertices(n, m, &|j, i| bm.b(i, j), &|i| i, &|j| n + j, &mut col.run);
         let px = match px {
             Ok(v) => v,
-            Err(t) => return Ok(col.finish(t)),
+            Err(t) => return col.finish_exhaustive(VERTEX, t),
         };
         // Q: y in R^m, rows i: Σ_j A[i][j] y_j <= 1; labels row i -> i, y_j = 0 -> n + j
         let qy = vertices(m, n, &|i, j| bm.a(i, j), &|j| n + j, &|i| i, &mut col.run);
         let qy = match qy {
             Ok(v) => v,
-            Err(t) => return Ok(col.finish(t)),
+            Err(t) => return col.finish_exhaustive(VERTEX, t),
         };
         let all = if n + m == 64 {
             u64::MAX
@@ -431,13 +443,13 @@ impl<G: Game + ?Sized> Solver<G> for VertexEnumeration {
                 if vx.labels | vy.labels == all {
                     if let Some(p) = normalised(&vx.point, &vy.point) {
                         if let Some(t) = col.offer(p)? {
-                            return Ok(col.finish(t));
+                            return col.finish_exhaustive(VERTEX, t);
                         }
                     }
                 }
             }
         }
-        Ok(col.finish(Termination::Complete))
+        col.finish_exhaustive(VERTEX, Termination::Complete)
     }
 }
 

@@ -13,8 +13,9 @@ use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Terminatio
 /// cost equals the minimum.
 ///
 /// Equilibria are reported in lexicographic order of profiles. An *iteration* is one
-/// (player, profile) cost read; limits are checked every few thousand iterations, so a run
-/// stopped by a limit reports no equilibria unless the marking had finished.
+/// (player, profile) cost read; limits are checked every few thousand iterations, and a
+/// run stopped by a budget ends in [`Error::BudgetExhausted`] with no equilibria (the
+/// marking must finish before any profile is known to be one).
 ///
 /// # Examples
 ///
@@ -118,7 +119,7 @@ impl<G: Game + ?Sized> Solver<G> for PureNash {
                 since_check += block;
                 if since_check >= CHECK_EVERY {
                     if let Some(t) = run.tick(since_check as u64) {
-                        return Ok(run.finish(t));
+                        return run.finish_exhaustive("pure", t);
                     }
                     since_check = 0;
                 }
@@ -185,11 +186,15 @@ mod tests {
                 .unwrap_err(),
             Error::TooManyProfiles { limit: 99_999 }
         );
-        let s = PureNash
-            .solve(&g, &Limits::default().with_max_iterations(10_000))
-            .unwrap();
-        assert_eq!(s.termination, Termination::IterationLimit);
-        assert!(s.equilibria.is_empty());
+        match PureNash.solve(&g, &Limits::default().with_max_iterations(10_000)) {
+            Err(Error::BudgetExhausted {
+                method: "pure",
+                budget: crate::Budget::Iterations(10_000),
+                found,
+                ..
+            }) => assert!(found.is_empty()),
+            other => panic!("expected the iteration budget to run out, got {other:?}"),
+        }
         let s = PureNash.solve(&g, &Limits::default()).unwrap();
         assert_eq!(s.termination, Termination::Complete);
         assert_eq!(s.pure(), vec![vec![0; 5]]);

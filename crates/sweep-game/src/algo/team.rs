@@ -110,12 +110,30 @@ impl<G: Game + ?Sized> Solver<G> for TeamOptimum {
         on_equilibrium: &mut dyn FnMut(&Equilibrium) -> Flow,
     ) -> Result<Solution, Error> {
         let mut run = Run::new(limits, on_equilibrium);
-        let optima = team_optima(game, limits)?;
-        if let Some(t) = run.tick(game.profile_space(limits.max_profiles)?.len() as u64) {
-            return Ok(run.finish(t));
+        let space = game.profile_space(limits.max_profiles)?;
+        // the exhaustive pass, one player's cost table at a time, the budgets checked
+        // between tables (an iteration is one profile of one player)
+        let mut total = game.player_costs(0, &space)?.into_owned();
+        if let Some(t) = run.tick(space.len() as u64) {
+            return run.finish_exhaustive("team", t);
         }
-        for p in optima.profiles {
-            if let Some(t) = run.report(Equilibrium::Pure(p)) {
+        if !game.is_identical_interest() {
+            for i in 1..space.num_players() {
+                for (t, c) in total.iter_mut().zip(game.player_costs(i, &space)?.iter()) {
+                    *t += c;
+                }
+                if let Some(t) = run.tick(space.len() as u64) {
+                    return run.finish_exhaustive("team", t);
+                }
+            }
+        }
+        let cost = total.iter().copied().fold(f64::INFINITY, f64::min);
+        for (idx, _) in total
+            .iter()
+            .enumerate()
+            .filter(|&(_, &c)| c.total_cmp(&cost).is_eq())
+        {
+            if let Some(t) = run.report(Equilibrium::Pure(space.profile(idx))) {
                 return Ok(run.finish(t));
             }
         }
