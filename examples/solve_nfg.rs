@@ -2,27 +2,52 @@
 //! print its equilibria.
 //!
 //! ```text
-//! cargo run --release --example solve_nfg -- GAME.nfg [--method pure|team|mixed|all] [--json]
+//! cargo run --release --example solve_nfg -- GAME.nfg [--method NAME] [--json]
+//!     [--time-budget SECONDS] [--max-iterations N] [--repeat R]
+//!     [--write-nfg OUT.nfg] [--write-nfg-payoffs OUT.nfg]
 //! ```
 //!
-//! With `--json`, exactly one JSON object goes to stdout:
-//! `{"players": N, "actions": [k1, ...], "pure_nash": [[a1, ...], ...], "solve_seconds": t, ...}`
-//! with 0-based action indices sorted lexicographically; mixed methods (two players only)
-//! add `"mixed"` (all extreme equilibria, by vertex enumeration), `"lemke_howson"` (all
-//! equilibria accessible by Lemke–Howson paths) and `"support_enumeration"`; the team
-//! method adds `"team_optima"` and `"team_cost"`. `solve_seconds` times the solve alone,
-//! not the parse (with `--repeat R`, the fastest of R solves). `--write-nfg` / `--write-nfg-payoffs` also write the game with this
-//! crate's `.nfg` writer (outcome-list / payoff-list form). Without arguments it solves a
-//! built-in battle of the sexes and checks the answer.
+//! `--method` takes Gambit's names — `enumpure`, `enummixed`, `lcp`, `lp`, `simpdiv`,
+//! `gnm`, `ipa`, `liap`, `logit`, `enumpoly` — and `ce` (correlated equilibrium), or this
+//! crate's `pure`, `team`, `mixed`, `all` (the default). With `--json`, exactly one JSON
+//! object goes to stdout. For one of Gambit's methods:
+//! `{"players": N, "actions": [k1, ...], "method": NAME, "equilibria": [[[p, ...], ...], ...],
+//! "max_regret": r, "termination": "...", "solve_seconds": t}`, each equilibrium a list
+//! per player of probabilities over that player's strategies; for `ce`,
+//! `"correlated": {"profiles": [[a1, ..., aN], ...], "probabilities": [...]}` (0-based pure
+//! profiles of positive probability). `pure`, `team`, `mixed` and `all` print
+//! `"pure_nash"` (sorted 0-based profiles), `"team_optima"` and `"team_cost"` (team),
+//! `"mixed"` (vertex enumeration), `"lemke_howson"`, `"support_enumeration"` and
+//! `"max_regret"` (two players); `all` adds one key per method of Gambit's that applies,
+//! named as the method, and `"correlated"`.
+//!
+//! Every run has a time budget (`--time-budget`, default 10 s), shared by the methods of
+//! `all` (each gets an equal share of what is left); a method whose budget runs out is
+//! listed in `"budget_exhausted"` with what it had found, and `all` goes on with the
+//! next. `solve_seconds` times the solve alone, not the parse (with `--repeat R`, the
+//! fastest of R solves). `--write-nfg` / `--write-nfg-payoffs` also write the game with
+//! this crate's `.nfg` writer (outcome-list / payoff-list form). Without a game it solves
+//! a built-in battle of the sexes and checks the answer.
 
 use std::process::ExitCode;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use serde_json::{Value, json};
 use sweep_game::algo::{
-    LemkeHowson, PureNash, SupportEnumeration, VertexEnumeration, max_regret, team_optima,
+    GAMBIT_METHODS, LemkeHowson, PureNash, SupportEnumeration, VertexEnumeration, is_method_name,
+    max_regret, solver_by_name, team_optima,
 };
-use sweep_game::{DenseGame, Error, Game, Limits, MixedProfile, ProfileSpace, Solver, nfg};
+use sweep_game::{
+    DenseGame, Equilibrium, Error, Game, Limits, MixedProfile, ProfileSpace, Solver, nfg,
+};
+
+const USAGE: &str = "usage: solve_nfg [GAME.nfg|GAME.json] [--method NAME] [--json] \
+[--time-budget SECONDS] [--max-iterations N] [--repeat R] [--write-nfg OUT] \
+[--write-nfg-payoffs OUT]
+methods: enumpure enummixed lcp lp simpdiv gnm ipa liap logit enumpoly ce pure team mixed all";
+
+/// The default time budget of a run (all methods together), in seconds.
+const DEFAULT_BUDGET_S: f64 = 10.0;
 
 fn load(path: &str) -> Result<DenseGame, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
@@ -53,34 +78,37 @@ fn mixed_json(list: &[MixedProfile]) -> Value {
     )
 }
 
-fn solve_fastest(game: &DenseGame, method: &str, repeat: usize) -> Result<Value, Error> {
-    let mut best = solve(game, method)?;
-    for _ in 1..repeat {
-        let next = solve(game, method)?;
-        if next["solve_seconds"].as_f64() < best["solve_seconds"].as_f64() {
-            best = next;
-        }
-    }
-    Ok(best)
+/// The run's options.
+#[derive(Clone, Copy)]
+struct Budget {
+    deadline: Instant,
+    max_iterations: Option<u64>,
 }
 
-/// The default time budget of a run (all methods together), in seconds.
-const DEFAULT_BUDGET_S: f64 = 10.0;
+impl Budget {
+    /// Limits with an equal share (1 / `share`) of the time left.
+    fn limits(&self, share: usize) -> Limits {
+        let left = self.deadline.saturating_duration_since(Instant::now());
+        let mut l = Limits::default().with_time_limit(left / share.max(1) as u32);
+        if let Some(m) = self.max_iterations {
+            l = l.with_max_iterations(m);
+        }
+        l
+    }
+}
 
-/// Runs one method within what is left of the run's budget; a budget that runs out is
-/// noted in `out["budget_exhausted"]` (with the method and how many equilibria it had
-/// found) and yields `None`.
+/// Runs `f`; a budget that runs out is noted in `out["budget_exhausted"]` (with the
+/// method and what it had found) and yields `None`.
 fn within<T>(
     out: &mut Value,
-    deadline: Instant,
+    limits: &Limits,
     f: impl FnOnce(&Limits) -> Result<T, Error>,
 ) -> Result<Option<T>, Error> {
-    let left = deadline.saturating_duration_since(Instant::now());
-    match f(&Limits::default().with_time_limit(left)) {
+    match f(limits) {
         Ok(v) => Ok(Some(v)),
-        Err(e @ Error::BudgetExhausted { .. }) => {
+        Err(e) => {
             let Error::BudgetExhausted { method, found, .. } = &e else {
-                unreachable!()
+                return Err(e);
             };
             let note = json!({"method": method, "found": found.len(), "error": e.to_string()});
             match out.get_mut("budget_exhausted") {
@@ -89,50 +117,143 @@ fn within<T>(
             }
             Ok(None)
         }
-        Err(e) => Err(e),
     }
 }
 
-fn solve(game: &DenseGame, method: &str) -> Result<Value, Error> {
-    let limits = Limits::default();
-    let deadline = Instant::now() + std::time::Duration::from_secs_f64(DEFAULT_BUDGET_S);
+/// Whether `method` applies to `game` (for `all`).
+fn applies(method: &str, game: &DenseGame) -> bool {
+    match method {
+        "enummixed" | "lcp" => game.num_players() == 2,
+        "lp" => game.num_players() == 2 && is_zero_sum(game),
+        _ => true,
+    }
+}
+
+fn is_zero_sum(game: &DenseGame) -> bool {
+    game.num_players() == 2
+        && game
+            .space()
+            .iter()
+            .all(|p| (game.cost(0, &p) + game.cost(1, &p)).abs() <= 1e-12)
+}
+
+/// Solves with one named method; `None` if the name is unknown or not implemented.
+/// Fills `key` (the equilibria) and, for a single method, the regret and termination.
+fn gambit_method(
+    game: &DenseGame,
+    method: &str,
+    limits: &Limits,
+    out: &mut Value,
+    key: &str,
+) -> Result<bool, Error> {
+    let Some(solver) = solver_by_name(method) else {
+        return Ok(false);
+    };
+    let Some(s) = within(out, limits, |l| solver.solve(game, l))? else {
+        return Ok(true);
+    };
+    let mut worst: f64 = 0.0;
+    let mut list = Vec::new();
+    for e in &s.equilibria {
+        let p = match e {
+            Equilibrium::Correlated(c) => {
+                out["correlated"] =
+                    json!({"profiles": c.profiles, "probabilities": c.probabilities});
+                continue;
+            }
+            Equilibrium::Pure(p) => MixedProfile::pure(game, p)?,
+            Equilibrium::Mixed { profile, .. } => profile.clone(),
+            _ => continue,
+        };
+        worst = worst.max(max_regret(game, &p, &Limits::default())?);
+        list.push(json!(p.probabilities()));
+    }
+    if method != "ce" {
+        out[key] = Value::Array(list);
+    }
+    if key == "equilibria" {
+        out["max_regret"] = json!(worst);
+        out["termination"] = json!(format!("{:?}", s.termination));
+    }
+    Ok(true)
+}
+
+fn solve(game: &DenseGame, method: &str, budget: Budget) -> Result<Value, Error> {
     let mut out = json!({
         "players": game.num_players(),
         "actions": game.actions(),
     });
     let t0 = Instant::now();
+    if GAMBIT_METHODS.contains(&method) {
+        out["method"] = json!(method);
+        if !gambit_method(game, method, &budget.limits(1), &mut out, "equilibria")? {
+            return Err(Error::Solver {
+                method: "solve_nfg",
+                reason: format!("method '{method}' is not implemented in this version"),
+            });
+        }
+        out["solve_seconds"] = json!(t0.elapsed().as_secs_f64());
+        return Ok(out);
+    }
+    // the legacy methods, then (for all) Gambit's
+    let mut left = match method {
+        "all" => 3 + GAMBIT_METHODS.iter().filter(|m| applies(m, game)).count(),
+        _ => 3,
+    };
     if matches!(method, "pure" | "all") {
-        out["pure_nash"] = json!(PureNash.solve(game, &limits)?.pure());
+        let l = budget.limits(left);
+        if let Some(s) = within(&mut out, &l, |l| PureNash.solve(game, l))? {
+            out["pure_nash"] = json!(s.pure());
+        }
     }
+    left -= 1;
     if matches!(method, "team" | "all") {
-        let t = team_optima(game, &limits)?;
-        out["team_optima"] = json!(t.profiles);
-        out["team_cost"] = json!(t.cost);
+        let l = budget.limits(left);
+        if let Some(t) = within(&mut out, &l, |l| team_optima(game, l))? {
+            out["team_optima"] = json!(t.profiles);
+            out["team_cost"] = json!(t.cost);
+        }
     }
+    left -= 1;
     let mut worst_regret: f64 = 0.0;
     if matches!(method, "mixed" | "all") && game.num_players() == 2 {
-        let lh = within(&mut out, deadline, |l| LemkeHowson::all().solve(game, l))?
-            .map(|s| s.mixed())
-            .unwrap_or_default();
-        let vertex = within(&mut out, deadline, |l| VertexEnumeration.solve(game, l))?
-            .map(|s| s.mixed())
-            .unwrap_or_default();
-        let support = within(&mut out, deadline, |l| SupportEnumeration.solve(game, l))?
-            .map(|s| s.mixed())
-            .unwrap_or_default();
-        for p in vertex.iter().chain(&lh).chain(&support) {
-            worst_regret = worst_regret.max(max_regret(game, p, &limits)?);
+        let l = budget.limits(left);
+        let third = Limits {
+            time_limit: l.time_limit.map(|t| t / 3),
+            ..l
+        };
+        let mut lists = Vec::new();
+        for solver in [
+            &LemkeHowson::all() as &dyn Solver<DenseGame>,
+            &VertexEnumeration,
+            &SupportEnumeration,
+        ] {
+            let found = within(&mut out, &third, |l| solver.solve(game, l))?
+                .map(|s| s.mixed())
+                .unwrap_or_default();
+            for p in &found {
+                worst_regret = worst_regret.max(max_regret(game, p, &Limits::default())?);
+            }
+            lists.push(found);
         }
-        out["mixed"] = mixed_json(&vertex);
-        out["lemke_howson"] = mixed_json(&lh);
-        out["support_enumeration"] = mixed_json(&support);
+        out["lemke_howson"] = mixed_json(&lists[0]);
+        out["mixed"] = mixed_json(&lists[1]);
+        out["support_enumeration"] = mixed_json(&lists[2]);
+    }
+    left -= 1;
+    if method == "all" {
+        for m in GAMBIT_METHODS.iter().filter(|m| applies(m, game)) {
+            let l = budget.limits(left);
+            gambit_method(game, m, &l, &mut out, m)?;
+            left -= 1;
+        }
     }
     out["solve_seconds"] = json!(t0.elapsed().as_secs_f64());
     if out.get("mixed").is_some() {
         out["max_regret"] = json!(worst_regret);
     }
     if out.get("pure_nash").is_none() && method != "team" {
-        out["pure_nash"] = json!(PureNash.solve(game, &limits)?.pure());
+        out["pure_nash"] = json!(PureNash.solve(game, &Limits::default())?.pure());
     }
     Ok(out)
 }
@@ -145,6 +266,7 @@ fn print_human(v: &Value) {
         ("mixed", "extreme mixed equilibria (vertex enumeration)"),
         ("lemke_howson", "Lemke-Howson accessible equilibria"),
         ("support_enumeration", "support enumeration"),
+        ("equilibria", "equilibria"),
     ] {
         if let Some(Value::Array(list)) = v.get(key) {
             println!("{label}: {}", list.len());
@@ -153,51 +275,104 @@ fn print_human(v: &Value) {
             }
         }
     }
+    for m in GAMBIT_METHODS {
+        if let Some(Value::Array(list)) = v.get(*m) {
+            println!("{m}: {} equilibria", list.len());
+        }
+    }
+    if let Some(c) = v.get("correlated") {
+        println!("correlated equilibrium: {c}");
+    }
+    if let Some(Value::Array(list)) = v.get("budget_exhausted") {
+        for b in list {
+            println!("budget exhausted: {}", b["error"]);
+        }
+    }
     println!("solve time: {} s", v["solve_seconds"]);
 }
 
-fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let mut path = None;
-    let mut method = "all".to_string();
-    let mut as_json = false;
-    let mut writes: Vec<(nfg::NfgForm, String)> = Vec::new();
-    let mut repeat = 1usize;
+/// The parsed command line.
+struct Args {
+    path: Option<String>,
+    method: String,
+    as_json: bool,
+    writes: Vec<(nfg::NfgForm, String)>,
+    repeat: usize,
+    budget_s: f64,
+    max_iterations: Option<u64>,
+}
+
+fn parse_args(args: &[String]) -> Result<Args, String> {
+    let mut a = Args {
+        path: None,
+        method: "all".into(),
+        as_json: false,
+        writes: Vec::new(),
+        repeat: 1,
+        budget_s: DEFAULT_BUDGET_S,
+        max_iterations: None,
+    };
     let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--json" => as_json = true,
-            "--repeat" => match it.next().and_then(|r| r.parse().ok()) {
-                Some(r) if r >= 1 => repeat = r,
-                _ => {
-                    eprintln!("--repeat needs a positive count");
-                    return ExitCode::from(2);
-                }
-            },
-            "--write-nfg" | "--write-nfg-payoffs" => {
-                let form = if a == "--write-nfg" {
-                    nfg::NfgForm::Outcomes
-                } else {
-                    nfg::NfgForm::Payoffs
-                };
-                let Some(out) = it.next() else {
-                    eprintln!("{a} needs a file name");
-                    return ExitCode::from(2);
-                };
-                writes.push((form, out.clone()));
+    while let Some(arg) = it.next() {
+        let mut value = |what: &str| it.next().cloned().ok_or(format!("{arg} needs {what}"));
+        match arg.as_str() {
+            "--json" => a.as_json = true,
+            "--repeat" => {
+                a.repeat = value("a count")?
+                    .parse()
+                    .ok()
+                    .filter(|&r| r >= 1)
+                    .ok_or("--repeat needs a positive count")?;
             }
-            "--method" => match it.next().map(String::as_str) {
-                Some(m @ ("pure" | "team" | "mixed" | "all")) => method = m.to_string(),
-                other => {
-                    eprintln!("--method needs pure|team|mixed|all, got {other:?}");
-                    return ExitCode::from(2);
+            "--time-budget" => {
+                a.budget_s = value("seconds")?
+                    .parse()
+                    .ok()
+                    .filter(|s: &f64| s.is_finite() && *s > 0.0 && *s < 1e9)
+                    .ok_or("--time-budget needs a positive number of seconds")?;
+            }
+            "--max-iterations" => {
+                a.max_iterations = Some(
+                    value("a count")?
+                        .parse()
+                        .map_err(|_| "--max-iterations needs a count")?,
+                );
+            }
+            "--write-nfg" => a.writes.push((nfg::NfgForm::Outcomes, value("a file")?)),
+            "--write-nfg-payoffs" => a.writes.push((nfg::NfgForm::Payoffs, value("a file")?)),
+            "--method" => {
+                let m = value("a method name")?;
+                if m != "all" && !is_method_name(&m) {
+                    return Err(format!("unknown method '{m}'"));
                 }
-            },
-            p => path = Some(p.to_string()),
+                a.method = m;
+            }
+            flag if flag.starts_with("--") => return Err(format!("unknown flag {flag}")),
+            p => a.path = Some(p.to_string()),
         }
     }
-    let game = if let Some(p) = path {
-        match load(&p) {
+    Ok(a)
+}
+
+fn main() -> ExitCode {
+    let raw: Vec<String> = std::env::args().skip(1).collect();
+    if raw.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return ExitCode::SUCCESS;
+    }
+    let args = match parse_args(&raw) {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("{e}\n{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    let budget = || Budget {
+        deadline: Instant::now() + Duration::from_secs_f64(args.budget_s),
+        max_iterations: args.max_iterations,
+    };
+    let game = if let Some(p) = &args.path {
+        match load(p) {
             Ok(g) => g,
             Err(e) => {
                 eprintln!("{e}");
@@ -211,12 +386,12 @@ fn main() -> ExitCode {
             &[vec![-1.0, 0.0], vec![0.0, -2.0]],
         )
         .expect("valid game");
-        let v = solve(&g, "all").expect("solvable");
+        let v = solve(&g, "all", budget()).expect("solvable");
         assert_eq!(v["pure_nash"], json!([[0, 0], [1, 1]]));
         assert_eq!(v["mixed"].as_array().map(Vec::len), Some(3));
         g
     };
-    for (form, out) in &writes {
+    for (form, out) in &args.writes {
         let written = nfg::write(&game, "written by sweep-game", *form, &Limits::default())
             .map_err(|e| e.to_string())
             .and_then(|text| std::fs::write(out, text).map_err(|e| format!("{out}: {e}")));
@@ -225,18 +400,28 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     }
-    match solve_fastest(&game, &method, repeat) {
-        Ok(v) => {
-            if as_json {
-                println!("{v}");
-            } else {
-                print_human(&v);
+    let mut best: Option<Value> = None;
+    for _ in 0..args.repeat {
+        match solve(&game, &args.method, budget()) {
+            Ok(v) => {
+                if best
+                    .as_ref()
+                    .is_none_or(|b| v["solve_seconds"].as_f64() < b["solve_seconds"].as_f64())
+                {
+                    best = Some(v);
+                }
             }
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("{e}");
-            ExitCode::FAILURE
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::FAILURE;
+            }
         }
     }
+    let v = best.unwrap_or_default();
+    if args.as_json {
+        println!("{v}");
+    } else {
+        print_human(&v);
+    }
+    ExitCode::SUCCESS
 }

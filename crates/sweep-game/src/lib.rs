@@ -70,6 +70,7 @@ pub use game::{
 
 pub use profile::{MixedProfile, PROBABILITY_TOLERANCE};
 pub use solver::{
-    Budget, DEFAULT_MAX_PAYOFFS, Equilibrium, Flow, Limits, Solution, Solver, Termination,
+    Budget, Correlated, DEFAULT_MAX_PAYOFFS, Equilibrium, Flow, Limits, Solution, Solver,
+    Termination,
 };
 pub use space::{DEFAULT_MAX_PROFILES, ProfileSpace, Profiles, checked_profile_count};

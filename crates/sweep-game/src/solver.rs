@@ -139,8 +139,25 @@ pub enum Termination {
     },
 }
 
+/// A correlated equilibrium: a probability distribution over pure profiles (those of
+/// positive probability, with their probabilities), such that no player gains by
+/// deviating from any recommendation it receives (or, for a coarse one, by ignoring the
+/// recommendation altogether).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Correlated {
+    /// The pure profiles of positive probability (0-based actions), in lexicographic
+    /// order.
+    pub profiles: Vec<Vec<usize>>,
+    /// Their probabilities, summing to 1.
+    pub probabilities: Vec<f64>,
+    /// The largest gain any player can make by disobeying (≥ 0; 0 up to rounding).
+    pub max_violation: f64,
+}
+
 /// An equilibrium (or candidate) reported by a solver.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Equilibrium {
     /// A pure profile: one action index per player.
     Pure(Vec<usize>),
@@ -152,6 +169,8 @@ pub enum Equilibrium {
         /// exact methods, ε for approximate ones.
         regret: f64,
     },
+    /// A correlated (or coarse correlated) equilibrium.
+    Correlated(Correlated),
 }
 
 impl Equilibrium {
@@ -160,7 +179,7 @@ impl Equilibrium {
     pub fn as_pure(&self) -> Option<&[usize]> {
         match self {
             Self::Pure(p) => Some(p),
-            Self::Mixed { .. } => None,
+            _ => None,
         }
     }
 
@@ -168,8 +187,8 @@ impl Equilibrium {
     #[must_use]
     pub fn as_mixed(&self) -> Option<&MixedProfile> {
         match self {
-            Self::Pure(_) => None,
             Self::Mixed { profile, .. } => Some(profile),
+            _ => None,
         }
     }
 }

@@ -11,7 +11,8 @@
 //! | [`LemkeHowson`] | 2 players | equilibria on Lemke–Howson paths (as Gambit's `lcp`) |
 //! | [`LogitQre`] | any N | one ε-equilibrium with its measured regret (as Gambit's `logit`) |
 //!
-//! and the verifier: [`pure_regrets`], [`mixed_regrets`], [`max_regret`].
+//! and the verifier: [`pure_regrets`], [`mixed_regrets`], [`max_regret`]; every method
+//! by its Gambit name: [`solver_by_name`].
 
 pub(crate) mod assignment;
 mod best_response;
@@ -19,6 +20,7 @@ mod bimatrix;
 mod linalg;
 mod logit_qre;
 mod pure_nash;
+mod registry;
 mod regret;
 mod team;
 
@@ -29,6 +31,7 @@ pub use bimatrix::{
 };
 pub use logit_qre::LogitQre;
 pub use pure_nash::{PureNash, pure_nash};
+pub use registry::{GAMBIT_METHODS, OWN_METHODS, is_method_name, solver_by_name};
 pub use regret::{expected_action_costs, max_regret, mixed_regrets, pure_regrets};
 pub use team::{
     SelectionPolicy, SharedRewardAssignment, TeamOptima, TeamOptimum, select_pure_equilibrium,
