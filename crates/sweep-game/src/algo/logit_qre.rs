@@ -5,9 +5,9 @@ use crate::error::Error;
 use crate::game::Game;
 use crate::profile::MixedProfile;
 use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
-use crate::space::{ProfileSpace, advance};
 
 use super::linalg::solve;
+use super::nplayer::Tables;
 use super::regret::max_regret;
 
 /// Approximate Nash equilibria of N-player games by following the principal branch of
@@ -21,9 +21,15 @@ use super::regret::max_regret;
 /// adaptive step), which follows it through turning points. The run stops as soon as the
 /// regret of the current profile, measured on the original game, is at most
 /// `tolerance × (max cost − min cost)`; it reports that ε-equilibrium with its measured
-/// regret ([`Equilibrium::Mixed`]) and [`Termination::Complete`]. Near an equilibrium,
-/// and whenever the run stops, Newton's method on the equilibrium equations restricted to
-/// the current support "polishes" the profile; the better of the two is reported. If λ
+/// regret ([`Equilibrium::Mixed`]) and [`Termination::Complete`].
+///
+/// Only near the end of the branch — once the traced profile's regret is at most 10⁻⁴
+/// of the cost range — is the profile "polished" by Newton's method on the equilibrium
+/// equations restricted to its support, and the polished point is accepted only if it
+/// lies within 10⁻² (max-norm on probabilities) of the traced profile, i.e. it is the
+/// equilibrium the branch is converging to; otherwise tracing goes on (an earlier,
+/// unchecked polish could jump to another equilibrium than the branch's, as on Gambit's
+/// `g3.nfg` and `perfect3.nfg`). If λ
 /// passes
 /// `max_lambda` or the step size collapses (the trace stalls — rare: about one random
 /// game in several hundred), the first pure equilibrium is reported instead when the
@@ -75,12 +81,16 @@ impl Default for LogitQre {
     }
 }
 
+/// The logit branch of a game: its tables, and the homotopy `H(log σ, λ) = 0`.
 struct Branch {
-    space: ProfileSpace,
-    n: usize,
-    offsets: Vec<usize>,
-    d: usize,
-    costs: Vec<Vec<f64>>,
+    t: Tables,
+}
+
+impl std::ops::Deref for Branch {
+    type Target = Tables;
+    fn deref(&self) -> &Tables {
+        &self.t
+    }
 }
 
 impl Branch {
@@ -91,126 +101,6 @@ impl Branch {
                 (0..k).map(|a| z[self.offsets[i] + a].exp()).collect()
             })
             .collect()
-    }
-
-    /// `e[i][a] = E[c_i | a_i = a]` and `m[i][j][a * k_j + b] = E[c_i | a_i = a, a_j = b]`
-    /// under the (not necessarily normalised) weights `sigma`.
-    #[allow(clippy::type_complexity, reason = "two nested tables, private")]
-    fn expectations(&self, sigma: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<Vec<f64>>>) {
-        let n = self.n;
-        let actions = self.space.actions();
-        let mut m: Vec<Vec<Vec<f64>>> = (0..n)
-            .map(|i| (0..n).map(|j| vec![0.0; actions[i] * actions[j]]).collect())
-            .collect();
-        let mut e: Vec<Vec<f64>> = actions.iter().map(|&k| vec![0.0; k]).collect();
-        let mut p = vec![0usize; n];
-        let mut q = vec![0.0; n];
-        let mut prefix = vec![1.0; n + 1];
-        let mut suffix = vec![1.0; n + 1];
-        let mut idx = 0usize;
-        loop {
-            for l in 0..n {
-                q[l] = sigma[l][p[l]];
-                prefix[l + 1] = prefix[l] * q[l];
-            }
-            for l in (0..n).rev() {
-                suffix[l] = suffix[l + 1] * q[l];
-            }
-            for i in 0..n {
-                let c = self.costs[i][idx];
-                e[i][p[i]] += prefix[i] * suffix[i + 1] * c;
-                // pairs (i, j) and (j, i) with i < j share the weight
-                let mut mid = 1.0;
-                for j in i + 1..n {
-                    let w = prefix[i] * mid * suffix[j + 1];
-                    m[i][j][p[i] * actions[j] + p[j]] += w * c;
-                    m[j][i][p[j] * actions[i] + p[i]] += w * self.costs[j][idx];
-                    mid *= q[j];
-                }
-            }
-            idx += 1;
-            if !advance(&mut p, actions) {
-                break;
-            }
-        }
-        (e, m)
-    }
-
-    /// Newton's method on the equilibrium equations restricted to the support of the
-    /// profile at `z` (indifference within each support, probabilities summing to 1).
-    fn polish(&self, z: &[f64]) -> Option<MixedProfile> {
-        let n = self.n;
-        let actions = self.space.actions();
-        let start = self.profile(z);
-        let support: Vec<Vec<usize>> = (0..n).map(|i| start.support(i, 1e-5)).collect();
-        let size: usize = support.iter().map(Vec::len).sum::<usize>() + n;
-        let mut sigma: Vec<Vec<f64>> = (0..n)
-            .map(|i| {
-                let mut row = vec![0.0; actions[i]];
-                for &a in &support[i] {
-                    row[a] = start.strategy(i)[a];
-                }
-                row
-            })
-            .collect();
-        let (e0, _) = self.expectations(&sigma);
-        let mut values: Vec<f64> = (0..n).map(|i| e0[i][support[i][0]]).collect();
-        for _ in 0..30 {
-            let (e, m) = self.expectations(&sigma);
-            let mut jac = vec![0.0; size * size];
-            let mut rhs = vec![0.0; size];
-            // unknown layout: supports in player order, then the n values
-            let mut col_of = vec![Vec::new(); n];
-            let mut c = 0;
-            for i in 0..n {
-                for _ in &support[i] {
-                    col_of[i].push(c);
-                    c += 1;
-                }
-            }
-            let mut r = 0;
-            for i in 0..n {
-                for &a in &support[i] {
-                    rhs[r] = -(e[i][a] - values[i]);
-                    jac[r * size + size - n + i] = -1.0;
-                    for j in (0..n).filter(|&j| j != i) {
-                        for (bi, &b) in support[j].iter().enumerate() {
-                            jac[r * size + col_of[j][bi]] = m[i][j][a * actions[j] + b];
-                        }
-                    }
-                    r += 1;
-                }
-            }
-            for i in 0..n {
-                rhs[r] = 1.0 - support[i].iter().map(|&a| sigma[i][a]).sum::<f64>();
-                for &cc in &col_of[i] {
-                    jac[r * size + cc] = 1.0;
-                }
-                r += 1;
-            }
-            solve(&mut jac, &mut rhs, size)?;
-            for i in 0..n {
-                for (bi, &b) in support[i].iter().enumerate() {
-                    sigma[i][b] += rhs[col_of[i][bi]];
-                }
-                values[i] += rhs[size - n + i];
-            }
-            if norm(&rhs) <= 1e-15 {
-                break;
-            }
-        }
-        let probs: Option<Vec<Vec<f64>>> = sigma
-            .into_iter()
-            .map(|row| {
-                if row.iter().any(|&p| !p.is_finite() || p < -1e-12) {
-                    return None;
-                }
-                let row: Vec<f64> = row.into_iter().map(|p| p.max(0.0)).collect();
-                let s: f64 = row.iter().sum();
-                (s > 0.0).then(|| row.into_iter().map(|p| p / s).collect())
-            })
-            .collect();
-        Some(MixedProfile::from_raw(probs?))
     }
 
     /// H(z) (length d) and its Jacobian (d × (d + 1), row-major) at z = (log σ, λ).
@@ -272,6 +162,25 @@ impl Branch {
     }
 }
 
+/// The traced profile's relative regret below which a polish is tried.
+const POLISH_FROM: f64 = 1e-4;
+
+/// The largest distance (max-norm on probabilities) between a traced profile and its
+/// polished equilibrium for the polish to count as the end of the same branch.
+const ON_BRANCH: f64 = 1e-2;
+
+/// The polished equilibrium of the traced profile `traced` (of measured regret
+/// `regret`), if the trace is near its end (relative regret ≤ [`POLISH_FROM`]) and the
+/// polished point lies within [`ON_BRANCH`] of it; `None` otherwise, so the trace goes
+/// on rather than jump to another equilibrium.
+fn polish_on_branch(br: &Branch, traced: &MixedProfile, regret: f64) -> Option<MixedProfile> {
+    if regret > POLISH_FROM * br.range {
+        return None;
+    }
+    br.polish(traced)
+        .filter(|p| p.distance(traced) <= ON_BRANCH)
+}
+
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
@@ -291,42 +200,10 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
         limits: &Limits,
         on_equilibrium: &mut dyn FnMut(&Equilibrium) -> Flow,
     ) -> Result<Solution, Error> {
-        let space = game.profile_space(limits.max_profiles)?;
-        let n = space.num_players();
-        let raw: Vec<Vec<f64>> = (0..n)
-            .map(|i| {
-                game.player_costs(i, &space)
-                    .map(std::borrow::Cow::into_owned)
-            })
-            .collect::<Result<_, _>>()?;
-        let max = raw
-            .iter()
-            .flatten()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        let min = raw.iter().flatten().copied().fold(f64::INFINITY, f64::min);
-        let range = max - min;
-        let costs = raw
-            .iter()
-            .map(|row| {
-                row.iter()
-                    .map(|&c| if range > 0.0 { (c - min) / range } else { 0.0 })
-                    .collect()
-            })
-            .collect();
-        let mut offsets = Vec::with_capacity(n);
-        let mut d = 0;
-        for &k in space.actions() {
-            offsets.push(d);
-            d += k;
-        }
         let br = Branch {
-            space,
-            n,
-            offsets,
-            d,
-            costs,
+            t: Tables::new(game, limits)?,
         };
+        let (n, d, range) = (br.n, br.d, br.range);
         let target = self.tolerance * range;
         let mut run = Run::new(limits, on_equilibrium);
         let mut z = vec![0.0; d + 1];
@@ -340,7 +217,7 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
         let report = |run: &mut Run<'_>, z: &[f64], t: Termination| -> Result<Termination, Error> {
             let mut profile = br.profile(z);
             let mut regret = max_regret(game, &profile, limits)?;
-            if let Some(p) = br.polish(z) {
+            if let Some(p) = polish_on_branch(&br, &profile, regret) {
                 let r = max_regret(game, &p, limits)?;
                 if r < regret {
                     (profile, regret) = (p, r);
@@ -366,6 +243,7 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
                 .unwrap_or(t))
         };
         let mut last_support: Vec<Vec<usize>> = Vec::new();
+        let mut last_polish = f64::INFINITY;
         let start_regret = max_regret(game, &br.profile(&z), limits)?;
         if start_regret <= target {
             let t = report(&mut run, &z, Termination::Complete)?;
@@ -449,11 +327,12 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
                 let t = report(&mut run, &z, Termination::Complete)?;
                 return Ok(run.finish(t));
             }
-            // near an equilibrium, try to finish it exactly on the current support
+            // near the end of the branch, try to finish its equilibrium exactly
             let support: Vec<Vec<usize>> = (0..n).map(|i| current.support(i, 1e-5)).collect();
-            if regret <= 1e-2 * range && support != last_support {
+            if support != last_support || regret <= 1e-2 * last_polish {
                 last_support = support;
-                if let Some(p) = br.polish(&z) {
+                last_polish = regret;
+                if let Some(p) = polish_on_branch(&br, &current, regret) {
                     if max_regret(game, &p, limits)? <= target {
                         let t = report(&mut run, &z, Termination::Complete)?;
                         return Ok(run.finish(t));

@@ -9,6 +9,7 @@
 //! | [`SupportEnumeration`] | 2 players | all equilibria of nondegenerate games |
 //! | [`VertexEnumeration`] | 2 players | all extreme equilibria (as Gambit's `enummixed`) |
 //! | [`LemkeHowson`] | 2 players | equilibria on Lemke–Howson paths (as Gambit's `lcp`) |
+//! | [`Liapunov`] | any N | equilibria from several starts (as Gambit's `liap`) |
 //! | [`LogitQre`] | any N | one ε-equilibrium with its measured regret (as Gambit's `logit`) |
 //!
 //! and the verifier: [`pure_regrets`], [`mixed_regrets`], [`max_regret`]; every method
@@ -17,8 +18,10 @@
 pub(crate) mod assignment;
 mod best_response;
 mod bimatrix;
+mod liap;
 mod linalg;
 mod logit_qre;
+mod nplayer;
 mod pure_nash;
 mod registry;
 mod regret;
@@ -29,6 +32,7 @@ pub use best_response::BestResponseDynamics;
 pub use bimatrix::{
     LemkeHowson, LemkeHowsonStart, SupportEnumeration, TOLERANCE, VertexEnumeration,
 };
+pub use liap::Liapunov;
 pub use logit_qre::LogitQre;
 pub use pure_nash::{PureNash, pure_nash};
 pub use registry::{GAMBIT_METHODS, OWN_METHODS, is_method_name, solver_by_name};

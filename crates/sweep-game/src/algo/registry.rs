@@ -4,7 +4,9 @@
 use crate::game::DenseGame;
 use crate::solver::Solver;
 
-use super::{LemkeHowson, LogitQre, PureNash, SupportEnumeration, TeamOptimum, VertexEnumeration};
+use super::{
+    LemkeHowson, Liapunov, LogitQre, PureNash, SupportEnumeration, TeamOptimum, VertexEnumeration,
+};
 
 /// Gambit's method names (its command-line tools `gambit-NAME`) and `ce`, in the order
 /// `solve_nfg --method all` runs them.
@@ -42,6 +44,7 @@ pub fn is_method_name(name: &str) -> bool {
 /// | `enumpure`, `pure` | [`PureNash`] | any |
 /// | `enummixed` | [`VertexEnumeration`] | 2 |
 /// | `lcp` | [`LemkeHowson::all`] | 2 |
+/// | `liap` | [`Liapunov`] | any |
 /// | `logit` | [`LogitQre`] | any |
 /// | `team` | [`TeamOptimum`] | any |
 /// | `mixed` | [`SupportEnumeration`] | 2 |
@@ -67,6 +70,7 @@ pub fn solver_by_name(name: &str) -> Option<Box<dyn Solver<DenseGame>>> {
         "enummixed" => Box::new(VertexEnumeration),
         "lcp" => Box::new(LemkeHowson::all()),
         "logit" => Box::new(LogitQre::default()),
+        "liap" => Box::new(Liapunov::default()),
         "team" => Box::new(TeamOptimum),
         "mixed" => Box::new(SupportEnumeration),
         _ => return None,

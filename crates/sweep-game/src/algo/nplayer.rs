@@ -1,0 +1,284 @@
+//! Shared machinery of the N-player methods: a game's cost tables rescaled into
+//! `[0, 1]`, expected costs and their derivatives under a mixed profile, and the
+//! "polish" (Newton's method on one support's equilibrium equations).
+
+use crate::error::Error;
+use crate::game::Game;
+use crate::profile::MixedProfile;
+use crate::solver::Limits;
+use crate::space::{ProfileSpace, advance};
+
+use super::linalg::solve;
+
+/// A game's costs, one table per player in row-major profile order, rescaled by one
+/// common affine map into `[0, 1]` (which changes no equilibrium).
+pub(crate) struct Tables {
+    pub(crate) space: ProfileSpace,
+    pub(crate) n: usize,
+    /// offset of player i's first action in a flat vector of all actions
+    pub(crate) offsets: Vec<usize>,
+    /// the total number of actions, `Σ k_i`
+    pub(crate) d: usize,
+    pub(crate) costs: Vec<Vec<f64>>,
+    /// max cost − min cost of the original game (0 for a constant game)
+    pub(crate) range: f64,
+}
+
+impl Tables {
+    pub(crate) fn new<G: Game + ?Sized>(game: &G, limits: &Limits) -> Result<Self, Error> {
+        let space = game.profile_space(limits.max_profiles)?;
+        let n = space.num_players();
+        let raw: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                game.player_costs(i, &space)
+                    .map(std::borrow::Cow::into_owned)
+            })
+            .collect::<Result<_, _>>()?;
+        let max = raw
+            .iter()
+            .flatten()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let min = raw.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+        let range = max - min;
+        if !range.is_finite() {
+            return Err(Error::NonFinite {
+                what: "the range of the costs (max - min)",
+            });
+        }
+        let costs = raw
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .map(|&c| if range > 0.0 { (c - min) / range } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        let mut offsets = Vec::with_capacity(n);
+        let mut d = 0;
+        for &k in space.actions() {
+            offsets.push(d);
+            d += k;
+        }
+        Ok(Self {
+            space,
+            n,
+            offsets,
+            d,
+            costs,
+            range,
+        })
+    }
+
+    /// Player `i`'s expected cost of each action, `e[i][a]`, on the rescaled costs.
+    pub(crate) fn action_costs(&self, sigma: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let n = self.n;
+        let actions = self.space.actions();
+        let mut e: Vec<Vec<f64>> = actions.iter().map(|&k| vec![0.0; k]).collect();
+        let mut p = vec![0usize; n];
+        let mut prefix = vec![1.0; n + 1];
+        let mut suffix = vec![1.0; n + 1];
+        let mut idx = 0usize;
+        loop {
+            for l in 0..n {
+                prefix[l + 1] = prefix[l] * sigma[l][p[l]];
+            }
+            for l in (0..n).rev() {
+                suffix[l] = suffix[l + 1] * sigma[l][p[l]];
+            }
+            for i in 0..n {
+                let w = prefix[i] * suffix[i + 1];
+                if w != 0.0 {
+                    e[i][p[i]] += w * self.costs[i][idx];
+                }
+            }
+            idx += 1;
+            if !advance(&mut p, actions) {
+                break;
+            }
+        }
+        e
+    }
+
+    /// The largest regret at `sigma`, on the rescaled costs (multiply by `range` for
+    /// the original game's).
+    pub(crate) fn regret(&self, sigma: &[Vec<f64>]) -> f64 {
+        let e = self.action_costs(sigma);
+        e.iter()
+            .zip(sigma)
+            .map(|(c, s)| {
+                let mine: f64 = c.iter().zip(s).map(|(a, b)| a * b).sum();
+                let best = c.iter().copied().fold(f64::INFINITY, f64::min);
+                mine - best
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// [`Tables::polish_on`] the support of `start` (probabilities above 1e-5, then
+    /// above 1e-3 and 1e-2), and on each player's near-best replies; the first candidate
+    /// that is an equilibrium (relative regret ≤ 1e-12), else the one of least regret.
+    pub(crate) fn polish(&self, start: &MixedProfile) -> Option<MixedProfile> {
+        let n = self.n;
+        let e = self.action_costs(start.probabilities());
+        let replies: Vec<Vec<usize>> = e
+            .iter()
+            .zip(start.probabilities())
+            .map(|(c, s)| {
+                let lo = c.iter().copied().fold(f64::INFINITY, f64::min);
+                let slack = 1e-3 + 10.0 * (c.iter().zip(s).map(|(a, b)| a * b).sum::<f64>() - lo);
+                (0..c.len())
+                    .filter(|&a| c[a] <= lo + slack && s[a] > 1e-9)
+                    .collect()
+            })
+            .collect();
+        let mut tried: Vec<Vec<Vec<usize>>> = Vec::new();
+        let mut best: Option<(f64, MixedProfile)> = None;
+        for threshold in [1e-5, 1e-3, 1e-2, -1.0] {
+            let support: Vec<Vec<usize>> = if threshold < 0.0 {
+                replies.clone()
+            } else {
+                (0..n).map(|i| start.support(i, threshold)).collect()
+            };
+            if tried.contains(&support) {
+                continue;
+            }
+            if let Some(p) = self.polish_on(start, &support) {
+                let r = self.regret(p.probabilities());
+                if r <= 1e-12 {
+                    return Some(p);
+                }
+                if best.as_ref().is_none_or(|(b, _)| r < *b) {
+                    best = Some((r, p));
+                }
+            }
+            tried.push(support);
+        }
+        best.map(|(_, p)| p)
+    }
+
+    pub(crate) fn expectations(&self, sigma: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<Vec<f64>>>) {
+        let n = self.n;
+        let actions = self.space.actions();
+        let mut m: Vec<Vec<Vec<f64>>> = (0..n)
+            .map(|i| (0..n).map(|j| vec![0.0; actions[i] * actions[j]]).collect())
+            .collect();
+        let mut e: Vec<Vec<f64>> = actions.iter().map(|&k| vec![0.0; k]).collect();
+        let mut p = vec![0usize; n];
+        let mut q = vec![0.0; n];
+        let mut prefix = vec![1.0; n + 1];
+        let mut suffix = vec![1.0; n + 1];
+        let mut idx = 0usize;
+        loop {
+            for l in 0..n {
+                q[l] = sigma[l][p[l]];
+                prefix[l + 1] = prefix[l] * q[l];
+            }
+            for l in (0..n).rev() {
+                suffix[l] = suffix[l + 1] * q[l];
+            }
+            for i in 0..n {
+                let c = self.costs[i][idx];
+                e[i][p[i]] += prefix[i] * suffix[i + 1] * c;
+                // pairs (i, j) and (j, i) with i < j share the weight
+                let mut mid = 1.0;
+                for j in i + 1..n {
+                    let w = prefix[i] * mid * suffix[j + 1];
+                    m[i][j][p[i] * actions[j] + p[j]] += w * c;
+                    m[j][i][p[j] * actions[i] + p[i]] += w * self.costs[j][idx];
+                    mid *= q[j];
+                }
+            }
+            idx += 1;
+            if !advance(&mut p, actions) {
+                break;
+            }
+        }
+        (e, m)
+    }
+
+    /// Newton's method on the equilibrium equations restricted to `support`, from
+    /// `start` (indifference within each support, probabilities summing to 1).
+    pub(crate) fn polish_on(
+        &self,
+        start: &MixedProfile,
+        support: &[Vec<usize>],
+    ) -> Option<MixedProfile> {
+        let n = self.n;
+        let actions = self.space.actions();
+        if support.iter().any(Vec::is_empty) {
+            return None;
+        }
+        let size: usize = support.iter().map(Vec::len).sum::<usize>() + n;
+        let mut sigma: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                let mut row = vec![0.0; actions[i]];
+                for &a in &support[i] {
+                    row[a] = start.strategy(i)[a];
+                }
+                row
+            })
+            .collect();
+        let (e0, _) = self.expectations(&sigma);
+        let mut values: Vec<f64> = (0..n).map(|i| e0[i][support[i][0]]).collect();
+        for _ in 0..30 {
+            let (e, m) = self.expectations(&sigma);
+            let mut jac = vec![0.0; size * size];
+            let mut rhs = vec![0.0; size];
+            // unknown layout: supports in player order, then the n values
+            let mut col_of = vec![Vec::new(); n];
+            let mut c = 0;
+            for i in 0..n {
+                for _ in &support[i] {
+                    col_of[i].push(c);
+                    c += 1;
+                }
+            }
+            let mut r = 0;
+            for i in 0..n {
+                for &a in &support[i] {
+                    rhs[r] = -(e[i][a] - values[i]);
+                    jac[r * size + size - n + i] = -1.0;
+                    for j in (0..n).filter(|&j| j != i) {
+                        for (bi, &b) in support[j].iter().enumerate() {
+                            jac[r * size + col_of[j][bi]] = m[i][j][a * actions[j] + b];
+                        }
+                    }
+                    r += 1;
+                }
+            }
+            for i in 0..n {
+                rhs[r] = 1.0 - support[i].iter().map(|&a| sigma[i][a]).sum::<f64>();
+                for &cc in &col_of[i] {
+                    jac[r * size + cc] = 1.0;
+                }
+                r += 1;
+            }
+            solve(&mut jac, &mut rhs, size)?;
+            for i in 0..n {
+                for (bi, &b) in support[i].iter().enumerate() {
+                    sigma[i][b] += rhs[col_of[i][bi]];
+                }
+                values[i] += rhs[size - n + i];
+            }
+            if norm(&rhs) <= 1e-15 {
+                break;
+            }
+        }
+        let probs: Option<Vec<Vec<f64>>> = sigma
+            .into_iter()
+            .map(|row| {
+                if row.iter().any(|&p| !p.is_finite() || p < -1e-12) {
+                    return None;
+                }
+                let row: Vec<f64> = row.into_iter().map(|p| p.max(0.0)).collect();
+                let s: f64 = row.iter().sum();
+                (s > 0.0).then(|| row.into_iter().map(|p| p / s).collect())
+            })
+            .collect();
+        Some(MixedProfile::from_raw(probs?))
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
