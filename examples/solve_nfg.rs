@@ -3,7 +3,8 @@
 //!
 //! ```text
 //! cargo run --release --example solve_nfg -- GAME.nfg [--method NAME] [--json]
-//!     [--time-budget SECONDS] [--max-iterations N] [--repeat R]
+//!     [--time-budget SECONDS] [--max-iterations N] [--objective welfare|PLAYER] [--coarse]
+//!     [--repeat R]
 //!     [--write-nfg OUT.nfg] [--write-nfg-payoffs OUT.nfg]
 //! ```
 //!
@@ -15,7 +16,8 @@
 //! "max_regret": r, "termination": "...", "solve_seconds": t}`, each equilibrium a list
 //! per player of probabilities over that player's strategies; for `ce`,
 //! `"correlated": {"profiles": [[a1, ..., aN], ...], "probabilities": [...]}` (0-based pure
-//! profiles of positive probability). `pure`, `team`, `mixed` and `all` print
+//! profiles of positive probability), maximising welfare or, with `--objective P`, player
+//! P's (0-based) payoff; `--coarse` asks for a coarse correlated equilibrium. `pure`, `team`, `mixed` and `all` print
 //! `"pure_nash"` (sorted 0-based profiles), `"team_optima"` and `"team_cost"` (team),
 //! `"mixed"` (vertex enumeration), `"lemke_howson"`, `"support_enumeration"` and
 //! `"max_regret"` (two players); `all` adds one key per method of Gambit's that applies,
@@ -34,16 +36,16 @@ use std::time::{Duration, Instant};
 
 use serde_json::{Value, json};
 use sweep_game::algo::{
-    GAMBIT_METHODS, LemkeHowson, PureNash, SupportEnumeration, VertexEnumeration, is_method_name,
-    max_regret, solver_by_name, team_optima,
+    CeObjective, CorrelatedLp, GAMBIT_METHODS, LemkeHowson, PureNash, SupportEnumeration,
+    VertexEnumeration, is_method_name, max_regret, solver_by_name, team_optima,
 };
 use sweep_game::{
     DenseGame, Equilibrium, Error, Game, Limits, MixedProfile, ProfileSpace, Solver, nfg,
 };
 
 const USAGE: &str = "usage: solve_nfg [GAME.nfg|GAME.json] [--method NAME] [--json] \
-[--time-budget SECONDS] [--max-iterations N] [--repeat R] [--write-nfg OUT] \
-[--write-nfg-payoffs OUT]
+[--time-budget SECONDS] [--max-iterations N] [--objective welfare|PLAYER] [--coarse] \
+[--repeat R] [--write-nfg OUT] [--write-nfg-payoffs OUT]
 methods: enumpure enummixed lcp lp simpdiv gnm ipa liap logit enumpoly ce pure team mixed all";
 
 /// The default time budget of a run (all methods together), in seconds.
@@ -83,6 +85,8 @@ fn mixed_json(list: &[MixedProfile]) -> Value {
 struct Budget {
     deadline: Instant,
     max_iterations: Option<u64>,
+    /// the `ce` method's objective and kind
+    ce: CorrelatedLp,
 }
 
 impl Budget {
@@ -130,11 +134,13 @@ fn applies(method: &str, game: &DenseGame) -> bool {
 }
 
 fn is_zero_sum(game: &DenseGame) -> bool {
+    let sum = |p: &[usize]| game.cost(0, p) + game.cost(1, p);
+    let first = sum(&[0, 0]);
     game.num_players() == 2
         && game
             .space()
             .iter()
-            .all(|p| (game.cost(0, &p) + game.cost(1, &p)).abs() <= 1e-12)
+            .all(|p| (sum(&p) - first).abs() <= 1e-9 * (1.0 + first.abs()))
 }
 
 /// Solves with one named method; `None` if the name is unknown or not implemented.
@@ -142,11 +148,16 @@ fn is_zero_sum(game: &DenseGame) -> bool {
 fn gambit_method(
     game: &DenseGame,
     method: &str,
+    ce: CorrelatedLp,
     limits: &Limits,
     out: &mut Value,
     key: &str,
 ) -> Result<bool, Error> {
-    let Some(solver) = solver_by_name(method) else {
+    let solver: Box<dyn Solver<DenseGame>> = if method == "ce" {
+        Box::new(ce)
+    } else if let Some(s) = solver_by_name(method) {
+        s
+    } else {
         return Ok(false);
     };
     let Some(s) = within(out, limits, |l| solver.solve(game, l))? else {
@@ -157,8 +168,7 @@ fn gambit_method(
     for e in &s.equilibria {
         let p = match e {
             Equilibrium::Correlated(c) => {
-                out["correlated"] =
-                    json!({"profiles": c.profiles, "probabilities": c.probabilities});
+                out["correlated"] = json!({"profiles": c.profiles, "probabilities": c.probabilities, "max_violation": c.max_violation});
                 continue;
             }
             Equilibrium::Pure(p) => MixedProfile::pure(game, p)?,
@@ -186,7 +196,14 @@ fn solve(game: &DenseGame, method: &str, budget: Budget) -> Result<Value, Error>
     let t0 = Instant::now();
     if GAMBIT_METHODS.contains(&method) {
         out["method"] = json!(method);
-        if !gambit_method(game, method, &budget.limits(1), &mut out, "equilibria")? {
+        if !gambit_method(
+            game,
+            method,
+            budget.ce,
+            &budget.limits(1),
+            &mut out,
+            "equilibria",
+        )? {
             return Err(Error::Solver {
                 method: "solve_nfg",
                 reason: format!("method '{method}' is not implemented in this version"),
@@ -244,7 +261,7 @@ fn solve(game: &DenseGame, method: &str, budget: Budget) -> Result<Value, Error>
     if method == "all" {
         for m in GAMBIT_METHODS.iter().filter(|m| applies(m, game)) {
             let l = budget.limits(left);
-            gambit_method(game, m, &l, &mut out, m)?;
+            gambit_method(game, m, budget.ce, &l, &mut out, m)?;
             left -= 1;
         }
     }
@@ -300,6 +317,7 @@ struct Args {
     repeat: usize,
     budget_s: f64,
     max_iterations: Option<u64>,
+    ce: CorrelatedLp,
 }
 
 fn parse_args(args: &[String]) -> Result<Args, String> {
@@ -311,6 +329,7 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
         repeat: 1,
         budget_s: DEFAULT_BUDGET_S,
         max_iterations: None,
+        ce: CorrelatedLp::default(),
     };
     let mut it = args.iter();
     while let Some(arg) = it.next() {
@@ -337,6 +356,16 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
                         .parse()
                         .map_err(|_| "--max-iterations needs a count")?,
                 );
+            }
+            "--coarse" => a.ce.coarse = true,
+            "--objective" => {
+                a.ce.objective = match value("welfare or a player")?.as_str() {
+                    "welfare" => CeObjective::Welfare,
+                    p => CeObjective::Player(
+                        p.parse()
+                            .map_err(|_| "--objective needs 'welfare' or a 0-based player")?,
+                    ),
+                };
             }
             "--write-nfg" => a.writes.push((nfg::NfgForm::Outcomes, value("a file")?)),
             "--write-nfg-payoffs" => a.writes.push((nfg::NfgForm::Payoffs, value("a file")?)),
@@ -370,6 +399,7 @@ fn main() -> ExitCode {
     let budget = || Budget {
         deadline: Instant::now() + Duration::from_secs_f64(args.budget_s),
         max_iterations: args.max_iterations,
+        ce: args.ce,
     };
     let game = if let Some(p) = &args.path {
         match load(p) {

@@ -78,6 +78,12 @@ pub enum Error {
         /// The game's number of players.
         players: usize,
     },
+    /// The solver handles only two-player constant-sum games.
+    #[error("this solver needs a two-player constant-sum game: {reason}")]
+    NotConstantSum {
+        /// Where the sum of the costs differs.
+        reason: String,
+    },
     /// The game is too large for this solver's internal representation.
     #[error("game too large for this solver: {reason}")]
     TooLarge {

@@ -47,7 +47,7 @@
 //!
 //! # Crate features
 //!
-//! None; the only dependency is `thiserror`.
+//! None; the dependencies are `thiserror` and `microlp` (linear programs, pure Rust).
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]

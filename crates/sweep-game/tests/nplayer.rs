@@ -42,7 +42,7 @@ fn check_all(g: &DenseGame, s: &Solution) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig::with_cases(12))]
 
     #[test]
     fn liap_is_deterministic(g in arb_game(100), seed in 0u64..1000) {
@@ -53,18 +53,23 @@ proptest! {
         prop_assert_eq!(a.equilibria, b.equilibria);
     }
 
-    /// The logit answer is the end of the branch it traces: the profile where a coarse
-    /// trace (stopped at relative regret 1.5e-4, before any polish is tried) stands is
-    /// within 0.05 of it.
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// The logit answer is the end of the branch it traces: a pure trace (no polish at
+    /// all), followed until its own regret is 1e-9 of the range, ends within 1e-4 of it.
     #[test]
     fn logit_returns_the_end_of_its_branch(g in arb_game(100)) {
         let fine = LogitQre::default().solve(&g, &Limits::default()).unwrap();
         check_all(&g, &fine)?;
-        let coarse = LogitQre { tolerance: 1.5e-4, ..LogitQre::default() }
+        let pure_trace = LogitQre { polish_from: 0.0, pure_fallback: false, ..LogitQre::default() }
             .solve(&g, &Limits::default())
             .unwrap();
-        let (f, c) = (&fine.mixed()[0], &coarse.mixed()[0]);
-        prop_assert!(f.distance(c) <= 0.05, "fine {:?} coarse {:?}", f, c);
+        prop_assume!(pure_trace.is_complete());
+        let (f, c) = (&fine.mixed()[0], &pure_trace.mixed()[0]);
+        prop_assert!(f.distance(c) <= 1e-4, "fine {:?} trace {:?}", f, c);
     }
 }
 

@@ -23,11 +23,14 @@ use super::regret::max_regret;
 /// `tolerance × (max cost − min cost)`; it reports that ε-equilibrium with its measured
 /// regret ([`Equilibrium::Mixed`]) and [`Termination::Complete`].
 ///
-/// Only near the end of the branch — once the traced profile's regret is at most 10⁻⁴
-/// of the cost range — is the profile "polished" by Newton's method on the equilibrium
+/// Only near the end of the branch — once the traced profile's regret is at most
+/// `polish_from` (10⁻⁴) of the cost range — is the profile "polished" by Newton's method on the equilibrium
 /// equations restricted to its support, and the polished point is accepted only if it
-/// lies within 10⁻² (max-norm on probabilities) of the traced profile, i.e. it is the
-/// equilibrium the branch is converging to; otherwise tracing goes on (an earlier,
+/// lies within `on_branch` (10⁻²; max-norm on probabilities) of the traced profile;
+/// it is returned only once the trace has gone on to ten times that precision λ and
+/// come at least twice as close to it — the branch converges there — and dropped if the
+/// trace moves away beyond `on_branch` (branches pass near equilibria at turning points
+/// and leave again). Otherwise tracing goes on to the tolerance (an earlier,
 /// unchecked polish could jump to another equilibrium than the branch's, as on Gambit's
 /// `g3.nfg` and `perfect3.nfg`). If λ
 /// passes
@@ -70,6 +73,15 @@ pub struct LogitQre {
     pub tolerance: f64,
     /// Give up beyond this precision λ (on costs rescaled into `[0, 1]`; default 1e10).
     pub max_lambda: f64,
+    /// Try the polish only once the traced regret is at most this fraction of the cost
+    /// range (default 1e-4; 0 never polishes: a pure trace).
+    pub polish_from: f64,
+    /// Accept a polished point only within this distance (max-norm on probabilities)
+    /// of the traced profile (default 1e-2).
+    pub on_branch: f64,
+    /// When the trace stalls, report the game's first pure equilibrium (if it has one)
+    /// instead of the stalled profile (default true; it is off the branch).
+    pub pure_fallback: bool,
 }
 
 impl Default for LogitQre {
@@ -77,6 +89,9 @@ impl Default for LogitQre {
         Self {
             tolerance: 1e-9,
             max_lambda: 1e10,
+            polish_from: 1e-4,
+            on_branch: 1e-2,
+            pure_fallback: true,
         }
     }
 }
@@ -162,23 +177,21 @@ impl Branch {
     }
 }
 
-/// The traced profile's relative regret below which a polish is tried.
-const POLISH_FROM: f64 = 1e-4;
-
-/// The largest distance (max-norm on probabilities) between a traced profile and its
-/// polished equilibrium for the polish to count as the end of the same branch.
-const ON_BRANCH: f64 = 1e-2;
-
 /// The polished equilibrium of the traced profile `traced` (of measured regret
-/// `regret`), if the trace is near its end (relative regret ≤ [`POLISH_FROM`]) and the
-/// polished point lies within [`ON_BRANCH`] of it; `None` otherwise, so the trace goes
-/// on rather than jump to another equilibrium.
-fn polish_on_branch(br: &Branch, traced: &MixedProfile, regret: f64) -> Option<MixedProfile> {
-    if regret > POLISH_FROM * br.range {
+/// `regret`), if the trace is near its end (relative regret ≤ `polish_from`) and the
+/// polished point lies within `on_branch` of it; `None` otherwise, so the trace goes on
+/// rather than jump to another equilibrium.
+fn polish_on_branch(
+    q: &LogitQre,
+    br: &Branch,
+    traced: &MixedProfile,
+    regret: f64,
+) -> Option<MixedProfile> {
+    if regret > q.polish_from * br.range || q.polish_from <= 0.0 {
         return None;
     }
     br.polish(traced)
-        .filter(|p| p.distance(traced) <= ON_BRANCH)
+        .filter(|p| p.distance(traced) <= q.on_branch)
 }
 
 fn norm(v: &[f64]) -> f64 {
@@ -217,7 +230,7 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
         let report = |run: &mut Run<'_>, z: &[f64], t: Termination| -> Result<Termination, Error> {
             let mut profile = br.profile(z);
             let mut regret = max_regret(game, &profile, limits)?;
-            if let Some(p) = polish_on_branch(&br, &profile, regret) {
+            if let Some(p) = polish_on_branch(self, &br, &profile, regret) {
                 let r = max_regret(game, &p, limits)?;
                 if r < regret {
                     (profile, regret) = (p, r);
@@ -225,7 +238,7 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
             }
             // A stalled trace falls back to a pure equilibrium (exact) where one exists:
             // the lexicographically first.
-            if regret > target && t == Termination::Stalled {
+            if regret > target && t == Termination::Stalled && self.pure_fallback {
                 if let Ok(pure) = PureNash.solve(game, limits) {
                     if let Some(p) = pure.pure().first() {
                         profile = MixedProfile::pure(game, p)?;
@@ -244,6 +257,7 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
         };
         let mut last_support: Vec<Vec<usize>> = Vec::new();
         let mut last_polish = f64::INFINITY;
+        let mut candidate: Option<(MixedProfile, f64, f64, f64)> = None;
         let start_regret = max_regret(game, &br.profile(&z), limits)?;
         if start_regret <= target {
             let t = report(&mut run, &z, Termination::Complete)?;
@@ -327,15 +341,35 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
                 let t = report(&mut run, &z, Termination::Complete)?;
                 return Ok(run.finish(t));
             }
-            // near the end of the branch, try to finish its equilibrium exactly
+            // Near the end of the branch, polish; the polished point becomes a candidate,
+            // accepted once the trace has gone on to 10x the precision λ and come at least
+            // twice as close to it (so the branch does converge there, rather than pass
+            // near it and turn away), dropped if the trace moves off beyond `on_branch`.
+            if let Some((p, r, lambda0, d0)) = candidate.take() {
+                let dist = p.distance(&current);
+                if dist > self.on_branch {
+                    // the branch turned away: the point was not its end
+                } else if z[d] >= 10.0 * lambda0 && dist <= 0.5 * d0 + 1e-12 {
+                    let t = run
+                        .report(Equilibrium::Mixed {
+                            profile: p,
+                            regret: r,
+                        })
+                        .unwrap_or(Termination::Complete);
+                    return Ok(run.finish(t));
+                } else {
+                    candidate = Some((p, r, lambda0, d0));
+                }
+            }
             let support: Vec<Vec<usize>> = (0..n).map(|i| current.support(i, 1e-5)).collect();
-            if support != last_support || regret <= 1e-2 * last_polish {
+            if candidate.is_none() && (support != last_support || regret <= 1e-2 * last_polish) {
                 last_support = support;
                 last_polish = regret;
-                if let Some(p) = polish_on_branch(&br, &current, regret) {
-                    if max_regret(game, &p, limits)? <= target {
-                        let t = report(&mut run, &z, Termination::Complete)?;
-                        return Ok(run.finish(t));
+                if let Some(p) = polish_on_branch(self, &br, &current, regret) {
+                    let r = max_regret(game, &p, limits)?;
+                    if r <= target {
+                        let dist = p.distance(&current);
+                        candidate = Some((p, r, z[d], dist));
                     }
                 }
             }

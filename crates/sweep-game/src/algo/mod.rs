@@ -10,6 +10,8 @@
 //! | [`VertexEnumeration`] | 2 players | all extreme equilibria (as Gambit's `enummixed`) |
 //! | [`LemkeHowson`] | 2 players | equilibria on Lemke–Howson paths (as Gambit's `lcp`) |
 //! | [`Liapunov`] | any N | equilibria from several starts (as Gambit's `liap`) |
+//! | [`CorrelatedLp`] | any N | a (coarse) correlated equilibrium, optimal for an objective |
+//! | [`ZeroSumLp`] | 2 players, constant sum | one equilibrium (as Gambit's `lp`) |
 //! | [`LogitQre`] | any N | one ε-equilibrium with its measured regret (as Gambit's `logit`) |
 //!
 //! and the verifier: [`pure_regrets`], [`mixed_regrets`], [`max_regret`]; every method
@@ -18,6 +20,7 @@
 pub(crate) mod assignment;
 mod best_response;
 mod bimatrix;
+mod correlated;
 mod liap;
 mod linalg;
 mod logit_qre;
@@ -32,6 +35,7 @@ pub use best_response::BestResponseDynamics;
 pub use bimatrix::{
     LemkeHowson, LemkeHowsonStart, SupportEnumeration, TOLERANCE, VertexEnumeration,
 };
+pub use correlated::{CeObjective, CorrelatedLp, ZeroSumLp, correlated_violation};
 pub use liap::Liapunov;
 pub use logit_qre::LogitQre;
 pub use pure_nash::{PureNash, pure_nash};

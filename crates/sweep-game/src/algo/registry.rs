@@ -5,7 +5,8 @@ use crate::game::DenseGame;
 use crate::solver::Solver;
 
 use super::{
-    LemkeHowson, Liapunov, LogitQre, PureNash, SupportEnumeration, TeamOptimum, VertexEnumeration,
+    CorrelatedLp, LemkeHowson, Liapunov, LogitQre, PureNash, SupportEnumeration, TeamOptimum,
+    VertexEnumeration, ZeroSumLp,
 };
 
 /// Gambit's method names (its command-line tools `gambit-NAME`) and `ce`, in the order
@@ -45,6 +46,8 @@ pub fn is_method_name(name: &str) -> bool {
 /// | `enummixed` | [`VertexEnumeration`] | 2 |
 /// | `lcp` | [`LemkeHowson::all`] | 2 |
 /// | `liap` | [`Liapunov`] | any |
+/// | `lp` | [`ZeroSumLp`] | 2, constant-sum |
+/// | `ce` | [`CorrelatedLp`] (welfare) | any |
 /// | `logit` | [`LogitQre`] | any |
 /// | `team` | [`TeamOptimum`] | any |
 /// | `mixed` | [`SupportEnumeration`] | 2 |
@@ -71,6 +74,8 @@ pub fn solver_by_name(name: &str) -> Option<Box<dyn Solver<DenseGame>>> {
         "lcp" => Box::new(LemkeHowson::all()),
         "logit" => Box::new(LogitQre::default()),
         "liap" => Box::new(Liapunov::default()),
+        "lp" => Box::new(ZeroSumLp),
+        "ce" => Box::new(CorrelatedLp::default()),
         "team" => Box::new(TeamOptimum),
         "mixed" => Box::new(SupportEnumeration),
         _ => return None,
