@@ -4,7 +4,7 @@
 //! ```text
 //! cargo run --release --example solve_nfg -- GAME.nfg [--method NAME] [--json]
 //!     [--time-budget SECONDS] [--max-iterations N] [--objective welfare|PLAYER] [--coarse]
-//!     [--repeat R]
+//!     [--exact] [--repeat R]
 //!     [--write-nfg OUT.nfg] [--write-nfg-payoffs OUT.nfg]
 //! ```
 //!
@@ -17,7 +17,10 @@
 //! per player of probabilities over that player's strategies; for `ce`,
 //! `"correlated": {"profiles": [[a1, ..., aN], ...], "probabilities": [...]}` (0-based pure
 //! profiles of positive probability), maximising welfare or, with `--objective P`, player
-//! P's (0-based) payoff; `--coarse` asks for a coarse correlated equilibrium. `pure`, `team`, `mixed` and `all` print
+//! P's (0-based) payoff; `--coarse` asks for a coarse correlated equilibrium. With
+//! `--exact`, `enummixed` and `lcp` add `"equilibria_exact"` (under `all`:
+//! `"enummixed_exact"`, `"lcp_exact"`): each equilibrium re-solved on its supports in
+//! exact fractions, printed as Gambit does (`"1/3"`), `null` where that fails. `pure`, `team`, `mixed` and `all` print
 //! `"pure_nash"` (sorted 0-based profiles), `"team_optima"` and `"team_cost"` (team),
 //! `"mixed"` (vertex enumeration), `"lemke_howson"`, `"support_enumeration"` and
 //! `"max_regret"` (two players); `all` adds one key per method of Gambit's that applies,
@@ -37,14 +40,15 @@ use std::time::{Duration, Instant};
 use serde_json::{Value, json};
 use sweep_game::algo::{
     CeObjective, CorrelatedLp, GAMBIT_METHODS, LemkeHowson, PureNash, SupportEnumeration,
-    VertexEnumeration, is_method_name, max_regret, solver_by_name, team_optima,
+    VertexEnumeration, exact_bimatrix, format_rational, is_method_name, max_regret, solver_by_name,
+    team_optima,
 };
 use sweep_game::{
     DenseGame, Equilibrium, Error, Game, Limits, MixedProfile, ProfileSpace, Solver, nfg,
 };
 
 const USAGE: &str = "usage: solve_nfg [GAME.nfg|GAME.json] [--method NAME] [--json] \
-[--time-budget SECONDS] [--max-iterations N] [--objective welfare|PLAYER] [--coarse] \
+[--time-budget SECONDS] [--max-iterations N] [--objective welfare|PLAYER] [--coarse] [--exact] \
 [--repeat R] [--write-nfg OUT] [--write-nfg-payoffs OUT]
 methods: enumpure enummixed lcp lp simpdiv gnm ipa liap logit enumpoly ce pure team mixed all";
 
@@ -87,6 +91,8 @@ struct Budget {
     max_iterations: Option<u64>,
     /// the `ce` method's objective and kind
     ce: CorrelatedLp,
+    /// also print exact fractions for enummixed / lcp
+    exact: bool,
 }
 
 impl Budget {
@@ -148,7 +154,7 @@ fn is_zero_sum(game: &DenseGame) -> bool {
 fn gambit_method(
     game: &DenseGame,
     method: &str,
-    ce: CorrelatedLp,
+    (ce, exact): (CorrelatedLp, bool),
     limits: &Limits,
     out: &mut Value,
     key: &str,
@@ -178,6 +184,20 @@ fn gambit_method(
         worst = worst.max(max_regret(game, &p, &Limits::default())?);
         list.push(json!(p.probabilities()));
     }
+    if exact && matches!(method, "enummixed" | "lcp") {
+        let mut fractions = Vec::new();
+        for p in s.mixed() {
+            fractions.push(match exact_bimatrix(game, &p, &Limits::default())? {
+                Some(q) => json!(
+                    q.iter()
+                        .map(|row| row.iter().map(format_rational).collect::<Vec<_>>())
+                        .collect::<Vec<_>>()
+                ),
+                None => Value::Null,
+            });
+        }
+        out[format!("{key}_exact")] = Value::Array(fractions);
+    }
     if method != "ce" {
         out[key] = Value::Array(list);
     }
@@ -199,7 +219,7 @@ fn solve(game: &DenseGame, method: &str, budget: Budget) -> Result<Value, Error>
         if !gambit_method(
             game,
             method,
-            budget.ce,
+            (budget.ce, budget.exact),
             &budget.limits(1),
             &mut out,
             "equilibria",
@@ -261,7 +281,7 @@ fn solve(game: &DenseGame, method: &str, budget: Budget) -> Result<Value, Error>
     if method == "all" {
         for m in GAMBIT_METHODS.iter().filter(|m| applies(m, game)) {
             let l = budget.limits(left);
-            gambit_method(game, m, budget.ce, &l, &mut out, m)?;
+            gambit_method(game, m, (budget.ce, budget.exact), &l, &mut out, m)?;
             left -= 1;
         }
     }
@@ -318,6 +338,7 @@ struct Args {
     budget_s: f64,
     max_iterations: Option<u64>,
     ce: CorrelatedLp,
+    exact: bool,
 }
 
 fn parse_args(args: &[String]) -> Result<Args, String> {
@@ -330,6 +351,7 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
         budget_s: DEFAULT_BUDGET_S,
         max_iterations: None,
         ce: CorrelatedLp::default(),
+        exact: false,
     };
     let mut it = args.iter();
     while let Some(arg) = it.next() {
@@ -358,6 +380,7 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
                 );
             }
             "--coarse" => a.ce.coarse = true,
+            "--exact" => a.exact = true,
             "--objective" => {
                 a.ce.objective = match value("welfare or a player")?.as_str() {
                     "welfare" => CeObjective::Welfare,
@@ -400,6 +423,7 @@ fn main() -> ExitCode {
         deadline: Instant::now() + Duration::from_secs_f64(args.budget_s),
         max_iterations: args.max_iterations,
         ce: args.ce,
+        exact: args.exact,
     };
     let game = if let Some(p) = &args.path {
         match load(p) {

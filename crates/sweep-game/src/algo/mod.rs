@@ -21,6 +21,7 @@ pub(crate) mod assignment;
 mod best_response;
 mod bimatrix;
 mod correlated;
+mod exact;
 mod liap;
 mod linalg;
 mod logit_qre;
@@ -36,6 +37,7 @@ pub use bimatrix::{
     LemkeHowson, LemkeHowsonStart, SupportEnumeration, TOLERANCE, VertexEnumeration,
 };
 pub use correlated::{CeObjective, CorrelatedLp, ZeroSumLp, correlated_violation};
+pub use exact::{ExactProfile, exact_bimatrix, format_rational};
 pub use liap::Liapunov;
 pub use logit_qre::LogitQre;
 pub use pure_nash::{PureNash, pure_nash};
