@@ -47,7 +47,7 @@
 //!
 //! # Crate features
 //!
-//! None; the only dependency is `thiserror`.
+//! None; the dependencies are `thiserror` and `microlp` (linear programs, pure Rust).
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -69,5 +69,8 @@ pub use game::{
 };
 
 pub use profile::{MixedProfile, PROBABILITY_TOLERANCE};
-pub use solver::{Equilibrium, Flow, Limits, Solution, Solver, Termination};
+pub use solver::{
+    Budget, Correlated, DEFAULT_MAX_PAYOFFS, Equilibrium, Flow, Limits, Solution, Solver,
+    Termination,
+};
 pub use space::{DEFAULT_MAX_PROFILES, ProfileSpace, Profiles, checked_profile_count};
