@@ -48,6 +48,7 @@ struct Args {
     max_seconds: Real,
     generate: Option<usize>,
     robots: Option<usize>,
+    map: Option<std::path::PathBuf>,
 }
 
 /// The command line, checked by clap (`--help` answers, a bad flag exits 2 with the
@@ -70,6 +71,7 @@ fn parse() -> Result<Args, String> {
         max_seconds: c.max_seconds,
         generate: c.generate.map(|n| n as usize),
         robots: c.robots.map(|n| n as usize),
+        map: c.map,
     })
 }
 
@@ -308,6 +310,106 @@ fn pictures(world: &World, report: &HybridReport, radius: Real, scale: Real) -> 
     (svg, html)
 }
 
+/// The mission on a segmented occupancy-grid map; returns whether it completed.
+fn run_on_map(args: &Args, path: &std::path::Path) -> Result<bool, String> {
+    use sweep::map::{SegmentedMap, VoronoiSegmenter, free_start_poses, load_ros_map};
+    use sweep::sim::mission::{MissionBuilder, MissionConfig, RobotFactoryError, Spawn};
+    let grid = load_ros_map(path).map_err(|e| e.to_string())?;
+    let world =
+        SegmentedMap::segment(grid, &VoronoiSegmenter::default()).map_err(|e| e.to_string())?;
+    let robot = KheperaParams::vacuum();
+    let n = args.robots.unwrap_or(3);
+    let starts = free_start_poses(world.grid(), &world, n, robot.radius + 0.02, args.seed)
+        .map_err(|e| e.to_string())?;
+    let mut config = MissionConfig::default();
+    config.seed = args.seed;
+    config.max_seconds = args.max_seconds;
+    config.frame_every = 0.0;
+    config.cleaning_speed = Some(0.25);
+    if args.perfect_localisation {
+        config.localisation = sweep::sim::localisation::LocalisationParams::perfect();
+    }
+    let params = robot.clone();
+    let make = move |spawn: Spawn| -> Result<sweep::khepera::Khepera, RobotFactoryError> {
+        Ok(sweep::khepera::Khepera::with_rng(
+            params.clone(),
+            spawn.pose,
+            sweep::sim::robot_rng(spawn.seed, spawn.index),
+        )?)
+    };
+    let events = args
+        .breaks
+        .iter()
+        .map(|&(robot, at)| MissionEvent::RobotBreaksDown { at, robot });
+    let clock = std::time::Instant::now();
+    let report = MissionBuilder::new(world.clone(), OneStepNash::default(), make)
+        .starts(starts)
+        .events(events)
+        .config(config)
+        .build()
+        .and_then(sweep::sim::mission::Mission::run)
+        .map_err(|e| e.to_string())?;
+    let wall = clock.elapsed().as_secs_f64();
+    if args.json {
+        let out = json!({
+            "map": path.display().to_string(),
+            "completed": report.completed,
+            "sim_seconds": report.sim_seconds,
+            "bound_seconds": report.bound_seconds,
+            "makespan_ratio": report.makespan_ratio,
+            "redundancy": report.redundancy,
+            "wall_seconds": wall,
+            "real_time_factor": report.sim_seconds / wall.max(1e-9),
+            "seed": args.seed,
+            "rounds": report.rounds,
+            "unreachable": report.unreachable,
+            "sectors": report.sectors.iter().map(|s| json!({
+                "id": s.id, "coverage": s.coverage, "floor_coverage": s.floor_coverage,
+                "cleaned": s.cleaned, "reachable": s.reachable,
+            })).collect::<Vec<_>>(),
+            "robots": report.robots.iter().map(|r| json!({
+                "distance_m": r.distance_m, "idle_s": r.idle_s, "travel_s": r.travel_s,
+                "cleaning_s": r.cleaning_s, "operators": r.operators, "failures": r.failures,
+                "broken": r.broken,
+            })).collect::<Vec<_>>(),
+        });
+        println!("{out}");
+    } else {
+        println!(
+            "{}: {} rooms, {} doors; {n} vacuum robots",
+            path.display(),
+            world.sector_count(),
+            world.door_count()
+        );
+        for s in &report.sectors {
+            println!(
+                "  {:<5} coverage {:>5.1} %{}",
+                s.id,
+                100.0 * s.coverage,
+                if s.reachable { "" } else { "  (unreachable)" }
+            );
+        }
+        println!(
+            "{} in {:.0} s simulated ({:.1} s wall); bound {:.0} s, makespan {:.2}× the bound{}",
+            if report.completed {
+                "completed"
+            } else {
+                "NOT completed"
+            },
+            report.sim_seconds,
+            wall,
+            report.bound_seconds,
+            report.makespan_ratio,
+            if report.unreachable.is_empty() {
+                String::new()
+            } else {
+                format!("; unreachable: {}", report.unreachable.join(", "))
+            }
+        );
+    }
+    Ok(report.completed)
+}
+
 fn main() -> ExitCode {
     let args = match parse() {
         Ok(a) => a,
@@ -316,6 +418,15 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if let Some(path) = &args.map {
+        return match run_on_map(&args, path) {
+            Ok(completed) => ExitCode::from(u8::from(!completed)),
+            Err(e) => {
+                eprintln!("{}: {e}", path.display());
+                ExitCode::FAILURE
+            }
+        };
+    }
     let (world, robot, scale) = match world_of(&args) {
         Ok(w) => w,
         Err(e) => {

@@ -67,6 +67,7 @@ fn every_example_answers_help_and_refuses_unknown_flags() {
             "--no-files",
             "--generate",
             "--robots",
+            "--map",
         ],
     );
     check::<plan_scaling::Args>("plan_scaling", &["--json"]);

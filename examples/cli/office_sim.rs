@@ -72,6 +72,11 @@ pub(crate) struct Cli {
     /// than start sectors share them.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub(crate) robots: Option<u64>,
+    /// Run on a real building: a ROS map_server map (YAML + PGM/PNG), segmented into
+    /// rooms and doors (Voronoi), robots at free start poses. Prints the report (no
+    /// pictures yet).
+    #[arg(long, value_name = "FILE.yaml", conflicts_with_all = ["generate", "khepera"])]
+    pub(crate) map: Option<std::path::PathBuf>,
 }
 
 /// `ROBOT@SECONDS`.

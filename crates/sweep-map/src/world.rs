@@ -482,6 +482,12 @@ impl Topology for SegmentedMap {
         c.is_finite().then_some(c)
     }
 
+    /// The label under `p` (O(1)); the default would test the rooms' bounding boxes,
+    /// which overlap for rooms that are not rectangles.
+    fn sector_at(&self, p: Point2) -> Option<SectorId> {
+        SegmentedMap::sector_at(self, p)
+    }
+
     fn shortest_path(&self, from: NodeId, to: NodeId) -> Option<Vec<NodeId>> {
         self.shortest_path_cost(from, to)?;
         let n = self.node_count();
