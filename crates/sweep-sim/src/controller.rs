@@ -2,6 +2,7 @@
 
 use rand::{Rng, RngCore};
 use serde::{Deserialize, Serialize};
+use sweep_core::sensor::Side;
 use sweep_core::{ContactEvent, Pose, Real, VelocitySetPoint, WheelSpeeds};
 
 /// What a controller knows at the start of a step (never the true pose).
@@ -134,17 +135,14 @@ impl Controller for BumpAndTurn {
             }
             self.turning = None;
         }
-        let front = p.proximity.iter().take(6);
-        let blocked = !p.contacts.is_empty() || front.clone().any(|&r| r > self.threshold);
+        // the sensors of the robot's published layout (a Khepera's 0–5 forward, 0–2 left
+        // half, 3–5 right half); a reading the robot does not give counts as nothing seen
+        let reading = |i: usize| p.proximity.get(i).copied().unwrap_or(0);
+        let blocked =
+            !p.contacts.is_empty() || p.layout.forward().any(|i| reading(i) > self.threshold);
         if blocked {
-            let left: u32 = p.proximity.iter().take(3).map(|&r| u32::from(r)).sum();
-            let right: u32 = p
-                .proximity
-                .iter()
-                .skip(3)
-                .take(3)
-                .map(|&r| u32::from(r))
-                .sum();
+            let sum = |side| -> u32 { p.layout.half(side).map(|i| u32::from(reading(i))).sum() };
+            let (left, right) = (sum(Side::Left), sum(Side::Right));
             let sign = if left > right { -1.0 } else { 1.0 };
             let (lo, hi) = (
                 self.min_turn.min(self.max_turn),
@@ -170,13 +168,24 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
 
+    /// A Khepera II's published layout.
+    fn khepera_layout() -> &'static sweep_core::SensorLayout {
+        static LAYOUT: std::sync::OnceLock<sweep_core::SensorLayout> = std::sync::OnceLock::new();
+        LAYOUT.get_or_init(|| {
+            sweep_khepera::KheperaParams::khepera_ii()
+                .ir
+                .layout()
+                .expect("the Khepera's layout is valid")
+        })
+    }
+
     fn percept<'a>(proximity: &'a [u16], contacts: &'a [ContactEvent]) -> Percept<'a> {
         Percept {
             robot: 0,
             time: 0.0,
             dt: 0.01,
             proximity,
-            layout: sweep_core::SensorLayout::empty(),
+            layout: khepera_layout(),
             odometry: Pose::default(),
             contacts,
             wheel_base: 0.052,
@@ -208,6 +217,14 @@ mod tests {
         }
         // 60°–180° at 2 × 0.04 / 0.052 rad/s: 0.68 s to 2.04 s.
         assert!((60..=210).contains(&steps), "{steps}");
+        // a robot that publishes no sensors turns only on a bump
+        let mut blind = BumpAndTurn::default();
+        let mut p = percept(&left, &[]);
+        p.layout = sweep_core::SensorLayout::empty();
+        assert_eq!(
+            blind.command(&p, &mut rng),
+            Command::Wheels(WheelSpeeds::new(0.08, 0.08))
+        );
     }
 
     #[test]
