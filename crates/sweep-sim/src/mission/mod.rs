@@ -440,6 +440,18 @@ where
     /// The report of the mission so far (complete once [`Mission::is_finished`]).
     #[must_use]
     pub fn report(&self) -> MissionReport {
+        MissionReport {
+            operators: self.log.operators.clone(),
+            events: self.log.events.clone(),
+            frames: self.log.frames.clone(),
+            grid: Some(self.coverage.clone()),
+            ..self.figures()
+        }
+    }
+
+    /// The report's figures, without the logs and the grid (which the caller copies or
+    /// moves in).
+    fn figures(&self) -> MissionReport {
         let reachable = self.reachable_sectors();
         let completed = self.report_completed();
         let unreachable = self
@@ -506,27 +518,27 @@ where
                     ..m.report.clone()
                 })
                 .collect(),
-            operators: self.log.operators.clone(),
+            operators: Vec::new(),
             rounds: self.log.rounds,
             unreachable,
             doors_open: self.doors_open.clone(),
-            events: self.log.events.clone(),
-            frames: self.log.frames.clone(),
-            grid: Some(self.coverage.clone()),
+            events: Vec::new(),
+            frames: Vec::new(),
+            grid: None,
         }
     }
 
-    /// The report, consuming the mission (no copies of the logs).
+    /// The report, consuming the mission (no copies of the logs or the grid).
     #[must_use]
-    pub fn into_report(mut self) -> MissionReport {
-        let mut report = MissionReport {
-            operators: std::mem::take(&mut self.log.operators),
-            frames: std::mem::take(&mut self.log.frames),
-            events: std::mem::take(&mut self.log.events),
-            ..self.report()
-        };
-        report.grid = Some(self.coverage);
-        report
+    pub fn into_report(self) -> MissionReport {
+        let figures = self.figures();
+        MissionReport {
+            operators: self.log.operators,
+            frames: self.log.frames,
+            events: self.log.events,
+            grid: Some(self.coverage),
+            ..figures
+        }
     }
 }
 
