@@ -42,7 +42,7 @@ fn check_all(g: &DenseGame, s: &Solution) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(12))]
+    #![proptest_config(ProptestConfig { cases: 12, rng_seed: proptest::test_runner::RngSeed::Fixed(12), ..ProptestConfig::default() })]
 
     #[test]
     fn liap_is_deterministic(g in arb_game(100), seed in 0u64..1000) {
@@ -56,7 +56,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(12))]
+    #![proptest_config(ProptestConfig { cases: 12, rng_seed: proptest::test_runner::RngSeed::Fixed(12), ..ProptestConfig::default() })]
 
     /// The logit answer is the end of the branch it traces: a pure trace (no polish at
     /// all), followed until its own regret is 1e-9 of the range, ends within 1e-4 of it.
