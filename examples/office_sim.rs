@@ -372,6 +372,10 @@ fn run_on_map(args: &Args, path: &std::path::Path) -> Result<bool, String> {
                 "cleaning_s": r.cleaning_s, "operators": r.operators, "failures": r.failures,
                 "broken": r.broken,
             })).collect::<Vec<_>>(),
+            "operators": report.operators.iter().map(|o| json!({
+                "robot": o.robot, "round": o.round, "start": o.start, "end": o.end,
+                "operator": o.notation(&world), "outcome": o.outcome, "repeats": o.repeats,
+            })).collect::<Vec<_>>(),
         });
         println!("{out}");
     } else {

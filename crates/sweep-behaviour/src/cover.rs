@@ -7,8 +7,8 @@ use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
 use sweep_core::sensor::Ambient;
 use sweep_core::{
-    Behaviour, BehaviourPercept, CoveragePercept, CoverageStrategy, Goal, Point2, Real, Rect,
-    Vector2, VelocitySetPoint,
+    Behaviour, BehaviourPercept, CellMask, CoveragePercept, CoverageStrategy, Goal, Point2, Real,
+    Rect, Vector2, VelocitySetPoint,
 };
 
 /// The parameters of [`Cover`]; `docs/behaviour.md` explains the defaults.
@@ -99,7 +99,7 @@ impl CoverParams {
 ///     }
 /// }
 /// let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 2.0)).unwrap();
-/// let goal = Goal::Cover { region: room };
+/// let goal = Goal::cover(room);
 /// let mut cover = Cover::new(Box::new(Straight), Default::default()).unwrap();
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 /// let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
@@ -157,7 +157,12 @@ impl Cover {
     }
 
     /// Adds the virtual wall to the readings in `self.readings`.
-    fn add_virtual_wall(&mut self, percept: &BehaviourPercept<'_>, region: &Rect) {
+    fn add_virtual_wall(
+        &mut self,
+        percept: &BehaviourPercept<'_>,
+        region: &Rect,
+        cells: Option<&CellMask>,
+    ) {
         let p = &self.params;
         let r = percept.radius;
         let inset = p.margin_radii * r;
@@ -169,12 +174,31 @@ impl Cover {
             let local = Vector2::new(sensor.bearing.cos(), sensor.bearing.sin());
             let dir = pose.transform_vector(&local);
             let origin = pose.position() + dir * r;
-            let d = exit_distance(region, inset, origin, dir);
+            let d = virtual_wall_distance(region, cells, inset, origin, dir, p.virtual_range);
             if d <= p.virtual_range {
                 *slot = (*slot).max(p.virtual_level);
             }
         }
     }
+}
+
+/// How far a ray from `origin` along unit `dir` travels before it meets the virtual wall:
+/// the edge of `region` shrunk by `inset`, or of `cells` (when given) shrunk by `inset`.
+/// The cells are marched a cell beyond `range`, so a ray that stays inside them reads
+/// farther than `range`.
+fn virtual_wall_distance(
+    region: &Rect,
+    cells: Option<&CellMask>,
+    inset: Real,
+    origin: Point2,
+    dir: Vector2,
+    range: Real,
+) -> Real {
+    let d = exit_distance(region, inset, origin, dir);
+    cells.map_or(d, |cells| {
+        let reach = range + inset + cells.cell();
+        d.min((cells.exit_distance(origin, dir, reach) - inset).max(0.0))
+    })
 }
 
 /// How far a ray from `origin` along unit `dir` travels before it leaves `region` shrunk
@@ -213,7 +237,7 @@ impl Behaviour for Cover {
         percept: &BehaviourPercept<'_>,
         rng: &mut dyn RngCore,
     ) -> Option<VelocitySetPoint> {
-        let Goal::Cover { region } = percept.goal else {
+        let Goal::Cover { region, cells } = percept.goal else {
             return None;
         };
         if !percept.is_valid() {
@@ -221,15 +245,28 @@ impl Behaviour for Cover {
         }
         let p = &self.params;
         let here = percept.pose.position();
-        if !region.contains(&here) {
-            // Outside the region (the estimate crossed the virtual wall): back to the middle.
-            let bearing = bearing_to(&percept.pose, &region.centre());
+        let cells = cells.as_deref();
+        let back_to = if region.contains(&here) {
+            cells
+                .filter(|c| !c.contains(here))
+                .and_then(|c| c.nearest_inside(here))
+        } else {
+            Some(
+                cells
+                    .and_then(|c| c.nearest_inside(here))
+                    .unwrap_or(region.centre()),
+            )
+        };
+        if let Some(target) = back_to {
+            // Outside the region (the estimate crossed the virtual wall): back into it,
+            // to the middle of a rectangle or the nearest cell of a sector's cells.
+            let bearing = bearing_to(&percept.pose, &target);
             let speed = 0.5 * percept.max_speed;
             return Some(steer(bearing, speed, 2.0, p.turn_rate, 0.5));
         }
         self.readings.clear();
         self.readings.extend_from_slice(percept.proximity);
-        self.add_virtual_wall(percept, region);
+        self.add_virtual_wall(percept, region, cells);
         let view = CoveragePercept {
             proximity: &self.readings,
             ..percept.coverage_percept()
@@ -269,5 +306,38 @@ mod tests {
             exit_distance(&r, 0.0, Point2::new(3.0, 0.5), Vector2::x()),
             0.0
         );
+    }
+
+    #[test]
+    fn the_virtual_wall_of_a_sectors_cells() {
+        // An L-shaped room of 1 m cells in a 2 x 2 m rectangle: the top-right cell is not
+        // in it.
+        let r = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 2.0)).unwrap();
+        let cells = CellMask::new(
+            Point2::new(0.0, 0.0),
+            1.0,
+            2,
+            2,
+            vec![true, true, true, false],
+        )
+        .unwrap();
+        let range = 0.03;
+        let wall =
+            |o: Point2, dir: Vector2| virtual_wall_distance(&r, Some(&cells), 0.0, o, dir, range);
+        // far from every edge of the cells: no wall within range, in any direction
+        let middle = Point2::new(0.5, 0.5);
+        for k in 0..8 {
+            let a = Real::from(k) * std::f64::consts::FRAC_PI_4;
+            assert!(
+                wall(middle, Vector2::new(a.cos(), a.sin())) > range,
+                "direction {k}"
+            );
+        }
+        // toward the missing cell the wall is at its edge, though the rectangle goes on
+        let d = wall(Point2::new(1.5, 0.9), Vector2::y());
+        assert!((d - 0.1).abs() <= 0.25 * cells.cell(), "{d}");
+        let rect_only =
+            virtual_wall_distance(&r, None, 0.0, Point2::new(1.5, 0.9), Vector2::y(), range);
+        assert!((rect_only - 1.1).abs() < 1e-12);
     }
 }

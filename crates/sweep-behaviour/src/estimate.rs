@@ -4,7 +4,8 @@
 //! boundary is a wall).
 
 use crate::error::{Error, check, positive};
-use sweep_core::{Point2, Real, Rect};
+use std::sync::Arc;
+use sweep_core::{CellMask, Point2, Real, Rect};
 
 /// The most cells a [`CoverageEstimate`] may have.
 pub const MAX_ESTIMATE_CELLS: usize = 4_000_000;
@@ -38,6 +39,10 @@ const OCCUPIED: u8 = 2;
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoverageEstimate {
     region: Rect,
+    /// The sector's own cells in `region`, when not all of it.
+    cells_inside: Option<Arc<CellMask>>,
+    /// Cells whose centres lie outside `cells_inside` (empty without it): never counted.
+    outside: Vec<bool>,
     cell: Real,
     radius: Real,
     nx: usize,
@@ -96,6 +101,8 @@ impl CoverageEstimate {
         }
         let mut e = Self {
             region,
+            cells_inside: None,
+            outside: Vec::new(),
             cell,
             radius,
             nx,
@@ -123,10 +130,58 @@ impl CoverageEstimate {
         Ok(e)
     }
 
+    /// An empty estimate of the cells of `region` that `inside` holds (a sector that is
+    /// not its whole rectangle): the edge of `inside` is a boundary like the region's, and
+    /// cells outside it never count.
+    ///
+    /// # Errors
+    ///
+    /// As [`CoverageEstimate::new`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use sweep_behaviour::CoverageEstimate;
+    /// use sweep_core::{CellMask, Point2, Rect};
+    /// // The left half of a 2 × 0.2 m strip is the sector.
+    /// let strip = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 0.2)).unwrap();
+    /// let left = CellMask::new(Point2::new(0.0, 0.0), 0.1, 20, 2, (0..40).map(|k| k % 20 < 10).collect()).unwrap();
+    /// let mut e = CoverageEstimate::within(strip, Arc::new(left), 0.05, 0.1).unwrap();
+    /// e.sweep(Point2::new(0.1, 0.1), Point2::new(0.9, 0.1));
+    /// assert_eq!(e.coverage(Point2::new(0.5, 0.1)), 1.0);
+    /// ```
+    pub fn within(
+        region: Rect,
+        inside: Arc<CellMask>,
+        cell: Real,
+        radius: Real,
+    ) -> Result<Self, Error> {
+        let mut e = Self::new(region, cell, radius)?;
+        e.outside = (0..e.cells.len())
+            .map(|k| !inside.contains(e.centre(k % e.nx, k / e.nx)))
+            .collect();
+        let mut near = std::mem::take(&mut e.near_boundary);
+        for k in 0..e.cells.len() {
+            if e.outside[k] {
+                e.around(k, |n| near[n] = true);
+            }
+        }
+        e.near_boundary = near;
+        e.cells_inside = Some(inside);
+        Ok(e)
+    }
+
     /// The region.
     #[must_use]
     pub fn region(&self) -> &Rect {
         &self.region
+    }
+
+    /// The sector's own cells in the region, when not all of it.
+    #[must_use]
+    pub fn cells_inside(&self) -> Option<&Arc<CellMask>> {
+        self.cells_inside.as_ref()
     }
 
     /// The number of cells.
@@ -353,6 +408,9 @@ impl CoverageEstimate {
         }
         let (mut total, mut swept) = (0usize, 0usize);
         for (k, &c) in coverable.iter().enumerate() {
+            if self.outside.get(k) == Some(&true) {
+                continue;
+            }
             let done = self.cells[k] == COVERED;
             if c || done {
                 total += 1;
@@ -412,6 +470,29 @@ mod tests {
         e.sweep(Point2::new(0.5, 0.5), Point2::new(0.6, 0.6));
         assert_eq!(e.occupied_cells(), 0);
         assert!(e.near_obstacle.iter().all(|&n| n == 0));
+    }
+
+    #[test]
+    fn cells_outside_the_sector_never_count() {
+        // A 2 × 1 m box whose sector is an L: the top-right 1 × 0.5 m is another room.
+        let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 1.0)).unwrap();
+        let inside = (0..200).map(|k| !(k % 20 >= 10 && k / 20 >= 5)).collect();
+        let l = CellMask::new(Point2::new(0.0, 0.0), 0.1, 20, 10, inside).unwrap();
+        let mut masked = CoverageEstimate::within(room, Arc::new(l), 0.05, 0.1).unwrap();
+        let mut whole = CoverageEstimate::new(room, 0.05, 0.1).unwrap();
+        // Sweep the L (and, on the way, a stripe of the other room).
+        for e in [&mut masked, &mut whole] {
+            for k in 0..9 {
+                let y = 0.1 + 0.1 * f64::from(k);
+                let x1 = if y < 0.45 { 1.9 } else { 0.9 };
+                e.sweep(Point2::new(0.1, y), Point2::new(x1, y));
+            }
+            e.sweep(Point2::new(1.5, 0.7), Point2::new(1.6, 0.7));
+        }
+        let c = masked.coverage(Point2::new(0.5, 0.5));
+        assert!(c > 0.95, "the L is covered: {c}");
+        let w = whole.coverage(Point2::new(0.5, 0.5));
+        assert!(w < 0.85, "in the whole box the other room is left: {w}");
     }
 
     #[test]

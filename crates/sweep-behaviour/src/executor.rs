@@ -527,8 +527,9 @@ impl Executor {
             Goal::Stop => p.wait_time,
             Goal::Reach { waypoints, .. } | Goal::ReachRegion { waypoints, .. } => way(waypoints),
             Goal::PassDoor { from, to, .. } => way(&[*from, *to]),
-            Goal::Cover { region } => {
-                let pass = region.area() / (2.0 * p.radius * p.cruise());
+            Goal::Cover { region, cells } => {
+                let area = cells.as_ref().map_or(region.area(), |c| c.area());
+                let pass = area / (2.0 * p.radius * p.cruise());
                 p.clean_budget_base + p.clean_budget_factor * pass
             }
         };
@@ -613,22 +614,26 @@ impl Executor {
         if let Some(e) = self.estimate.take() {
             self.last_estimate = Some(e);
         }
-        let same_region =
-            |e: &CoverageEstimate| matches!(&goal, Goal::Cover { region } if e.region() == region);
+        let same_region = |e: &CoverageEstimate| {
+            matches!(&goal, Goal::Cover { region, cells }
+                if e.region() == region && e.cells_inside() == cells.as_ref())
+        };
         let kept = if self.last_estimate.as_ref().is_some_and(same_region) {
             self.last_estimate.take()
         } else {
             None
         };
-        self.estimate = match &goal {
-            Goal::Cover { region } => Some(match kept {
-                Some(e) => e,
-                None => CoverageEstimate::new(
-                    *region,
-                    self.params.coverage_cell_radii * self.params.radius,
-                    self.params.radius,
-                )?,
-            }),
+        self.estimate = match (&goal, kept) {
+            (Goal::Cover { .. }, Some(e)) => Some(e),
+            (Goal::Cover { region, cells }, None) => {
+                let cell = self.params.coverage_cell_radii * self.params.radius;
+                Some(match cells {
+                    Some(c) => {
+                        CoverageEstimate::within(*region, c.clone(), cell, self.params.radius)?
+                    }
+                    None => CoverageEstimate::new(*region, cell, self.params.radius)?,
+                })
+            }
             _ => None,
         };
         for s in &mut self.slots {

@@ -91,6 +91,7 @@ pub fn resolve_goal<T: Topology + ?Sized>(
         Operator::Wait => Goal::Stop,
         Operator::Clean(s) => Goal::Cover {
             region: sector(s)?.rect,
+            cells: topology.sector_cells(s).map(std::sync::Arc::new),
         },
         Operator::FindDoor(d) => {
             let attrs = door(d)?;

@@ -135,10 +135,9 @@ fn an_own_behaviour_list() {
     assert!(
         ex.start(
             Operator::Wait,
-            Goal::Cover {
-                region: sweep_core::Rect::new(Point2::new(0.0, 0.0), Point2::new(1.0, 1.0))
-                    .unwrap()
-            },
+            Goal::cover(
+                sweep_core::Rect::new(Point2::new(0.0, 0.0), Point2::new(1.0, 1.0)).unwrap()
+            ),
             0.0
         )
         .is_err()

@@ -53,14 +53,37 @@ pub enum Goal {
         /// The points to pass, the last one inside `region` (at least one).
         waypoints: Vec<Point2>,
     },
-    /// Cover the region (`Clean(S)`: S's rectangle); its boundary is a virtual wall.
+    /// Cover the region (`Clean(S)`: S's rectangle, or S's cells in it when the sector
+    /// is not a rectangle); its boundary is a virtual wall.
     Cover {
         /// The region to cover.
         region: Rect,
+        /// The cells of `region` that are the sector's floor, when not all of it is
+        /// ([`Topology::sector_cells`](crate::Topology::sector_cells)); the edge of these
+        /// cells is a virtual wall too.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        cells: Option<std::sync::Arc<crate::mask::CellMask>>,
     },
 }
 
 impl Goal {
+    /// A [`Goal::Cover`] of the whole of `region`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use sweep_core::{Goal, Point2, Rect};
+    /// let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 1.0)).unwrap();
+    /// assert_eq!(Goal::cover(room), Goal::Cover { region: room, cells: None });
+    /// ```
+    #[must_use]
+    pub fn cover(region: Rect) -> Self {
+        Self::Cover {
+            region,
+            cells: None,
+        }
+    }
+
     /// The point the robot is finally heading for: the last waypoint, the far point of a
     /// door, the centre of a region to cover; `None` for [`Goal::Stop`].
     ///
@@ -80,7 +103,7 @@ impl Goal {
                 waypoints.last().copied()
             }
             Self::PassDoor { to, .. } => Some(*to),
-            Self::Cover { region } => Some(region.centre()),
+            Self::Cover { region, .. } => Some(region.centre()),
         }
     }
 
@@ -142,7 +165,7 @@ impl Goal {
                 Rect::new(region.min, region.max)?;
                 waypoints(w)
             }
-            Self::Cover { region } => Rect::new(region.min, region.max).map(|_| ()),
+            Self::Cover { region, .. } => Rect::new(region.min, region.max).map(|_| ()),
         }
     }
 }

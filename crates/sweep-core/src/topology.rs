@@ -164,6 +164,15 @@ pub trait Topology {
     fn goals(&self) -> &[SectorId] {
         &[]
     }
+
+    /// The cells of a sector's floor when it is not its whole rectangle (a room of a
+    /// segmented map), `None` when it is (the default) or for an unknown sector.
+    /// `Clean(S)` covers these cells only, with the rest of the rectangle behind a
+    /// virtual wall.
+    fn sector_cells(&self, id: SectorId) -> Option<crate::mask::CellMask> {
+        let _ = id;
+        None
+    }
 }
 
 macro_rules! forward_topology {
@@ -185,6 +194,9 @@ macro_rules! forward_topology {
             fn find(&self, name: &str) -> Option<NodeId> { (**self).find(name) }
             fn sector_at(&self, p: Point2) -> Option<SectorId> { (**self).sector_at(p) }
             fn goals(&self) -> &[SectorId] { (**self).goals() }
+            fn sector_cells(&self, id: SectorId) -> Option<crate::mask::CellMask> {
+                (**self).sector_cells(id)
+            }
         }
     )*};
 }

@@ -258,6 +258,33 @@ impl SegmentedMap {
         (l != 0).then(|| SectorId(u32::from(l) - 1))
     }
 
+    /// The cells of sector `id`'s room (its label) in its bounding box, at the grid's
+    /// resolution; `None` for an unknown sector.
+    #[must_use]
+    pub fn sector_cells(&self, id: SectorId) -> Option<sweep_core::CellMask> {
+        let sector = self.sectors.get(id.index())?;
+        let res = self.grid.resolution();
+        let label = u16::try_from(id.index() + 1).ok()?;
+        let nx = (sector.rect.width() / res).round().max(1.0) as usize;
+        let ny = (sector.rect.height() / res).round().max(1.0) as usize;
+        let mut inside = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                let centre = Point2::new(
+                    sector.rect.min.x + (i as Real + 0.5) * res,
+                    sector.rect.min.y + (j as Real + 0.5) * res,
+                );
+                let here = self.grid.cell_at(centre);
+                inside.push(
+                    here.is_some_and(|(col, row)| {
+                        self.labels[row * self.grid.width() + col] == label
+                    }),
+                );
+            }
+        }
+        sweep_core::CellMask::new(sector.rect.min, res, nx, ny, inside).ok()
+    }
+
     /// Sets a door's prior probability of being open; `false` for an unknown door or a
     /// probability outside [0, 1].
     pub fn set_open_probability(&mut self, door: DoorId, probability: Real) -> bool {
@@ -486,6 +513,12 @@ impl Topology for SegmentedMap {
     /// which overlap for rooms that are not rectangles.
     fn sector_at(&self, p: Point2) -> Option<SectorId> {
         SegmentedMap::sector_at(self, p)
+    }
+
+    /// The room's own cells in its bounding box, at the grid's resolution: its bounding
+    /// box also holds parts of the corridor and of its neighbours.
+    fn sector_cells(&self, id: SectorId) -> Option<sweep_core::CellMask> {
+        SegmentedMap::sector_cells(self, id)
     }
 
     fn shortest_path(&self, from: NodeId, to: NodeId) -> Option<Vec<NodeId>> {

@@ -1,0 +1,71 @@
+//! The whole mission on a segmented occupancy-grid map the project generates: every Clean
+//! covers its room's own cells (not its bounding box, which also holds parts of the
+//! corridor and the neighbouring rooms), so the mission ends with every room covered.
+
+use sweep::khepera::{Khepera, KheperaParams};
+use sweep::map::{FloorPlanGenerator, SegmentedMap, VoronoiSegmenter, free_start_poses};
+use sweep::planner::OneStepNash;
+use sweep::prelude::*;
+use sweep::sim::mission::{Mission, MissionBuilder, MissionConfig, RobotFactoryError, Spawn};
+
+fn generated_office(seed: u64) -> SegmentedMap {
+    let mut generator = FloorPlanGenerator::new(seed);
+    generator.rooms_per_row = (2, 3);
+    let plan = generator.generate().unwrap();
+    SegmentedMap::segment(plan.plain, &VoronoiSegmenter::default()).unwrap()
+}
+
+#[test]
+fn a_clean_covers_a_rooms_own_cells() {
+    let world = generated_office(3);
+    // A room of this office is not its bounding box: the mask has fewer cells inside.
+    let shaped = world
+        .sector_ids()
+        .filter_map(|s| world.sector_cells(s))
+        .any(|cells| {
+            let (nx, ny) = cells.size();
+            cells.inside_count() < nx * ny
+        });
+    assert!(
+        shaped,
+        "no room of the generated office differs from its bounding box"
+    );
+}
+
+#[test]
+fn the_mission_completes_on_a_generated_office_with_every_room_covered() {
+    let world = generated_office(3);
+    let robot = KheperaParams::vacuum();
+    let starts = free_start_poses(world.grid(), &world, 2, robot.radius + 0.02, 1).unwrap();
+    let mut config = MissionConfig::default();
+    config.seed = 1;
+    config.max_seconds = 20_000.0;
+    config.frame_every = 0.0;
+    config.cleaning_speed = Some(0.25);
+    let make = move |spawn: Spawn| -> Result<Khepera, RobotFactoryError> {
+        Ok(Khepera::with_rng(
+            robot.clone(),
+            spawn.pose,
+            sweep::sim::robot_rng(spawn.seed, spawn.index),
+        )?)
+    };
+    let report = MissionBuilder::new(world.clone(), OneStepNash::default(), make)
+        .starts(starts)
+        .config(config)
+        .build()
+        .and_then(Mission::run)
+        .unwrap();
+    assert!(report.completed, "{} s simulated", report.sim_seconds);
+    for s in report.sectors.iter().filter(|s| s.reachable) {
+        assert!(s.cleaned, "{} not cleaned", s.id);
+        assert!(s.coverage >= 0.9, "{}: {:.3} covered", s.id, s.coverage);
+    }
+    // Every Clean ended because its room was covered, none because it gave up.
+    for o in report
+        .operators
+        .iter()
+        .filter(|o| matches!(o.operator, Operator::Clean(_)))
+    {
+        assert_eq!(o.outcome, sweep::sim::mission::Outcome::Succeeded, "{o:?}");
+    }
+}
