@@ -22,7 +22,13 @@ const SAME_LINE: Real = 1e-6;
 /// - `GoTo(S1, S2)`: a waypoint at the middle of the edge S1 and S2 share (when their
 ///   rectangles touch), then S2's centre; end anywhere in the square around S2's centre of
 ///   half-side `max(min(width, height) / 4, 2 radius)`, clipped to S2.
-/// - `Wait()`: stop. `Clean(S)`: cover S's rectangle.
+/// - `Wait()`: stop. `Clean(S)`: cover S's rectangle (and only S's own cells when the
+///   world gives them, [`Topology::sector_cells`]).
+///
+/// A door's axis is the normal of the wall its sectors' rectangles share; when they share
+/// none (the rooms of a segmented map, whose bounding boxes overlap), it is the axis
+/// direction along which the door leads from one sector's cells into the other's, and
+/// without cells the dominant axis of the way between the sectors' centres.
 ///
 /// # Errors
 ///
@@ -201,6 +207,10 @@ fn door_axis<T: Topology + ?Sized>(
         Vector2::y()
     } else if (rb.max.y - ra.min.y).abs() < SAME_LINE {
         -Vector2::y()
+    } else if let Some(n) = axis_from_cells(topology, door, from, into) {
+        // Not on a shared wall (rooms of any shape): the axis that leads from the door
+        // through its own room's cells on one side and the target's on the other.
+        n
     } else {
         // Not on a shared wall: the dominant axis of the way between the centres.
         let d = b.centre - a.centre;
@@ -218,6 +228,37 @@ fn door_axis<T: Topology + ?Sized>(
             reason: "the door's sectors share a centre",
         })
     }
+}
+
+/// For sectors the world gives cells of ([`Topology::sector_cells`]): of the four axis
+/// directions, the one along which points beyond the door's centre (out to its radius
+/// plus a meter) lie most in `into`'s cells and, the other way, in `from`'s; `None` when
+/// the world gives no cells or no direction has a point in both.
+fn axis_from_cells<T: Topology + ?Sized>(
+    topology: &T,
+    door: &DoorAttributes,
+    from: SectorId,
+    into: SectorId,
+) -> Option<Vector2> {
+    const SAMPLES: u32 = 20;
+    let (cells_from, cells_into) = (topology.sector_cells(from)?, topology.sector_cells(into)?);
+    let c = door.circle.centre;
+    let reach = door.circle.radius + 1.0;
+    let score = |n: Vector2| {
+        (1..=SAMPLES)
+            .map(|k| Real::from(k) / Real::from(SAMPLES) * reach)
+            .map(|t| {
+                u32::from(cells_into.contains(c + n * t))
+                    + u32::from(cells_from.contains(c - n * t))
+            })
+            .sum::<u32>()
+    };
+    let axes = [Vector2::x(), -Vector2::x(), Vector2::y(), -Vector2::y()];
+    let (best, hits) = axes
+        .into_iter()
+        .map(|n| (n, score(n)))
+        .max_by_key(|&(_, hits)| hits)?;
+    (hits > 0).then_some(best)
 }
 
 /// How far a ray from `origin` along the axis-parallel unit `n` runs inside `rect`.
@@ -277,5 +318,99 @@ mod tests {
         let c = Rect::new(Point2::new(5.0, 0.0), Point2::new(6.0, 1.0)).unwrap();
         assert_eq!(shared_edge_middle(&a, &c), None);
         assert_eq!(depth_along(&b, Point2::new(2.0, 3.0), Vector2::x()), 2.0);
+    }
+
+    /// A room (x 0-2, y 2-4) above a long corridor (x 0-10, y 0-2), their rectangles
+    /// overlapping by a cell as a segmented map's bounding boxes do, joined by a door at
+    /// (1, 2); the corridor's centre lies far to the right, so the way between the
+    /// centres points along x.
+    struct RoomOverCorridor;
+
+    impl RoomOverCorridor {
+        const CELL: Real = 0.05;
+        fn rect(id: SectorId) -> Rect {
+            if id.0 == 0 {
+                Rect::new(Point2::new(0.0, 1.95), Point2::new(2.0, 4.0)).unwrap()
+            } else {
+                Rect::new(Point2::new(0.0, 0.0), Point2::new(10.0, 2.05)).unwrap()
+            }
+        }
+    }
+
+    impl Topology for RoomOverCorridor {
+        fn sector_count(&self) -> usize {
+            2
+        }
+        fn door_count(&self) -> usize {
+            1
+        }
+        fn name(&self, _: NodeId) -> Option<&str> {
+            None
+        }
+        fn sector(&self, id: SectorId) -> Option<sweep_core::SectorAttributes> {
+            (id.0 < 2).then(|| sweep_core::SectorAttributes {
+                rect: Self::rect(id),
+                centre: Self::rect(id).centre(),
+                cluttering: 0.0,
+            })
+        }
+        fn door(&self, id: DoorId) -> Option<DoorAttributes> {
+            (id.0 == 0).then(|| DoorAttributes {
+                circle: sweep_core::Circle {
+                    centre: Point2::new(1.0, 2.0),
+                    radius: 0.45,
+                },
+                open_probability: 1.0,
+                state: sweep_core::DoorState::Unknown,
+                sectors: [SectorId(0), SectorId(1)],
+            })
+        }
+        fn sector_cells(&self, id: SectorId) -> Option<sweep_core::CellMask> {
+            let r = Self::rect(id);
+            let nx = (r.width() / Self::CELL).round() as usize;
+            let ny = (r.height() / Self::CELL).round() as usize;
+            let inside = (0..ny)
+                .flat_map(|j| (0..nx).map(move |i| (i, j)))
+                .map(|(i, j)| {
+                    let y = r.min.y + (j as Real + 0.5) * Self::CELL;
+                    let x = r.min.x + (i as Real + 0.5) * Self::CELL;
+                    (x < 10.0) && if id.0 == 0 { y > 2.0 } else { y < 2.0 }
+                })
+                .collect();
+            sweep_core::CellMask::new(r.min, Self::CELL, nx, ny, inside).ok()
+        }
+        fn neighbours(&self, _: NodeId) -> &[sweep_core::Neighbour] {
+            &[]
+        }
+        fn shortest_path_cost(&self, _: NodeId, _: NodeId) -> Option<Real> {
+            None
+        }
+        fn shortest_path(&self, _: NodeId, _: NodeId) -> Option<Vec<NodeId>> {
+            None
+        }
+    }
+
+    #[test]
+    fn a_door_between_rooms_of_any_shape_is_crossed_along_its_cells() {
+        let world = RoomOverCorridor;
+        let in_room = Pose::new(1.0, 3.0, 0.0);
+        let down = Operator::TraverseDoor(DoorId(0), SectorId(1));
+        let Goal::PassDoor { from, to, .. } = resolve_goal(&world, down, &in_room, 0.17).unwrap()
+        else {
+            panic!("not a door pass");
+        };
+        // straight down through the door, not sideways along the wall
+        assert!(
+            (from.x - 1.0).abs() < 1e-9 && (to.x - 1.0).abs() < 1e-9,
+            "{from} {to}"
+        );
+        assert!(from.y > 2.0 && to.y < 2.0, "{from} {to}");
+        let in_corridor = Pose::new(1.0, 1.0, 0.0);
+        let up = Operator::TraverseDoor(DoorId(0), SectorId(0));
+        let Goal::PassDoor { from, to, .. } = resolve_goal(&world, up, &in_corridor, 0.17).unwrap()
+        else {
+            panic!("not a door pass");
+        };
+        assert!(from.y < 2.0 && to.y > 2.0, "{from} {to}");
     }
 }
