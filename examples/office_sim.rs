@@ -15,23 +15,30 @@
 //! default: the paper's random walk at the robot's cruise speed), or `boustrophedon`,
 //! `spiral`, `composite`, `wall` with their Khepera-tuned defaults (80 mm/s, lanes of
 //! 65 mm), which are slow for a vacuum. `--help` lists every flag.
+//!
+//! `--map FILE.yaml` runs the mission on a real building instead: the ROS map_server map
+//! is segmented into rooms and doors (Voronoi), `--robots N` vacuum robots start at free
+//! poses spread over the floor (or one per `--start X,Y,THETA`), and the run writes
+//! `map_run.svg` and `map_run.html`.
 
 #[path = "cli/office_sim.rs"]
 mod cli;
 #[allow(dead_code, reason = "shared by the examples; each uses a part")]
 #[path = "cli/common.rs"]
 mod common;
+#[path = "cli/office_map.rs"]
+mod office_map;
 
 use serde_json::json;
 use std::process::ExitCode;
-use sweep::core::{CoverageStrategy, DoorState, Point2, Pose, Real, Topology};
+use sweep::core::{CoverageStrategy, DoorState, Pose, Real, Topology};
 use sweep::coverage::{Boustrophedon, Composite, HybridSpiral, RandomWalk, WallFollow};
 use sweep::khepera::KheperaParams;
 use sweep::planner::OneStepNash;
 use sweep::sim::animation::animation_html;
 use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, Outcome, run_hybrid};
 use sweep::sim::mission::free_starts;
-use sweep::sim::picture::{PALETTE, draw_heat_map};
+use sweep::sim::picture::{draw_heat_map, draw_trails};
 use sweep::world::{OfficeGenerator, SvgCanvas, SvgOptions, World};
 
 /// The command line (flags are independent switches).
@@ -49,6 +56,33 @@ struct Args {
     generate: Option<usize>,
     robots: Option<usize>,
     map: Option<std::path::PathBuf>,
+    starts: Vec<Pose>,
+}
+
+/// A vacuum robot's cruise speed, and the cleaning speed of the physical bound (m/s).
+const VACUUM_CRUISE: Real = 0.25;
+
+/// The coverage strategy of each robot's `Clean`, by its command-line name; the random
+/// walk runs at `cruise`.
+fn coverage_factory(
+    strategy: String,
+    cruise: Real,
+) -> impl Fn(usize) -> Box<dyn CoverageStrategy> + 'static {
+    move |_robot: usize| -> Box<dyn CoverageStrategy> {
+        match strategy.as_str() {
+            "boustrophedon" => Box::new(Boustrophedon::default()),
+            "spiral" => Box::new(HybridSpiral::default()),
+            "composite" => Box::new(Composite::default()),
+            "wall" => Box::new(WallFollow::default()),
+            _ => Box::new(
+                RandomWalk::new(sweep::coverage::RandomWalkParams {
+                    speed: cruise,
+                    ..Default::default()
+                })
+                .expect("valid"),
+            ),
+        }
+    }
 }
 
 /// The command line, checked by clap (`--help` answers, a bad flag exits 2 with the
@@ -72,6 +106,7 @@ fn parse() -> Result<Args, String> {
         generate: c.generate.map(|n| n as usize),
         robots: c.robots.map(|n| n as usize),
         map: c.map,
+        starts: c.starts,
     })
 }
 
@@ -283,21 +318,7 @@ fn pictures(world: &World, report: &HybridReport, radius: Real, scale: Real) -> 
         draw_heat_map(&mut canvas, grid, None);
     }
     let robots = report.robots.len();
-    for i in 0..robots {
-        let path: Vec<Point2> = report
-            .frames
-            .iter()
-            .filter_map(|f| f.poses.get(i).map(Pose::position))
-            .collect();
-        let colour = PALETTE[i % PALETTE.len()];
-        canvas.polyline(&path, colour, 1.5);
-        if let Some(p) = path.first() {
-            canvas.circle(*p, radius, "none", colour);
-        }
-        if let Some(p) = path.last() {
-            canvas.circle(*p, radius, colour, colour);
-        }
-    }
+    draw_trails(&mut canvas, &report.frames, robots, radius, 1.5);
     let svg = canvas.finish();
     let html = animation_html(
         &floor,
@@ -310,110 +331,6 @@ fn pictures(world: &World, report: &HybridReport, radius: Real, scale: Real) -> 
     (svg, html)
 }
 
-/// The mission on a segmented occupancy-grid map; returns whether it completed.
-fn run_on_map(args: &Args, path: &std::path::Path) -> Result<bool, String> {
-    use sweep::map::{SegmentedMap, VoronoiSegmenter, free_start_poses, load_ros_map};
-    use sweep::sim::mission::{MissionBuilder, MissionConfig, RobotFactoryError, Spawn};
-    let grid = load_ros_map(path).map_err(|e| e.to_string())?;
-    let world =
-        SegmentedMap::segment(grid, &VoronoiSegmenter::default()).map_err(|e| e.to_string())?;
-    let robot = KheperaParams::vacuum();
-    let n = args.robots.unwrap_or(3);
-    let starts = free_start_poses(world.grid(), &world, n, robot.radius + 0.02, args.seed)
-        .map_err(|e| e.to_string())?;
-    let mut config = MissionConfig::default();
-    config.seed = args.seed;
-    config.max_seconds = args.max_seconds;
-    config.frame_every = 0.0;
-    config.cleaning_speed = Some(0.25);
-    if args.perfect_localisation {
-        config.localisation = sweep::sim::localisation::LocalisationParams::perfect();
-    }
-    let params = robot.clone();
-    let make = move |spawn: Spawn| -> Result<sweep::khepera::Khepera, RobotFactoryError> {
-        Ok(sweep::khepera::Khepera::with_rng(
-            params.clone(),
-            spawn.pose,
-            sweep::sim::robot_rng(spawn.seed, spawn.index),
-        )?)
-    };
-    let events = args
-        .breaks
-        .iter()
-        .map(|&(robot, at)| MissionEvent::RobotBreaksDown { at, robot });
-    let clock = std::time::Instant::now();
-    let report = MissionBuilder::new(world.clone(), OneStepNash::default(), make)
-        .starts(starts)
-        .events(events)
-        .config(config)
-        .build()
-        .and_then(sweep::sim::mission::Mission::run)
-        .map_err(|e| e.to_string())?;
-    let wall = clock.elapsed().as_secs_f64();
-    if args.json {
-        let out = json!({
-            "map": path.display().to_string(),
-            "completed": report.completed,
-            "sim_seconds": report.sim_seconds,
-            "bound_seconds": report.bound_seconds,
-            "makespan_ratio": report.makespan_ratio,
-            "redundancy": report.redundancy,
-            "wall_seconds": wall,
-            "real_time_factor": report.sim_seconds / wall.max(1e-9),
-            "seed": args.seed,
-            "rounds": report.rounds,
-            "unreachable": report.unreachable,
-            "sectors": report.sectors.iter().map(|s| json!({
-                "id": s.id, "coverage": s.coverage, "floor_coverage": s.floor_coverage,
-                "cleaned": s.cleaned, "reachable": s.reachable,
-            })).collect::<Vec<_>>(),
-            "robots": report.robots.iter().map(|r| json!({
-                "distance_m": r.distance_m, "idle_s": r.idle_s, "travel_s": r.travel_s,
-                "cleaning_s": r.cleaning_s, "operators": r.operators, "failures": r.failures,
-                "broken": r.broken,
-            })).collect::<Vec<_>>(),
-            "operators": report.operators.iter().map(|o| json!({
-                "robot": o.robot, "round": o.round, "start": o.start, "end": o.end,
-                "operator": o.notation(&world), "outcome": o.outcome, "repeats": o.repeats,
-            })).collect::<Vec<_>>(),
-        });
-        println!("{out}");
-    } else {
-        println!(
-            "{}: {} rooms, {} doors; {n} vacuum robots",
-            path.display(),
-            world.sector_count(),
-            world.door_count()
-        );
-        for s in &report.sectors {
-            println!(
-                "  {:<5} coverage {:>5.1} %{}",
-                s.id,
-                100.0 * s.coverage,
-                if s.reachable { "" } else { "  (unreachable)" }
-            );
-        }
-        println!(
-            "{} in {:.0} s simulated ({:.1} s wall); bound {:.0} s, makespan {:.2}× the bound{}",
-            if report.completed {
-                "completed"
-            } else {
-                "NOT completed"
-            },
-            report.sim_seconds,
-            wall,
-            report.bound_seconds,
-            report.makespan_ratio,
-            if report.unreachable.is_empty() {
-                String::new()
-            } else {
-                format!("; unreachable: {}", report.unreachable.join(", "))
-            }
-        );
-    }
-    Ok(report.completed)
-}
-
 fn main() -> ExitCode {
     let args = match parse() {
         Ok(a) => a,
@@ -423,7 +340,7 @@ fn main() -> ExitCode {
         }
     };
     if let Some(path) = &args.map {
-        return match run_on_map(&args, path) {
+        return match office_map::run_on_map(&args, path) {
             Ok(completed) => ExitCode::from(u8::from(!completed)),
             Err(e) => {
                 eprintln!("{}: {e}", path.display());
@@ -461,23 +378,8 @@ fn main() -> ExitCode {
         }
         events.push(MissionEvent::RobotBreaksDown { at, robot });
     }
-    let strategy = args.strategy.clone();
-    let cruise = if args.khepera { 0.08 } else { 0.25 };
-    let make = move |_robot: usize| -> Box<dyn CoverageStrategy> {
-        match strategy.as_str() {
-            "boustrophedon" => Box::new(Boustrophedon::default()),
-            "spiral" => Box::new(HybridSpiral::default()),
-            "composite" => Box::new(Composite::default()),
-            "wall" => Box::new(WallFollow::default()),
-            _ => Box::new(
-                RandomWalk::new(sweep::coverage::RandomWalkParams {
-                    speed: cruise,
-                    ..Default::default()
-                })
-                .expect("valid"),
-            ),
-        }
-    };
+    let cruise = if args.khepera { 0.08 } else { VACUUM_CRUISE };
+    let make = coverage_factory(args.strategy.clone(), cruise);
     let config = HybridConfig {
         seed: args.seed,
         robot,

@@ -68,6 +68,7 @@ fn every_example_answers_help_and_refuses_unknown_flags() {
             "--generate",
             "--robots",
             "--map",
+            "--start",
         ],
     );
     check::<plan_scaling::Args>("plan_scaling", &["--json"]);
@@ -160,6 +161,29 @@ fn hostile_values_are_refused_with_exit_code_2() {
         let e = office_sim::Cli::try_parse_from(["o", "--max-seconds", seconds]).unwrap_err();
         refused(e);
     }
+    for pose in ["1,2", "1,2,3,4", "1,x,0", "1,2,nan", "inf,2,0"] {
+        let e =
+            office_sim::Cli::try_parse_from(["o", "--map", "m.yaml", "--start", pose]).unwrap_err();
+        refused(e);
+    }
+    // a start pose is for a map
+    let e = office_sim::Cli::try_parse_from(["o", "--start", "1,2,0"]).unwrap_err();
+    assert_eq!(refused(e), ErrorKind::MissingRequiredArgument);
+    let a = office_sim::Cli::try_parse_from([
+        "o",
+        "--map",
+        "m.yaml",
+        "--start",
+        "1,2,0",
+        "--start",
+        " 3.5,4,1.5",
+    ])
+    .unwrap();
+    assert_eq!(a.starts.len(), 2);
+    assert_eq!(
+        (a.starts[1].x, a.starts[1].y, a.starts[1].theta),
+        (3.5, 4.0, 1.5)
+    );
     // an extra argument, a missing file
     let e = world_check::Args::try_parse_from(["w", "a.json", "extra"]).unwrap_err();
     assert_eq!(refused(e), ErrorKind::UnknownArgument);

@@ -73,10 +73,33 @@ pub(crate) struct Cli {
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub(crate) robots: Option<u64>,
     /// Run on a real building: a ROS map_server map (YAML + PGM/PNG), segmented into
-    /// rooms and doors (Voronoi), robots at free start poses. Prints the report (no
-    /// pictures yet).
+    /// rooms and doors (Voronoi), robots at free start poses (or `--start`). Prints the
+    /// report and writes `map_run.svg` and `map_run.html`.
     #[arg(long, value_name = "FILE.yaml", conflicts_with_all = ["generate", "khepera"])]
     pub(crate) map: Option<std::path::PathBuf>,
+    /// A robot's start pose on the map, `x,y,θ` (meters, meters, radians), one per robot
+    /// (repeatable; with `--map`).
+    #[arg(long = "start", value_name = "X,Y,THETA", value_parser = start_pose, requires = "map")]
+    pub(crate) starts: Vec<sweep::core::Pose>,
+}
+
+/// `X,Y,THETA`: a pose of finite numbers.
+fn start_pose(text: &str) -> Result<sweep::core::Pose, String> {
+    let parts: Vec<&str> = text.split(',').collect();
+    let [x, y, theta] = parts[..] else {
+        return Err(format!("{text}: expected X,Y,THETA"));
+    };
+    let number = |v: &str| -> Result<f64, String> {
+        match v.trim().parse::<f64>() {
+            Ok(n) if n.is_finite() => Ok(n),
+            _ => Err(format!("{text}: {v:?} is not a finite number")),
+        }
+    };
+    Ok(sweep::core::Pose::new(
+        number(x)?,
+        number(y)?,
+        number(theta)?,
+    ))
 }
 
 /// `ROBOT@SECONDS`.

@@ -55,15 +55,63 @@ pub fn animation_html(
     options: &SvgOptions,
     heat: Option<&CoverageGrid>,
 ) -> String {
-    let mut canvas = SvgCanvas::new(world.bounds(), options.clone());
-    canvas.draw_world(world);
+    let floor = Floor {
+        bounds: world.bounds(),
+        draw: &|canvas| canvas.draw_world(world),
+    };
+    animation_html_over(&floor, title, radii, frames, options, heat)
+}
+
+/// The floor an animation plays over, for any world: the rectangle the picture spans
+/// and how to draw the floor on a canvas of that rectangle (walls, doors, furniture).
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::{Point2, Rect};
+/// use sweep_sim::animation::{Floor, animation_html_over};
+/// use sweep_world::SvgOptions;
+///
+/// // A 4 × 3 m room drawn as one grey rectangle.
+/// let bounds = Rect::new(Point2::new(0.0, 0.0), Point2::new(4.0, 3.0)).unwrap();
+/// let floor = Floor { bounds, draw: &|canvas| canvas.rect(&bounds, "#ddd", 1.0) };
+/// let html = animation_html_over(&floor, "an empty room", &[], &[], &SvgOptions::default(), None);
+/// assert!(html.contains("#ddd"));
+/// ```
+pub struct Floor<'a> {
+    /// The rectangle the picture spans (in meters).
+    pub bounds: sweep_core::Rect,
+    /// Draws the floor on a canvas of `bounds`.
+    pub draw: &'a dyn Fn(&mut SvgCanvas),
+}
+
+impl core::fmt::Debug for Floor<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Floor")
+            .field("bounds", &self.bounds)
+            .finish_non_exhaustive()
+    }
+}
+
+/// As [`animation_html`], over any floor: a segmented map, your own world.
+#[must_use]
+pub fn animation_html_over(
+    floor: &Floor<'_>,
+    title: &str,
+    radii: &[Real],
+    frames: &[AnimationFrame],
+    options: &SvgOptions,
+    heat: Option<&CoverageGrid>,
+) -> String {
+    let mut canvas = SvgCanvas::new(floor.bounds, options.clone());
+    (floor.draw)(&mut canvas);
     let background = canvas.finish();
-    let mut heat_layer = SvgCanvas::new(world.bounds(), options.clone());
+    let mut heat_layer = SvgCanvas::new(floor.bounds, options.clone());
     if let Some(grid) = heat {
         draw_heat_map(&mut heat_layer, grid, None);
     }
     let heat_svg = heat_layer.finish();
-    let to_px = SvgCanvas::new(world.bounds(), options.clone());
+    let to_px = SvgCanvas::new(floor.bounds, options.clone());
     let scale = to_px.scale();
     // Thin long runs evenly.
     let stride = frames.len().div_ceil(MAX_FRAMES).max(1);

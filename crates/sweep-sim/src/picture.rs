@@ -35,6 +35,52 @@ fn heat_colour(passes: u32, max: u32) -> String {
     format!("#{:02x}{:02x}{:02x}", c(0), c(1), c(2))
 }
 
+/// Draws each robot's path through `frames` (robot i in `PALETTE[i]`, lines `width`
+/// pixels wide), its body of `radius` hollow where it started and filled where it ended.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::Pose;
+/// use sweep_sim::animation::AnimationFrame;
+/// use sweep_sim::picture::draw_trails;
+/// use sweep_world::{SvgCanvas, SvgOptions, World};
+///
+/// let office = World::paper_office();
+/// let frames: Vec<AnimationFrame> = (0..3)
+///     .map(|k| AnimationFrame {
+///         time: f64::from(k),
+///         poses: vec![Pose::new(1.0 + f64::from(k), 5.0, 0.0)],
+///         labels: vec![String::new()],
+///     })
+///     .collect();
+/// let mut canvas = SvgCanvas::new(office.bounds(), SvgOptions::default());
+/// draw_trails(&mut canvas, &frames, 1, 0.17, 1.5);
+/// assert!(canvas.finish().contains("<polyline"));
+/// ```
+pub fn draw_trails(
+    canvas: &mut SvgCanvas,
+    frames: &[crate::animation::AnimationFrame],
+    robots: usize,
+    radius: Real,
+    width: Real,
+) {
+    for i in 0..robots {
+        let path: Vec<Point2> = frames
+            .iter()
+            .filter_map(|f| f.poses.get(i).map(sweep_core::Pose::position))
+            .collect();
+        let colour = PALETTE[i % PALETTE.len()];
+        canvas.polyline(&path, colour, width);
+        if let Some(p) = path.first() {
+            canvas.circle(*p, radius, "none", colour);
+        }
+        if let Some(p) = path.last() {
+            canvas.circle(*p, radius, colour, colour);
+        }
+    }
+}
+
 /// Draws `grid`'s pass counts on `canvas`: unswept floor stays as the canvas has it,
 /// swept cells from pale yellow (once) to dark red (`max_passes` or more; `None` = the
 /// 90th percentile of the drawn blocks, so a few hot spots do not wash out the rest).
