@@ -16,6 +16,9 @@ const SAME_LINE: Real = 1e-6;
 /// - `FindDoor(D)`: reach the point on D's axis (the normal of the wall D sits on) on the
 ///   robot's side, `a = max(r_D / 2, 1.25 radius)` (at most `0.9 r_D`) from D's centre,
 ///   within `r_D − a` (at least a quarter radius): the robot is then inside D's circle.
+///   In a sector the world gives cells of ([`Topology::sector_cells`]), the way there is
+///   the corners of the shortest path through them ([`sweep_core::CellMask::path`],
+///   1.5 radii from the edge where it can): a bent corridor is followed, not cut.
 /// - `TraverseDoor(D, S)`: pass D from the same approach point to the far point
 ///   `min(r_D + 2 radius, depth of S − 1.5 radius)` beyond D's centre inside S, within one
 ///   radius.
@@ -103,8 +106,14 @@ pub fn resolve_goal<T: Topology + ?Sized>(
             let attrs = door(d)?;
             let [a, b] = attrs.sectors;
             let (ra, rb) = (sector(a)?.rect, sector(b)?.rect);
-            // The robot's side: the sector holding it, else the nearer one.
-            let near = if ra.contains(&here) {
+            // The robot's side: the sector the world says holds it (rectangles of a
+            // segmented map overlap), the one whose rectangle holds it, else the nearer.
+            let holding = topology
+                .sector_at(here)
+                .filter(|s| attrs.sectors.contains(s));
+            let near = if let Some(s) = holding {
+                s
+            } else if ra.contains(&here) {
                 a
             } else if rb.contains(&here) {
                 b
@@ -116,8 +125,23 @@ pub fn resolve_goal<T: Topology + ?Sized>(
             let far = attrs.other_side(near).unwrap_or(b);
             let n = door_axis(topology, &attrs, far, operator)?;
             let approach = approach_depth(attrs.circle.radius, radius);
+            let target = attrs.circle.centre - n * approach;
+            // Through a room of any shape (a bent corridor), the way through its cells;
+            // a rectangle's straight line otherwise.
+            let waypoints = topology
+                .sector_cells(near)
+                .and_then(|cells| cells.path(here, target, 1.5 * radius))
+                .map_or_else(
+                    || vec![target],
+                    |mut way| {
+                        if let Some(last) = way.last_mut() {
+                            *last = target;
+                        }
+                        way
+                    },
+                );
             Goal::Reach {
-                waypoints: vec![attrs.circle.centre - n * approach],
+                waypoints,
                 tolerance: (attrs.circle.radius - approach).max(0.25 * radius),
             }
         }

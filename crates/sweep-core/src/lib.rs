@@ -39,6 +39,7 @@ pub mod geometry;
 pub mod id;
 pub mod local;
 pub mod mask;
+pub mod mask_path;
 pub mod math;
 pub mod motion;
 pub mod operator;
