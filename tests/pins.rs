@@ -256,7 +256,7 @@ fn table2_rows_for_five_seeds_are_pinned() {
             }
         }
     }
-    assert_eq!(d.0, 0xec85_d87b_c46a_fb58, "Table 2 digest {:#018x}", d.0);
+    assert_eq!(d.0, 0x6796_95ea_bc69_652b, "Table 2 digest {:#018x}", d.0);
 }
 
 #[test]

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 use sweep_core::math::wrap_angle;
 use sweep_core::sensor::{Ambient, Side};
-use sweep_core::{CoveragePercept, CoverageStrategy, Real, VelocitySetPoint};
+use sweep_core::{CoveragePercept, CoverageStrategy, Pose, Real, VelocitySetPoint};
 
 /// The parameters of [`HybridSpiral`]; `docs/coverage.md` justifies the defaults.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -35,6 +35,14 @@ pub struct HybridSpiralParams {
     /// How much the radius grows per revolution (in meters). Default 0.065: a little
     /// less than the 70 mm cleaning width, so the lanes touch with a slight overlap.
     pub spacing: Real,
+    /// The spiral follows its planned heading on odometry with this time constant (in
+    /// seconds; 0 = open loop: the commanded turning rate only). Default 0.05. A robot that
+    /// rounds its wheel speeds (a Khepera II to 8 mm/s units) can turn at only a few
+    /// rates for a given forward speed, so open loop the radius snaps (to 65, 87, 130,
+    /// 260 mm at 80 mm/s) instead of growing; tracking the heading makes it alternate
+    /// between the neighbouring reachable rates so that the mean follows the plan (and
+    /// corrects motor noise too). The correction is at most `turn_rate`.
+    pub heading_time: Real,
     /// The set angle turned away from an obstacle (in radians). Default 3π/4: more than
     /// a quarter turn points the robot back into the room rather than along the wall.
     pub escape_angle: Real,
@@ -68,6 +76,7 @@ impl Default for HybridSpiralParams {
             room_threshold: 120,
             initial_radius: 0.07,
             spacing: 0.065,
+            heading_time: 0.05,
             escape_angle: 0.75 * std::f64::consts::PI,
             escape_distance: 0.10,
             turn_rate: 1.5,
@@ -88,6 +97,7 @@ impl HybridSpiralParams {
         positive("speed", self.speed)?;
         positive("initial_radius", self.initial_radius)?;
         non_negative("spacing", self.spacing)?;
+        non_negative("heading_time", self.heading_time)?;
         non_negative("escape_angle", self.escape_angle)?;
         non_negative("escape_distance", self.escape_distance)?;
         positive("turn_rate", self.turn_rate)?;
@@ -101,8 +111,9 @@ impl HybridSpiralParams {
 enum State {
     /// Looking for room: straight on.
     Forward,
-    /// Spiralling clockwise (the paper's right-hand side) at this radius.
-    Spiral { radius: Real },
+    /// Spiralling clockwise (the paper's right-hand side) at this radius, the planned
+    /// heading now (on odometry, in radians).
+    Spiral { radius: Real, heading: Real },
     /// Turning away from an obstacle.
     Turning(Turn),
     /// Blocked again before getting away: turning on the same way until the way ahead
@@ -185,6 +196,36 @@ impl HybridSpiral {
     #[must_use]
     pub fn params(&self) -> &HybridSpiralParams {
         &self.params
+    }
+
+    /// The radius the spiral is planned at now (in meters), when spiralling.
+    #[cfg(test)]
+    fn planned_radius(&self) -> Option<Real> {
+        match self.state {
+            State::Spiral { radius, .. } => Some(radius),
+            _ => None,
+        }
+    }
+
+    /// One tick along the Archimedean spiral: the radius grows by `spacing` per
+    /// revolution, i.e. dr = spacing / 2π per radian turned, and a tick turns v·dt / r.
+    /// `heading` is where the plan points now; the command adds the heading error over
+    /// `heading_time` to the planned rate.
+    fn spiral(&mut self, radius: Real, heading: Real, pose: &Pose, dt: Real) -> VelocitySetPoint {
+        let p = &self.params;
+        let rate = -p.speed / radius;
+        let correction = if p.heading_time > 0.0 {
+            (wrap_angle(heading - pose.theta) / p.heading_time.max(dt))
+                .clamp(-p.turn_rate, p.turn_rate)
+        } else {
+            0.0
+        };
+        let turned = p.speed * dt / radius;
+        self.state = State::Spiral {
+            radius: radius + p.spacing / TAU * turned,
+            heading: wrap_angle(heading + rate * dt),
+        };
+        VelocitySetPoint::new(p.speed, rate + correction)
     }
 }
 
@@ -292,20 +333,8 @@ impl CoverageStrategy for HybridSpiral {
             p.room_threshold,
         );
         match self.state {
-            State::Spiral { radius } => {
-                // Archimedean spiral: the radius grows by `spacing` per revolution, i.e.
-                // dr = spacing / 2π per radian turned, and a tick turns v·dt / r.
-                let turned = p.speed * percept.dt / radius;
-                let next = radius + p.spacing / std::f64::consts::TAU * turned;
-                self.state = State::Spiral { radius: next };
-                VelocitySetPoint::new(p.speed, -p.speed / radius)
-            }
-            _ if room => {
-                self.state = State::Spiral {
-                    radius: p.initial_radius,
-                };
-                VelocitySetPoint::new(p.speed, -p.speed / p.initial_radius)
-            }
+            State::Spiral { radius, heading } => self.spiral(radius, heading, &pose, percept.dt),
+            _ if room => self.spiral(p.initial_radius, pose.theta, &pose, percept.dt),
             _ => {
                 self.state = State::Forward;
                 VelocitySetPoint::new(p.speed, 0.0)
@@ -330,9 +359,11 @@ mod tests {
         let clear = [0u16; 8];
         let mut turned = 0.0;
         let mut radius = 0.0;
+        let mut pose = Pose::default();
         for _ in 0..20_000 {
-            let v = s.command(&percept(&clear, Pose::default()), &mut rng);
+            let v = s.command(&percept(&clear, pose), &mut rng);
             assert!(v.linear > 0.0 && v.angular < 0.0);
+            pose.theta += v.angular * 0.01;
             turned += -v.angular * 0.01;
             radius = v.linear / -v.angular;
             if turned >= 4.0 * std::f64::consts::TAU {
@@ -343,6 +374,38 @@ mod tests {
         let p = HybridSpiralParams::default();
         let expected = p.initial_radius + 4.0 * p.spacing;
         assert!((radius - expected).abs() < 0.01, "{radius} vs {expected}");
+    }
+
+    #[test]
+    fn a_heading_behind_the_plan_is_made_up() {
+        // Odometry that does not turn (a robot whose wheels are rounded to one rate):
+        // the command turns faster than planned to catch up, by at most `turn_rate`.
+        let mut s = HybridSpiral::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        let p = HybridSpiralParams::default();
+        let first = s.command(&percept(&clear, Pose::default()), &mut rng);
+        assert!((first.angular + p.speed / p.initial_radius).abs() < 1e-9);
+        for k in 1..100 {
+            let v = s.command(&percept(&clear, Pose::default()), &mut rng);
+            // the planned rate now: the radius has grown a little
+            let planned = -p.speed / s.planned_radius().expect("spiralling");
+            let extra = planned - v.angular;
+            assert!(extra > 0.0 && extra <= p.turn_rate + 0.01, "{k}: {extra}");
+            if k > 20 {
+                assert!(extra > 0.5 * p.turn_rate, "{k}: {extra}");
+            }
+        }
+        // Open loop: the planned rate alone.
+        let mut open = HybridSpiral::new(HybridSpiralParams {
+            heading_time: 0.0,
+            ..p
+        })
+        .unwrap();
+        for _ in 0..100 {
+            let v = open.command(&percept(&clear, Pose::default()), &mut rng);
+            assert!(v.angular > -p.speed / p.initial_radius - 1e-9);
+        }
     }
 
     #[test]
