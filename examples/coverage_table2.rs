@@ -1,10 +1,13 @@
 //! The paper's Table 2 experiment (§5.2): a Khepera II covering four arenas for 60 s with
 //! every coverage strategy of sweep-coverage — the paper's random walk (algorithm I) and
-//! hybrid spiral (algorithm II), and the others — R seeds each, from random start poses,
+//! hybrid spiral (algorithm II) as §4.3 has them (`random-walk-paper`, `spiral-paper`
+//! with a random escape turn, `spiral-paper-allotted` with a set one) and as we improved
+//! them (`random walk`, `hybrid spiral`), and the others — R seeds each, from random start poses,
 //! from the centre and from near a wall. Prints, per arena, strategy and start, the mean,
 //! standard deviation and 95 % confidence interval of the area covered (cm²), the
 //! efficiency η and the redundancy ρ, beside the paper's numbers; for each of the paper's
-//! claims whether our simulation supports it (one-sided Welch's t-test at the 5 % level,
+//! claims and each pair of its two algorithms (ours; the paper's with either escape turn)
+//! whether our simulation supports it (one-sided Welch's t-test at the 5 % level,
 //! with a bootstrap 95 % CI of the difference); and writes pictures (a trajectory and
 //! heat map per arena and strategy, a coverage-over-time plot per arena) to a folder.
 //!
@@ -29,7 +32,8 @@ use std::collections::HashMap;
 use sweep::core::{CoverageStrategy, Geometry, Point2, Pose};
 use sweep::coverage::stats::{bootstrap_difference_ci95, summary, welch_greater};
 use sweep::coverage::{
-    Boustrophedon, Composite, HybridSpiral, RandomWalk, SpiralStc, SpiralStcParams, WallFollow,
+    Boustrophedon, Composite, EscapeTurn, HybridSpiral, HybridSpiralParams, RandomWalk,
+    RandomWalkParams, SpiralStc, SpiralStcParams, WallFollow,
 };
 use sweep::khepera::KheperaParams;
 use sweep::sim::coverage::{CoverageRun, CoverageRunConfig, CoverageSample, run_coverage};
@@ -56,6 +60,27 @@ fn strategies() -> Vec<(&'static str, MakeStrategy, Option<usize>)> {
         (
             "hybrid spiral",
             |_, _| Box::new(HybridSpiral::default()),
+            Some(1),
+        ),
+        (
+            "random-walk-paper",
+            |_, _| Box::new(RandomWalk::new(RandomWalkParams::paper()).expect("valid")),
+            Some(0),
+        ),
+        (
+            "spiral-paper",
+            |_, _| Box::new(HybridSpiral::new(HybridSpiralParams::paper()).expect("valid")),
+            Some(1),
+        ),
+        (
+            "spiral-paper-allotted",
+            |_, _| {
+                let params = HybridSpiralParams {
+                    escape_turn: EscapeTurn::Allotted,
+                    ..HybridSpiralParams::paper()
+                };
+                Box::new(HybridSpiral::new(params).expect("valid"))
+            },
             Some(1),
         ),
         ("wall follow", |_, _| Box::new(WallFollow::default()), None),
@@ -287,10 +312,67 @@ impl RunSummary {
 const MAX_RESULT_BYTES: usize = 2 << 30;
 
 struct Claim {
-    text: &'static str,
+    text: String,
     /// (arena, strategy, start) of the sample that should be larger, then the smaller.
     greater: (&'static str, &'static str, Start),
     smaller: (&'static str, &'static str, Start),
+}
+
+/// The pairs of the paper's two algorithms whose claims are tested: (label, random walk,
+/// spiral).
+const PAIRS: [(&str, &str, &str); 3] = [
+    ("ours", "random walk", "hybrid spiral"),
+    ("paper", "random-walk-paper", "spiral-paper"),
+    (
+        "paper, allotted turn",
+        "random-walk-paper",
+        "spiral-paper-allotted",
+    ),
+];
+
+/// The paper's claims, for each pair of [`PAIRS`].
+fn claims() -> Vec<Claim> {
+    let (empty, one, five) = (
+        "800x500 empty",
+        "800x500 one obstacle 100 cm2",
+        "800x500 five obstacles 150 cm2",
+    );
+    let mut out = Vec::new();
+    for (label, walk, spiral) in PAIRS {
+        let claim = |text: &str, greater, smaller| Claim {
+            text: format!("[{label}: {walk} / {spiral}] {text}"),
+            greater,
+            smaller,
+        };
+        out.extend([
+            claim(
+                "spiral beats random in the larger empty arena (800x500, random starts)",
+                (empty, spiral, Start::Random),
+                (empty, walk, Start::Random),
+            ),
+            claim(
+                "random beats spiral among obstacles (five obstacles, random starts)",
+                (five, walk, Start::Random),
+                (five, spiral, Start::Random),
+            ),
+            claim(
+                "random beats spiral among obstacles (one obstacle, random starts)",
+                (one, walk, Start::Random),
+                (one, spiral, Start::Random),
+            ),
+            claim(
+                "the spiral is best from the centre (800x500 empty: centre vs near a wall)",
+                (empty, spiral, Start::Centre),
+                (empty, spiral, Start::NearWall),
+            ),
+            claim(
+                "the spiral is best from the centre (800x500 empty: centre vs random starts)",
+                (empty, spiral, Start::Centre),
+                (empty, spiral, Start::Random),
+            ),
+        ]);
+    }
+    out
 }
 
 #[allow(clippy::too_many_lines)]
@@ -374,7 +456,7 @@ fn main() -> Result<(), String> {
                 let paper_cm2 = column.map(|c| paper[c]);
                 if !json_out {
                     println!(
-                        "{arena:<31} {strategy:<16} {:<9} {:>6.0} ± {:>4.0} cm²  CI [{:>5.0}, {:>5.0}]  {:>3.0} %  η {:.2}  ρ {:.2}  paper {}",
+                        "{arena:<31} {strategy:<21} {:<9} {:>6.0} ± {:>4.0} cm²  CI [{:>5.0}, {:>5.0}]  {:>3.0} %  η {:.2}  ρ {:.2}  paper {}",
                         start.name(),
                         s.mean,
                         s.sd,
@@ -394,45 +476,7 @@ fn main() -> Result<(), String> {
             }
         }
     }
-    let claims = [
-        Claim {
-            text: "spiral beats random in the larger empty arena (800x500, random starts)",
-            greater: ("800x500 empty", "hybrid spiral", Start::Random),
-            smaller: ("800x500 empty", "random walk", Start::Random),
-        },
-        Claim {
-            text: "random beats spiral among obstacles (five obstacles, random starts)",
-            greater: (
-                "800x500 five obstacles 150 cm2",
-                "random walk",
-                Start::Random,
-            ),
-            smaller: (
-                "800x500 five obstacles 150 cm2",
-                "hybrid spiral",
-                Start::Random,
-            ),
-        },
-        Claim {
-            text: "random beats spiral among obstacles (one obstacle, random starts)",
-            greater: ("800x500 one obstacle 100 cm2", "random walk", Start::Random),
-            smaller: (
-                "800x500 one obstacle 100 cm2",
-                "hybrid spiral",
-                Start::Random,
-            ),
-        },
-        Claim {
-            text: "the spiral is best from the centre (800x500 empty: centre vs near a wall)",
-            greater: ("800x500 empty", "hybrid spiral", Start::Centre),
-            smaller: ("800x500 empty", "hybrid spiral", Start::NearWall),
-        },
-        Claim {
-            text: "the spiral is best from the centre (800x500 empty: centre vs random starts)",
-            greater: ("800x500 empty", "hybrid spiral", Start::Centre),
-            smaller: ("800x500 empty", "hybrid spiral", Start::Random),
-        },
-    ];
+    let claims = claims();
     let mut claim_rows = Vec::new();
     for (k, claim) in claims.iter().enumerate() {
         let get = |key: &(&'static str, &'static str, Start)| {

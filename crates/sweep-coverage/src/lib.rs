@@ -60,6 +60,6 @@ pub use error::Error;
 pub use grid::{CoverageGrid, CoverageMetrics, MAX_CELLS, MAX_SWEEPERS};
 pub use motion::MAX_AMBIENT;
 pub use random_walk::{RandomWalk, RandomWalkParams};
-pub use spiral::{HybridSpiral, HybridSpiralParams};
+pub use spiral::{EscapeTurn, HybridSpiral, HybridSpiralParams};
 pub use stc::{AfterCoverage, SpiralStc, SpiralStcParams, StcProgress};
 pub use wall_follow::{WallFollow, WallFollowParams, WallSide};

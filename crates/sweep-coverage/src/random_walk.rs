@@ -39,6 +39,28 @@ impl Default for RandomWalkParams {
 }
 
 impl RandomWalkParams {
+    /// Algorithm I as the paper's §4.3 has it: the random turn drawn from the whole
+    /// range (0, π] of turns away from the obstacle, since the paper says only that "by
+    /// generating a random number [the robot] decides how much to turn"; the rest as
+    /// [`Default`] (the paper gives no speed, threshold or turning rate). Our default
+    /// turns at least π/6, so that the robot does not re-meet the same wall at once.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use sweep_coverage::{RandomWalk, RandomWalkParams};
+    /// let p = RandomWalkParams::paper();
+    /// assert_eq!((p.turn_min, p.turn_max), (0.0, std::f64::consts::PI));
+    /// assert!(RandomWalk::new(p).is_ok());
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            turn_min: 0.0,
+            ..Self::default()
+        }
+    }
+
     /// Checks every parameter.
     ///
     /// # Errors

@@ -1,8 +1,8 @@
 //! The paper's algorithm II: the hybrid spiral (§4.3, fig. 6–7).
 
-use crate::error::{Error, non_negative, positive};
+use crate::error::{Error, check, non_negative, positive};
 use crate::motion::{Breakout, Drive, Explored, Turn, ambient, away_from_obstacle, sides};
-use rand::RngCore;
+use rand::{Rng, RngCore};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 use sweep_core::math::wrap_angle;
@@ -19,11 +19,12 @@ pub struct HybridSpiralParams {
     pub obstacle_threshold: u16,
     /// A reading of a side sensor (the layout's
     /// [`side_sensor`](sweep_core::SensorLayout::side_sensor)s) more than this above its ambient level is an
-    /// obstacle too (counts). Default 500: about 7 mm from the body. The spiral turns
-    /// toward its right side all the time and the move-away drive may run along a
-    /// wall; the front sensors alone let both press a flank into a block corner (20
-    /// contact steps a run among the five Table 2 blocks before).
-    pub side_threshold: u16,
+    /// obstacle too (counts); `None`: only the sensors ahead count, as in the paper.
+    /// Default `Some(500)`: about 7 mm from the body. The spiral turns toward its right
+    /// side all the time and the move-away drive may run along a wall; the front sensors
+    /// alone let both press a flank into a block corner (20 contact steps a run among the
+    /// five Table 2 blocks before).
+    pub side_threshold: Option<u16>,
     /// "Enough room to spiral": every front, left and right sensor reads at most this above
     /// its ambient level (counts). Default 120: nothing within about 55 mm of a white
     /// surface.
@@ -43,9 +44,19 @@ pub struct HybridSpiralParams {
     /// between the neighbouring reachable rates so that the mean follows the plan (and
     /// corrects motor noise too). The correction is at most `turn_rate`.
     pub heading_time: Real,
-    /// The set angle turned away from an obstacle (in radians). Default 3π/4: more than
-    /// a quarter turn points the robot back into the room rather than along the wall.
+    /// How the angle turned away from an obstacle is chosen. Default
+    /// [`EscapeTurn::Allotted`]: `escape_angle` every time.
+    pub escape_turn: EscapeTurn,
+    /// The set angle turned away from an obstacle with [`EscapeTurn::Allotted`] (in
+    /// radians). Default 3π/4: more than a quarter turn points the robot back into the
+    /// room rather than along the wall.
     pub escape_angle: Real,
+    /// Blocked again before the move-away drive is done, turn on the same way until the
+    /// way ahead is clear, at most a full turn (`true`), or start a new escape with its
+    /// side chosen afresh, as the paper does (`false`). Default `true`: the paper's rule
+    /// swung a robot between a block and a wall back and forth between two blocked
+    /// headings for good (1.4 % of random arenas stalled 10 s, 0.1 % with this rule).
+    pub keep_turning: bool,
     /// The distance moved away before spiralling again (in meters). Default 0.10.
     pub escape_distance: Real,
     /// Turning rate when turning in place (in rad/s). Default 1.5.
@@ -72,12 +83,14 @@ impl Default for HybridSpiralParams {
         Self {
             speed: 0.08,
             obstacle_threshold: 250,
-            side_threshold: 500,
+            side_threshold: Some(500),
             room_threshold: 120,
             initial_radius: 0.07,
             spacing: 0.065,
             heading_time: 0.05,
+            escape_turn: EscapeTurn::Allotted,
             escape_angle: 0.75 * std::f64::consts::PI,
+            keep_turning: true,
             escape_distance: 0.10,
             turn_rate: 1.5,
             breakout_cell: 0.03,
@@ -87,7 +100,61 @@ impl Default for HybridSpiralParams {
     }
 }
 
+/// How [`HybridSpiral`] chooses the angle it turns away from an obstacle: the paper's
+/// "turns a given direction for a previously allotted angle" (§4.3) read two ways.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum EscapeTurn {
+    /// A set angle, allotted once beforehand: [`HybridSpiralParams::escape_angle`].
+    Allotted,
+    /// An angle drawn uniformly from [min, max] (in radians) at each obstacle: the
+    /// "random turning" the paper couples the spiral with.
+    Random {
+        /// The smallest turn (in radians).
+        min: Real,
+        /// The largest turn (in radians).
+        max: Real,
+    },
+}
+
 impl HybridSpiralParams {
+    /// Algorithm II as the paper's §4.3 has it: spiral when there is room, and at an
+    /// obstacle sensed ahead stop, choose the side from the readings, turn, move away and
+    /// spiral again; no side threshold (`None`), no turning on when blocked again
+    /// (`keep_turning: false`), no breakout. The turn is drawn at random from (0, π]
+    /// ([`EscapeTurn::Random`]): the paper couples the spiral with "random turning" and
+    /// says both its algorithms "involved random movement", and a turn "for a previously
+    /// allotted angle" reads as well as an angle allotted (drawn) before the turn as one
+    /// set in advance; the range is the random walk's ([`RandomWalkParams::paper`]), as
+    /// the paper says the spiral avoids obstacles "likewise to algorithm I". For the set
+    /// angle reading use `EscapeTurn::Allotted` (3π/4). Values the paper does not give
+    /// (speed, thresholds, radii, distances) are ours.
+    ///
+    /// [`RandomWalkParams::paper`]: crate::RandomWalkParams::paper
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use sweep_coverage::{EscapeTurn, HybridSpiral, HybridSpiralParams};
+    /// let p = HybridSpiralParams::paper();
+    /// assert!(p.side_threshold.is_none() && !p.keep_turning);
+    /// assert!(matches!(p.escape_turn, EscapeTurn::Random { .. }));
+    /// let allotted = HybridSpiralParams { escape_turn: EscapeTurn::Allotted, ..p };
+    /// assert!(HybridSpiral::new(allotted).is_ok());
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            side_threshold: None,
+            escape_turn: EscapeTurn::Random {
+                min: 0.0,
+                max: std::f64::consts::PI,
+            },
+            keep_turning: false,
+            breakout_time: 0.0,
+            ..Self::default()
+        }
+    }
+
     /// Checks every parameter.
     ///
     /// # Errors
@@ -99,6 +166,15 @@ impl HybridSpiralParams {
         non_negative("spacing", self.spacing)?;
         non_negative("heading_time", self.heading_time)?;
         non_negative("escape_angle", self.escape_angle)?;
+        if let EscapeTurn::Random { min, max } = self.escape_turn {
+            non_negative("escape_turn min", min)?;
+            check(
+                "escape_turn max",
+                max,
+                max >= min,
+                "must be >= escape_turn min",
+            )?;
+        }
         non_negative("escape_distance", self.escape_distance)?;
         positive("turn_rate", self.turn_rate)?;
         positive("breakout_cell", self.breakout_cell)?;
@@ -131,10 +207,12 @@ enum State {
 
 /// Algorithm II of the paper: if there is room, spiral outward clockwise with a growing
 /// radius until an obstacle is sensed; then stop, choose the side away from it from the
-/// readings, turn by a set angle, move away for a set distance, and spiral again.
-/// Without room it drives straight on until there is room or an obstacle. An obstacle
-/// met again before the escape drive is done makes it turn on the same way until the
-/// way ahead is clear.
+/// readings, turn by a set angle (or, with [`EscapeTurn::Random`], a random one), move
+/// away for a set distance, and spiral again. Without room it drives straight on until
+/// there is room or an obstacle. By default (beyond the paper) a side sensor close to a
+/// wall counts as an obstacle too, and an obstacle met again before the escape drive is
+/// done makes it turn on the same way until the way ahead is clear;
+/// [`HybridSpiralParams::paper`] turns both off.
 ///
 /// # Examples
 ///
@@ -255,9 +333,10 @@ impl CoverageStrategy for HybridSpiral {
                 percept.layout.ahead(),
                 p.obstacle_threshold,
             )
-            || self
-                .baseline
-                .sees(percept.proximity, sides(percept.layout), p.side_threshold);
+            || p.side_threshold.is_some_and(|threshold| {
+                self.baseline
+                    .sees(percept.proximity, sides(percept.layout), threshold)
+            });
         if self
             .explored
             .stalled(&pose, p.breakout_cell, p.breakout_time, percept.time)
@@ -306,7 +385,7 @@ impl CoverageStrategy for HybridSpiral {
             self.state = State::Forward;
         }
         if blocked {
-            if let Some(side) = self.escaping {
+            if let Some(side) = self.escaping.filter(|_| p.keep_turning) {
                 // Blocked again before getting away: turn on the same way until the way
                 // is clear; another set angle, or a side chosen afresh, swung a robot
                 // between a block and a wall back and forth between two blocked
@@ -320,7 +399,11 @@ impl CoverageStrategy for HybridSpiral {
             }
             let side = away_from_obstacle(percept.proximity, percept.layout);
             self.escaping = Some(side);
-            let mut turn = Turn::new(side, p.escape_angle, p.turn_rate, &pose);
+            let angle = match p.escape_turn {
+                EscapeTurn::Allotted => p.escape_angle,
+                EscapeTurn::Random { min, max } => rng.random_range(min..=max),
+            };
+            let mut turn = Turn::new(side, angle, p.turn_rate, &pose);
             let v = turn
                 .step(&pose, p.turn_rate, percept.dt)
                 .unwrap_or(VelocitySetPoint::STOP);
@@ -348,6 +431,7 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+    use std::f64::consts::PI;
     use sweep_core::Pose;
 
     use crate::motion::test_percept as percept;
@@ -531,5 +615,84 @@ mod tests {
             }
         }
         assert!(straight > 1_000);
+    }
+
+    /// The angles of the escape turns of `s` at a wall met again and again, on perfect
+    /// odometry, and the sides (+1 left) turned.
+    fn escapes(s: &mut HybridSpiral, rng: &mut ChaCha8Rng, n: usize) -> Vec<(f64, f64)> {
+        let clear = [0u16; 8];
+        let wall = [0, 300, 600, 600, 300, 0, 0, 0];
+        let mut pose = Pose::default();
+        s.command(&percept(&clear, pose), rng);
+        let mut out = Vec::new();
+        for _ in 0..n {
+            let mut v = s.command(&percept(&wall, pose), rng);
+            let mut turned = 0.0;
+            for _ in 0..10_000 {
+                if v.linear > 0.0 {
+                    break;
+                }
+                pose.theta += v.angular * 0.01;
+                turned += v.angular * 0.01;
+                v = s.command(&percept(&clear, pose), rng);
+            }
+            out.push((turned.abs(), turned.signum()));
+        }
+        out
+    }
+
+    #[test]
+    fn the_paper_variant_turns_a_random_angle_and_chooses_afresh_when_blocked_again() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        // Blocked again at once each time (before the move-away drive is done).
+        let mut paper = HybridSpiral::new(HybridSpiralParams::paper()).unwrap();
+        let turns = escapes(&mut paper, &mut rng, 200);
+        let angles: Vec<f64> = turns.iter().map(|t| t.0).collect();
+        let mean = angles.iter().sum::<f64>() / angles.len() as f64;
+        assert!((mean - 0.5 * PI).abs() < 0.2, "{mean}");
+        assert!(angles.iter().any(|&a| a < 0.5) && angles.iter().any(|&a| a > 2.6));
+        // Every escape is a new one: a turn of at most π, never the turning-on.
+        assert!(angles.iter().all(|&a| a <= PI + 0.03), "{angles:?}");
+        // Ours: the first escape turns the set angle, the next ones turn on the same way.
+        let mut ours = HybridSpiral::default();
+        let turns = escapes(&mut ours, &mut rng, 3);
+        assert!((turns[0].0 - 0.75 * PI).abs() < 0.03, "{turns:?}");
+        assert!(turns.iter().all(|t| t.1 == turns[0].1), "{turns:?}");
+        // The allotted reading of the paper: the set angle every time.
+        let mut allotted = HybridSpiral::new(HybridSpiralParams {
+            escape_turn: EscapeTurn::Allotted,
+            ..HybridSpiralParams::paper()
+        })
+        .unwrap();
+        let turns = escapes(&mut allotted, &mut rng, 5);
+        assert!(
+            turns.iter().all(|t| (t.0 - 0.75 * PI).abs() < 0.03),
+            "{turns:?}"
+        );
+    }
+
+    #[test]
+    fn the_paper_variant_ignores_a_close_side_sensor() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let clear = [0u16; 8];
+        let side = [0, 0, 0, 0, 0, 700, 0, 0];
+        for (params, stops) in [
+            (HybridSpiralParams::default(), true),
+            (HybridSpiralParams::paper(), false),
+        ] {
+            let mut s = HybridSpiral::new(params).unwrap();
+            s.command(&percept(&clear, Pose::default()), &mut rng);
+            let v = s.command(&percept(&side, Pose::default()), &mut rng);
+            assert_eq!(v.linear == 0.0, stops, "{params:?}");
+        }
+    }
+
+    #[test]
+    fn a_bad_random_range_is_refused() {
+        let p = HybridSpiralParams {
+            escape_turn: EscapeTurn::Random { min: 1.0, max: 0.5 },
+            ..HybridSpiralParams::paper()
+        };
+        assert!(HybridSpiral::new(p).is_err());
     }
 }
