@@ -7,8 +7,11 @@
 //! Doors are drawn open or closed from their probabilities with `--seed` (default 1);
 //! every planner meets the same doors.
 //!
-//! Run with `cargo run --release --example office [-- --seed S] [--json]`; `--help`
-//! lists the flags.
+//! `--weights paper` gives the one-step and receding-horizon planners the paper's own
+//! cost weights (`CostWeights::paper()`) instead of ours.
+//!
+//! Run with `cargo run --release --example office [-- --seed S] [--json] [--weights
+//! ours|paper]`; `--help` lists the flags.
 
 #[path = "cli/office.rs"]
 mod cli;
@@ -19,13 +22,14 @@ mod common;
 use std::process::ExitCode;
 use sweep::core::{MissionState, NodeId, Planner, Topology};
 use sweep::planner::{
-    DoorTruth, Greedy, MissionConfig, MissionReport, OneStepNash, Optimal, RecedingHorizon,
-    run_mission,
+    CostWeights, DoorTruth, Greedy, MissionConfig, MissionReport, OneStepNash, Optimal, PaperCost,
+    RecedingHorizon, run_mission,
 };
 use sweep::world::World;
 
-/// The paper's Table 1 takes 11 steps.
-const PAPER_STEPS: usize = 11;
+/// The paper's Table 1 takes 12 steps: 12 rows, numbered 1 to 11 with the number 3
+/// printed twice.
+const PAPER_STEPS: usize = 12;
 
 fn print_world(office: &World) {
     let b = office.bounds();
@@ -130,10 +134,20 @@ fn main() -> ExitCode {
     let office = World::paper_office();
     let doors = DoorTruth::sample(&office, args.seed);
     let state = MissionState::new(office.sector_count(), office.goals(), office.starts(), true);
-    let config = MissionConfig::default();
+    let weights = match args.weights {
+        cli::Weights::Ours => CostWeights::default(),
+        cli::Weights::Paper => CostWeights::paper(),
+    };
+    let cost = PaperCost::new(weights).expect("valid weights");
+    let config = MissionConfig {
+        cost,
+        ..MissionConfig::default()
+    };
+    let mut receding = RecedingHorizon::new(1);
+    receding.base = OneStepNash::new(cost);
     let mut planners: Vec<(&str, Box<dyn Planner<Error = sweep::planner::Error>>)> = vec![
-        ("one_step", Box::new(OneStepNash::default())),
-        ("receding", Box::new(RecedingHorizon::new(1))),
+        ("one_step", Box::new(OneStepNash::new(cost))),
+        ("receding", Box::new(receding)),
         ("optimal", Box::new(Optimal::default())),
         ("greedy", Box::new(Greedy)),
     ];

@@ -52,7 +52,7 @@ fn every_example_answers_help_and_refuses_unknown_flags() {
     );
     check::<custom_robot::Args>("custom_robot", &["--seed"]);
     check::<khepera::Args>("khepera", &[]);
-    check::<office::Args>("office", &["--seed", "--json"]);
+    check::<office::Args>("office", &["--seed", "--json", "--weights"]);
     check::<office_sim::Cli>(
         "office_sim",
         &[

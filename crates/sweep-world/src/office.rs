@@ -64,20 +64,30 @@ pub(crate) fn paper_office_spec() -> WorldSpec {
         sector("S11", 2, 0.0, 4.0, 0.3),
         sector("S12", 3, 0.0, 4.0, 0.2),
     ];
+    // The paper names eight of its thirteen doors: D3,4, D9,10, D1,2_1, D2,3, D10,11,
+    // D1,8 and D11,12 in Table 1, D3,6 in its text. The other five (D1,2_2, D4,5, D8,9,
+    // D7,10, D5,12) are our reconstruction (fig. 8 is not in our text copy of the
+    // paper). Every door's position and opening probability is ours too; the paper
+    // gives only that D3,6 is "almost for sure closed".
     let doors = vec![
         door("D1,2_1", "S1", "S2", [3.75, 7.0], 0.9),
+        // Ours (the paper's "_1" implies a second door between S1 and S2).
         door("D1,2_2", "S1", "S2", [3.75, 9.0], 0.8),
         door("D2,3", "S2", "S3", [7.5, 8.0], 0.9),
         door("D3,4", "S3", "S4", [11.25, 8.0], 0.95),
         // Almost surely closed: the reason robot 1 cleans only S3 and S2 in Table 1.
         door("D3,6", "S3", "S6", [9.375, 6.0], 0.02),
         door("D1,8", "S1", "S8", [1.875, 6.0], 0.95),
+        // Ours.
         door("D4,5", "S4", "S5", [13.125, 6.0], 0.9),
+        // Ours.
         door("D8,9", "S8", "S9", [1.875, 4.0], 0.95),
         door("D9,10", "S9", "S10", [3.75, 2.0], 0.9),
         door("D10,11", "S10", "S11", [7.5, 2.0], 0.9),
         door("D11,12", "S11", "S12", [11.25, 2.0], 0.9),
+        // Ours.
         door("D7,10", "S7", "S10", [5.625, 4.0], 0.85),
+        // Ours.
         door("D5,12", "S5", "S12", [13.125, 4.0], 0.9),
     ];
     let links = [("S8", "S7"), ("S7", "S6"), ("S6", "S5")]
@@ -125,7 +135,9 @@ impl World {
     /// 13 doors; the corridor y ∈ [4, 6] split into S8 | S7 | S6 | S5 at x = 3.75, 7.5,
     /// 11.25; rooms S1..S4 above and S9..S12 below in the same columns; D3,6 almost
     /// surely closed (o = 0.02); a few pieces of furniture (one of them black); the team
-    /// starts in S4, S9 and S2; every sector is a goal.
+    /// starts in S4, S9 and S2; every sector is a goal. Eight doors are the paper's (named
+    /// in its Table 1 and text); five — `D1,2_2`, `D4,5`, `D8,9`, `D7,10` and `D5,12` — are our
+    /// reconstruction, and every door's position and opening probability is ours.
     ///
     /// # Panics
     ///
