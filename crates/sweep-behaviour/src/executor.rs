@@ -37,7 +37,9 @@ pub enum Role {
 }
 
 impl Role {
-    /// The six roles in the paper's fixed priority order, highest first.
+    /// The six roles in our fixed priority order, highest first. The paper has six
+    /// behaviours under a fixed-priority arbiter (§2) but names neither them nor their
+    /// order; these and their order are ours (`docs/behaviour.md` says why).
     pub const PRIORITY: [Role; 6] = [
         Role::AvoidCollision,
         Role::Escape,
@@ -385,9 +387,10 @@ impl std::fmt::Debug for Executor {
 }
 
 impl Executor {
-    /// The paper's executor: the six behaviours with their default parameters, in the
-    /// priority order of [`Role::PRIORITY`], covering with `coverage`, under the
-    /// [`FixedPriority`] arbiter.
+    /// The executor of the paper's design — six behaviours under a fixed-priority
+    /// arbiter — with our six behaviours and their default parameters, in our priority
+    /// order ([`Role::PRIORITY`]; the paper gives no order), covering with `coverage`,
+    /// under the [`FixedPriority`] arbiter.
     ///
     /// # Errors
     ///

@@ -12,7 +12,7 @@ use sweep_core::{Pose, Real, VelocitySetPoint};
 
 /// Chooses the side away from the obstacle: compares the raw readings of the sensors
 /// that look left of the robot's axis with those that look right
-/// ([`SensorLayout::half`]) and turns away from the larger sum; ties turn right.
+/// ([`SensorLayout::half`]) and turns away from the larger sum; ties turn left.
 pub(crate) fn away_from_obstacle(proximity: &[u16], layout: &SensorLayout) -> Side {
     let sum = |side| -> u32 {
         layout

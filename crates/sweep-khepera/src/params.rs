@@ -256,7 +256,10 @@ pub struct IrParams {
     pub reflectivity_floor: Real,
     /// Per-sensor ambient offsets added to every reading.
     pub background: Background,
-    /// Standard deviation of the additive Gaussian noise (in counts).
+    /// Standard deviation of the additive Gaussian noise (in counts). Khepera II preset:
+    /// 10, after KHEPERA.md's note that a real sensor's range estimates are off by about
+    /// 10 counts; Enki draws σ = 20, Webots 1 % of the value, and the paper gives no
+    /// figure.
     pub noise_counts: Real,
     /// Standard deviation of the multiplicative Gaussian noise (fraction of the value;
     /// Webots: 0.01).
@@ -268,7 +271,8 @@ pub struct IrParams {
 impl IrParams {
     /// The Khepera II's sensors: KHEPERA.md's mounts, 3 rays over ±15° (Enki), the
     /// K-Team table to 120 mm, the Webots reflectivity rule, offsets of 20–150 counts,
-    /// Gaussian noise of 10 counts, saturation at 1023.
+    /// Gaussian noise of σ = 10 counts (see [`IrParams::noise_counts`] for the source;
+    /// Enki uses 20), saturation at 1023.
     #[must_use]
     pub fn khepera_ii() -> Self {
         Self {
