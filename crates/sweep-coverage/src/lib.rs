@@ -4,7 +4,8 @@
 //! Strategies implement sweep-core's [`CoverageStrategy`](sweep_core::CoverageStrategy):
 //! proximity readings, odometry and a bump flag in, a velocity set-point out, with all
 //! randomness from the RNG they are handed: the paper's [`RandomWalk`] and
-//! [`HybridSpiral`], and beyond the paper [`WallFollow`] (edge cleaning, with offset
+//! [`HybridSpiral`] (as §4.3 has them with [`RandomWalkParams::paper`] and
+//! [`HybridSpiralParams::paper`], improved by default), and beyond the paper [`WallFollow`] (edge cleaning, with offset
 //! laps), [`Boustrophedon`] (back-and-forth lanes on odometry) and [`Composite`]
 //! (spiral, wall following and bouncing in turn, as commercial vacuums do). The
 //! measure, [`CoverageGrid`], rasterises the footprint on a fine grid and reports

@@ -67,7 +67,7 @@ pub enum AfterCoverage {
     /// energy and risks bumps.
     #[default]
     Stop,
-    /// Hand over to [`RandomWalk`] at the same speed, to sweep what the lattice and the
+    /// Hand over to [`RandomWalk`](crate::RandomWalk) at the same speed, to sweep what the lattice and the
     /// odometry drift left over.
     RandomWalk,
 }
