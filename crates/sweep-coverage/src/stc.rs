@@ -67,8 +67,8 @@ pub enum AfterCoverage {
     /// energy and risks bumps.
     #[default]
     Stop,
-    /// Hand over to [`RandomWalk`](crate::RandomWalk) at the same speed, to sweep what the lattice and the
-    /// odometry drift left over.
+    /// Hand over to [`RandomWalk`](crate::RandomWalk) at the same speed, to sweep what
+    /// the lattice and the odometry drift left over.
     RandomWalk,
 }
 
