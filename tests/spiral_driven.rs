@@ -7,7 +7,7 @@
 //! Without the spiral's heading tracking the robot rounds each commanded pair of wheel
 //! speeds to whole units, so with v = 10 units the turning radius can only be
 //! 260 / k mm (65, 87, 130, 260 mm...): the radius snaps instead of growing, and the area
-//! swept in 15 s was 19 % below the planned spiral's.
+//! swept (noise off) is 19.4 % below the planned spiral's in 15 s, 48.8 % in 60 s.
 //!
 //! Run with `cargo test --release --test spiral_driven`.
 
