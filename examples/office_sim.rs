@@ -24,8 +24,7 @@ mod common;
 
 use serde_json::json;
 use std::process::ExitCode;
-use sweep::core::{CoverageStrategy, DoorState, Point2, Pose, Real, Topology};
-use sweep::coverage::{Boustrophedon, Composite, HybridSpiral, RandomWalk, WallFollow};
+use sweep::core::{DoorState, Point2, Pose, Real, Topology};
 use sweep::khepera::KheperaParams;
 use sweep::planner::OneStepNash;
 use sweep::sim::animation::animation_html;
@@ -42,7 +41,7 @@ struct Args {
     khepera: bool,
     closes: Vec<(String, Real)>,
     breaks: Vec<(usize, Real)>,
-    strategy: String,
+    strategy: cli::Strategy,
     files: bool,
     perfect_localisation: bool,
     max_seconds: Real,
@@ -65,7 +64,7 @@ fn parse() -> Result<Args, String> {
         khepera: c.khepera,
         closes: c.closes,
         breaks: c.breaks,
-        strategy: c.strategy.name().to_owned(),
+        strategy: c.strategy,
         files: !c.no_files,
         perfect_localisation: c.perfect_localisation,
         max_seconds: c.max_seconds,
@@ -457,23 +456,9 @@ fn main() -> ExitCode {
         }
         events.push(MissionEvent::RobotBreaksDown { at, robot });
     }
-    let strategy = args.strategy.clone();
+    let strategy = args.strategy;
     let cruise = if args.khepera { 0.08 } else { 0.25 };
-    let make = move |_robot: usize| -> Box<dyn CoverageStrategy> {
-        match strategy.as_str() {
-            "boustrophedon" => Box::new(Boustrophedon::default()),
-            "spiral" => Box::new(HybridSpiral::default()),
-            "composite" => Box::new(Composite::default()),
-            "wall" => Box::new(WallFollow::default()),
-            _ => Box::new(
-                RandomWalk::new(sweep::coverage::RandomWalkParams {
-                    speed: cruise,
-                    ..Default::default()
-                })
-                .expect("valid"),
-            ),
-        }
-    };
+    let make = move |_robot: usize| strategy.make(cruise);
     let config = HybridConfig {
         seed: args.seed,
         robot,

@@ -10,6 +10,8 @@ mod common;
 mod coverage_table2;
 #[path = "../examples/cli/custom_robot.rs"]
 mod custom_robot;
+#[path = "../examples/cli/experiment.rs"]
+mod experiment;
 #[path = "../examples/cli/khepera.rs"]
 mod khepera;
 #[path = "../examples/cli/office.rs"]
@@ -24,6 +26,9 @@ mod pure_scaling;
 mod sim_speed;
 #[path = "../examples/cli/world_check.rs"]
 mod world_check;
+// the experiment's `--shard K/N` parser
+#[path = "../examples/experiment/spec.rs"]
+mod spec;
 
 use clap::error::ErrorKind;
 use clap::{CommandFactory, Parser};
@@ -51,6 +56,23 @@ fn every_example_answers_help_and_refuses_unknown_flags() {
         &["--runs", "--seconds", "--json", "--pictures", "--starts"],
     );
     check::<custom_robot::Args>("custom_robot", &["--seed"]);
+    check::<experiment::Args>("experiment", &["run", "merge"]);
+    for (sub, flags) in [
+        (
+            "run",
+            &["SPEC.json", "--shard", "--out", "--quiet", "--count"][..],
+        ),
+        ("merge", &["SHARDS", "--dir", "--json"][..]),
+    ] {
+        let help = experiment::Args::try_parse_from(["experiment", sub, "--help"]).unwrap_err();
+        assert_eq!(help.kind(), ErrorKind::DisplayHelp);
+        for flag in flags {
+            assert!(
+                help.to_string().contains(flag),
+                "experiment {sub} lacks {flag}"
+            );
+        }
+    }
     check::<khepera::Args>("khepera", &[]);
     check::<office::Args>("office", &["--seed", "--json"]);
     check::<office_sim::Cli>(
@@ -127,6 +149,27 @@ fn the_flags_scripts_use_still_parse() {
     assert!(a.no_files && !a.json);
     let a = pure_scaling::Args::try_parse_from(["pure_scaling", "3", "5", "6", "5"]).unwrap();
     assert_eq!(a.pairs().unwrap(), vec![(3, 5), (6, 5)]);
+    let a = experiment::Args::try_parse_from([
+        "experiment",
+        "run",
+        "s.json",
+        "--shard",
+        "3/8",
+        "--out",
+        "o.jsonl",
+        "--quiet",
+    ])
+    .unwrap();
+    match a.command {
+        experiment::Command::Run {
+            shard, out, quiet, ..
+        } => {
+            assert_eq!(shard, Some(spec::Shard { k: 3, n: 8 }));
+            assert!(quiet);
+            assert_eq!(out, Some(std::path::PathBuf::from("o.jsonl")));
+        }
+        experiment::Command::Merge { .. } => panic!("not merge"),
+    }
     let a = world_check::Args::try_parse_from(["world_check", "w.json"]).unwrap();
     assert_eq!(a.file, std::path::PathBuf::from("w.json"));
 }
@@ -173,4 +216,11 @@ fn hostile_values_are_refused_with_exit_code_2() {
     assert!(a.pairs().is_err());
     let e = khepera::Args::try_parse_from(["k", "anything"]).unwrap_err();
     refused(e);
+    for shard in ["0/2", "3/2", "1/0", "2", "x/y"] {
+        let e =
+            experiment::Args::try_parse_from(["e", "run", "s.json", "--shard", shard]).unwrap_err();
+        refused(e);
+    }
+    let e = experiment::Args::try_parse_from(["e", "merge"]).unwrap_err();
+    assert_eq!(refused(e), ErrorKind::MissingRequiredArgument);
 }

@@ -1,9 +1,69 @@
 //! What the examples' command lines share: value parsers that refuse nonsense with a
-//! clear message, and the progress bar of long runs. Included by path (`#[path]`) from
+//! clear message, the progress bar of long runs, and printing that ends quietly when
+//! stdout is closed early (`out!`, `outln!`: include the module with `#[macro_use]`
+//! before any code that prints). Included by path (`#[path]`) from
 //! each example and from `tests/cli.rs`; not every example uses every item.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
+use sweep::core::{CoverageStrategy, Real};
+use sweep::coverage::{
+    Boustrophedon, Composite, HybridSpiral, RandomWalk, RandomWalkParams, WallFollow,
+};
+
+/// The coverage strategy of the `Clean` operator (`office_sim --strategy`, the
+/// `strategies` of an experiment's spec).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum Strategy {
+    /// The paper's random walk at the robot's cruise speed.
+    Random,
+    /// Back-and-forth lanes (Khepera-tuned: 80 mm/s, 65 mm lanes).
+    Boustrophedon,
+    /// The paper's hybrid spiral.
+    Spiral,
+    /// Spiral, lanes and wall following combined.
+    Composite,
+    /// Wall following.
+    Wall,
+}
+
+impl Strategy {
+    /// Its name on the command line, in specs and in the JSON.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Self::Random => "random",
+            Self::Boustrophedon => "boustrophedon",
+            Self::Spiral => "spiral",
+            Self::Composite => "composite",
+            Self::Wall => "wall",
+        }
+    }
+
+    /// A fresh strategy for one `Clean`; the random walk runs at `cruise` (in m/s), the
+    /// others at their Khepera-tuned defaults.
+    pub(crate) fn make(self, cruise: Real) -> Box<dyn CoverageStrategy> {
+        match self {
+            Self::Random => {
+                let params = RandomWalkParams {
+                    speed: cruise,
+                    ..RandomWalkParams::default()
+                };
+                // a speed the walk refuses: its own default
+                RandomWalk::new(params).map_or_else(
+                    |_| Box::new(RandomWalk::default()) as Box<dyn CoverageStrategy>,
+                    |w| Box::new(w),
+                )
+            }
+            Self::Boustrophedon => Box::new(Boustrophedon::default()),
+            Self::Spiral => Box::new(HybridSpiral::default()),
+            Self::Composite => Box::new(Composite::default()),
+            Self::Wall => Box::new(WallFollow::default()),
+        }
+    }
+}
 
 /// A finite number > 0.
 pub(crate) fn positive(text: &str) -> Result<f64, String> {
@@ -51,4 +111,44 @@ pub(crate) fn progress(len: u64, quiet: bool, what: &str) -> ProgressBar {
     bar.set_style(style);
     bar.set_message(what.to_owned());
     bar
+}
+
+/// Writes `args` to stdout. When stdout is closed early (a broken pipe: `| head -1`)
+/// the process exits quietly with code 0, as a filter should; on any other write error
+/// it says so on stderr and exits with code 1. `print!` would panic in both cases.
+pub(crate) fn write_stdout(args: std::fmt::Arguments<'_>) {
+    use std::io::Write as _;
+    let result = std::io::stdout().lock().write_fmt(args);
+    if let Err(e) = result {
+        exit_on_write_error(&e);
+    }
+}
+
+/// Exits for a failed write to stdout: quietly (code 0) on a broken pipe, else with the
+/// error on stderr (code 1).
+pub(crate) fn exit_on_write_error(e: &std::io::Error) -> ! {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    eprintln!("cannot write to stdout: {e}");
+    std::process::exit(1)
+}
+
+/// `print!` that exits quietly on a broken pipe ([`write_stdout`]).
+#[allow(unused_macros, reason = "not every example prints without a newline")]
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::common::write_stdout(format_args!($($arg)*))
+    };
+}
+
+/// `println!` that exits quietly on a broken pipe ([`write_stdout`]).
+#[allow(unused_macros, reason = "shared by the examples; each uses a part")]
+macro_rules! outln {
+    () => {
+        $crate::common::write_stdout(format_args!("\n"))
+    };
+    ($($arg:tt)*) => {
+        $crate::common::write_stdout(format_args!("{}\n", format_args!($($arg)*)))
+    };
 }

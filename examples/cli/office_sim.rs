@@ -1,34 +1,8 @@
 //! The command line of `office_sim`.
 
-use clap::{Parser, ValueEnum};
+use clap::Parser;
 
-/// The coverage strategy of the `Clean` operator.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub(crate) enum Strategy {
-    /// The paper's random walk at the robot's cruise speed.
-    Random,
-    /// Back-and-forth lanes (Khepera-tuned: 80 mm/s, 65 mm lanes).
-    Boustrophedon,
-    /// The paper's hybrid spiral.
-    Spiral,
-    /// Spiral, lanes and wall following combined.
-    Composite,
-    /// Wall following.
-    Wall,
-}
-
-impl Strategy {
-    /// Its name on the command line and in the JSON.
-    pub(crate) fn name(self) -> &'static str {
-        match self {
-            Self::Random => "random",
-            Self::Boustrophedon => "boustrophedon",
-            Self::Spiral => "spiral",
-            Self::Composite => "composite",
-            Self::Wall => "wall",
-        }
-    }
-}
+pub(crate) use crate::common::Strategy;
 
 /// The paper's scenario end to end: three vacuum robots in the paper's office, the
 /// one-step Nash planner choosing operators, behaviour-based executors carrying them out;
