@@ -6,12 +6,15 @@
 //! efficiency η and the redundancy ρ, beside the paper's numbers; for each of the paper's
 //! claims whether our simulation supports it (one-sided Welch's t-test at the 5 % level,
 //! with a bootstrap 95 % CI of the difference); and writes pictures (a trajectory and
-//! heat map per arena and strategy, a coverage-over-time plot per arena) to a folder.
+//! heat map per arena and strategy, a coverage-over-time plot per arena with each
+//! strategy's mean and 95 % band) to a folder.
 //!
 //! Run with `cargo run --release --example coverage_table2 -- [--runs R] [--seconds 60]
-//! [--json] [--pictures DIR] [--starts all|random]` (pictures default to
+//! [--json] [--pictures DIR] [--starts all|random] [--svg FILE]` (pictures default to
 //! `coverage_table2/`; `--pictures none` skips them; `--starts random` runs only the
-//! random starts, without which the start-point claims are not tested). `--help`
+//! random starts, without which the start-point claims are not tested; `--svg FILE`
+//! draws the table of the random starts, each mean with its 95 % CI beside the
+//! paper's value). `--help`
 //! lists the flags; a progress bar shows on a terminal (not with `--json`). A run whose
 //! results would not fit in 2 GiB (`--runs` × `--seconds` too large) is refused.
 
@@ -20,6 +23,9 @@ mod cli;
 #[allow(dead_code, reason = "shared by the examples; each uses a part")]
 #[path = "cli/common.rs"]
 mod common;
+#[allow(dead_code, reason = "shared with the experiment example")]
+#[path = "experiment/plot.rs"]
+mod plot;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -33,7 +39,6 @@ use sweep::coverage::{
 };
 use sweep::khepera::KheperaParams;
 use sweep::sim::coverage::{CoverageRun, CoverageRunConfig, CoverageSample, run_coverage};
-use sweep::sim::picture::coverage_plot_svg;
 use sweep::world::{FurnitureSpec, SectorSpec, ShapeSpec, SvgOptions, World, WorldSpec};
 
 const DT: f64 = 0.01;
@@ -245,16 +250,27 @@ fn slug(text: &str) -> String {
     s.trim_matches('_').to_owned()
 }
 
-/// The mean covered area over time of several runs sampled alike.
-fn mean_series(runs: &[&RunSummary]) -> Vec<CoverageSample> {
+/// The covered area (cm²) over time of several runs sampled alike: mean and 95 % CI.
+fn band_of(name: &str, runs: &[&RunSummary]) -> plot::Band {
     let n = runs.iter().map(|r| r.series.len()).min().unwrap_or(0);
-    (0..n)
-        .map(|k| CoverageSample {
-            time: runs[0].series[k].time,
-            covered_area: runs.iter().map(|r| r.series[k].covered_area).sum::<f64>()
-                / runs.len() as f64,
-        })
-        .collect()
+    let mut band = plot::Band {
+        name: name.to_owned(),
+        x: Vec::with_capacity(n),
+        mean: Vec::with_capacity(n),
+        lo: Vec::with_capacity(n),
+        hi: Vec::with_capacity(n),
+    };
+    let mut column = Vec::with_capacity(runs.len());
+    for k in 0..n {
+        column.clear();
+        column.extend(runs.iter().map(|r| r.series[k].covered_area * 1e4));
+        let Some(s) = summary(&column) else { continue };
+        band.x.push(runs[0].series[k].time);
+        band.mean.push(s.mean);
+        band.lo.push(s.ci95[0].max(0.0));
+        band.hi.push(s.ci95[1]);
+    }
+    band
 }
 
 /// What the tables and plots need of one run (a whole run, with its path and grid, is
@@ -350,6 +366,8 @@ fn main() -> Result<(), String> {
         }
     }
     let mut rows = Vec::new();
+    // the random starts' means and CIs, for `--svg`
+    let mut chart = Vec::new();
     let mut samples: HashMap<(&str, &str, Start), Vec<f64>> = HashMap::new();
     if !json_out {
         println!(
@@ -390,6 +408,16 @@ fn main() -> Result<(), String> {
                     "mean_cm2": s.mean, "sd_cm2": s.sd, "ci95_cm2": s.ci95, "eta": eta, "rho": rho,
                     "coverage": coverage, "visible_contacts": contacts, "longest_stall_s": stall,
                     "paper_cm2": paper_cm2}));
+                if start == Start::Random {
+                    chart.push(plot::Interval {
+                        group: (*arena).to_owned(),
+                        label: (*strategy).to_owned(),
+                        mean: s.mean,
+                        lo: s.ci95[0],
+                        hi: s.ci95[1],
+                        reference: paper_cm2,
+                    });
+                }
                 samples.insert((arena, strategy, start), cm2);
             }
         }
@@ -472,6 +500,15 @@ fn main() -> Result<(), String> {
             "test": "one-sided Welch's t-test, 5 % level", "t": t, "df": df,
             "difference_ci95_cm2": ci, "difference_test": "percentile bootstrap, 10,000 resamples"}));
     }
+    if let Some(file) = &args.svg {
+        let svg = plot::interval_chart(
+            &format!("Table 2: area covered in {seconds} s, {runs} random starts per row"),
+            "covered area (cm²)",
+            &chart,
+            Some("the paper's value"),
+        );
+        std::fs::write(file, svg).map_err(|e| format!("{}: {e}", file.display()))?;
+    }
     if let Some(dir) = &pictures {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         for (ai, (arena, world, _)) in arenas.iter().enumerate() {
@@ -489,13 +526,15 @@ fn main() -> Result<(), String> {
                 );
                 let file = dir.join(format!("{}_{}.svg", slug(arena), slug(strategy)));
                 std::fs::write(&file, svg).map_err(|e| format!("{}: {e}", file.display()))?;
-                curves.push(((*strategy).to_owned(), mean_series(group)));
+                curves.push(band_of(strategy, group));
             }
-            let free = first_random[&(ai, 0)].metrics.free_area;
-            let plot = coverage_plot_svg(
-                &format!("{arena}: mean covered area, {runs} random starts"),
+            let free = first_random[&(ai, 0)].metrics.free_area * 1e4;
+            let plot = plot::band_plot(
+                &format!("{arena}: {runs} random starts (free floor {free:.0} cm²)"),
+                "time (s)",
+                "covered (cm²)",
                 &curves,
-                free,
+                Some(free),
             );
             let file = dir.join(format!("{}_coverage_time.svg", slug(arena)));
             std::fs::write(&file, plot).map_err(|e| format!("{}: {e}", file.display()))?;

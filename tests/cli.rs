@@ -53,7 +53,14 @@ fn check<P: Parser + CommandFactory + core::fmt::Debug>(name: &str, flags: &[&st
 fn every_example_answers_help_and_refuses_unknown_flags() {
     check::<coverage_table2::Args>(
         "coverage_table2",
-        &["--runs", "--seconds", "--json", "--pictures", "--starts"],
+        &[
+            "--runs",
+            "--seconds",
+            "--json",
+            "--pictures",
+            "--starts",
+            "--svg",
+        ],
     );
     check::<custom_robot::Args>("custom_robot", &["--seed"]);
     check::<experiment::Args>("experiment", &["run", "merge"]);

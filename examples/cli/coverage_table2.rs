@@ -35,6 +35,10 @@ pub(crate) struct Args {
     /// Which start poses to run.
     #[arg(long, value_enum, default_value_t = Starts::All)]
     pub(crate) starts: Starts,
+    /// Also draw the table as an SVG chart: per arena and strategy, the mean area of
+    /// the random starts with its 95 % CI, the paper's value beside it.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) svg: Option<PathBuf>,
 }
 
 impl Args {

@@ -95,7 +95,7 @@ pub(crate) fn band_plot(
     let y_end = y_ticks.last().copied().unwrap_or(y_top).max(1e-9);
     let px = |x: f64| left + (w - left - right) * x / x_end;
     let py = |y: f64| h - bottom - (h - top - bottom) * y.clamp(0.0, y_end) / y_end;
-    let mut svg = header(w, h, title, left + 0.5 * (w - left - right));
+    let mut svg = header(w, h, title, 0.5 * w);
     x_grid(&mut svg, &x_ticks, x_dec, px, (top, h - bottom));
     for &t in &y_ticks {
         let _ = writeln!(
