@@ -21,6 +21,7 @@
 #[path = "cli/coverage_table2.rs"]
 mod cli;
 #[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
 #[path = "cli/common.rs"]
 mod common;
 #[allow(dead_code, reason = "shared with the experiment example")]
@@ -370,7 +371,7 @@ fn main() -> Result<(), String> {
     let mut chart = Vec::new();
     let mut samples: HashMap<(&str, &str, Start), Vec<f64>> = HashMap::new();
     if !json_out {
-        println!(
+        outln!(
             "Table 2: cm² covered in {seconds} s by a Khepera II at {:.0} mm/s, {runs} runs each (5 mm grid, 70 mm footprint)",
             SPEED * 1e3
         );
@@ -391,7 +392,7 @@ fn main() -> Result<(), String> {
                 let stall = mean(|r| r.longest_stall);
                 let paper_cm2 = column.map(|c| paper[c]);
                 if !json_out {
-                    println!(
+                    outln!(
                         "{arena:<31} {strategy:<16} {:<9} {:>6.0} ± {:>4.0} cm²  CI [{:>5.0}, {:>5.0}]  {:>3.0} %  η {:.2}  ρ {:.2}  paper {}",
                         start.name(),
                         s.mean,
@@ -469,7 +470,7 @@ fn main() -> Result<(), String> {
         let (a, b) = (get(&claim.greater), get(&claim.smaller));
         if a.is_empty() || b.is_empty() {
             if !json_out {
-                println!(
+                outln!(
                     "claim: {}: not tested (its starts were not run: --starts all)",
                     claim.text
                 );
@@ -483,7 +484,7 @@ fn main() -> Result<(), String> {
         let ci = bootstrap_difference_ci95(&a, &b, 10_000, k as u64).unwrap_or([0.0, 0.0]);
         let supported = p < 0.05;
         if !json_out {
-            println!(
+            outln!(
                 "claim: {}: {} (Welch's t = {t:.2}, df = {df:.1}, one-sided p = {p:.2e}; difference {:.0} cm², bootstrap 95 % CI [{:.0}, {:.0}])",
                 claim.text,
                 if supported {
@@ -540,17 +541,17 @@ fn main() -> Result<(), String> {
             std::fs::write(&file, plot).map_err(|e| format!("{}: {e}", file.display()))?;
         }
         if !json_out {
-            println!("pictures: {}/", dir.display());
+            outln!("pictures: {}/", dir.display());
         }
     }
     if json_out {
-        println!(
+        outln!(
             "{}",
             json!({"seconds": seconds, "dt": DT, "cell_m": CELL, "speed_m_s": SPEED,
                 "elapsed_s": elapsed, "rows": rows, "claims": claim_rows})
         );
     } else {
-        println!(
+        outln!(
             "{} runs of {seconds} s simulated in {elapsed:.1} s ({} threads)",
             results.len(),
             rayon::current_num_threads()

@@ -8,6 +8,10 @@
 
 #[path = "cli/custom_robot.rs"]
 mod cli;
+#[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
+#[path = "cli/common.rs"]
+mod common;
 
 use std::process::ExitCode;
 use sweep::core::robot::arc_step;
@@ -166,7 +170,7 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    println!(
+    outln!(
         "three disc robots, paper office, seed {seed}: {} after {:.0} s simulated ({:.1} s wall)",
         if report.completed {
             "completed"
@@ -176,9 +180,9 @@ fn main() -> ExitCode {
         report.sim_seconds,
         clock.elapsed().as_secs_f64()
     );
-    println!("sector  covered  cleaned by  at (s)");
+    outln!("sector  covered  cleaned by  at (s)");
     for s in &report.sectors {
-        println!(
+        outln!(
             "{:<6}  {:>6.1} %  {:>10}  {:>6}",
             s.id,
             100.0 * s.coverage,
@@ -187,7 +191,7 @@ fn main() -> ExitCode {
         );
     }
     if !report.unreachable.is_empty() {
-        println!("unreachable: {}", report.unreachable.join(", "));
+        outln!("unreachable: {}", report.unreachable.join(", "));
     }
     if report.completed {
         ExitCode::SUCCESS

@@ -8,6 +8,7 @@
 #[path = "cli/khepera.rs"]
 mod cli;
 #[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
 #[path = "cli/common.rs"]
 mod common;
 
@@ -21,7 +22,7 @@ fn main() {
     let cli::Args {} = <cli::Args as clap::Parser>::parse();
     let world = arena(0.4, 0.5, Vec::new()).expect("a valid arena");
 
-    println!(
+    outln!(
         "IR readings next to the east wall (x = 400 mm, reflectivity 0.9), sensors 0..7 (0 left, 2-3 front, 5 right, 6-7 rear):"
     );
     let poses = [
@@ -62,8 +63,8 @@ fn main() {
             k.set_pose(pose).expect("a finite pose");
             k.sense(&world);
         }
-        println!("  {what:<44} noise off {:?}", quiet.proximity());
-        println!("  {:<44} noise on  {:?}", "", noisy.proximity());
+        outln!("  {what:<44} noise off {:?}", quiet.proximity());
+        outln!("  {:<44} noise on  {:?}", "", noisy.proximity());
     }
     let near = {
         quiet.set_pose(poses[0].1).expect("finite");
@@ -98,7 +99,7 @@ fn main() {
     let length: f64 = trace.path(0).windows(2).map(|w| (w[1] - w[0]).norm()).sum();
     let robot = &sim.robots()[0];
     let (p, o) = (robot.pose(), robot.odometry());
-    println!(
+    outln!(
         "\n60 s of bump-and-turn: {length:.2} m driven, {bumps} bump steps, ends at ({:.3}, {:.3}) m; odometry says ({:.3}, {:.3}) m, heading off by {:.1}°",
         p.x,
         p.y,
@@ -124,5 +125,5 @@ fn main() {
         },
     );
     std::fs::write("khepera.svg", svg).expect("khepera.svg is writable");
-    println!("wrote khepera.svg");
+    outln!("wrote khepera.svg");
 }

@@ -13,6 +13,7 @@
 #[path = "cli/office.rs"]
 mod cli;
 #[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
 #[path = "cli/common.rs"]
 mod common;
 
@@ -29,7 +30,7 @@ const PAPER_STEPS: usize = 11;
 
 fn print_world(office: &World) {
     let b = office.bounds();
-    println!(
+    outln!(
         "{}: {:.2} x {:.2} m, {} sectors, {} doors, {} corridor links, {} pieces of furniture\n",
         office.world_name(),
         b.width(),
@@ -39,15 +40,20 @@ fn print_world(office: &World) {
         office.links().len(),
         office.furniture().len()
     );
-    println!("Sectors                top-left      bottom-right         c");
+    outln!("Sectors                top-left      bottom-right         c");
     for s in office.sectors() {
         let (tl, br) = (s.rect.top_left(), s.rect.bottom_right());
-        println!(
+        outln!(
             "  {:<5} ({:>6.2}, {:>5.2}) ({:>6.2}, {:>5.2})  {:>6.2}",
-            s.name, tl.x, tl.y, br.x, br.y, s.cluttering
+            s.name,
+            tl.x,
+            tl.y,
+            br.x,
+            br.y,
+            s.cluttering
         );
     }
-    println!("\nDoors    joins         centre        r      o   adjacency weights");
+    outln!("\nDoors    joins         centre        r      o   adjacency weights");
     for d in office.doors() {
         let [a, c] = d.sectors;
         let (na, nc) = (
@@ -62,7 +68,7 @@ fn print_world(office: &World) {
             .iter()
             .map(|n| format!("{} {:.2}", office.name(n.node).unwrap_or("?"), n.weight))
             .collect();
-        println!(
+        outln!(
             "  {:<7} {:<4}-{:<4} ({:>5.2}, {:>5.2}) {:>5.2} {:>6.2}   {}",
             d.name,
             na,
@@ -74,40 +80,45 @@ fn print_world(office: &World) {
             w.join(", ")
         );
     }
-    println!("\nShortest-path cost p_min from the start sectors");
+    outln!("\nShortest-path cost p_min from the start sectors");
     let starts = ["S4", "S9", "S2"];
-    println!("  to          S4       S9       S2");
+    outln!("  to          S4       S9       S2");
     for target in office.sector_ids() {
-        print!("  {:<5}", office.sectors()[target.index()].name);
+        out!("  {:<5}", office.sectors()[target.index()].name);
         for s in starts {
             let cost = office
                 .find(s)
                 .and_then(|from| office.shortest_path_cost(from, NodeId::Sector(target)));
             match cost {
-                Some(c) => print!(" {c:>8.2}"),
-                None => print!(" {:>8}", "-"),
+                Some(c) => out!(" {c:>8.2}"),
+                None => out!(" {:>8}", "-"),
             }
         }
-        println!();
+        outln!();
     }
 }
 
 fn print_table(office: &World, report: &MissionReport) {
-    println!(
+    outln!(
         "\n{} — {:?} in {} steps",
-        report.planner, report.outcome, report.steps
+        report.planner,
+        report.outcome,
+        report.steps
     );
-    println!(
+    outln!(
         "  {:>2}  {:<16} {:<16} {:<16}",
-        "n", "Robot 1", "Robot 2", "Robot 3"
+        "n",
+        "Robot 1",
+        "Robot 2",
+        "Robot 3"
     );
     for row in &report.trace {
-        print!("  {:>2} ", row.step);
+        out!("  {:>2} ", row.step);
         for r in &row.robots {
             let mark = if r.failed { " (closed)" } else { "" };
-            print!(" {:<16}", format!("{}{mark}", r.notation));
+            out!(" {:<16}", format!("{}{mark}", r.notation));
         }
-        println!();
+        outln!();
     }
     let _ = office;
 }
@@ -172,7 +183,7 @@ fn main() -> ExitCode {
         for (key, r) in &reports {
             out.insert((*key).to_owned(), summary(r));
         }
-        println!("{}", serde_json::Value::Object(out));
+        outln!("{}", serde_json::Value::Object(out));
         return ExitCode::SUCCESS;
     }
     print_world(&office);
@@ -183,7 +194,7 @@ fn main() -> ExitCode {
         .filter(|(_, open)| !**open)
         .map(|(d, _)| d.name.as_str())
         .collect();
-    println!(
+    outln!(
         "\nDoors drawn with seed {}: closed {}",
         args.seed,
         if closed.is_empty() {
@@ -195,21 +206,29 @@ fn main() -> ExitCode {
     for (_, r) in &reports {
         print_table(&office, r);
     }
-    println!(
+    outln!(
         "\n  {:<46} {:>6} {:>9} {:>6} {:>9}",
-        "planner", "steps", "energy", "idle", "failures"
+        "planner",
+        "steps",
+        "energy",
+        "idle",
+        "failures"
     );
     for (_, r) in &reports {
-        println!(
+        outln!(
             "  {:<46} {:>6} {:>9.2} {:>6} {:>9}",
-            r.planner, r.steps, r.energy, r.idle_robot_steps, r.failures
+            r.planner,
+            r.steps,
+            r.energy,
+            r.idle_robot_steps,
+            r.failures
         );
     }
     match std::fs::write("office.svg", office.to_svg()) {
-        Ok(()) => println!("\nwrote office.svg"),
+        Ok(()) => outln!("\nwrote office.svg"),
         Err(e) => eprintln!("cannot write office.svg: {e}"),
     }
-    println!(
+    outln!(
         "one-step: {} steps; optimal: {} steps; paper: {PAPER_STEPS} steps",
         steps("one_step"),
         steps("optimal")

@@ -19,6 +19,7 @@
 #[path = "cli/office_sim.rs"]
 mod cli;
 #[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
 #[path = "cli/common.rs"]
 mod common;
 
@@ -117,21 +118,21 @@ fn print_tables(world: &World, report: &HybridReport, robots: usize) {
     if robots <= 12 {
         print_operators(world, report, robots);
     } else {
-        println!("(the operator table is left out for more than 12 robots: see --json)");
+        outln!("(the operator table is left out for more than 12 robots: see --json)");
     }
     print_summary(world, report);
 }
 
 /// The operators in the paper's notation, one column per robot.
 fn print_operators(world: &World, report: &HybridReport, robots: usize) {
-    println!(
+    outln!(
         "Operators in the paper's notation, by planning round (… = still busy with an earlier one):"
     );
-    print!("{:>5} {:>8}", "round", "t (s)");
+    out!("{:>5} {:>8}", "round", "t (s)");
     for r in 0..robots {
-        print!("  {:<20}", format!("R{}", r + 1));
+        out!("  {:<20}", format!("R{}", r + 1));
     }
-    println!();
+    outln!();
     let mut waits = 0usize;
     for round in 1..=report.rounds {
         let ops: Vec<_> = report
@@ -151,9 +152,10 @@ fn print_operators(world: &World, report: &HybridReport, robots: usize) {
             }
         }
         if waits > 0 {
-            println!(
+            outln!(
                 "{:>5} {:>8}  ({waits} rounds in which the idle robots wait: W())",
-                "…", ""
+                "…",
+                ""
             );
             waits = 0;
             if ops
@@ -163,7 +165,7 @@ fn print_operators(world: &World, report: &HybridReport, robots: usize) {
                 continue;
             }
         }
-        print!("{round:>5} {:>8.1}", first.start);
+        out!("{round:>5} {:>8.1}", first.start);
         for r in 0..robots {
             let cell = ops.iter().find(|o| o.robot == r).map_or_else(
                 || "…".to_owned(),
@@ -177,24 +179,25 @@ fn print_operators(world: &World, report: &HybridReport, robots: usize) {
                     }
                 },
             );
-            print!("  {cell:<20}");
+            out!("  {cell:<20}");
         }
-        println!();
+        outln!();
     }
     if waits > 0 {
-        println!(
+        outln!(
             "{:>5} {:>8}  ({waits} rounds in which the idle robots wait: W())",
-            "…", ""
+            "…",
+            ""
         );
     }
-    println!();
+    outln!();
 }
 
 /// Sectors, robots, doors, events and the totals.
 fn print_summary(world: &World, report: &HybridReport) {
-    println!("Sectors:");
+    outln!("Sectors:");
     for s in &report.sectors {
-        println!(
+        outln!(
             "  {:<4} coverage {:>5.1} % ({:>5.1} % of all its floor)  {}{}",
             s.id,
             s.coverage * 100.0,
@@ -207,9 +210,9 @@ fn print_summary(world: &World, report: &HybridReport) {
             }
         );
     }
-    println!("Robots:");
+    outln!("Robots:");
     for (i, r) in report.robots.iter().enumerate() {
-        println!(
+        outln!(
             "  R{}: {:>7.1} m driven, {:>6.1} s travel, {:>6.1} s cleaning, {:>6.1} s idle, {:>8.0} J, {} operators, {} failed{}",
             i + 1,
             r.distance_m,
@@ -227,7 +230,7 @@ fn print_summary(world: &World, report: &HybridReport) {
         .filter(|d| !report.doors_open[d.index()])
         .filter_map(|d| world.name(d.into()))
         .collect();
-    println!(
+    outln!(
         "Doors closed from the start: {}",
         if closed.is_empty() {
             "none".to_owned()
@@ -236,9 +239,9 @@ fn print_summary(world: &World, report: &HybridReport) {
         }
     );
     for (t, e) in &report.events {
-        println!("  event at {t:.1} s: {e:?}");
+        outln!("  event at {t:.1} s: {e:?}");
     }
-    println!(
+    outln!(
         "{} in {:.0} s of simulated time ({} planning rounds){}",
         if report.completed {
             "completed"
@@ -253,7 +256,7 @@ fn print_summary(world: &World, report: &HybridReport) {
             format!("; unreachable: {}", report.unreachable.join(", "))
         }
     );
-    println!(
+    outln!(
         "physical bound {:.0} s (coverable goal floor ÷ Σ width × cleaning speed): makespan {:.2}× the bound; redundancy {:.1} % of the swept floor swept more than once",
         report.bound_seconds,
         report.makespan_ratio,
@@ -372,23 +375,23 @@ fn run_on_map(args: &Args, path: &std::path::Path) -> Result<bool, String> {
                 "broken": r.broken,
             })).collect::<Vec<_>>(),
         });
-        println!("{out}");
+        outln!("{out}");
     } else {
-        println!(
+        outln!(
             "{}: {} rooms, {} doors; {n} vacuum robots",
             path.display(),
             world.sector_count(),
             world.door_count()
         );
         for s in &report.sectors {
-            println!(
+            outln!(
                 "  {:<5} coverage {:>5.1} %{}",
                 s.id,
                 100.0 * s.coverage,
                 if s.reachable { "" } else { "  (unreachable)" }
             );
         }
-        println!(
+        outln!(
             "{} in {:.0} s simulated ({:.1} s wall); bound {:.0} s, makespan {:.2}× the bound{}",
             if report.completed {
                 "completed"
@@ -519,16 +522,16 @@ fn main() -> ExitCode {
                 "id": world.name(d.into()), "open": report.doors_open[d.index()]
             })).collect::<Vec<_>>(),
         });
-        println!("{out}");
+        outln!("{out}");
     } else {
         print_tables(&world, &report, starts.len());
-        println!(
+        outln!(
             "simulated {:.0} s in {wall:.2} s of wall time: {:.0}× real time",
             report.sim_seconds,
             report.sim_seconds / wall.max(1e-9)
         );
         if args.files {
-            println!("wrote office_run.svg and office_run.html");
+            outln!("wrote office_run.svg and office_run.html");
         }
     }
     if report.completed {

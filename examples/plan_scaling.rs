@@ -10,6 +10,7 @@
 #[path = "cli/plan_scaling.rs"]
 mod cli;
 #[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
 #[path = "cli/common.rs"]
 mod common;
 
@@ -88,12 +89,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             };
             if !json {
                 bar.suspend(|| match entry["step_seconds"].as_f64() {
-                    Some(t) => println!(
+                    Some(t) => outln!(
                         "{robots:>5} robots {:>6} sectors  {name:<26} {:>12.1} µs per step",
                         world.sector_count(),
                         t * 1e6
                     ),
-                    None => println!(
+                    None => outln!(
                         "{robots:>5} robots {:>6} sectors  {name:<26} refused: {}",
                         world.sector_count(),
                         entry["refused"]
@@ -125,7 +126,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mission_seconds = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     if json {
-        println!(
+        outln!(
             "{}",
             serde_json::json!({
                 "cases": cases,
@@ -133,7 +134,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             })
         );
     } else {
-        println!(
+        outln!(
             "mission: {robots} robots, {} sectors: {:?} in {} steps, {:.3} s",
             world.sector_count(),
             report.outcome,

@@ -14,6 +14,7 @@
 #[path = "cli/pure_scaling.rs"]
 mod cli;
 #[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
 #[path = "cli/common.rs"]
 mod common;
 
@@ -72,7 +73,7 @@ fn measure(n: usize, k: usize) -> Result<(), sweep_game::Error> {
         (Some(b), Some(a)) => format!("{:.2} MiB", (a - b) as f64 / 1024.0),
         _ => "n/a".into(),
     };
-    println!(
+    outln!(
         "{n} players x {k} actions: {profiles} profiles, {} equilibria, best solve {:.3} ms, \
          cost tensor {tensor_mib:.2} MiB, peak RSS growth during solves {growth}",
         found.len(),

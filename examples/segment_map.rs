@@ -11,6 +11,11 @@
 //! JSON object instead of text. With `--method all` every method runs (labels are then
 //! written as OUT.<method>.png).
 
+#[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
+#[path = "cli/common.rs"]
+mod common;
+
 use clap::Parser;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -138,7 +143,7 @@ fn main() -> ExitCode {
         Ok(results) => {
             for r in results {
                 if args.json {
-                    println!("{r}");
+                    outln!("{r}");
                 } else {
                     let mut line = format!(
                         "{} {}: {} rooms in {:.3} s",
@@ -159,7 +164,7 @@ fn main() -> ExitCode {
                     if let (Some(s), Some(d)) = (r["sectors"].as_u64(), r["doors"].as_u64()) {
                         let _ = write!(line, ", {s} sectors, {d} doors");
                     }
-                    println!("{line}");
+                    outln!("{line}");
                 }
             }
             ExitCode::SUCCESS

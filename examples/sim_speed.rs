@@ -11,6 +11,7 @@
 #[path = "cli/sim_speed.rs"]
 mod cli;
 #[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
 #[path = "cli/common.rs"]
 mod common;
 
@@ -70,12 +71,12 @@ fn run(args: &cli::Args) -> Result<(), sweep::sim::Error> {
     let factor = args.seconds / elapsed;
     let bumps: usize = sim.robots().iter().map(|r| r.contacts().len()).sum();
     if args.json {
-        println!(
+        outln!(
             "{{\"robots\": {n}, \"seconds\": {}, \"dt\": {dt}, \"robot_steps_per_second\": {rate:.0}, \"real_time_factor\": {factor:.1}}}",
             args.seconds
         );
     } else {
-        println!(
+        outln!(
             "{n} robots, {} s simulated in {elapsed:.3} s of wall time: {rate:.0} robot-steps/s, {factor:.1}× real time ({bumps} robots touching something at the end)",
             args.seconds
         );

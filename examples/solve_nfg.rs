@@ -34,6 +34,11 @@
 //! this crate's `.nfg` writer (outcome-list / payoff-list form). Without a game it solves
 //! a built-in battle of the sexes and checks the answer.
 
+#[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
+#[path = "cli/common.rs"]
+mod common;
+
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
@@ -296,7 +301,7 @@ fn solve(game: &DenseGame, method: &str, budget: Budget) -> Result<Value, Error>
 }
 
 fn print_human(v: &Value) {
-    println!("players: {}, actions: {}", v["players"], v["actions"]);
+    outln!("players: {}, actions: {}", v["players"], v["actions"]);
     for (key, label) in [
         ("pure_nash", "pure Nash equilibria"),
         ("team_optima", "team optima"),
@@ -306,26 +311,26 @@ fn print_human(v: &Value) {
         ("equilibria", "equilibria"),
     ] {
         if let Some(Value::Array(list)) = v.get(key) {
-            println!("{label}: {}", list.len());
+            outln!("{label}: {}", list.len());
             for e in list {
-                println!("  {e}");
+                outln!("  {e}");
             }
         }
     }
     for m in GAMBIT_METHODS {
         if let Some(Value::Array(list)) = v.get(*m) {
-            println!("{m}: {} equilibria", list.len());
+            outln!("{m}: {} equilibria", list.len());
         }
     }
     if let Some(c) = v.get("correlated") {
-        println!("correlated equilibrium: {c}");
+        outln!("correlated equilibrium: {c}");
     }
     if let Some(Value::Array(list)) = v.get("budget_exhausted") {
         for b in list {
-            println!("budget exhausted: {}", b["error"]);
+            outln!("budget exhausted: {}", b["error"]);
         }
     }
-    println!("solve time: {} s", v["solve_seconds"]);
+    outln!("solve time: {} s", v["solve_seconds"]);
 }
 
 /// The parsed command line.
@@ -409,7 +414,7 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
 fn main() -> ExitCode {
     let raw: Vec<String> = std::env::args().skip(1).collect();
     if raw.iter().any(|a| a == "--help" || a == "-h") {
-        println!("{USAGE}");
+        outln!("{USAGE}");
         return ExitCode::SUCCESS;
     }
     let args = match parse_args(&raw) {
@@ -473,7 +478,7 @@ fn main() -> ExitCode {
     }
     let v = best.unwrap_or_default();
     if args.as_json {
-        println!("{v}");
+        outln!("{v}");
     } else {
         print_human(&v);
     }

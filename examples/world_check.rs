@@ -10,6 +10,7 @@
 #[path = "cli/world_check.rs"]
 mod cli;
 #[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
 #[path = "cli/common.rs"]
 mod common;
 
@@ -24,7 +25,7 @@ fn main() -> ExitCode {
     match World::load(&args.file) {
         Ok(world) => {
             let b = world.bounds();
-            println!(
+            outln!(
                 "{path}: ok: {:?}, {} sectors, {} doors, {} links, {} furniture, {} goals, {:.2} x {:.2} m",
                 world.world_name(),
                 world.sector_count(),
@@ -37,7 +38,7 @@ fn main() -> ExitCode {
             );
             let warnings = world.lint();
             for w in &warnings {
-                println!("{path}: warning: {w}");
+                outln!("{path}: warning: {w}");
             }
             if args.deny_warnings && !warnings.is_empty() {
                 ExitCode::FAILURE
@@ -46,7 +47,7 @@ fn main() -> ExitCode {
             }
         }
         Err(e) => {
-            println!("{path}: invalid: {e}");
+            outln!("{path}: invalid: {e}");
             ExitCode::FAILURE
         }
     }

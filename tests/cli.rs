@@ -4,6 +4,7 @@
 
 #![allow(dead_code, reason = "the included modules hold what the examples use")]
 
+#[macro_use]
 #[path = "../examples/cli/common.rs"]
 mod common;
 #[path = "../examples/cli/coverage_table2.rs"]
@@ -32,6 +33,8 @@ mod spec;
 
 use clap::error::ErrorKind;
 use clap::{CommandFactory, Parser};
+use std::io::BufRead as _;
+use std::process::{Command, Stdio};
 
 /// `--help` prints help (exit 0) naming every `flags`; an unknown flag exits 2.
 fn check<P: Parser + CommandFactory + core::fmt::Debug>(name: &str, flags: &[&str]) {
@@ -230,4 +233,86 @@ fn hostile_values_are_refused_with_exit_code_2() {
     }
     let e = experiment::Args::try_parse_from(["e", "merge"]).unwrap_err();
     assert_eq!(refused(e), ErrorKind::MissingRequiredArgument);
+}
+
+/// The child half of `a_closed_stdout_ends_the_printing_quietly`, run by it in a process
+/// of its own (this test binary again): prints with `outln!` until its stdout is closed.
+/// Run alone (without the variable) it does nothing.
+#[test]
+fn broken_pipe_child() {
+    if std::env::var_os("SWEEP_BROKEN_PIPE_CHILD").is_none() {
+        return;
+    }
+    for i in 0..10_000_000u32 {
+        outln!("line {i}");
+    }
+    // not reached: the parent closes the pipe long before, and `outln!` exits with 0
+    std::process::exit(3);
+}
+
+#[test]
+fn a_closed_stdout_ends_the_printing_quietly() {
+    let mut child = Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "broken_pipe_child",
+            "--nocapture",
+            "--test-threads",
+            "1",
+        ])
+        .env("SWEEP_BROKEN_PIPE_CHILD", "1")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut reader = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    // the harness's own lines first, then the child's
+    while !line.contains("line 1") {
+        line.clear();
+        assert!(
+            reader.read_line(&mut line).unwrap() > 0,
+            "the child stopped"
+        );
+    }
+    drop(reader); // `| head -2`
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+/// A built example (`cargo test` builds them; `cargo test --test cli` alone does not)
+/// whose stdout is closed before it prints exits 0, without a panic.
+#[test]
+fn a_built_example_exits_quietly_into_a_closed_pipe() {
+    let Some(dir) = std::env::current_exe()
+        .ok()
+        .and_then(|exe| Some(exe.parent()?.parent()?.join("examples")))
+    else {
+        return;
+    };
+    let exe = dir.join(format!("world_check{}", std::env::consts::EXE_SUFFIX));
+    if !exe.exists() {
+        eprintln!(
+            "skipped: {} is not built (cargo build --examples)",
+            exe.display()
+        );
+        return;
+    }
+    let world = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/data/paper_office.json"
+    );
+    let mut child = Command::new(&exe)
+        .arg(world)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // closed before the first line
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
 }
