@@ -182,3 +182,45 @@ fn spec_errors_name_the_field() {
     let e = run::load_world(&spec.worlds[0], 0, &data()).unwrap_err();
     assert!(e.to_string().contains("worlds[0].path") && e.to_string().contains("no_such.json"));
 }
+
+#[test]
+fn every_kind_of_world_runs() {
+    // a ROS map_server map written from the library's floor-plan generator
+    let dir = std::env::temp_dir().join(format!("sweep-experiment-map-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plan = sweep::map::FloorPlanGenerator::new(7).generate().unwrap();
+    sweep::map::save_ros_map(&plan.plain, dir.join("plan.yaml")).unwrap();
+    let text = r#"{
+        "worlds": [
+            { "kind": "map", "path": "plan.yaml", "segmenter": "voronoi" },
+            { "kind": "generated", "sectors": 4, "seed": 2 },
+            { "kind": "office" }
+        ],
+        "strategies": ["random"],
+        "planners": ["greedy"],
+        "seeds": { "count": 1 },
+        "mission": { "max_seconds": 20, "sample_every": 10, "robots": 2 }
+    }"#;
+    let spec = Spec::from_json(text, &dir.join("spec.json")).unwrap();
+    let names: Vec<String> = spec.worlds.iter().map(spec::WorldEntry::label).collect();
+    assert_eq!(names, ["plan", "generated 4 sectors, seed 2", "office"]);
+    for id in spec.runs(Shard::ALL) {
+        let world = run::load_world(&spec.worlds[id.world], id.world, &dir).unwrap();
+        let line = run::run_one(&spec, &world, id).unwrap();
+        assert_eq!(line.world, names[id.world]);
+        assert_eq!(line.robots, 2);
+        assert!(
+            !line.completed && line.makespan_s.is_none(),
+            "20 s is too short"
+        );
+        assert_eq!(line.sim_seconds, 20.0);
+        assert_eq!(line.coverage_samples.len(), 3, "at 0, 10 and 20 s");
+        assert_eq!(line.coverage_samples[2], line.coverage);
+        assert!(
+            line.coverage > 0.0,
+            "{}: the robots swept nothing",
+            line.world
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
