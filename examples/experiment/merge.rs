@@ -128,6 +128,7 @@ pub(crate) struct Stat {
     pub(crate) ci95: [f64; 2],
 }
 
+/// n, mean, sd and 95 % CI of `xs` (`None` when empty).
 fn stat(xs: &[f64]) -> Option<Stat> {
     summary(xs).map(|s| Stat {
         n: s.n,
@@ -295,6 +296,7 @@ fn curve(runs: &[&RunLine], every: f64) -> Curve {
     c
 }
 
+/// `mean [lo, hi]` times `scale`, or a dash.
 fn ci(s: Option<&Stat>, scale: f64, decimals: usize) -> String {
     s.map_or_else(
         || "—".to_owned(),

@@ -137,6 +137,7 @@ fn robot_of(kind: RobotKind) -> (KheperaParams, Real) {
 /// The planner of a run.
 type BoxedPlanner = Box<dyn Planner<Error = sweep::planner::Error>>;
 
+/// A fresh planner of the kind named.
 fn planner_of(name: PlannerName) -> BoxedPlanner {
     match name {
         PlannerName::OneStep => Box::new(OneStepNash::default()),

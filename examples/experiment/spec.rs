@@ -47,6 +47,7 @@ pub(crate) enum SpecError {
 }
 
 impl SpecError {
+    /// A [`SpecError::Field`].
     pub(crate) fn field(field: impl Into<String>, problem: impl Into<String>) -> Self {
         Self::Field {
             field: field.into(),
