@@ -24,6 +24,7 @@
 #[path = "cli/office_sim.rs"]
 mod cli;
 #[allow(dead_code, reason = "shared by the examples; each uses a part")]
+#[macro_use]
 #[path = "cli/common.rs"]
 mod common;
 #[path = "cli/office_map.rs"]
@@ -32,7 +33,6 @@ mod office_map;
 use serde_json::json;
 use std::process::ExitCode;
 use sweep::core::{CoverageStrategy, DoorState, Pose, Real, Topology};
-use sweep::coverage::{Boustrophedon, Composite, HybridSpiral, RandomWalk, WallFollow};
 use sweep::khepera::KheperaParams;
 use sweep::planner::OneStepNash;
 use sweep::sim::animation::animation_html;
@@ -49,7 +49,7 @@ struct Args {
     khepera: bool,
     closes: Vec<(String, Real)>,
     breaks: Vec<(usize, Real)>,
-    strategy: String,
+    strategy: cli::Strategy,
     files: bool,
     perfect_localisation: bool,
     max_seconds: Real,
@@ -62,27 +62,12 @@ struct Args {
 /// A vacuum robot's cruise speed, and the cleaning speed of the physical bound (m/s).
 const VACUUM_CRUISE: Real = 0.25;
 
-/// The coverage strategy of each robot's `Clean`, by its command-line name; the random
-/// walk runs at `cruise`.
+/// The coverage strategy of each robot's `Clean`; the random walk runs at `cruise`.
 fn coverage_factory(
-    strategy: String,
+    strategy: cli::Strategy,
     cruise: Real,
 ) -> impl Fn(usize) -> Box<dyn CoverageStrategy> + 'static {
-    move |_robot: usize| -> Box<dyn CoverageStrategy> {
-        match strategy.as_str() {
-            "boustrophedon" => Box::new(Boustrophedon::default()),
-            "spiral" => Box::new(HybridSpiral::default()),
-            "composite" => Box::new(Composite::default()),
-            "wall" => Box::new(WallFollow::default()),
-            _ => Box::new(
-                RandomWalk::new(sweep::coverage::RandomWalkParams {
-                    speed: cruise,
-                    ..Default::default()
-                })
-                .expect("valid"),
-            ),
-        }
-    }
+    move |_robot: usize| strategy.make(cruise)
 }
 
 /// The command line, checked by clap (`--help` answers, a bad flag exits 2 with the
@@ -99,7 +84,7 @@ fn parse() -> Result<Args, String> {
         khepera: c.khepera,
         closes: c.closes,
         breaks: c.breaks,
-        strategy: c.strategy.name().to_owned(),
+        strategy: c.strategy,
         files: !c.no_files,
         perfect_localisation: c.perfect_localisation,
         max_seconds: c.max_seconds,
@@ -153,21 +138,21 @@ fn print_tables(world: &World, report: &HybridReport, robots: usize) {
     if robots <= 12 {
         print_operators(world, report, robots);
     } else {
-        println!("(the operator table is left out for more than 12 robots: see --json)");
+        outln!("(the operator table is left out for more than 12 robots: see --json)");
     }
     print_summary(world, report);
 }
 
 /// The operators in the paper's notation, one column per robot.
 fn print_operators(world: &World, report: &HybridReport, robots: usize) {
-    println!(
+    outln!(
         "Operators in the paper's notation, by planning round (… = still busy with an earlier one):"
     );
-    print!("{:>5} {:>8}", "round", "t (s)");
+    out!("{:>5} {:>8}", "round", "t (s)");
     for r in 0..robots {
-        print!("  {:<20}", format!("R{}", r + 1));
+        out!("  {:<20}", format!("R{}", r + 1));
     }
-    println!();
+    outln!();
     let mut waits = 0usize;
     for round in 1..=report.rounds {
         let ops: Vec<_> = report
@@ -187,9 +172,10 @@ fn print_operators(world: &World, report: &HybridReport, robots: usize) {
             }
         }
         if waits > 0 {
-            println!(
+            outln!(
                 "{:>5} {:>8}  ({waits} rounds in which the idle robots wait: W())",
-                "…", ""
+                "…",
+                ""
             );
             waits = 0;
             if ops
@@ -199,7 +185,7 @@ fn print_operators(world: &World, report: &HybridReport, robots: usize) {
                 continue;
             }
         }
-        print!("{round:>5} {:>8.1}", first.start);
+        out!("{round:>5} {:>8.1}", first.start);
         for r in 0..robots {
             let cell = ops.iter().find(|o| o.robot == r).map_or_else(
                 || "…".to_owned(),
@@ -213,24 +199,25 @@ fn print_operators(world: &World, report: &HybridReport, robots: usize) {
                     }
                 },
             );
-            print!("  {cell:<20}");
+            out!("  {cell:<20}");
         }
-        println!();
+        outln!();
     }
     if waits > 0 {
-        println!(
+        outln!(
             "{:>5} {:>8}  ({waits} rounds in which the idle robots wait: W())",
-            "…", ""
+            "…",
+            ""
         );
     }
-    println!();
+    outln!();
 }
 
 /// Sectors, robots, doors, events and the totals.
 fn print_summary(world: &World, report: &HybridReport) {
-    println!("Sectors:");
+    outln!("Sectors:");
     for s in &report.sectors {
-        println!(
+        outln!(
             "  {:<4} coverage {:>5.1} % ({:>5.1} % of all its floor)  {}{}",
             s.id,
             s.coverage * 100.0,
@@ -243,9 +230,9 @@ fn print_summary(world: &World, report: &HybridReport) {
             }
         );
     }
-    println!("Robots:");
+    outln!("Robots:");
     for (i, r) in report.robots.iter().enumerate() {
-        println!(
+        outln!(
             "  R{}: {:>7.1} m driven, {:>6.1} s travel, {:>6.1} s cleaning, {:>6.1} s idle, {:>8.0} J, {} operators, {} failed{}",
             i + 1,
             r.distance_m,
@@ -263,7 +250,7 @@ fn print_summary(world: &World, report: &HybridReport) {
         .filter(|d| !report.doors_open[d.index()])
         .filter_map(|d| world.name(d.into()))
         .collect();
-    println!(
+    outln!(
         "Doors closed from the start: {}",
         if closed.is_empty() {
             "none".to_owned()
@@ -272,9 +259,9 @@ fn print_summary(world: &World, report: &HybridReport) {
         }
     );
     for (t, e) in &report.events {
-        println!("  event at {t:.1} s: {e:?}");
+        outln!("  event at {t:.1} s: {e:?}");
     }
-    println!(
+    outln!(
         "{} in {:.0} s of simulated time ({} planning rounds){}",
         if report.completed {
             "completed"
@@ -289,7 +276,7 @@ fn print_summary(world: &World, report: &HybridReport) {
             format!("; unreachable: {}", report.unreachable.join(", "))
         }
     );
-    println!(
+    outln!(
         "physical bound {:.0} s (coverable goal floor ÷ Σ width × cleaning speed): makespan {:.2}× the bound; redundancy {:.1} % of the swept floor swept more than once",
         report.bound_seconds,
         report.makespan_ratio,
@@ -379,7 +366,7 @@ fn main() -> ExitCode {
         events.push(MissionEvent::RobotBreaksDown { at, robot });
     }
     let cruise = if args.khepera { 0.08 } else { VACUUM_CRUISE };
-    let make = coverage_factory(args.strategy.clone(), cruise);
+    let make = coverage_factory(args.strategy, cruise);
     let config = HybridConfig {
         seed: args.seed,
         robot,
@@ -440,16 +427,16 @@ fn main() -> ExitCode {
                 "id": world.name(d.into()), "open": report.doors_open[d.index()]
             })).collect::<Vec<_>>(),
         });
-        println!("{out}");
+        outln!("{out}");
     } else {
         print_tables(&world, &report, starts.len());
-        println!(
+        outln!(
             "simulated {:.0} s in {wall:.2} s of wall time: {:.0}× real time",
             report.sim_seconds,
             report.sim_seconds / wall.max(1e-9)
         );
         if args.files {
-            println!("wrote office_run.svg and office_run.html");
+            outln!("wrote office_run.svg and office_run.html");
         }
     }
     if report.completed {

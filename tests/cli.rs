@@ -4,12 +4,15 @@
 
 #![allow(dead_code, reason = "the included modules hold what the examples use")]
 
+#[macro_use]
 #[path = "../examples/cli/common.rs"]
 mod common;
 #[path = "../examples/cli/coverage_table2.rs"]
 mod coverage_table2;
 #[path = "../examples/cli/custom_robot.rs"]
 mod custom_robot;
+#[path = "../examples/cli/experiment.rs"]
+mod experiment;
 #[path = "../examples/cli/khepera.rs"]
 mod khepera;
 #[path = "../examples/cli/office.rs"]
@@ -24,9 +27,14 @@ mod pure_scaling;
 mod sim_speed;
 #[path = "../examples/cli/world_check.rs"]
 mod world_check;
+// the experiment's `--shard K/N` parser
+#[path = "../examples/experiment/spec.rs"]
+mod spec;
 
 use clap::error::ErrorKind;
 use clap::{CommandFactory, Parser};
+use std::io::BufRead as _;
+use std::process::{Command, Stdio};
 
 /// `--help` prints help (exit 0) naming every `flags`; an unknown flag exits 2.
 fn check<P: Parser + CommandFactory + core::fmt::Debug>(name: &str, flags: &[&str]) {
@@ -48,9 +56,33 @@ fn check<P: Parser + CommandFactory + core::fmt::Debug>(name: &str, flags: &[&st
 fn every_example_answers_help_and_refuses_unknown_flags() {
     check::<coverage_table2::Args>(
         "coverage_table2",
-        &["--runs", "--seconds", "--json", "--pictures", "--starts"],
+        &[
+            "--runs",
+            "--seconds",
+            "--json",
+            "--pictures",
+            "--starts",
+            "--svg",
+        ],
     );
     check::<custom_robot::Args>("custom_robot", &["--seed"]);
+    check::<experiment::Args>("experiment", &["run", "merge"]);
+    for (sub, flags) in [
+        (
+            "run",
+            &["SPEC.json", "--shard", "--out", "--quiet", "--count"][..],
+        ),
+        ("merge", &["SHARDS", "--dir", "--json"][..]),
+    ] {
+        let help = experiment::Args::try_parse_from(["experiment", sub, "--help"]).unwrap_err();
+        assert_eq!(help.kind(), ErrorKind::DisplayHelp);
+        for flag in flags {
+            assert!(
+                help.to_string().contains(flag),
+                "experiment {sub} lacks {flag}"
+            );
+        }
+    }
     check::<khepera::Args>("khepera", &[]);
     check::<office::Args>("office", &["--seed", "--json", "--weights"]);
     check::<office_sim::Cli>(
@@ -128,6 +160,27 @@ fn the_flags_scripts_use_still_parse() {
     assert!(a.no_files && !a.json);
     let a = pure_scaling::Args::try_parse_from(["pure_scaling", "3", "5", "6", "5"]).unwrap();
     assert_eq!(a.pairs().unwrap(), vec![(3, 5), (6, 5)]);
+    let a = experiment::Args::try_parse_from([
+        "experiment",
+        "run",
+        "s.json",
+        "--shard",
+        "3/8",
+        "--out",
+        "o.jsonl",
+        "--quiet",
+    ])
+    .unwrap();
+    match a.command {
+        experiment::Command::Run {
+            shard, out, quiet, ..
+        } => {
+            assert_eq!(shard, Some(spec::Shard { k: 3, n: 8 }));
+            assert!(quiet);
+            assert_eq!(out, Some(std::path::PathBuf::from("o.jsonl")));
+        }
+        experiment::Command::Merge { .. } => panic!("not merge"),
+    }
     let a = world_check::Args::try_parse_from(["world_check", "w.json"]).unwrap();
     assert_eq!(a.file, std::path::PathBuf::from("w.json"));
 }
@@ -197,4 +250,93 @@ fn hostile_values_are_refused_with_exit_code_2() {
     assert!(a.pairs().is_err());
     let e = khepera::Args::try_parse_from(["k", "anything"]).unwrap_err();
     refused(e);
+    for shard in ["0/2", "3/2", "1/0", "2", "x/y"] {
+        let e =
+            experiment::Args::try_parse_from(["e", "run", "s.json", "--shard", shard]).unwrap_err();
+        refused(e);
+    }
+    let e = experiment::Args::try_parse_from(["e", "merge"]).unwrap_err();
+    assert_eq!(refused(e), ErrorKind::MissingRequiredArgument);
+}
+
+/// The child half of `a_closed_stdout_ends_the_printing_quietly`, run by it in a process
+/// of its own (this test binary again): prints with `outln!` until its stdout is closed.
+/// Run alone (without the variable) it does nothing.
+#[test]
+fn broken_pipe_child() {
+    if std::env::var_os("SWEEP_BROKEN_PIPE_CHILD").is_none() {
+        return;
+    }
+    for i in 0..10_000_000u32 {
+        outln!("line {i}");
+    }
+    // not reached: the parent closes the pipe long before, and `outln!` exits with 0
+    std::process::exit(3);
+}
+
+#[test]
+fn a_closed_stdout_ends_the_printing_quietly() {
+    let mut child = Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "broken_pipe_child",
+            "--nocapture",
+            "--test-threads",
+            "1",
+        ])
+        .env("SWEEP_BROKEN_PIPE_CHILD", "1")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut reader = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    // the harness's own lines first, then the child's
+    while !line.contains("line 1") {
+        line.clear();
+        assert!(
+            reader.read_line(&mut line).unwrap() > 0,
+            "the child stopped"
+        );
+    }
+    drop(reader); // `| head -2`
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+/// A built example (`cargo test` builds them; `cargo test --test cli` alone does not)
+/// whose stdout is closed before it prints exits 0, without a panic.
+#[test]
+fn a_built_example_exits_quietly_into_a_closed_pipe() {
+    let Some(dir) = std::env::current_exe()
+        .ok()
+        .and_then(|exe| Some(exe.parent()?.parent()?.join("examples")))
+    else {
+        return;
+    };
+    let exe = dir.join(format!("world_check{}", std::env::consts::EXE_SUFFIX));
+    if !exe.exists() {
+        eprintln!(
+            "skipped: {} is not built (cargo build --examples)",
+            exe.display()
+        );
+        return;
+    }
+    let world = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/data/paper_office.json"
+    );
+    let mut child = Command::new(&exe)
+        .arg(world)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // closed before the first line
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
 }

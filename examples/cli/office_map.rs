@@ -73,10 +73,7 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
     let clock = std::time::Instant::now();
     let report = MissionBuilder::new(world.clone(), OneStepNash::default(), make)
         .starts(starts.clone())
-        .coverage(crate::coverage_factory(
-            args.strategy.clone(),
-            crate::VACUUM_CRUISE,
-        ))
+        .coverage(crate::coverage_factory(args.strategy, crate::VACUUM_CRUISE))
         .events(events)
         .config(config)
         .build()
@@ -91,7 +88,7 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
         }
     }
     if args.json {
-        println!("{}", report_json(&world, &report, path, args.seed, wall));
+        outln!("{}", report_json(&world, &report, path, args.seed, wall));
     } else {
         print_report(&world, &report, path, starts.len(), wall);
     }
@@ -144,21 +141,21 @@ fn print_report(
     robots: usize,
     wall: f64,
 ) {
-    println!(
+    outln!(
         "{}: {} rooms, {} doors; {robots} vacuum robots",
         path.display(),
         world.sector_count(),
         world.door_count()
     );
     for s in &report.sectors {
-        println!(
+        outln!(
             "  {:<5} coverage {:>5.1} %{}",
             s.id,
             100.0 * s.coverage,
             if s.reachable { "" } else { "  (unreachable)" }
         );
     }
-    println!(
+    outln!(
         "{} in {:.0} s simulated ({:.1} s wall); bound {:.0} s, makespan {:.2}× the bound{}",
         if report.completed {
             "completed"
