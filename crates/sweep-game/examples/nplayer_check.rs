@@ -1,49 +1,133 @@
-//! Runs the N-player methods on seeded random games and prints how often each reaches
-//! an equilibrium and its worst regret (relative to the cost range), and the time.
+//! Runs N-player methods on seeded random games, or on every `.nfg` file of a
+//! directory, and prints for each method how often it reaches an equilibrium, its worst
+//! regret (relative to the cost range), its iterations and its time.
 //!
 //! ```text
-//! cargo run --release -p sweep-game --example nplayer_check -- [GAMES] [PLAYERS] [ACTIONS] [LEVELS]
+//! cargo run --release -p sweep-game --example nplayer_check -- \
+//!     [--methods liap,logit,simpdiv] [--games 50] [--players 3] [--actions 3] [--levels 100]
+//!     [--dir DIR] [--verbose]
 //! ```
+//!
+//! With `--dir`, the games are the directory's `.nfg` files with three or more players
+//! (searched recursively) instead of random games.
 
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use clap::Parser;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sweep_game::algo::{max_regret, solver_by_name};
+use sweep_game::algo::{SimplicialSubdivision, max_regret, solver_by_name};
+use sweep_game::nfg;
 use sweep_game::prelude::*;
 
-fn main() -> Result<(), Error> {
-    let arg = |i: usize, d: usize| -> usize {
-        std::env::args()
-            .nth(i)
-            .and_then(|a| a.parse().ok())
-            .unwrap_or(d)
+/// The command line.
+#[derive(Parser, Debug)]
+#[command(about = "N-player methods on random games or on a directory of .nfg games")]
+struct Args {
+    /// Methods to run, comma-separated (names as `solve_nfg --method`, and
+    /// `simpdiv-grid`: simplicial subdivision without polish, to 1e-6 of the range).
+    #[arg(long, default_value = "liap,logit,simpdiv", value_delimiter = ',')]
+    methods: Vec<String>,
+    /// Number of random games (seeds 0, 1, …).
+    #[arg(long, default_value_t = 50)]
+    games: u64,
+    /// Players of each random game.
+    #[arg(long, default_value_t = 3)]
+    players: usize,
+    /// Actions of each player of a random game.
+    #[arg(long, default_value_t = 3)]
+    actions: usize,
+    /// Random costs are drawn from `0..levels`.
+    #[arg(long, default_value_t = 100)]
+    levels: u32,
+    /// Solve the `.nfg` games of three or more players under this directory instead.
+    #[arg(long)]
+    dir: Option<PathBuf>,
+    /// Print one line per game.
+    #[arg(long)]
+    verbose: bool,
+}
+
+fn nfg_files(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
+    for entry in std::fs::read_dir(dir)? {
+        let p = entry?.path();
+        if p.is_dir() {
+            nfg_files(&p, out)?;
+        } else if p.extension().is_some_and(|e| e == "nfg") {
+            out.push(p);
+        }
+    }
+    Ok(())
+}
+
+fn games(args: &Args) -> Result<Vec<(String, DenseGame)>, Box<dyn std::error::Error>> {
+    let Some(dir) = &args.dir else {
+        return (0..args.games)
+            .map(|seed| {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                let space = ProfileSpace::new(&vec![args.actions; args.players])?;
+                let g =
+                    DenseGame::from_fn(space, |_, _| f64::from(rng.random_range(0..args.levels)))?;
+                Ok((format!("seed {seed}"), g))
+            })
+            .collect();
     };
-    let (games, n, k, levels) = (arg(1, 50), arg(2, 3), arg(3, 3), arg(4, 100));
-    for method in ["liap", "logit"] {
-        let solver = solver_by_name(method).expect("known");
-        let (mut complete, mut worst, mut total) = (0, 0.0_f64, 0.0);
-        for seed in 0..games as u64 {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            let g = DenseGame::from_fn(ProfileSpace::new(&vec![k; n])?, |_, _| {
-                rng.random_range(0..levels) as f64
-            })?;
+    let mut files = Vec::new();
+    nfg_files(dir, &mut files)?;
+    files.sort();
+    let mut out = Vec::new();
+    for f in files {
+        let text = std::fs::read_to_string(&f)?;
+        let g = nfg::parse(&text, &Limits::default())?.game;
+        if g.num_players() >= 3 {
+            out.push((f.display().to_string(), g));
+        }
+    }
+    Ok(out)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = Args::parse();
+    let games = games(&args)?;
+    for method in &args.methods {
+        let solver: Box<dyn Solver<DenseGame>> = if method == "simpdiv-grid" {
+            Box::new(SimplicialSubdivision::grid_only(1e-6))
+        } else {
+            solver_by_name(method).ok_or(format!("unknown method {method}"))?
+        };
+        let (mut complete, mut worst, mut total, mut iterations) = (0, 0.0_f64, 0.0, 0);
+        for (name, g) in &games {
             let max = g.costs().iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let min = g.costs().iter().copied().fold(f64::INFINITY, f64::min);
             let t = Instant::now();
-            let s = solver.solve(&g, &Limits::default())?;
-            total += t.elapsed().as_secs_f64();
+            let s = solver.solve(g, &Limits::default())?;
+            let dt = t.elapsed().as_secs_f64();
+            total += dt;
+            iterations += s.iterations;
+            let mut here = 0.0_f64;
+            for p in s.mixed() {
+                here = here.max(max_regret(g, &p, &Limits::default())? / (max - min).max(1e-300));
+            }
             if s.is_complete() {
                 complete += 1;
-                for p in s.mixed() {
-                    worst = worst.max(max_regret(&g, &p, &Limits::default())? / (max - min));
-                }
+                worst = worst.max(here);
             } else {
-                println!("{method}: seed {seed} {:?}", s.termination);
+                println!(
+                    "{method}: {name} {:?}, relative regret {here:.1e}",
+                    s.termination
+                );
+            }
+            if args.verbose {
+                println!(
+                    "{method}: {name}: {:?} {} iterations, relative regret {here:.1e}, {dt:.6} s",
+                    s.termination, s.iterations
+                );
             }
         }
         println!(
-            "{method}: {complete}/{games} complete, worst relative regret {worst:.1e}, {total:.3} s"
+            "{method}: {complete}/{} complete, worst relative regret {worst:.1e}, {iterations} iterations, {total:.3} s",
+            games.len()
         );
     }
     Ok(())

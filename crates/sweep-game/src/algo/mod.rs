@@ -13,6 +13,7 @@
 //! | [`CorrelatedLp`] | any N | a (coarse) correlated equilibrium, optimal for an objective |
 //! | [`ZeroSumLp`] | 2 players, constant sum | one equilibrium (as Gambit's `lp`) |
 //! | [`LogitQre`] | any N | one ε-equilibrium with its measured regret (as Gambit's `logit`) |
+//! | [`SimplicialSubdivision`] | any N | one equilibrium (as Gambit's `simpdiv`) |
 //!
 //! and the verifier: [`pure_regrets`], [`mixed_regrets`], [`max_regret`]; every method
 //! by its Gambit name: [`solver_by_name`].
@@ -29,6 +30,7 @@ mod nplayer;
 mod pure_nash;
 mod registry;
 mod regret;
+mod simpdiv;
 mod team;
 
 pub use assignment::{Assignment, min_cost_assignment};
@@ -43,6 +45,7 @@ pub use logit_qre::LogitQre;
 pub use pure_nash::{PureNash, pure_nash};
 pub use registry::{GAMBIT_METHODS, OWN_METHODS, is_method_name, solver_by_name};
 pub use regret::{expected_action_costs, max_regret, mixed_regrets, pure_regrets};
+pub use simpdiv::SimplicialSubdivision;
 pub use team::{
     SelectionPolicy, SharedRewardAssignment, TeamOptima, TeamOptimum, select_pure_equilibrium,
     team_costs, team_optima,

@@ -5,8 +5,8 @@ use crate::game::DenseGame;
 use crate::solver::Solver;
 
 use super::{
-    CorrelatedLp, LemkeHowson, Liapunov, LogitQre, PureNash, SupportEnumeration, TeamOptimum,
-    VertexEnumeration, ZeroSumLp,
+    CorrelatedLp, LemkeHowson, Liapunov, LogitQre, PureNash, SimplicialSubdivision,
+    SupportEnumeration, TeamOptimum, VertexEnumeration, ZeroSumLp,
 };
 
 /// Gambit's method names (its command-line tools `gambit-NAME`) and `ce`, in the order
@@ -49,6 +49,7 @@ pub fn is_method_name(name: &str) -> bool {
 /// | `lp` | [`ZeroSumLp`] | 2, constant-sum |
 /// | `ce` | [`CorrelatedLp`] (welfare) | any |
 /// | `logit` | [`LogitQre`] | any |
+/// | `simpdiv` | [`SimplicialSubdivision`] | any |
 /// | `team` | [`TeamOptimum`] | any |
 /// | `mixed` | [`SupportEnumeration`] | 2 |
 ///
@@ -74,6 +75,7 @@ pub fn solver_by_name(name: &str) -> Option<Box<dyn Solver<DenseGame>>> {
         "lcp" => Box::new(LemkeHowson::all()),
         "logit" => Box::new(LogitQre::default()),
         "liap" => Box::new(Liapunov::default()),
+        "simpdiv" => Box::new(SimplicialSubdivision::default()),
         "lp" => Box::new(ZeroSumLp),
         "ce" => Box::new(CorrelatedLp::default()),
         "team" => Box::new(TeamOptimum),

@@ -1,0 +1,131 @@
+//! Simplicial subdivision (`simpdiv`) on games of our own with the shapes of Gambit's 16
+//! games of three or more players (2×2×2 … 2×2×2×2×2, 3×3×3, 8×2×2, 5×4×3, 3×3×3×3):
+//! random games, degenerate games (costs from `0..3`, so many ties) and a game with a
+//! known equilibrium. Every answer has max regret ≤ 1e-6 × the cost range. (Gambit's
+//! own 16 games are GPL and not copied here; `examples/nplayer_check.rs --dir` runs them,
+//! see docs/validation.md.)
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use sweep_game::algo::{SimplicialSubdivision, max_regret, solver_by_name};
+use sweep_game::prelude::*;
+
+const SHAPES: [&[usize]; 8] = [
+    &[2, 2, 2],
+    &[2, 2, 2, 2],
+    &[2, 2, 2, 2, 2],
+    &[3, 3, 3],
+    &[8, 2, 2],
+    &[5, 4, 3],
+    &[3, 3, 3, 3],
+    &[4, 4, 4],
+];
+
+fn random_game(actions: &[usize], levels: u32, seed: u64) -> DenseGame {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    DenseGame::from_fn(ProfileSpace::new(actions).unwrap(), |_, _| {
+        f64::from(rng.random_range(0..levels))
+    })
+    .unwrap()
+}
+
+fn range(g: &DenseGame) -> f64 {
+    let max = g.costs().iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let min = g.costs().iter().copied().fold(f64::INFINITY, f64::min);
+    max - min
+}
+
+/// Solves `g` within a 2 s budget: whether it completed; a completed answer must have
+/// regret ≤ 1e-6 of the range, an unfinished one is still reported (its best point).
+fn check(g: &DenseGame, solver: &SimplicialSubdivision, what: &str) -> bool {
+    let limits = Limits::default().with_time_limit(std::time::Duration::from_secs(2));
+    let s = solver.solve(g, &limits).unwrap();
+    assert_eq!(s.equilibria.len(), 1, "{what}");
+    if !s.is_complete() {
+        assert_eq!(s.termination, Termination::TimeLimit, "{what}");
+        return false;
+    }
+    let r = max_regret(g, &s.mixed()[0], &Limits::default()).unwrap();
+    assert!(r <= 1e-6 * range(g), "{what}: regret {r}");
+    true
+}
+
+/// Runs `solver` on 8 seeded games of each shape; returns how many completed.
+fn run_shapes(shapes: &[&[usize]], levels: u32, solver: &SimplicialSubdivision) -> usize {
+    let mut complete = 0;
+    for shape in shapes {
+        for seed in 0..8 {
+            let g = random_game(shape, levels, seed);
+            complete += usize::from(check(&g, solver, &format!("{shape:?} seed {seed}")));
+        }
+    }
+    complete
+}
+
+#[test]
+fn random_games_of_gambits_shapes() {
+    // on 5 of these 64 games (5x4x3 seeds 1 and 4, 8x2x2 seed 0, 4x4x4 seeds 0 and 4)
+    // the restarted paths converge only slowly (regret ~ mesh^-1/2) and the polish does
+    // not find the support within the budget: the method's known weakness
+    let complete = run_shapes(&SHAPES, 100, &SimplicialSubdivision::default());
+    assert!(complete >= 59, "{complete}/64");
+}
+
+#[test]
+fn degenerate_games_of_gambits_shapes() {
+    // (62 of 64 within the 2 s budget when measured; the same slow convergence)
+    let complete = run_shapes(&SHAPES, 3, &SimplicialSubdivision::default());
+    assert!(complete >= 60, "{complete}/64");
+}
+
+#[test]
+fn the_grid_alone_on_small_random_games() {
+    // without the polish, refinement alone reaches the tolerance (slower: see the docs)
+    let shapes: [&[usize]; 2] = [&[2, 2, 2], &[2, 2, 2, 2]];
+    let complete = run_shapes(&shapes, 100, &SimplicialSubdivision::grid_only(1e-6));
+    assert_eq!(complete, 16);
+}
+
+#[test]
+fn known_equilibrium_of_a_three_player_game() {
+    // odd one out: (0,0,0), (1,1,1), and P(action 0) = (1/4, 1/4, 3/4)
+    let g = DenseGame::from_fn(ProfileSpace::new(&[2, 2, 2]).unwrap(), |i, p| {
+        let alone = p.iter().filter(|&&a| a == p[i]).count() == 1;
+        f64::from(u8::from(alone)) + if i == 2 && p[2] == 1 { 0.5 } else { 0.0 }
+    })
+    .unwrap();
+    let s = solver_by_name("simpdiv")
+        .unwrap()
+        .solve(&g, &Limits::default())
+        .unwrap();
+    let p = &s.mixed()[0];
+    let first: Vec<f64> = (0..3).map(|i| p.strategy(i)[0]).collect();
+    let known = [[1.0, 1.0, 1.0], [0.0, 0.0, 0.0], [0.25, 0.25, 0.75]];
+    assert!(
+        known
+            .iter()
+            .any(|k| k.iter().zip(&first).all(|(a, b)| (a - b).abs() < 1e-6)),
+        "{first:?}"
+    );
+}
+
+#[test]
+fn a_time_budget_ends_the_run_with_its_best_point() {
+    let g = random_game(&[5, 4, 3], 100, 1);
+    let solver = SimplicialSubdivision::grid_only(1e-15);
+    let s = solver
+        .solve(
+            &g,
+            &Limits::default().with_time_limit(std::time::Duration::from_millis(20)),
+        )
+        .unwrap();
+    assert!(
+        matches!(
+            s.termination,
+            Termination::TimeLimit | Termination::Stalled | Termination::Complete
+        ),
+        "{:?}",
+        s.termination
+    );
+    assert_eq!(s.equilibria.len(), 1);
+}
