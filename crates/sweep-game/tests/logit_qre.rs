@@ -21,7 +21,7 @@ fn arb_game() -> impl Strategy<Value = DenseGame> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(64), ..ProptestConfig::default() })]
 
     #[test]
     fn qre_reaches_an_epsilon_equilibrium(g in arb_game()) {
