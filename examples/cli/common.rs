@@ -8,7 +8,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use sweep::core::{CoverageStrategy, Real};
 use sweep::coverage::{
-    Boustrophedon, Composite, HybridSpiral, RandomWalk, RandomWalkParams, WallFollow,
+    Boustrophedon, Composite, HybridSpiral, Lanes, LanesParams, RandomWalk, RandomWalkParams,
+    WallFollow,
 };
 
 /// The coverage strategy of the `Clean` operator (`office_sim --strategy`, the
@@ -20,6 +21,9 @@ use sweep::coverage::{
 pub(crate) enum Strategy {
     /// The paper's random walk at the robot's cruise speed.
     Random,
+    /// Systematic lanes planned over the room's cells on the pose estimate, at the
+    /// robot's cruise speed, around the furniture the sensors find.
+    Lanes,
     /// Back-and-forth lanes (Khepera-tuned: 80 mm/s, 65 mm lanes).
     Boustrophedon,
     /// The paper's hybrid spiral.
@@ -35,6 +39,7 @@ impl Strategy {
     pub(crate) fn name(self) -> &'static str {
         match self {
             Self::Random => "random",
+            Self::Lanes => "lanes",
             Self::Boustrophedon => "boustrophedon",
             Self::Spiral => "spiral",
             Self::Composite => "composite",
@@ -42,8 +47,8 @@ impl Strategy {
         }
     }
 
-    /// A fresh strategy for one `Clean`; the random walk runs at `cruise` (in m/s), the
-    /// others at their Khepera-tuned defaults.
+    /// A fresh strategy for one `Clean`; the random walk and the lanes run at `cruise`
+    /// (in m/s), the others at their Khepera-tuned defaults.
     pub(crate) fn make(self, cruise: Real) -> Box<dyn CoverageStrategy> {
         match self {
             Self::Random => {
@@ -57,6 +62,10 @@ impl Strategy {
                     |w| Box::new(w),
                 )
             }
+            Self::Lanes => Lanes::new(LanesParams::at_speed(cruise)).map_or_else(
+                |_| Box::new(Lanes::default()) as Box<dyn CoverageStrategy>,
+                |l| Box::new(l),
+            ),
             Self::Boustrophedon => Box::new(Boustrophedon::default()),
             Self::Spiral => Box::new(HybridSpiral::default()),
             Self::Composite => Box::new(Composite::default()),

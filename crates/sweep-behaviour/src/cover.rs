@@ -7,8 +7,8 @@ use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
 use sweep_core::sensor::Ambient;
 use sweep_core::{
-    Behaviour, BehaviourPercept, CellMask, CoveragePercept, CoverageStrategy, Goal, Point2, Real,
-    Rect, Vector2, VelocitySetPoint,
+    Behaviour, BehaviourPercept, CellMask, CoveragePercept, CoverageRegion, CoverageStrategy, Goal,
+    Point2, Real, Rect, Vector2, VelocitySetPoint,
 };
 
 /// The parameters of [`Cover`]; `docs/behaviour.md` explains the defaults.
@@ -117,6 +117,9 @@ pub struct Cover {
     params: CoverParams,
     readings: Vec<u16>,
     ambient: Ambient,
+    /// The region the strategy was told it covers ([`CoverageStrategy::begin`]) since
+    /// the last reset.
+    begun: Option<Rect>,
 }
 
 impl std::fmt::Debug for Cover {
@@ -141,6 +144,7 @@ impl Cover {
             ambient: Ambient::new(params.ambient_cap),
             params,
             readings: Vec::new(),
+            begun: None,
         })
     }
 
@@ -230,6 +234,11 @@ impl Behaviour for Cover {
 
     fn reset(&mut self) {
         self.strategy.reset();
+        self.begun = None;
+    }
+
+    fn finished(&self) -> bool {
+        self.begun.is_some() && self.strategy.finished()
     }
 
     fn opinion(
@@ -243,9 +252,14 @@ impl Behaviour for Cover {
         if !percept.is_valid() {
             return Some(VelocitySetPoint::STOP);
         }
+        let cells = cells.as_deref();
+        if self.begun != Some(*region) {
+            self.begun = Some(*region);
+            let area = CoverageRegion::new(*region, cells, percept.radius, percept.max_speed);
+            self.strategy.begin(&area);
+        }
         let p = &self.params;
         let here = percept.pose.position();
-        let cells = cells.as_deref();
         let back_to = if region.contains(&here) {
             cells
                 .filter(|c| !c.contains(here))
@@ -295,6 +309,71 @@ impl Behaviour for Cover {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Counts `begin` calls and says it is finished after the first command.
+    #[derive(Debug, Default)]
+    struct Planned {
+        begun: std::rc::Rc<std::cell::Cell<u32>>,
+        commanded: bool,
+    }
+
+    impl CoverageStrategy for Planned {
+        fn name(&self) -> String {
+            "planned".into()
+        }
+        fn reset(&mut self) {
+            self.commanded = false;
+        }
+        fn command(&mut self, _: &CoveragePercept<'_>, _: &mut dyn RngCore) -> VelocitySetPoint {
+            self.commanded = true;
+            VelocitySetPoint::new(0.1, 0.0)
+        }
+        fn begin(&mut self, region: &CoverageRegion<'_>) {
+            assert!((region.radius - 0.17).abs() < 1e-12);
+            self.begun.set(self.begun.get() + 1);
+        }
+        fn finished(&self) -> bool {
+            self.commanded
+        }
+    }
+
+    #[test]
+    fn the_strategy_is_told_its_region_once_and_its_end_is_passed_on() {
+        use rand::SeedableRng;
+        let begun = std::rc::Rc::new(std::cell::Cell::new(0));
+        let strategy = Planned {
+            begun: begun.clone(),
+            commanded: false,
+        };
+        let mut cover = Cover::new(Box::new(strategy), CoverParams::default()).unwrap();
+        let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 2.0)).unwrap();
+        let goal = Goal::cover(room);
+        let layout = sweep_core::SensorLayout::empty();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let percept = BehaviourPercept {
+            proximity: &[],
+            layout,
+            pose: sweep_core::Pose::new(1.0, 1.0, 0.0),
+            bumped: false,
+            bump_bearing: None,
+            time: 0.0,
+            dt: 0.02,
+            goal: &goal,
+            radius: 0.17,
+            max_speed: 0.3,
+            last_command: VelocitySetPoint::STOP,
+        };
+        assert!(!cover.finished(), "not before it covers");
+        for _ in 0..3 {
+            assert!(cover.opinion(&percept, &mut rng).is_some());
+        }
+        assert_eq!(begun.get(), 1, "one region, one begin");
+        assert!(cover.finished());
+        cover.reset();
+        assert!(!cover.finished(), "a reset forgets it");
+        cover.opinion(&percept, &mut rng);
+        assert_eq!(begun.get(), 2, "a new Clean begins again");
+    }
 
     #[test]
     fn exit_distance_along_each_axis() {

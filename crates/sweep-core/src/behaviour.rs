@@ -281,6 +281,13 @@ pub trait Behaviour {
         percept: &BehaviourPercept<'_>,
         rng: &mut dyn RngCore,
     ) -> Option<VelocitySetPoint>;
+
+    /// Whether this behaviour has done all it can for the current goal (a covering
+    /// behaviour whose strategy has covered everything it can reach): an executor may
+    /// end the operator as done. Default `false`.
+    fn finished(&self) -> bool {
+        false
+    }
 }
 
 impl<B: Behaviour + ?Sized> Behaviour for Box<B> {
@@ -297,6 +304,9 @@ impl<B: Behaviour + ?Sized> Behaviour for Box<B> {
     ) -> Option<VelocitySetPoint> {
         (**self).opinion(percept, rng)
     }
+    fn finished(&self) -> bool {
+        (**self).finished()
+    }
 }
 
 impl<B: Behaviour + ?Sized> Behaviour for &mut B {
@@ -312,6 +322,9 @@ impl<B: Behaviour + ?Sized> Behaviour for &mut B {
         rng: &mut dyn RngCore,
     ) -> Option<VelocitySetPoint> {
         (**self).opinion(percept, rng)
+    }
+    fn finished(&self) -> bool {
+        (**self).finished()
     }
 }
 

@@ -52,7 +52,7 @@ pub mod topology;
 mod trig;
 
 pub use behaviour::{Arbiter, Behaviour, BehaviourPercept, Decision, Goal};
-pub use coverage::{CoveragePercept, CoverageStrategy};
+pub use coverage::{CoveragePercept, CoverageRegion, CoverageStrategy};
 pub use error::Error;
 pub use geometry::{DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};
 pub use id::{DoorId, FurnitureId, IdRange, NodeId, SectorId};

@@ -143,7 +143,15 @@ impl Executor {
                 if moved >= way_step {
                     self.anchor = Some(here);
                 }
-                (self.coverage >= p.coverage_target, -moved, way_step)
+                // Done at the coverage target, or when the covering strategy has
+                // covered all it can reach (a systematic one knows; a reactive one
+                // never says so).
+                let finished = self.slots.iter().any(|s| s.behaviour.finished());
+                (
+                    self.coverage >= p.coverage_target || finished,
+                    -moved,
+                    way_step,
+                )
             }
         };
         if done {

@@ -1,0 +1,647 @@
+//! Systematic lanes over a known region: boustrophedon lanes planned on a grid of the
+//! region's cells and followed on the pose estimate, replanned around the obstacles
+//! the sensors and bumps find, then the gaps the footprint left.
+
+mod map;
+
+use crate::error::{Error, check, fraction, positive};
+use map::{Cell, RegionMap};
+use rand::RngCore;
+use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
+use sweep_core::math::wrap_angle;
+use sweep_core::sensor::Ambient;
+use sweep_core::{
+    CoveragePercept, CoverageRegion, CoverageStrategy, Point2, Real, VelocitySetPoint,
+};
+
+/// How fast the robot slows for the end of its plan (in m/s²): from 0.25 m/s in the
+/// last 4 cm.
+const APPROACH_DECELERATION: Real = 0.5;
+
+/// The parameters of [`Lanes`]; `docs/coverage.md` justifies the defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub struct LanesParams {
+    /// Forward speed along lanes and paths (in m/s). Default 0.25: the vacuum's
+    /// cleaning speed.
+    pub speed: Real,
+    /// Lanes lie this share of the body's diameter closer than the diameter (fraction
+    /// in [0, 0.9]). Default 0.1: 34 mm of overlap for the vacuum, which the pose
+    /// estimate's 2 cm error and the lanes' wobble leave unswept otherwise.
+    pub overlap: Real,
+    /// The grid's cell, in body radii. Default 0.25 (42.5 mm for the vacuum).
+    pub cell_radii: Real,
+    /// The robot's centre keeps this many body radii beyond one radius from known walls
+    /// and obstacles at a lane's cells. Default 0.1: close enough that the strip
+    /// along a wall is swept, far enough that the estimate's error rarely bumps.
+    pub clearance_radii: Real,
+    /// A sensor pointing ahead that reads this many counts above its ambient level sees
+    /// an obstacle. Default 250: a few centimetres from a white surface.
+    pub obstacle_level: u16,
+    /// The obstacle is marked this far beyond the body's rim along the sensor's axis (in
+    /// body radii). Default 0.1.
+    pub obstacle_range_radii: Real,
+    /// Turning rate gain on the heading error (in rad/s per radian). Default 3.
+    pub heading_gain: Real,
+    /// Largest turning rate (in rad/s). Default 2.
+    pub turn_rate: Real,
+    /// A heading error above this turns in place (in radians). Default 0.6.
+    pub turn_in_place: Real,
+    /// No progress toward the waypoint for this long gives the target up for now (in
+    /// seconds). Default 4.
+    pub stall_time: Real,
+    /// After a bump the robot backs off for this long (in seconds). Default 0.4.
+    pub back_off_time: Real,
+    /// The cap on a sensor's learnt ambient level (counts). Default 160.
+    pub ambient_cap: u16,
+}
+
+impl Default for LanesParams {
+    fn default() -> Self {
+        Self {
+            speed: 0.25,
+            overlap: 0.1,
+            cell_radii: 0.25,
+            clearance_radii: 0.1,
+            obstacle_level: 250,
+            obstacle_range_radii: 0.1,
+            heading_gain: 3.0,
+            turn_rate: 2.0,
+            turn_in_place: 0.6,
+            stall_time: 4.0,
+            back_off_time: 0.4,
+            ambient_cap: 160,
+        }
+    }
+}
+
+impl LanesParams {
+    /// The defaults at `speed` m/s.
+    #[must_use]
+    pub fn at_speed(speed: Real) -> Self {
+        Self {
+            speed,
+            ..Self::default()
+        }
+    }
+
+    /// Checks every parameter.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming the first bad one.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("speed", self.speed)?;
+        fraction("overlap", self.overlap)?;
+        check("overlap", self.overlap, self.overlap <= 0.9, "at most 0.9")?;
+        positive("cell_radii", self.cell_radii)?;
+        check(
+            "cell_radii",
+            self.cell_radii,
+            self.cell_radii <= 1.0,
+            "at most 1: cells larger than the body miss obstacles",
+        )?;
+        check(
+            "clearance_radii",
+            self.clearance_radii,
+            self.clearance_radii.is_finite() && (0.0..=2.0).contains(&self.clearance_radii),
+            "in [0, 2]",
+        )?;
+        check(
+            "obstacle_range_radii",
+            self.obstacle_range_radii,
+            self.obstacle_range_radii.is_finite()
+                && (0.0..=2.0).contains(&self.obstacle_range_radii),
+            "in [0, 2]",
+        )?;
+        positive("heading_gain", self.heading_gain)?;
+        positive("turn_rate", self.turn_rate)?;
+        positive("turn_in_place", self.turn_in_place)?;
+        positive("stall_time", self.stall_time)?;
+        positive("back_off_time", self.back_off_time)
+    }
+}
+
+/// What the strategy is heading for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    /// The lanes, nearest first.
+    Lanes,
+    /// The gaps the lanes left (around obstacles, in corners).
+    Gaps,
+    /// Nothing reachable is left.
+    Done,
+}
+
+/// Systematic coverage of a known region: the region's cells
+/// ([`CoverageStrategy::begin`]) are laid with boustrophedon lanes along its longer
+/// side, one body diameter apart less [`LanesParams::overlap`]; the robot drives the
+/// nearest lane still to do (by a shortest path through the cells it knows are free)
+/// to its end, then the next, on the pose estimate it is given. The sensors pointing
+/// ahead and the bumps mark obstacles the map does not have (furniture): a lane ends
+/// before them and the paths go around. When no lane is left it visits the gaps the
+/// footprint left, then says it is [finished](CoverageStrategy::finished). Without a
+/// region (no `begin`) it stands still.
+///
+/// # Examples
+///
+/// ```
+/// use rand::SeedableRng;
+/// use sweep_core::{CoveragePercept, CoverageRegion, CoverageStrategy, Point2, Pose, Rect};
+/// use sweep_coverage::Lanes;
+///
+/// // A 2 x 1 m room, a 0.17 m robot on perfect odometry, nothing in the way.
+/// let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 1.0)).unwrap();
+/// let mut lanes = Lanes::default();
+/// lanes.begin(&CoverageRegion::new(room, None, 0.17, 0.3));
+/// let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let (mut pose, dt) = (Pose::new(0.3, 0.3, 0.0), 0.02);
+/// let mut steps = 0;
+/// while !lanes.finished() && steps < 20_000 {
+///     let p = CoveragePercept { proximity: &[0; 8], layout: &layout, odometry: pose, bumped: false, time: f64::from(steps) * dt, dt };
+///     let v = lanes.command(&p, &mut rng);
+///     pose = Pose::new(pose.x, pose.y, pose.theta + v.angular * dt).advanced(v.linear * dt, 0.0);
+///     steps += 1;
+/// }
+/// assert!(lanes.finished());
+/// assert!(lanes.swept_share() > 0.9, "{}", lanes.swept_share());
+/// ```
+#[derive(Debug, Clone)]
+pub struct Lanes {
+    params: LanesParams,
+    map: Option<RegionMap>,
+    radius: Real,
+    phase: Phase,
+    /// Waypoints to the target, then along its lane.
+    plan: VecDeque<Point2>,
+    /// Where the leg to the next waypoint began.
+    leg_start: Point2,
+    target: Option<Cell>,
+    /// The closest the robot came to the waypoint, and when.
+    best: (Real, Real),
+    /// Back off until this time (after a bump).
+    back_off_until: Real,
+    last_visit: Option<Point2>,
+    ambient: Ambient,
+    runs: u64,
+}
+
+impl Default for Lanes {
+    fn default() -> Self {
+        Self::with_params(LanesParams::default())
+    }
+}
+
+impl Lanes {
+    /// The strategy with `params`.
+    ///
+    /// # Errors
+    ///
+    /// As [`LanesParams::validate`].
+    pub fn new(params: LanesParams) -> Result<Self, Error> {
+        params.validate()?;
+        Ok(Self::with_params(params))
+    }
+
+    fn with_params(params: LanesParams) -> Self {
+        Self {
+            params,
+            map: None,
+            radius: 0.0,
+            phase: Phase::Lanes,
+            plan: VecDeque::new(),
+            leg_start: Point2::origin(),
+            target: None,
+            best: (Real::INFINITY, 0.0),
+            back_off_until: Real::NEG_INFINITY,
+            last_visit: None,
+            ambient: Ambient::new(params.ambient_cap),
+            runs: 0,
+        }
+    }
+
+    /// The parameters.
+    #[must_use]
+    pub fn params(&self) -> &LanesParams {
+        &self.params
+    }
+
+    /// How many lane runs and gap visits the robot has planned since `begin`.
+    #[must_use]
+    pub fn runs(&self) -> u64 {
+        self.runs
+    }
+
+    /// The share of the region's free cells its footprint swept, as it knows it (1
+    /// without a region).
+    #[must_use]
+    pub fn swept_share(&self) -> Real {
+        self.map.as_ref().map_or(1.0, RegionMap::swept_share)
+    }
+
+    /// Marks what the sensors pointing ahead and a bump found. Returns whether an
+    /// obstacle is new.
+    fn sense(&mut self, percept: &CoveragePercept<'_>) -> bool {
+        let Some(map) = self.map.as_mut() else {
+            return false;
+        };
+        let p = &self.params;
+        let pose = percept.odometry;
+        let mut new = false;
+        let reach = self.radius * (1.0 + p.obstacle_range_radii);
+        for i in percept.layout.ahead() {
+            if self.ambient.level(percept.proximity, i) < p.obstacle_level {
+                continue;
+            }
+            let Some(bearing) = percept.layout.bearing(i) else {
+                continue;
+            };
+            let at =
+                pose.transform_point(&Point2::new(reach * bearing.cos(), reach * bearing.sin()));
+            if !map.near_boundary(at) {
+                new |= map.mark_obstacle(at);
+            }
+        }
+        if percept.bumped {
+            let at = pose.transform_point(&Point2::new(reach, 0.0));
+            if !map.near_boundary(at) {
+                new |= map.mark_obstacle(at);
+            }
+            self.back_off_until = percept.time + p.back_off_time;
+            // a bump at the waypoint (a lane's end against the wall) reaches it; one on
+            // the way replans around what was found
+            let cell = map.cell();
+            match self.plan.front() {
+                Some(&next) if (next - pose.position()).norm() <= 3.0 * cell => {
+                    self.plan.pop_front();
+                    self.leg_start = next;
+                    if self.plan.is_empty() {
+                        self.target_reached();
+                    }
+                }
+                _ => self.plan.clear(),
+            }
+        }
+        new
+    }
+
+    /// Plans the way to the nearest target; moves to the next phase when there is none.
+    fn replan(&mut self, here: Point2, time: Real) {
+        let Some(map) = self.map.as_mut() else {
+            return;
+        };
+        self.plan.clear();
+        self.target = None;
+        self.leg_start = here;
+        while self.phase != Phase::Done {
+            let from = map.cell_at(here);
+            let gaps = self.phase == Phase::Gaps;
+            let Some((target, path)) = map.nearest_target(from, gaps) else {
+                self.phase = if gaps { Phase::Done } else { Phase::Gaps };
+                continue;
+            };
+            // the path's corners: where its direction changes, dropping a corner when the
+            // straight line past it stays in passable cells
+            let mut corners: Vec<Point2> = Vec::new();
+            for w in path.windows(3) {
+                let (a, b, c) = (map.centre(w[0]), map.centre(w[1]), map.centre(w[2]));
+                let turn = (b - a).perp(&(c - b)).abs() > 1e-9 || (b - a).dot(&(c - b)) < 0.0;
+                if turn {
+                    corners.push(b);
+                }
+            }
+            let mut anchor = here;
+            for (idx, &corner) in corners.iter().enumerate() {
+                let after = corners.get(idx + 1).copied().unwrap_or(map.centre(target));
+                if !map.line_passable(anchor, after) {
+                    self.plan.push_back(corner);
+                    anchor = corner;
+                }
+            }
+            self.plan.push_back(map.centre(target));
+            if !gaps && map.is_lane(target) {
+                let end = map.run_end(target);
+                if end != target {
+                    self.plan.push_back(map.run_end_point(target, end));
+                }
+            }
+            // every plan to a target is one of its tries: the plans are finite
+            map.failed(target);
+            self.target = Some(target);
+            self.runs += 1;
+            break;
+        }
+        self.best = (Real::INFINITY, time);
+    }
+
+    /// The plan's end is reached (or as near as the wall or a bump let it come): a
+    /// gap's footprint is swept as the map says it would be from there (the robot is
+    /// within a cell or two of it).
+    fn target_reached(&mut self) {
+        if let (Some(map), Some(t), Phase::Gaps) = (self.map.as_mut(), self.target, self.phase) {
+            map.visit(map.centre(t));
+        }
+    }
+
+    /// Whether the robot at `here` has reached waypoint `next` of its leg: within half
+    /// a cell; or past the line through it across the leg, within three cells (the
+    /// estimate jumps by centimetres at each fix: going back for them wastes seconds);
+    /// or within 1.5 cells with something right ahead (`blocked`: the wall at a lane's
+    /// end, which the emergency stop keeps it from).
+    fn reached(&self, next: Point2, here: Point2, blocked: bool) -> bool {
+        let cell = self.map.as_ref().map_or(0.0, RegionMap::cell);
+        let d = (next - here).norm();
+        let leg = next - self.leg_start;
+        let passed = leg.norm() > 0.0 && (next - here).dot(&leg) <= 0.0;
+        d <= 0.5 * cell || (passed && d <= 3.0 * cell) || (blocked && d <= 1.5 * cell)
+    }
+
+    /// Steers toward `to` from the percept's pose.
+    fn steer(&self, percept: &CoveragePercept<'_>, to: Point2) -> VelocitySetPoint {
+        let p = &self.params;
+        let pose = percept.odometry;
+        let d = to - pose.position();
+        let error = wrap_angle(d.y.atan2(d.x) - pose.theta);
+        let angular = (p.heading_gain * error).clamp(-p.turn_rate, p.turn_rate);
+        if error.abs() > p.turn_in_place {
+            return VelocitySetPoint::new(0.0, angular);
+        }
+        // slow for the last centimetres to the plan's end (a lane's end at a wall)
+        let speed = if self.plan.len() == 1 {
+            p.speed
+                .min(0.05 + (2.0 * APPROACH_DECELERATION * d.norm()).sqrt())
+        } else {
+            p.speed
+        };
+        VelocitySetPoint::new(speed * error.cos(), angular)
+    }
+}
+
+impl CoverageStrategy for Lanes {
+    fn name(&self) -> String {
+        "lanes".into()
+    }
+
+    /// Forgets the plan; what the map learnt of a region stays for a `begin` of the
+    /// same region (a `Clean` tried again goes on where it was).
+    fn reset(&mut self) {
+        self.plan.clear();
+        self.target = None;
+        self.back_off_until = Real::NEG_INFINITY;
+        self.last_visit = None;
+        self.ambient.clear();
+        if self.phase == Phase::Done {
+            self.phase = Phase::Gaps;
+        }
+    }
+
+    fn begin(&mut self, region: &CoverageRegion<'_>) {
+        let p = self.params;
+        let r = region.radius;
+        if !(r.is_finite() && r > 0.0) {
+            self.map = None;
+            return;
+        }
+        self.reset();
+        if self.map.as_ref().is_some_and(|m| m.is_for(region)) && self.radius == r {
+            return;
+        }
+        self.radius = r;
+        let spacing = 2.0 * r * (1.0 - p.overlap);
+        let clear = r * (1.0 + p.clearance_radii);
+        let pass = r * (1.0 + 0.25 * p.clearance_radii);
+        self.map = Some(RegionMap::new(
+            region,
+            p.cell_radii * r,
+            spacing,
+            clear,
+            pass,
+        ));
+        self.phase = Phase::Lanes;
+        self.runs = 0;
+    }
+
+    fn finished(&self) -> bool {
+        self.map.is_some() && self.phase == Phase::Done
+    }
+
+    fn command(
+        &mut self,
+        percept: &CoveragePercept<'_>,
+        _rng: &mut dyn RngCore,
+    ) -> VelocitySetPoint {
+        if self.map.is_none() || !percept.odometry.is_finite() {
+            return VelocitySetPoint::STOP;
+        }
+        let here = percept.odometry.position();
+        let cell = self.map.as_ref().map_or(0.0, RegionMap::cell);
+        if self
+            .last_visit
+            .is_none_or(|v| (v - here).norm() >= 0.5 * cell)
+        {
+            if let Some(map) = self.map.as_mut() {
+                map.visit(here);
+            }
+            self.last_visit = Some(here);
+        }
+        let new_obstacle = self.sense(percept);
+        self.ambient.update(percept.proximity);
+        if percept.time < self.back_off_until {
+            return VelocitySetPoint::new(-0.5 * self.params.speed, 0.0);
+        }
+        if new_obstacle
+            && let (Some(map), Some(&next)) = (self.map.as_ref(), self.plan.front())
+            && (!map.line_passable(here, next) || self.target.is_some_and(|t| !map.is_passable(t)))
+        {
+            self.plan.clear();
+        }
+        // the waypoints reached this tick
+        let blocked = percept
+            .layout
+            .front()
+            .iter()
+            .any(|&i| self.ambient.level(percept.proximity, i) >= self.params.obstacle_level);
+        while let Some(&next) = self.plan.front() {
+            if !self.reached(next, here, blocked) {
+                break;
+            }
+            self.plan.pop_front();
+            self.leg_start = next;
+            self.best = (Real::INFINITY, percept.time);
+            if self.plan.is_empty() {
+                self.target_reached();
+            }
+        }
+        if self.plan.is_empty() {
+            self.replan(here, percept.time);
+        }
+        let Some(&next) = self.plan.front() else {
+            return VelocitySetPoint::STOP;
+        };
+        let d = (next - here).norm();
+        if d < self.best.0 - cell {
+            self.best = (d, percept.time);
+        } else if percept.time - self.best.1 > self.params.stall_time {
+            if let (Some(map), Some(t)) = (self.map.as_mut(), self.target) {
+                map.failed(t);
+            }
+            self.plan.clear();
+            return VelocitySetPoint::STOP;
+        }
+        self.steer(percept, next)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::CoverageGrid;
+    use rand::SeedableRng;
+    use sweep_core::{CellMask, Pose, Rect};
+
+    const R: Real = 0.17;
+    const DT: Real = 0.02;
+
+    /// Drives `lanes` on perfect odometry in `room` (free where `free` says) from
+    /// `start` with `table` (a disc) in the way: a sensor reads 900 when the disc is
+    /// within 2 cm of the rim along its axis, a bump when the body would overlap it.
+    /// Returns the seconds taken and the true coverage of the free floor (5 mm cells).
+    fn drive(
+        lanes: &mut Lanes,
+        room: Rect,
+        free: impl Fn(Point2) -> bool,
+        start: Pose,
+        table: Option<(Point2, Real)>,
+    ) -> (Real, Real) {
+        let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let off_table = |p: Point2| table.is_none_or(|(c, cr)| (p - c).norm() > cr);
+        let mut grid =
+            CoverageGrid::new(room, 0.005, 2.0 * R, |p| free(p) && off_table(p)).unwrap();
+        let mut pose = start;
+        let mut steps = 0u32;
+        let mut bumped = false;
+        while !lanes.finished() && steps < 500_000 {
+            let mut readings = [0u16; 8];
+            if let Some((c, cr)) = table {
+                for (i, s) in layout.sensors().iter().enumerate() {
+                    let dir = pose.transform_vector(&sweep_core::Vector2::new(
+                        s.bearing.cos(),
+                        s.bearing.sin(),
+                    ));
+                    let to = c - (pose.position() + dir * R);
+                    let along = to.dot(&dir);
+                    if along > 0.0 && (to - dir * along).norm() < cr && along - cr < 0.02 {
+                        readings[i] = 900;
+                    }
+                }
+            }
+            let p = CoveragePercept {
+                proximity: &readings,
+                layout: &layout,
+                odometry: pose,
+                bumped,
+                time: f64::from(steps) * DT,
+                dt: DT,
+            };
+            let v = lanes.command(&p, &mut rng);
+            let next =
+                Pose::new(pose.x, pose.y, pose.theta + v.angular * DT).advanced(v.linear * DT, 0.0);
+            let hits_table = table.is_some_and(|(c, cr)| (next.position() - c).norm() < R + cr);
+            let inside = room.contains(&next.position()) && free(next.position());
+            bumped = hits_table || !inside;
+            if !bumped {
+                grid.sweep(pose.position(), next.position());
+                pose = next;
+            }
+            steps += 1;
+        }
+        (f64::from(steps) * DT, grid.coverage())
+    }
+
+    #[test]
+    fn an_empty_room_is_swept_in_lanes_and_finished() {
+        let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(3.0, 2.0)).unwrap();
+        let mut lanes = Lanes::default();
+        lanes.begin(&CoverageRegion::new(room, None, R, 0.3));
+        let (seconds, coverage) = drive(&mut lanes, room, |_| true, Pose::new(0.2, 0.2, 1.0), None);
+        assert!(lanes.finished(), "{seconds} s");
+        // 6 m² at 0.34 m × 0.25 m/s is 71 s: the bound
+        assert!(coverage > 0.94, "{coverage}");
+        assert!(seconds < 125.0, "{seconds} s");
+        assert!(lanes.runs() >= 6, "{}", lanes.runs());
+    }
+
+    #[test]
+    fn furniture_the_map_lacks_is_found_and_gone_around() {
+        let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(3.0, 2.0)).unwrap();
+        let mut lanes = Lanes::default();
+        lanes.begin(&CoverageRegion::new(room, None, R, 0.3));
+        let table = (Point2::new(1.5, 1.0), 0.3);
+        let (seconds, coverage) = drive(
+            &mut lanes,
+            room,
+            |_| true,
+            Pose::new(0.2, 0.2, 0.0),
+            Some(table),
+        );
+        assert!(lanes.finished(), "{seconds} s");
+        assert!(coverage > 0.9, "{coverage}");
+        assert!(seconds < 250.0, "{seconds} s");
+    }
+
+    #[test]
+    fn an_l_shaped_room_of_cells_is_swept_inside_its_cells() {
+        let bounds = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 2.0)).unwrap();
+        let cells = CellMask::new(
+            Point2::new(0.0, 0.0),
+            1.0,
+            2,
+            2,
+            vec![true, true, true, false],
+        )
+        .unwrap();
+        let mut lanes = Lanes::default();
+        lanes.begin(&CoverageRegion::new(bounds, Some(&cells), R, 0.3));
+        let (seconds, coverage) = drive(
+            &mut lanes,
+            bounds,
+            |p| cells.contains(p),
+            Pose::new(0.3, 0.3, 0.0),
+            None,
+        );
+        assert!(lanes.finished(), "{seconds} s");
+        assert!(coverage > 0.93, "{coverage}");
+        assert!(seconds < 100.0, "{seconds} s");
+    }
+
+    #[test]
+    fn without_a_region_it_stands_still_and_is_not_finished() {
+        let mut lanes = Lanes::default();
+        let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let p = CoveragePercept {
+            proximity: &[0; 8],
+            layout: &layout,
+            odometry: Pose::default(),
+            bumped: false,
+            time: 0.0,
+            dt: DT,
+        };
+        assert_eq!(lanes.command(&p, &mut rng), VelocitySetPoint::STOP);
+        assert!(!lanes.finished());
+    }
+
+    #[test]
+    fn bad_parameters_are_refused() {
+        let bad = LanesParams {
+            overlap: 0.95,
+            ..LanesParams::default()
+        };
+        assert!(Lanes::new(bad).is_err());
+        assert!(Lanes::new(LanesParams::at_speed(-1.0)).is_err());
+        assert!(Lanes::new(LanesParams::default()).is_ok());
+    }
+}

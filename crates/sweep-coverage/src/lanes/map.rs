@@ -1,0 +1,506 @@
+//! What [`Lanes`](super::Lanes) knows of the region it covers: a grid of cells over the
+//! region's bounds with the region's own cells, the known walls' distance, the
+//! obstacles its sensors found, what its footprint swept, and the lanes.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use sweep_core::{CoverageRegion, Point2, Real};
+
+/// The most cells a region map holds; larger regions get larger cells.
+pub(super) const MAX_CELLS: usize = 1_000_000;
+
+/// A target planned (or given up) this many times is not planned again.
+pub(super) const MAX_TRIES: u8 = 4;
+
+/// Offsets of the cells whose centres lie within `radius` of a cell's centre.
+fn stencil(radius: Real, cell: Real) -> Vec<(i32, i32)> {
+    let reach = (radius / cell).ceil() as i32;
+    let mut out = Vec::new();
+    for dj in -reach..=reach {
+        for di in -reach..=reach {
+            if Real::from(di).hypot(Real::from(dj)) * cell <= radius {
+                out.push((di, dj));
+            }
+        }
+    }
+    out
+}
+
+/// The knowledge grid of one region.
+#[derive(Debug, Clone)]
+pub(super) struct RegionMap {
+    origin: Point2,
+    cell: Real,
+    nx: usize,
+    ny: usize,
+    /// Lanes run along x (else along y).
+    along_x: bool,
+    /// The cell's centre lies in the region.
+    inside: Vec<bool>,
+    /// Distance from the cell's centre to the region's boundary (in meters; 0 outside).
+    wall: Vec<Real>,
+    /// The sensors or a bump found an obstacle in the cell.
+    obstacle: Vec<bool>,
+    /// Obstacle cells within `clear` of the cell's centre.
+    near_clear: Vec<u16>,
+    /// Obstacle cells within `pass` of the cell's centre.
+    near_pass: Vec<u16>,
+    /// The footprint covered the cell's centre.
+    swept: Vec<bool>,
+    /// The cell lies on a lane.
+    lane: Vec<bool>,
+    /// A lane cell the robot's centre passed close to.
+    done: Vec<bool>,
+    /// How often a target at the cell failed.
+    tries: Vec<u8>,
+    /// Distance of a target's centre from walls and obstacles (in meters).
+    clear: Real,
+    /// Distance of a path's centre from walls and obstacles (in meters).
+    pass: Real,
+    clear_stencil: Vec<(i32, i32)>,
+    pass_stencil: Vec<(i32, i32)>,
+    swept_stencil: Vec<(i32, i32)>,
+    done_stencil: Vec<(i32, i32)>,
+    /// How far a path may run through cells closer than `pass` to what the robot knows,
+    /// from its start (in meters).
+    escape: Real,
+    /// Scratch of the path search.
+    cost: Vec<Real>,
+
+    parent: Vec<u32>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    /// Scratch: cells from which the footprint would sweep something new.
+    useful: Vec<bool>,
+}
+
+/// A cell index.
+pub(super) type Cell = usize;
+
+impl RegionMap {
+    /// The map of `region` for lanes `spacing` apart, with cells of `cell` meters (made
+    /// larger when the region would need more than [`MAX_CELLS`]); targets keep `clear`
+    /// and paths `pass` meters between the robot's centre and what it knows.
+    pub(super) fn new(
+        region: &CoverageRegion<'_>,
+        cell: Real,
+        spacing: Real,
+        clear: Real,
+        pass: Real,
+    ) -> Self {
+        let b = region.bounds;
+        let mut cell = cell;
+        let count = |c: Real| (b.width() / c).ceil().max(1.0) * (b.height() / c).ceil().max(1.0);
+        while count(cell) > MAX_CELLS as Real {
+            cell *= 1.5;
+        }
+        let nx = (b.width() / cell).ceil().max(1.0) as usize;
+        let ny = (b.height() / cell).ceil().max(1.0) as usize;
+        let n = nx * ny;
+        let mut map = Self {
+            origin: b.min,
+            cell,
+            nx,
+            ny,
+            along_x: b.width() >= b.height(),
+            inside: vec![false; n],
+            wall: vec![0.0; n],
+            obstacle: vec![false; n],
+            near_clear: vec![0; n],
+            near_pass: vec![0; n],
+            swept: vec![false; n],
+            lane: vec![false; n],
+            done: vec![false; n],
+            tries: vec![0; n],
+            clear,
+            pass,
+            clear_stencil: stencil(clear, cell),
+            pass_stencil: stencil(pass, cell),
+            swept_stencil: stencil(0.95 * region.radius, cell),
+            done_stencil: stencil(0.35 * spacing, cell),
+            escape: 3.0 * region.radius,
+            cost: vec![Real::INFINITY; n],
+
+            parent: vec![u32::MAX; n],
+            heap: BinaryHeap::new(),
+            useful: vec![false; n],
+        };
+        for j in 0..ny {
+            for i in 0..nx {
+                let p = map.centre(j * nx + i);
+                map.inside[j * nx + i] =
+                    b.contains(&p) && region.cells.is_none_or(|c| c.contains(p));
+            }
+        }
+        map.distance_to_boundary(region);
+        map.lay_lanes(region, spacing);
+        map
+    }
+
+    /// Fills `wall`: the distance to the bounds' edge, lowered by a chamfer transform
+    /// from the cells outside the region (whose edge is half a cell from their centre).
+    fn distance_to_boundary(&mut self, region: &CoverageRegion<'_>) {
+        let b = region.bounds;
+        let h = 0.5 * self.cell;
+        for k in 0..self.inside.len() {
+            self.wall[k] = if self.inside[k] {
+                let p = self.centre(k);
+                (p.x - b.min.x)
+                    .min(b.max.x - p.x)
+                    .min(p.y - b.min.y)
+                    .min(b.max.y - p.y)
+                    + h
+            } else {
+                0.0
+            };
+        }
+        let (nx, ny) = (self.nx, self.ny);
+        let (a, d) = (self.cell, self.cell * std::f64::consts::SQRT_2);
+        let forward = [(-1, 0, a), (-1, -1, d), (0, -1, a), (1, -1, d)];
+        for pass in 0..2 {
+            for jj in 0..ny {
+                for ii in 0..nx {
+                    let (i, j) = if pass == 0 {
+                        (ii, jj)
+                    } else {
+                        (nx - 1 - ii, ny - 1 - jj)
+                    };
+                    let k = j * nx + i;
+                    let mut best = self.wall[k];
+                    for &(di, dj, w) in &forward {
+                        let (di, dj) = if pass == 0 { (di, dj) } else { (-di, -dj) };
+                        if let Some(n) = self.offset(k, di, dj) {
+                            best = best.min(self.wall[n] + w);
+                        }
+                    }
+                    self.wall[k] = best;
+                }
+            }
+        }
+        for w in &mut self.wall {
+            *w = (*w - h).max(0.0);
+        }
+    }
+
+    /// Marks the lane cells: rows (or columns) `spacing` apart at most, the outer ones
+    /// `clear` from the bounds' edges.
+    fn lay_lanes(&mut self, region: &CoverageRegion<'_>, spacing: Real) {
+        let b = region.bounds;
+        let (lo, hi, origin) = if self.along_x {
+            (b.min.y, b.max.y, self.origin.y)
+        } else {
+            (b.min.x, b.max.x, self.origin.x)
+        };
+        let span = hi - lo - 2.0 * self.clear;
+        let lines: Vec<Real> = if span <= 0.0 {
+            vec![0.5 * (lo + hi)]
+        } else {
+            let n = (span / spacing).ceil().max(1.0);
+            let step = span / n;
+            (0..=n as usize)
+                .map(|k| lo + self.clear + k as Real * step)
+                .collect()
+        };
+        let across = if self.along_x { self.ny } else { self.nx };
+        let along = if self.along_x { self.nx } else { self.ny };
+        for v in lines {
+            // the cell whose centre is nearest the line, on the room's side of it
+            let f = (v - origin) / self.cell - 0.5;
+            let row = if v > 0.5 * (lo + hi) {
+                f.floor()
+            } else {
+                f.ceil()
+            };
+            let row = (row.max(0.0) as usize).min(across - 1);
+            for u in 0..along {
+                let k = if self.along_x {
+                    row * self.nx + u
+                } else {
+                    u * self.nx + row
+                };
+                self.lane[k] = true;
+            }
+        }
+    }
+
+    /// The cell `(di, dj)` from `k`, if on the grid.
+    fn offset(&self, k: Cell, di: i32, dj: i32) -> Option<Cell> {
+        let i = (k % self.nx).checked_add_signed(isize::try_from(di).ok()?)?;
+        let j = (k / self.nx).checked_add_signed(isize::try_from(dj).ok()?)?;
+        (i < self.nx && j < self.ny).then_some(j * self.nx + i)
+    }
+
+    /// The centre of cell `k`.
+    pub(super) fn centre(&self, k: Cell) -> Point2 {
+        Point2::new(
+            self.origin.x + ((k % self.nx) as Real + 0.5) * self.cell,
+            self.origin.y + ((k / self.nx) as Real + 0.5) * self.cell,
+        )
+    }
+
+    /// The cell holding `p`, clamped to the grid.
+    pub(super) fn cell_at(&self, p: Point2) -> Cell {
+        let f = |v: Real, n: usize| (v / self.cell).floor().clamp(0.0, (n - 1) as Real) as usize;
+        f(p.y - self.origin.y, self.ny) * self.nx + f(p.x - self.origin.x, self.nx)
+    }
+
+    /// The cell size (in meters).
+    pub(super) fn cell(&self) -> Real {
+        self.cell
+    }
+
+    /// The robot's centre may be the goal of a target at `k`.
+    fn is_clear(&self, k: Cell) -> bool {
+        self.inside[k] && self.wall[k] >= self.clear && self.near_clear[k] == 0
+    }
+
+    /// The robot's centre may pass through `k`.
+    pub(super) fn is_passable(&self, k: Cell) -> bool {
+        self.inside[k] && self.wall[k] >= self.pass && self.near_pass[k] == 0
+    }
+
+    /// Whether `p` is in a known wall's or obstacle's reach: a reading there is
+    /// explained by the region's boundary.
+    pub(super) fn near_boundary(&self, p: Point2) -> bool {
+        let k = self.cell_at(p);
+        !self.inside[k] || self.wall[k] < 2.0 * self.cell
+    }
+
+    /// Records an obstacle at `p` (a point on the grid). Returns whether it is new.
+    pub(super) fn mark_obstacle(&mut self, p: Point2) -> bool {
+        let k = self.cell_at(p);
+        if self.obstacle[k] || !self.inside[k] {
+            return false;
+        }
+        self.obstacle[k] = true;
+        for idx in 0..self.clear_stencil.len() {
+            let (di, dj) = self.clear_stencil[idx];
+            if let Some(n) = self.offset(k, di, dj) {
+                self.near_clear[n] = self.near_clear[n].saturating_add(1);
+            }
+        }
+        for idx in 0..self.pass_stencil.len() {
+            let (di, dj) = self.pass_stencil[idx];
+            if let Some(n) = self.offset(k, di, dj) {
+                self.near_pass[n] = self.near_pass[n].saturating_add(1);
+            }
+        }
+        true
+    }
+
+    /// The robot's centre is at `p`: the footprint sweeps, lane cells nearby are done.
+    pub(super) fn visit(&mut self, p: Point2) {
+        let k = self.cell_at(p);
+        for idx in 0..self.swept_stencil.len() {
+            let (di, dj) = self.swept_stencil[idx];
+            if let Some(n) = self.offset(k, di, dj) {
+                self.swept[n] = true;
+            }
+        }
+        for idx in 0..self.done_stencil.len() {
+            let (di, dj) = self.done_stencil[idx];
+            if let Some(n) = self.offset(k, di, dj) {
+                self.done[n] = true;
+            }
+        }
+    }
+
+    /// A target at `k` failed once more.
+    pub(super) fn failed(&mut self, k: Cell) {
+        self.tries[k] = self.tries[k].saturating_add(1);
+    }
+
+    /// Whether a lane target at `k` is still to do.
+    fn is_lane_target(&self, k: Cell) -> bool {
+        self.lane[k] && !self.done[k] && self.tries[k] < MAX_TRIES && self.is_clear(k)
+    }
+
+    /// Fills `useful`: clear cells from which the footprint would sweep a free cell
+    /// not swept yet. Returns whether there is one.
+    fn find_gaps(&mut self) -> bool {
+        self.useful.iter_mut().for_each(|u| *u = false);
+        let mut any = false;
+        for k in 0..self.inside.len() {
+            if !self.inside[k] || self.obstacle[k] || self.swept[k] {
+                continue;
+            }
+            for idx in 0..self.swept_stencil.len() {
+                let (di, dj) = self.swept_stencil[idx];
+                if let Some(n) = self.offset(k, di, dj)
+                    && self.tries[n] < MAX_TRIES
+                    && self.is_clear(n)
+                {
+                    self.useful[n] = true;
+                    any = true;
+                }
+            }
+        }
+        any
+    }
+
+    /// The nearest target from `from` by a shortest path through passable cells: a
+    /// lane cell to do, else (when `gaps`) a cell from which the footprint sweeps
+    /// something new. Returns the target and the path's cells from `from` to it.
+    pub(super) fn nearest_target(&mut self, from: Cell, gaps: bool) -> Option<(Cell, Vec<Cell>)> {
+        if gaps && !self.find_gaps() {
+            return None;
+        }
+        // Paths keep `pass` from what the robot knows beyond `escape` from the start;
+        // when nothing is reachable so, any free cell will do: the marks of a noisy
+        // estimate may have closed a way the robot fits through (a target it cannot
+        // reach costs its tries, and is dropped).
+        let strict = self.escape;
+        self.search(from, gaps, strict)
+            .or_else(|| self.search(from, gaps, Real::INFINITY))
+    }
+
+    /// [`nearest_target`](Self::nearest_target) with paths closer than `pass` to what
+    /// the robot knows only within `escape` of the start.
+    fn search(&mut self, from: Cell, gaps: bool, escape: Real) -> Option<(Cell, Vec<Cell>)> {
+        self.cost.iter_mut().for_each(|c| *c = Real::INFINITY);
+        self.heap.clear();
+        self.cost[from] = 0.0;
+        self.parent[from] = u32::MAX;
+        self.heap.push(Reverse((0, from as u32)));
+        let (a, d) = (self.cell, self.cell * std::f64::consts::SQRT_2);
+        let steps = [
+            (1, 0, a),
+            (-1, 0, a),
+            (0, 1, a),
+            (0, -1, a),
+            (1, 1, d),
+            (1, -1, d),
+            (-1, 1, d),
+            (-1, -1, d),
+        ];
+        while let Some(Reverse((key, k))) = self.heap.pop() {
+            let k = k as usize;
+            let c = self.cost[k];
+            if key > c.to_bits() {
+                continue;
+            }
+            let hit = if gaps {
+                self.useful[k]
+            } else {
+                self.is_lane_target(k)
+            };
+            if hit {
+                let mut path = vec![k];
+                let mut at = k;
+                while self.parent[at] != u32::MAX {
+                    at = self.parent[at] as usize;
+                    path.push(at);
+                }
+                path.reverse();
+                return Some((k, path));
+            }
+            // The robot may stand closer to a wall or an obstacle than a path keeps (it
+            // found the obstacle there, or the estimate moved): a path may run through
+            // free cells closer than that within `escape` of the start.
+            if !self.is_passable(k) && c > escape {
+                continue;
+            }
+            for &(di, dj, w) in &steps {
+                let Some(n) = self.offset(k, di, dj) else {
+                    continue;
+                };
+                if !self.inside[n] || self.obstacle[n] {
+                    continue;
+                }
+                let nc = c + w;
+                if nc < self.cost[n] {
+                    self.cost[n] = nc;
+                    self.parent[n] = k as u32;
+                    // non-negative costs: their bits order as the numbers do
+                    self.heap.push(Reverse((nc.to_bits(), n as u32)));
+                }
+            }
+        }
+        None
+    }
+
+    /// From lane cell `k`, the last cell of the longer run of lane cells still to do
+    /// along the lane, in either direction (`k` itself when there is none).
+    pub(super) fn run_end(&self, k: Cell) -> Cell {
+        let (di, dj) = if self.along_x { (1, 0) } else { (0, 1) };
+        let walk = |sign: i32| {
+            let (mut at, mut len) = (k, 0usize);
+            while let Some(n) = self.offset(at, sign * di, sign * dj) {
+                if !self.is_lane_target(n) {
+                    break;
+                }
+                at = n;
+                len += 1;
+            }
+            (at, len)
+        };
+        let (plus, minus) = (walk(1), walk(-1));
+        if plus.1 >= minus.1 { plus.0 } else { minus.0 }
+    }
+
+    /// Where a lane run ending at cell `end` (coming from `from`) ends: the cell's
+    /// centre, moved on along the lane to `clear` from the wall when the wall is what
+    /// ends it (so the last half cell along a wall is swept too).
+    pub(super) fn run_end_point(&self, from: Cell, end: Cell) -> Point2 {
+        let centre = self.centre(end);
+        let dir = centre - self.centre(from);
+        let len = dir.norm();
+        if len <= 0.0 {
+            return centre;
+        }
+        let (di, dj) = if self.along_x {
+            (dir.x.signum() as i32, 0)
+        } else {
+            (0, dir.y.signum() as i32)
+        };
+        let walled = self
+            .offset(end, di, dj)
+            .is_none_or(|n| self.near_clear[n] == 0 && self.wall[n] < self.clear);
+        if !walled {
+            return centre;
+        }
+        let extra = (self.wall[end] - self.clear).clamp(0.0, self.cell);
+        centre + dir * (extra / len)
+    }
+
+    /// Whether the straight line from `a` to `b` stays in passable cells (sampled at
+    /// half a cell).
+    pub(super) fn line_passable(&self, a: Point2, b: Point2) -> bool {
+        let d = b - a;
+        let n = (d.norm() / (0.5 * self.cell)).ceil().max(1.0) as usize;
+        (1..=n).all(|s| self.is_passable(self.cell_at(a + d * (s as Real / n as Real))))
+    }
+
+    /// Whether `k` is on a lane.
+    pub(super) fn is_lane(&self, k: Cell) -> bool {
+        self.lane[k]
+    }
+
+    /// The share of the region's free cells the footprint swept (free: not an
+    /// obstacle).
+    pub(super) fn swept_share(&self) -> Real {
+        let (mut free, mut swept) = (0usize, 0usize);
+        for k in 0..self.inside.len() {
+            if self.inside[k] && !self.obstacle[k] {
+                free += 1;
+                swept += usize::from(self.swept[k]);
+            }
+        }
+        if free == 0 {
+            1.0
+        } else {
+            swept as Real / free as Real
+        }
+    }
+
+    /// Whether the map was made for `region` (same bounds, same own cells).
+    pub(super) fn is_for(&self, region: &CoverageRegion<'_>) -> bool {
+        let b = region.bounds;
+        self.origin == b.min
+            && self.nx == (b.width() / self.cell).ceil().max(1.0) as usize
+            && self.ny == (b.height() / self.cell).ceil().max(1.0) as usize
+            && (0..self.inside.len()).all(|k| {
+                let p = self.centre(k);
+                self.inside[k] == (b.contains(&p) && region.cells.is_none_or(|c| c.contains(p)))
+            })
+    }
+}
