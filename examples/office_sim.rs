@@ -7,14 +7,16 @@
 //!
 //! Run with `cargo run --release --example office_sim -- [--seed S] [--json]
 //! [--khepera] [--close DOOR@SECONDS]... [--break ROBOT@SECONDS]... [--strategy NAME]
-//! [--perfect-localisation] [--max-seconds S] [--no-files]`.
+//! [--paper] [--perfect-localisation] [--max-seconds S] [--no-files]`.
 //!
 //! `--khepera` runs Khepera IIs in the office scaled down to 1/5 (3 × 2 m);
 //! `--close D2,3@120` closes a door mid-run, `--break 1@60` breaks robot 1 (counted
-//! from 0) down; `--strategy` picks the coverage strategy of `Clean`: `random` (the
-//! default: the paper's random walk at the robot's cruise speed), or `boustrophedon`,
-//! `spiral`, `composite`, `wall` with their Khepera-tuned defaults (80 mm/s, lanes of
-//! 65 mm), which are slow for a vacuum. `--help` lists every flag.
+//! from 0) down; `--strategy` picks the coverage strategy of `Clean`: `lanes` (the
+//! default: systematic lanes over the room's cells on the pose estimate, at the robot's
+//! cruise speed), `random` (the paper's random walk at the cruise speed), or
+//! `boustrophedon`, `spiral`, `composite`, `wall` with their Khepera-tuned defaults
+//! (80 mm/s, lanes of 65 mm), which are slow for a vacuum. `--paper` runs the paper's
+//! system (random-walk `Clean`). `--help` lists every flag.
 //!
 //! `--map FILE.yaml` runs the mission on a real building instead: the ROS map_server map
 //! is segmented into rooms and doors (Voronoi), `--robots N` vacuum robots start at free
@@ -50,6 +52,8 @@ struct Args {
     closes: Vec<(String, Real)>,
     breaks: Vec<(usize, Real)>,
     strategy: cli::Strategy,
+    /// `--paper`: the paper's system.
+    paper: bool,
     files: bool,
     perfect_localisation: bool,
     max_seconds: Real,
@@ -84,7 +88,12 @@ fn parse() -> Result<Args, String> {
         khepera: c.khepera,
         closes: c.closes,
         breaks: c.breaks,
-        strategy: c.strategy,
+        strategy: c.strategy.unwrap_or(if c.paper {
+            cli::Strategy::Random
+        } else {
+            cli::Strategy::Lanes
+        }),
+        paper: c.paper,
         files: !c.no_files,
         perfect_localisation: c.perfect_localisation,
         max_seconds: c.max_seconds,
@@ -408,6 +417,8 @@ fn main() -> ExitCode {
             "wall_seconds": wall,
             "real_time_factor": report.sim_seconds / wall.max(1e-9),
             "seed": args.seed,
+            "strategy": args.strategy.name(),
+            "paper": args.paper,
             "rounds": report.rounds,
             "unreachable": report.unreachable,
             "sectors": report.sectors.iter().map(|s| json!({

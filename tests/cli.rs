@@ -156,8 +156,14 @@ fn the_flags_scripts_use_still_parse() {
     .unwrap();
     assert_eq!(a.closes, vec![("D2,3".to_owned(), 120.0)]);
     assert_eq!(a.breaks, vec![(1, 60.0), (0, 0.0)]);
-    assert_eq!(a.strategy.name(), "spiral");
+    assert_eq!(a.strategy.map(|s| s.name()), Some("spiral"));
     assert!(a.no_files && !a.json);
+    // the strategy is systematic lanes unless named; --paper is the paper's random walk
+    let a = office_sim::Cli::try_parse_from(["office_sim", "--paper"]).unwrap();
+    assert!(a.paper && a.strategy.is_none());
+    let e = office_sim::Cli::try_parse_from(["o", "--paper", "--strategy", "lanes"]).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::ArgumentConflict);
+
     let a = pure_scaling::Args::try_parse_from(["pure_scaling", "3", "5", "6", "5"]).unwrap();
     assert_eq!(a.pairs().unwrap(), vec![(3, 5), (6, 5)]);
     let a = experiment::Args::try_parse_from([

@@ -231,7 +231,11 @@ fn systematic_lanes_clean_the_office_in_under_half_the_random_walks_time() {
         .expect("a mission")
         .run()
         .expect("a run");
-    assert!(report.completed, "not completed in {} s", report.sim_seconds);
+    assert!(
+        report.completed,
+        "not completed in {} s",
+        report.sim_seconds
+    );
     for s in report.sectors.iter().filter(|s| s.reachable) {
         assert!(s.coverage >= 0.93, "{} covered {:.3}", s.id, s.coverage);
     }

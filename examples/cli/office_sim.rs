@@ -26,9 +26,15 @@ pub(crate) struct Cli {
     /// Break robot ROBOT (counted from 0) down at SECONDS, e.g. `1@60` (repeatable).
     #[arg(long = "break", value_name = "ROBOT@SECONDS", value_parser = robot_at)]
     pub(crate) breaks: Vec<(usize, f64)>,
-    /// The coverage strategy of `Clean`.
-    #[arg(long, value_enum, default_value_t = Strategy::Random)]
-    pub(crate) strategy: Strategy,
+    /// The coverage strategy of `Clean` (default: `lanes`, systematic; with `--paper`,
+    /// `random`).
+    #[arg(long, value_enum)]
+    pub(crate) strategy: Option<Strategy>,
+    /// The paper's system as the paper describes it: the random walk for `Clean`, the
+    /// one-step Nash planner with the paper's cost terms (and the fix that keeps it from
+    /// stalling). Without it, the best system we have.
+    #[arg(long, conflicts_with = "strategy")]
+    pub(crate) paper: bool,
     /// The robots know their poses exactly (no localisation layer).
     #[arg(long)]
     pub(crate) perfect_localisation: bool,
