@@ -5,6 +5,7 @@
 mod map;
 
 use crate::error::{Error, check, fraction, positive};
+use crate::random_walk::{RandomWalk, RandomWalkParams};
 use map::{Cell, RegionMap};
 use rand::RngCore;
 use serde::{Deserialize, Serialize};
@@ -53,6 +54,15 @@ pub struct LanesParams {
     pub stall_time: Real,
     /// After a bump the robot backs off for this long (in seconds). Default 0.4.
     pub back_off_time: Real,
+    /// The strategy says it is finished only once its footprint swept this share of
+    /// the cells it can reach as its map knows them: within its radius of a cell its
+    /// centre may stand at (fraction). Short of it — the way to the rest was
+    /// not found — it walks as the paper's random walk does, planning again every
+    /// `retry_time`, until the executor's estimate or budget ends the `Clean`.
+    /// Default 0.9.
+    pub finish_share: Real,
+    /// See `finish_share` (in seconds). Default 15.
+    pub retry_time: Real,
     /// The cap on a sensor's learnt ambient level (counts). Default 160.
     pub ambient_cap: u16,
 }
@@ -71,6 +81,8 @@ impl Default for LanesParams {
             turn_in_place: 0.6,
             stall_time: 4.0,
             back_off_time: 0.4,
+            finish_share: 0.9,
+            retry_time: 15.0,
             ambient_cap: 160,
         }
     }
@@ -119,7 +131,9 @@ impl LanesParams {
         positive("turn_rate", self.turn_rate)?;
         positive("turn_in_place", self.turn_in_place)?;
         positive("stall_time", self.stall_time)?;
-        positive("back_off_time", self.back_off_time)
+        positive("back_off_time", self.back_off_time)?;
+        fraction("finish_share", self.finish_share)?;
+        positive("retry_time", self.retry_time)
     }
 }
 
@@ -186,6 +200,13 @@ pub struct Lanes {
     last_visit: Option<Point2>,
     ambient: Ambient,
     runs: u64,
+    /// The walk when the plans found no way to what is left.
+    walk: RandomWalk,
+    /// When the walk began (it plans again `retry_time` after).
+    walking_since: Option<Real>,
+    /// The share of what the footprint can reach that it swept, when the plans ran
+    /// out.
+    done_share: Real,
 }
 
 impl Default for Lanes {
@@ -219,6 +240,13 @@ impl Lanes {
             last_visit: None,
             ambient: Ambient::new(params.ambient_cap),
             runs: 0,
+            walk: RandomWalk::new(RandomWalkParams {
+                speed: params.speed,
+                ..RandomWalkParams::default()
+            })
+            .unwrap_or_default(),
+            walking_since: None,
+            done_share: 0.0,
         }
     }
 
@@ -300,6 +328,9 @@ impl Lanes {
             let gaps = self.phase == Phase::Gaps;
             let Some((target, path)) = map.nearest_target(from, gaps) else {
                 self.phase = if gaps { Phase::Done } else { Phase::Gaps };
+                if gaps {
+                    self.done_share = map.reachable_swept_share();
+                }
                 continue;
             };
             // the path's corners: where its direction changes, dropping a corner when the
@@ -358,6 +389,24 @@ impl Lanes {
         d <= 0.5 * cell || (passed && d <= 3.0 * cell) || (blocked && d <= 1.5 * cell)
     }
 
+    /// Nothing planned is left: stand still when finished, else walk (the paper's random
+    /// walk) and plan the gaps again every `retry_time`.
+    fn walk_on(
+        &mut self,
+        percept: &CoveragePercept<'_>,
+        rng: &mut dyn RngCore,
+    ) -> VelocitySetPoint {
+        if self.finished() {
+            return VelocitySetPoint::STOP;
+        }
+        let since = *self.walking_since.get_or_insert(percept.time);
+        if percept.time - since >= self.params.retry_time {
+            self.walking_since = None;
+            self.phase = Phase::Gaps;
+        }
+        self.walk.command(percept, rng)
+    }
+
     /// Steers toward `to` from the percept's pose.
     fn steer(&self, percept: &CoveragePercept<'_>, to: Point2) -> VelocitySetPoint {
         let p = &self.params;
@@ -392,6 +441,8 @@ impl CoverageStrategy for Lanes {
         self.back_off_until = Real::NEG_INFINITY;
         self.last_visit = None;
         self.ambient.clear();
+        self.walk.reset();
+        self.walking_since = None;
         if self.phase == Phase::Done {
             self.phase = Phase::Gaps;
         }
@@ -424,13 +475,15 @@ impl CoverageStrategy for Lanes {
     }
 
     fn finished(&self) -> bool {
-        self.map.is_some() && self.phase == Phase::Done
+        self.map.is_some()
+            && self.phase == Phase::Done
+            && self.done_share >= self.params.finish_share
     }
 
     fn command(
         &mut self,
         percept: &CoveragePercept<'_>,
-        _rng: &mut dyn RngCore,
+        rng: &mut dyn RngCore,
     ) -> VelocitySetPoint {
         if self.map.is_none() || !percept.odometry.is_finite() {
             return VelocitySetPoint::STOP;
@@ -478,8 +531,9 @@ impl CoverageStrategy for Lanes {
             self.replan(here, percept.time);
         }
         let Some(&next) = self.plan.front() else {
-            return VelocitySetPoint::STOP;
+            return self.walk_on(percept, rng);
         };
+        self.walking_since = None;
         let d = (next - here).norm();
         if d < self.best.0 - cell {
             self.best = (d, percept.time);
@@ -615,6 +669,44 @@ mod tests {
         assert!(lanes.finished(), "{seconds} s");
         assert!(coverage > 0.93, "{coverage}");
         assert!(seconds < 100.0, "{seconds} s");
+    }
+
+    #[test]
+    fn a_part_it_cannot_reach_keeps_it_walking_not_finished() {
+        // two 1 m rooms joined by a 10 cm slot: the robot (0.34 m) never gets through
+        let (cols, rows) = (21usize, 10usize);
+        let inside: Vec<bool> = (0..rows)
+            .flat_map(|j| (0..cols).map(move |i| i != 10 || j == 5))
+            .collect();
+        let cells = CellMask::new(Point2::new(0.0, 0.0), 0.1, cols, rows, inside).unwrap();
+        let bounds = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.1, 1.0)).unwrap();
+        let mut lanes = Lanes::default();
+        lanes.begin(&CoverageRegion::new(bounds, Some(&cells), R, 0.3));
+        let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let mut pose = Pose::new(0.3, 0.3, 0.0);
+        let mut moving = 0;
+        for step in 0..30_000u32 {
+            let p = CoveragePercept {
+                proximity: &[0; 8],
+                layout: &layout,
+                odometry: pose,
+                bumped: false,
+                time: f64::from(step) * DT,
+                dt: DT,
+            };
+            let v = lanes.command(&p, &mut rng);
+            let next =
+                Pose::new(pose.x, pose.y, pose.theta + v.angular * DT).advanced(v.linear * DT, 0.0);
+            if cells.contains(next.position()) && next.x < 0.95 {
+                pose = next;
+            }
+            if step > 20_000 && v != VelocitySetPoint::STOP {
+                moving += 1;
+            }
+        }
+        assert!(!lanes.finished(), "half the room is left");
+        assert!(moving > 5_000, "it keeps walking: {moving} steps of 10,000");
     }
 
     #[test]

@@ -492,6 +492,39 @@ impl RegionMap {
         }
     }
 
+    /// The share of the cells the footprint can reach (within its radius of a cell the
+    /// centre may be a target at) that it swept: what is left that lanes and gaps could
+    /// still sweep. 1 when nothing is reachable.
+    pub(super) fn reachable_swept_share(&mut self) -> Real {
+        self.useful.iter_mut().for_each(|u| *u = false);
+        for k in 0..self.inside.len() {
+            if !self.is_clear(k) {
+                continue;
+            }
+            for idx in 0..self.swept_stencil.len() {
+                let (di, dj) = self.swept_stencil[idx];
+                if let Some(n) = self.offset(k, di, dj)
+                    && self.inside[n]
+                    && !self.obstacle[n]
+                {
+                    self.useful[n] = true;
+                }
+            }
+        }
+        let (mut reachable, mut swept) = (0usize, 0usize);
+        for k in 0..self.inside.len() {
+            if self.useful[k] {
+                reachable += 1;
+                swept += usize::from(self.swept[k]);
+            }
+        }
+        if reachable == 0 {
+            1.0
+        } else {
+            swept as Real / reachable as Real
+        }
+    }
+
     /// Whether the map was made for `region` (same bounds, same own cells).
     pub(super) fn is_for(&self, region: &CoverageRegion<'_>) -> bool {
         let b = region.bounds;
