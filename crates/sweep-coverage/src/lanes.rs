@@ -195,6 +195,9 @@ pub struct Lanes {
     target: Option<Cell>,
     /// The closest the robot came to the waypoint, and when.
     best: (Real, Real),
+    /// When the plan is given up for now (its target costs a try): the robot pushed
+    /// against something it cannot mark (wedged by a corner), wobbling closer and back.
+    deadline: Real,
     /// Back off until this time (after a bump).
     back_off_until: Real,
     last_visit: Option<Point2>,
@@ -236,6 +239,7 @@ impl Lanes {
             leg_start: Point2::origin(),
             target: None,
             best: (Real::INFINITY, 0.0),
+            deadline: Real::INFINITY,
             back_off_until: Real::NEG_INFINITY,
             last_visit: None,
             ambient: Ambient::new(params.ambient_cap),
@@ -365,6 +369,14 @@ impl Lanes {
             break;
         }
         self.best = (Real::INFINITY, time);
+        // the whole plan has twice its driving time and a few seconds for its turns
+        let mut length = 0.0;
+        let mut at = here;
+        for &p in &self.plan {
+            length += (p - at).norm();
+            at = p;
+        }
+        self.deadline = time + 2.0 * length / self.params.speed + 2.0 * self.params.stall_time;
     }
 
     /// The plan's end is reached (or as near as the wall or a bump let it come): a
@@ -537,7 +549,9 @@ impl CoverageStrategy for Lanes {
         let d = (next - here).norm();
         if d < self.best.0 - cell {
             self.best = (d, percept.time);
-        } else if percept.time - self.best.1 > self.params.stall_time {
+        } else if percept.time - self.best.1 > self.params.stall_time
+            || percept.time > self.deadline
+        {
             if let (Some(map), Some(t)) = (self.map.as_mut(), self.target) {
                 map.failed(t);
             }
@@ -577,6 +591,7 @@ mod tests {
         let mut pose = start;
         let mut steps = 0u32;
         let mut bumped = false;
+
         while !lanes.finished() && steps < 500_000 {
             let mut readings = [0u16; 8];
             if let Some((c, cr)) = table {

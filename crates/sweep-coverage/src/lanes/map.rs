@@ -9,6 +9,13 @@ use sweep_core::{CoverageRegion, Point2, Real};
 /// The most cells a region map holds; larger regions get larger cells.
 pub(super) const MAX_CELLS: usize = 1_000_000;
 
+/// The share of the body's radius the map counts as swept around the centre: a little
+/// less than the body, for the estimate's error.
+const FOOTPRINT: Real = 0.98;
+
+/// A gap is worth a visit when its footprint sweeps this many cells not swept yet.
+const MIN_GAP_CELLS: Real = 2.0;
+
 /// A target planned (or given up) this many times is not planned again.
 pub(super) const MAX_TRIES: u8 = 4;
 
@@ -57,6 +64,8 @@ pub(super) struct RegionMap {
     clear: Real,
     /// Distance of a path's centre from walls and obstacles (in meters).
     pass: Real,
+    /// The footprint's radius the map counts as swept (in meters).
+    footprint: Real,
     clear_stencil: Vec<(i32, i32)>,
     pass_stencil: Vec<(i32, i32)>,
     swept_stencil: Vec<(i32, i32)>,
@@ -115,7 +124,8 @@ impl RegionMap {
             pass,
             clear_stencil: stencil(clear, cell),
             pass_stencil: stencil(pass, cell),
-            swept_stencil: stencil(0.95 * region.radius, cell),
+            footprint: FOOTPRINT * region.radius,
+            swept_stencil: stencil(FOOTPRINT * region.radius, cell),
             done_stencil: stencil(0.35 * spacing, cell),
             escape: 3.0 * region.radius,
             cost: vec![Real::INFINITY; n],
@@ -181,8 +191,9 @@ impl RegionMap {
         }
     }
 
-    /// Marks the lane cells: rows (or columns) `spacing` apart at most, the outer ones
-    /// `clear` from the bounds' edges.
+    /// Marks the lane cells: rows (or columns) of cells at most `spacing` apart (in
+    /// whole cells, so that rounding never widens a gap), the outer ones the nearest to
+    /// `clear` from the bounds' edges on the room's side.
     fn lay_lanes(&mut self, region: &CoverageRegion<'_>, spacing: Real) {
         let b = region.bounds;
         let (lo, hi, origin) = if self.along_x {
@@ -190,27 +201,29 @@ impl RegionMap {
         } else {
             (b.min.x, b.max.x, self.origin.x)
         };
-        let span = hi - lo - 2.0 * self.clear;
-        let lines: Vec<Real> = if span <= 0.0 {
-            vec![0.5 * (lo + hi)]
-        } else {
-            let n = (span / spacing).ceil().max(1.0);
-            let step = span / n;
-            (0..=n as usize)
-                .map(|k| lo + self.clear + k as Real * step)
-                .collect()
-        };
         let across = if self.along_x { self.ny } else { self.nx };
         let along = if self.along_x { self.nx } else { self.ny };
-        for v in lines {
-            // the cell whose centre is nearest the line, on the room's side of it
+        let last_row = (across - 1) as Real;
+        // the row whose centre is nearest `v`, rounded toward the middle
+        let row_at = |v: Real, up: bool| {
             let f = (v - origin) / self.cell - 0.5;
-            let row = if v > 0.5 * (lo + hi) {
-                f.floor()
-            } else {
-                f.ceil()
-            };
-            let row = (row.max(0.0) as usize).min(across - 1);
+            (if up { f.ceil() } else { f.floor() }).clamp(0.0, last_row) as usize
+        };
+        let (first, last) = (
+            row_at(lo + self.clear, true),
+            row_at(hi - self.clear, false),
+        );
+        let rows: Vec<usize> = if first >= last {
+            vec![row_at(0.5 * (lo + hi), false)]
+        } else {
+            let step = (spacing / self.cell).floor().max(1.0);
+            let span = (last - first) as Real;
+            let count = (span / step).ceil() as usize + 1;
+            (0..count)
+                .map(|k| first + (span * k as Real / (count - 1) as Real).round() as usize)
+                .collect()
+        };
+        for row in rows {
             for u in 0..along {
                 let k = if self.along_x {
                     row * self.nx + u
@@ -290,10 +303,17 @@ impl RegionMap {
     /// The robot's centre is at `p`: the footprint sweeps, lane cells nearby are done.
     pub(super) fn visit(&mut self, p: Point2) {
         let k = self.cell_at(p);
-        for idx in 0..self.swept_stencil.len() {
-            let (di, dj) = self.swept_stencil[idx];
-            if let Some(n) = self.offset(k, di, dj) {
-                self.swept[n] = true;
+        // the cells whose centres the footprint at `p` itself covers (a stencil about
+        // the cell's centre would lose a row to rounding: a gap between lanes)
+        let reach = (self.footprint / self.cell).ceil() as i32 + 1;
+        let f2 = self.footprint * self.footprint;
+        for dj in -reach..=reach {
+            for di in -reach..=reach {
+                if let Some(n) = self.offset(k, di, dj)
+                    && (self.centre(n) - p).norm_squared() <= f2
+                {
+                    self.swept[n] = true;
+                }
             }
         }
         for idx in 0..self.done_stencil.len() {
@@ -317,8 +337,9 @@ impl RegionMap {
     /// Fills `useful`: clear cells from which the footprint would sweep a free cell
     /// not swept yet. Returns whether there is one.
     fn find_gaps(&mut self) -> bool {
-        self.useful.iter_mut().for_each(|u| *u = false);
-        let mut any = false;
+        // how many free cells not swept each clear cell's footprint would sweep (in
+        // `cost`, scratch until the search)
+        self.cost.iter_mut().for_each(|c| *c = 0.0);
         for k in 0..self.inside.len() {
             if !self.inside[k] || self.obstacle[k] || self.swept[k] {
                 continue;
@@ -329,10 +350,15 @@ impl RegionMap {
                     && self.tries[n] < MAX_TRIES
                     && self.is_clear(n)
                 {
-                    self.useful[n] = true;
-                    any = true;
+                    self.cost[n] += 1.0;
                 }
             }
+        }
+        let mut any = false;
+        for (u, &gain) in self.useful.iter_mut().zip(&self.cost) {
+            // a sliver of a cell or two is not worth the way
+            *u = gain >= MIN_GAP_CELLS;
+            any |= *u;
         }
         any
     }
