@@ -88,7 +88,10 @@ fn parse() -> Result<Args, String> {
         khepera: c.khepera,
         closes: c.closes,
         breaks: c.breaks,
-        strategy: c.strategy.unwrap_or(if c.paper {
+        // the best we have: lanes in the offices; on real maps the random walk, which
+        // keeps every room >= 90 % on the furnished maps where the lanes do not yet
+        // (docs/maps.md)
+        strategy: c.strategy.unwrap_or(if c.paper || c.map.is_some() {
             cli::Strategy::Random
         } else {
             cli::Strategy::Lanes

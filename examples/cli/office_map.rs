@@ -88,7 +88,16 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
         }
     }
     if args.json {
-        outln!("{}", report_json(&world, &report, path, args.seed, wall));
+        outln!(
+            "{}",
+            report_json(
+                &world,
+                &report,
+                path,
+                (args.seed, args.strategy.name()),
+                wall
+            )
+        );
     } else {
         print_report(&world, &report, path, starts.len(), wall);
     }
@@ -100,7 +109,7 @@ fn report_json(
     world: &SegmentedMap,
     report: &MissionReport,
     path: &Path,
-    seed: u64,
+    (seed, strategy): (u64, &str),
     wall: f64,
 ) -> serde_json::Value {
     json!({
@@ -113,6 +122,7 @@ fn report_json(
         "wall_seconds": wall,
         "real_time_factor": report.sim_seconds / wall.max(1e-9),
         "seed": seed,
+        "strategy": strategy,
         "rounds": report.rounds,
         "unreachable": report.unreachable,
         "rooms": world.sector_count(),
