@@ -61,7 +61,7 @@ pub use mask::CellMask;
 pub use math::{Point2, Pose, Real, Vector2};
 pub use motion::{VelocitySetPoint, WheelSpeeds};
 pub use operator::{Operator, OperatorKind};
-pub use planning::{DoorObservation, MissionState, Planner, RobotNode};
+pub use planning::{Commitment, DoorObservation, MissionState, Planner, RobotNode};
 pub use robot::{ContactEvent, Robot};
 pub use sensor::{Ambient, Sensor, SensorLayout};
 pub use shape::{Circle, Rect};

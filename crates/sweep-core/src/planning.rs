@@ -3,6 +3,7 @@
 //! closed).
 
 use crate::id::{DoorId, NodeId, SectorId};
+use crate::math::Real;
 use crate::operator::Operator;
 use crate::topology::{DoorState, Topology};
 use serde::{Deserialize, Serialize};
@@ -97,6 +98,34 @@ impl MissionState {
     }
 }
 
+/// What a busy robot is doing when a plan is asked for: the operator it carries out,
+/// where it started it, and for how long it has been at it. A mission that replans while
+/// some robots are still busy tells a planner so through [`Planner::plan_committed`]; a
+/// planner that weighs time (sweep-planner's time-aware planner) estimates from it how
+/// long the robot stays committed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub struct Commitment {
+    /// The operator under way.
+    pub operator: Operator,
+    /// The node the robot started it from.
+    pub from: NodeId,
+    /// How long it has been under way (in seconds, ≥ 0).
+    pub elapsed_s: Real,
+}
+
+impl Commitment {
+    /// A robot carrying out `operator`, begun at `from`, `elapsed_s` seconds ago.
+    #[must_use]
+    pub const fn new(operator: Operator, from: NodeId, elapsed_s: Real) -> Self {
+        Self {
+            operator,
+            from,
+            elapsed_s,
+        }
+    }
+}
+
 /// A planner: given the world's topology and the mission state, one operator per robot.
 ///
 /// Implementations must be deterministic: the same inputs give the same plan.
@@ -117,6 +146,25 @@ pub trait Planner {
         world: &dyn Topology,
         state: &MissionState,
     ) -> Result<Vec<Operator>, Self::Error>;
+
+    /// As [`Planner::plan`], told what the busy robots are doing: `commitments[i]` is
+    /// robot i's operator under way (`None` for a robot to plan, a broken one, or when
+    /// nothing is known). A busy robot appears in `state` as inactive, at its operator's
+    /// destination, with a sector it is cleaning counted as cleaned. The default ignores
+    /// the commitments and calls [`Planner::plan`].
+    ///
+    /// # Errors
+    ///
+    /// As [`Planner::plan`].
+    fn plan_committed(
+        &mut self,
+        world: &dyn Topology,
+        state: &MissionState,
+        commitments: &[Option<Commitment>],
+    ) -> Result<Vec<Operator>, Self::Error> {
+        let _ = commitments;
+        self.plan(world, state)
+    }
 }
 
 impl<P: Planner + ?Sized> Planner for Box<P> {
@@ -133,6 +181,15 @@ impl<P: Planner + ?Sized> Planner for Box<P> {
     ) -> Result<Vec<Operator>, Self::Error> {
         (**self).plan(world, state)
     }
+
+    fn plan_committed(
+        &mut self,
+        world: &dyn Topology,
+        state: &MissionState,
+        commitments: &[Option<Commitment>],
+    ) -> Result<Vec<Operator>, Self::Error> {
+        (**self).plan_committed(world, state, commitments)
+    }
 }
 
 impl<P: Planner + ?Sized> Planner for &mut P {
@@ -148,6 +205,15 @@ impl<P: Planner + ?Sized> Planner for &mut P {
         state: &MissionState,
     ) -> Result<Vec<Operator>, Self::Error> {
         (**self).plan(world, state)
+    }
+
+    fn plan_committed(
+        &mut self,
+        world: &dyn Topology,
+        state: &MissionState,
+        commitments: &[Option<Commitment>],
+    ) -> Result<Vec<Operator>, Self::Error> {
+        (**self).plan_committed(world, state, commitments)
     }
 }
 

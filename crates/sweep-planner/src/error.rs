@@ -63,4 +63,24 @@ pub enum Error {
         /// Why it is invalid.
         reason: &'static str,
     },
+    /// Rows or lists of an instance disagree in size.
+    #[error("{what} has {got} entries, expected {expected}")]
+    SizeMismatch {
+        /// Which list.
+        what: &'static str,
+        /// The size it should have.
+        expected: usize,
+        /// The size it has.
+        got: usize,
+    },
+    /// A job of a min-makespan instance that no robot can reach.
+    #[error("job {job} cannot be reached by any robot")]
+    Unreachable {
+        /// The job (0-based).
+        job: usize,
+    },
+    /// No split of a min-makespan instance's jobs lets every robot reach its own (each job
+    /// is reachable, but not along any one robot's route).
+    #[error("no split of the jobs between the robots has a finite makespan")]
+    Infeasible,
 }

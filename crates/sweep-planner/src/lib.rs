@@ -43,20 +43,30 @@
     reason = "the docs use the paper's math notation (x_i, I_R, p_min), not code"
 )]
 
+pub mod choice;
 pub mod cost;
 pub mod error;
 pub mod greedy;
+pub mod makespan;
 pub mod mission;
 pub mod model;
 pub mod one_step;
 pub mod optimal;
 pub mod receding;
+pub mod time_aware;
+pub mod time_cost;
+pub mod timed;
 
+pub use choice::PlannerChoice;
 pub use cost::{ActionTerms, CostModel, CostWeights, PaperCost};
 pub use error::Error;
 pub use greedy::Greedy;
+pub use makespan::{MakespanInstance, MakespanPlan, min_makespan};
 pub use mission::{DoorTruth, MissionConfig, MissionReport, Outcome, run_mission};
 pub use model::{Candidate, StepModel, StepTerms, admissible};
 pub use one_step::{Formulation, OneStepNash, OneStepWithSolver, StepSolver};
 pub use optimal::{Optimal, OptimalPlan, optimal_plan};
 pub use receding::RecedingHorizon;
+pub use time_aware::{TimeAware, TimeStep, TimedCandidate};
+pub use time_cost::TimeCost;
+pub use timed::{TimedRun, run_timed};

@@ -246,24 +246,8 @@ impl StepModel {
         state: &MissionState,
         cost: &(impl CostModel + ?Sized),
     ) -> Result<Self, Error> {
+        check_state(world, state)?;
         let sectors = world.sector_count();
-        for len in [state.goal.len(), state.cleaned.len()] {
-            if len != sectors {
-                return Err(Error::SectorCountMismatch {
-                    expected: sectors,
-                    got: len,
-                });
-            }
-        }
-        for (robot, r) in state.robots.iter().enumerate() {
-            let back_ok = r.came_from.is_none_or(|s| world.contains(s.into()));
-            if !world.contains(r.node) || !back_ok {
-                return Err(Error::RobotOutsideWorld {
-                    robot,
-                    node: r.node,
-                });
-            }
-        }
         let dist = distances_to_nearest(world, state.uncleaned_goals());
         let finite = |d: Real| if d.is_finite() { d } else { 0.0 };
         let distance_of = |node: NodeId, came_from: Option<SectorId>| {
@@ -522,6 +506,30 @@ fn argmin(values: &[Real]) -> usize {
         }
     }
     best
+}
+
+/// Checks `state` fits `world`: one entry per sector in its lists, every robot (and the
+/// sector it came from) in the world.
+pub(crate) fn check_state(world: &dyn Topology, state: &MissionState) -> Result<(), Error> {
+    let sectors = world.sector_count();
+    for len in [state.goal.len(), state.cleaned.len()] {
+        if len != sectors {
+            return Err(Error::SectorCountMismatch {
+                expected: sectors,
+                got: len,
+            });
+        }
+    }
+    for (robot, r) in state.robots.iter().enumerate() {
+        let back_ok = r.came_from.is_none_or(|s| world.contains(s.into()));
+        if !world.contains(r.node) || !back_ok {
+            return Err(Error::RobotOutsideWorld {
+                robot,
+                node: r.node,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The door a robot at `node` stands in, if any.
