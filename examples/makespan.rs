@@ -9,8 +9,9 @@
 //!   (`run_timed`: every operator takes its expected duration, replanning as robots
 //!   finish, no physics).
 //!
-//! Run with `cargo run --release --example makespan -- [SEEDS]` (default 10: seeds
-//! 0..10); `--json` prints one JSON object per seed.
+//! Run with `cargo run --release --example makespan -- [SEEDS] [--clean-factor F]`
+//! (default 10: seeds 0..10; F: a `Clean` takes F × the ideal sweep time, default 1);
+//! `--json` prints one JSON object per seed.
 
 use sweep::core::{DoorObservation, DoorState, MissionState, Topology};
 use sweep::planner::{
@@ -21,16 +22,23 @@ use sweep::world::World;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut seeds = 10u64;
     let mut json = false;
-    for arg in std::env::args().skip(1) {
+    let mut cost = TimeCost::default();
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
         if arg == "--json" {
             json = true;
+        } else if arg == "--clean-factor" {
+            let f = args.next().ok_or("--clean-factor: expected a number")?;
+            cost.clean_factor = f
+                .parse()
+                .map_err(|_| format!("--clean-factor {f}: not a number"))?;
+            cost.validate()?;
         } else {
             seeds = arg
                 .parse()
                 .map_err(|_| format!("{arg}: expected a number of seeds or --json"))?;
         }
     }
-    let cost = TimeCost::default();
     if !json {
         println!("seed | baseline s | time-aware s | paper s");
         println!("---|---|---|---");

@@ -1,5 +1,6 @@
 //! The paper's scenario end to end (§2, §5): three vacuum robots in the 15 × 10 m office
-//! of fig. 8, the one-step Nash planner choosing operators, each robot's behaviour-based
+//! of fig. 8, the time-aware one-step planner (`--planner paper`: the paper's one-step
+//! Nash planner) choosing operators, each robot's behaviour-based
 //! executor carrying them out with its IR sensors, doors open or closed as sampled from
 //! their probabilities, furniture the planner does not know. Prints the operator table in
 //! the paper's Table 1 notation and the metrics, and writes `office_run.svg` (the
@@ -34,7 +35,7 @@ use serde_json::json;
 use std::process::ExitCode;
 use sweep::core::{CoverageStrategy, DoorState, Pose, Real, Topology};
 use sweep::khepera::KheperaParams;
-use sweep::planner::OneStepNash;
+use sweep::planner::{PlannerChoice, TimeAware, TimeCost};
 use sweep::sim::animation::animation_html;
 use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, Outcome, run_hybrid};
 use sweep::sim::mission::free_starts;
@@ -50,6 +51,8 @@ struct Args {
     closes: Vec<(String, Real)>,
     breaks: Vec<(usize, Real)>,
     strategy: cli::Strategy,
+    planner: cli::PlannerKind,
+    clean_factor: Real,
     files: bool,
     perfect_localisation: bool,
     max_seconds: Real,
@@ -70,6 +73,27 @@ fn coverage_factory(
     move |_robot: usize| strategy.make(cruise)
 }
 
+/// The planner `kind` for robots of `radius` (in meters) cleaning at `cruise` (in m/s).
+/// The time-aware planner expects a `Clean` to take `clean_factor` × the ideal sweep time.
+fn planner_of(
+    kind: cli::PlannerKind,
+    radius: Real,
+    cruise: Real,
+    clean_factor: Real,
+) -> Result<PlannerChoice, String> {
+    match kind {
+        cli::PlannerKind::Paper => Ok(PlannerChoice::paper()),
+        cli::PlannerKind::Time => {
+            let mut cost = TimeCost::new(2.0 * radius, cruise, cruise)
+                .map_err(|e| format!("--planner: {e}"))?;
+            cost.clean_factor = clean_factor;
+            cost.validate()
+                .map_err(|e| format!("--clean-factor: {e}"))?;
+            Ok(TimeAware::new(cost).into())
+        }
+    }
+}
+
 /// The command line, checked by clap (`--help` answers, a bad flag exits 2 with the
 /// usage).
 #[allow(
@@ -85,6 +109,11 @@ fn parse() -> Result<Args, String> {
         closes: c.closes,
         breaks: c.breaks,
         strategy: c.strategy,
+        planner: c.planner,
+        clean_factor: c.clean_factor.unwrap_or(match c.strategy {
+            cli::Strategy::Random => sweep::sim::mission::RANDOM_WALK_CLEAN_FACTOR,
+            _ => 1.0,
+        }),
         files: !c.no_files,
         perfect_localisation: c.perfect_localisation,
         max_seconds: c.max_seconds,
@@ -380,7 +409,13 @@ fn main() -> ExitCode {
         ..HybridConfig::default()
     };
     let clock = std::time::Instant::now();
-    let mut planner = OneStepNash::default();
+    let mut planner = match planner_of(args.planner, radius, cruise, args.clean_factor) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
     let report = match run_hybrid(&world, &mut planner, &starts, &make, &events, &config) {
         Ok(r) => r,
         Err(e) => {
@@ -408,6 +443,7 @@ fn main() -> ExitCode {
             "wall_seconds": wall,
             "real_time_factor": report.sim_seconds / wall.max(1e-9),
             "seed": args.seed,
+            "planner": args.planner.name(),
             "rounds": report.rounds,
             "unreachable": report.unreachable,
             "sectors": report.sectors.iter().map(|s| json!({

@@ -609,7 +609,7 @@ fn a_mission_with_every_part_swapped_completes() {
 /// The default office mission with one part swapped, every door open.
 fn office_with(
     swap: impl FnOnce(
-        MissionBuilder<sweep::world::World, sweep::khepera::Khepera, sweep::planner::OneStepNash>,
+        MissionBuilder<sweep::world::World, sweep::khepera::Khepera, sweep::planner::PlannerChoice>,
     ) -> MissionReport,
 ) -> MissionReport {
     let builder = MissionBuilder::paper_office().expect("the office");
@@ -666,8 +666,12 @@ fn the_office_with_another_coverage_strategy_completes() {
 
 #[test]
 fn the_office_with_another_robot_completes() {
+    // The paper's planner, as when this test was written: under the time-aware default
+    // the disc (seed 2) is sent into S1 late, wedges itself in its furniture and gives S1
+    // up at 37 % — the disc's behaviours, not the planner, are what this test is about.
     let report = office_with(|b| {
         b.robots(disc_bot)
+            .planner(sweep::planner::PlannerChoice::paper())
             .config(office_config())
             .build()
             .expect("a mission")

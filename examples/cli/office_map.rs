@@ -8,7 +8,6 @@ use std::path::Path;
 use sweep::core::{Point2, Real, Rect, Topology};
 use sweep::khepera::{Khepera, KheperaParams};
 use sweep::map::{Cell, SegmentedMap, VoronoiSegmenter, free_start_poses, load_ros_map};
-use sweep::planner::OneStepNash;
 use sweep::sim::animation::{Floor, animation_html_over};
 use sweep::sim::mission::{
     Mission, MissionBuilder, MissionConfig, MissionReport, RobotFactoryError, Spawn,
@@ -70,8 +69,14 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
         }
         events.push(sweep::sim::hybrid::MissionEvent::RobotBreaksDown { at, robot });
     }
+    let planner = crate::planner_of(
+        args.planner,
+        robot.radius,
+        crate::VACUUM_CRUISE,
+        args.clean_factor,
+    )?;
     let clock = std::time::Instant::now();
-    let report = MissionBuilder::new(world.clone(), OneStepNash::default(), make)
+    let report = MissionBuilder::new(world.clone(), planner, make)
         .starts(starts.clone())
         .coverage(crate::coverage_factory(args.strategy, crate::VACUUM_CRUISE))
         .events(events)

@@ -5,7 +5,8 @@ use clap::Parser;
 pub(crate) use crate::common::Strategy;
 
 /// The paper's scenario end to end: three vacuum robots in the paper's office, the
-/// one-step Nash planner choosing operators, behaviour-based executors carrying them out;
+/// time-aware (or the paper's) one-step planner choosing operators, behaviour-based
+/// executors carrying them out;
 /// writes `office_run.svg` and `office_run.html`.
 #[derive(Debug, Parser)]
 #[command(name = "office_sim")]
@@ -26,6 +27,15 @@ pub(crate) struct Cli {
     /// Break robot ROBOT (counted from 0) down at SECONDS, e.g. `1@60` (repeatable).
     #[arg(long = "break", value_name = "ROBOT@SECONDS", value_parser = robot_at)]
     pub(crate) breaks: Vec<(usize, f64)>,
+    /// The planner: `time` (the time-aware one-step planner, balancing the makespan) or
+    /// `paper` (the paper's one-step Nash planner with the progress fix).
+    #[arg(long, value_enum, default_value_t = PlannerKind::Time)]
+    pub(crate) planner: PlannerKind,
+    /// The time-aware planner expects a `Clean` to take this many times the ideal sweep
+    /// time (free area × (1 + c) ÷ (width × speed)). Default: 4.4 with the random walk
+    /// (measured in the office), 1 with the other strategies.
+    #[arg(long)]
+    pub(crate) clean_factor: Option<f64>,
     /// The coverage strategy of `Clean`.
     #[arg(long, value_enum, default_value_t = Strategy::Random)]
     pub(crate) strategy: Strategy,
@@ -55,6 +65,25 @@ pub(crate) struct Cli {
     /// (repeatable; with `--map`).
     #[arg(long = "start", value_name = "X,Y,THETA", value_parser = start_pose, requires = "map")]
     pub(crate) starts: Vec<sweep::core::Pose>,
+}
+
+/// Which planner chooses the operators.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum PlannerKind {
+    /// The time-aware one-step planner.
+    Time,
+    /// The paper's one-step Nash planner.
+    Paper,
+}
+
+impl PlannerKind {
+    /// Its name on the command line and in the JSON.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Self::Time => "time",
+            Self::Paper => "paper",
+        }
+    }
 }
 
 /// `X,Y,THETA`: a pose of finite numbers.

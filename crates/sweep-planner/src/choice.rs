@@ -64,6 +64,18 @@ impl PlannerChoice {
     }
 }
 
+impl From<TimeAware> for PlannerChoice {
+    fn from(planner: TimeAware) -> Self {
+        Self::Time(planner)
+    }
+}
+
+impl From<OneStepNash> for PlannerChoice {
+    fn from(planner: OneStepNash) -> Self {
+        Self::Paper(planner)
+    }
+}
+
 impl Planner for PlannerChoice {
     type Error = Error;
 

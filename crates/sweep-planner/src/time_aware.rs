@@ -3,7 +3,7 @@
 //! to — instead of the paper's distance terms. `docs/planner.md` explains the cost.
 
 use crate::error::Error;
-use crate::model::{admissible, check_state, distances_to_nearest, lightest_edge};
+use crate::model::{admissible, check_state, lightest_edge};
 use crate::time_cost::TimeCost;
 use sweep_core::{Commitment, MissionState, NodeId, Operator, Planner, Real, SectorId, Topology};
 
@@ -16,9 +16,8 @@ pub struct TimedCandidate {
     pub time: Real,
     /// The dirty goal it cleans (index into [`TimeStep::goals`]), for `Clean`.
     pub cleans: Option<usize>,
-    /// `to_goal[g]`: the travel time from where the operator ends to dirty goal g (in
-    /// seconds; infinity when unreachable).
-    pub to_goal: Vec<Real>,
+    /// The row of [`TimeStep::travel_times`] from where the operator ends.
+    pub row: usize,
 }
 
 /// The time-aware step game of one planning step.
@@ -46,15 +45,16 @@ pub struct TimeStep {
     pub goals: Vec<SectorId>,
     /// `clean[g]`: the cleaning time of goal g (in seconds).
     pub clean: Vec<Real>,
-    /// `travel[g][h]`: the travel time from goal g to goal h (in seconds).
-    pub travel: Vec<Vec<Real>>,
+    /// Rows of travel times to every goal (in seconds; infinity when unreachable), one
+    /// after another: row g from goal g, then the candidates' and the busy robots' rows.
+    travel: Vec<Real>,
     /// The robots planned this step (active ones), by index into the mission state.
     pub planned: Vec<usize>,
     /// `candidates[k]`: the operators of robot `planned[k]`, in [`admissible`] order.
     pub candidates: Vec<Vec<TimedCandidate>>,
-    /// Each busy robot: the time it is still committed (in seconds) and its travel time
-    /// to each goal from its operator's destination.
-    pub busy: Vec<(Real, Vec<Real>)>,
+    /// Each busy robot: the time it is still committed (in seconds) and the row of
+    /// [`TimeStep::travel_times`] from its operator's destination.
+    pub busy: Vec<(Real, usize)>,
     /// The idle time τ charged for a Wait.
     pub idle_time: Real,
     /// η.
@@ -74,7 +74,9 @@ impl TimeStep {
     ///
     /// # Complexity
     ///
-    /// One Dijkstra per dirty goal: O(G (V + E) log V), plus the candidates.
+    /// O((G + Σ k_i + busy) × G) look-ups of the world's shortest path costs
+    /// ([`Topology::shortest_path_cost`]; sweep-world and sweep-map cache a row per
+    /// source, so from each goal).
     pub fn build(
         world: &dyn Topology,
         state: &MissionState,
@@ -82,12 +84,13 @@ impl TimeStep {
         cost: &TimeCost,
     ) -> Result<Self, Error> {
         check_state(world, state)?;
-        let sectors = world.sector_count();
         let dirty: Vec<SectorId> = state.uncleaned_goals().collect();
-        let dist: Vec<Vec<Real>> = dirty
-            .iter()
-            .map(|&g| distances_to_nearest(world, std::iter::once(g)))
-            .collect();
+        // p_min(goal, node), from the world's (cached) shortest paths.
+        let path = |g: SectorId, node: NodeId| {
+            world
+                .shortest_path_cost(NodeId::Sector(g), node)
+                .unwrap_or(Real::INFINITY)
+        };
         let planned: Vec<usize> = (0..state.robots.len())
             .filter(|&i| state.robots[i].active)
             .collect();
@@ -104,11 +107,7 @@ impl TimeStep {
         }
         starts.extend(busy_robots.iter().map(|&(i, _)| state.robots[i].node));
         let live: Vec<usize> = (0..dirty.len())
-            .filter(|&g| {
-                starts
-                    .iter()
-                    .any(|n| dist[g][n.dense_index(sectors)].is_finite())
-            })
+            .filter(|&g| starts.iter().any(|&n| path(dirty[g], n).is_finite()))
             .collect();
         let goals: Vec<SectorId> = live.iter().map(|&g| dirty[g]).collect();
         let clean: Vec<Real> = goals
@@ -119,22 +118,21 @@ impl TimeStep {
         // found closed), from the sector behind it. Not the quicker of the two: a robot
         // in a door is in neither sector, and counting it in both would let waiting
         // there look better than stepping through.
-        let to_goals = |node: NodeId, back: Option<SectorId>| -> Vec<Real> {
-            live.iter()
-                .map(|&g| {
-                    let d = &dist[g];
-                    let mut best = d[node.dense_index(sectors)];
-                    if let (NodeId::Door(_), Some(b), false) = (node, back, best.is_finite()) {
-                        best = d[b.index()];
-                    }
-                    cost.travel_time(best)
-                })
-                .collect()
+        let mut travel: Vec<Real> = Vec::new();
+        let mut add_row = |node: NodeId, back: Option<SectorId>| -> usize {
+            let row = travel.len() / goals.len().max(1);
+            travel.extend(goals.iter().map(|&g| {
+                let mut best = path(g, node);
+                if let (NodeId::Door(_), Some(b), false) = (node, back, best.is_finite()) {
+                    best = path(g, NodeId::Sector(b));
+                }
+                cost.travel_time(best)
+            }));
+            row
         };
-        let travel = goals
-            .iter()
-            .map(|&g| to_goals(NodeId::Sector(g), None))
-            .collect();
+        for &g in &goals {
+            add_row(NodeId::Sector(g), None);
+        }
         let idle_time = cost.idle_time(lightest_edge(world));
         let candidates = planned
             .iter()
@@ -161,7 +159,7 @@ impl TimeStep {
                                 cost.operator_time(world, op, robot.node)
                             },
                             cleans,
-                            to_goal: to_goals(destination, back),
+                            row: add_row(destination, back),
                         }
                     })
                     .collect()
@@ -172,7 +170,7 @@ impl TimeStep {
             .map(|(i, c)| {
                 (
                     cost.remaining(world, c),
-                    to_goals(state.robots[*i].node, None),
+                    add_row(state.robots[*i].node, None),
                 )
             })
             .collect();
@@ -210,33 +208,48 @@ impl TimeStep {
         self.cost_with(profile, &mut Scratch::default())
     }
 
+    /// The travel times to every goal (in seconds) of a row: row g from goal g, the
+    /// others as [`TimedCandidate::row`] and [`TimeStep::busy`] name them.
+    ///
+    /// # Panics
+    ///
+    /// For a row the step does not have (a programmer error).
+    #[must_use]
+    #[track_caller]
+    pub fn travel_times(&self, row: usize) -> &[Real] {
+        let g = self.goals.len();
+        &self.travel[row * g..(row + 1) * g]
+    }
+
     /// [`TimeStep::cost`] with scratch space.
     fn cost_with(&self, profile: &[usize], scratch: &mut Scratch) -> Real {
         let Scratch { done, free, at } = scratch;
+        let goals = self.goals.len();
         done.clear();
-        done.resize(self.goals.len(), false);
+        done.resize(goals, false);
         free.clear();
         at.clear();
-        // Where and when every working robot is free after the joint action.
+        // Where (the row of travel times) and when every working robot is free after
+        // the joint action.
         for (k, list) in self.candidates.iter().enumerate() {
             let c = &list[profile[k]];
             if let Some(g) = c.cleans {
-                if done[g] {
-                    // a second robot cleaning the same sector does it all again
-                    free.push(c.time + self.idle_time);
-                    at.push(Place::Goal(g));
-                    continue;
-                }
+                // a second robot cleaning the same sector does it all again
+                free.push(if done[g] {
+                    c.time + self.idle_time
+                } else {
+                    c.time
+                });
                 done[g] = true;
-                at.push(Place::Goal(g));
+                at.push(g);
             } else {
-                at.push(Place::Start(k));
+                free.push(c.time);
+                at.push(c.row);
             }
-            free.push(c.time);
         }
-        for (b, (remaining, _)) in self.busy.iter().enumerate() {
-            free.push(*remaining);
-            at.push(Place::Busy(b));
+        for &(remaining, row) in &self.busy {
+            free.push(remaining);
+            at.push(row);
         }
         if free.is_empty() {
             return 0.0;
@@ -246,21 +259,18 @@ impl TimeStep {
             if done[g] {
                 continue;
             }
-            let mut best: Option<(Real, usize)> = None;
-            for (r, (&f, place)) in free.iter().zip(at.iter()).enumerate() {
-                let travel = match *place {
-                    Place::Start(k) => self.candidates[k][profile[k]].to_goal[g],
-                    Place::Busy(b) => self.busy[b].1[g],
-                    Place::Goal(h) => self.travel[h][g],
-                };
-                let t = f + travel + self.clean[g];
-                if t.is_finite() && best.is_none_or(|(b, _)| t < b) {
-                    best = Some((t, r));
+            let mut best = Real::INFINITY;
+            let mut who = usize::MAX;
+            for (r, (&f, &row)) in free.iter().zip(at.iter()).enumerate() {
+                let t = f + self.travel[row * goals + g];
+                if t < best {
+                    best = t;
+                    who = r;
                 }
             }
-            if let Some((t, r)) = best {
-                free[r] = t;
-                at[r] = Place::Goal(g);
+            if who != usize::MAX {
+                free[who] = best + self.clean[g];
+                at[who] = g;
             }
         }
         let makespan = free.iter().copied().fold(0.0, Real::max);
@@ -341,23 +351,12 @@ impl TimeStep {
     }
 }
 
-/// Where a robot is in the greedy completion.
-#[derive(Debug, Clone, Copy)]
-enum Place {
-    /// Where planned robot k's operator leads.
-    Start(usize),
-    /// Where busy robot b's operator leads.
-    Busy(usize),
-    /// In goal g.
-    Goal(usize),
-}
-
 /// Reused buffers of [`TimeStep::cost`].
 #[derive(Debug, Default)]
 struct Scratch {
     done: Vec<bool>,
     free: Vec<Real>,
-    at: Vec<Place>,
+    at: Vec<usize>,
 }
 
 /// Advances `profile` to the next in lexicographic order (last robot fastest); `false`

@@ -38,6 +38,10 @@ pub struct TimeCost {
     pub sweep_speed: Real,
     /// The speed while travelling between sectors (in m/s; 0.25).
     pub travel_speed: Real,
+    /// How many times the ideal sweep time a `Clean` takes (≥ 1 in practice): 1 for
+    /// systematic coverage (the default); the paper's random walk takes about 4.4 in the
+    /// office (docs/experiments.md).
+    pub clean_factor: Real,
     /// η ≥ 0: the weight of the sum of the robots' finishing times beside the makespan
     /// estimate, which breaks ties the makespan leaves (a robot off the critical path
     /// still moves toward work rather than waiting). Default 0.05.
@@ -54,6 +58,7 @@ impl Default for TimeCost {
             sweep_width: 0.34,
             sweep_speed: 0.25,
             travel_speed: 0.25,
+            clean_factor: 1.0,
             balance: 0.05,
             idle: None,
         }
@@ -88,6 +93,7 @@ impl TimeCost {
             ("sweep_width", self.sweep_width),
             ("sweep_speed", self.sweep_speed),
             ("travel_speed", self.travel_speed),
+            ("clean_factor", self.clean_factor),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::InvalidParameter {
@@ -128,11 +134,11 @@ impl TimeCost {
     }
 
     /// The expected time to clean `sector` (in seconds): free area × (1 + c) ÷ sweep
-    /// rate; `None` for an unknown sector.
+    /// rate × [`TimeCost::clean_factor`]; `None` for an unknown sector.
     #[must_use]
     pub fn clean_time(&self, world: &(impl Topology + ?Sized), sector: SectorId) -> Option<Real> {
         let c = world.sector(sector)?.cluttering.max(0.0);
-        Some(Self::free_area(world, sector)? * (1.0 + c) / self.sweep_rate())
+        Some(Self::free_area(world, sector)? * (1.0 + c) / self.sweep_rate() * self.clean_factor)
     }
 
     /// The time to travel a path of cost `path` (the world's weights, in meters):

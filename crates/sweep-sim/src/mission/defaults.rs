@@ -1,5 +1,6 @@
-//! Today's defaults, in one line: the paper's office, three vacuum robots, the one-step
-//! Nash planner, the fixed-priority arbiter and the paper's random walk for `Clean`.
+//! Today's defaults, in one line: the paper's office, three vacuum robots, the
+//! time-aware one-step planner (the paper's one-step Nash planner one constructor away),
+//! the fixed-priority arbiter and the paper's random walk for `Clean`.
 //! This is the only part of the mission that names concrete types of other crates.
 
 use super::builder::{MakeCoverage, MissionBuilder, MoveFurniture};
@@ -7,11 +8,17 @@ use crate::error::Error;
 use sweep_core::{CoverageStrategy, Geometry, Point2, Pose, Real, SectorId, Topology};
 use sweep_coverage::{RandomWalk, RandomWalkParams};
 use sweep_khepera::{Khepera, KheperaParams};
-use sweep_planner::OneStepNash;
+use sweep_planner::{PlannerChoice, TimeAware, TimeCost};
 use sweep_world::World;
 
 /// The speed of the default `Clean` (the random walk, in m/s): a vacuum's cruise speed.
 pub const DEFAULT_CRUISE_SPEED: Real = 0.25;
+
+/// How many times the ideal sweep time (free area × (1 + c) ÷ (diameter × cruise
+/// speed)) the paper's random walk takes to clean a sector of the office: 4.4, measured
+/// (`office_sim --seed 1 --planner paper`: 9,582 s of cleaning for 2,196 s of ideal
+/// sweeping; docs/experiments.md). The default time-aware planner expects it.
+pub const RANDOM_WALK_CLEAN_FACTOR: Real = 4.4;
 
 /// The default coverage factory: the paper's random walk at [`DEFAULT_CRUISE_SPEED`].
 pub(super) fn random_walk_coverage() -> MakeCoverage {
@@ -135,11 +142,12 @@ pub fn world_furniture_mover() -> MoveFurniture<World> {
     }
 }
 
-impl MissionBuilder<World, Khepera, OneStepNash> {
+impl MissionBuilder<World, Khepera, PlannerChoice> {
     /// Today's defaults in one line: the paper's office ([`World::paper_office`]), three
-    /// vacuum robots ([`KheperaParams::vacuum`]) in its start sectors, the one-step Nash
-    /// planner, the fixed-priority arbiter, and the paper's random walk at
-    /// [`DEFAULT_CRUISE_SPEED`] for `Clean`.
+    /// vacuum robots ([`KheperaParams::vacuum`]) in its start sectors, the time-aware
+    /// one-step planner (for the robot's diameter and cruise speed, expecting
+    /// [`RANDOM_WALK_CLEAN_FACTOR`]; `.planner(PlannerChoice::paper())` runs the paper's), the fixed-priority
+    /// arbiter, and the paper's random walk at [`DEFAULT_CRUISE_SPEED`] for `Clean`.
     ///
     /// # Errors
     ///
@@ -154,18 +162,31 @@ impl MissionBuilder<World, Khepera, OneStepNash> {
 
     /// The defaults in `world` (e.g. one from [`sweep_world::OfficeGenerator`]): one robot
     /// of `robot` in each start sector ([`World::starts`]), the random walk at
-    /// `cruise_speed` (in m/s), the one-step Nash planner.
+    /// `cruise_speed` (in m/s), the time-aware planner for the robot's diameter and that
+    /// speed, expecting [`RANDOM_WALK_CLEAN_FACTOR`].
     ///
     /// # Errors
     ///
-    /// [`Error::NoFreeStart`] naming a start sector with no room for the robot.
+    /// [`Error::NoFreeStart`] naming a start sector with no room for the robot;
+    /// [`Error::Planner`] for a radius or speed the planner's time cost refuses.
     pub fn for_world(
         world: World,
         robot: KheperaParams,
         cruise_speed: Real,
     ) -> Result<Self, Error> {
         let starts = paper_office_starts(&world, robot.radius)?;
-        let builder = MissionBuilder::new(world, OneStepNash::default(), move |spawn| {
+        let planner = TimeCost::new(2.0 * robot.radius, cruise_speed, cruise_speed)
+            .map(|cost| {
+                PlannerChoice::from(TimeAware::new(TimeCost {
+                    clean_factor: RANDOM_WALK_CLEAN_FACTOR,
+                    ..cost
+                }))
+            })
+            .map_err(|e| Error::Planner {
+                planner: "time-aware one-step".to_owned(),
+                source: std::sync::Arc::new(e),
+            })?;
+        let builder = MissionBuilder::new(world, planner, move |spawn| {
             Khepera::with_rng(
                 robot.clone(),
                 spawn.pose,

@@ -60,7 +60,8 @@ pub use config::{
     PowerModel,
 };
 pub use defaults::{
-    DEFAULT_CRUISE_SPEED, free_start_near, free_starts, paper_office_starts, world_furniture_mover,
+    DEFAULT_CRUISE_SPEED, RANDOM_WALK_CLEAN_FACTOR, free_start_near, free_starts,
+    paper_office_starts, world_furniture_mover,
 };
 pub use event::{MissionEvent, Outcome, StepEvent};
 pub use report::{MissionReport, OperatorRecord, RobotReport, SectorReport};

@@ -4,7 +4,7 @@ use super::*;
 
 fn short_office(
     seconds: Real,
-) -> Mission<sweep_world::World, sweep_khepera::Khepera, sweep_planner::OneStepNash> {
+) -> Mission<sweep_world::World, sweep_khepera::Khepera, sweep_planner::PlannerChoice> {
     let config = MissionConfig {
         seed: 4,
         max_seconds: seconds,

@@ -6,8 +6,8 @@ use crate::animation::AnimationFrame;
 use crate::error::Error;
 use sweep_behaviour::{Failure, Observation, Status, resolve_goal};
 use sweep_core::{
-    DoorObservation, DoorState, Geometry, NodeId, Operator, Planner, Real, Robot, RobotNode,
-    SectorId, Topology, VelocitySetPoint,
+    Commitment, DoorObservation, DoorState, Geometry, NodeId, Operator, Planner, Real, Robot,
+    RobotNode, SectorId, Topology, VelocitySetPoint,
 };
 
 impl<W, R, P> Mission<W, R, P>
@@ -174,9 +174,20 @@ where
                 }
             };
         }
+        let commitments: Vec<Option<Commitment>> = self
+            .members
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                let busy = !m.broken && !planning.robots[i].active;
+                m.task
+                    .filter(|_| busy)
+                    .map(|t| Commitment::new(t.operator, m.node.node, time - t.start))
+            })
+            .collect();
         let ops = self
             .planner
-            .plan(&self.map, &planning)
+            .plan_committed(&self.map, &planning, &commitments)
             .map_err(|e| Error::Planner {
                 planner: self.planner.name(),
                 source: std::sync::Arc::new(e),
