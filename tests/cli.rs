@@ -94,6 +94,8 @@ fn every_example_answers_help_and_refuses_unknown_flags() {
             "--close",
             "--break",
             "--strategy",
+            "--planner",
+            "--clean-factor",
             "--perfect-localisation",
             "--max-seconds",
             "--no-files",
@@ -158,6 +160,15 @@ fn the_flags_scripts_use_still_parse() {
     assert_eq!(a.breaks, vec![(1, 60.0), (0, 0.0)]);
     assert_eq!(a.strategy.name(), "spiral");
     assert!(a.no_files && !a.json);
+    assert_eq!(
+        a.planner,
+        office_sim::PlannerKind::Time,
+        "the default planner"
+    );
+    let a = office_sim::Cli::try_parse_from(["o", "--planner", "paper", "--clean-factor", "2"])
+        .unwrap();
+    assert_eq!((a.planner.name(), a.clean_factor), ("paper", Some(2.0)));
+    assert!(office_sim::Cli::try_parse_from(["o", "--planner", "greedy"]).is_err());
     let a = pure_scaling::Args::try_parse_from(["pure_scaling", "3", "5", "6", "5"]).unwrap();
     assert_eq!(a.pairs().unwrap(), vec![(3, 5), (6, 5)]);
     let a = experiment::Args::try_parse_from([
