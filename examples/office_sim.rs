@@ -1,5 +1,6 @@
 //! The paper's scenario end to end (§2, §5): three vacuum robots in the 15 × 10 m office
-//! of fig. 8, the one-step Nash planner choosing operators, each robot's behaviour-based
+//! of fig. 8, the time-aware one-step planner (`--planner paper`: the paper's one-step
+//! Nash planner) choosing operators, each robot's behaviour-based
 //! executor carrying them out with its IR sensors, doors open or closed as sampled from
 //! their probabilities, furniture the planner does not know. Prints the operator table in
 //! the paper's Table 1 notation and the metrics, and writes `office_run.svg` (the
@@ -36,7 +37,7 @@ use serde_json::json;
 use std::process::ExitCode;
 use sweep::core::{CoverageStrategy, DoorState, Pose, Real, Topology};
 use sweep::khepera::KheperaParams;
-use sweep::planner::OneStepNash;
+use sweep::planner::{PlannerChoice, TimeAware, TimeCost};
 use sweep::sim::animation::animation_html;
 use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, Outcome, run_hybrid};
 use sweep::sim::mission::free_starts;
@@ -54,6 +55,8 @@ struct Args {
     strategy: cli::Strategy,
     /// `--paper`: the paper's system.
     paper: bool,
+    planner: cli::PlannerKind,
+    clean_factor: Real,
     files: bool,
     perfect_localisation: bool,
     max_seconds: Real,
@@ -74,6 +77,27 @@ fn coverage_factory(
     move |_robot: usize| strategy.make(cruise)
 }
 
+/// The planner `kind` for robots of `radius` (in meters) cleaning at `cruise` (in m/s).
+/// The time-aware planner expects a `Clean` to take `clean_factor` × the ideal sweep time.
+fn planner_of(
+    kind: cli::PlannerKind,
+    radius: Real,
+    cruise: Real,
+    clean_factor: Real,
+) -> Result<PlannerChoice, String> {
+    match kind {
+        cli::PlannerKind::Paper => Ok(PlannerChoice::paper()),
+        cli::PlannerKind::Time => {
+            let mut cost = TimeCost::new(2.0 * radius, cruise, cruise)
+                .map_err(|e| format!("--planner: {e}"))?;
+            cost.clean_factor = clean_factor;
+            cost.validate()
+                .map_err(|e| format!("--clean-factor: {e}"))?;
+            Ok(TimeAware::new(cost).into())
+        }
+    }
+}
+
 /// The command line, checked by clap (`--help` answers, a bad flag exits 2 with the
 /// usage).
 #[allow(
@@ -82,21 +106,31 @@ fn coverage_factory(
 )]
 fn parse() -> Result<Args, String> {
     let c = <cli::Cli as clap::Parser>::parse();
+    // the best we have: lanes in the offices; on real maps the random walk, which keeps
+    // every room >= 90 % on the furnished maps where the lanes do not yet (docs/maps.md)
+    let strategy = c.strategy.unwrap_or(if c.paper || c.map.is_some() {
+        cli::Strategy::Random
+    } else {
+        cli::Strategy::Lanes
+    });
     Ok(Args {
         seed: c.seed,
         json: c.json,
         khepera: c.khepera,
         closes: c.closes,
         breaks: c.breaks,
-        // the best we have: lanes in the offices; on real maps the random walk, which
-        // keeps every room >= 90 % on the furnished maps where the lanes do not yet
-        // (docs/maps.md)
-        strategy: c.strategy.unwrap_or(if c.paper || c.map.is_some() {
-            cli::Strategy::Random
-        } else {
-            cli::Strategy::Lanes
-        }),
+        strategy,
         paper: c.paper,
+        planner: c.planner.unwrap_or(if c.paper {
+            cli::PlannerKind::Paper
+        } else {
+            cli::PlannerKind::Time
+        }),
+        clean_factor: c.clean_factor.unwrap_or(match strategy {
+            cli::Strategy::Random => sweep::sim::mission::RANDOM_WALK_CLEAN_FACTOR,
+            cli::Strategy::Lanes => sweep::sim::mission::LANES_CLEAN_FACTOR,
+            _ => 1.0,
+        }),
         files: !c.no_files,
         perfect_localisation: c.perfect_localisation,
         max_seconds: c.max_seconds,
@@ -392,7 +426,13 @@ fn main() -> ExitCode {
         ..HybridConfig::default()
     };
     let clock = std::time::Instant::now();
-    let mut planner = OneStepNash::default();
+    let mut planner = match planner_of(args.planner, radius, cruise, args.clean_factor) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
     let report = match run_hybrid(&world, &mut planner, &starts, &make, &events, &config) {
         Ok(r) => r,
         Err(e) => {
@@ -422,6 +462,7 @@ fn main() -> ExitCode {
             "seed": args.seed,
             "strategy": args.strategy.name(),
             "paper": args.paper,
+            "planner": args.planner.name(),
             "rounds": report.rounds,
             "unreachable": report.unreachable,
             "sectors": report.sectors.iter().map(|s| json!({

@@ -94,6 +94,8 @@ fn every_example_answers_help_and_refuses_unknown_flags() {
             "--close",
             "--break",
             "--strategy",
+            "--planner",
+            "--clean-factor",
             "--perfect-localisation",
             "--max-seconds",
             "--no-files",
@@ -159,11 +161,20 @@ fn the_flags_scripts_use_still_parse() {
     assert_eq!(a.strategy.map(|s| s.name()), Some("spiral"));
     assert!(a.no_files && !a.json);
     // the strategy is systematic lanes unless named; --paper is the paper's random walk
+    // and the paper's planner
     let a = office_sim::Cli::try_parse_from(["office_sim", "--paper"]).unwrap();
-    assert!(a.paper && a.strategy.is_none());
-    let e = office_sim::Cli::try_parse_from(["o", "--paper", "--strategy", "lanes"]).unwrap_err();
-    assert_eq!(e.kind(), ErrorKind::ArgumentConflict);
-
+    assert!(a.paper && a.strategy.is_none() && a.planner.is_none());
+    for clash in [["--strategy", "lanes"], ["--planner", "time"]] {
+        let e = office_sim::Cli::try_parse_from(["o", "--paper", clash[0], clash[1]]).unwrap_err();
+        assert_eq!(e.kind(), ErrorKind::ArgumentConflict);
+    }
+    let a = office_sim::Cli::try_parse_from(["o", "--planner", "paper", "--clean-factor", "2"])
+        .unwrap();
+    assert_eq!(
+        (a.planner.map(|p| p.name()), a.clean_factor),
+        (Some("paper"), Some(2.0))
+    );
+    assert!(office_sim::Cli::try_parse_from(["o", "--planner", "greedy"]).is_err());
     let a = pure_scaling::Args::try_parse_from(["pure_scaling", "3", "5", "6", "5"]).unwrap();
     assert_eq!(a.pairs().unwrap(), vec![(3, 5), (6, 5)]);
     let a = experiment::Args::try_parse_from([

@@ -5,7 +5,8 @@ use clap::Parser;
 pub(crate) use crate::common::Strategy;
 
 /// The paper's scenario end to end: three vacuum robots in the paper's office, the
-/// one-step Nash planner choosing operators, behaviour-based executors carrying them out;
+/// time-aware (or the paper's) one-step planner choosing operators, behaviour-based
+/// executors carrying them out;
 /// writes `office_run.svg` and `office_run.html`.
 #[derive(Debug, Parser)]
 #[command(name = "office_sim")]
@@ -31,10 +32,20 @@ pub(crate) struct Cli {
     #[arg(long, value_enum)]
     pub(crate) strategy: Option<Strategy>,
     /// The paper's system as the paper describes it: the random walk for `Clean`, the
-    /// one-step Nash planner with the paper's cost terms (and the fix that keeps it from
+    /// paper's one-step Nash planner with its cost terms (and the fix that keeps it from
     /// stalling). Without it, the best system we have.
-    #[arg(long, conflicts_with = "strategy")]
+    #[arg(long, conflicts_with_all = ["strategy", "planner"])]
     pub(crate) paper: bool,
+    /// The planner: `time` (the default: the time-aware one-step planner, balancing the
+    /// makespan) or `paper` (the paper's one-step Nash planner with the progress fix;
+    /// the one `--paper` runs).
+    #[arg(long, value_enum)]
+    pub(crate) planner: Option<PlannerKind>,
+    /// The time-aware planner expects a `Clean` to take this many times the ideal sweep
+    /// time (free area × (1 + c) ÷ (width × speed)). Default: as measured in the office,
+    /// 4.4 with the random walk, 1.6 with the lanes, 1 with the other strategies.
+    #[arg(long)]
+    pub(crate) clean_factor: Option<f64>,
     /// The robots know their poses exactly (no localisation layer).
     #[arg(long)]
     pub(crate) perfect_localisation: bool,
@@ -61,6 +72,25 @@ pub(crate) struct Cli {
     /// (repeatable; with `--map`).
     #[arg(long = "start", value_name = "X,Y,THETA", value_parser = start_pose, requires = "map")]
     pub(crate) starts: Vec<sweep::core::Pose>,
+}
+
+/// Which planner chooses the operators.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum PlannerKind {
+    /// The time-aware one-step planner.
+    Time,
+    /// The paper's one-step Nash planner.
+    Paper,
+}
+
+impl PlannerKind {
+    /// Its name on the command line and in the JSON.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Self::Time => "time",
+            Self::Paper => "paper",
+        }
+    }
 }
 
 /// `X,Y,THETA`: a pose of finite numbers.
