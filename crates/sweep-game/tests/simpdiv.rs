@@ -5,35 +5,11 @@
 //! own 16 games are GPL and not copied here; `examples/nplayer_check.rs --dir` runs them,
 //! see docs/validation.md.)
 
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+mod common;
+
+use common::{ODD_ONE_OUT_EQUILIBRIA, SHAPES, odd_one_out, random_game, range};
 use sweep_game::algo::{SimplicialSubdivision, max_regret, solver_by_name};
 use sweep_game::prelude::*;
-
-const SHAPES: [&[usize]; 8] = [
-    &[2, 2, 2],
-    &[2, 2, 2, 2],
-    &[2, 2, 2, 2, 2],
-    &[3, 3, 3],
-    &[8, 2, 2],
-    &[5, 4, 3],
-    &[3, 3, 3, 3],
-    &[4, 4, 4],
-];
-
-fn random_game(actions: &[usize], levels: u32, seed: u64) -> DenseGame {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    DenseGame::from_fn(ProfileSpace::new(actions).unwrap(), |_, _| {
-        f64::from(rng.random_range(0..levels))
-    })
-    .unwrap()
-}
-
-fn range(g: &DenseGame) -> f64 {
-    let max = g.costs().iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let min = g.costs().iter().copied().fold(f64::INFINITY, f64::min);
-    max - min
-}
 
 /// The pivot budget of one solve: a count, not a time, so the tests pass or fail the
 /// same on a loaded machine.
@@ -92,21 +68,15 @@ fn the_grid_alone_on_small_random_games() {
 
 #[test]
 fn known_equilibrium_of_a_three_player_game() {
-    // odd one out: (0,0,0), (1,1,1), and P(action 0) = (1/4, 1/4, 3/4)
-    let g = DenseGame::from_fn(ProfileSpace::new(&[2, 2, 2]).unwrap(), |i, p| {
-        let alone = p.iter().filter(|&&a| a == p[i]).count() == 1;
-        f64::from(u8::from(alone)) + if i == 2 && p[2] == 1 { 0.5 } else { 0.0 }
-    })
-    .unwrap();
+    let g = odd_one_out();
     let s = solver_by_name("simpdiv")
         .unwrap()
         .solve(&g, &Limits::default())
         .unwrap();
     let p = &s.mixed()[0];
     let first: Vec<f64> = (0..3).map(|i| p.strategy(i)[0]).collect();
-    let known = [[1.0, 1.0, 1.0], [0.0, 0.0, 0.0], [0.25, 0.25, 0.75]];
     assert!(
-        known
+        ODD_ONE_OUT_EQUILIBRIA
             .iter()
             .any(|k| k.iter().zip(&first).all(|(a, b)| (a - b).abs() < 1e-6)),
         "{first:?}"

@@ -13,6 +13,7 @@ use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Terminatio
 
 use super::linalg::{for_each_subset, solve};
 use super::regret::max_regret;
+use super::tableau::Tableau;
 
 /// Numerical tolerance of the two-player solvers, on payoffs rescaled into `[1, 2]`.
 pub const TOLERANCE: f64 = 1e-9;
@@ -547,103 +548,6 @@ impl LemkeHowson {
 impl Default for LemkeHowson {
     fn default() -> Self {
         Self::all()
-    }
-}
-
-/// A simplex tableau `T z = rhs` over variables identified by label (0..n+m).
-#[derive(Clone)]
-struct Tableau {
-    /// rows × (vars + 1); last column is the right-hand side.
-    data: Vec<f64>,
-    rows: usize,
-    vars: usize,
-    /// label of the basic variable of each row
-    basis: Vec<usize>,
-    /// labels of the initial (slack) basis, for the lexicographic ratio test
-    slack: Vec<usize>,
-}
-
-impl Tableau {
-    fn at(&self, r: usize, c: usize) -> f64 {
-        self.data[r * (self.vars + 1) + c]
-    }
-
-    fn rhs(&self, r: usize) -> f64 {
-        self.at(r, self.vars)
-    }
-
-    fn is_basic(&self, label: usize) -> bool {
-        self.basis.contains(&label)
-    }
-
-    /// Leaving row for entering column `e`, as Gambit's `LemkeTableau::ExitIndex`: among
-    /// rows with a positive pivot, the smallest ratio rhs / pivot; on a tie, for each slack
-    /// column in label order, the largest ratio column / pivot (the lexicographic rule for
-    /// the right-hand side `1 − (ε, ε², …)`).
-    #[allow(
-        clippy::many_single_char_names,
-        reason = "matrix code in the textbook notation (n, m, i, j, k)"
-    )]
-    fn ratio_row(&self, e: usize) -> Option<usize> {
-        let mut best: Option<usize> = None;
-        for r in 0..self.rows {
-            let p = self.at(r, e);
-            if p <= 1e-12 {
-                continue;
-            }
-            best = Some(match best {
-                None => r,
-                Some(b) => {
-                    let q = self.at(b, e);
-                    let mut choice = b;
-                    // key 0 is the rhs (smallest ratio wins), keys 1.. the slack columns
-                    // (largest ratio wins)
-                    let keys = std::iter::once(self.vars).chain(self.slack.iter().copied());
-                    for (k, c) in keys.enumerate() {
-                        let x = self.at(r, c) / p;
-                        let y = self.at(b, c) / q;
-                        if (x - y).abs() > 1e-12 * (1.0 + x.abs().max(y.abs())) {
-                            if (x < y) == (k == 0) {
-                                choice = r;
-                            }
-                            break;
-                        }
-                    }
-                    choice
-                }
-            });
-        }
-        best
-    }
-
-    #[allow(
-        clippy::many_single_char_names,
-        reason = "matrix code in the textbook notation (n, m, i, j, k)"
-    )]
-    fn pivot(&mut self, r: usize, e: usize) {
-        let w = self.vars + 1;
-        let p = self.data[r * w + e];
-        for c in 0..w {
-            self.data[r * w + c] /= p;
-        }
-        for rr in 0..self.rows {
-            if rr != r {
-                let f = self.data[rr * w + e];
-                if f != 0.0 {
-                    for c in 0..w {
-                        self.data[rr * w + c] -= f * self.data[r * w + c];
-                    }
-                }
-            }
-        }
-        self.basis[r] = e;
-    }
-
-    fn value(&self, label: usize) -> f64 {
-        self.basis
-            .iter()
-            .position(|&b| b == label)
-            .map_or(0.0, |r| self.rhs(r))
     }
 }
 

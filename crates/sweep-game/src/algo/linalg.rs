@@ -1,14 +1,20 @@
-//! Small dense linear algebra for the two-player solvers.
+//! Small dense linear algebra for the solvers.
 
 /// Solves `a x = b` in place for an `n × n` row-major `a` by Gaussian elimination with
 /// partial pivoting; `b` becomes `x`. `None` if `a` is (numerically) singular.
+pub(crate) fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> Option<()> {
+    solve_signed(a, b, n).map(|_| ())
+}
+
+/// [`solve`], also returning the sign of the determinant of `a` (±1).
 #[allow(
     clippy::many_single_char_names,
     reason = "matrix code in the textbook notation (n, m, i, j, k)"
 )]
-pub(crate) fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> Option<()> {
+pub(crate) fn solve_signed(a: &mut [f64], b: &mut [f64], n: usize) -> Option<f64> {
     debug_assert_eq!(a.len(), n * n);
     debug_assert_eq!(b.len(), n);
+    let mut sign = 1.0;
     let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(1e-300);
     for col in 0..n {
         let (piv, best) = (col..n)
@@ -22,8 +28,12 @@ pub(crate) fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> Option<()> {
                 a.swap(piv * n + c, col * n + c);
             }
             b.swap(piv, col);
+            sign = -sign;
         }
         let d = a[col * n + col];
+        if d < 0.0 {
+            sign = -sign;
+        }
         for r in col + 1..n {
             let f = a[r * n + col] / d;
             if f != 0.0 {
@@ -41,7 +51,7 @@ pub(crate) fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> Option<()> {
         }
         b[col] = s / a[col * n + col];
     }
-    Some(())
+    Some(sign)
 }
 
 /// Calls `f` with every `k`-subset of `0..n` as a bit mask (n ≤ 64), in increasing order.

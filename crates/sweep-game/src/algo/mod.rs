@@ -14,6 +14,8 @@
 //! | [`ZeroSumLp`] | 2 players, constant sum | one equilibrium (as Gambit's `lp`) |
 //! | [`LogitQre`] | any N | one ε-equilibrium with its measured regret (as Gambit's `logit`) |
 //! | [`SimplicialSubdivision`] | any N | one equilibrium (as Gambit's `simpdiv`) |
+//! | [`IteratedPolymatrix`] | any N | one equilibrium (as Gambit's `ipa`) |
+//! | [`GlobalNewton`] | any N | the equilibria on a homotopy path (as Gambit's `gnm`) |
 //!
 //! and the verifier: [`pure_regrets`], [`mixed_regrets`], [`max_regret`]; every method
 //! by its Gambit name: [`solver_by_name`].
@@ -23,6 +25,9 @@ mod best_response;
 mod bimatrix;
 mod correlated;
 mod exact;
+mod gnm;
+mod ipa;
+mod lemke;
 mod liap;
 mod linalg;
 mod logit_qre;
@@ -31,6 +36,7 @@ mod pure_nash;
 mod registry;
 mod regret;
 mod simpdiv;
+mod tableau;
 mod team;
 
 pub use assignment::{Assignment, min_cost_assignment};
@@ -40,6 +46,8 @@ pub use bimatrix::{
 };
 pub use correlated::{CeObjective, CorrelatedLp, ZeroSumLp, correlated_violation};
 pub use exact::{ExactProfile, exact_bimatrix, format_rational};
+pub use gnm::GlobalNewton;
+pub use ipa::IteratedPolymatrix;
 pub use liap::Liapunov;
 pub use logit_qre::LogitQre;
 pub use pure_nash::{PureNash, pure_nash};

@@ -12,6 +12,7 @@ use super::linalg::solve;
 
 /// A game's costs, one table per player in row-major profile order, rescaled by one
 /// common affine map into `[0, 1]` (which changes no equilibrium).
+#[derive(Clone)]
 pub(crate) struct Tables {
     pub(crate) space: ProfileSpace,
     pub(crate) n: usize,
@@ -281,4 +282,22 @@ impl Tables {
 
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// Games shared by the N-player methods' unit tests.
+#[cfg(test)]
+pub(crate) mod fixtures {
+    use crate::game::DenseGame;
+    use crate::space::ProfileSpace;
+
+    /// Player 0 wants to match player 1, player 1 to match player 2, player 2 to
+    /// mismatch player 0: the unique equilibrium has everyone mixing 1/2–1/2.
+    pub(crate) fn cyclic_pennies() -> DenseGame {
+        DenseGame::from_fn(ProfileSpace::new(&[2, 2, 2]).unwrap(), |i, p| {
+            let same = p[i] == p[(i + 1) % 3];
+            let win = if i == 2 { !same } else { same };
+            if win { 0.0 } else { 1.0 }
+        })
+        .unwrap()
+    }
 }

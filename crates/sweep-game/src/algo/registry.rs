@@ -5,8 +5,8 @@ use crate::game::DenseGame;
 use crate::solver::Solver;
 
 use super::{
-    CorrelatedLp, LemkeHowson, Liapunov, LogitQre, PureNash, SimplicialSubdivision,
-    SupportEnumeration, TeamOptimum, VertexEnumeration, ZeroSumLp,
+    CorrelatedLp, GlobalNewton, IteratedPolymatrix, LemkeHowson, Liapunov, LogitQre, PureNash,
+    SimplicialSubdivision, SupportEnumeration, TeamOptimum, VertexEnumeration, ZeroSumLp,
 };
 
 /// Gambit's method names (its command-line tools `gambit-NAME`) and `ce`, in the order
@@ -50,6 +50,8 @@ pub fn is_method_name(name: &str) -> bool {
 /// | `ce` | [`CorrelatedLp`] (welfare) | any |
 /// | `logit` | [`LogitQre`] | any |
 /// | `simpdiv` | [`SimplicialSubdivision`] | any |
+/// | `ipa` | [`IteratedPolymatrix`] | any |
+/// | `gnm` | [`GlobalNewton`] | any |
 /// | `team` | [`TeamOptimum`] | any |
 /// | `mixed` | [`SupportEnumeration`] | 2 |
 ///
@@ -76,6 +78,8 @@ pub fn solver_by_name(name: &str) -> Option<Box<dyn Solver<DenseGame>>> {
         "logit" => Box::new(LogitQre::default()),
         "liap" => Box::new(Liapunov::default()),
         "simpdiv" => Box::new(SimplicialSubdivision::default()),
+        "ipa" => Box::new(IteratedPolymatrix::default()),
+        "gnm" => Box::new(GlobalNewton::default()),
         "lp" => Box::new(ZeroSumLp),
         "ce" => Box::new(CorrelatedLp::default()),
         "team" => Box::new(TeamOptimum),

@@ -423,19 +423,9 @@ impl<G: Game + ?Sized> Solver<G> for SimplicialSubdivision {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algo::nplayer::fixtures::cyclic_pennies;
     use crate::game::DenseGame;
     use crate::space::ProfileSpace;
-
-    /// Player 0 wants to match player 1, player 1 to match player 2, player 2 to
-    /// mismatch player 0: the unique equilibrium has everyone mixing 1/2–1/2.
-    fn cyclic_pennies() -> DenseGame {
-        DenseGame::from_fn(ProfileSpace::new(&[2, 2, 2]).unwrap(), |i, p| {
-            let same = p[i] == p[(i + 1) % 3];
-            let win = if i == 2 { !same } else { same };
-            if win { 0.0 } else { 1.0 }
-        })
-        .unwrap()
-    }
 
     /// Cyclic pennies where player 0 pays 2 for a mismatch on action 0: the unique
     /// equilibrium has player 1 play action 0 with probability 2/3, not a grid point.

@@ -1,0 +1,582 @@
+//! N-player mixed equilibria by the global Newton method (the method of Gambit's `gnm`,
+//! after Govindan and Wilson 2003).
+
+use std::collections::HashMap;
+
+use crate::error::Error;
+use crate::game::Game;
+use crate::profile::MixedProfile;
+use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
+
+use super::liap::SplitMix;
+use super::linalg::{solve, solve_signed};
+use super::nplayer::Tables;
+use super::regret::max_regret;
+
+/// Mixed equilibria of an N-player game on the path of the global Newton method: a
+/// homotopy from a perturbed game with a unique equilibrium back to the game, followed
+/// by a predictor–corrector method; every equilibrium the path crosses is reported.
+///
+/// **The homotopy.** Write `V_i(a; σ)` for player `i`'s payoff (minus its cost,
+/// rescaled into `[−1, 0]`) of strategy `a` against `σ_{-i}`, and `r(z)` for the
+/// profile whose strategy `i` is the Euclidean projection of `z_i` onto the simplex.
+/// By Kohlberg and Mertens' structure theorem, `σ` is an equilibrium of the game with
+/// bonus `g` (payoff `V_i(a) + g_i(a)`) exactly when `σ = r(z)` for a zero of
+/// `H(z, λ) = z − r(z) − V(r(z)) − λ b` at `λ b = g`. The bonus `b` gives each
+/// player's strategy `s_i` (drawn from `seed`) 1 and the others a draw of `U[0, ½)`;
+/// at `λ = 3` it makes `s` strictly dominant, so that game's one equilibrium is the
+/// pure profile `s` and `(z₀, 3)` with `z₀ = s + V(s) + 3b` is a zero of `H`. For a
+/// generic `b` the zeros of `H` near it form a piecewise smooth path (smooth between
+/// changes of the support of `r(z)`) that goes from `λ = +∞` to `λ = −∞`, and every
+/// crossing of `λ = 0` is an equilibrium of the game — an odd number of them.
+///
+/// **Path following.** The tangent `t` solves `DH(z, λ) t = 0`, oriented so that the
+/// determinant of `[DH; tᵀ]` keeps the sign it has at the start (where `λ` decreases):
+/// the path's orientation, which does not flip at a turn of `λ` or at a change of
+/// support. Each step predicts `y + h t` and corrects by Newton's method on
+/// `H = 0` orthogonally to `t`; a step whose corrector does not converge is halved,
+/// one that converges at once lengthens the next (up to `max_step`). Between two points
+/// on either side of `λ = 0` the zero of `H(·, 0)` is found by Newton's method from the
+/// interpolated point, and `r(z)` there is reported when its measured regret is at most
+/// `tolerance × (max cost − min cost)` (else it is polished on its support first).
+///
+/// **Degenerate games.** The path is followed on the game with every (rescaled) cost
+/// moved by at most `perturbation / 2` (a seeded draw), which makes a degenerate game's
+/// path generic; its crossings are equilibria of the game itself to within that
+/// perturbation (and are checked, or polished, on the game itself). A step whose
+/// corrector moves farther than `0.3 h` from the prediction, or that turns by more than
+/// 25° within one piece, is halved (it may have jumped to another branch); a path that
+/// enters a piece where it has entered before has jumped onto a closed loop of the
+/// solution set and stalls. A stalled path is followed by up to `restarts` others, from
+/// the seeds `seed + 1, …` (other bonus vectors and perturbations); equilibria of all of
+/// them are reported.
+///
+/// **Ends.** The run ends, [`Termination::Complete`], when a path passes
+/// `λ = lambda_end`; with [`Termination::Stalled`] if every path stalls (its step
+/// collapses below 1e-12, it loops, or it takes `max_steps` steps); with [`Termination::IterationLimit`] / [`Termination::TimeLimit`]
+/// when a budget of [`Limits`] runs out — each keeps what it has reported. An
+/// iteration is one predictor–corrector step.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_game::prelude::*;
+/// use sweep_game::algo::{GlobalNewton, max_regret};
+/// // Three players pay 1 when alone on their action; player 2 pays 0.5 more for action 1.
+/// let g = DenseGame::from_fn(ProfileSpace::new(&[2, 2, 2])?, |i, p| {
+///     let alone = p.iter().filter(|&&a| a == p[i]).count() == 1;
+///     f64::from(u8::from(alone)) + if i == 2 && p[2] == 1 { 0.5 } else { 0.0 }
+/// })?;
+/// let s = GlobalNewton::default().solve(&g, &Limits::default())?;
+/// assert!(s.is_complete() && s.mixed().len() % 2 == 1);
+/// for p in s.mixed() {
+///     assert!(max_regret(&g, &p, &Limits::default())? <= 1e-9 * 1.5);
+/// }
+/// # Ok::<(), sweep_game::Error>(())
+/// ```
+///
+/// # Complexity
+///
+/// Each corrector iteration evaluates the expected costs and their cross-derivatives in
+/// O(P · n²) for P profiles and n players and solves a `(Σ k_i + 1)`-square system.
+/// The number of steps depends on the path's length, which is not bounded polynomially.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct GlobalNewton {
+    /// Target regret, relative to the game's cost range (default 1e-9).
+    pub tolerance: f64,
+    /// Seed of the bonus vector `b` (default 0).
+    pub seed: u64,
+    /// The path is followed until `λ` passes this value (default −10).
+    pub lambda_end: f64,
+    /// Longest predictor step (default 0.1; on the scale of a payoff range of 1).
+    pub max_step: f64,
+    /// Steps before the run is declared stalled (default 1,000,000).
+    pub max_steps: u64,
+    /// Size of the perturbation of the costs (rescaled into `[0, 1]`) the path is
+    /// followed on (default 2e-10): it makes degenerate games generic.
+    pub perturbation: f64,
+    /// Paths tried after one that stalls, each from the next seed (default 3).
+    pub restarts: u32,
+}
+
+impl Default for GlobalNewton {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-9,
+            seed: 0,
+            lambda_end: -10.0,
+            max_step: 0.1,
+            max_steps: 1_000_000,
+            perturbation: 2e-10,
+            restarts: 3,
+        }
+    }
+}
+
+impl GlobalNewton {
+    /// The default method with the bonus vector drawn from `seed` (another path, which
+    /// may cross other equilibria).
+    #[must_use]
+    pub fn with_seed(seed: u64) -> Self {
+        Self {
+            seed,
+            ..Self::default()
+        }
+    }
+}
+
+/// The homotopy of one game and bonus vector.
+struct Homotopy<'t> {
+    t: &'t Tables,
+    b: Vec<f64>,
+}
+
+/// `H` and its Jacobian at one point of one piece.
+struct Eval {
+    h: Vec<f64>,
+    /// `d × (d + 1)`, row-major
+    jac: Vec<f64>,
+}
+
+/// The last row of a corrector's system: orthogonal to the tangent, or on the boundary
+/// `g_k = 0` of the piece.
+enum Last<'a> {
+    Orthogonal(&'a [f64]),
+    Boundary(usize),
+}
+
+impl Homotopy<'_> {
+    /// Each player's `v_i` on the piece `s`: `Σ_{a∈S_i} (z_a − v_i) = 1`.
+    fn values(&self, z: &[f64], s: &[bool]) -> Vec<f64> {
+        let t = self.t;
+        (0..t.n)
+            .map(|i| {
+                let o = t.offsets[i];
+                let range = o..o + t.space.actions()[i];
+                let (sum, count) = range
+                    .filter(|&k| s[k])
+                    .fold((0.0, 0.0), |(a, c), k| (a + z[k], c + 1.0));
+                (sum - 1.0) / count
+            })
+            .collect()
+    }
+
+    /// `r(z)` on the piece `s` (its linear extension beyond the piece): `z_a − v_i` on
+    /// the support, 0 off it.
+    fn sigma(&self, z: &[f64], s: &[bool]) -> Vec<Vec<f64>> {
+        let t = self.t;
+        let v = self.values(z, s);
+        (0..t.n)
+            .map(|i| {
+                let o = t.offsets[i];
+                (o..o + t.space.actions()[i])
+                    .map(|k| if s[k] { z[k] - v[i] } else { 0.0 })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The piece's constraints, `≤ 0` inside it: `−σ_a` on the support, `z_a − v_i`
+    /// off it.
+    fn slack(&self, z: &[f64], s: &[bool]) -> Vec<f64> {
+        let t = self.t;
+        let v = self.values(z, s);
+        (0..t.d)
+            .map(|k| {
+                let g = z[k] - v[self.player(k)];
+                if s[k] { -g } else { g }
+            })
+            .collect()
+    }
+
+    fn player(&self, k: usize) -> usize {
+        self.t.offsets.partition_point(|&o| o <= k) - 1
+    }
+
+    /// `H(y)` and `DH(y)` for `y = (z, λ)` on the piece `s`.
+    fn eval(&self, y: &[f64], s: &[bool]) -> Eval {
+        let t = self.t;
+        let d = t.d;
+        let actions = t.space.actions();
+        let sigma = self.sigma(&y[..d], s);
+        let (e, m) = t.expectations(&sigma);
+        let lambda = y[d];
+        let mut h = vec![0.0; d];
+        let mut jac = vec![0.0; d * (d + 1)];
+        for i in 0..t.n {
+            for a in 0..actions[i] {
+                let k = t.offsets[i] + a;
+                h[k] = y[k] - sigma[i][a] + e[i][a] - lambda * self.b[k];
+                let row = &mut jac[k * (d + 1)..(k + 1) * (d + 1)];
+                row[k] = 1.0;
+                row[d] = -self.b[k];
+            }
+        }
+        // − Dr + M Dr, where M[(i,a),(j,b)] = ∂e_i(a)/∂σ_j(b) and Dr is block
+        // diagonal: δ − 1/|S_j| on each support S_j
+        for j in 0..t.n {
+            let oj = t.offsets[j];
+            let kj = actions[j];
+            let support: Vec<usize> = (0..kj).filter(|&b| s[oj + b]).collect();
+            let inv = 1.0 / support.len() as f64;
+            for i in 0..t.n {
+                for a in 0..actions[i] {
+                    let k = t.offsets[i] + a;
+                    let row = &mut jac[k * (d + 1)..(k + 1) * (d + 1)];
+                    if i == j {
+                        if s[k] {
+                            for &b in &support {
+                                row[oj + b] -= f64::from(u8::from(a == b)) - inv;
+                            }
+                        }
+                        continue;
+                    }
+                    let mm = &m[i][j][a * kj..(a + 1) * kj];
+                    let mean: f64 = support.iter().map(|&b| mm[b]).sum::<f64>() * inv;
+                    for &b in &support {
+                        row[oj + b] += mm[b] - mean;
+                    }
+                }
+            }
+        }
+        Eval { h, jac }
+    }
+
+    /// The gradient of the constraint `g_k` of the piece `s` (in `z`; 0 in `λ`).
+    fn slack_gradient(&self, k: usize, s: &[bool]) -> Vec<f64> {
+        let t = self.t;
+        let i = self.player(k);
+        let o = t.offsets[i];
+        let range = o..o + t.space.actions()[i];
+        let count = range.clone().filter(|&c| s[c]).count() as f64;
+        let sign = if s[k] { -1.0 } else { 1.0 };
+        let mut g = vec![0.0; t.d + 1];
+        g[k] = sign;
+        for c in range.filter(|&c| s[c]) {
+            g[c] -= sign / count;
+        }
+        g
+    }
+
+    /// The tangent at `y` on the piece `s`, oriented by `orientation` (the sign of
+    /// `det [DH; tᵀ]`), using `prev` for the last row; `None` if the system is singular.
+    fn tangent(&self, y: &[f64], s: &[bool], prev: &[f64], orientation: f64) -> Option<Vec<f64>> {
+        let n = self.t.d + 1;
+        let mut a = self.eval(y, s).jac;
+        a.extend_from_slice(prev);
+        let mut x = vec![0.0; n];
+        x[n - 1] = 1.0;
+        let sign = solve_signed(&mut a, &mut x, n)?;
+        let scale = sign * orientation / norm(&x);
+        Some(x.into_iter().map(|v| v * scale).collect())
+    }
+
+    /// Newton's method on `H = 0` on the piece `s` from `y`, with `last` as the extra
+    /// equation; the point if it converges within 8 iterations, and how many it took.
+    fn correct(&self, mut y: Vec<f64>, s: &[bool], last: &Last<'_>) -> Option<(Vec<f64>, usize)> {
+        let n = self.t.d + 1;
+        let mut previous = f64::INFINITY;
+        for it in 0..8 {
+            let ev = self.eval(&y, s);
+            let res = norm(&ev.h);
+            let (row, gap) = match last {
+                Last::Orthogonal(t) => (t.to_vec(), 0.0),
+                Last::Boundary(k) => (self.slack_gradient(*k, s), self.slack(&y[..n - 1], s)[*k]),
+            };
+            if res <= 1e-13 && gap.abs() <= 1e-13 {
+                return Some((y, it));
+            }
+            if it > 1 && res > 0.5 * previous {
+                return None;
+            }
+            previous = res;
+            let mut a = ev.jac;
+            a.extend_from_slice(&row);
+            let mut rhs: Vec<f64> = ev.h.iter().map(|v| -v).collect();
+            rhs.push(-gap);
+            solve(&mut a, &mut rhs, n)?;
+            for (v, dv) in y.iter_mut().zip(&rhs) {
+                *v += dv;
+            }
+        }
+        (norm(&self.eval(&y, s).h) <= 1e-11).then_some((y, 8))
+    }
+
+    /// The zero of `H(·, 0)` on the piece `s` near `z` by Newton's method, as a profile.
+    fn zero_at_lambda_0(&self, mut z: Vec<f64>, s: &[bool]) -> Vec<Vec<f64>> {
+        let d = self.t.d;
+        for _ in 0..30 {
+            let mut y = z.clone();
+            y.push(0.0);
+            let ev = self.eval(&y, s);
+            if norm(&ev.h) <= 1e-15 {
+                break;
+            }
+            let mut a: Vec<f64> = (0..d)
+                .flat_map(|r| ev.jac[r * (d + 1)..r * (d + 1) + d].iter().copied())
+                .collect();
+            let mut rhs: Vec<f64> = ev.h.iter().map(|v| -v).collect();
+            if solve(&mut a, &mut rhs, d).is_none() {
+                break;
+            }
+            for (v, dv) in z.iter_mut().zip(&rhs) {
+                *v += dv;
+            }
+        }
+        self.sigma(&z, s)
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// What the path calls at a crossing of `λ = 0`, with the profile there: `Some` ends the
+/// search.
+type OnZero<'f> = dyn FnMut(&mut Run<'_>, Vec<Vec<f64>>) -> Option<Termination> + 'f;
+
+/// Where the path is: a point, its piece, its tangent.
+struct Point {
+    y: Vec<f64>,
+    s: Vec<bool>,
+    t: Vec<f64>,
+}
+
+impl GlobalNewton {
+    /// The game's tables with every cost moved by a draw of `perturbation × U[−½, ½)`.
+    fn perturbed(&self, t: &Tables) -> Tables {
+        let mut p = t.clone();
+        let mut rng = SplitMix(self.seed ^ 0x5EED_0F6A_3E00);
+        for row in &mut p.costs {
+            for c in row.iter_mut() {
+                *c += self.perturbation * (rng.next_f64() - 0.5);
+            }
+        }
+        p
+    }
+
+    /// The bonus vector and the start of the path: `(z₀, λ₀)` and its (pure) support.
+    fn start(&self, t: &Tables) -> (Vec<f64>, Vec<f64>, Vec<bool>) {
+        let mut rng = SplitMix(self.seed);
+        let actions = t.space.actions();
+        let mut b = Vec::with_capacity(t.d);
+        let mut support = Vec::with_capacity(t.d);
+        let mut pure: Vec<Vec<f64>> = Vec::with_capacity(t.n);
+        for &k in actions {
+            let s = ((rng.next_f64() * k as f64) as usize).min(k - 1);
+            let mut row = vec![0.0; k];
+            row[s] = 1.0;
+            for a in 0..k {
+                b.push(if a == s { 1.0 } else { 0.5 * rng.next_f64() });
+                support.push(a == s);
+            }
+            pure.push(row);
+        }
+        let lambda0 = 3.0;
+        let e = t.action_costs(&pure);
+        let mut y: Vec<f64> = Vec::with_capacity(t.d + 1);
+        for (i, row) in pure.iter().enumerate() {
+            for (a, &p) in row.iter().enumerate() {
+                y.push(p - e[i][a] + lambda0 * b[t.offsets[i] + a]);
+            }
+        }
+        y.push(lambda0);
+        (b, y, support)
+    }
+
+    /// One step from `p`: to the next point on its piece, or to the piece's boundary
+    /// and into the next piece; `Err(true)` to retry with a shorter step, `Err(false)`
+    /// on failure. `crossing` receives the equilibrium if the step crosses `λ = 0`.
+    fn step(
+        hom: &Homotopy<'_>,
+        p: &Point,
+        h: f64,
+        orientation: f64,
+        crossing: &mut Option<Vec<Vec<f64>>>,
+    ) -> Result<(Point, usize), bool> {
+        let d = hom.t.d;
+        let pred: Vec<f64> = p.y.iter().zip(&p.t).map(|(a, b)| a + h * b).collect();
+        let (next, its) = hom
+            .correct(pred.clone(), &p.s, &Last::Orthogonal(&p.t))
+            .ok_or(true)?;
+        // a corrector that moves far from the prediction may have jumped to another
+        // branch of the path
+        let moved = next
+            .iter()
+            .zip(&pred)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>();
+        if moved.sqrt() > 0.3 * h {
+            return Err(true);
+        }
+        let g1 = hom.slack(&next[..d], &p.s);
+        let (mut s, mut end) = (p.s.clone(), next);
+        if let Some(first) = first_crossing(&hom.slack(&p.y[..d], &p.s), &g1) {
+            let (w, k) = first;
+            let guess: Vec<f64> = p.y.iter().zip(&end).map(|(a, b)| a + w * (b - a)).collect();
+            let (yb, _) = hom.correct(guess, &p.s, &Last::Boundary(k)).ok_or(true)?;
+            if hom
+                .slack(&yb[..d], &p.s)
+                .iter()
+                .enumerate()
+                .any(|(c, &g)| c != k && g > 1e-12)
+            {
+                return Err(true);
+            }
+            end = yb;
+            s[k] = !s[k];
+        }
+        let (l0, l1) = (p.y[d], end[d]);
+        if (l0 > 0.0) != (l1 > 0.0) {
+            let w = l0 / (l0 - l1);
+            let z: Vec<f64> = (0..d).map(|k| p.y[k] + w * (end[k] - p.y[k])).collect();
+            *crossing = Some(hom.zero_at_lambda_0(z, &p.s));
+        }
+        let t = hom.tangent(&end, &s, &p.t, orientation).ok_or(false)?;
+        // within a piece the path is smooth: a sharp turn means the step was too long
+        let turn: f64 = t.iter().zip(&p.t).map(|(a, b)| a * b).sum();
+        if s == p.s && turn < 0.9 && h > 1e-9 {
+            return Err(true);
+        }
+        Ok((Point { y: end, s, t }, its))
+    }
+
+    /// Follows the path, calling `found` at each crossing of `λ = 0`; the termination.
+    fn follow(
+        &self,
+        hom: &Homotopy<'_>,
+        y: Vec<f64>,
+        s: Vec<bool>,
+        run: &mut Run<'_>,
+        found: &mut OnZero<'_>,
+    ) -> Termination {
+        let d = hom.t.d;
+        let mut t: Vec<f64> = hom.b.iter().map(|v| -v).collect();
+        t.push(-1.0);
+        let scale = 1.0 / norm(&t);
+        for v in &mut t {
+            *v *= scale;
+        }
+        let mut a = hom.eval(&y, &s).jac;
+        a.extend_from_slice(&t);
+        let Some(orientation) = solve_signed(&mut a, &mut vec![0.0; d + 1], d + 1) else {
+            return Termination::Stalled;
+        };
+        let mut p = Point { y, s, t };
+        let mut h = self.max_step;
+        let mut visited: HashMap<Vec<bool>, Vec<Vec<f64>>> = HashMap::new();
+        for _ in 0..self.max_steps {
+            if let Some(term) = run.tick(1) {
+                return term;
+            }
+            let mut crossing = None;
+            match Self::step(hom, &p, h, orientation, &mut crossing) {
+                Ok((next, its)) => {
+                    if next.s != p.s && revisits(&mut visited, &next) {
+                        return Termination::Stalled;
+                    }
+                    p = next;
+                    if its <= 2 {
+                        h = (h * 2.0).min(self.max_step);
+                    }
+                }
+                Err(true) if h > 1e-12 => {
+                    h /= 2.0;
+                    continue;
+                }
+                Err(_) => return Termination::Stalled,
+            }
+            if let Some(sigma) = crossing
+                && let Some(term) = found(run, sigma)
+            {
+                return term;
+            }
+            if p.y[d] < self.lambda_end {
+                return Termination::Complete;
+            }
+        }
+        Termination::Stalled
+    }
+}
+
+/// Records the point where the path entered a piece; whether it had entered that piece
+/// there before (the path has jumped onto a closed loop of the solution set, which a
+/// degenerate game may have close to the path).
+fn revisits(visited: &mut HashMap<Vec<bool>, Vec<Vec<f64>>>, p: &Point) -> bool {
+    let seen = visited.entry(p.s.clone()).or_default();
+    let close = |q: &Vec<f64>| q.iter().zip(&p.y).all(|(a, b)| (a - b).abs() <= 1e-9);
+    if seen.iter().any(close) {
+        return true;
+    }
+    seen.push(p.y.clone());
+    false
+}
+
+/// The first constraint to pass 0 on the segment from `g0` to `g1` (values at its
+/// ends): the fraction of the segment and the constraint's index.
+fn first_crossing(g0: &[f64], g1: &[f64]) -> Option<(f64, usize)> {
+    g0.iter()
+        .zip(g1)
+        .enumerate()
+        .filter(|(_, (_, b))| **b > 1e-12)
+        .map(|(k, (a, b))| ((-a).max(0.0) / (b - a), k))
+        .min_by(|x, y| x.0.total_cmp(&y.0))
+}
+
+impl<G: Game + ?Sized> Solver<G> for GlobalNewton {
+    fn name(&self) -> &'static str {
+        "gnm"
+    }
+
+    fn solve_with(
+        &self,
+        game: &G,
+        limits: &Limits,
+        on_equilibrium: &mut dyn FnMut(&Equilibrium) -> Flow,
+    ) -> Result<Solution, Error> {
+        let t = Tables::new(game, limits)?;
+        let mut run = Run::new(limits, on_equilibrium);
+        let mut found: Vec<MixedProfile> = Vec::new();
+        let mut error = None;
+        let target = self.tolerance;
+        let mut on_zero = |run: &mut Run<'_>, sigma: Vec<Vec<f64>>| {
+            let mut p = MixedProfile::from_raw(sigma);
+            if t.regret(p.probabilities()) > target {
+                match t.polish(&p) {
+                    Some(q) if t.regret(q.probabilities()) <= target => p = q,
+                    _ => return None,
+                }
+            }
+            if found.iter().any(|q| q.distance(&p) < 1e-6) {
+                return None;
+            }
+            found.push(p.clone());
+            match max_regret(game, &p, limits) {
+                Ok(regret) => run.report(Equilibrium::Mixed { profile: p, regret }),
+                Err(e) => {
+                    error = Some(e);
+                    Some(Termination::Stopped)
+                }
+            }
+        };
+        let mut termination = Termination::Stalled;
+        for attempt in 0..=self.restarts {
+            let path = Self {
+                seed: self.seed.wrapping_add(u64::from(attempt)),
+                ..*self
+            };
+            let perturbed = path.perturbed(&t);
+            let (b, y, support) = path.start(&perturbed);
+            let hom = Homotopy { t: &perturbed, b };
+            termination = path.follow(&hom, y, support, &mut run, &mut on_zero);
+            if termination != Termination::Stalled {
+                break;
+            }
+        }
+        if let Some(e) = error {
+            return Err(e);
+        }
+        Ok(run.finish(termination))
+    }
+}

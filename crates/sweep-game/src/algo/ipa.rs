@@ -1,0 +1,270 @@
+//! N-player mixed equilibria by iterated polymatrix approximation (the method of
+//! Gambit's `ipa`, after Govindan and Wilson 2004).
+
+use crate::error::Error;
+use crate::game::Game;
+use crate::profile::MixedProfile;
+use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
+
+use super::lemke::polymatrix_equilibrium;
+use super::liap::SplitMix;
+use super::nplayer::Tables;
+use super::regret::max_regret;
+
+/// One mixed equilibrium of an N-player game by iterated polymatrix approximation.
+///
+/// **The approximation.** At a profile `σ`, player `i`'s expected cost of strategy `a`
+/// against profiles `τ` near `σ` is, to first order,
+/// `c_i(a, σ_{-i}) + Σ_{j≠i} Σ_b ∂c_i(a, σ_{-i})/∂σ_j(b) · (τ_j(b) − σ_j(b))`
+/// `= Σ_{j≠i} Σ_b c_i(a, b, σ_{-ij}) τ_j(b) − (n − 2) c_i(a, σ_{-i})`: a polymatrix game
+/// (each player's cost a sum of two-player terms). Its equilibrium `τ(σ)` is found
+/// exactly by Lemke's algorithm on the linear complementarity problem of Miller and
+/// Zucker, with a fixed covering vector (the "ray": `1 + U[0, ½)` per strategy, drawn
+/// from `seed`), so that nearby approximations tend to pick nearby equilibria. A fixed
+/// point `τ(σ) = σ` is an equilibrium of the game itself (there the approximation is
+/// exact), and near a regular equilibrium `σ ↦ τ(σ)` converges like Newton's method.
+///
+/// **The iteration.** From the centroid, each step solves the approximation at `σ` and
+/// moves to `σ + α (τ − σ)` with the largest `α` of `1, ½, …, 1/64` that lowers the
+/// regret (`1/64` if none does), the damping of Govindan and Wilson's method. Once the
+/// regret is below 10⁻³ of the cost range, every step also tries the polish (Newton's
+/// method on the indifference equations of the support). The damped iteration can
+/// cycle between equilibria of successive approximations: every `restart_every` steps
+/// without convergence it restarts from a random profile with a new covering vector
+/// (both seeded). The run ends as soon as a
+/// profile's regret is at most `tolerance × (max cost − min cost)`, with
+/// [`Termination::Stalled`] (reporting the best profile met, with its regret) after
+/// `max_steps` approximations or when Lemke's algorithm fails (it does not in exact
+/// arithmetic: the LCP is copositive-plus), and with [`Termination::IterationLimit`] /
+/// [`Termination::TimeLimit`] when a budget of [`Limits`] runs out. An iteration is one
+/// polymatrix approximation solved.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_game::prelude::*;
+/// use sweep_game::algo::{IteratedPolymatrix, max_regret};
+/// // Three players pay 1 when alone on their action; player 2 pays 0.5 more for action 1.
+/// let g = DenseGame::from_fn(ProfileSpace::new(&[2, 2, 2])?, |i, p| {
+///     let alone = p.iter().filter(|&&a| a == p[i]).count() == 1;
+///     f64::from(u8::from(alone)) + if i == 2 && p[2] == 1 { 0.5 } else { 0.0 }
+/// })?;
+/// let s = IteratedPolymatrix::default().solve(&g, &Limits::default())?;
+/// assert!(s.is_complete());
+/// assert!(max_regret(&g, &s.mixed()[0], &Limits::default())? <= 1e-9 * 1.5);
+/// # Ok::<(), sweep_game::Error>(())
+/// ```
+///
+/// # Complexity
+///
+/// Each step evaluates the expected costs and their cross-derivatives in O(P · n²) for P
+/// profiles and n players, and pivots on a `(Σ k_i + n)`-row tableau: `O((Σ k_i + n)²)`
+/// per pivot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct IteratedPolymatrix {
+    /// Target regret, relative to the game's cost range (default 1e-9).
+    pub tolerance: f64,
+    /// Polymatrix approximations before the run is declared stalled (default 1,000).
+    pub max_steps: u64,
+    /// Seed of the covering vector (the ray) of Lemke's algorithm (default 0).
+    pub seed: u64,
+    /// Steps after which a run that has not converged restarts from a random profile
+    /// with another covering vector (default 100).
+    pub restart_every: u64,
+}
+
+impl Default for IteratedPolymatrix {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-9,
+            max_steps: 1_000,
+            seed: 0,
+            restart_every: 100,
+        }
+    }
+}
+
+impl IteratedPolymatrix {
+    /// The default method with the covering vector drawn from `seed`.
+    #[must_use]
+    pub fn with_seed(seed: u64) -> Self {
+        Self {
+            seed,
+            ..Self::default()
+        }
+    }
+}
+
+/// Pivots allowed in one Lemke solve, per tableau row squared.
+const PIVOTS_PER_ROW2: usize = 50;
+
+/// The equilibrium of the polymatrix approximation of the game at `sigma`.
+fn approximation(t: &Tables, sigma: &[Vec<f64>], covering: &[f64]) -> Option<Vec<Vec<f64>>> {
+    let (e, m) = t.expectations(sigma);
+    let n = t.n;
+    let constant: Vec<Vec<f64>> = e
+        .iter()
+        .map(|row| row.iter().map(|&c| -(n as f64 - 2.0) * c).collect())
+        .collect();
+    let rows = t.d + n;
+    polymatrix_equilibrium(
+        t.space.actions(),
+        &m,
+        &constant,
+        covering,
+        PIVOTS_PER_ROW2 * rows * rows,
+    )
+}
+
+/// `a + alpha (b − a)`, per player.
+fn toward(a: &[Vec<f64>], b: &[Vec<f64>], alpha: f64) -> Vec<Vec<f64>> {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| x.iter().zip(y).map(|(p, q)| p + alpha * (q - p)).collect())
+        .collect()
+}
+
+/// How the iteration ended: an equilibrium (within the target), or the best profile met
+/// and why it stopped.
+enum Outcome {
+    Equilibrium(Vec<Vec<f64>>),
+    Best(Vec<Vec<f64>>, Termination),
+}
+
+impl IteratedPolymatrix {
+    fn iterate(&self, t: &Tables, run: &mut Run<'_>) -> Outcome {
+        let target = self.tolerance;
+        let mut rng = SplitMix(self.seed);
+        let covering: Vec<f64> = (0..t.d).map(|_| 1.0 + 0.5 * rng.next_f64()).collect();
+        let mut sigma: Vec<Vec<f64>> = t
+            .space
+            .actions()
+            .iter()
+            .map(|&k| vec![1.0 / k as f64; k])
+            .collect();
+        let mut covering = covering;
+        let mut regret = t.regret(&sigma);
+        let mut best = (regret, sigma.clone());
+        for k in 0..self.max_steps {
+            if regret <= target {
+                return Outcome::Equilibrium(sigma);
+            }
+            if k > 0 && k % self.restart_every.max(1) == 0 {
+                // another ray from another start
+                covering = (0..t.d).map(|_| 1.0 + 0.5 * rng.next_f64()).collect();
+                sigma = t.space.actions().iter().map(|&k| rng.simplex(k)).collect();
+                regret = t.regret(&sigma);
+            }
+            if let Some(term) = run.tick(1) {
+                return Outcome::Best(best.1, term);
+            }
+            let Some(tau) = approximation(t, &sigma, &covering) else {
+                break;
+            };
+            let mut alpha = 1.0;
+            let (next, r) = loop {
+                let cand = toward(&sigma, &tau, alpha);
+                let r = t.regret(&cand);
+                if r < regret || alpha <= 1.0 / 64.0 {
+                    break (cand, r);
+                }
+                alpha /= 2.0;
+            };
+            (sigma, regret) = (next, r);
+            if regret < best.0 {
+                best = (regret, sigma.clone());
+            }
+            if regret < 1e-3
+                && regret > target
+                && let Some(p) = t.polish(&MixedProfile::from_raw(sigma.clone()))
+                && t.regret(p.probabilities()) <= target
+            {
+                return Outcome::Equilibrium(p.probabilities().to_vec());
+            }
+        }
+        Outcome::Best(best.1, Termination::Stalled)
+    }
+}
+
+impl<G: Game + ?Sized> Solver<G> for IteratedPolymatrix {
+    fn name(&self) -> &'static str {
+        "ipa"
+    }
+
+    fn solve_with(
+        &self,
+        game: &G,
+        limits: &Limits,
+        on_equilibrium: &mut dyn FnMut(&Equilibrium) -> Flow,
+    ) -> Result<Solution, Error> {
+        let t = Tables::new(game, limits)?;
+        let mut run = Run::new(limits, on_equilibrium);
+        let (sigma, termination) = match self.iterate(&t, &mut run) {
+            Outcome::Equilibrium(s) => (s, Termination::Complete),
+            Outcome::Best(s, term) => (s, term),
+        };
+        let profile = MixedProfile::from_raw(sigma);
+        let regret = max_regret(game, &profile, limits)?;
+        if let Some(term) = run.report(Equilibrium::Mixed { profile, regret }) {
+            return Ok(run.finish(term));
+        }
+        Ok(run.finish(termination))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algo::nplayer::fixtures::cyclic_pennies;
+    use crate::game::DenseGame;
+    use crate::space::ProfileSpace;
+
+    #[test]
+    fn finds_the_unique_mixed_equilibrium() {
+        let g = cyclic_pennies();
+        let s = IteratedPolymatrix::default()
+            .solve(&g, &Limits::default())
+            .unwrap();
+        assert!(s.is_complete(), "{s:?}");
+        let p = &s.mixed()[0];
+        for i in 0..3 {
+            assert!((p.strategy(i)[0] - 0.5).abs() < 1e-6, "{p:?}");
+        }
+    }
+
+    #[test]
+    fn a_two_player_game_is_its_own_polymatrix_approximation() {
+        // one approximation is the game: the first step lands on an equilibrium
+        let g = DenseGame::from_bimatrix(
+            &[vec![3.0, 0.0, 2.0], vec![1.0, 4.0, 0.0]],
+            &[vec![0.0, 3.0, 1.0], vec![2.0, 0.0, 4.0]],
+        )
+        .unwrap();
+        let s = IteratedPolymatrix::default()
+            .solve(&g, &Limits::default())
+            .unwrap();
+        assert!(s.is_complete() && s.iterations <= 2, "{s:?}");
+        let r = max_regret(&g, &s.mixed()[0], &Limits::default()).unwrap();
+        assert!(r <= 1e-9 * 4.0, "{r}");
+    }
+
+    #[test]
+    fn stops_on_its_iteration_budget_with_its_best_point() {
+        let g = DenseGame::from_fn(ProfileSpace::new(&[3, 3, 3]).unwrap(), |i, p| {
+            ((p[0] * 7 + p[1] * 5 + p[2] * 3 + i * 11) % 10) as f64
+        })
+        .unwrap();
+        let limits = Limits::default().with_max_iterations(1);
+        let s = IteratedPolymatrix::default().solve(&g, &limits).unwrap();
+        assert!(
+            matches!(
+                s.termination,
+                Termination::IterationLimit | Termination::Complete
+            ),
+            "{s:?}"
+        );
+        assert_eq!(s.equilibria.len(), 1);
+        assert!(s.iterations <= 1);
+    }
+}
