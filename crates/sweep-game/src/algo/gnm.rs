@@ -37,13 +37,14 @@ use super::regret::max_regret;
 /// `H = 0` orthogonally to `t`; a step whose corrector does not converge is halved,
 /// one that converges at once lengthens the next (up to `max_step`). Between two points
 /// on either side of `λ = 0` the zero of `H(·, 0)` is found by Newton's method from the
-/// interpolated point, and `r(z)` there is reported when its measured regret is at most
-/// `tolerance × (max cost − min cost)` (else it is polished on its support first).
+/// interpolated point, and `r(z)` there (polished, below) is reported when its measured
+/// regret is at most `tolerance × (max cost − min cost)`.
 ///
 /// **Degenerate games.** The path is followed on the game with every (rescaled) cost
 /// moved by at most `perturbation / 2` (a seeded draw), which makes a degenerate game's
 /// path generic; its crossings are equilibria of the game itself to within that
-/// perturbation (and are checked, or polished, on the game itself). A step whose
+/// perturbation; each is polished on the game itself (Newton's method on its support's
+/// indifference equations), and kept if that lowers its regret. A step whose
 /// corrector moves farther than `0.3 h` from the prediction, or that turns by more than
 /// 25° within one piece, is halved (it may have jumped to another branch); a path that
 /// enters a piece where it has entered before has jumped onto a closed loop of the
@@ -89,7 +90,7 @@ pub struct GlobalNewton {
     pub seed: u64,
     /// The path is followed until `λ` passes this value (default −10).
     pub lambda_end: f64,
-    /// Longest predictor step (default 0.1; on the scale of a payoff range of 1).
+    /// Longest predictor step (default 0.3; on the scale of a payoff range of 1).
     pub max_step: f64,
     /// Steps before the run is declared stalled (default 1,000,000).
     pub max_steps: u64,
@@ -106,7 +107,7 @@ impl Default for GlobalNewton {
             tolerance: 1e-9,
             seed: 0,
             lambda_end: -10.0,
-            max_step: 0.1,
+            max_step: 0.3,
             max_steps: 1_000_000,
             perturbation: 2e-10,
             restarts: 3,
@@ -541,12 +542,18 @@ impl<G: Game + ?Sized> Solver<G> for GlobalNewton {
         let mut error = None;
         let target = self.tolerance;
         let mut on_zero = |run: &mut Run<'_>, sigma: Vec<Vec<f64>>| {
+            // the crossing is an equilibrium of the perturbed game: polished on the
+            // game itself, it is usually exact
             let mut p = MixedProfile::from_raw(sigma);
-            if t.regret(p.probabilities()) > target {
-                match t.polish(&p) {
-                    Some(q) if t.regret(q.probabilities()) <= target => p = q,
-                    _ => return None,
+            let mut regret = t.regret(p.probabilities());
+            if let Some(q) = t.polish(&p) {
+                let r = t.regret(q.probabilities());
+                if r < regret {
+                    (p, regret) = (q, r);
                 }
+            }
+            if regret > target {
+                return None;
             }
             if found.iter().any(|q| q.distance(&p) < 1e-6) {
                 return None;

@@ -27,8 +27,9 @@ use super::regret::max_regret;
 /// **The iteration.** From the centroid, each step solves the approximation at `σ` and
 /// moves to `σ + α (τ − σ)` with the largest `α` of `1, ½, …, 1/64` that lowers the
 /// regret (`1/64` if none does), the damping of Govindan and Wilson's method. Once the
-/// regret is below 10⁻³ of the cost range, every step also tries the polish (Newton's
-/// method on the indifference equations of the support). The damped iteration can
+/// regret is below 10⁻³ of the cost range, every step that reaches a new least regret
+/// also tries the polish (Newton's method on the indifference equations of the
+/// support). The damped iteration can
 /// cycle between equilibria of successive approximations: every `restart_every` steps
 /// without convergence it restarts from a random profile with a new covering vector
 /// (both seeded). The run ends as soon as a
@@ -70,7 +71,7 @@ pub struct IteratedPolymatrix {
     /// Seed of the covering vector (the ray) of Lemke's algorithm (default 0).
     pub seed: u64,
     /// Steps after which a run that has not converged restarts from a random profile
-    /// with another covering vector (default 100).
+    /// with another covering vector (default 20).
     pub restart_every: u64,
 }
 
@@ -80,7 +81,7 @@ impl Default for IteratedPolymatrix {
             tolerance: 1e-9,
             max_steps: 1_000,
             seed: 0,
-            restart_every: 100,
+            restart_every: 20,
         }
     }
 }
@@ -172,10 +173,12 @@ impl IteratedPolymatrix {
                 alpha /= 2.0;
             };
             (sigma, regret) = (next, r);
-            if regret < best.0 {
+            let improved = regret < best.0;
+            if improved {
                 best = (regret, sigma.clone());
             }
-            if regret < 1e-3
+            if improved
+                && regret < 1e-3
                 && regret > target
                 && let Some(p) = t.polish(&MixedProfile::from_raw(sigma.clone()))
                 && t.regret(p.probabilities()) <= target
