@@ -84,7 +84,7 @@ fn ipa_on_random_and_degenerate_games_of_gambits_shapes() {
 
 #[test]
 fn gnm_on_random_and_degenerate_games_of_gambits_shapes() {
-    // 64 and 64 when measured
+    // 64 and 63 when measured (the other degenerate game stalls on all 4 paths)
     gambits_shapes(&GlobalNewton::default(), GNM_ITERATIONS, (62, 62));
 }
 

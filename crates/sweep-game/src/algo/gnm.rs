@@ -260,11 +260,11 @@ impl Homotopy<'_> {
         g
     }
 
-    /// The tangent at `y` on the piece `s`, oriented by `orientation` (the sign of
+    /// The tangent where `DH` is `jac`, oriented by `orientation` (the sign of
     /// `det [DH; tᵀ]`), using `prev` for the last row; `None` if the system is singular.
-    fn tangent(&self, y: &[f64], s: &[bool], prev: &[f64], orientation: f64) -> Option<Vec<f64>> {
+    fn tangent(&self, jac: Vec<f64>, prev: &[f64], orientation: f64) -> Option<Vec<f64>> {
         let n = self.t.d + 1;
-        let mut a = self.eval(y, s).jac;
+        let mut a = jac;
         a.extend_from_slice(prev);
         let mut x = vec![0.0; n];
         x[n - 1] = 1.0;
@@ -274,8 +274,14 @@ impl Homotopy<'_> {
     }
 
     /// Newton's method on `H = 0` on the piece `s` from `y`, with `last` as the extra
-    /// equation; the point if it converges within 8 iterations, and how many it took.
-    fn correct(&self, mut y: Vec<f64>, s: &[bool], last: &Last<'_>) -> Option<(Vec<f64>, usize)> {
+    /// equation; the point if it converges within 8 iterations, how many it took, and
+    /// `DH` there.
+    fn correct(
+        &self,
+        mut y: Vec<f64>,
+        s: &[bool],
+        last: &Last<'_>,
+    ) -> Option<(Vec<f64>, usize, Vec<f64>)> {
         let n = self.t.d + 1;
         let mut previous = f64::INFINITY;
         for it in 0..8 {
@@ -285,8 +291,8 @@ impl Homotopy<'_> {
                 Last::Orthogonal(t) => (t.to_vec(), 0.0),
                 Last::Boundary(k) => (self.slack_gradient(*k, s), self.slack(&y[..n - 1], s)[*k]),
             };
-            if res <= 1e-13 && gap.abs() <= 1e-13 {
-                return Some((y, it));
+            if res <= 1e-11 && gap.abs() <= 1e-13 {
+                return Some((y, it, ev.jac));
             }
             if it > 1 && res > 0.5 * previous {
                 return None;
@@ -301,7 +307,8 @@ impl Homotopy<'_> {
                 *v += dv;
             }
         }
-        (norm(&self.eval(&y, s).h) <= 1e-11).then_some((y, 8))
+        let ev = self.eval(&y, s);
+        (norm(&ev.h) <= 1e-9).then_some((y, 8, ev.jac))
     }
 
     /// The zero of `H(·, 0)` on the piece `s` near `z` by Newton's method, as a profile.
@@ -398,7 +405,7 @@ impl GlobalNewton {
     ) -> Result<(Point, usize), bool> {
         let d = hom.t.d;
         let pred: Vec<f64> = p.y.iter().zip(&p.t).map(|(a, b)| a + h * b).collect();
-        let (next, its) = hom
+        let (next, its, mut jac) = hom
             .correct(pred.clone(), &p.s, &Last::Orthogonal(&p.t))
             .ok_or(true)?;
         // a corrector that moves far from the prediction may have jumped to another
@@ -416,7 +423,7 @@ impl GlobalNewton {
         if let Some(first) = first_crossing(&hom.slack(&p.y[..d], &p.s), &g1) {
             let (w, k) = first;
             let guess: Vec<f64> = p.y.iter().zip(&end).map(|(a, b)| a + w * (b - a)).collect();
-            let (yb, _) = hom.correct(guess, &p.s, &Last::Boundary(k)).ok_or(true)?;
+            let (yb, _, _) = hom.correct(guess, &p.s, &Last::Boundary(k)).ok_or(true)?;
             if hom
                 .slack(&yb[..d], &p.s)
                 .iter()
@@ -427,6 +434,7 @@ impl GlobalNewton {
             }
             end = yb;
             s[k] = !s[k];
+            jac = hom.eval(&end, &s).jac;
         }
         let (l0, l1) = (p.y[d], end[d]);
         if (l0 > 0.0) != (l1 > 0.0) {
@@ -434,7 +442,7 @@ impl GlobalNewton {
             let z: Vec<f64> = (0..d).map(|k| p.y[k] + w * (end[k] - p.y[k])).collect();
             *crossing = Some(hom.zero_at_lambda_0(z, &p.s));
         }
-        let t = hom.tangent(&end, &s, &p.t, orientation).ok_or(false)?;
+        let t = hom.tangent(jac, &p.t, orientation).ok_or(false)?;
         // within a piece the path is smooth: a sharp turn means the step was too long
         let turn: f64 = t.iter().zip(&p.t).map(|(a, b)| a * b).sum();
         if s == p.s && turn < 0.9 && h > 1e-9 {
