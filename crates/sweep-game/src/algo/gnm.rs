@@ -552,13 +552,24 @@ impl<G: Game + ?Sized> Solver<G> for GlobalNewton {
         let mut on_zero = |run: &mut Run<'_>, sigma: Vec<Vec<f64>>| {
             // the crossing is an equilibrium of the perturbed game: polished on the
             // game itself, it is usually exact
+            // (on the piece's support first: one short Newton solve)
+            let support: Vec<Vec<usize>> = sigma
+                .iter()
+                .map(|row| (0..row.len()).filter(|&a| row[a] > 0.0).collect())
+                .collect();
             let mut p = MixedProfile::from_raw(sigma);
             let mut regret = t.regret(p.probabilities());
-            if let Some(q) = t.polish(&p) {
-                let r = t.regret(q.probabilities());
-                if r < regret {
-                    (p, regret) = (q, r);
+            let polish = |q: Option<MixedProfile>, p: &mut MixedProfile, regret: &mut f64| {
+                if let Some(q) = q {
+                    let r = t.regret(q.probabilities());
+                    if r < *regret {
+                        (*p, *regret) = (q, r);
+                    }
                 }
+            };
+            polish(t.polish_on(&p, &support), &mut p, &mut regret);
+            if regret > 1e-13 {
+                polish(t.polish(&p), &mut p, &mut regret);
             }
             if regret > target {
                 return None;

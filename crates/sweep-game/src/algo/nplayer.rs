@@ -170,14 +170,18 @@ impl Tables {
         let mut suffix = vec![1.0; n + 1];
         let mut idx = 0usize;
         loop {
+            let mut zeros = 0;
             for l in 0..n {
                 q[l] = sigma[l][p[l]];
+                zeros += usize::from(q[l] == 0.0);
                 prefix[l + 1] = prefix[l] * q[l];
             }
+            // with three players on strategies of probability 0, every weight below
+            // (a product over all players but one or two) is 0
             for l in (0..n).rev() {
                 suffix[l] = suffix[l + 1] * q[l];
             }
-            for i in 0..n {
+            for i in (0..n).filter(|_| zeros < 3) {
                 let c = self.costs[i][idx];
                 e[i][p[i]] += prefix[i] * suffix[i + 1] * c;
                 // pairs (i, j) and (j, i) with i < j share the weight
