@@ -157,17 +157,30 @@ impl Tables {
         best.map(|(_, p)| p)
     }
 
+    /// Player `i`'s expected cost of each action, `e[i][a]`, and the expected cost of
+    /// each pair of actions of two players, `m[i][j][a · k_j + b]` (player `i` on `a`,
+    /// player `j` on `b`, the others mixing; empty for `j = i`), on the rescaled costs.
     pub(crate) fn expectations(&self, sigma: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<Vec<f64>>>) {
         let n = self.n;
         let actions = self.space.actions();
-        let mut m: Vec<Vec<Vec<f64>>> = (0..n)
-            .map(|i| (0..n).map(|j| vec![0.0; actions[i] * actions[j]]).collect())
-            .collect();
+        // one flat buffer: block (i, j) at base[i * n + j]
+        let mut base = vec![0usize; n * n];
+        let mut size = 0;
+        for i in 0..n {
+            for j in 0..n {
+                base[i * n + j] = size;
+                if i != j {
+                    size += actions[i] * actions[j];
+                }
+            }
+        }
+        let mut flat = vec![0.0; size];
         let mut e: Vec<Vec<f64>> = actions.iter().map(|&k| vec![0.0; k]).collect();
         let mut p = vec![0usize; n];
         let mut q = vec![0.0; n];
         let mut prefix = vec![1.0; n + 1];
         let mut suffix = vec![1.0; n + 1];
+        let mut c = vec![0.0; n];
         let mut idx = 0usize;
         loop {
             let mut zeros = 0;
@@ -178,19 +191,25 @@ impl Tables {
             }
             // with three players on strategies of probability 0, every weight below
             // (a product over all players but one or two) is 0
-            for l in (0..n).rev() {
-                suffix[l] = suffix[l + 1] * q[l];
-            }
-            for i in (0..n).filter(|_| zeros < 3) {
-                let c = self.costs[i][idx];
-                e[i][p[i]] += prefix[i] * suffix[i + 1] * c;
-                // pairs (i, j) and (j, i) with i < j share the weight
-                let mut mid = 1.0;
-                for j in i + 1..n {
-                    let w = prefix[i] * mid * suffix[j + 1];
-                    m[i][j][p[i] * actions[j] + p[j]] += w * c;
-                    m[j][i][p[j] * actions[i] + p[i]] += w * self.costs[j][idx];
-                    mid *= q[j];
+            if zeros < 3 {
+                for l in (0..n).rev() {
+                    suffix[l] = suffix[l + 1] * q[l];
+                }
+                for (l, cl) in c.iter_mut().enumerate() {
+                    *cl = self.costs[l][idx];
+                }
+                for i in 0..n {
+                    e[i][p[i]] += prefix[i] * suffix[i + 1] * c[i];
+                    // pairs (i, j) and (j, i) with i < j share the weight
+                    let mut mid = 1.0;
+                    for j in i + 1..n {
+                        let w = prefix[i] * mid * suffix[j + 1];
+                        if w != 0.0 {
+                            flat[base[i * n + j] + p[i] * actions[j] + p[j]] += w * c[i];
+                            flat[base[j * n + i] + p[j] * actions[i] + p[i]] += w * c[j];
+                        }
+                        mid *= q[j];
+                    }
                 }
             }
             idx += 1;
@@ -198,6 +217,16 @@ impl Tables {
                 break;
             }
         }
+        let m = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        let len = if i == j { 0 } else { actions[i] * actions[j] };
+                        flat[base[i * n + j]..base[i * n + j] + len].to_vec()
+                    })
+                    .collect()
+            })
+            .collect();
         (e, m)
     }
 
