@@ -29,10 +29,9 @@ use super::regret::max_regret;
 /// regret (`1/64` if none does), the damping of Govindan and Wilson's method. Once the
 /// regret is below 10⁻³ of the cost range, every step that reaches a new least regret
 /// also tries the polish (Newton's method on the indifference equations of the
-/// support). The damped iteration can
-/// cycle between equilibria of successive approximations: every `restart_every` steps
-/// without convergence it restarts from a random profile with a new covering vector
-/// (both seeded). The run ends as soon as a
+/// support). The damped iteration can cycle between equilibria of successive
+/// approximations: after `patience` steps without a new least regret it restarts from a
+/// random profile with a new covering vector (both seeded). The run ends as soon as a
 /// profile's regret is at most `tolerance × (max cost − min cost)`, with
 /// [`Termination::Stalled`] (reporting the best profile met, with its regret) after
 /// `max_steps` approximations or when Lemke's algorithm fails (it does not in exact
@@ -70,9 +69,9 @@ pub struct IteratedPolymatrix {
     pub max_steps: u64,
     /// Seed of the covering vector (the ray) of Lemke's algorithm (default 0).
     pub seed: u64,
-    /// Steps after which a run that has not converged restarts from a random profile
-    /// with another covering vector (default 20).
-    pub restart_every: u64,
+    /// Steps without a new least regret after which a run restarts from a random
+    /// profile with another covering vector (default 5).
+    pub patience: u64,
 }
 
 impl Default for IteratedPolymatrix {
@@ -81,7 +80,7 @@ impl Default for IteratedPolymatrix {
             tolerance: 1e-9,
             max_steps: 1_000,
             seed: 0,
-            restart_every: 20,
+            patience: 5,
         }
     }
 }
@@ -147,15 +146,18 @@ impl IteratedPolymatrix {
         let mut covering = covering;
         let mut regret = t.regret(&sigma);
         let mut best = (regret, sigma.clone());
-        for k in 0..self.max_steps {
+        // this attempt's least regret and the steps since it last fell
+        let (mut least, mut stale) = (regret, 0);
+        for _ in 0..self.max_steps {
             if regret <= target {
                 return Outcome::Equilibrium(sigma);
             }
-            if k > 0 && k % self.restart_every.max(1) == 0 {
+            if stale >= self.patience.max(1) {
                 // another ray from another start
                 covering = (0..t.d).map(|_| 1.0 + 0.5 * rng.next_f64()).collect();
                 sigma = t.space.actions().iter().map(|&k| rng.simplex(k)).collect();
                 regret = t.regret(&sigma);
+                (least, stale) = (regret, 0);
             }
             if let Some(term) = run.tick(1) {
                 return Outcome::Best(best.1, term);
@@ -173,8 +175,13 @@ impl IteratedPolymatrix {
                 alpha /= 2.0;
             };
             (sigma, regret) = (next, r);
-            let improved = regret < best.0;
+            let improved = regret < least;
             if improved {
+                (least, stale) = (regret, 0);
+            } else {
+                stale += 1;
+            }
+            if regret < best.0 {
                 best = (regret, sigma.clone());
             }
             if improved
