@@ -8,8 +8,7 @@ use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Terminatio
 
 use super::lemke::polymatrix_equilibrium;
 use super::liap::SplitMix;
-use super::nplayer::Tables;
-use super::regret::max_regret;
+use super::nplayer::{Tables, finish_with};
 
 /// One mixed equilibrium of an N-player game by iterated polymatrix approximation.
 ///
@@ -215,18 +214,15 @@ impl<G: Game + ?Sized> Solver<G> for IteratedPolymatrix {
             Outcome::Best(s, term) => (s, term),
         };
         let profile = MixedProfile::from_raw(sigma);
-        let regret = max_regret(game, &profile, limits)?;
-        if let Some(term) = run.report(Equilibrium::Mixed { profile, regret }) {
-            return Ok(run.finish(term));
-        }
-        Ok(run.finish(termination))
+        finish_with(run, game, Some(profile), limits, termination)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::algo::nplayer::fixtures::cyclic_pennies;
+    use crate::algo::max_regret;
+    use crate::algo::nplayer::fixtures::{assert_cyclic_pennies_solved, cyclic_pennies};
     use crate::game::DenseGame;
     use crate::space::ProfileSpace;
 
@@ -236,11 +232,7 @@ mod tests {
         let s = IteratedPolymatrix::default()
             .solve(&g, &Limits::default())
             .unwrap();
-        assert!(s.is_complete(), "{s:?}");
-        let p = &s.mixed()[0];
-        for i in 0..3 {
-            assert!((p.strategy(i)[0] - 0.5).abs() < 1e-6, "{p:?}");
-        }
+        assert_cyclic_pennies_solved(&s);
     }
 
     #[test]

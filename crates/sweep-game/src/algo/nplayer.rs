@@ -5,10 +5,11 @@
 use crate::error::Error;
 use crate::game::Game;
 use crate::profile::MixedProfile;
-use crate::solver::Limits;
+use crate::solver::{Equilibrium, Limits, Run, Solution, Termination};
 use crate::space::{ProfileSpace, advance};
 
 use super::linalg::solve;
+use super::regret::max_regret;
 
 /// A game's costs, one table per player in row-major profile order, rescaled by one
 /// common affine map into `[0, 1]` (which changes no equilibrium).
@@ -313,6 +314,25 @@ impl Tables {
     }
 }
 
+/// Ends a run that found one profile (or none): reports it with its regret measured on
+/// `game`, then finishes with `termination` (or [`Termination::Stopped`] if the callback
+/// asked to stop).
+pub(crate) fn finish_with<G: Game + ?Sized>(
+    mut run: Run<'_>,
+    game: &G,
+    profile: Option<MixedProfile>,
+    limits: &Limits,
+    termination: Termination,
+) -> Result<Solution, Error> {
+    if let Some(profile) = profile {
+        let regret = max_regret(game, &profile, limits)?;
+        if let Some(term) = run.report(Equilibrium::Mixed { profile, regret }) {
+            return Ok(run.finish(term));
+        }
+    }
+    Ok(run.finish(termination))
+}
+
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
@@ -332,5 +352,15 @@ pub(crate) mod fixtures {
             if win { 0.0 } else { 1.0 }
         })
         .unwrap()
+    }
+
+    /// Asserts that `s` completed at cyclic pennies' equilibrium (everyone 1/2–1/2).
+    #[track_caller]
+    pub(crate) fn assert_cyclic_pennies_solved(s: &crate::solver::Solution) {
+        assert!(s.is_complete(), "{s:?}");
+        let p = &s.mixed()[0];
+        for i in 0..3 {
+            assert!((p.strategy(i)[0] - 0.5).abs() < 1e-6, "{p:?}");
+        }
     }
 }

@@ -6,8 +6,7 @@ use crate::game::Game;
 use crate::profile::MixedProfile;
 use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
 
-use super::nplayer::Tables;
-use super::regret::max_regret;
+use super::nplayer::{Tables, finish_with};
 
 /// One mixed equilibrium of an N-player game by a variable-dimension simplicial
 /// algorithm on the product of the players' simplices, restarted on a grid twice as fine
@@ -410,20 +409,14 @@ impl<G: Game + ?Sized> Solver<G> for SimplicialSubdivision {
             m *= 2;
             counts = end.counts.iter().map(|c| 2 * c).collect();
         }
-        if let Some((_, profile)) = best {
-            let regret = max_regret(game, &profile, limits)?;
-            if let Some(term) = run.report(Equilibrium::Mixed { profile, regret }) {
-                return Ok(run.finish(term));
-            }
-        }
-        Ok(run.finish(termination))
+        finish_with(run, game, best.map(|(_, p)| p), limits, termination)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::algo::nplayer::fixtures::cyclic_pennies;
+    use crate::algo::nplayer::fixtures::{assert_cyclic_pennies_solved, cyclic_pennies};
     use crate::game::DenseGame;
     use crate::space::ProfileSpace;
 
@@ -450,11 +443,7 @@ mod tests {
             SimplicialSubdivision::grid_only(1e-7),
         ] {
             let s = solver.solve(&g, &Limits::default()).unwrap();
-            assert!(s.is_complete(), "{s:?}");
-            let p = &s.mixed()[0];
-            for i in 0..3 {
-                assert!((p.strategy(i)[0] - 0.5).abs() < 1e-6, "{p:?}");
-            }
+            assert_cyclic_pennies_solved(&s);
         }
     }
 
