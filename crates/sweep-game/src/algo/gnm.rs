@@ -32,8 +32,10 @@ use super::regret::max_regret;
 ///
 /// **Path following.** The tangent `t` solves `DH(z, λ) t = 0`, oriented so that the
 /// determinant of `[DH; tᵀ]` keeps the sign it has at the start (where `λ` decreases):
-/// the path's orientation, which does not flip at a turn of `λ` or at a change of
-/// support. Each step predicts `y + h t` and corrects by Newton's method on
+/// the path's orientation, which does not flip where `λ` turns. Where a strategy enters
+/// or leaves the support, the step ends on the piece's boundary (found exactly, by
+/// Newton's method with the boundary's equation) and the next piece's tangent gets the
+/// same orientation. Each step predicts `y + h t` and corrects by Newton's method on
 /// `H = 0` orthogonally to `t`; a step whose corrector does not converge is halved,
 /// one that converges at once lengthens the next (up to `max_step`). Between two points
 /// on either side of `λ = 0` the zero of `H(·, 0)` is found by Newton's method from the
@@ -54,9 +56,10 @@ use super::regret::max_regret;
 ///
 /// **Ends.** The run ends, [`Termination::Complete`], when a path passes
 /// `λ = lambda_end`; with [`Termination::Stalled`] if every path stalls (its step
-/// collapses below 1e-12, it loops, or it takes `max_steps` steps); with [`Termination::IterationLimit`] / [`Termination::TimeLimit`]
-/// when a budget of [`Limits`] runs out — each keeps what it has reported. An
-/// iteration is one predictor–corrector step.
+/// collapses below 1e-12, it loops, or it takes `max_steps` steps); with
+/// [`Termination::IterationLimit`] / [`Termination::TimeLimit`] when a budget of
+/// [`Limits`] runs out — each keeps what it has reported. An iteration is one
+/// predictor–corrector step (a halved step counts again).
 ///
 /// # Examples
 ///
