@@ -170,3 +170,32 @@ fn budgets_end_both_runs_deterministically() {
         assert_eq!(a.termination, b.termination, "{}", solver.name());
     }
 }
+
+#[test]
+fn one_player_constant_and_single_action_games() {
+    let games = [
+        DenseGame::from_fn(ProfileSpace::new(&[3]).unwrap(), |_, p| {
+            [2.0, 0.5, 1.0][p[0]]
+        })
+        .unwrap(),
+        DenseGame::from_fn(ProfileSpace::new(&[2, 2, 2]).unwrap(), |_, _| 4.0).unwrap(),
+        random_game(&[1, 3, 2], 10, 7),
+        random_game(&[2, 1, 1, 3], 10, 8),
+    ];
+    for (n, g) in games.iter().enumerate() {
+        for name in ["ipa", "gnm"] {
+            let s = solver_by_name(name)
+                .unwrap()
+                .solve(g, &Limits::default().with_max_iterations(GNM_ITERATIONS))
+                .unwrap();
+            assert!(
+                s.is_complete() && !s.mixed().is_empty(),
+                "{name} game {n}: {s:?}"
+            );
+            for p in s.mixed() {
+                let r = max_regret(g, &p, &Limits::default()).unwrap();
+                assert!(r <= 1e-6 * range(g).max(1.0), "{name} game {n}: {r}");
+            }
+        }
+    }
+}
