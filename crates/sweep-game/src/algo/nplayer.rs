@@ -5,13 +5,15 @@
 use crate::error::Error;
 use crate::game::Game;
 use crate::profile::MixedProfile;
-use crate::solver::Limits;
+use crate::solver::{Equilibrium, Limits, Run, Solution, Termination};
 use crate::space::{ProfileSpace, advance};
 
 use super::linalg::solve;
+use super::regret::max_regret;
 
 /// A game's costs, one table per player in row-major profile order, rescaled by one
 /// common affine map into `[0, 1]` (which changes no equilibrium).
+#[derive(Clone)]
 pub(crate) struct Tables {
     pub(crate) space: ProfileSpace,
     pub(crate) n: usize,
@@ -156,36 +158,59 @@ impl Tables {
         best.map(|(_, p)| p)
     }
 
+    /// Player `i`'s expected cost of each action, `e[i][a]`, and the expected cost of
+    /// each pair of actions of two players, `m[i][j][a · k_j + b]` (player `i` on `a`,
+    /// player `j` on `b`, the others mixing; empty for `j = i`), on the rescaled costs.
     pub(crate) fn expectations(&self, sigma: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<Vec<f64>>>) {
         let n = self.n;
         let actions = self.space.actions();
-        let mut m: Vec<Vec<Vec<f64>>> = (0..n)
-            .map(|i| (0..n).map(|j| vec![0.0; actions[i] * actions[j]]).collect())
-            .collect();
+        // one flat buffer: block (i, j) at base[i * n + j]
+        let mut base = vec![0usize; n * n];
+        let mut size = 0;
+        for i in 0..n {
+            for j in 0..n {
+                base[i * n + j] = size;
+                if i != j {
+                    size += actions[i] * actions[j];
+                }
+            }
+        }
+        let mut flat = vec![0.0; size];
         let mut e: Vec<Vec<f64>> = actions.iter().map(|&k| vec![0.0; k]).collect();
         let mut p = vec![0usize; n];
         let mut q = vec![0.0; n];
         let mut prefix = vec![1.0; n + 1];
         let mut suffix = vec![1.0; n + 1];
+        let mut c = vec![0.0; n];
         let mut idx = 0usize;
         loop {
+            let mut zeros = 0;
             for l in 0..n {
                 q[l] = sigma[l][p[l]];
+                zeros += usize::from(q[l] == 0.0);
                 prefix[l + 1] = prefix[l] * q[l];
             }
-            for l in (0..n).rev() {
-                suffix[l] = suffix[l + 1] * q[l];
-            }
-            for i in 0..n {
-                let c = self.costs[i][idx];
-                e[i][p[i]] += prefix[i] * suffix[i + 1] * c;
-                // pairs (i, j) and (j, i) with i < j share the weight
-                let mut mid = 1.0;
-                for j in i + 1..n {
-                    let w = prefix[i] * mid * suffix[j + 1];
-                    m[i][j][p[i] * actions[j] + p[j]] += w * c;
-                    m[j][i][p[j] * actions[i] + p[i]] += w * self.costs[j][idx];
-                    mid *= q[j];
+            // with three players on strategies of probability 0, every weight below
+            // (a product over all players but one or two) is 0
+            if zeros < 3 {
+                for l in (0..n).rev() {
+                    suffix[l] = suffix[l + 1] * q[l];
+                }
+                for (l, cl) in c.iter_mut().enumerate() {
+                    *cl = self.costs[l][idx];
+                }
+                for i in 0..n {
+                    e[i][p[i]] += prefix[i] * suffix[i + 1] * c[i];
+                    // pairs (i, j) and (j, i) with i < j share the weight
+                    let mut mid = 1.0;
+                    for j in i + 1..n {
+                        let w = prefix[i] * mid * suffix[j + 1];
+                        if w != 0.0 {
+                            flat[base[i * n + j] + p[i] * actions[j] + p[j]] += w * c[i];
+                            flat[base[j * n + i] + p[j] * actions[i] + p[i]] += w * c[j];
+                        }
+                        mid *= q[j];
+                    }
                 }
             }
             idx += 1;
@@ -193,6 +218,16 @@ impl Tables {
                 break;
             }
         }
+        let m = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        let len = if i == j { 0 } else { actions[i] * actions[j] };
+                        flat[base[i * n + j]..base[i * n + j] + len].to_vec()
+                    })
+                    .collect()
+            })
+            .collect();
         (e, m)
     }
 
@@ -279,6 +314,53 @@ impl Tables {
     }
 }
 
+/// Ends a run that found one profile (or none): reports it with its regret measured on
+/// `game`, then finishes with `termination` (or [`Termination::Stopped`] if the callback
+/// asked to stop).
+pub(crate) fn finish_with<G: Game + ?Sized>(
+    mut run: Run<'_>,
+    game: &G,
+    profile: Option<MixedProfile>,
+    limits: &Limits,
+    termination: Termination,
+) -> Result<Solution, Error> {
+    if let Some(profile) = profile {
+        let regret = max_regret(game, &profile, limits)?;
+        if let Some(term) = run.report(Equilibrium::Mixed { profile, regret }) {
+            return Ok(run.finish(term));
+        }
+    }
+    Ok(run.finish(termination))
+}
+
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// Games shared by the N-player methods' unit tests.
+#[cfg(test)]
+pub(crate) mod fixtures {
+    use crate::game::DenseGame;
+    use crate::space::ProfileSpace;
+
+    /// Player 0 wants to match player 1, player 1 to match player 2, player 2 to
+    /// mismatch player 0: the unique equilibrium has everyone mixing 1/2–1/2.
+    pub(crate) fn cyclic_pennies() -> DenseGame {
+        DenseGame::from_fn(ProfileSpace::new(&[2, 2, 2]).unwrap(), |i, p| {
+            let same = p[i] == p[(i + 1) % 3];
+            let win = if i == 2 { !same } else { same };
+            if win { 0.0 } else { 1.0 }
+        })
+        .unwrap()
+    }
+
+    /// Asserts that `s` completed at cyclic pennies' equilibrium (everyone 1/2–1/2).
+    #[track_caller]
+    pub(crate) fn assert_cyclic_pennies_solved(s: &crate::solver::Solution) {
+        assert!(s.is_complete(), "{s:?}");
+        let p = &s.mixed()[0];
+        for i in 0..3 {
+            assert!((p.strategy(i)[0] - 0.5).abs() < 1e-6, "{p:?}");
+        }
+    }
 }
