@@ -667,8 +667,8 @@ fn the_office_with_another_coverage_strategy_completes() {
 #[test]
 fn the_office_with_another_robot_completes() {
     // The paper's planner, as when this test was written: under the time-aware default
-    // the disc (seed 2) is sent into S1 late, wedges itself in its furniture and gives S1
-    // up at 37 % — the disc's behaviours, not the planner, are what this test is about.
+    // (seed 2) the run does not complete in 12,000 s — by the end only robot 1 is still
+    // at work, with S5, S6 and S8 left. This test is about the disc's behaviours.
     let report = office_with(|b| {
         b.robots(disc_bot)
             .planner(sweep::planner::PlannerChoice::paper())

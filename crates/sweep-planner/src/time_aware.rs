@@ -22,23 +22,27 @@ pub struct TimedCandidate {
 
 /// The time-aware step game of one planning step.
 ///
-/// A joint action leaves every working robot free at some time, somewhere: a busy robot
-/// when its operator is expected to end, at its destination; a planned robot when its
-/// operator ends (a `Clean(g)` takes g's cleaning time C(g) and takes g off the list;
-/// a Wait takes the idle time τ), where it leads. The dirty goals left are then shared
-/// out by a greedy completion — largest cleaning time first, each to the robot that
-/// would finish it soonest (its free time + travel + C) — and the team cost of the joint
-/// action is the makespan of that completion plus a small weight η on the sum of the
-/// robots' finishing times:
+/// First the **plan**: from where every working robot is now (a planned robot free now,
+/// a busy one when its operator is expected to end, at its destination), the dirty goals
+/// are shared out greedily — largest cleaning time first, each to the robot that would
+/// finish it soonest (free time + travel + cleaning time C) — which gives every robot a
+/// route (its jobs in order; empty for a robot the plan needs nowhere).
+///
+/// Then the **cost** of a joint action: each robot's finishing time F_i is its action's
+/// time (a busy robot's: the time it is still committed; a `Clean(g)`: C(g); a Wait:
+/// the idle time τ), then the travel from where the action leaves it to the first job of
+/// its route, then the rest of its route; and
 ///
 /// ```text
-/// I = max_i F_i + η Σ_i F_i     (F_i: robot i's finishing time in the completion)
+/// I = max_i F_i + η Σ_i F_i
 /// ```
 ///
-/// so the team balances committed work, the step's times and the work left. The sum
-/// breaks the ties the maximum leaves: a robot off the critical path still steps toward
-/// its work (waiting costs it τ), and one the completion gives no work waits (any move
-/// costs more than τ).
+/// — committed work, the action's time and the remaining work, shared among the robots by
+/// the plan. A robot's F_i depends on its own action only, and I grows with every F_i, so
+/// the joint action of least cost is every robot's action of least F_i: the team optimum,
+/// hence a pure Nash equilibrium of the team game. It steps along a shortest path toward
+/// its first job (or cleans it); a robot with an empty route waits (any move costs more
+/// than τ); two robots are never sent to the same sector.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimeStep {
     /// The dirty goal sectors some working robot can reach.
@@ -59,8 +63,13 @@ pub struct TimeStep {
     pub idle_time: Real,
     /// η.
     pub balance: Real,
-    /// The goals by decreasing cleaning time (ties: by index).
-    order: Vec<usize>,
+    /// The plan: the jobs (goal indices) of every working robot in order, the planned
+    /// robots first (as [`TimeStep::planned`]), then the busy ones (as
+    /// [`TimeStep::busy`]).
+    pub routes: Vec<Vec<usize>>,
+    /// Per robot as in `routes`: the time from reaching its first job to finishing its
+    /// route (its cleaning times and the travel between them; 0 for an empty route).
+    tails: Vec<Real>,
 }
 
 impl TimeStep {
@@ -174,9 +183,7 @@ impl TimeStep {
                 )
             })
             .collect();
-        let mut order: Vec<usize> = (0..goals.len()).collect();
-        order.sort_by(|&a, &b| clean[b].total_cmp(&clean[a]).then(a.cmp(&b)));
-        Ok(Self {
+        let mut step = Self {
             goals,
             clean,
             travel,
@@ -185,8 +192,124 @@ impl TimeStep {
             busy,
             idle_time,
             balance: cost.balance,
-            order,
-        })
+            routes: Vec::new(),
+            tails: Vec::new(),
+        };
+        step.plan();
+        Ok(step)
+    }
+
+    /// The greedy plan from where the robots are now (see the type's docs).
+    fn plan(&mut self) {
+        let goals = self.goals.len();
+        let mut order: Vec<usize> = (0..goals).collect();
+        order.sort_by(|&a, &b| self.clean[b].total_cmp(&self.clean[a]).then(a.cmp(&b)));
+        // Free time and travel row of every working robot; a planned robot is where its
+        // Wait leaves it (Wait is always its last candidate).
+        let start: Vec<(Real, usize)> = self
+            .candidates
+            .iter()
+            .map(|list| (0.0, list.last().map_or(0, |c| c.row)))
+            .chain(self.busy.iter().copied())
+            .collect();
+        // Largest job first, each to the robot that would finish it soonest after the
+        // jobs it already has.
+        let goals = self.goals.len();
+        let mut routes: Vec<Vec<usize>> = vec![Vec::new(); start.len()];
+        let mut free: Vec<(Real, usize)> = start.clone();
+        for &g in &order {
+            let mut best: Option<(Real, usize)> = None;
+            for (r, &(f, row)) in free.iter().enumerate() {
+                let t = f + self.travel[row * goals + g];
+                // a later robot must be better by more than rounding
+                let better = best.is_none_or(|(b, _)| t < b - TIE * b.abs().min(1e12));
+                if t.is_finite() && better {
+                    best = Some((t, r));
+                }
+            }
+            if let Some((t, r)) = best {
+                routes[r].push(g);
+                free[r] = (t + self.clean[g], g);
+            }
+        }
+        self.improve(&start, &mut routes);
+        self.tails = routes
+            .iter()
+            .map(|route| {
+                // from the first job's own row: no travel to it
+                route
+                    .first()
+                    .map_or(0.0, |&j| self.route_finish((0.0, j), route))
+            })
+            .collect();
+        self.routes = routes;
+    }
+
+    /// When a robot free at `start.0` with travel row `start.1` finishes `route`.
+    fn route_finish(&self, start: (Real, usize), route: &[usize]) -> Real {
+        let goals = self.goals.len();
+        let (mut t, mut row) = start;
+        for &g in route {
+            t += self.travel[row * goals + g] + self.clean[g];
+            row = g;
+        }
+        t
+    }
+
+    /// Local search on the plan: moves a job of the latest robot into another robot's
+    /// route (anywhere in it) while that makes the latest finish sooner; at most 64 moves.
+    fn improve(&self, start: &[(Real, usize)], routes: &mut [Vec<usize>]) {
+        let mut finish: Vec<Real> = (0..routes.len())
+            .map(|r| self.route_finish(start[r], &routes[r]))
+            .collect();
+        for _ in 0..64 {
+            let Some((crit, &latest)) = finish
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
+            else {
+                return;
+            };
+            // (resulting latest of the two, crit's job position, robot, insertion point)
+            let mut best: Option<(Real, usize, usize, usize)> = None;
+            let mut trial = Vec::new();
+            for p in 0..routes[crit].len() {
+                let job = routes[crit][p];
+                trial.clone_from(&routes[crit]);
+                trial.remove(p);
+                let crit_after = self.route_finish(start[crit], &trial);
+                for r in (0..routes.len()).filter(|&r| r != crit) {
+                    for q in 0..=routes[r].len() {
+                        let mut other = routes[r].clone();
+                        other.insert(q, job);
+                        let r_after = self.route_finish(start[r], &other);
+                        let worst = crit_after.max(r_after);
+                        if worst < latest - TIE * latest.abs().min(1e12)
+                            && best.is_none_or(|(b, ..)| worst < b - TIE * b.abs().min(1e12))
+                        {
+                            best = Some((worst, p, r, q));
+                        }
+                    }
+                }
+            }
+            let Some((_, p, r, q)) = best else { return };
+            let job = routes[crit].remove(p);
+            routes[r].insert(q, job);
+            finish[crit] = self.route_finish(start[crit], &routes[crit]);
+            finish[r] = self.route_finish(start[r], &routes[r]);
+        }
+    }
+
+    /// Planned robot k's finishing time if it takes action `a`.
+    fn finish(&self, k: usize, a: usize) -> Real {
+        let c = &self.candidates[k][a];
+        let goals = self.goals.len();
+        match (c.cleans, self.routes[k].first()) {
+            (Some(g), Some(&j)) if g == j => c.time + self.tails[k] - self.clean[j],
+            (Some(g), Some(&j)) => c.time + self.travel[g * goals + j] + self.tails[k],
+            (None, Some(&j)) => c.time + self.travel[c.row * goals + j] + self.tails[k],
+            (_, None) => c.time,
+        }
     }
 
     /// The number of actions of each planned robot.
@@ -205,7 +328,20 @@ impl TimeStep {
     #[must_use]
     #[track_caller]
     pub fn cost(&self, profile: &[usize]) -> Real {
-        self.cost_with(profile, &mut Scratch::default())
+        let goals = self.goals.len();
+        let planned = (0..self.candidates.len()).map(|k| self.finish(k, profile[k]));
+        let busy = self.busy.iter().enumerate().map(|(b, &(remaining, row))| {
+            let r = self.candidates.len() + b;
+            self.routes[r].first().map_or(remaining, |&j| {
+                remaining + self.travel[row * goals + j] + self.tails[r]
+            })
+        });
+        let (mut makespan, mut sum) = (0.0, 0.0);
+        for f in planned.chain(busy) {
+            makespan = Real::max(makespan, f);
+            sum += f;
+        }
+        makespan + self.balance * sum
     }
 
     /// The travel times to every goal (in seconds) of a row: row g from goal g, the
@@ -221,117 +357,27 @@ impl TimeStep {
         &self.travel[row * g..(row + 1) * g]
     }
 
-    /// [`TimeStep::cost`] with scratch space.
-    fn cost_with(&self, profile: &[usize], scratch: &mut Scratch) -> Real {
-        let Scratch { done, free, at } = scratch;
-        let goals = self.goals.len();
-        done.clear();
-        done.resize(goals, false);
-        free.clear();
-        at.clear();
-        // Where (the row of travel times) and when every working robot is free after
-        // the joint action.
-        for (k, list) in self.candidates.iter().enumerate() {
-            let c = &list[profile[k]];
-            if let Some(g) = c.cleans {
-                // a second robot cleaning the same sector does it all again
-                free.push(if done[g] {
-                    c.time + self.idle_time
-                } else {
-                    c.time
-                });
-                done[g] = true;
-                at.push(g);
-            } else {
-                free.push(c.time);
-                at.push(c.row);
-            }
-        }
-        for &(remaining, row) in &self.busy {
-            free.push(remaining);
-            at.push(row);
-        }
-        if free.is_empty() {
-            return 0.0;
-        }
-        // The greedy completion: largest job first, to whoever finishes it soonest.
-        for &g in &self.order {
-            if done[g] {
-                continue;
-            }
-            let mut best = Real::INFINITY;
-            let mut who = usize::MAX;
-            for (r, (&f, &row)) in free.iter().zip(at.iter()).enumerate() {
-                let t = f + self.travel[row * goals + g];
-                if t < best {
-                    best = t;
-                    who = r;
-                }
-            }
-            if who != usize::MAX {
-                free[who] = best + self.clean[g];
-                at[who] = g;
-            }
-        }
-        let makespan = free.iter().copied().fold(0.0, Real::max);
-        let sum: Real = free.iter().sum();
-        makespan + self.balance * sum
-    }
-
-    /// The least-cost profile: every profile in lexicographic order when there are at
-    /// most `exhaustive_limit` of them (the first least wins ties), else sequential
-    /// best-response dynamics from a greedy start, at most `max_rounds` rounds. Either is a
-    /// pure Nash equilibrium of the step game (its players share the cost I); the first
-    /// is its team optimum.
+    /// The joint action of least cost: each planned robot's action of least finishing
+    /// time (ties: the first, in [`admissible`] order) — exactly the team optimum, as
+    /// the type's docs say.
     ///
     /// # Complexity
     ///
-    /// O(Π k_i × N G) exhaustive; O(rounds × Σ k_i × N G) by best responses.
+    /// O(Σ k_i).
     #[must_use]
-    pub fn solve(&self, exhaustive_limit: usize, max_rounds: usize) -> Vec<usize> {
-        let counts = self.action_counts();
-        let mut taken = Scratch::default();
-        let total = counts
-            .iter()
-            .try_fold(1usize, |acc, &k| acc.checked_mul(k.max(1)));
-        if total.is_some_and(|t| t <= exhaustive_limit) {
-            let mut profile = vec![0; counts.len()];
-            let mut best = (self.cost_with(&profile, &mut taken), profile.clone());
-            while next_profile(&mut profile, &counts) {
-                let c = self.cost_with(&profile, &mut taken);
-                if c < best.0 {
-                    best = (c, profile.clone());
-                }
-            }
-            return best.1;
-        }
-        // Start with everyone waiting (Wait is last), then each robot in turn takes its
-        // first improving action, round after round.
-        let mut profile: Vec<usize> = counts.iter().map(|&k| k.saturating_sub(1)).collect();
-        let mut current = self.cost_with(&profile, &mut taken);
-        for _ in 0..max_rounds {
-            let mut improved = false;
-            for k in 0..counts.len() {
-                let mine = profile[k];
-                for a in 0..counts[k] {
-                    if a == mine {
-                        continue;
+    pub fn solve(&self) -> Vec<usize> {
+        (0..self.candidates.len())
+            .map(|k| {
+                let mut best = (Real::INFINITY, 0);
+                for a in 0..self.candidates[k].len() {
+                    let f = self.finish(k, a);
+                    if f < best.0 - TIE * best.0.abs().min(1e12) {
+                        best = (f, a);
                     }
-                    profile[k] = a;
-                    let c = self.cost_with(&profile, &mut taken);
-                    if c < current {
-                        current = c;
-                        improved = true;
-                        break;
-                    }
-                    profile[k] = mine;
                 }
-            }
-            if !improved {
-                break;
-            }
-        }
-        profile
+                best.1
+            })
+            .collect()
     }
 
     /// The operators of a profile, one per robot of the mission state (Wait for robots
@@ -351,31 +397,13 @@ impl TimeStep {
     }
 }
 
-/// Reused buffers of [`TimeStep::cost`].
-#[derive(Debug, Default)]
-struct Scratch {
-    done: Vec<bool>,
-    free: Vec<Real>,
-    at: Vec<usize>,
-}
-
-/// Advances `profile` to the next in lexicographic order (last robot fastest); `false`
-/// after the last.
-fn next_profile(profile: &mut [usize], counts: &[usize]) -> bool {
-    for k in (0..profile.len()).rev() {
-        profile[k] += 1;
-        if profile[k] < counts[k] {
-            return true;
-        }
-        profile[k] = 0;
-    }
-    false
-}
+/// The relative margin by which a choice must beat an earlier one (ties go to the
+/// first): far above rounding, far below any real difference in seconds.
+const TIE: Real = 1e-9;
 
 /// The time-aware one-step planner: every step, the [`TimeStep`] game of the robots to
-/// plan, given what the busy ones are committed to, and its team optimum (or, for teams
-/// whose joint actions exceed [`TimeAware::exhaustive_limit`], a pure equilibrium found by
-/// best responses). A robot waits only when no dirty goal it can reach is left to it.
+/// plan, given what the busy ones are committed to, and its team optimum. A robot waits
+/// only when the plan leaves it no dirty goal it can reach.
 ///
 /// # Examples
 ///
@@ -387,20 +415,16 @@ fn next_profile(profile: &mut [usize], counts: &[usize]) -> bool {
 /// let office = World::paper_office();
 /// let state = MissionState::new(12, office.goals(), office.starts(), false);
 /// let ops = TimeAware::default().plan(&office, &state)?;
-/// // Twelve dirty sectors, three robots: nobody waits. The robot in S9 leaves it for
-/// // S10, the biggest job (the most cluttered room); the others clean their own.
+/// // Twelve dirty sectors, three robots: nobody waits. The plan shares the rooms out;
+/// // here the robots in S4 and S9 head for S3 and S10 first, S2's cleans S2.
 /// let names: Vec<String> = ops.iter().map(|o| o.notation(&office).to_string()).collect();
-/// assert_eq!(names, ["CL(S4)", "FD(D9,10)", "CL(S2)"]);
+/// assert_eq!(names, ["FD(D3,4)", "FD(D9,10)", "CL(S2)"]);
 /// # Ok::<(), sweep_planner::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimeAware {
     /// The rates and weights.
     pub cost: TimeCost,
-    /// The most joint actions enumerated exactly (default 100,000).
-    pub exhaustive_limit: usize,
-    /// The most rounds of best responses past that (default 64).
-    pub max_rounds: usize,
 }
 
 impl Default for TimeAware {
@@ -413,11 +437,7 @@ impl TimeAware {
     /// The planner with `cost`.
     #[must_use]
     pub fn new(cost: TimeCost) -> Self {
-        Self {
-            cost,
-            exhaustive_limit: 100_000,
-            max_rounds: 64,
-        }
+        Self { cost }
     }
 }
 
@@ -440,7 +460,7 @@ impl Planner for TimeAware {
     ) -> Result<Vec<Operator>, Error> {
         self.cost.validate()?;
         let step = TimeStep::build(world, state, commitments, &self.cost)?;
-        let profile = step.solve(self.exhaustive_limit, self.max_rounds);
+        let profile = step.solve();
         Ok(step.operators(&profile, state.robots.len()))
     }
 }

@@ -89,7 +89,7 @@ fn the_biggest_job_is_taken_first_and_the_split_is_balanced() {
     let state = MissionState::new(5, &goals, &[s(1), s(1)], true);
     let cost = TimeCost::default();
     let step = TimeStep::build(&world, &state, &[], &cost).unwrap();
-    let profile = step.solve(100_000, 64);
+    let profile = step.solve();
     let ops = step.operators(&profile, 2);
     assert!(ops.contains(&Operator::GoTo(s(1), s(0))), "{ops:?}");
     assert!(ops.contains(&Operator::GoTo(s(1), s(2))), "{ops:?}");
@@ -249,4 +249,34 @@ fn bad_instances_are_errors() {
         min_makespan(&instance),
         Err(sweep_planner::Error::Unreachable { job: 1 })
     ));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, rng_seed: proptest::test_runner::RngSeed::Fixed(15), ..ProptestConfig::default() })]
+
+    /// With doors that turn out closed (the topological mission: a traversal of a
+    /// closed door fails and the map learns it), every reachable goal still gets cleaned
+    /// and the rest is reported unreachable: the time-aware planner never stalls.
+    #[test]
+    fn with_closed_doors_every_reachable_goal_is_cleaned(sectors in 2usize..40, robots in 1usize..6, seed in any::<u64>()) {
+        use sweep_planner::{DoorTruth, MissionConfig, Outcome, mission::step_bound, run_mission};
+        let Ok(mut world) = sweep_world::OfficeGenerator::new(sectors, seed).generate() else {
+            return Ok(());
+        };
+        let doors = DoorTruth::sample(&world, seed ^ 0x5eed);
+        let starts: Vec<SectorId> = (0..robots)
+            .map(|i| world.starts()[i % world.starts().len()])
+            .collect();
+        let state = MissionState::new(world.sectors().len(), world.goals(), &starts, seed % 2 == 0);
+        let goals = state.uncleaned_goals().count();
+        let config = MissionConfig {
+            max_steps: 4 * step_bound(&world, robots, goals),
+            ..MissionConfig::default()
+        };
+        let report = run_mission(&mut world, &mut TimeAware::default(), state, &doors, &config).unwrap();
+        prop_assert!(
+            matches!(report.outcome, Outcome::Completed | Outcome::Unreachable),
+            "{:?} after {} steps", report.outcome, report.steps
+        );
+    }
 }
