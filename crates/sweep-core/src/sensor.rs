@@ -103,6 +103,7 @@ impl Side {
 /// assert_eq!(layout.half(Side::Left).collect::<Vec<_>>(), [0, 1]);
 /// ```
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(try_from = "LayoutFields", into = "LayoutFields")]
 #[non_exhaustive]
 pub struct SensorLayout {
     sensors: Vec<Sensor>,
@@ -110,6 +111,53 @@ pub struct SensorLayout {
     left: Vec<usize>,
     right: Vec<usize>,
     rear: Vec<usize>,
+    /// The groups' derived sets as bit masks, for up to [`MASK_SENSORS`] sensors (the
+    /// iterators below are asked for every step): `None` for more sensors.
+    masks: Option<Masks>,
+}
+
+/// A [`SensorLayout`] as it is written and read (read through [`SensorLayout::new`],
+/// which checks it).
+#[derive(Serialize, Deserialize)]
+struct LayoutFields {
+    sensors: Vec<Sensor>,
+    front: Vec<usize>,
+    left: Vec<usize>,
+    right: Vec<usize>,
+    rear: Vec<usize>,
+}
+
+impl TryFrom<LayoutFields> for SensorLayout {
+    type Error = Error;
+
+    fn try_from(f: LayoutFields) -> Result<Self, Error> {
+        Self::new(f.sensors, f.front, f.left, f.right, f.rear)
+    }
+}
+
+impl From<SensorLayout> for LayoutFields {
+    fn from(l: SensorLayout) -> Self {
+        Self {
+            sensors: l.sensors,
+            front: l.front,
+            left: l.left,
+            right: l.right,
+            rear: l.rear,
+        }
+    }
+}
+
+/// The most sensors whose groups [`Masks`] holds.
+const MASK_SENSORS: usize = 64;
+
+/// Bit i of each mask is set when sensor i belongs to the set: [`SensorLayout::forward`],
+/// [`SensorLayout::ahead`], [`SensorLayout::half`] of each side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+struct Masks {
+    forward: u64,
+    ahead: u64,
+    left_half: u64,
+    right_half: u64,
 }
 
 /// The layout of a robot without proximity sensors.
@@ -119,6 +167,12 @@ static EMPTY: SensorLayout = SensorLayout {
     left: Vec::new(),
     right: Vec::new(),
     rear: Vec::new(),
+    masks: Some(Masks {
+        forward: 0,
+        ahead: 0,
+        left_half: 0,
+        right_half: 0,
+    }),
 };
 
 /// Bearings within this of straight ahead (in radians, 20°) make a front sensor in
@@ -154,6 +208,7 @@ impl SensorLayout {
             left,
             right,
             rear,
+            masks: None,
         };
         for g in [
             &mut layout.front,
@@ -165,6 +220,16 @@ impl SensorLayout {
             g.dedup();
         }
         layout.validate()?;
+        if layout.len() <= MASK_SENSORS {
+            let mask = |set: &mut dyn Iterator<Item = usize>| set.fold(0u64, |m, i| m | 1 << i);
+            let masks = Masks {
+                forward: mask(&mut layout.forward_by_search()),
+                ahead: mask(&mut layout.ahead_by_search()),
+                left_half: mask(&mut layout.half_by_search(Side::Left)),
+                right_half: mask(&mut layout.half_by_search(Side::Right)),
+            };
+            layout.masks = Some(masks);
+        }
         Ok(layout)
     }
 
@@ -284,18 +349,45 @@ impl SensorLayout {
         self.front.contains(&i) || self.left.contains(&i) || self.right.contains(&i)
     }
 
+    /// The sensors of a set: those of bit mask `pick(masks)` when the layout has masks,
+    /// else those `search` accepts.
+    fn members<'a>(
+        &'a self,
+        pick: impl Fn(&Masks) -> u64 + 'a,
+        search: impl Fn(usize) -> bool + 'a,
+    ) -> impl Iterator<Item = usize> + 'a {
+        let mask = self.masks.as_ref().map(pick);
+        (0..self.len()).filter(move |&i| match mask {
+            Some(m) => m >> i & 1 != 0,
+            None => search(i),
+        })
+    }
+
     /// The sensors that see what the robot is about to meet: the front ones and the
     /// side ones pointing within [`AHEAD_HALF_WIDTH`] of ahead.
     pub fn ahead(&self) -> impl Iterator<Item = usize> + '_ {
-        (0..self.len()).filter(|&i| {
-            self.front.contains(&i)
-                || ((self.left.contains(&i) || self.right.contains(&i))
-                    && wrap_angle(self.sensors[i].bearing).abs() < AHEAD_HALF_WIDTH)
-        })
+        self.members(|m| m.ahead, |i| self.is_ahead(i))
+    }
+
+    /// [`SensorLayout::ahead`] by searching the groups.
+    fn ahead_by_search(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(|&i| self.is_ahead(i))
+    }
+
+    /// Whether sensor `i` is one of [`SensorLayout::ahead`].
+    fn is_ahead(&self, i: usize) -> bool {
+        self.front.contains(&i)
+            || ((self.left.contains(&i) || self.right.contains(&i))
+                && wrap_angle(self.sensors[i].bearing).abs() < AHEAD_HALF_WIDTH)
     }
 
     /// The front, left and right sensors (all but the rear ones).
     pub fn forward(&self) -> impl Iterator<Item = usize> + '_ {
+        self.members(|m| m.forward, |i| self.is_forward(i))
+    }
+
+    /// [`SensorLayout::forward`] by searching the groups.
+    fn forward_by_search(&self) -> impl Iterator<Item = usize> + '_ {
         (0..self.len()).filter(|&i| self.is_forward(i))
     }
 
@@ -309,8 +401,21 @@ impl SensorLayout {
     /// robot's axis ([`Sensor::lateral`]): for a Khepera II's left, 0, 1 and the left
     /// one of the two front sensors.
     pub fn half(&self, side: Side) -> impl Iterator<Item = usize> + '_ {
-        (0..self.len())
-            .filter(move |&i| self.is_forward(i) && self.sensors[i].lateral() * side.sign() > 0.0)
+        let pick = move |m: &Masks| match side {
+            Side::Left => m.left_half,
+            Side::Right => m.right_half,
+        };
+        self.members(pick, move |i| self.is_half(side, i))
+    }
+
+    /// [`SensorLayout::half`] by searching the groups.
+    fn half_by_search(&self, side: Side) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(move |&i| self.is_half(side, i))
+    }
+
+    /// Whether sensor `i` is one of [`SensorLayout::half`] of `side`.
+    fn is_half(&self, side: Side, i: usize) -> bool {
+        self.is_forward(i) && self.sensors[i].lateral() * side.sign() > 0.0
     }
 
     /// The sensor of `among` pointing nearest `bearing` (the first of equals).
@@ -489,6 +594,34 @@ mod tests {
             })
             .collect();
         SensorLayout::from_sensors(sensors).unwrap()
+    }
+
+    #[test]
+    fn the_masks_give_the_sets_the_groups_give() {
+        for n in [0, 1, 5, 8, 12, 64, 65, 100] {
+            let l = ring(n);
+            assert_eq!(l.masks.is_some(), n <= MASK_SENSORS, "{n}");
+            let v = |it: &mut dyn Iterator<Item = usize>| it.collect::<Vec<_>>();
+            assert_eq!(v(&mut l.forward()), v(&mut l.forward_by_search()), "{n}");
+            assert_eq!(v(&mut l.ahead()), v(&mut l.ahead_by_search()), "{n}");
+            for side in [Side::Left, Side::Right] {
+                assert_eq!(v(&mut l.half(side)), v(&mut l.half_by_search(side)), "{n}");
+            }
+            if n == 12 {
+                assert_eq!(v(&mut l.forward()), [0, 1, 2, 3, 4, 8, 9, 10, 11]);
+                assert_eq!(v(&mut l.ahead()), [0, 1, 11]);
+                assert_eq!(v(&mut l.half(Side::Left)), [1, 2, 3, 4]);
+            }
+            // written and read back through the checks, masks and all
+            let json = serde_json::to_string(&l).unwrap();
+            assert!(!json.contains("masks"));
+            let back: SensorLayout = serde_json::from_str(&json).unwrap();
+            assert_eq!(back, l);
+        }
+        // a group naming a sensor that is not there is refused on reading
+        let bad = r#"{"sensors":[],"front":[3],"left":[],"right":[],"rear":[]}"#;
+        assert!(serde_json::from_str::<SensorLayout>(bad).is_err());
+        assert_eq!(SensorLayout::empty().forward().count(), 0);
     }
 
     #[test]

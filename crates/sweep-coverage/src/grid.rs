@@ -38,8 +38,22 @@ pub struct CoverageGrid {
     width: Real,
     free: Vec<bool>,
     swept: Vec<u32>,
-    /// The number of the last sweep call that touched each cell.
+    /// The number of the last sweep call that touched each cell (empty, and unwritten,
+    /// while `lone`).
     stamps: Vec<u32>,
+    /// Whether only sweeper 0 has swept so far: a cell's new pass is then told from the
+    /// row spans of that sweeper's last call (`last_spans`), and the stamps are not
+    /// needed. The first other sweeper writes the stamps of that last call and ends it.
+    /// (A grid read without the field uses the stamps.)
+    #[serde(default)]
+    lone: bool,
+    /// While `lone`: (row, first column, last column) of each row the last call swept,
+    /// rows ascending.
+    #[serde(default)]
+    last_spans: Vec<(usize, usize, usize)>,
+    /// Scratch for the spans of the call under way (empty between calls).
+    #[serde(skip)]
+    spans: Vec<(usize, usize, usize)>,
     sweeps: u32,
     /// Each sweeper's last stamp (see [`CoverageGrid::sweep_by`]).
     last_stamps: Vec<u32>,
@@ -118,7 +132,10 @@ impl CoverageGrid {
             width,
             free,
             swept: vec![0; columns * rows],
-            stamps: vec![0; columns * rows],
+            stamps: Vec::new(),
+            lone: true,
+            last_spans: Vec::new(),
+            spans: Vec::new(),
             sweeps: 1,
             last_stamps: vec![1],
             covered_cells: 0,
@@ -163,6 +180,9 @@ impl CoverageGrid {
         if !(from.x.is_finite() && from.y.is_finite() && to.x.is_finite() && to.y.is_finite()) {
             return;
         }
+        if self.lone && sweeper != 0 {
+            self.stamp_lone_sweeper();
+        }
         self.sweeps = self.sweeps.wrapping_add(1).max(2);
         let stamp = self.sweeps;
         if sweeper < MAX_SWEEPERS && sweeper >= self.last_stamps.len() {
@@ -172,8 +192,38 @@ impl CoverageGrid {
             Some(last) => std::mem::replace(last, stamp),
             None => 0,
         };
-        let half = 0.5 * self.width;
         self.path_length += sweep_core::nalgebra::distance(&from, &to);
+        let mut spans = std::mem::take(&mut self.spans);
+        spans.clear();
+        self.row_spans(from, to, &mut spans);
+        if self.lone {
+            self.sweep_lone(&spans);
+            std::mem::swap(&mut self.last_spans, &mut spans);
+        } else {
+            for &(r, c0, c1) in &spans {
+                let row = r * self.columns;
+                for i in row + c0..=row + c1 {
+                    if self.free[i] {
+                        if self.swept[i] == 0 {
+                            self.covered_cells += 1;
+                        }
+                        if self.stamps[i] != previous || previous == 0 {
+                            self.swept[i] = self.swept[i].saturating_add(1);
+                        }
+                        self.stamps[i] = stamp;
+                    }
+                }
+            }
+        }
+        spans.clear();
+        self.spans = spans;
+    }
+
+    /// The cells the footprint sweeps from `from` to `to`, row by row: (row, first
+    /// column, last column) into `out`, rows ascending (a row the footprint misses is
+    /// left out).
+    fn row_spans(&self, from: Point2, to: Point2, out: &mut Vec<(usize, usize, usize)>) {
+        let half = 0.5 * self.width;
         let (lo_y, hi_y) = (from.y.min(to.y) - half, from.y.max(to.y) + half);
         let (lo_x, hi_x) = (from.x.min(to.x) - half, from.x.max(to.x) + half);
         if hi_x < self.bounds.min.x
@@ -185,8 +235,8 @@ impl CoverageGrid {
         }
         // cells whose centre coordinate lies in [lo, hi] along an axis of n cells
         let span = |lo: Real, hi: Real, origin: Real, n: usize| -> Option<(usize, usize)> {
-            let a = ((lo - origin) / self.cell - 0.5).ceil().max(0.0);
-            let b = ((hi - origin) / self.cell - 0.5).floor();
+            let a = ceil((lo - origin) / self.cell - 0.5).max(0.0);
+            let b = floor((hi - origin) / self.cell - 0.5);
             if b < a || n == 0 {
                 return None;
             }
@@ -237,22 +287,57 @@ impl CoverageGrid {
                     }
                 }
             }
-            let Some((c0, c1)) = span(lo, hi, self.bounds.min.x, self.columns) else {
-                continue;
-            };
+            if let Some((c0, c1)) = span(lo, hi, self.bounds.min.x, self.columns) {
+                out.push((r, c0, c1));
+            }
+        }
+    }
+
+    /// Sweeps `spans` while only sweeper 0 sweeps: a free cell is a new pass unless the
+    /// last call swept it too (it lies in that call's span of its row), and only new
+    /// passes change a cell, so the cells both calls swept are skipped.
+    fn sweep_lone(&mut self, spans: &[(usize, usize, usize)]) {
+        let mut last = self.last_spans.iter().peekable();
+        for &(r, c0, c1) in spans {
+            while last.next_if(|s| s.0 < r).is_some() {}
             let row = r * self.columns;
-            for i in row + c0..=row + c1 {
+            // [c0, c1] minus the last call's span of this row: the part before it and
+            // the part after it
+            let (before, after) = match last.peek() {
+                Some(&&(last_row, p0, p1)) if last_row == r => {
+                    // (c0..p0 is empty for p0 = 0)
+                    (c0..p0.min(c1 + 1), c0.max(p1 + 1)..c1 + 1)
+                }
+                _ => (c0..c1 + 1, 0..0),
+            };
+            for c in before.chain(after) {
+                let i = row + c;
                 if self.free[i] {
                     if self.swept[i] == 0 {
                         self.covered_cells += 1;
                     }
-                    if self.stamps[i] != previous || previous == 0 {
-                        self.swept[i] = self.swept[i].saturating_add(1);
-                    }
+                    self.swept[i] = self.swept[i].saturating_add(1);
+                }
+            }
+        }
+    }
+
+    /// Ends the lone-sweeper mode: the stamps come into use, with sweeper 0's last
+    /// call's cells stamped as its stamping would have left them.
+    #[cold]
+    fn stamp_lone_sweeper(&mut self) {
+        self.lone = false;
+        self.stamps = vec![0; self.free.len()];
+        let stamp = self.last_stamps.first().copied().unwrap_or(0);
+        for &(r, c0, c1) in &self.last_spans {
+            let row = r * self.columns;
+            for i in row + c0..=row + c1 {
+                if self.free[i] {
                     self.stamps[i] = stamp;
                 }
             }
         }
+        self.last_spans = Vec::new();
     }
 
     /// How many separate passes of the footprint swept the cell containing `p` (a pass
@@ -360,6 +445,28 @@ impl CoverageGrid {
     }
 }
 
+/// ⌈x⌉, as `f64::ceil` for every finite x (no libm call: the target has no rounding
+/// instruction).
+#[inline]
+fn ceil(x: Real) -> Real {
+    // 2⁵² or more is already whole; NaN stays NaN
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
+        return x;
+    }
+    let t = x as i64 as Real;
+    if t < x { t + 1.0 } else { t }
+}
+
+/// ⌊x⌋, as `f64::floor` (see [`ceil`]).
+#[inline]
+fn floor(x: Real) -> Real {
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
+        return x;
+    }
+    let t = x as i64 as Real;
+    if t > x { t - 1.0 } else { t }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -450,6 +557,92 @@ mod tests {
         assert_eq!(g.passes(Point2::new(0.3, 0.25)), 3);
         assert_eq!(g.pass_counts().len(), g.columns() * g.rows());
         assert_eq!(g.free_cells().len(), g.columns() * g.rows());
+    }
+
+    /// A wandering path of short steps (a fixed pseudo-random sequence), with stops,
+    /// reversals and steps off the grid.
+    fn wander(steps: usize) -> Vec<Point2> {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut p, mut heading) = (Point2::new(0.4, 0.25), 0.0f64);
+        let mut out = vec![p];
+        for _ in 0..steps {
+            let r = next();
+            if r < 0.05 {
+                heading += std::f64::consts::PI * next();
+            }
+            let step = if r > 0.97 { 0.0 } else { 0.002 + 0.01 * next() };
+            p += sweep_core::Vector2::new(heading.cos(), heading.sin()) * step;
+            if !(-0.1..0.9).contains(&p.x) || !(-0.1..0.6).contains(&p.y) {
+                heading += 2.0;
+                p = Point2::new(p.x.clamp(-0.1, 0.9), p.y.clamp(-0.1, 0.6));
+            }
+            out.push(p);
+        }
+        out
+    }
+
+    #[test]
+    fn ceil_and_floor_are_the_standard_ones() {
+        let mut xs = vec![
+            0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.5e15, -2.5e15, 1e300, -1e300,
+        ];
+        xs.extend([f64::INFINITY, f64::NEG_INFINITY, 4_503_599_627_370_495.5]);
+        xs.extend((0..20_000).map(|k| (f64::from(k) - 10_000.0) * 0.013_7));
+        xs.extend((0..2000).map(|k| f64::from(k) * 0.25 - 250.0));
+        for x in xs {
+            assert_eq!(
+                ceil(x).to_bits() | (1 << 63),
+                x.ceil().to_bits() | (1 << 63),
+                "{x}"
+            );
+            assert_eq!(
+                floor(x).to_bits() | (1 << 63),
+                x.floor().to_bits() | (1 << 63),
+                "{x}"
+            );
+            assert_eq!(ceil(x), x.ceil(), "{x}");
+            assert_eq!(floor(x), x.floor(), "{x}");
+        }
+        assert!(ceil(f64::NAN).is_nan() && floor(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn a_lone_sweeper_counts_passes_as_the_stamps_do() {
+        let blocked = |p: Point2| !(p.x > 0.3 && p.x < 0.35 && p.y > 0.2 && p.y < 0.3);
+        let path = wander(4000);
+        let mut lone = CoverageGrid::new(arena(), 0.005, 0.07, blocked).unwrap();
+        let mut stamped = lone.clone();
+        // a sweeper 1 far off the grid ends the lone mode without touching a cell
+        let far = Point2::new(-5.0, -5.0);
+        stamped.sweep_by(1, far, far);
+        for w in path.windows(2) {
+            lone.sweep(w[0], w[1]);
+            stamped.sweep(w[0], w[1]);
+        }
+        assert!(lone.lone && !stamped.lone);
+        assert_eq!(lone.pass_counts(), stamped.pass_counts());
+        assert_eq!(lone.covered_cells, stamped.covered_cells);
+        assert!(
+            lone.pass_counts().iter().any(|&p| p > 2),
+            "the path recrosses"
+        );
+        // a second sweeper joining mid-run: the same as stamps from the start
+        let (mut a, mut b) = (lone.clone(), stamped.clone());
+        for (k, w) in path.windows(2).enumerate().take(1500) {
+            let sweeper = usize::from(k % 3 == 0);
+            let shift = sweep_core::Vector2::new(0.0, 0.01 * sweeper as f64);
+            a.sweep_by(sweeper, w[0] + shift, w[1] + shift);
+            b.sweep_by(sweeper, w[0] + shift, w[1] + shift);
+        }
+        assert!(!a.lone);
+        assert_eq!(a.pass_counts(), b.pass_counts());
+        assert_eq!(a.covered_cells, b.covered_cells);
     }
 
     proptest::proptest! {
