@@ -5,7 +5,10 @@ use serde::{Deserialize, Serialize};
 use sweep_core::{Point2, Real, Rect};
 
 /// The most footprints [`CoverageGrid::sweep_by`] tells apart (robot indices below it).
-pub const MAX_SWEEPERS: usize = 1 << 16;
+pub const MAX_SWEEPERS: usize = NOBODY as usize;
+
+/// The sweeper of a cell no sweeper below [`MAX_SWEEPERS`] was the last to sweep.
+const NOBODY: u16 = u16::MAX;
 
 /// The largest grid [`CoverageGrid::new`] builds (cells).
 pub const MAX_CELLS: usize = 200_000_000;
@@ -38,25 +41,23 @@ pub struct CoverageGrid {
     width: Real,
     free: Vec<bool>,
     swept: Vec<u32>,
-    /// The number of the last sweep call that touched each cell (empty, and unwritten,
-    /// while `lone`).
-    stamps: Vec<u32>,
-    /// Whether only sweeper 0 has swept so far: a cell's new pass is then told from the
-    /// row spans of that sweeper's last call (`last_spans`), and the stamps are not
-    /// needed. The first other sweeper writes the stamps of that last call and ends it.
-    /// (A grid read without the field uses the stamps.)
+    /// The sweeper of the last call that swept each cell ([`NOBODY`] for none or one
+    /// past [`MAX_SWEEPERS`]); empty, and unwritten, while `lone`.
+    #[serde(default)]
+    swept_by: Vec<u16>,
+    /// Whether only sweeper 0 has swept so far: then a cell its last call also swept
+    /// needs no change at all, so those cells are skipped (and `swept_by` is not
+    /// needed). The first other sweeper records sweeper 0's last call in `swept_by` and
+    /// ends it. (A grid read without the field is not lone.)
     #[serde(default)]
     lone: bool,
-    /// While `lone`: (row, first column, last column) of each row the last call swept,
-    /// rows ascending.
+    /// Each sweeper's last call: (row, first column, last column) of each row it swept,
+    /// rows ascending (by sweeper index, below [`MAX_SWEEPERS`]).
     #[serde(default)]
-    last_spans: Vec<(usize, usize, usize)>,
+    last_spans: Vec<Vec<(usize, usize, usize)>>,
     /// Scratch for the spans of the call under way (empty between calls).
     #[serde(skip)]
     spans: Vec<(usize, usize, usize)>,
-    sweeps: u32,
-    /// Each sweeper's last stamp (see [`CoverageGrid::sweep_by`]).
-    last_stamps: Vec<u32>,
     covered_cells: usize,
     free_cells: usize,
     path_length: Real,
@@ -132,12 +133,10 @@ impl CoverageGrid {
             width,
             free,
             swept: vec![0; columns * rows],
-            stamps: Vec::new(),
+            swept_by: Vec::new(),
             lone: true,
             last_spans: Vec::new(),
             spans: Vec::new(),
-            sweeps: 1,
-            last_stamps: vec![1],
             covered_cells: 0,
             free_cells,
             path_length: 0.0,
@@ -170,53 +169,53 @@ impl CoverageGrid {
 
     /// As [`CoverageGrid::sweep`], for one of several footprints sweeping the same grid
     /// (the robots of a team, by index): a cell that *this* sweeper's previous call also
-    /// swept is not a new pass, whatever the others swept in between. Sweepers past
-    /// [`MAX_SWEEPERS`] count every call as a new pass.
+    /// swept is not a new pass, unless another sweeper swept it in between. Sweepers
+    /// past [`MAX_SWEEPERS`] count every call as a new pass.
     ///
     /// # Complexity
     ///
-    /// As [`CoverageGrid::sweep`].
+    /// As [`CoverageGrid::sweep`]; a sweeper's first call allocates its record of the
+    /// rows it swept. While only sweeper 0 sweeps, the cells its previous call also
+    /// swept are skipped: O(rows + new cells).
     pub fn sweep_by(&mut self, sweeper: usize, from: Point2, to: Point2) {
         if !(from.x.is_finite() && from.y.is_finite() && to.x.is_finite() && to.y.is_finite()) {
             return;
         }
         if self.lone && sweeper != 0 {
-            self.stamp_lone_sweeper();
+            self.end_lone();
         }
-        self.sweeps = self.sweeps.wrapping_add(1).max(2);
-        let stamp = self.sweeps;
-        if sweeper < MAX_SWEEPERS && sweeper >= self.last_stamps.len() {
-            self.last_stamps.resize(sweeper + 1, 1);
-        }
-        let previous = match self.last_stamps.get_mut(sweeper) {
-            Some(last) => std::mem::replace(last, stamp),
-            None => 0,
-        };
         self.path_length += sweep_core::nalgebra::distance(&from, &to);
         let mut spans = std::mem::take(&mut self.spans);
         spans.clear();
         self.row_spans(from, to, &mut spans);
-        if self.lone {
-            self.sweep_lone(&spans);
-            std::mem::swap(&mut self.last_spans, &mut spans);
-        } else {
-            for &(r, c0, c1) in &spans {
-                let row = r * self.columns;
-                for i in row + c0..=row + c1 {
-                    if self.free[i] {
-                        if self.swept[i] == 0 {
-                            self.covered_cells += 1;
-                        }
-                        if self.stamps[i] != previous || previous == 0 {
-                            self.swept[i] = self.swept[i].saturating_add(1);
-                        }
-                        self.stamps[i] = stamp;
-                    }
-                }
+        let last = if sweeper < MAX_SWEEPERS {
+            if sweeper >= self.last_spans.len() {
+                self.last_spans.resize_with(sweeper + 1, Vec::new);
             }
+            std::mem::take(&mut self.last_spans[sweeper])
+        } else {
+            Vec::new()
+        };
+        if self.lone {
+            self.sweep_lone(&spans, &last);
+        } else {
+            // (below MAX_SWEEPERS, so it fits)
+            let id = if sweeper < MAX_SWEEPERS {
+                sweeper as u16
+            } else {
+                NOBODY
+            };
+            self.sweep_shared(id, &spans, &last);
         }
-        spans.clear();
-        self.spans = spans;
+        // the call's spans become the sweeper's last, the last ones the scratch
+        let mut scratch = if sweeper < MAX_SWEEPERS {
+            self.last_spans[sweeper] = spans;
+            last
+        } else {
+            spans
+        };
+        scratch.clear();
+        self.spans = scratch;
     }
 
     /// The cells the footprint sweeps from `from` to `to`, row by row: (row, first
@@ -224,8 +223,8 @@ impl CoverageGrid {
     /// left out).
     fn row_spans(&self, from: Point2, to: Point2, out: &mut Vec<(usize, usize, usize)>) {
         let half = 0.5 * self.width;
-        let (lo_y, hi_y) = (from.y.min(to.y) - half, from.y.max(to.y) + half);
-        let (lo_x, hi_x) = (from.x.min(to.x) - half, from.x.max(to.x) + half);
+        let (lo_y, hi_y) = (least(from.y, to.y) - half, most(from.y, to.y) + half);
+        let (lo_x, hi_x) = (least(from.x, to.x) - half, most(from.x, to.x) + half);
         if hi_x < self.bounds.min.x
             || lo_x > self.bounds.max.x
             || hi_y < self.bounds.min.y
@@ -233,9 +232,11 @@ impl CoverageGrid {
         {
             return;
         }
+        // (every value here is finite or ±∞, never NaN: plain comparisons, as `f64::min`
+        // and `f64::max` would give)
         // cells whose centre coordinate lies in [lo, hi] along an axis of n cells
         let span = |lo: Real, hi: Real, origin: Real, n: usize| -> Option<(usize, usize)> {
-            let a = ceil((lo - origin) / self.cell - 0.5).max(0.0);
+            let a = most(ceil((lo - origin) / self.cell - 0.5), 0.0);
             let b = floor((hi - origin) / self.cell - 0.5);
             if b < a || n == 0 {
                 return None;
@@ -262,8 +263,8 @@ impl CoverageGrid {
                 let dy = y - c.y;
                 if dy * dy <= half2 {
                     let s = (half2 - dy * dy).sqrt();
-                    lo = lo.min(c.x - s);
-                    hi = hi.max(c.x + s);
+                    lo = least(lo, c.x - s);
+                    hi = most(hi, c.x + s);
                 }
             }
             if len > 0.0 {
@@ -274,16 +275,16 @@ impl CoverageGrid {
                             .then_some((Real::NEG_INFINITY, Real::INFINITY));
                     }
                     let (p, q) = ((min - b) / a, (max - b) / a);
-                    Some((p.min(q), p.max(q)))
+                    Some((least(p, q), most(p, q)))
                 };
                 let dy = y - from.y;
                 let across = solve(n.x, n.y * dy - n.x * from.x, -half, half);
                 let along = solve(u.x, u.y * dy - u.x * from.x, 0.0, len);
                 if let (Some(a), Some(b)) = (across, along) {
-                    let (l, h) = (a.0.max(b.0), a.1.min(b.1));
+                    let (l, h) = (most(a.0, b.0), least(a.1, b.1));
                     if l <= h {
-                        lo = lo.min(l);
-                        hi = hi.max(h);
+                        lo = least(lo, l);
+                        hi = most(hi, h);
                     }
                 }
             }
@@ -296,8 +297,8 @@ impl CoverageGrid {
     /// Sweeps `spans` while only sweeper 0 sweeps: a free cell is a new pass unless the
     /// last call swept it too (it lies in that call's span of its row), and only new
     /// passes change a cell, so the cells both calls swept are skipped.
-    fn sweep_lone(&mut self, spans: &[(usize, usize, usize)]) {
-        let mut last = self.last_spans.iter().peekable();
+    fn sweep_lone(&mut self, spans: &[(usize, usize, usize)], last: &[(usize, usize, usize)]) {
+        let mut last = last.iter().peekable();
         for &(r, c0, c1) in spans {
             while last.next_if(|s| s.0 < r).is_some() {}
             let row = r * self.columns;
@@ -322,22 +323,58 @@ impl CoverageGrid {
         }
     }
 
-    /// Ends the lone-sweeper mode: the stamps come into use, with sweeper 0's last
-    /// call's cells stamped as its stamping would have left them.
-    #[cold]
-    fn stamp_lone_sweeper(&mut self) {
-        self.lone = false;
-        self.stamps = vec![0; self.free.len()];
-        let stamp = self.last_stamps.first().copied().unwrap_or(0);
-        for &(r, c0, c1) in &self.last_spans {
+    /// Sweeps `spans` by sweeper `id` when several sweep: a free cell is a new pass
+    /// unless this sweeper's last call (`last`) swept it and no other call since
+    /// (it was the last to sweep it).
+    fn sweep_shared(
+        &mut self,
+        id: u16,
+        spans: &[(usize, usize, usize)],
+        last: &[(usize, usize, usize)],
+    ) {
+        let mut last = last.iter().peekable();
+        for &(r, c0, c1) in spans {
+            while last.next_if(|s| s.0 < r).is_some() {}
+            // the columns of this row the last call swept (none: an empty range)
+            let (p0, p1) = match last.peek() {
+                Some(&&(last_row, p0, p1)) if last_row == r && id != NOBODY => (p0, p1),
+                _ => (1, 0),
+            };
             let row = r * self.columns;
-            for i in row + c0..=row + c1 {
+            for c in c0..=c1 {
+                let i = row + c;
                 if self.free[i] {
-                    self.stamps[i] = stamp;
+                    if self.swept[i] == 0 {
+                        self.covered_cells += 1;
+                    }
+                    let again = c >= p0 && c <= p1 && self.swept_by[i] == id;
+                    if !again {
+                        self.swept[i] = self.swept[i].saturating_add(1);
+                    }
+                    self.swept_by[i] = id;
                 }
             }
         }
-        self.last_spans = Vec::new();
+    }
+
+    /// Ends the lone-sweeper mode: `swept_by` comes into use, with sweeper 0 the last
+    /// to sweep its last call's cells (the other cells' last sweeper does not matter:
+    /// no sweeper's last call swept them).
+    #[cold]
+    fn end_lone(&mut self) {
+        self.lone = false;
+        self.swept_by = vec![NOBODY; self.free.len()];
+        let Some(last) = self.last_spans.first() else {
+            return;
+        };
+        for &(r, c0, c1) in last {
+            let row = r * self.columns;
+            for i in row + c0..=row + c1 {
+                if self.free[i] {
+                    self.swept_by[i] = 0;
+                }
+            }
+        }
     }
 
     /// How many separate passes of the footprint swept the cell containing `p` (a pass
@@ -443,6 +480,18 @@ impl CoverageGrid {
             path_length: self.path_length,
         }
     }
+}
+
+/// The lesser of two numbers, neither NaN (a comparison: `f64::min` also handles NaN).
+#[inline]
+fn least(a: Real, b: Real) -> Real {
+    if b < a { b } else { a }
+}
+
+/// The greater of two numbers, neither NaN (see [`least`]).
+#[inline]
+fn most(a: Real, b: Real) -> Real {
+    if b > a { b } else { a }
 }
 
 /// ⌈x⌉, as `f64::ceil` for every finite x (no libm call: the target has no rounding
@@ -613,7 +662,7 @@ mod tests {
     }
 
     #[test]
-    fn a_lone_sweeper_counts_passes_as_the_stamps_do() {
+    fn a_lone_sweeper_counts_passes_as_shared_sweeping_does() {
         let blocked = |p: Point2| !(p.x > 0.3 && p.x < 0.35 && p.y > 0.2 && p.y < 0.3);
         let path = wander(4000);
         let mut lone = CoverageGrid::new(arena(), 0.005, 0.07, blocked).unwrap();
@@ -632,7 +681,7 @@ mod tests {
             lone.pass_counts().iter().any(|&p| p > 2),
             "the path recrosses"
         );
-        // a second sweeper joining mid-run: the same as stamps from the start
+        // a second sweeper joining mid-run: the same as shared sweeping from the start
         let (mut a, mut b) = (lone.clone(), stamped.clone());
         for (k, w) in path.windows(2).enumerate().take(1500) {
             let sweeper = usize::from(k % 3 == 0);
