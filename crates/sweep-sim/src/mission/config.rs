@@ -21,8 +21,9 @@ pub const DEFAULT_FRAME_EVERY: Real = 0.5;
 pub const DEFAULT_GIVE_UP_AFTER: usize = 3;
 /// The most robot poses the animation frames of a mission hold (frames × robots): past
 /// it every other frame is dropped and frames are taken half as often, so memory stays
-/// bounded however long the run (1,000,000 poses ≈ 24 MB, plus the labels).
-pub const MAX_FRAME_POSES: usize = 1_000_000;
+/// bounded however long the run (250,000 poses ≈ 6 MB, plus the labels ≈ 14 MB; a
+/// team of three keeps every frame of 20,000 s).
+pub const MAX_FRAME_POSES: usize = 250_000;
 
 /// How often the planner is asked again while every robot waits (in seconds).
 pub const IDLE_REPLAN_EVERY: Real = 5.0;
