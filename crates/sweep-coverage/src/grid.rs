@@ -5,7 +5,10 @@ use serde::{Deserialize, Serialize};
 use sweep_core::{Point2, Real, Rect};
 
 /// The most footprints [`CoverageGrid::sweep_by`] tells apart (robot indices below it).
-pub const MAX_SWEEPERS: usize = 1 << 16;
+pub const MAX_SWEEPERS: usize = NOBODY as usize;
+
+/// The sweeper of a cell no sweeper below [`MAX_SWEEPERS`] was the last to sweep.
+const NOBODY: u16 = u16::MAX;
 
 /// The largest grid [`CoverageGrid::new`] builds (cells).
 pub const MAX_CELLS: usize = 200_000_000;
@@ -38,11 +41,23 @@ pub struct CoverageGrid {
     width: Real,
     free: Vec<bool>,
     swept: Vec<u32>,
-    /// The number of the last sweep call that touched each cell.
-    stamps: Vec<u32>,
-    sweeps: u32,
-    /// Each sweeper's last stamp (see [`CoverageGrid::sweep_by`]).
-    last_stamps: Vec<u32>,
+    /// The sweeper of the last call that swept each cell ([`NOBODY`] for none or one
+    /// past [`MAX_SWEEPERS`]); empty, and unwritten, while `lone`.
+    #[serde(default)]
+    swept_by: Vec<u16>,
+    /// Whether only sweeper 0 has swept so far: then a cell its last call also swept
+    /// needs no change at all, so those cells are skipped (and `swept_by` is not
+    /// needed). The first other sweeper records sweeper 0's last call in `swept_by` and
+    /// ends it. (A grid read without the field is not lone.)
+    #[serde(default)]
+    lone: bool,
+    /// Each sweeper's last call: (row, first column, last column) of each row it swept,
+    /// rows ascending (by sweeper index, below [`MAX_SWEEPERS`]).
+    #[serde(default)]
+    last_spans: Vec<Vec<(usize, usize, usize)>>,
+    /// Scratch for the spans of the call under way (empty between calls).
+    #[serde(skip)]
+    spans: Vec<(usize, usize, usize)>,
     covered_cells: usize,
     free_cells: usize,
     path_length: Real,
@@ -118,9 +133,10 @@ impl CoverageGrid {
             width,
             free,
             swept: vec![0; columns * rows],
-            stamps: vec![0; columns * rows],
-            sweeps: 1,
-            last_stamps: vec![1],
+            swept_by: Vec::new(),
+            lone: true,
+            last_spans: Vec::new(),
+            spans: Vec::new(),
             covered_cells: 0,
             free_cells,
             path_length: 0.0,
@@ -153,29 +169,62 @@ impl CoverageGrid {
 
     /// As [`CoverageGrid::sweep`], for one of several footprints sweeping the same grid
     /// (the robots of a team, by index): a cell that *this* sweeper's previous call also
-    /// swept is not a new pass, whatever the others swept in between. Sweepers past
-    /// [`MAX_SWEEPERS`] count every call as a new pass.
+    /// swept is not a new pass, unless another sweeper swept it in between. Sweepers
+    /// past [`MAX_SWEEPERS`] count every call as a new pass.
     ///
     /// # Complexity
     ///
-    /// As [`CoverageGrid::sweep`].
+    /// As [`CoverageGrid::sweep`]; a sweeper's first call allocates its record of the
+    /// rows it swept. While only sweeper 0 sweeps, the cells its previous call also
+    /// swept are skipped: O(rows + new cells).
     pub fn sweep_by(&mut self, sweeper: usize, from: Point2, to: Point2) {
         if !(from.x.is_finite() && from.y.is_finite() && to.x.is_finite() && to.y.is_finite()) {
             return;
         }
-        self.sweeps = self.sweeps.wrapping_add(1).max(2);
-        let stamp = self.sweeps;
-        if sweeper < MAX_SWEEPERS && sweeper >= self.last_stamps.len() {
-            self.last_stamps.resize(sweeper + 1, 1);
+        if self.lone && sweeper != 0 {
+            self.end_lone();
         }
-        let previous = match self.last_stamps.get_mut(sweeper) {
-            Some(last) => std::mem::replace(last, stamp),
-            None => 0,
-        };
-        let half = 0.5 * self.width;
         self.path_length += sweep_core::nalgebra::distance(&from, &to);
-        let (lo_y, hi_y) = (from.y.min(to.y) - half, from.y.max(to.y) + half);
-        let (lo_x, hi_x) = (from.x.min(to.x) - half, from.x.max(to.x) + half);
+        let mut spans = std::mem::take(&mut self.spans);
+        spans.clear();
+        self.row_spans(from, to, &mut spans);
+        let last = if sweeper < MAX_SWEEPERS {
+            if sweeper >= self.last_spans.len() {
+                self.last_spans.resize_with(sweeper + 1, Vec::new);
+            }
+            std::mem::take(&mut self.last_spans[sweeper])
+        } else {
+            Vec::new()
+        };
+        if self.lone {
+            self.sweep_lone(&spans, &last);
+        } else {
+            // (below MAX_SWEEPERS, so it fits)
+            let id = if sweeper < MAX_SWEEPERS {
+                sweeper as u16
+            } else {
+                NOBODY
+            };
+            self.sweep_shared(id, &spans, &last);
+        }
+        // the call's spans become the sweeper's last, the last ones the scratch
+        let mut scratch = if sweeper < MAX_SWEEPERS {
+            self.last_spans[sweeper] = spans;
+            last
+        } else {
+            spans
+        };
+        scratch.clear();
+        self.spans = scratch;
+    }
+
+    /// The cells the footprint sweeps from `from` to `to`, row by row: (row, first
+    /// column, last column) into `out`, rows ascending (a row the footprint misses is
+    /// left out).
+    fn row_spans(&self, from: Point2, to: Point2, out: &mut Vec<(usize, usize, usize)>) {
+        let half = 0.5 * self.width;
+        let (lo_y, hi_y) = (least(from.y, to.y) - half, most(from.y, to.y) + half);
+        let (lo_x, hi_x) = (least(from.x, to.x) - half, most(from.x, to.x) + half);
         if hi_x < self.bounds.min.x
             || lo_x > self.bounds.max.x
             || hi_y < self.bounds.min.y
@@ -183,10 +232,12 @@ impl CoverageGrid {
         {
             return;
         }
+        // (every value here is finite or ±∞, never NaN: plain comparisons, as `f64::min`
+        // and `f64::max` would give)
         // cells whose centre coordinate lies in [lo, hi] along an axis of n cells
         let span = |lo: Real, hi: Real, origin: Real, n: usize| -> Option<(usize, usize)> {
-            let a = ((lo - origin) / self.cell - 0.5).ceil().max(0.0);
-            let b = ((hi - origin) / self.cell - 0.5).floor();
+            let a = most(ceil((lo - origin) / self.cell - 0.5), 0.0);
+            let b = floor((hi - origin) / self.cell - 0.5);
             if b < a || n == 0 {
                 return None;
             }
@@ -212,8 +263,8 @@ impl CoverageGrid {
                 let dy = y - c.y;
                 if dy * dy <= half2 {
                     let s = (half2 - dy * dy).sqrt();
-                    lo = lo.min(c.x - s);
-                    hi = hi.max(c.x + s);
+                    lo = least(lo, c.x - s);
+                    hi = most(hi, c.x + s);
                 }
             }
             if len > 0.0 {
@@ -224,32 +275,103 @@ impl CoverageGrid {
                             .then_some((Real::NEG_INFINITY, Real::INFINITY));
                     }
                     let (p, q) = ((min - b) / a, (max - b) / a);
-                    Some((p.min(q), p.max(q)))
+                    Some((least(p, q), most(p, q)))
                 };
                 let dy = y - from.y;
                 let across = solve(n.x, n.y * dy - n.x * from.x, -half, half);
                 let along = solve(u.x, u.y * dy - u.x * from.x, 0.0, len);
                 if let (Some(a), Some(b)) = (across, along) {
-                    let (l, h) = (a.0.max(b.0), a.1.min(b.1));
+                    let (l, h) = (most(a.0, b.0), least(a.1, b.1));
                     if l <= h {
-                        lo = lo.min(l);
-                        hi = hi.max(h);
+                        lo = least(lo, l);
+                        hi = most(hi, h);
                     }
                 }
             }
-            let Some((c0, c1)) = span(lo, hi, self.bounds.min.x, self.columns) else {
-                continue;
-            };
+            if let Some((c0, c1)) = span(lo, hi, self.bounds.min.x, self.columns) {
+                out.push((r, c0, c1));
+            }
+        }
+    }
+
+    /// Sweeps `spans` while only sweeper 0 sweeps: a free cell is a new pass unless the
+    /// last call swept it too (it lies in that call's span of its row), and only new
+    /// passes change a cell, so the cells both calls swept are skipped.
+    fn sweep_lone(&mut self, spans: &[(usize, usize, usize)], last: &[(usize, usize, usize)]) {
+        let mut last = last.iter().peekable();
+        for &(r, c0, c1) in spans {
+            while last.next_if(|s| s.0 < r).is_some() {}
             let row = r * self.columns;
-            for i in row + c0..=row + c1 {
+            // [c0, c1] minus the last call's span of this row: the part before it and
+            // the part after it
+            let (before, after) = match last.peek() {
+                Some(&&(last_row, p0, p1)) if last_row == r => {
+                    // (c0..p0 is empty for p0 = 0)
+                    (c0..p0.min(c1 + 1), c0.max(p1 + 1)..c1 + 1)
+                }
+                _ => (c0..c1 + 1, 0..0),
+            };
+            for c in before.chain(after) {
+                let i = row + c;
                 if self.free[i] {
                     if self.swept[i] == 0 {
                         self.covered_cells += 1;
                     }
-                    if self.stamps[i] != previous || previous == 0 {
+                    self.swept[i] = self.swept[i].saturating_add(1);
+                }
+            }
+        }
+    }
+
+    /// Sweeps `spans` by sweeper `id` when several sweep: a free cell is a new pass
+    /// unless this sweeper's last call (`last`) swept it and no other call since
+    /// (it was the last to sweep it).
+    fn sweep_shared(
+        &mut self,
+        id: u16,
+        spans: &[(usize, usize, usize)],
+        last: &[(usize, usize, usize)],
+    ) {
+        let mut last = last.iter().peekable();
+        for &(r, c0, c1) in spans {
+            while last.next_if(|s| s.0 < r).is_some() {}
+            // the columns of this row the last call swept (none: an empty range)
+            let (p0, p1) = match last.peek() {
+                Some(&&(last_row, p0, p1)) if last_row == r && id != NOBODY => (p0, p1),
+                _ => (1, 0),
+            };
+            let row = r * self.columns;
+            for c in c0..=c1 {
+                let i = row + c;
+                if self.free[i] {
+                    if self.swept[i] == 0 {
+                        self.covered_cells += 1;
+                    }
+                    let again = c >= p0 && c <= p1 && self.swept_by[i] == id;
+                    if !again {
                         self.swept[i] = self.swept[i].saturating_add(1);
                     }
-                    self.stamps[i] = stamp;
+                    self.swept_by[i] = id;
+                }
+            }
+        }
+    }
+
+    /// Ends the lone-sweeper mode: `swept_by` comes into use, with sweeper 0 the last
+    /// to sweep its last call's cells (the other cells' last sweeper does not matter:
+    /// no sweeper's last call swept them).
+    #[cold]
+    fn end_lone(&mut self) {
+        self.lone = false;
+        self.swept_by = vec![NOBODY; self.free.len()];
+        let Some(last) = self.last_spans.first() else {
+            return;
+        };
+        for &(r, c0, c1) in last {
+            let row = r * self.columns;
+            for i in row + c0..=row + c1 {
+                if self.free[i] {
+                    self.swept_by[i] = 0;
                 }
             }
         }
@@ -360,6 +482,40 @@ impl CoverageGrid {
     }
 }
 
+/// The lesser of two numbers, neither NaN (a comparison: `f64::min` also handles NaN).
+#[inline]
+fn least(a: Real, b: Real) -> Real {
+    if b < a { b } else { a }
+}
+
+/// The greater of two numbers, neither NaN (see [`least`]).
+#[inline]
+fn most(a: Real, b: Real) -> Real {
+    if b > a { b } else { a }
+}
+
+/// ⌈x⌉, as `f64::ceil` for every finite x (no libm call: the target has no rounding
+/// instruction).
+#[inline]
+fn ceil(x: Real) -> Real {
+    // 2⁵² or more is already whole; NaN stays NaN
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
+        return x;
+    }
+    let t = x as i64 as Real;
+    if t < x { t + 1.0 } else { t }
+}
+
+/// ⌊x⌋, as `f64::floor` (see [`ceil`]).
+#[inline]
+fn floor(x: Real) -> Real {
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
+        return x;
+    }
+    let t = x as i64 as Real;
+    if t > x { t - 1.0 } else { t }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -450,6 +606,92 @@ mod tests {
         assert_eq!(g.passes(Point2::new(0.3, 0.25)), 3);
         assert_eq!(g.pass_counts().len(), g.columns() * g.rows());
         assert_eq!(g.free_cells().len(), g.columns() * g.rows());
+    }
+
+    /// A wandering path of short steps (a fixed pseudo-random sequence), with stops,
+    /// reversals and steps off the grid.
+    fn wander(steps: usize) -> Vec<Point2> {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut p, mut heading) = (Point2::new(0.4, 0.25), 0.0f64);
+        let mut out = vec![p];
+        for _ in 0..steps {
+            let r = next();
+            if r < 0.05 {
+                heading += std::f64::consts::PI * next();
+            }
+            let step = if r > 0.97 { 0.0 } else { 0.002 + 0.01 * next() };
+            p += sweep_core::Vector2::new(heading.cos(), heading.sin()) * step;
+            if !(-0.1..0.9).contains(&p.x) || !(-0.1..0.6).contains(&p.y) {
+                heading += 2.0;
+                p = Point2::new(p.x.clamp(-0.1, 0.9), p.y.clamp(-0.1, 0.6));
+            }
+            out.push(p);
+        }
+        out
+    }
+
+    #[test]
+    fn ceil_and_floor_are_the_standard_ones() {
+        let mut xs = vec![
+            0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.5e15, -2.5e15, 1e300, -1e300,
+        ];
+        xs.extend([f64::INFINITY, f64::NEG_INFINITY, 4_503_599_627_370_495.5]);
+        xs.extend((0..20_000).map(|k| (f64::from(k) - 10_000.0) * 0.013_7));
+        xs.extend((0..2000).map(|k| f64::from(k) * 0.25 - 250.0));
+        for x in xs {
+            assert_eq!(
+                ceil(x).to_bits() | (1 << 63),
+                x.ceil().to_bits() | (1 << 63),
+                "{x}"
+            );
+            assert_eq!(
+                floor(x).to_bits() | (1 << 63),
+                x.floor().to_bits() | (1 << 63),
+                "{x}"
+            );
+            assert_eq!(ceil(x), x.ceil(), "{x}");
+            assert_eq!(floor(x), x.floor(), "{x}");
+        }
+        assert!(ceil(f64::NAN).is_nan() && floor(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn a_lone_sweeper_counts_passes_as_shared_sweeping_does() {
+        let blocked = |p: Point2| !(p.x > 0.3 && p.x < 0.35 && p.y > 0.2 && p.y < 0.3);
+        let path = wander(4000);
+        let mut lone = CoverageGrid::new(arena(), 0.005, 0.07, blocked).unwrap();
+        let mut stamped = lone.clone();
+        // a sweeper 1 far off the grid ends the lone mode without touching a cell
+        let far = Point2::new(-5.0, -5.0);
+        stamped.sweep_by(1, far, far);
+        for w in path.windows(2) {
+            lone.sweep(w[0], w[1]);
+            stamped.sweep(w[0], w[1]);
+        }
+        assert!(lone.lone && !stamped.lone);
+        assert_eq!(lone.pass_counts(), stamped.pass_counts());
+        assert_eq!(lone.covered_cells, stamped.covered_cells);
+        assert!(
+            lone.pass_counts().iter().any(|&p| p > 2),
+            "the path recrosses"
+        );
+        // a second sweeper joining mid-run: the same as shared sweeping from the start
+        let (mut a, mut b) = (lone.clone(), stamped.clone());
+        for (k, w) in path.windows(2).enumerate().take(1500) {
+            let sweeper = usize::from(k % 3 == 0);
+            let shift = sweep_core::Vector2::new(0.0, 0.01 * sweeper as f64);
+            a.sweep_by(sweeper, w[0] + shift, w[1] + shift);
+            b.sweep_by(sweeper, w[0] + shift, w[1] + shift);
+        }
+        assert!(!a.lone);
+        assert_eq!(a.pass_counts(), b.pass_counts());
+        assert_eq!(a.covered_cells, b.covered_cells);
     }
 
     proptest::proptest! {
