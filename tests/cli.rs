@@ -158,7 +158,7 @@ fn the_flags_scripts_use_still_parse() {
     .unwrap();
     assert_eq!(a.closes, vec![("D2,3".to_owned(), 120.0)]);
     assert_eq!(a.breaks, vec![(1, 60.0), (0, 0.0)]);
-    assert_eq!(a.strategy.map(|s| s.name()), Some("spiral"));
+    assert_eq!(a.strategy.map(common::Strategy::name), Some("spiral"));
     assert!(a.no_files && !a.json);
     // the strategy is systematic lanes unless named; --paper is the paper's random walk
     // and the paper's planner
@@ -171,7 +171,7 @@ fn the_flags_scripts_use_still_parse() {
     let a = office_sim::Cli::try_parse_from(["o", "--planner", "paper", "--clean-factor", "2"])
         .unwrap();
     assert_eq!(
-        (a.planner.map(|p| p.name()), a.clean_factor),
+        (a.planner.map(office_sim::PlannerKind::name), a.clean_factor),
         (Some("paper"), Some(2.0))
     );
     assert!(office_sim::Cli::try_parse_from(["o", "--planner", "greedy"]).is_err());
