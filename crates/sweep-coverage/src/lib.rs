@@ -6,7 +6,9 @@
 //! randomness from the RNG they are handed: the paper's [`RandomWalk`] and
 //! [`HybridSpiral`] (as §4.3 has them with [`RandomWalkParams::paper`] and
 //! [`HybridSpiralParams::paper`], improved by default), and beyond the paper [`WallFollow`] (edge cleaning, with offset
-//! laps), [`Boustrophedon`] (back-and-forth lanes on odometry) and [`Composite`]
+//! laps), [`Boustrophedon`] (back-and-forth lanes on odometry), [`Lanes`] (systematic
+//! lanes planned over a room it is told of, on the pose estimate: `office_sim`'s
+//! default `Clean`) and [`Composite`]
 //! (spiral, wall following and bouncing in turn, as commercial vacuums do). The
 //! measure, [`CoverageGrid`], rasterises the footprint on a fine grid and reports
 //! covered area, coverage, redundancy and efficiency against the physical limit.
