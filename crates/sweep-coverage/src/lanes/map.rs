@@ -504,17 +504,22 @@ impl RegionMap {
     /// The share of the region's free cells the footprint swept (free: not an
     /// obstacle).
     pub(super) fn swept_share(&self) -> Real {
-        let (mut free, mut swept) = (0usize, 0usize);
+        self.swept_among(|m, k| m.inside[k] && !m.obstacle[k])
+    }
+
+    /// The share of the cells `counted` says count that are swept (1 when none count).
+    fn swept_among(&self, counted: impl Fn(&Self, Cell) -> bool) -> Real {
+        let (mut all, mut swept) = (0usize, 0usize);
         for k in 0..self.inside.len() {
-            if self.inside[k] && !self.obstacle[k] {
-                free += 1;
+            if counted(self, k) {
+                all += 1;
                 swept += usize::from(self.swept[k]);
             }
         }
-        if free == 0 {
+        if all == 0 {
             1.0
         } else {
-            swept as Real / free as Real
+            swept as Real / all as Real
         }
     }
 
@@ -537,18 +542,7 @@ impl RegionMap {
                 }
             }
         }
-        let (mut reachable, mut swept) = (0usize, 0usize);
-        for k in 0..self.inside.len() {
-            if self.useful[k] {
-                reachable += 1;
-                swept += usize::from(self.swept[k]);
-            }
-        }
-        if reachable == 0 {
-            1.0
-        } else {
-            swept as Real / reachable as Real
-        }
+        self.swept_among(|m, k| m.useful[k])
     }
 
     /// Whether the map was made for `region` (same bounds, same own cells).
