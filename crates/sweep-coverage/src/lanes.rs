@@ -63,6 +63,12 @@ pub struct LanesParams {
     pub finish_share: Real,
     /// See `finish_share` (in seconds). Default 15.
     pub retry_time: Real,
+    /// A robot that stays this long within one body radius of a point while it plans
+    /// (in seconds) gives up every target within two radii of it and of the target it
+    /// was heading for: a way it cannot find (a gap narrower than the body, the inside
+    /// of furniture the sensors saw only the front of) costs this long, not four tries
+    /// of every target behind it. Default 12.
+    pub struggle_time: Real,
     /// The cap on a sensor's learnt ambient level (counts). Default 160.
     pub ambient_cap: u16,
 }
@@ -83,6 +89,7 @@ impl Default for LanesParams {
             back_off_time: 0.4,
             finish_share: 0.9,
             retry_time: 15.0,
+            struggle_time: 12.0,
             ambient_cap: 160,
         }
     }
@@ -133,7 +140,8 @@ impl LanesParams {
         positive("stall_time", self.stall_time)?;
         positive("back_off_time", self.back_off_time)?;
         fraction("finish_share", self.finish_share)?;
-        positive("retry_time", self.retry_time)
+        positive("retry_time", self.retry_time)?;
+        positive("struggle_time", self.struggle_time)
     }
 }
 
@@ -212,6 +220,9 @@ pub struct Lanes {
     /// The share of what the footprint can reach that it swept, when the plans ran
     /// out.
     done_share: Real,
+    /// Where the robot was when it last moved a body radius away from the point
+    /// before, and when.
+    anchor: Option<(Point2, Real)>,
 }
 
 impl Default for Lanes {
@@ -253,6 +264,7 @@ impl Lanes {
             .unwrap_or_default(),
             walking_since: None,
             done_share: 0.0,
+            anchor: None,
         }
     }
 
@@ -421,6 +433,27 @@ impl Lanes {
         self.walk.command(percept, rng)
     }
 
+    /// Gives up the targets near `here` and near the target when the robot has stayed
+    /// within a body radius of one point for `struggle_time`.
+    fn check_struggle(&mut self, here: Point2, time: Real) {
+        match self.anchor {
+            Some((at, since)) if (here - at).norm() <= self.radius => {
+                if time - since >= self.params.struggle_time {
+                    if let Some(map) = self.map.as_mut() {
+                        map.abandon_near(here, 2.0 * self.radius);
+                        if let Some(t) = self.target {
+                            let at = map.centre(t);
+                            map.abandon_near(at, 2.0 * self.radius);
+                        }
+                    }
+                    self.plan.clear();
+                    self.anchor = Some((here, time));
+                }
+            }
+            _ => self.anchor = Some((here, time)),
+        }
+    }
+
     /// Steers toward `to` from the percept's pose.
     fn steer(&self, percept: &CoveragePercept<'_>, to: Point2) -> VelocitySetPoint {
         let p = &self.params;
@@ -457,6 +490,7 @@ impl CoverageStrategy for Lanes {
         self.ambient.clear();
         self.walk.reset();
         self.walking_since = None;
+        self.anchor = None;
         if self.phase == Phase::Done {
             self.phase = Phase::Gaps;
         }
@@ -541,6 +575,7 @@ impl CoverageStrategy for Lanes {
                 self.target_reached();
             }
         }
+        self.check_struggle(here, percept.time);
         if self.plan.is_empty() {
             self.replan(here, percept.time);
         }
@@ -661,6 +696,39 @@ mod tests {
         assert!(lanes.finished(), "{seconds} s");
         assert!(coverage > 0.9, "{coverage}");
         assert!(seconds < 250.0, "{seconds} s");
+    }
+
+    #[test]
+    fn a_strip_narrower_than_the_body_costs_seconds_not_minutes() {
+        // a table 0.12 m from the wall the map does not know: the lane cells in the
+        // strip behind it look reachable until the robot struggles at its mouth
+        let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(3.0, 2.0)).unwrap();
+        let table = (Point2::new(1.5, 0.42), 0.3);
+        let run = |struggle_time: Real| {
+            let mut lanes = Lanes::new(LanesParams {
+                struggle_time,
+                ..LanesParams::default()
+            })
+            .unwrap();
+            lanes.begin(&CoverageRegion::new(room, None, R, 0.3));
+            let out = drive(
+                &mut lanes,
+                room,
+                |_| true,
+                Pose::new(0.2, 1.8, 0.0),
+                Some(table),
+            );
+            (lanes.finished(), out)
+        };
+        let (finished, (seconds, coverage)) = run(LanesParams::default().struggle_time);
+        let (_, (without, _)) = run(1e9);
+        eprintln!("{seconds} s at {coverage}; without the rule {without} s");
+        assert!(finished, "{seconds} s");
+        assert!(coverage > 0.9, "{coverage}");
+        assert!(
+            seconds < without,
+            "{seconds} s, without the rule {without} s"
+        );
     }
 
     #[test]

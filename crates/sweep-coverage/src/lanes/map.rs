@@ -127,7 +127,7 @@ impl RegionMap {
             footprint: FOOTPRINT * region.radius,
             swept_stencil: stencil(FOOTPRINT * region.radius, cell),
             done_stencil: stencil(0.35 * spacing, cell),
-            escape: 3.0 * region.radius,
+            escape: 2.0 * region.radius,
             cost: vec![Real::INFINITY; n],
 
             parent: vec![u32::MAX; n],
@@ -327,6 +327,23 @@ impl RegionMap {
     /// A target at `k` failed once more.
     pub(super) fn failed(&mut self, k: Cell) {
         self.tries[k] = self.tries[k].saturating_add(1);
+    }
+
+    /// Gives up every target within `radius` of `p` (the robot struggled there: what
+    /// it could not reach is behind something it cannot see).
+    pub(super) fn abandon_near(&mut self, p: Point2, radius: Real) {
+        let k = self.cell_at(p);
+        let reach = (radius / self.cell).ceil() as i32;
+        let r2 = radius * radius;
+        for dj in -reach..=reach {
+            for di in -reach..=reach {
+                if let Some(n) = self.offset(k, di, dj)
+                    && (self.centre(n) - p).norm_squared() <= r2
+                {
+                    self.tries[n] = MAX_TRIES;
+                }
+            }
+        }
     }
 
     /// Whether a lane target at `k` is still to do.
