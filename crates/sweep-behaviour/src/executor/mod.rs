@@ -257,7 +257,7 @@ impl Executor {
             Goal::PassDoor { from, to, .. } => way(&[*from, *to]),
             Goal::Cover { region, cells } => {
                 let area = cells.as_ref().map_or(region.area(), |c| c.area());
-                let pass = area / (2.0 * p.radius * p.cruise());
+                let pass = area / (2.0 * p.radius * p.clean_speed());
                 p.clean_budget_base + p.clean_budget_factor * pass
             }
         };

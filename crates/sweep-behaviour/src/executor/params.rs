@@ -21,6 +21,11 @@ pub struct ExecutorParams {
     pub layout: Option<SensorLayout>,
     /// The speed budgets assume (fraction of the top speed). Default 0.8.
     pub cruise_fraction: Real,
+    /// The speed the coverage strategy cleans at (in m/s), when known: a Clean's budget
+    /// assumes the slower of it and the cruise speed. `None` (the default): the cruise
+    /// speed. A Khepera II cleans at 0.08 m/s with a top wheel speed near 1 m/s: budgets
+    /// at 0.8 m/s ran out ten times too early.
+    pub cleaning_speed: Option<Real>,
     /// An intermediate waypoint counts as passed within this many radii. Default 2.
     pub waypoint_radii: Real,
     /// Stuck after this long without progress (in seconds). Default 40.
@@ -77,6 +82,7 @@ impl ExecutorParams {
             max_turn_rate: 4.0,
             layout: None,
             cruise_fraction: 0.8,
+            cleaning_speed: None,
             waypoint_radii: 2.0,
             stuck_time: 40.0,
             progress_radii: 1.0,
@@ -147,10 +153,39 @@ impl ExecutorParams {
             check(name, v, v >= 0.0, "must be >= 0")?;
         }
         fraction("cruise_fraction", self.cruise_fraction)?;
+        if let Some(v) = self.cleaning_speed {
+            check("cleaning_speed", v, v.is_finite() && v > 0.0, "positive")?;
+        }
         fraction("coverage_target", self.coverage_target)
     }
 
     pub(super) fn cruise(&self) -> Real {
         self.cruise_fraction * self.max_speed
+    }
+
+    /// The speed a Clean's budget assumes.
+    pub(super) fn clean_speed(&self) -> Real {
+        self.cleaning_speed
+            .map_or(self.cruise(), |v| v.min(self.cruise()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_clean_budget_assumes_the_slower_of_cleaning_and_cruise_speed() {
+        // a Khepera-like top wheel speed of 1 m/s that cleans at 0.08 m/s
+        let mut p = ExecutorParams::new(0.035, 1.0).unwrap();
+        assert!((p.clean_speed() - 0.8).abs() < 1e-12);
+        p.cleaning_speed = Some(0.08);
+        assert!((p.clean_speed() - 0.08).abs() < 1e-12);
+        // a vacuum that cleans at 0.25 m/s and cruises at 0.24 keeps the cruise speed
+        let mut v = ExecutorParams::vacuum();
+        v.cleaning_speed = Some(0.25);
+        assert!((v.clean_speed() - 0.24).abs() < 1e-12);
+        v.cleaning_speed = Some(-1.0);
+        assert!(v.validate().is_err());
     }
 }

@@ -428,6 +428,7 @@ where
                 Some(p) => p.clone(),
                 None => ExecutorParams {
                     coverage_target: config.clean_target,
+                    cleaning_speed: config.cleaning_speed,
                     ..ExecutorParams::new(robot.radius(), robot.max_wheel_speed())?
                 },
             };
