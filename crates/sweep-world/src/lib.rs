@@ -44,7 +44,7 @@ pub mod generator;
 pub mod geometry;
 pub mod lint;
 mod office;
-mod paths;
+pub mod paths;
 pub mod spec;
 pub mod svg;
 pub mod validate;

@@ -231,6 +231,94 @@ impl PathCache {
     }
 }
 
+/// A weighted graph of sectors and doors with lazily cached shortest paths: the machinery
+/// of [`World`](crate::World)'s topology, for other topologies (a world adapter that
+/// changes the graph, say) to reuse.
+///
+/// Nodes are dense ([`NodeId::dense_index`]: sectors first, then doors); every door has at
+/// most two neighbours, both sectors (no door–door edges), which the Dijkstra passes
+/// through rather than queues.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::{Neighbour, NodeId, SectorId};
+/// use sweep_world::paths::ShortestPaths;
+///
+/// // Three sectors in a line, 1 m and 2 m apart.
+/// let s = |i| NodeId::Sector(SectorId(i));
+/// let lists = vec![
+///     vec![Neighbour { node: s(1), weight: 1.0 }],
+///     vec![Neighbour { node: s(0), weight: 1.0 }, Neighbour { node: s(2), weight: 2.0 }],
+///     vec![Neighbour { node: s(1), weight: 2.0 }],
+/// ];
+/// let graph = ShortestPaths::new(3, lists);
+/// assert_eq!(graph.cost(s(0), s(2)), Some(3.0));
+/// assert_eq!(graph.path(s(0), s(2)).unwrap(), vec![s(0), s(1), s(2)]);
+/// assert_eq!(graph.neighbours(s(2)).len(), 1);
+/// ```
+#[derive(Debug, Clone)]
+pub struct ShortestPaths {
+    adjacency: Adjacency,
+    cache: PathCache,
+}
+
+impl ShortestPaths {
+    /// The graph of `lists[i]`, the usable edges of dense node i (each edge listed at both
+    /// ends, weights finite and ≥ 0), with `sector_count` sectors first.
+    #[must_use]
+    pub fn new(sector_count: usize, lists: Vec<Vec<Neighbour>>) -> Self {
+        let adjacency = Adjacency::new(sector_count, lists);
+        let cache = PathCache::new(adjacency.node_count());
+        Self { adjacency, cache }
+    }
+
+    /// The number of nodes.
+    #[must_use]
+    pub fn node_count(&self) -> usize {
+        self.adjacency.node_count()
+    }
+
+    /// The dense index of `node`, `None` when the graph has no such node.
+    fn index(&self, node: NodeId) -> Option<usize> {
+        let sectors = self.adjacency.sector_count;
+        let fits = match node {
+            NodeId::Sector(s) => s.index() < sectors,
+            NodeId::Door(d) => d.index() < self.adjacency.node_count().saturating_sub(sectors),
+        };
+        fits.then(|| node.dense_index(sectors))
+    }
+
+    /// The edges at `node`; empty for an unknown node.
+    #[must_use]
+    pub fn neighbours(&self, node: NodeId) -> &[Neighbour] {
+        self.index(node)
+            .map_or(&[], |i| self.adjacency.neighbours(i))
+    }
+
+    /// The least path cost from `from` to `to`; `None` for an unknown node or when no
+    /// path joins them.
+    ///
+    /// # Complexity
+    ///
+    /// The first query from `from` runs one Dijkstra, O(E log V); later ones are O(1).
+    #[must_use]
+    pub fn cost(&self, from: NodeId, to: NodeId) -> Option<Real> {
+        let (a, b) = (self.index(from)?, self.index(to)?);
+        self.cache.row(&self.adjacency, a)?.cost(b)
+    }
+
+    /// The nodes of one least path from `from` to `to`, both included; `None` as for
+    /// [`ShortestPaths::cost`].
+    #[must_use]
+    pub fn path(&self, from: NodeId, to: NodeId) -> Option<Vec<NodeId>> {
+        let (a, b) = (self.index(from)?, self.index(to)?);
+        self.cache
+            .row(&self.adjacency, a)?
+            .path(a, b, self.adjacency.sector_count)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
