@@ -70,6 +70,27 @@ pub enum Error {
         /// The robot it overlaps.
         other: usize,
     },
+    /// A bad parameter of [`crate::SplitParams`].
+    #[error("split parameter {name} = {value}: {reason}")]
+    SplitParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is wrong with it.
+        reason: &'static str,
+    },
+    /// A world [`crate::SplitSectors`] cannot split: its topology does not describe one
+    /// of its objects.
+    #[error("cannot split the world: {what} {index} {reason}")]
+    SplitWorld {
+        /// What kind of object ("sector", "door").
+        what: &'static str,
+        /// Its index.
+        index: usize,
+        /// What is wrong with it.
+        reason: &'static str,
+    },
     /// A trace file that does not parse.
     #[error("trace JSON: {message}")]
     Json {

@@ -1,16 +1,19 @@
 //! The paper's mission in sweep-world's [`World`] with Khepera-model robots, in one call:
 //! [`run_hybrid`], a thin wrapper over the generic [`crate::mission::Mission`] kept for
-//! the examples and for scripts written against it. New code builds a mission with
+//! the examples and for scripts written against it, and [`run_hybrid_split`], the same in
+//! a world whose big sectors are split into parts ([`SplitSectors`]). New code builds a mission with
 //! [`crate::mission::MissionBuilder`], which swaps any part.
 
 use crate::error::Error;
 use crate::localisation::LocalisationParams;
 use crate::mission::{
-    MissionBuilder, MissionConfig, RobotFactoryError, Spawn, world_furniture_mover,
+    MissionBuilder, MissionConfig, MoveFurniture, RobotFactoryError, Spawn, split_furniture_mover,
+    world_furniture_mover,
 };
+use crate::split::SplitSectors;
 use serde::{Deserialize, Serialize};
 use sweep_behaviour::ExecutorParams;
-use sweep_core::{CoverageStrategy, Planner, Pose, Real};
+use sweep_core::{CoverageStrategy, DoorObservation, Geometry, Planner, Pose, Real, Topology};
 use sweep_khepera::{Khepera, KheperaParams};
 use sweep_world::World;
 
@@ -122,6 +125,45 @@ pub fn run_hybrid<P>(
 where
     P: Planner + ?Sized,
 {
+    let world = (world.clone(), world_furniture_mover());
+    run_in(world, planner, starts, make_coverage, events, config)
+}
+
+/// [`run_hybrid`] in `world` with its big sectors split into parts
+/// ([`SplitSectors`]): the planner shares a big room between robots, each part a sector
+/// of its own, joined to the next by `GoTo`.
+///
+/// # Errors
+///
+/// As [`run_hybrid`].
+pub fn run_hybrid_split<P>(
+    world: &SplitSectors<World>,
+    planner: &mut P,
+    starts: &[Pose],
+    make_coverage: &MakeCoverage,
+    events: &[MissionEvent],
+    config: &HybridConfig,
+) -> Result<HybridReport, Error>
+where
+    P: Planner + ?Sized,
+{
+    let world = (world.clone(), split_furniture_mover());
+    run_in(world, planner, starts, make_coverage, events, config)
+}
+
+/// [`run_hybrid`] in any world with its furniture mover.
+fn run_in<W, P>(
+    (world, mover): (W, MoveFurniture<W>),
+    planner: &mut P,
+    starts: &[Pose],
+    make_coverage: &MakeCoverage,
+    events: &[MissionEvent],
+    config: &HybridConfig,
+) -> Result<HybridReport, Error>
+where
+    W: Topology + Geometry + DoorObservation + Clone,
+    P: Planner + ?Sized,
+{
     let params = config.robot.clone();
     let mut strategies: Vec<Option<Box<dyn CoverageStrategy>>> =
         (0..starts.len()).map(|i| Some(make_coverage(i))).collect();
@@ -132,8 +174,8 @@ where
             crate::sim::robot_rng(spawn.seed, spawn.index),
         )?)
     };
-    let mission = MissionBuilder::new(world.clone(), planner, robots)
-        .furniture_mover(world_furniture_mover())
+    let mission = MissionBuilder::new(world, planner, robots)
+        .furniture_mover(mover)
         .starts(starts.to_vec())
         .coverage(move |i| {
             strategies

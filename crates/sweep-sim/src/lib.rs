@@ -23,6 +23,8 @@
 //!   and the Khepera model. [`animation`] writes a self-contained HTML page of a run.
 //! - [`BumpAndTurn`] is the simple reactive controller of the examples and benchmarks;
 //!   [`Scripted`] replays commands (the test double).
+//! - [`SplitSectors`] wraps any world and splits its big sectors into parts joined by
+//!   `GoTo` edges, so several robots can share a big room.
 //!
 //! # Quick Start
 //!
@@ -66,6 +68,7 @@ pub mod mission;
 pub mod picture;
 mod scene;
 pub mod sim;
+pub mod split;
 pub mod trace;
 
 pub use controller::{BumpAndTurn, Command, Controller, Percept, Scripted};
@@ -74,4 +77,5 @@ pub use coverage::{
 };
 pub use error::Error;
 pub use sim::{SimConfig, Simulation, arena, robot_rng};
+pub use split::{SplitParams, SplitSectors};
 pub use trace::{Frame, RobotFrame, Trace};

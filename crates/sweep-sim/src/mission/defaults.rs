@@ -5,6 +5,7 @@
 
 use super::builder::{MakeCoverage, MissionBuilder, MoveFurniture};
 use crate::error::Error;
+use crate::split::SplitSectors;
 use sweep_core::{CoverageStrategy, Geometry, Point2, Pose, Real, SectorId, Topology};
 use sweep_coverage::{RandomWalk, RandomWalkParams};
 use sweep_khepera::{Khepera, KheperaParams};
@@ -145,6 +146,19 @@ pub fn world_furniture_mover() -> MoveFurniture<World> {
     MoveFurniture {
         count: |w| w.furniture().len(),
         apply: |w, id, to| w.set_furniture_shape(id, to.clone()).map_err(Error::from),
+    }
+}
+
+/// The furniture mover of sweep-world's [`World`] with its big sectors split
+/// ([`SplitSectors`]): the furniture of the world inside.
+#[must_use]
+pub fn split_furniture_mover() -> MoveFurniture<SplitSectors<World>> {
+    MoveFurniture {
+        count: |w| w.inner().furniture().len(),
+        apply: |w, id, to| {
+            w.edit_inner(|inner| inner.set_furniture_shape(id, to.clone()))
+                .map_err(Error::from)
+        },
     }
 }
 

@@ -61,7 +61,7 @@ pub use config::{
 };
 pub use defaults::{
     DEFAULT_CRUISE_SPEED, LANES_CLEAN_FACTOR, RANDOM_WALK_CLEAN_FACTOR, free_start_near,
-    free_starts, paper_office_starts, world_furniture_mover,
+    free_starts, paper_office_starts, split_furniture_mover, world_furniture_mover,
 };
 pub use event::{MissionEvent, Outcome, StepEvent};
 pub use report::{MissionReport, OperatorRecord, RobotReport, SectorReport};
