@@ -302,7 +302,8 @@ where
 
     /// Robot `i`'s operator failed. A traversal that failed with the robot already
     /// beyond the door, in the target sector (two robots holding each other off the
-    /// same goal point), has done what it was for: the robot is there. Otherwise a
+    /// same goal point), or a `GoTo` that failed in its target sector, has done what it
+    /// was for: the robot is there. Otherwise a
     /// closed door goes on the map; after `give_up_after` failures in a row the target
     /// is given up (a door taken as closed, a sector as cleaned as far as it goes) or,
     /// where there is nothing to plan around (a `GoTo`, the way back through the door the
@@ -364,18 +365,24 @@ where
         self.need_plan = true;
     }
 
-    /// Whether robot `i`'s failed operator is a `TraverseDoor(D, S)` (not held by a
-    /// closed door) whose robot stands, by its own estimate, in `S` and clear of `D`'s
-    /// circle: through the door already.
+    /// Whether robot `i`'s failed operator has done what it was for anyway: a
+    /// `TraverseDoor(D, S)` (not held by a closed door) whose robot stands, by its own
+    /// estimate, in `S` and clear of `D`'s circle — through the door already; or a
+    /// `GoTo(_, S)` whose robot stands in `S` — there, if held off the goal region round
+    /// `S`'s centre (furniture the map does not know can stand on it, as on the centre of
+    /// a part of a split room).
     fn traversed_anyway(&self, i: usize, failure: Failure) -> bool {
         let m = &self.members[i];
+        let here = m.localisation.estimate().position();
+        if let Some(Operator::GoTo(_, s)) = m.task.map(|t| t.operator) {
+            return self.map.sector_at(here) == Some(s);
+        }
         let Some(Operator::TraverseDoor(d, s)) = m.task.map(|t| t.operator) else {
             return false;
         };
         if failure == Failure::DoorClosed {
             return false;
         }
-        let here = m.localisation.estimate().position();
         let Some(door) = self.map.door(d) else {
             return false;
         };
