@@ -2,7 +2,8 @@
 //! one-step Nash planner on the paper's office with 3 robots and on generated offices of
 //! (10 robots, 100 sectors) and (100, 1,000); and the exact optimal search on the
 //! paper's office; the time-aware planner's step on the office (3 robots to plan; 1 to
-//! plan while 2 are busy) and on (10 robots, 100 sectors); the exact min-makespan
+//! plan while 2 are busy), on the office with its rooms halved (`SplitSectors`, 20
+//! parts) and on (10 robots, 100 sectors); the exact min-makespan
 //! baseline on the office.
 //!
 //! Run with `cargo bench --bench planner`.
@@ -19,6 +20,7 @@ use sweep::planner::{
     Formulation, MakespanInstance, OneStepNash, StepSolver, TimeAware, TimeCost, min_makespan,
     optimal_plan,
 };
+use sweep::sim::{SplitParams, SplitSectors};
 use sweep::world::{OfficeGenerator, World};
 
 fn case(sectors: usize, robots: usize) -> (World, MissionState) {
@@ -110,6 +112,17 @@ fn time_aware(c: &mut Criterion) {
                     .expect("plans"),
             )
         });
+    });
+    // The office with its rooms halved (SplitSectors): twenty dirty parts.
+    let split = SplitSectors::new(World::paper_office(), SplitParams::default()).expect("a split");
+    let starts: Vec<SectorId> = world
+        .starts()
+        .iter()
+        .filter_map(|&s| split.sector_at(world.sector(s)?.centre))
+        .collect();
+    let halves = MissionState::new(split.sector_count(), split.goals(), &starts, false);
+    group.bench_function("split_office_20_parts_3_planned", |b| {
+        b.iter(|| black_box(planner.plan(&split, &halves).expect("plans")));
     });
     let (world, state) = case(100, 10);
     group.bench_function("10x100", |b| {

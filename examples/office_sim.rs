@@ -8,7 +8,12 @@
 //!
 //! Run with `cargo run --release --example office_sim -- [--seed S] [--json]
 //! [--khepera] [--close DOOR@SECONDS]... [--break ROBOT@SECONDS]... [--strategy NAME]
-//! [--paper] [--perfect-localisation] [--max-seconds S] [--no-files]`.
+//! [--paper] [--perfect-localisation] [--max-seconds S] [--split-area A] [--no-files]`.
+//!
+//! `--split-area 8` splits every sector above 8 m² into parts joined by `GoTo`
+//! (`sweep_sim::SplitSectors`: the office's rooms halved), so robots can share a room;
+//! off by default (`--no-split`), and refused with `--paper`: today it is slower
+//! (docs/experiments.md, "Splitting big rooms between robots").
 //!
 //! `--khepera` runs Khepera IIs in the office scaled down to 1/5 (3 × 2 m);
 //! `--close D2,3@120` closes a door mid-run, `--break 1@60` breaks robot 1 (counted
@@ -39,9 +44,12 @@ use sweep::core::{CoverageStrategy, DoorState, Pose, Real, Topology};
 use sweep::khepera::KheperaParams;
 use sweep::planner::{PlannerChoice, TimeAware, TimeCost};
 use sweep::sim::animation::animation_html;
-use sweep::sim::hybrid::{HybridConfig, HybridReport, MissionEvent, Outcome, run_hybrid};
+use sweep::sim::hybrid::{
+    HybridConfig, HybridReport, MissionEvent, Outcome, run_hybrid, run_hybrid_split,
+};
 use sweep::sim::mission::free_starts;
 use sweep::sim::picture::{draw_heat_map, draw_trails};
+use sweep::sim::{SplitParams, SplitSectors};
 use sweep::world::{OfficeGenerator, SvgCanvas, SvgOptions, World};
 
 /// The command line (flags are independent switches).
@@ -64,6 +72,8 @@ struct Args {
     robots: Option<usize>,
     map: Option<std::path::PathBuf>,
     starts: Vec<Pose>,
+    /// Sectors above this free area (m²) are split into parts; `None`: not split.
+    split_area: Option<Real>,
 }
 
 /// A vacuum robot's cruise speed, and the cleaning speed of the physical bound (m/s).
@@ -136,6 +146,11 @@ fn parse() -> Result<Args, String> {
         max_seconds: c.max_seconds,
         generate: c.generate.map(|n| n as usize),
         robots: c.robots.map(|n| n as usize),
+        split_area: if c.paper || c.no_split {
+            None
+        } else {
+            c.split_area.filter(|&a| a > 0.0)
+        },
         map: c.map,
         starts: c.starts,
     })
@@ -180,7 +195,7 @@ fn starts_of(world: &World, robots: Option<usize>, radius: Real) -> Result<Vec<P
     free_starts(world, &wanted, radius).map_err(|e| e.to_string())
 }
 
-fn print_tables(world: &World, report: &HybridReport, robots: usize) {
+fn print_tables<T: Topology + ?Sized>(world: &T, report: &HybridReport, robots: usize) {
     if robots <= 12 {
         print_operators(world, report, robots);
     } else {
@@ -190,7 +205,7 @@ fn print_tables(world: &World, report: &HybridReport, robots: usize) {
 }
 
 /// The operators in the paper's notation, one column per robot.
-fn print_operators(world: &World, report: &HybridReport, robots: usize) {
+fn print_operators<T: Topology + ?Sized>(world: &T, report: &HybridReport, robots: usize) {
     outln!(
         "Operators in the paper's notation, by planning round (… = still busy with an earlier one):"
     );
@@ -260,7 +275,7 @@ fn print_operators(world: &World, report: &HybridReport, robots: usize) {
 }
 
 /// Sectors, robots, doors, events and the totals.
-fn print_summary(world: &World, report: &HybridReport) {
+fn print_summary<T: Topology + ?Sized>(world: &T, report: &HybridReport) {
     outln!("Sectors:");
     for s in &report.sectors {
         outln!(
@@ -433,7 +448,22 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let report = match run_hybrid(&world, &mut planner, &starts, &make, &events, &config) {
+    let split = match args
+        .split_area
+        .map(|a| SplitParams::new(a).and_then(|p| SplitSectors::new(world.clone(), p)))
+    {
+        None => None,
+        Some(Ok(split)) => Some(split),
+        Some(Err(e)) => {
+            eprintln!("--split-area: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let run = match &split {
+        Some(split) => run_hybrid_split(split, &mut planner, &starts, &make, &events, &config),
+        None => run_hybrid(&world, &mut planner, &starts, &make, &events, &config),
+    };
+    let report = match run {
         Ok(r) => r,
         Err(e) => {
             eprintln!("the run failed: {e}");
@@ -450,6 +480,10 @@ fn main() -> ExitCode {
             }
         }
     }
+    let map: &dyn Topology = match &split {
+        Some(split) => split,
+        None => &world,
+    };
     if args.json {
         let out = json!({
             "completed": report.completed,
@@ -463,6 +497,7 @@ fn main() -> ExitCode {
             "strategy": args.strategy.name(),
             "paper": args.paper,
             "planner": args.planner.name(),
+            "split_area": args.split_area,
             "rounds": report.rounds,
             "unreachable": report.unreachable,
             "sectors": report.sectors.iter().map(|s| json!({
@@ -476,7 +511,7 @@ fn main() -> ExitCode {
             })).collect::<Vec<_>>(),
             "operators": report.operators.iter().map(|o| json!({
                 "robot": o.robot, "round": o.round, "start": o.start, "end": o.end,
-                "operator": o.notation(&world), "outcome": o.outcome, "repeats": o.repeats,
+                "operator": o.notation(map), "outcome": o.outcome, "repeats": o.repeats,
             })).collect::<Vec<_>>(),
             "doors_open": world.door_ids().map(|d| json!({
                 "id": world.name(d.into()), "open": report.doors_open[d.index()]
@@ -484,7 +519,7 @@ fn main() -> ExitCode {
         });
         outln!("{out}");
     } else {
-        print_tables(&world, &report, starts.len());
+        print_tables(map, &report, starts.len());
         outln!(
             "simulated {:.0} s in {wall:.2} s of wall time: {:.0}× real time",
             report.sim_seconds,

@@ -98,6 +98,8 @@ fn every_example_answers_help_and_refuses_unknown_flags() {
             "--clean-factor",
             "--perfect-localisation",
             "--max-seconds",
+            "--split-area",
+            "--no-split",
             "--no-files",
             "--generate",
             "--robots",
@@ -164,7 +166,11 @@ fn the_flags_scripts_use_still_parse() {
     // and the paper's planner
     let a = office_sim::Cli::try_parse_from(["office_sim", "--paper"]).unwrap();
     assert!(a.paper && a.strategy.is_none() && a.planner.is_none());
-    for clash in [["--strategy", "lanes"], ["--planner", "time"]] {
+    for clash in [
+        ["--strategy", "lanes"],
+        ["--planner", "time"],
+        ["--split-area", "8"],
+    ] {
         let e = office_sim::Cli::try_parse_from(["o", "--paper", clash[0], clash[1]]).unwrap_err();
         assert_eq!(e.kind(), ErrorKind::ArgumentConflict);
     }
@@ -175,6 +181,24 @@ fn the_flags_scripts_use_still_parse() {
         (Some("paper"), Some(2.0))
     );
     assert!(office_sim::Cli::try_parse_from(["o", "--planner", "greedy"]).is_err());
+    // sectors are split above an area in m² (0: not split); --no-split turns it off
+    let a = office_sim::Cli::try_parse_from(["o", "--split-area", "7.5"]).unwrap();
+    assert_eq!((a.split_area, a.no_split), (Some(7.5), false));
+    let a = office_sim::Cli::try_parse_from(["o", "--split-area", "0"]).unwrap();
+    assert_eq!(a.split_area, Some(0.0));
+    let a = office_sim::Cli::try_parse_from(["o", "--no-split"]).unwrap();
+    assert!(a.no_split && a.split_area.is_none());
+    for bad in [
+        "--split-area=-1",
+        "--split-area=NaN",
+        "--split-area=inf",
+        "--split-area=lots",
+    ] {
+        let e = office_sim::Cli::try_parse_from(["o", bad]).unwrap_err();
+        assert_eq!(e.kind(), ErrorKind::ValueValidation, "{bad}");
+    }
+    let e = office_sim::Cli::try_parse_from(["o", "--split-area", "8", "--no-split"]).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::ArgumentConflict);
     let a = pure_scaling::Args::try_parse_from(["pure_scaling", "3", "5", "6", "5"]).unwrap();
     assert_eq!(a.pairs().unwrap(), vec![(3, 5), (6, 5)]);
     let a = experiment::Args::try_parse_from([

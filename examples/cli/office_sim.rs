@@ -34,7 +34,7 @@ pub(crate) struct Cli {
     /// The paper's system as the paper describes it: the random walk for `Clean`, the
     /// paper's one-step Nash planner with its cost terms (and the fix that keeps it from
     /// stalling). Without it, the best system we have.
-    #[arg(long, conflicts_with_all = ["strategy", "planner"])]
+    #[arg(long, conflicts_with_all = ["strategy", "planner", "split_area"])]
     pub(crate) paper: bool,
     /// The planner: `time` (the default: the time-aware one-step planner, balancing the
     /// makespan) or `paper` (the paper's one-step Nash planner with the progress fix;
@@ -52,6 +52,13 @@ pub(crate) struct Cli {
     /// Give up after this many simulated seconds (> 0, at most 1e6: 11.6 days).
     #[arg(long, default_value_t = 20_000.0, value_parser = |s: &str| crate::common::positive_at_most(s, 1e6))]
     pub(crate) max_seconds: f64,
+    /// Split every sector whose free area exceeds AREA (m²) into parts, strips joined by
+    /// `GoTo`, so idle robots help in big rooms (0: no split). Not with `--paper`.
+    #[arg(long, value_name = "AREA", value_parser = split_area)]
+    pub(crate) split_area: Option<f64>,
+    /// Do not split sectors (the same as `--split-area 0`).
+    #[arg(long, conflicts_with = "split_area")]
+    pub(crate) no_split: bool,
     /// Write no SVG or HTML file.
     #[arg(long)]
     pub(crate) no_files: bool,
@@ -117,4 +124,12 @@ fn robot_at(text: &str) -> Result<(usize, f64), String> {
     let (r, t) = crate::common::at(text)?;
     let robot = r.parse().map_err(|_| format!("{text}: bad robot {r:?}"))?;
     Ok((robot, t))
+}
+
+/// A free area in m²: a finite number >= 0 (0: no split).
+fn split_area(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!("{text}: expected a finite area >= 0 (m²)")),
+    }
 }
