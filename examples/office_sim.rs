@@ -277,9 +277,16 @@ fn print_operators<T: Topology + ?Sized>(world: &T, report: &HybridReport, robot
 /// Sectors, robots, doors, events and the totals.
 fn print_summary<T: Topology + ?Sized>(world: &T, report: &HybridReport) {
     outln!("Sectors:");
+    let width = report
+        .sectors
+        .iter()
+        .map(|s| s.id.len())
+        .max()
+        .unwrap_or(0)
+        .max(4);
     for s in &report.sectors {
         outln!(
-            "  {:<4} coverage {:>5.1} % ({:>5.1} % of all its floor)  {}{}",
+            "  {:<width$} coverage {:>5.1} % ({:>5.1} % of all its floor)  {}{}",
             s.id,
             s.coverage * 100.0,
             s.floor_coverage * 100.0,
@@ -343,6 +350,13 @@ fn print_summary<T: Topology + ?Sized>(world: &T, report: &HybridReport) {
         report.makespan_ratio,
         100.0 * report.redundancy
     );
+}
+
+/// The name of the office's sector that sector `k` of the split office is part of;
+/// `None` when the office is not split.
+fn part_of<'a>(split: Option<&SplitSectors<World>>, world: &'a World, k: usize) -> Option<&'a str> {
+    let sector = split?.sector_of(sweep::core::SectorId(u32::try_from(k).ok()?))?;
+    world.name(sector.into())
 }
 
 fn pictures(world: &World, report: &HybridReport, radius: Real, scale: Real) -> (String, String) {
@@ -500,9 +514,11 @@ fn main() -> ExitCode {
             "split_area": args.split_area,
             "rounds": report.rounds,
             "unreachable": report.unreachable,
-            "sectors": report.sectors.iter().map(|s| json!({
+            // with --split-area, "part_of" names the office's sector a part is part of
+            "sectors": report.sectors.iter().enumerate().map(|(k, s)| json!({
                 "id": s.id, "coverage": s.coverage, "floor_coverage": s.floor_coverage, "cleaned": s.cleaned,
                 "reachable": s.reachable, "cleaned_by": s.cleaned_by, "cleaned_at": s.cleaned_at,
+                "part_of": part_of(split.as_ref(), &world, k).unwrap_or(&s.id),
             })).collect::<Vec<_>>(),
             "robots": report.robots.iter().map(|r| json!({
                 "distance_m": r.distance_m, "idle_s": r.idle_s, "travel_s": r.travel_s,
