@@ -55,6 +55,12 @@ pub struct CoverageGrid {
     /// rows ascending (by sweeper index, below [`MAX_SWEEPERS`]).
     #[serde(default)]
     last_spans: Vec<Vec<(usize, usize, usize)>>,
+    /// Whether another sweeper may have swept a cell of each sweeper's last call since
+    /// (by sweeper index; a sweeper missing is taken as disturbed). While a sweeper is
+    /// not, every free cell of its last call still names it in `swept_by`, so its next
+    /// call skips them as a lone sweeper does.
+    #[serde(default)]
+    disturbed: Vec<bool>,
     /// Scratch for the spans of the call under way (empty between calls).
     #[serde(skip)]
     spans: Vec<(usize, usize, usize)>,
@@ -136,6 +142,7 @@ impl CoverageGrid {
             swept_by: Vec::new(),
             lone: true,
             last_spans: Vec::new(),
+            disturbed: Vec::new(),
             spans: Vec::new(),
             covered_cells: 0,
             free_cells,
@@ -175,8 +182,9 @@ impl CoverageGrid {
     /// # Complexity
     ///
     /// As [`CoverageGrid::sweep`]; a sweeper's first call allocates its record of the
-    /// rows it swept. While only sweeper 0 sweeps, the cells its previous call also
-    /// swept are skipped: O(rows + new cells).
+    /// rows it swept. While only sweeper 0 sweeps, or no other sweeper swept a cell of
+    /// this sweeper's previous call since, the cells that call also swept are skipped:
+    /// O(rows + new cells).
     pub fn sweep_by(&mut self, sweeper: usize, from: Point2, to: Point2) {
         if !(from.x.is_finite() && from.y.is_finite() && to.x.is_finite() && to.y.is_finite()) {
             return;
@@ -191,6 +199,9 @@ impl CoverageGrid {
         let last = if sweeper < MAX_SWEEPERS {
             if sweeper >= self.last_spans.len() {
                 self.last_spans.resize_with(sweeper + 1, Vec::new);
+            }
+            if sweeper >= self.disturbed.len() {
+                self.disturbed.resize(sweeper + 1, true);
             }
             std::mem::take(&mut self.last_spans[sweeper])
         } else {
@@ -325,13 +336,16 @@ impl CoverageGrid {
 
     /// Sweeps `spans` by sweeper `id` when several sweep: a free cell is a new pass
     /// unless this sweeper's last call (`last`) swept it and no other call since
-    /// (it was the last to sweep it).
+    /// (it was the last to sweep it). When no other sweeper swept a cell of the last
+    /// call since, those cells are skipped without reading them (nothing changes
+    /// there); at building scale their loads are what the sweep waits for.
     fn sweep_shared(
         &mut self,
         id: u16,
         spans: &[(usize, usize, usize)],
         last: &[(usize, usize, usize)],
     ) {
+        let undisturbed = id != NOBODY && self.disturbed.get(usize::from(id)) == Some(&false);
         let mut last = last.iter().peekable();
         for &(r, c0, c1) in spans {
             while last.next_if(|s| s.0 < r).is_some() {}
@@ -341,19 +355,48 @@ impl CoverageGrid {
                 _ => (1, 0),
             };
             let row = r * self.columns;
-            for c in c0..=c1 {
-                let i = row + c;
-                if self.free[i] {
-                    if self.swept[i] == 0 {
-                        self.covered_cells += 1;
+            if undisturbed {
+                // [c0, c1] minus [p0, p1]: the part before it and the part after it
+                let (before, after) = if p0 <= p1 {
+                    (c0..p0.min(c1 + 1), c0.max(p1 + 1)..c1 + 1)
+                } else {
+                    (c0..c1 + 1, 0..0)
+                };
+                for c in before.chain(after) {
+                    self.pass(id, row + c);
+                }
+            } else {
+                for c in c0..=c1 {
+                    let i = row + c;
+                    // (`swept_by` names a sweeper only on free cells it swept)
+                    if !(c >= p0 && c <= p1 && self.swept_by[i] == id) {
+                        self.pass(id, i);
                     }
-                    let again = c >= p0 && c <= p1 && self.swept_by[i] == id;
-                    if !again {
-                        self.swept[i] = self.swept[i].saturating_add(1);
-                    }
-                    self.swept_by[i] = id;
                 }
             }
+        }
+        if let Some(d) = self.disturbed.get_mut(usize::from(id)) {
+            *d = false;
+        }
+    }
+
+    /// A new pass of sweeper `id` over cell `i`: the sweeper it takes the cell from is
+    /// disturbed.
+    #[inline]
+    fn pass(&mut self, id: u16, i: usize) {
+        if !self.free[i] {
+            return;
+        }
+        if self.swept[i] == 0 {
+            self.covered_cells += 1;
+        }
+        self.swept[i] = self.swept[i].saturating_add(1);
+        let before = self.swept_by[i];
+        if before != id {
+            if let Some(d) = self.disturbed.get_mut(usize::from(before)) {
+                *d = true;
+            }
+            self.swept_by[i] = id;
         }
     }
 
@@ -515,6 +558,9 @@ fn floor(x: Real) -> Real {
     let t = x as i64 as Real;
     if t > x { t - 1.0 } else { t }
 }
+
+#[cfg(test)]
+mod pass_rule;
 
 #[cfg(test)]
 mod tests {
