@@ -1,6 +1,7 @@
 //! Simulation benchmarks: one Khepera step (8 IR sensors, 3 rays each, noise on) in the
 //! 40 × 50 cm arena, a step of 1, 100 and 1,000 bump-and-turn Kheperas in arenas scaled
-//! to one robot per 2,000 cm², and the IR sensing alone next to a wall.
+//! to one robot per 2,000 cm², the IR sensing alone next to a wall, and one second of
+//! a vacuum's own coverage estimate while it cleans a room.
 //!
 //! Run with `cargo bench --bench sim`.
 
@@ -9,10 +10,11 @@
     reason = "criterion's macros generate undocumented items"
 )]
 
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
+use sweep::behaviour::CoverageEstimate;
 use sweep::khepera::{Khepera, KheperaParams};
 use sweep::prelude::*;
 use sweep::sim::{BumpAndTurn, SimConfig, Simulation, arena};
@@ -92,5 +94,39 @@ fn khepera(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, simulation_step, khepera);
+/// One second of a Clean as the executor keeps its estimate: 50 steps of 5 mm swept
+/// into new floor (a vacuum at 0.25 m/s, 20 ms steps) and one coverage answer, in a
+/// 4 × 4 m room half swept in lanes with a desk seen in the other half, for the vacuum's
+/// 0.17 m radius and 0.085 m cells (the estimate is cloned outside the timing).
+fn coverage_estimate(c: &mut Criterion) {
+    let mut group = c.benchmark_group("coverage_estimate");
+    let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(4.0, 4.0)).unwrap();
+    let mut half = CoverageEstimate::new(room, 0.085, 0.17).unwrap();
+    for k in 0..6 {
+        let y = 0.2 + 0.3 * f64::from(k);
+        half.sweep(Point2::new(0.2, y), Point2::new(3.8, y));
+    }
+    for k in 0..20 {
+        half.mark_occupied(Point2::new(1.0 + 0.05 * f64::from(k), 3.0));
+    }
+    black_box(half.coverage(Point2::new(3.8, 1.7)));
+    group.bench_function("one_second_of_cleaning", |b| {
+        b.iter_batched(
+            || half.clone(),
+            |mut e| {
+                let mut at = Point2::new(1.0, 2.5);
+                for _ in 0..50 {
+                    let next = Point2::new(at.x + 0.005, at.y);
+                    e.sweep(at, next);
+                    at = next;
+                }
+                black_box(e.coverage(at))
+            },
+            BatchSize::SmallInput,
+        );
+    });
+    group.finish();
+}
+
+criterion_group!(benches, simulation_step, khepera, coverage_estimate);
 criterion_main!(benches);
