@@ -198,7 +198,7 @@ fn mission() -> impl Strategy<Value = (Real, Real, Real, Real, Option<u64>, Vec<
             Just(cell),
             Just(cell * radii),
             proptest::option::of(any::<u64>()),
-            proptest::collection::vec(act(), 1..160),
+            proptest::collection::vec(act(), 1..300),
         )
     })
 }
@@ -255,7 +255,7 @@ fn play(e: &mut CoverageEstimate, acts: &[Act]) -> Result<(), TestCaseError> {
 
 proptest! {
     #![proptest_config(ProptestConfig {
-        cases: 96,
+        cases: 256,
         rng_seed: proptest::test_runner::RngSeed::Fixed(18),
         ..ProptestConfig::default()
     })]
