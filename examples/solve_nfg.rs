@@ -24,7 +24,10 @@
 //! `"pure_nash"` (sorted 0-based profiles), `"team_optima"` and `"team_cost"` (team),
 //! `"mixed"` (vertex enumeration), `"lemke_howson"`, `"support_enumeration"` and
 //! `"max_regret"` (two players); `all` adds one key per method of Gambit's that applies,
-//! named as the method, and `"correlated"`.
+//! named as the method, and `"correlated"`. `enumpoly` also prints `"non_isolated"`
+//! (under `all`: `"enumpoly_non_isolated"`): the supports whose solutions are not all
+//! isolated, each with its `"kind"`, a `"point"` and whether that is an equilibrium;
+//! `all` runs it only on games of at most 2^20 support profiles.
 //!
 //! Every run has a time budget (`--time-budget`, default 10 s), shared by the methods of
 //! `all` (each gets an equal share of what is left); a method whose budget runs out is
@@ -44,18 +47,21 @@ use std::time::{Duration, Instant};
 
 use serde_json::{Value, json};
 use sweep_game::algo::{
-    CeObjective, CorrelatedLp, GAMBIT_METHODS, LemkeHowson, PureNash, SupportEnumeration,
+    CeObjective, CorrelatedLp, EnumPoly, GAMBIT_METHODS, LemkeHowson, PureNash, SupportEnumeration,
     VertexEnumeration, exact_bimatrix, format_rational, is_method_name, max_regret, solver_by_name,
     team_optima,
 };
 use sweep_game::{
-    DenseGame, Equilibrium, Error, Game, Limits, MixedProfile, ProfileSpace, Solver, nfg,
+    DenseGame, Equilibrium, Error, Flow, Game, Limits, MixedProfile, ProfileSpace, Solver, nfg,
 };
 
 const USAGE: &str = "usage: solve_nfg [GAME.nfg|GAME.json] [--method NAME] [--json] \
 [--time-budget SECONDS] [--max-iterations N] [--objective welfare|PLAYER] [--coarse] [--exact] \
 [--repeat R] [--write-nfg OUT] [--write-nfg-payoffs OUT]
 methods: enumpure enummixed lcp lp simpdiv gnm ipa liap logit enumpoly ce pure team mixed all";
+
+/// `all` runs `enumpoly` on games of at most this many support profiles, `Π (2^k_i − 1)`.
+const ENUMPOLY_MAX_SUPPORTS: u64 = 1 << 20;
 
 /// The default time budget of a run (all methods together), in seconds.
 const DEFAULT_BUDGET_S: f64 = 10.0;
@@ -140,6 +146,12 @@ fn applies(method: &str, game: &DenseGame) -> bool {
     match method {
         "enummixed" | "lcp" => game.num_players() == 2,
         "lp" => game.num_players() == 2 && is_zero_sum(game),
+        // all isolated equilibria: only where the support profiles are few
+        "enumpoly" => game
+            .actions()
+            .iter()
+            .try_fold(1u64, |n, &k| n.checked_mul((1u64 << k.min(63)) - 1))
+            .is_some_and(|n| n <= ENUMPOLY_MAX_SUPPORTS),
         _ => true,
     }
 }
@@ -171,9 +183,35 @@ fn gambit_method(
     } else {
         return Ok(false);
     };
-    let Some(s) = within(out, limits, |l| solver.solve(game, l))? else {
+    // enumpoly also lists the supports whose solutions are not isolated
+    let mut non_isolated = None;
+    let Some(s) = within(out, limits, |l| {
+        if method == "enumpoly" {
+            let r = EnumPoly::default().enumerate(game, l, &mut |_| Flow::Continue)?;
+            non_isolated = Some(r.non_isolated);
+            Ok(r.solution)
+        } else {
+            solver.solve(game, l)
+        }
+    })?
+    else {
         return Ok(true);
     };
+    if let Some(list) = non_isolated {
+        let name = if key == "equilibria" {
+            "non_isolated".into()
+        } else {
+            format!("{key}_non_isolated")
+        };
+        out[name] = Value::Array(
+            list.iter()
+                .map(|x| {
+                    json!({"support": x.support, "kind": format!("{:?}", x.kind),
+                        "point": x.point.probabilities(), "equilibrium": x.equilibrium})
+                })
+                .collect(),
+        );
+    }
     let mut worst: f64 = 0.0;
     let mut list = Vec::new();
     for e in &s.equilibria {

@@ -132,6 +132,14 @@ pub enum Termination {
     /// An approximate method could make no further progress (e.g. its step size
     /// collapsed); what it reports is its best, with its measured regret.
     Stalled,
+    /// An enumeration of all isolated equilibria ([`crate::algo::EnumPoly`]) finished,
+    /// but on this many supports part of the solution set is not isolated (a continuum
+    /// holding an equilibrium) or could not be certified: the equilibria reported are
+    /// the certified isolated ones (see [`crate::algo::EnumPoly::enumerate`]).
+    NonIsolated {
+        /// Number of such supports.
+        supports: u64,
+    },
     /// Best-response dynamics revisited a state: it cycles with this period (in rounds).
     Cycle {
         /// Number of rounds in the cycle.

@@ -7,11 +7,17 @@ pub(crate) fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> Option<()> {
 }
 
 /// [`solve`], also returning the sign of the determinant of `a` (±1).
+pub(crate) fn solve_signed(a: &mut [f64], b: &mut [f64], n: usize) -> Option<f64> {
+    solve_signed_rel(a, b, n, 1e-11)
+}
+
+/// [`solve_signed`], calling `a` singular when a pivot is at most `rel` times its
+/// largest entry.
 #[allow(
     clippy::many_single_char_names,
     reason = "matrix code in the textbook notation (n, m, i, j, k)"
 )]
-pub(crate) fn solve_signed(a: &mut [f64], b: &mut [f64], n: usize) -> Option<f64> {
+pub(crate) fn solve_signed_rel(a: &mut [f64], b: &mut [f64], n: usize, rel: f64) -> Option<f64> {
     debug_assert_eq!(a.len(), n * n);
     debug_assert_eq!(b.len(), n);
     let mut sign = 1.0;
@@ -20,7 +26,7 @@ pub(crate) fn solve_signed(a: &mut [f64], b: &mut [f64], n: usize) -> Option<f64
         let (piv, best) = (col..n)
             .map(|r| (r, a[r * n + col].abs()))
             .fold((col, -1.0), |acc, x| if x.1 > acc.1 { x } else { acc });
-        if best <= 1e-11 * scale {
+        if best <= rel * scale {
             return None;
         }
         if piv != col {
@@ -52,6 +58,48 @@ pub(crate) fn solve_signed(a: &mut [f64], b: &mut [f64], n: usize) -> Option<f64
         b[col] = s / a[col * n + col];
     }
     Some(sign)
+}
+
+/// The inverse of the `n × n` row-major `a` by Gauss–Jordan elimination with partial
+/// pivoting; `None` if `a` is (numerically) singular (a pivot at most 1e-13 of its
+/// largest entry).
+pub(crate) fn invert(a: &[f64], n: usize) -> Option<Vec<f64>> {
+    debug_assert_eq!(a.len(), n * n);
+    let mut a = a.to_vec();
+    let mut inv = vec![0.0; n * n];
+    for i in 0..n {
+        inv[i * n + i] = 1.0;
+    }
+    let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(1e-300);
+    for col in 0..n {
+        let (piv, best) = (col..n)
+            .map(|r| (r, a[r * n + col].abs()))
+            .fold((col, -1.0), |acc, x| if x.1 > acc.1 { x } else { acc });
+        if best <= 1e-13 * scale || !best.is_finite() {
+            return None;
+        }
+        if piv != col {
+            for c in 0..n {
+                a.swap(piv * n + c, col * n + c);
+                inv.swap(piv * n + c, col * n + c);
+            }
+        }
+        let d = a[col * n + col];
+        for c in 0..n {
+            a[col * n + c] /= d;
+            inv[col * n + c] /= d;
+        }
+        for r in (0..n).filter(|&r| r != col) {
+            let f = a[r * n + col];
+            if f != 0.0 {
+                for c in 0..n {
+                    a[r * n + c] -= f * a[col * n + c];
+                    inv[r * n + c] -= f * inv[col * n + c];
+                }
+            }
+        }
+    }
+    Some(inv)
 }
 
 /// Calls `f` with every `k`-subset of `0..n` as a bit mask (n ≤ 64), in increasing order.
@@ -100,6 +148,14 @@ mod tests {
         assert!((b[0] - 0.8).abs() < 1e-12 && (b[1] - 1.4).abs() < 1e-12);
         let mut a = vec![1.0, 2.0, 2.0, 4.0];
         assert!(solve(&mut a, &mut [1.0, 2.0], 2).is_none());
+    }
+
+    #[test]
+    fn inverts_and_detects_singular() {
+        let inv = invert(&[2.0, 1.0, 1.0, 3.0], 2).unwrap();
+        let want = [0.6, -0.2, -0.2, 0.4];
+        assert!(inv.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-15));
+        assert!(invert(&[1.0, 2.0, 2.0, 4.0], 2).is_none());
     }
 
     #[test]

@@ -16,6 +16,7 @@
 //! | [`SimplicialSubdivision`] | any N | one equilibrium (as Gambit's `simpdiv`) |
 //! | [`IteratedPolymatrix`] | any N | one equilibrium (as Gambit's `ipa`) |
 //! | [`GlobalNewton`] | any N | the equilibria on a homotopy path (as Gambit's `gnm`) |
+//! | [`EnumPoly`] | any N, small | all isolated equilibria (as Gambit's `enumpoly`) |
 //!
 //! and the verifier: [`pure_regrets`], [`mixed_regrets`], [`max_regret`]; every method
 //! by its Gambit name: [`solver_by_name`].
@@ -24,6 +25,7 @@ pub(crate) mod assignment;
 mod best_response;
 mod bimatrix;
 mod correlated;
+mod enumpoly;
 mod exact;
 mod gnm;
 mod ipa;
@@ -32,6 +34,7 @@ mod liap;
 mod linalg;
 mod logit_qre;
 mod nplayer;
+mod polysys;
 mod pure_nash;
 mod registry;
 mod regret;
@@ -45,6 +48,7 @@ pub use bimatrix::{
     LemkeHowson, LemkeHowsonStart, SupportEnumeration, TOLERANCE, VertexEnumeration,
 };
 pub use correlated::{CeObjective, CorrelatedLp, ZeroSumLp, correlated_violation};
+pub use enumpoly::{EnumPoly, EnumPolyReport, NonIsolated, Singularity};
 pub use exact::{ExactProfile, exact_bimatrix, format_rational};
 pub use gnm::GlobalNewton;
 pub use ipa::IteratedPolymatrix;

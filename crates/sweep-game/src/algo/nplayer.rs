@@ -299,19 +299,23 @@ impl Tables {
                 break;
             }
         }
-        let probs: Option<Vec<Vec<f64>>> = sigma
-            .into_iter()
-            .map(|row| {
-                if row.iter().any(|&p| !p.is_finite() || p < -1e-12) {
-                    return None;
-                }
-                let row: Vec<f64> = row.into_iter().map(|p| p.max(0.0)).collect();
-                let s: f64 = row.iter().sum();
-                (s > 0.0).then(|| row.into_iter().map(|p| p / s).collect())
-            })
-            .collect();
-        Some(MixedProfile::from_raw(probs?))
+        Some(MixedProfile::from_raw(clamp_rows(sigma, 1e-12)?))
     }
+}
+
+/// Each row of probabilities clamped at 0 and renormalised; `None` if an entry is not
+/// finite or below `-tol`, or a row sums to 0.
+pub(crate) fn clamp_rows(rows: Vec<Vec<f64>>, tol: f64) -> Option<Vec<Vec<f64>>> {
+    rows.into_iter()
+        .map(|row| {
+            if row.iter().any(|&p| !p.is_finite() || p < -tol) {
+                return None;
+            }
+            let row: Vec<f64> = row.into_iter().map(|p| p.max(0.0)).collect();
+            let s: f64 = row.iter().sum();
+            (s > 0.0).then(|| row.into_iter().map(|p| p / s).collect())
+        })
+        .collect()
 }
 
 /// Ends a run that found one profile (or none): reports it with its regret measured on

@@ -5,8 +5,8 @@ use crate::game::DenseGame;
 use crate::solver::Solver;
 
 use super::{
-    CorrelatedLp, GlobalNewton, IteratedPolymatrix, LemkeHowson, Liapunov, LogitQre, PureNash,
-    SimplicialSubdivision, SupportEnumeration, TeamOptimum, VertexEnumeration, ZeroSumLp,
+    CorrelatedLp, EnumPoly, GlobalNewton, IteratedPolymatrix, LemkeHowson, Liapunov, LogitQre,
+    PureNash, SimplicialSubdivision, SupportEnumeration, TeamOptimum, VertexEnumeration, ZeroSumLp,
 };
 
 /// Gambit's method names (its command-line tools `gambit-NAME`) and `ce`, in the order
@@ -52,6 +52,7 @@ pub fn is_method_name(name: &str) -> bool {
 /// | `simpdiv` | [`SimplicialSubdivision`] | any |
 /// | `ipa` | [`IteratedPolymatrix`] | any |
 /// | `gnm` | [`GlobalNewton`] | any |
+/// | `enumpoly` | [`EnumPoly`] | any (small games) |
 /// | `team` | [`TeamOptimum`] | any |
 /// | `mixed` | [`SupportEnumeration`] | 2 |
 ///
@@ -80,6 +81,7 @@ pub fn solver_by_name(name: &str) -> Option<Box<dyn Solver<DenseGame>>> {
         "simpdiv" => Box::new(SimplicialSubdivision::default()),
         "ipa" => Box::new(IteratedPolymatrix::default()),
         "gnm" => Box::new(GlobalNewton::default()),
+        "enumpoly" => Box::new(EnumPoly::default()),
         "lp" => Box::new(ZeroSumLp),
         "ce" => Box::new(CorrelatedLp::default()),
         "team" => Box::new(TeamOptimum),
