@@ -363,6 +363,20 @@ fn print_human(v: &Value) {
     if let Some(c) = v.get("correlated") {
         outln!("correlated equilibrium: {c}");
     }
+    for key in ["non_isolated", "enumpoly_non_isolated"] {
+        if let Some(Value::Array(list)) = v.get(key) {
+            outln!("supports with non-isolated solutions: {}", list.len());
+            for x in list {
+                outln!(
+                    "  {} {}: {} (an equilibrium: {})",
+                    x["kind"],
+                    x["support"],
+                    x["point"],
+                    x["equilibrium"]
+                );
+            }
+        }
+    }
     if let Some(Value::Array(list)) = v.get("budget_exhausted") {
         for b in list {
             outln!("budget exhausted: {}", b["error"]);
