@@ -255,3 +255,47 @@ fn runs_are_deterministic() {
     assert_eq!(a.equilibria, b.equilibria);
     assert_eq!((a.termination, a.iterations), (b.termination, b.iterations));
 }
+
+#[test]
+fn one_player_games_single_action_players_and_wide_players() {
+    // one player: its cheapest actions, and a continuum where two tie
+    let g = DenseGame::from_fn(ProfileSpace::new(&[3]).unwrap(), |_, p| {
+        [2.0, 1.0, 1.0][p[0]]
+    })
+    .unwrap();
+    let r = EnumPoly::default()
+        .enumerate(&g, &limits(), &mut |_| Flow::Continue)
+        .unwrap();
+    let found: Vec<_> = r
+        .solution
+        .mixed()
+        .iter()
+        .map(|p| p.as_pure(1e-12))
+        .collect();
+    assert_eq!(found, vec![Some(vec![1]), Some(vec![2])]);
+    assert_eq!(r.non_isolated.len(), 1);
+    assert_eq!(r.non_isolated[0].support, vec![vec![1, 2]]);
+    // a player with one action among mixing ones: odd one out with a spectator
+    let g = DenseGame::from_fn(ProfileSpace::new(&[2, 1, 2, 2]).unwrap(), |i, p| {
+        let q = [p[0], p[2], p[3]];
+        let me = match i {
+            0 => 0,
+            2 => 1,
+            3 => 2,
+            _ => return 0.0,
+        };
+        let alone = q.iter().filter(|&&a| a == q[me]).count() == 1;
+        f64::from(u8::from(alone)) + if me == 2 && q[2] == 1 { 0.5 } else { 0.0 }
+    })
+    .unwrap();
+    let s = solve(&g, "odd one out with a spectator");
+    assert!(s.is_complete());
+    assert_eq!(s.mixed().len(), 3);
+    // more than 64 strategies: refused, not enumerated
+    let wide =
+        DenseGame::from_fn(ProfileSpace::new(&[65, 1]).unwrap(), |_, p| p[0] as f64).unwrap();
+    assert!(matches!(
+        EnumPoly::default().solve(&wide, &limits()),
+        Err(Error::TooLarge { .. })
+    ));
+}
