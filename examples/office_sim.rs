@@ -116,9 +116,9 @@ fn planner_of(
 )]
 fn parse() -> Result<Args, String> {
     let c = <cli::Cli as clap::Parser>::parse();
-    // the best we have: lanes in the offices; on real maps the random walk, which keeps
-    // every room >= 90 % on the furnished maps where the lanes do not yet (docs/maps.md)
-    let strategy = c.strategy.unwrap_or(if c.paper || c.map.is_some() {
+    // the best we have: the lanes, in the offices and on real maps (docs/maps.md: 2.5-4x
+    // faster than the random walk there, and they complete maps it does not)
+    let strategy = c.strategy.unwrap_or(if c.paper {
         cli::Strategy::Random
     } else {
         cli::Strategy::Lanes

@@ -27,8 +27,8 @@ pub(crate) struct Cli {
     /// Break robot ROBOT (counted from 0) down at SECONDS, e.g. `1@60` (repeatable).
     #[arg(long = "break", value_name = "ROBOT@SECONDS", value_parser = robot_at)]
     pub(crate) breaks: Vec<(usize, f64)>,
-    /// The coverage strategy of `Clean` (default: `lanes`, systematic; with `--paper` or
-    /// `--map`, `random`).
+    /// The coverage strategy of `Clean` (default: `lanes`, systematic; with `--paper`,
+    /// `random`).
     #[arg(long, value_enum)]
     pub(crate) strategy: Option<Strategy>,
     /// The paper's system as the paper describes it: the random walk for `Clean`, the
