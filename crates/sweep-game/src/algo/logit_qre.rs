@@ -281,46 +281,10 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
                 let t = report(&mut run, &z, t)?;
                 return Ok(run.finish(t));
             }
-            // predictor + corrector, halving the step on failure
-            let mut accepted = None;
-            while accepted.is_none() {
-                if h < 1e-12 {
-                    let t = report(&mut run, &z, Termination::Stalled)?;
-                    return Ok(run.finish(t));
-                }
-                let zp: Vec<f64> = z.iter().zip(&tan).map(|(a, b)| a + h * b).collect();
-                let mut zc = zp.clone();
-                let mut ok = false;
-                let mut iters = 0;
-                for it in 0..8 {
-                    iters = it + 1;
-                    let (hv, jac) = br.eval(&zc);
-                    let along: f64 = tan
-                        .iter()
-                        .zip(zc.iter().zip(&zp))
-                        .map(|(t, (a, b))| t * (a - b))
-                        .sum();
-                    let mut rhs: Vec<f64> = hv.iter().map(|x| -x).collect();
-                    rhs.push(-along);
-                    let Some(delta) = br.augmented(&jac, &tan, &rhs) else {
-                        break;
-                    };
-                    if delta.iter().any(|x| !x.is_finite()) || norm(&delta) > 0.5 * h.max(1.0) {
-                        break;
-                    }
-                    zc.iter_mut().zip(&delta).for_each(|(a, b)| *a += b);
-                    if norm(&delta) <= 1e-10 * (1.0 + norm(&zc)) {
-                        ok = true;
-                        break;
-                    }
-                }
-                if ok {
-                    accepted = Some((zc, iters));
-                } else {
-                    h /= 2.0;
-                }
-            }
-            let (znew, iters) = accepted.unwrap_or_else(|| unreachable!("loop exits with a value"));
+            let Some((znew, iters)) = predict_correct(&br, &z, &tan, &mut h) else {
+                let t = report(&mut run, &z, Termination::Stalled)?;
+                return Ok(run.finish(t));
+            };
             let (_, jac) = br.eval(&znew);
             let Some(mut newtan) = br.augmented(&jac, &tan, &e_last) else {
                 let t = report(&mut run, &znew, Termination::Stalled)?;
@@ -378,6 +342,41 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
                 return Ok(run.finish(t));
             }
         }
+    }
+}
+
+/// One predictor–corrector step along the branch from `z` with unit tangent `tan`: a
+/// step of `h` along the tangent, then up to 8 Newton corrections on the augmented
+/// system, halving `h` until they converge. Returns the new point and the corrections it
+/// took, or `None` once `h` falls below 1e-12 (the trace stalls).
+fn predict_correct(br: &Branch, z: &[f64], tan: &[f64], h: &mut f64) -> Option<(Vec<f64>, usize)> {
+    loop {
+        if *h < 1e-12 {
+            return None;
+        }
+        let zp: Vec<f64> = z.iter().zip(tan).map(|(a, b)| a + *h * b).collect();
+        let mut zc = zp.clone();
+        for it in 0..8 {
+            let (hv, jac) = br.eval(&zc);
+            let along: f64 = tan
+                .iter()
+                .zip(zc.iter().zip(&zp))
+                .map(|(t, (a, b))| t * (a - b))
+                .sum();
+            let mut rhs: Vec<f64> = hv.iter().map(|x| -x).collect();
+            rhs.push(-along);
+            let Some(delta) = br.augmented(&jac, tan, &rhs) else {
+                break;
+            };
+            if delta.iter().any(|x| !x.is_finite()) || norm(&delta) > 0.5 * h.max(1.0) {
+                break;
+            }
+            zc.iter_mut().zip(&delta).for_each(|(a, b)| *a += b);
+            if norm(&delta) <= 1e-10 * (1.0 + norm(&zc)) {
+                return Some((zc, it + 1));
+            }
+        }
+        *h /= 2.0;
     }
 }
 
