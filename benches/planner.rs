@@ -128,6 +128,12 @@ fn time_aware(c: &mut Criterion) {
     group.bench_function("10x100", |b| {
         b.iter(|| black_box(planner.plan(&world, &state).expect("plans")));
     });
+    // The building scale: 100 robots to plan, 1,000 dirty sectors.
+    let (world, state) = case(1_000, 100);
+    group.sample_size(10);
+    group.bench_function("100x1000", |b| {
+        b.iter(|| black_box(planner.plan(&world, &state).expect("plans")));
+    });
     group.finish();
 }
 
