@@ -167,55 +167,37 @@ pub trait Planner {
     }
 }
 
-impl<P: Planner + ?Sized> Planner for Box<P> {
-    type Error = P::Error;
+/// A boxed or borrowed planner plans as the planner does.
+macro_rules! forward_planner {
+    ($($ty:ty),*) => {$(
+        impl<P: Planner + ?Sized> Planner for $ty {
+            type Error = P::Error;
 
-    fn name(&self) -> String {
-        (**self).name()
-    }
+            fn name(&self) -> String {
+                (**self).name()
+            }
 
-    fn plan(
-        &mut self,
-        world: &dyn Topology,
-        state: &MissionState,
-    ) -> Result<Vec<Operator>, Self::Error> {
-        (**self).plan(world, state)
-    }
+            fn plan(
+                &mut self,
+                world: &dyn Topology,
+                state: &MissionState,
+            ) -> Result<Vec<Operator>, Self::Error> {
+                (**self).plan(world, state)
+            }
 
-    fn plan_committed(
-        &mut self,
-        world: &dyn Topology,
-        state: &MissionState,
-        commitments: &[Option<Commitment>],
-    ) -> Result<Vec<Operator>, Self::Error> {
-        (**self).plan_committed(world, state, commitments)
-    }
+            fn plan_committed(
+                &mut self,
+                world: &dyn Topology,
+                state: &MissionState,
+                commitments: &[Option<Commitment>],
+            ) -> Result<Vec<Operator>, Self::Error> {
+                (**self).plan_committed(world, state, commitments)
+            }
+        }
+    )*};
 }
 
-impl<P: Planner + ?Sized> Planner for &mut P {
-    type Error = P::Error;
-
-    fn name(&self) -> String {
-        (**self).name()
-    }
-
-    fn plan(
-        &mut self,
-        world: &dyn Topology,
-        state: &MissionState,
-    ) -> Result<Vec<Operator>, Self::Error> {
-        (**self).plan(world, state)
-    }
-
-    fn plan_committed(
-        &mut self,
-        world: &dyn Topology,
-        state: &MissionState,
-        commitments: &[Option<Commitment>],
-    ) -> Result<Vec<Operator>, Self::Error> {
-        (**self).plan_committed(world, state, commitments)
-    }
-}
+forward_planner!(Box<P>, &mut P);
 
 /// A topology whose doors can be observed at run time: when a robot finds a door open
 /// or closed, the world records it, and weights and shortest paths follow.
