@@ -348,6 +348,7 @@ where
             time: 0.0,
             finished: false,
         };
+        let door_retries_left = config.door_retries;
         let mut mission = Mission {
             cleaned_by: vec![None; map.sector_count()],
             floor,
@@ -368,6 +369,8 @@ where
             config,
             clock,
             need_plan: true,
+            given_up_doors: Vec::new(),
+            door_retries_left,
             width,
             move_furniture: self.move_furniture,
         };

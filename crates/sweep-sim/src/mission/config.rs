@@ -19,6 +19,10 @@ pub const DEFAULT_MAX_SECONDS: Real = 20_000.0;
 pub const DEFAULT_FRAME_EVERY: Real = 0.5;
 /// The default number of failures in a row after which an operator's target is given up.
 pub const DEFAULT_GIVE_UP_AFTER: usize = 3;
+
+/// How many times, by default, the team tries again the doors it gave up on (see
+/// [`MissionConfig::door_retries`]).
+pub const DEFAULT_DOOR_RETRIES: usize = 1;
 /// The most robot poses the animation frames of a mission hold (frames × robots): past
 /// it every other frame is dropped and frames are taken half as often, so memory stays
 /// bounded however long the run (250,000 poses ≈ 6 MB, plus the labels ≈ 14 MB; a
@@ -98,6 +102,13 @@ pub struct MissionConfig {
     /// (a door taken as closed, a sector as cleaned as far as it goes, a robot that cannot
     /// move as broken down). Default [`DEFAULT_GIVE_UP_AFTER`].
     pub give_up_after: usize,
+    /// How many times the team tries again the doors it gave up on: a door taken as
+    /// closed only because robots failed to get through it `give_up_after` times (not
+    /// seen closed) becomes unknown again once nothing else is left to do, so the
+    /// sectors behind it are planned for once more (a door held by another robot, a
+    /// doorway that needs a better approach). Each round of retries counts one; 0 = a
+    /// door given up on stays closed. Default [`DEFAULT_DOOR_RETRIES`].
+    pub door_retries: usize,
     /// The power model.
     pub power: PowerModel,
     /// The speed (in m/s) a robot cleans at, for the physical bound of the report
@@ -124,6 +135,7 @@ impl Default for MissionConfig {
             max_seconds: DEFAULT_MAX_SECONDS,
             frame_every: DEFAULT_FRAME_EVERY,
             give_up_after: DEFAULT_GIVE_UP_AFTER,
+            door_retries: DEFAULT_DOOR_RETRIES,
             power: PowerModel::default(),
             cleaning_speed: None,
             max_frame_poses: MAX_FRAME_POSES,

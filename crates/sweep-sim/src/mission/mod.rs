@@ -55,9 +55,9 @@ pub use builder::{
     MakeCoverage, MakeExecutor, MakeRobot, MissionBuilder, MoveFurniture, RobotFactoryError, Spawn,
 };
 pub use config::{
-    DEFAULT_CLEAN_TARGET, DEFAULT_COVERAGE_CELL, DEFAULT_DT, DEFAULT_FRAME_EVERY,
-    DEFAULT_GIVE_UP_AFTER, DEFAULT_MAX_SECONDS, IDLE_REPLAN_EVERY, MAX_FRAME_POSES, MissionConfig,
-    PowerModel,
+    DEFAULT_CLEAN_TARGET, DEFAULT_COVERAGE_CELL, DEFAULT_DOOR_RETRIES, DEFAULT_DT,
+    DEFAULT_FRAME_EVERY, DEFAULT_GIVE_UP_AFTER, DEFAULT_MAX_SECONDS, IDLE_REPLAN_EVERY,
+    MAX_FRAME_POSES, MissionConfig, PowerModel,
 };
 pub use defaults::{
     DEFAULT_CRUISE_SPEED, LANES_CLEAN_FACTOR, RANDOM_WALK_CLEAN_FACTOR, free_start_near,
@@ -213,6 +213,11 @@ pub struct Mission<W, R, P> {
     config: MissionConfig,
     clock: Clock,
     need_plan: bool,
+    /// Doors taken as closed because robots could not get through them (not seen
+    /// closed), to be tried again (see [`MissionConfig::door_retries`]).
+    given_up_doors: Vec<DoorId>,
+    /// Rounds of door retries left.
+    door_retries_left: usize,
     /// The robots' cleaning width (in meters): the first robot's diameter.
     width: Real,
     move_furniture: Option<MoveFurniture<W>>,

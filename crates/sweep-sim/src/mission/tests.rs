@@ -148,3 +148,83 @@ fn frames_are_thinned_to_their_cap() {
     );
     assert!(frames.last().unwrap().time > 30.0, "they span the run");
 }
+
+/// The doors of a goal no robot starts in: closing them all cuts it off from the team.
+fn doors_round_a_goal(
+    mission: &Mission<sweep_world::World, sweep_khepera::Khepera, sweep_planner::PlannerChoice>,
+) -> Vec<DoorId> {
+    let starts: Vec<NodeId> = mission.members.iter().map(|m| m.node.node).collect();
+    let goal = mission
+        .map
+        .goals()
+        .iter()
+        .find(|&&g| !starts.contains(&NodeId::Sector(g)))
+        .copied()
+        .expect("the office has a goal no robot starts in");
+    mission
+        .map
+        .neighbours(NodeId::Sector(goal))
+        .iter()
+        .filter_map(|nb| match nb.node {
+            NodeId::Door(d) => Some(d),
+            NodeId::Sector(_) => None,
+        })
+        .collect()
+}
+
+/// Robot 0 fails `FindDoor` at each of `doors` as often as it takes to give it up.
+fn give_up_on(
+    mission: &mut Mission<sweep_world::World, sweep_khepera::Khepera, sweep_planner::PlannerChoice>,
+    doors: &[DoorId],
+    failure: sweep_behaviour::Failure,
+) {
+    let mut events = Vec::new();
+    for &door in doors {
+        for _ in 0..mission.config.give_up_after {
+            mission.members[0].task = Some(Task {
+                operator: Operator::FindDoor(door),
+                round: 0,
+                start: 0.0,
+            });
+            mission.failed(0, failure, 0.0, &mut events);
+        }
+        assert!(
+            events
+                .iter()
+                .any(|e| matches!(e, StepEvent::DoorFoundClosed { door: d, .. } if *d == door))
+        );
+    }
+}
+
+#[test]
+fn a_door_given_up_on_failures_is_tried_again_once_when_nothing_else_is_left() {
+    let mut mission = short_office(10.0);
+    let doors = doors_round_a_goal(&mission);
+    let before = mission.unreachable_goals().len();
+    give_up_on(&mut mission, &doors, sweep_behaviour::Failure::Stuck);
+    assert!(
+        mission.unreachable_goals().len() > before,
+        "the door cuts goals off"
+    );
+    assert!(mission.retry_given_up_doors(), "a round of retries is left");
+    assert_eq!(mission.unreachable_goals().len(), before);
+    // given up once more: no round is left, the door stays closed
+    give_up_on(&mut mission, &doors, sweep_behaviour::Failure::Stuck);
+    assert!(!mission.retry_given_up_doors());
+    assert!(mission.unreachable_goals().len() > before);
+}
+
+#[test]
+fn a_door_seen_closed_is_not_tried_again() {
+    let mut mission = short_office(10.0);
+    let doors = doors_round_a_goal(&mission);
+    give_up_on(&mut mission, &doors, sweep_behaviour::Failure::DoorClosed);
+    assert!(!mission.retry_given_up_doors());
+    // taken closed on failures first, then seen closed: off the list
+    let mut mission = short_office(10.0);
+    mission.config.door_retries = 3;
+    mission.door_retries_left = 3;
+    give_up_on(&mut mission, &doors, sweep_behaviour::Failure::Timeout);
+    give_up_on(&mut mission, &doors, sweep_behaviour::Failure::DoorClosed);
+    assert!(!mission.retry_given_up_doors());
+}

@@ -40,7 +40,7 @@ where
         self.apply_due_events(time, &mut events)?;
         if self.need_plan {
             self.need_plan = false;
-            if self.nothing_left_to_do() {
+            if self.nothing_left_to_do() && !self.retry_given_up_doors() {
                 self.clock.time = time;
                 self.finish(&mut events);
                 return Ok(events);
@@ -310,7 +310,13 @@ where
     /// robot stands in), the robot is taken out of the mission — as it is after
     /// [`MAX_FAILURES_SINCE_SUCCESS`] failures with no success between, so no failure
     /// loops forever.
-    fn failed(&mut self, i: usize, failure: Failure, time: Real, events: &mut Vec<StepEvent>) {
+    pub(super) fn failed(
+        &mut self,
+        i: usize,
+        failure: Failure,
+        time: Real,
+        events: &mut Vec<StepEvent>,
+    ) {
         if self.traversed_anyway(i, failure) {
             self.succeeded(i, time, events);
             return;
@@ -358,11 +364,45 @@ where
             events.push(StepEvent::RobotFailed { robot: i });
         }
         if let Some(door) = closed {
+            let seen_closed = failure == Failure::DoorClosed;
+            let listed = self.given_up_doors.iter().position(|&d| d == door);
+            match (seen_closed, listed) {
+                (true, Some(k)) => {
+                    self.given_up_doors.swap_remove(k);
+                }
+                (false, None) => self.given_up_doors.push(door),
+                _ => {}
+            }
             self.map.observe_door(door, DoorState::Closed);
             events.push(StepEvent::DoorFoundClosed { robot: i, door });
         }
         self.end_task(i, task, time, failure.into(), events);
         self.need_plan = true;
+    }
+
+    /// When nothing else is left to do, makes the doors given up on (taken as closed on
+    /// failures, not seen closed) unknown again, if a round of retries is left and
+    /// a goal behind one of them is still dirty; returns whether it did.
+    pub(super) fn retry_given_up_doors(&mut self) -> bool {
+        if self.door_retries_left == 0 || self.given_up_doors.is_empty() {
+            return false;
+        }
+        let before = self.unreachable_goals().len();
+        for &door in &self.given_up_doors {
+            self.map.observe_door(door, DoorState::Unknown);
+        }
+        if self.unreachable_goals().len() >= before {
+            for &door in &self.given_up_doors {
+                self.map.observe_door(door, DoorState::Closed);
+            }
+            return false;
+        }
+        self.door_retries_left -= 1;
+        self.given_up_doors.clear();
+        for m in &mut self.members {
+            m.failures_in_row = 0;
+        }
+        true
     }
 
     /// Whether robot `i`'s failed operator has done what it was for anyway: a
