@@ -223,6 +223,8 @@ pub struct Lanes {
     /// Where the robot was when it last moved a body radius away from the point
     /// before, and when.
     anchor: Option<(Point2, Real)>,
+    /// Where and when the last bump the wall explained began.
+    wall_bump: Option<(Point2, Real)>,
 }
 
 impl Default for Lanes {
@@ -265,6 +267,7 @@ impl Lanes {
             walking_since: None,
             done_share: 0.0,
             anchor: None,
+            wall_bump: None,
         }
     }
 
@@ -312,12 +315,34 @@ impl Lanes {
         }
         if percept.bumped {
             let at = pose.transform_point(&Point2::new(reach, 0.0));
-            if !map.near_boundary(at) {
+            // With its rim within two cells of a known wall, the wall explains the bump
+            // (the estimate is a few centimetres off on a lane along the wall; marking
+            // the point ahead would cut the lane in two, clearing the plan would send
+            // the robot round the mark) — once, and briefly: a second bump within a
+            // radius of the first, or a contact that outlasts two back-offs, is
+            // something there. A bump lasts while the robot backs off: one bump, one
+            // decision.
+            let here = pose.position();
+            let by_wall = match self.wall_bump {
+                Some((_, since)) if percept.time < self.back_off_until => {
+                    percept.time - since <= 2.0 * p.back_off_time
+                }
+                last => {
+                    let again = last.is_some_and(|(b, _)| (b - here).norm() < self.radius);
+                    !again && map.wall_distance(here) < self.radius + 2.0 * map.cell()
+                }
+            };
+            if !by_wall {
+                self.wall_bump = None;
+            } else if self.wall_bump.is_none() || percept.time >= self.back_off_until {
+                self.wall_bump = Some((here, percept.time));
+            }
+            if !by_wall && !map.near_boundary(at) {
                 new |= map.mark_obstacle(at);
             }
             self.back_off_until = percept.time + p.back_off_time;
             // a bump at the waypoint (a lane's end against the wall) reaches it; one on
-            // the way replans around what was found
+            // the way replans around what was found, unless the wall explains it
             let cell = map.cell();
             match self.plan.front() {
                 Some(&next) if (next - pose.position()).norm() <= 3.0 * cell => {
@@ -327,6 +352,7 @@ impl Lanes {
                         self.target_reached();
                     }
                 }
+                _ if by_wall => {}
                 _ => self.plan.clear(),
             }
         }
@@ -491,6 +517,7 @@ impl CoverageStrategy for Lanes {
         self.walk.reset();
         self.walking_since = None;
         self.anchor = None;
+        self.wall_bump = None;
         if self.phase == Phase::Done {
             self.phase = Phase::Gaps;
         }
@@ -678,6 +705,61 @@ mod tests {
         assert!(coverage > 0.94, "{coverage}");
         assert!(seconds < 125.0, "{seconds} s");
         assert!(lanes.runs() >= 6, "{}", lanes.runs());
+    }
+
+    #[test]
+    fn a_bump_by_a_known_wall_marks_nothing_once() {
+        let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(3.0, 2.0)).unwrap();
+        let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let mut lanes = Lanes::default();
+        lanes.begin(&CoverageRegion::new(room, None, R, 0.3));
+        let mut tick = |lanes: &mut Lanes, at: Pose, bumped: bool, time: Real| {
+            let p = CoveragePercept {
+                proximity: &[0; 8],
+                layout: &layout,
+                odometry: at,
+                bumped,
+                time,
+                dt: DT,
+            };
+            lanes.command(&p, &mut rng)
+        };
+        let marked = |lanes: &Lanes, p: Point2| lanes.map.as_ref().unwrap().obstacle_at(p);
+        // on the top lane, 19 cm from the wall the map knows, heading along it
+        let by_wall = Pose::new(1.5, 1.81, 0.0);
+        let ahead = Point2::new(1.5 + 1.1 * R, 1.81);
+        tick(&mut lanes, by_wall, false, 0.0);
+        assert!(!lanes.plan.is_empty());
+        let v = tick(&mut lanes, by_wall, true, 1.0);
+        assert!(v.linear < 0.0, "it backs off");
+        assert!(!marked(&lanes, ahead), "the wall explains the first bump");
+        assert!(!lanes.plan.is_empty(), "and the plan goes on");
+        // the contact goes on while it backs off: still the wall's, for two back-offs
+        tick(&mut lanes, by_wall, true, 1.2);
+        assert!(!marked(&lanes, ahead));
+        // a second bump there, after the back-off: something is there
+        tick(&mut lanes, by_wall, false, 1.5);
+        tick(&mut lanes, by_wall, true, 2.0);
+        assert!(marked(&lanes, ahead), "the second bump is marked");
+        // in the open a bump is marked at once
+        let open = Pose::new(1.5, 1.0, 0.0);
+        tick(&mut lanes, open, true, 3.0);
+        assert!(marked(&lanes, Point2::new(1.5 + 1.1 * R, 1.0)));
+    }
+
+    #[test]
+    fn an_empty_corridor_part_is_swept_in_under_1_6_times_its_bound() {
+        // a 3.75 x 2 m part of the office's corridor from beside its first lane: 88 s
+        // is the bound (area / width / speed); seven lanes of 3.4 m at 0.25 m/s are
+        // 95 s, the shifts and turns between them and the gaps at the end walls the rest
+        let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(3.75, 2.0)).unwrap();
+        let mut lanes = Lanes::default();
+        lanes.begin(&CoverageRegion::new(room, None, R, 0.3));
+        let (seconds, coverage) = drive(&mut lanes, room, |_| true, Pose::new(0.3, 0.3, 0.0), None);
+        assert!(lanes.finished(), "{seconds} s");
+        assert!(coverage > 0.95, "{coverage}");
+        assert!(seconds < 140.0, "{seconds} s");
     }
 
     #[test]

@@ -271,6 +271,18 @@ impl RegionMap {
         self.inside[k] && self.wall[k] >= self.pass && self.near_pass[k] == 0
     }
 
+    /// How far `p`'s cell is from the region's edge (0 outside the region).
+    pub(super) fn wall_distance(&self, p: Point2) -> Real {
+        let k = self.cell_at(p);
+        if self.inside[k] { self.wall[k] } else { 0.0 }
+    }
+
+    /// Whether an obstacle is marked at `p`'s cell.
+    #[cfg(test)]
+    pub(super) fn obstacle_at(&self, p: Point2) -> bool {
+        self.obstacle[self.cell_at(p)]
+    }
+
     /// Whether `p` is in a known wall's or obstacle's reach: a reading there is
     /// explained by the region's boundary.
     pub(super) fn near_boundary(&self, p: Point2) -> bool {
@@ -391,14 +403,25 @@ impl RegionMap {
         // when nothing is reachable so, any free cell will do: the marks of a noisy
         // estimate may have closed a way the robot fits through (a target it cannot
         // reach costs its tries, and is dropped).
+        // Last, marks within `escape` of the start may be crossed: marks of a noisy
+        // estimate round a robot in a narrow pocket (between furniture and a wall) can
+        // close it in, where it would walk at random until its budget ran out.
         let strict = self.escape;
-        self.search(from, gaps, strict)
-            .or_else(|| self.search(from, gaps, Real::INFINITY))
+        self.search(from, gaps, strict, 0.0)
+            .or_else(|| self.search(from, gaps, Real::INFINITY, 0.0))
+            .or_else(|| self.search(from, gaps, Real::INFINITY, strict))
     }
 
     /// [`nearest_target`](Self::nearest_target) with paths closer than `pass` to what
-    /// the robot knows only within `escape` of the start.
-    fn search(&mut self, from: Cell, gaps: bool, escape: Real) -> Option<(Cell, Vec<Cell>)> {
+    /// the robot knows only within `escape` of the start, and through marked cells only
+    /// within `through_marks` of it.
+    fn search(
+        &mut self,
+        from: Cell,
+        gaps: bool,
+        escape: Real,
+        through_marks: Real,
+    ) -> Option<(Cell, Vec<Cell>)> {
         self.cost.iter_mut().for_each(|c| *c = Real::INFINITY);
         self.heap.clear();
         self.cost[from] = 0.0;
@@ -424,7 +447,7 @@ impl RegionMap {
             let hit = if gaps {
                 self.useful[k]
             } else {
-                self.is_lane_target(k)
+                self.is_lane_target(k) && self.is_run_end(k)
             };
             if hit {
                 let mut path = vec![k];
@@ -446,10 +469,10 @@ impl RegionMap {
                 let Some(n) = self.offset(k, di, dj) else {
                     continue;
                 };
-                if !self.inside[n] || self.obstacle[n] {
+                let nc = c + w;
+                if !self.inside[n] || (self.obstacle[n] && nc > through_marks) {
                     continue;
                 }
-                let nc = c + w;
                 if nc < self.cost[n] {
                     self.cost[n] = nc;
                     self.parent[n] = k as u32;
@@ -459,6 +482,15 @@ impl RegionMap {
             }
         }
         None
+    }
+
+    /// Whether lane target `k` ends its run of lane targets along the lane (on one side
+    /// or both): a run entered at an end is driven whole, where one entered in the
+    /// middle leaves a stub to come back for.
+    fn is_run_end(&self, k: Cell) -> bool {
+        let (di, dj) = if self.along_x { (1, 0) } else { (0, 1) };
+        let target = |n: Option<Cell>| n.is_some_and(|n| self.is_lane_target(n));
+        !target(self.offset(k, di, dj)) || !target(self.offset(k, -di, -dj))
     }
 
     /// From lane cell `k`, the last cell of the longer run of lane cells still to do
