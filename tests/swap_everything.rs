@@ -461,8 +461,8 @@ struct BumpTurn {
 }
 
 impl CoverageStrategy for BumpTurn {
-    fn name(&self) -> String {
-        "bump and turn".into()
+    fn name(&self) -> &'static str {
+        "bump and turn"
     }
     fn reset(&mut self) {
         self.turning = 0.0;

@@ -92,7 +92,7 @@ impl CoverParams {
 /// #[derive(Debug)]
 /// struct Straight;
 /// impl CoverageStrategy for Straight {
-///     fn name(&self) -> String { "straight".into() }
+///     fn name(&self) -> &'static str { "straight" }
 ///     fn reset(&mut self) {}
 ///     fn command(&mut self, p: &CoveragePercept<'_>, _: &mut dyn rand_core::RngCore) -> VelocitySetPoint {
 ///         if p.proximity.iter().any(|&r| r > 300) { VelocitySetPoint::new(0.0, 1.0) } else { VelocitySetPoint::new(0.1, 0.0) }
@@ -318,8 +318,8 @@ mod tests {
     }
 
     impl CoverageStrategy for Planned {
-        fn name(&self) -> String {
-            "planned".into()
+        fn name(&self) -> &'static str {
+            "planned"
         }
         fn reset(&mut self) {
             self.commanded = false;

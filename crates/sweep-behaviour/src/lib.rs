@@ -32,7 +32,7 @@
 //! #[derive(Debug)]
 //! struct Ahead;
 //! impl CoverageStrategy for Ahead {
-//!     fn name(&self) -> String { "ahead".into() }
+//!     fn name(&self) -> &str { "ahead" }
 //!     fn reset(&mut self) {}
 //!     fn command(&mut self, _: &CoveragePercept<'_>, _: &mut dyn rand_core::RngCore) -> VelocitySetPoint {
 //!         VelocitySetPoint::new(0.1, 0.0)

@@ -50,8 +50,8 @@ impl Behaviour for Manhattan {
 struct Idle;
 
 impl CoverageStrategy for Idle {
-    fn name(&self) -> String {
-        "idle".into()
+    fn name(&self) -> &'static str {
+        "idle"
     }
     fn reset(&mut self) {}
     fn command(&mut self, _: &CoveragePercept<'_>, _: &mut dyn RngCore) -> VelocitySetPoint {

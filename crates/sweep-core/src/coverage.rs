@@ -66,7 +66,7 @@ impl<'a> CoverageRegion<'a> {
 /// provided for strategies that plan over the region.
 pub trait CoverageStrategy {
     /// A short name for tables ("random walk", "spiral", …).
-    fn name(&self) -> String;
+    fn name(&self) -> &str;
 
     /// Forgets all state: the next tick starts a new run.
     fn reset(&mut self);
@@ -91,7 +91,7 @@ pub trait CoverageStrategy {
 }
 
 impl<S: CoverageStrategy + ?Sized> CoverageStrategy for Box<S> {
-    fn name(&self) -> String {
+    fn name(&self) -> &str {
         (**self).name()
     }
     fn reset(&mut self) {
@@ -113,7 +113,7 @@ impl<S: CoverageStrategy + ?Sized> CoverageStrategy for Box<S> {
 }
 
 impl<S: CoverageStrategy + ?Sized> CoverageStrategy for &mut S {
-    fn name(&self) -> String {
+    fn name(&self) -> &str {
         (**self).name()
     }
     fn reset(&mut self) {

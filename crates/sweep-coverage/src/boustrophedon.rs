@@ -440,8 +440,8 @@ impl Boustrophedon {
 }
 
 impl CoverageStrategy for Boustrophedon {
-    fn name(&self) -> String {
-        "boustrophedon".to_owned()
+    fn name(&self) -> &'static str {
+        "boustrophedon"
     }
 
     fn reset(&mut self) {

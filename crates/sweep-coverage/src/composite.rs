@@ -276,8 +276,8 @@ impl Composite {
 }
 
 impl CoverageStrategy for Composite {
-    fn name(&self) -> String {
-        "composite".to_owned()
+    fn name(&self) -> &'static str {
+        "composite"
     }
 
     fn reset(&mut self) {

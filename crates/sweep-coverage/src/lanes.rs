@@ -502,8 +502,8 @@ impl Lanes {
 }
 
 impl CoverageStrategy for Lanes {
-    fn name(&self) -> String {
-        "lanes".into()
+    fn name(&self) -> &'static str {
+        "lanes"
     }
 
     /// Forgets the plan; what the map learnt of a region stays for a `begin` of the

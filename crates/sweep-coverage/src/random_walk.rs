@@ -144,8 +144,8 @@ impl RandomWalk {
 }
 
 impl CoverageStrategy for RandomWalk {
-    fn name(&self) -> String {
-        "random walk".to_owned()
+    fn name(&self) -> &'static str {
+        "random walk"
     }
 
     fn reset(&mut self) {

@@ -308,8 +308,8 @@ impl HybridSpiral {
 }
 
 impl CoverageStrategy for HybridSpiral {
-    fn name(&self) -> String {
-        "hybrid spiral".to_owned()
+    fn name(&self) -> &'static str {
+        "hybrid spiral"
     }
 
     fn reset(&mut self) {

@@ -288,7 +288,7 @@ where
         }
     }
     Ok(CoverageRun {
-        strategy: strategy.name(),
+        strategy: strategy.name().to_owned(),
         metrics: grid.metrics(config.reference_speed, config.seconds),
         series,
         path,

@@ -56,7 +56,7 @@ pub(super) struct Slot {
 /// use sweep_core::{Goal, Operator, Pose, VelocitySetPoint};
 /// # #[derive(Debug)] struct Idle;
 /// # impl sweep_core::CoverageStrategy for Idle {
-/// #     fn name(&self) -> String { "idle".into() }
+/// #     fn name(&self) -> &str { "idle" }
 /// #     fn reset(&mut self) {}
 /// #     fn command(&mut self, _: &sweep_core::CoveragePercept<'_>, _: &mut dyn rand_core::RngCore) -> VelocitySetPoint { VelocitySetPoint::STOP }
 /// # }

@@ -320,8 +320,8 @@ pub(super) fn segment_distance(p: Point2, a: Point2, b: Point2) -> Real {
 }
 
 impl CoverageStrategy for SpiralStc {
-    fn name(&self) -> String {
-        "spiral-STC".to_owned()
+    fn name(&self) -> &'static str {
+        "spiral-STC"
     }
 
     fn reset(&mut self) {

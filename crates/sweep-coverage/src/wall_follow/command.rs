@@ -10,8 +10,8 @@ use sweep_core::{CoveragePercept, CoverageStrategy, Pose, Real, VelocitySetPoint
 use super::{LAP_START_RUN, Mode, WallFollow};
 
 impl CoverageStrategy for WallFollow {
-    fn name(&self) -> String {
-        "wall follow".to_owned()
+    fn name(&self) -> &'static str {
+        "wall follow"
     }
 
     fn reset(&mut self) {
