@@ -500,8 +500,8 @@ struct NearestGoal;
 impl Planner for NearestGoal {
     type Error = Infallible;
 
-    fn name(&self) -> String {
-        "nearest goal".into()
+    fn name(&self) -> &'static str {
+        "nearest goal"
     }
 
     fn plan(
@@ -692,8 +692,8 @@ struct BackThroughTheDoor {
 impl Planner for BackThroughTheDoor {
     type Error = Infallible;
 
-    fn name(&self) -> String {
-        "back through the door".into()
+    fn name(&self) -> &'static str {
+        "back through the door"
     }
 
     fn plan(

@@ -134,7 +134,7 @@ pub trait Planner {
     type Error: std::error::Error + Send + Sync + 'static;
 
     /// A short name for tables ("one-step Nash", "greedy", …).
-    fn name(&self) -> String;
+    fn name(&self) -> &str;
 
     /// One operator per robot of `state.robots`, each admissible where the robot is.
     ///
@@ -173,7 +173,7 @@ macro_rules! forward_planner {
         impl<P: Planner + ?Sized> Planner for $ty {
             type Error = P::Error;
 
-            fn name(&self) -> String {
+            fn name(&self) -> &str {
                 (**self).name()
             }
 

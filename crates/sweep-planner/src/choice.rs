@@ -79,7 +79,7 @@ impl From<OneStepNash> for PlannerChoice {
 impl Planner for PlannerChoice {
     type Error = Error;
 
-    fn name(&self) -> String {
+    fn name(&self) -> &str {
         match self {
             Self::Paper(p) => p.name(),
             Self::Time(p) => p.name(),

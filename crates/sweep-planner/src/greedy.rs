@@ -29,8 +29,8 @@ pub struct Greedy;
 impl Planner for Greedy {
     type Error = Error;
 
-    fn name(&self) -> String {
-        "greedy (nearest uncleaned)".to_owned()
+    fn name(&self) -> &'static str {
+        "greedy (nearest uncleaned)"
     }
 
     fn plan(&mut self, world: &dyn Topology, state: &MissionState) -> Result<Vec<Operator>, Error> {

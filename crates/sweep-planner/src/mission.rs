@@ -176,7 +176,7 @@ where
     Error: From<P::Error>,
 {
     let mut report = MissionReport {
-        planner: planner.name(),
+        planner: planner.name().to_owned(),
         outcome: Outcome::StepLimit,
         steps: 0,
         energy: 0.0,

@@ -140,17 +140,21 @@ impl<C: CostModel> OneStepNash<C> {
 impl<C: CostModel> Planner for OneStepNash<C> {
     type Error = Error;
 
-    fn name(&self) -> String {
-        let f = match self.formulation {
-            Formulation::Team => "team",
-            Formulation::Individual => "individual",
-        };
-        let s = match self.solver {
-            StepSolver::Assignment => "assignment",
-            StepSolver::Exhaustive => "exhaustive",
-            StepSolver::BestResponse => "best-response",
-        };
-        format!("one-step Nash ({f}, {s})")
+    fn name(&self) -> &'static str {
+        match (self.formulation, self.solver) {
+            (Formulation::Team, StepSolver::Assignment) => "one-step Nash (team, assignment)",
+            (Formulation::Team, StepSolver::Exhaustive) => "one-step Nash (team, exhaustive)",
+            (Formulation::Team, StepSolver::BestResponse) => "one-step Nash (team, best-response)",
+            (Formulation::Individual, StepSolver::Assignment) => {
+                "one-step Nash (individual, assignment)"
+            }
+            (Formulation::Individual, StepSolver::Exhaustive) => {
+                "one-step Nash (individual, exhaustive)"
+            }
+            (Formulation::Individual, StepSolver::BestResponse) => {
+                "one-step Nash (individual, best-response)"
+            }
+        }
     }
 
     fn plan(&mut self, world: &dyn Topology, state: &MissionState) -> Result<Vec<Operator>, Error> {
@@ -214,15 +218,13 @@ where
 {
     type Error = Error;
 
-    fn name(&self) -> String {
-        let f = match self.formulation {
-            Formulation::Team => "team",
-            Formulation::Individual => "individual",
-        };
-        format!(
-            "one-step Nash ({f}, {})",
-            <S as Solver<TeamGame>>::name(&self.solver)
-        )
+    /// "one-step Nash (team, a sweep-game solver)" or "(individual, …)"; the solver's
+    /// own name is `Solver::name` of [`OneStepWithSolver::solver`].
+    fn name(&self) -> &'static str {
+        match self.formulation {
+            Formulation::Team => "one-step Nash (team, a sweep-game solver)",
+            Formulation::Individual => "one-step Nash (individual, a sweep-game solver)",
+        }
     }
 
     fn plan(&mut self, world: &dyn Topology, state: &MissionState) -> Result<Vec<Operator>, Error> {

@@ -439,8 +439,8 @@ pub(crate) fn successor(state: &MissionState, ops: &[Operator]) -> MissionState 
 impl Planner for Optimal {
     type Error = Error;
 
-    fn name(&self) -> String {
-        "optimal (A* over joint states)".to_owned()
+    fn name(&self) -> &'static str {
+        "optimal (A* over joint states)"
     }
 
     fn plan(&mut self, world: &dyn Topology, state: &MissionState) -> Result<Vec<Operator>, Error> {

@@ -170,8 +170,10 @@ impl Default for RecedingHorizon {
 impl Planner for RecedingHorizon {
     type Error = Error;
 
-    fn name(&self) -> String {
-        format!("receding horizon (H = {}, one-step roll-out)", self.horizon)
+    /// "receding horizon (one-step roll-out)"; the horizon is
+    /// [`RecedingHorizon::horizon`].
+    fn name(&self) -> &'static str {
+        "receding horizon (one-step roll-out)"
     }
 
     fn plan(&mut self, world: &dyn Topology, state: &MissionState) -> Result<Vec<Operator>, Error> {

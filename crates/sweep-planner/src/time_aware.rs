@@ -444,8 +444,8 @@ impl TimeAware {
 impl Planner for TimeAware {
     type Error = Error;
 
-    fn name(&self) -> String {
-        "time-aware one-step".to_owned()
+    fn name(&self) -> &'static str {
+        "time-aware one-step"
     }
 
     fn plan(&mut self, world: &dyn Topology, state: &MissionState) -> Result<Vec<Operator>, Error> {

@@ -57,7 +57,7 @@ where
 {
     let n = state.robots.len();
     let mut run = TimedRun {
-        planner: planner.name(),
+        planner: planner.name().to_owned(),
         completed: state.is_complete(),
         makespan_s: 0.0,
         cleaning_s: vec![0.0; n],

@@ -189,7 +189,7 @@ where
             .planner
             .plan_committed(&self.map, &planning, &commitments)
             .map_err(|e| Error::Planner {
-                planner: self.planner.name(),
+                planner: self.planner.name().to_owned(),
                 source: std::sync::Arc::new(e),
             })?;
         for (i, m) in self.members.iter_mut().enumerate() {
