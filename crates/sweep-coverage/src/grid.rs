@@ -64,6 +64,9 @@ pub struct CoverageGrid {
     /// Scratch for the spans of the call under way (empty between calls).
     #[serde(skip)]
     spans: Vec<(usize, usize, usize)>,
+    /// The last call's `to` cap, row by row, for the next call starting there.
+    #[serde(skip)]
+    caps: spans::CapCache,
     covered_cells: usize,
     free_cells: usize,
     path_length: Real,
@@ -144,6 +147,7 @@ impl CoverageGrid {
             last_spans: Vec::new(),
             disturbed: Vec::new(),
             spans: Vec::new(),
+            caps: spans::CapCache::default(),
             covered_cells: 0,
             free_cells,
             path_length: 0.0,
@@ -229,107 +233,40 @@ impl CoverageGrid {
         self.spans = scratch;
     }
 
-    /// The cells the footprint sweeps from `from` to `to`, row by row: (row, first
-    /// column, last column) into `out`, rows ascending (a row the footprint misses is
-    /// left out).
-    fn row_spans(&self, from: Point2, to: Point2, out: &mut Vec<(usize, usize, usize)>) {
-        let half = 0.5 * self.width;
-        let (lo_y, hi_y) = (least(from.y, to.y) - half, most(from.y, to.y) + half);
-        let (lo_x, hi_x) = (least(from.x, to.x) - half, most(from.x, to.x) + half);
-        if hi_x < self.bounds.min.x
-            || lo_x > self.bounds.max.x
-            || hi_y < self.bounds.min.y
-            || lo_y > self.bounds.max.y
-        {
-            return;
-        }
-        // (every value here is finite or ±∞, never NaN: plain comparisons, as `f64::min`
-        // and `f64::max` would give)
-        // cells whose centre coordinate lies in [lo, hi] along an axis of n cells
-        let span = |lo: Real, hi: Real, origin: Real, n: usize| -> Option<(usize, usize)> {
-            let a = most(ceil((lo - origin) / self.cell - 0.5), 0.0);
-            let b = floor((hi - origin) / self.cell - 0.5);
-            if b < a || n == 0 {
-                return None;
-            }
-            Some((a as usize, (b as usize).min(n - 1)))
-        };
-        let Some((r0, r1)) = span(lo_y, hi_y, self.bounds.min.y, self.rows) else {
-            return;
-        };
-        let d = to - from;
-        let len = d.norm();
-        let half2 = half * half;
-        // the band between the end caps: |n·(p − from)| ≤ half, 0 ≤ u·(p − from) ≤ len
-        let (u, n) = if len > 0.0 {
-            let u = d / len;
-            (u, sweep_core::Vector2::new(-u.y, u.x))
-        } else {
-            (sweep_core::Vector2::zeros(), sweep_core::Vector2::zeros())
-        };
-        for r in r0..=r1 {
-            let y = self.bounds.min.y + (r as Real + 0.5) * self.cell;
-            let (mut lo, mut hi) = (Real::INFINITY, Real::NEG_INFINITY);
-            for c in [from, to] {
-                let dy = y - c.y;
-                if dy * dy <= half2 {
-                    let s = (half2 - dy * dy).sqrt();
-                    lo = least(lo, c.x - s);
-                    hi = most(hi, c.x + s);
-                }
-            }
-            if len > 0.0 {
-                // a·x + b ∈ [min, max] for x, per constraint
-                let solve = |a: Real, b: Real, min: Real, max: Real| -> Option<(Real, Real)> {
-                    if a.abs() < 1e-12 {
-                        return (b >= min && b <= max)
-                            .then_some((Real::NEG_INFINITY, Real::INFINITY));
-                    }
-                    let (p, q) = ((min - b) / a, (max - b) / a);
-                    Some((least(p, q), most(p, q)))
-                };
-                let dy = y - from.y;
-                let across = solve(n.x, n.y * dy - n.x * from.x, -half, half);
-                let along = solve(u.x, u.y * dy - u.x * from.x, 0.0, len);
-                if let (Some(a), Some(b)) = (across, along) {
-                    let (l, h) = (most(a.0, b.0), least(a.1, b.1));
-                    if l <= h {
-                        lo = least(lo, l);
-                        hi = most(hi, h);
-                    }
-                }
-            }
-            if let Some((c0, c1)) = span(lo, hi, self.bounds.min.x, self.columns) {
-                out.push((r, c0, c1));
-            }
-        }
-    }
-
     /// Sweeps `spans` while only sweeper 0 sweeps: a free cell is a new pass unless the
     /// last call swept it too (it lies in that call's span of its row), and only new
     /// passes change a cell, so the cells both calls swept are skipped.
     fn sweep_lone(&mut self, spans: &[(usize, usize, usize)], last: &[(usize, usize, usize)]) {
-        let mut last = last.iter().peekable();
+        // (plain loops and an index into `last`: the iterator adapters cost more than
+        // the few new cells of a step)
+        let mut k = 0;
         for &(r, c0, c1) in spans {
-            while last.next_if(|s| s.0 < r).is_some() {}
+            while k < last.len() && last[k].0 < r {
+                k += 1;
+            }
             let row = r * self.columns;
             // [c0, c1] minus the last call's span of this row: the part before it and
             // the part after it
-            let (before, after) = match last.peek() {
-                Some(&&(last_row, p0, p1)) if last_row == r => {
+            match last.get(k) {
+                Some(&(last_row, p0, p1)) if last_row == r => {
                     // (c0..p0 is empty for p0 = 0)
-                    (c0..p0.min(c1 + 1), c0.max(p1 + 1)..c1 + 1)
+                    self.pass_lone(row + c0, row + p0.min(c1 + 1));
+                    self.pass_lone(row + c0.max(p1 + 1), row + c1 + 1);
                 }
-                _ => (c0..c1 + 1, 0..0),
-            };
-            for c in before.chain(after) {
-                let i = row + c;
-                if self.free[i] {
-                    if self.swept[i] == 0 {
-                        self.covered_cells += 1;
-                    }
-                    self.swept[i] = self.swept[i].saturating_add(1);
+                _ => self.pass_lone(row + c0, row + c1 + 1),
+            }
+        }
+    }
+
+    /// A new pass of the lone sweeper over the cells `start..end` (free ones only).
+    #[inline]
+    fn pass_lone(&mut self, start: usize, end: usize) {
+        for i in start..end {
+            if self.free[i] {
+                if self.swept[i] == 0 {
+                    self.covered_cells += 1;
                 }
+                self.swept[i] = self.swept[i].saturating_add(1);
             }
         }
     }
@@ -561,6 +498,7 @@ fn floor(x: Real) -> Real {
 
 #[cfg(test)]
 mod pass_rule;
+mod spans;
 
 #[cfg(test)]
 mod tests {

@@ -14,8 +14,7 @@ struct Reference {
 
 impl Reference {
     fn sweep_by(&mut self, grid: &CoverageGrid, sweeper: usize, from: Point2, to: Point2) {
-        let mut spans = Vec::new();
-        grid.row_spans(from, to, &mut spans);
+        let spans = grid.reference_spans(from, to);
         let cells: HashSet<usize> = spans
             .iter()
             .flat_map(|&(r, c0, c1)| (c0..=c1).map(move |c| r * grid.columns() + c))

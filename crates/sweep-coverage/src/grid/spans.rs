@@ -1,0 +1,228 @@
+//! The row spans of one footprint move: the cells whose centre lies within half the
+//! width of the segment, row by row, in closed form.
+//!
+//! A row's span is the hull of three parts: the end cap around `from`, the end cap
+//! around `to` and the band between them. Each part's column bounds are taken apart
+//! (⌈(l − origin) / cell − ½⌉ and ⌊(h − origin) / cell − ½⌋ are monotone in l and h,
+//! so the bounds of the hull are the least and greatest of the parts' bounds, bit for
+//! bit what the hull's own bounds are). That allows two savings:
+//! - the `to` cap of a call is the `from` cap of the next (a robot's moves chain), so
+//!   its bounds are kept per row and reused when the next call starts there;
+//! - the band reaches past both caps only on a row that crosses one of its two
+//!   straight edges: every other row meets the band, if at all, between the end lines,
+//!   inside both discs, by a margin far above rounding (see [`BAND_SLACK`]). The band
+//!   is solved on the rows within that slack of an edge only.
+
+use super::{CoverageGrid, ceil, floor, least, most};
+use sweep_core::{Point2, Real, Vector2};
+
+/// Rows within this many meters (times 1 + the coordinates' scale) of the y-range of
+/// one of the band's straight edges solve the band; the others skip it. On a row
+/// farther than δ from both edges the band's row section lies between the end lines,
+/// at least δ / 2 inside the end caps, so it cannot widen their hull; δ here is
+/// about 10⁹ times the rounding of the coordinates.
+pub(super) const BAND_SLACK: Real = 1e-6;
+
+/// The column bounds of the `to` cap of the last call, per row, for the next call
+/// starting there.
+#[derive(Debug, Clone, Default)]
+pub(super) struct CapCache {
+    /// The cap's centre (bit patterns), when the rows below are valid.
+    centre: Option<(u64, u64)>,
+    /// The first row kept.
+    first: usize,
+    /// Per row from `first`: the cap's (⌈…⌉, ⌊…⌋) bounds, (+∞, −∞) where it misses.
+    bounds: Vec<(Real, Real)>,
+    /// The call before's rows, kept for their allocation.
+    spare: Vec<(Real, Real)>,
+}
+
+impl PartialEq for CapCache {
+    /// A cache: equal grids may hold different ones.
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+fn key(p: Point2) -> (u64, u64) {
+    (p.x.to_bits(), p.y.to_bits())
+}
+
+/// `i as Real` for an index below 2⁶³ (through i64: the same value, and a signed
+/// conversion is one instruction where an unsigned one is several).
+#[inline]
+#[allow(
+    clippy::cast_possible_wrap,
+    reason = "indices of a grid of at most MAX_CELLS"
+)]
+fn real(i: usize) -> Real {
+    i as i64 as Real
+}
+
+/// `x as usize` for a whole x in [0, 2⁶³) (through i64, as [`real`]).
+#[inline]
+fn index(x: Real) -> usize {
+    x as i64 as usize
+}
+
+impl CoverageGrid {
+    /// The (⌈…⌉, ⌊…⌋) column bounds of the part [lo, hi] of a row (before clamping).
+    #[inline]
+    fn part_bounds(&self, lo: Real, hi: Real) -> (Real, Real) {
+        let origin = self.bounds.min.x;
+        (
+            ceil((lo - origin) / self.cell - 0.5),
+            floor((hi - origin) / self.cell - 0.5),
+        )
+    }
+
+    /// The bounds of the cap of half-width² `half2` around `c` on the row at `y`.
+    #[inline]
+    fn cap_bounds(&self, c: Point2, y: Real, half2: Real) -> (Real, Real) {
+        let dy = y - c.y;
+        if dy * dy <= half2 {
+            let s = (half2 - dy * dy).sqrt();
+            self.part_bounds(c.x - s, c.x + s)
+        } else {
+            (Real::INFINITY, Real::NEG_INFINITY)
+        }
+    }
+
+    /// The rows (first, last) whose centre lies within the footprint's bounding box
+    /// from `from` to `to`, if it meets the grid.
+    pub(super) fn rows_of(&self, from: Point2, to: Point2) -> Option<(usize, usize)> {
+        let half = 0.5 * self.width;
+        let (lo_y, hi_y) = (least(from.y, to.y) - half, most(from.y, to.y) + half);
+        let (lo_x, hi_x) = (least(from.x, to.x) - half, most(from.x, to.x) + half);
+        if hi_x < self.bounds.min.x
+            || lo_x > self.bounds.max.x
+            || hi_y < self.bounds.min.y
+            || lo_y > self.bounds.max.y
+        {
+            return None;
+        }
+        let a = most(ceil((lo_y - self.bounds.min.y) / self.cell - 0.5), 0.0);
+        let b = floor((hi_y - self.bounds.min.y) / self.cell - 0.5);
+        if b < a || self.rows == 0 || self.columns == 0 {
+            return None;
+        }
+        Some((index(a), index(b).min(self.rows - 1)))
+    }
+
+    /// The cells the footprint sweeps from `from` to `to`, row by row: (row, first
+    /// column, last column) into `out`, rows ascending (a row the footprint misses is
+    /// left out).
+    pub(super) fn row_spans(
+        &mut self,
+        from: Point2,
+        to: Point2,
+        out: &mut Vec<(usize, usize, usize)>,
+    ) {
+        let Some((r0, r1)) = self.rows_of(from, to) else {
+            return;
+        };
+        let half = 0.5 * self.width;
+        let half2 = half * half;
+        let band = Band::new(from, to, half);
+        let mut cache = std::mem::take(&mut self.caps);
+        let reuse = cache.centre == Some(key(from));
+        // the last call's rows become the spare, read as this call's `from` cap
+        std::mem::swap(&mut cache.bounds, &mut cache.spare);
+        cache.bounds.clear();
+        let last = self.columns - 1;
+        for r in r0..=r1 {
+            let y = self.bounds.min.y + (real(r) + 0.5) * self.cell;
+            let kept = r.checked_sub(cache.first).and_then(|k| cache.spare.get(k));
+            let (mut a, mut b) = match kept {
+                Some(&kept) if reuse => kept,
+                _ => self.cap_bounds(from, y, half2),
+            };
+            let end = self.cap_bounds(to, y, half2);
+            cache.bounds.push(end);
+            a = least(a, end.0);
+            b = most(b, end.1);
+            if let Some(band) = &band {
+                if band.near_edge(y) {
+                    if let Some((l, h)) = band.section(from, y) {
+                        let part = self.part_bounds(l, h);
+                        a = least(a, part.0);
+                        b = most(b, part.1);
+                    }
+                }
+            }
+            let a = most(a, 0.0);
+            if b < a {
+                continue;
+            }
+            out.push((r, index(a), index(b).min(last)));
+        }
+        cache.first = r0;
+        cache.centre = Some(key(to));
+        self.caps = cache;
+    }
+}
+
+/// The band between the end caps of a move of positive length: |n·(p − from)| ≤ half,
+/// 0 ≤ u·(p − from) ≤ len.
+struct Band {
+    u: Vector2,
+    n: Vector2,
+    len: Real,
+    half: Real,
+    /// The y-ranges of the two straight edges, grown by the slack.
+    edges: [(Real, Real); 2],
+}
+
+impl Band {
+    fn new(from: Point2, to: Point2, half: Real) -> Option<Self> {
+        let d = to - from;
+        let len = d.norm();
+        if len <= 0.0 {
+            return None;
+        }
+        let u = d / len;
+        let n = Vector2::new(-u.y, u.x);
+        let scale = [from.x, from.y, to.x, to.y, half]
+            .iter()
+            .fold(1.0, |m: Real, v| most(m, 1.0 + v.abs()));
+        let slack = BAND_SLACK * scale;
+        let edge = |k: Real| {
+            let (p, q) = (from.y + k * n.y * half, to.y + k * n.y * half);
+            (least(p, q) - slack, most(p, q) + slack)
+        };
+        Some(Self {
+            u,
+            n,
+            len,
+            half,
+            edges: [edge(1.0), edge(-1.0)],
+        })
+    }
+
+    /// Whether the row at `y` lies within the slack of a straight edge.
+    #[inline]
+    fn near_edge(&self, y: Real) -> bool {
+        self.edges.iter().any(|&(lo, hi)| y >= lo && y <= hi)
+    }
+
+    /// The band's section of the row at `y`, if any.
+    fn section(&self, from: Point2, y: Real) -> Option<(Real, Real)> {
+        // a·x + b ∈ [min, max] for x, per constraint
+        let solve = |a: Real, b: Real, min: Real, max: Real| -> Option<(Real, Real)> {
+            if a.abs() < 1e-12 {
+                return (b >= min && b <= max).then_some((Real::NEG_INFINITY, Real::INFINITY));
+            }
+            let (p, q) = ((min - b) / a, (max - b) / a);
+            Some((least(p, q), most(p, q)))
+        };
+        let (u, n) = (self.u, self.n);
+        let dy = y - from.y;
+        let across = solve(n.x, n.y * dy - n.x * from.x, -self.half, self.half)?;
+        let along = solve(u.x, u.y * dy - u.x * from.x, 0.0, self.len)?;
+        let (l, h) = (most(across.0, along.0), least(across.1, along.1));
+        (l <= h).then_some((l, h))
+    }
+}
+
+#[cfg(test)]
+mod tests;
