@@ -82,35 +82,15 @@ pub struct AvoidCollision {
     backing: Option<Drive>,
 }
 
-impl Default for AvoidCollision {
-    fn default() -> Self {
-        Self::with(AvoidCollisionParams::default())
-    }
-}
+validated_constructors!(AvoidCollision, AvoidCollisionParams);
 
 impl AvoidCollision {
-    /// The behaviour with `params`.
-    ///
-    /// # Errors
-    ///
-    /// As [`AvoidCollisionParams::validate`].
-    pub fn new(params: AvoidCollisionParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self::with(params))
-    }
-
     fn with(params: AvoidCollisionParams) -> Self {
         Self {
             ambient: Ambient::new(params.ambient_cap),
             params,
             backing: None,
         }
-    }
-
-    /// The parameters.
-    #[must_use]
-    pub fn params(&self) -> &AvoidCollisionParams {
-        &self.params
     }
 
     fn turn_away(&self, proximity: &[u16], layout: &SensorLayout) -> Real {

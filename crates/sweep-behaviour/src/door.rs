@@ -106,35 +106,15 @@ pub struct DoorTraversal {
     crossing: bool,
 }
 
-impl Default for DoorTraversal {
-    fn default() -> Self {
-        Self::with(DoorTraversalParams::default())
-    }
-}
+validated_constructors!(DoorTraversal, DoorTraversalParams);
 
 impl DoorTraversal {
-    /// The behaviour with `params`.
-    ///
-    /// # Errors
-    ///
-    /// As [`DoorTraversalParams::validate`].
-    pub fn new(params: DoorTraversalParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self::with(params))
-    }
-
     fn with(params: DoorTraversalParams) -> Self {
         Self {
             ambient: Ambient::new(params.ambient_cap),
             params,
             crossing: false,
         }
-    }
-
-    /// The parameters.
-    #[must_use]
-    pub fn params(&self) -> &DoorTraversalParams {
-        &self.params
     }
 
     /// Whether the robot is on its way through (on the axis), rather than still

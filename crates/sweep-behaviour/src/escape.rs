@@ -131,23 +131,9 @@ pub struct Escape {
     escapes: u64,
 }
 
-impl Default for Escape {
-    fn default() -> Self {
-        Self::with(EscapeParams::default())
-    }
-}
+validated_constructors!(Escape, EscapeParams);
 
 impl Escape {
-    /// The behaviour with `params`.
-    ///
-    /// # Errors
-    ///
-    /// As [`EscapeParams::validate`].
-    pub fn new(params: EscapeParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self::with(params))
-    }
-
     fn with(params: EscapeParams) -> Self {
         Self {
             params,
@@ -161,12 +147,6 @@ impl Escape {
             was_bumped: false,
             escapes: 0,
         }
-    }
-
-    /// The parameters.
-    #[must_use]
-    pub fn params(&self) -> &EscapeParams {
-        &self.params
     }
 
     /// How many escapes this behaviour has started since it was made.

@@ -127,23 +127,9 @@ pub struct GoToPoint {
     blocked: Option<(Real, Real)>,
 }
 
-impl Default for GoToPoint {
-    fn default() -> Self {
-        Self::with(GoToPointParams::default())
-    }
-}
+validated_constructors!(GoToPoint, GoToPointParams);
 
 impl GoToPoint {
-    /// The behaviour with `params`.
-    ///
-    /// # Errors
-    ///
-    /// As [`GoToPointParams::validate`].
-    pub fn new(params: GoToPointParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self::with(params))
-    }
-
     fn with(params: GoToPointParams) -> Self {
         Self {
             ambient: Ambient::new(params.ambient_cap),
@@ -151,12 +137,6 @@ impl GoToPoint {
             next: 0,
             blocked: None,
         }
-    }
-
-    /// The parameters.
-    #[must_use]
-    pub fn params(&self) -> &GoToPointParams {
-        &self.params
     }
 
     /// Whether it has given way to the wall follower (the way to the goal is blocked).

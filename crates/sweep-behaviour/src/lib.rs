@@ -68,6 +68,36 @@
 #![warn(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
 
+/// `Default` (the default parameters), `new` (validated parameters) and `params` for a
+/// behaviour `$ty` with parameters `$params` and an infallible `fn with($params) -> Self`.
+macro_rules! validated_constructors {
+    ($ty:ident, $params:ident) => {
+        impl Default for $ty {
+            fn default() -> Self {
+                Self::with($params::default())
+            }
+        }
+
+        impl $ty {
+            /// The behaviour with `params`.
+            ///
+            /// # Errors
+            ///
+            #[doc = concat!("As [`", stringify!($params), "::validate`].")]
+            pub fn new(params: $params) -> Result<Self, crate::error::Error> {
+                params.validate()?;
+                Ok(Self::with(params))
+            }
+
+            /// The parameters.
+            #[must_use]
+            pub fn params(&self) -> &$params {
+                &self.params
+            }
+        }
+    };
+}
+
 pub mod arbiter;
 pub mod avoid;
 pub mod cover;

@@ -114,23 +114,9 @@ pub struct WallFollow {
     last: Option<sweep_core::Point2>,
 }
 
-impl Default for WallFollow {
-    fn default() -> Self {
-        Self::with(WallFollowParams::default())
-    }
-}
+validated_constructors!(WallFollow, WallFollowParams);
 
 impl WallFollow {
-    /// The behaviour with `params`.
-    ///
-    /// # Errors
-    ///
-    /// As [`WallFollowParams::validate`].
-    pub fn new(params: WallFollowParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self::with(params))
-    }
-
     fn with(params: WallFollowParams) -> Self {
         Self {
             ambient: Ambient::new(params.ambient_cap),
@@ -139,12 +125,6 @@ impl WallFollow {
             lost_for: 0.0,
             last: None,
         }
-    }
-
-    /// The parameters.
-    #[must_use]
-    pub fn params(&self) -> &WallFollowParams {
-        &self.params
     }
 
     /// The side of the wall being followed, `None` when not following.
