@@ -235,19 +235,7 @@ mod tests {
         proximity: &'a [u16],
         time: Real,
     ) -> BehaviourPercept<'a> {
-        BehaviourPercept {
-            proximity,
-            layout: crate::sensing::khepera(),
-            pose,
-            bumped: false,
-            bump_bearing: None,
-            time,
-            dt: 0.02,
-            goal,
-            radius: 0.17,
-            max_speed: 0.3,
-            last_command: VelocitySetPoint::STOP,
-        }
+        crate::sensing::test_percept(goal, pose, proximity, time)
     }
 
     #[test]

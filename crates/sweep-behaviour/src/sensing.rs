@@ -29,6 +29,30 @@ pub(crate) fn khepera() -> &'static sweep_core::SensorLayout {
     &LAYOUT
 }
 
+/// A percept for the unit tests: the Khepera II's layout, a 0.17 m vacuum at 0.3 m/s,
+/// no bump, ticks of 20 ms, at `time`.
+#[cfg(test)]
+pub(crate) fn test_percept<'a>(
+    goal: &'a sweep_core::Goal,
+    pose: sweep_core::Pose,
+    proximity: &'a [u16],
+    time: sweep_core::Real,
+) -> sweep_core::BehaviourPercept<'a> {
+    sweep_core::BehaviourPercept {
+        proximity,
+        layout: khepera(),
+        pose,
+        bumped: false,
+        bump_bearing: None,
+        time,
+        dt: 0.02,
+        goal,
+        radius: 0.17,
+        max_speed: 0.3,
+        last_command: sweep_core::VelocitySetPoint::STOP,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -224,19 +224,7 @@ mod tests {
     use sweep_core::{Point2, Pose};
 
     fn percept<'a>(goal: &'a Goal, pose: Pose, proximity: &'a [u16]) -> BehaviourPercept<'a> {
-        BehaviourPercept {
-            proximity,
-            layout: crate::sensing::khepera(),
-            pose,
-            bumped: false,
-            bump_bearing: None,
-            time: 0.0,
-            dt: 0.02,
-            goal,
-            radius: 0.17,
-            max_speed: 0.3,
-            last_command: VelocitySetPoint::STOP,
-        }
+        crate::sensing::test_percept(goal, pose, proximity, 0.0)
     }
 
     #[test]
