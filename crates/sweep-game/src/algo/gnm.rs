@@ -1,6 +1,7 @@
 //! N-player mixed equilibria by the global Newton method (the method of Gambit's `gnm`,
 //! after Govindan and Wilson 2003).
 
+use std::cell::RefCell;
 use std::collections::HashMap;
 
 use crate::error::Error;
@@ -8,8 +9,9 @@ use crate::game::Game;
 use crate::profile::MixedProfile;
 use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
 
+use super::expect::Expectations;
 use super::liap::SplitMix;
-use super::linalg::{solve, solve_signed};
+use super::linalg::{Lu, solve};
 use super::nplayer::Tables;
 use super::regret::max_regret;
 
@@ -35,9 +37,12 @@ use super::regret::max_regret;
 /// the path's orientation, which does not flip where `λ` turns. Where a strategy enters
 /// or leaves the support, the step ends on the piece's boundary (found exactly, by
 /// Newton's method with the boundary's equation) and the next piece's tangent gets the
-/// same orientation. Each step predicts `y + h t` and corrects by Newton's method on
-/// `H = 0` orthogonally to `t`; a step whose corrector does not converge is halved,
-/// one that converges at once lengthens the next (up to `max_step`). Between two points
+/// same orientation. Each step predicts `y + h t` and corrects on `H = 0` orthogonally
+/// to the previous tangent by the chord method (the Jacobian of the step's start, kept
+/// while the residual falls tenfold per iteration and refreshed when it does not; only
+/// `H` itself, the expected cost of each action, is evaluated in between), then by
+/// Newton's method if that fails; a step whose corrector does not converge is halved,
+/// one that converges within 5 iterations lengthens the next (up to `max_step`). Between two points
 /// on either side of `λ = 0` the zero of `H(·, 0)` is found by Newton's method from the
 /// interpolated point, and `r(z)` there (polished, below) is reported when its measured
 /// regret is at most `tolerance × (max cost − min cost)`.
@@ -100,7 +105,7 @@ pub struct GlobalNewton {
     /// Size of the perturbation of the costs (rescaled into `[0, 1]`) the path is
     /// followed on (default 2e-10): it makes degenerate games generic.
     pub perturbation: f64,
-    /// Paths tried after one that stalls, each from the next seed (default 3).
+    /// Paths tried after one that stalls, each from the next seed (default 7).
     pub restarts: u32,
 }
 
@@ -113,7 +118,7 @@ impl Default for GlobalNewton {
             max_step: 0.3,
             max_steps: 1_000_000,
             perturbation: 2e-10,
-            restarts: 3,
+            restarts: 7,
         }
     }
 }
@@ -134,6 +139,10 @@ impl GlobalNewton {
 struct Homotopy<'t> {
     t: &'t Tables,
     b: Vec<f64>,
+    /// the expected costs of the last evaluation (reused buffers)
+    scratch: RefCell<Expectations>,
+    /// the expected costs of each action and scratch, for [`Homotopy::residual`]
+    costs: RefCell<[Vec<f64>; 2]>,
 }
 
 /// `H` and its Jacobian at one point of one piece.
@@ -143,10 +152,10 @@ struct Eval {
     jac: Vec<f64>,
 }
 
-/// The last row of a corrector's system: orthogonal to the tangent, or on the boundary
-/// `g_k = 0` of the piece.
-enum Last<'a> {
-    Orthogonal(&'a [f64]),
+/// The last equation of a corrector: steps orthogonal to the row its factorisation
+/// was built with, or the boundary `g_k = 0` of the piece.
+enum Last {
+    Orthogonal,
     Boundary(usize),
 }
 
@@ -204,14 +213,15 @@ impl Homotopy<'_> {
         let d = t.d;
         let actions = t.space.actions();
         let sigma = self.sigma(&y[..d], s);
-        let (e, m) = t.expectations(&sigma);
+        let mut ex = self.scratch.borrow_mut();
+        t.expect_into(&sigma, &mut ex);
         let lambda = y[d];
         let mut h = vec![0.0; d];
         let mut jac = vec![0.0; d * (d + 1)];
-        for i in 0..t.n {
-            for a in 0..actions[i] {
+        for (i, row) in sigma.iter().enumerate() {
+            for (a, &p) in row.iter().enumerate() {
                 let k = t.offsets[i] + a;
-                h[k] = y[k] - sigma[i][a] + e[i][a] - lambda * self.b[k];
+                h[k] = y[k] - p + ex.e[k] - lambda * self.b[k];
                 let row = &mut jac[k * (d + 1)..(k + 1) * (d + 1)];
                 row[k] = 1.0;
                 row[d] = -self.b[k];
@@ -224,8 +234,8 @@ impl Homotopy<'_> {
             let kj = actions[j];
             let support: Vec<usize> = (0..kj).filter(|&b| s[oj + b]).collect();
             let inv = 1.0 / support.len() as f64;
-            for i in 0..t.n {
-                for a in 0..actions[i] {
+            for (i, &ki) in actions.iter().enumerate() {
+                for a in 0..ki {
                     let k = t.offsets[i] + a;
                     let row = &mut jac[k * (d + 1)..(k + 1) * (d + 1)];
                     if i == j {
@@ -236,7 +246,7 @@ impl Homotopy<'_> {
                         }
                         continue;
                     }
-                    let mm = &m[i][j][a * kj..(a + 1) * kj];
+                    let mm = &ex.block(t.n, i, j, ki * kj)[a * kj..(a + 1) * kj];
                     let mean: f64 = support.iter().map(|&b| mm[b]).sum::<f64>() * inv;
                     for &b in &support {
                         row[oj + b] += mm[b] - mean;
@@ -245,6 +255,25 @@ impl Homotopy<'_> {
             }
         }
         Eval { h, jac }
+    }
+
+    /// `H(y)` alone for `y = (z, λ)` on the piece `s` (no derivatives: the expected
+    /// costs of each action only).
+    fn residual(&self, y: &[f64], s: &[bool]) -> Vec<f64> {
+        let t = self.t;
+        let d = t.d;
+        let sigma = self.sigma(&y[..d], s);
+        let mut buffers = self.costs.borrow_mut();
+        let [e, w] = &mut *buffers;
+        t.action_costs_into(&sigma, e, w);
+        let mut h = vec![0.0; d];
+        for (i, row) in sigma.iter().enumerate() {
+            for (a, &p) in row.iter().enumerate() {
+                let k = t.offsets[i] + a;
+                h[k] = y[k] - p + e[k] - y[d] * self.b[k];
+            }
+        }
+        h
     }
 
     /// The gradient of the constraint `g_k` of the piece `s` (in `z`; 0 in `λ`).
@@ -264,54 +293,72 @@ impl Homotopy<'_> {
     }
 
     /// The tangent where `DH` is `jac`, oriented by `orientation` (the sign of
-    /// `det [DH; tᵀ]`), using `prev` for the last row; `None` if the system is singular.
-    fn tangent(&self, jac: Vec<f64>, prev: &[f64], orientation: f64) -> Option<Vec<f64>> {
+    /// `det [DH; tᵀ]`), using `prev` for the last row, and the factorisation of that
+    /// matrix; `None` if it is singular.
+    fn tangent(&self, jac: &[f64], prev: &[f64], orientation: f64) -> Option<(Vec<f64>, Lu)> {
         let n = self.t.d + 1;
-        let mut a = jac;
+        let mut a = jac.to_vec();
         a.extend_from_slice(prev);
+        let lu = Lu::new(a, n)?;
         let mut x = vec![0.0; n];
         x[n - 1] = 1.0;
-        let sign = solve_signed(&mut a, &mut x, n)?;
-        let scale = sign * orientation / norm(&x);
-        Some(x.into_iter().map(|v| v * scale).collect())
+        lu.solve(&mut x);
+        let scale = lu.sign() * orientation / norm(&x);
+        Some((x.into_iter().map(|v| v * scale).collect(), lu))
     }
 
     /// Newton's method on `H = 0` on the piece `s` from `y`, with `last` as the extra
-    /// equation; the point if it converges within 8 iterations, how many it took, and
-    /// `DH` there.
+    /// equation (whose row is `row`), as the chord method: the Jacobian `lu` (of the
+    /// step's start) is kept while the residual falls tenfold per iteration, and
+    /// refreshed at the current point (up to 3 times) when it does not; with `newton`,
+    /// refreshed at every iteration (until the residual fails to halve). The point if it
+    /// converges within 16 iterations, and how many it took.
     fn correct(
         &self,
         mut y: Vec<f64>,
         s: &[bool],
-        last: &Last<'_>,
-    ) -> Option<(Vec<f64>, usize, Vec<f64>)> {
+        last: &Last,
+        row: &[f64],
+        lu: &Lu,
+        newton: bool,
+    ) -> Option<(Vec<f64>, usize)> {
         let n = self.t.d + 1;
         let mut previous = f64::INFINITY;
-        for it in 0..8 {
-            let ev = self.eval(&y, s);
-            let res = norm(&ev.h);
-            let (row, gap) = match last {
-                Last::Orthogonal(t) => (t.to_vec(), 0.0),
-                Last::Boundary(k) => (self.slack_gradient(*k, s), self.slack(&y[..n - 1], s)[*k]),
+        let mut fresh: Option<Lu> = None;
+        let mut refreshes = 0;
+        for it in 0..16 {
+            let mut rhs = self.residual(&y, s);
+            let res = norm(&rhs);
+            let gap = match last {
+                Last::Orthogonal => 0.0,
+                Last::Boundary(k) => self.slack(&y[..n - 1], s)[*k],
             };
             if res <= 1e-11 && gap.abs() <= 1e-13 {
-                return Some((y, it, ev.jac));
+                return Some((y, it));
             }
-            if it > 1 && res > 0.5 * previous {
+            if !res.is_finite() || (newton && it > 1 && res > 0.5 * previous) {
                 return None;
             }
+            if it > 0 && (newton || res > 0.1 * previous) {
+                if !newton && refreshes == 3 {
+                    return None;
+                }
+                refreshes += 1;
+                let mut a = self.eval(&y, s).jac;
+                a.extend_from_slice(row);
+                fresh = Some(Lu::new(a, n)?);
+            }
             previous = res;
-            let mut a = ev.jac;
-            a.extend_from_slice(&row);
-            let mut rhs: Vec<f64> = ev.h.iter().map(|v| -v).collect();
+            for v in &mut rhs {
+                *v = -*v;
+            }
             rhs.push(-gap);
-            solve(&mut a, &mut rhs, n)?;
+            fresh.as_ref().unwrap_or(lu).solve(&mut rhs);
             for (v, dv) in y.iter_mut().zip(&rhs) {
                 *v += dv;
             }
         }
-        let ev = self.eval(&y, s);
-        (norm(&ev.h) <= 1e-9).then_some((y, 8, ev.jac))
+        None
     }
 
     /// The zero of `H(·, 0)` on the piece `s` near `z` by Newton's method, as a profile.
@@ -347,11 +394,16 @@ fn norm(v: &[f64]) -> f64 {
 /// search.
 type OnZero<'f> = dyn FnMut(&mut Run<'_>, Vec<Vec<f64>>) -> Option<Termination> + 'f;
 
-/// Where the path is: a point, its piece, its tangent.
+/// Where the path is: a point, its piece, its tangent, `DH` there and the factorisation
+/// of `DH` with the previous tangent as last row (the next step's corrector).
 struct Point {
     y: Vec<f64>,
     s: Vec<bool>,
     t: Vec<f64>,
+    jac: Vec<f64>,
+    /// the previous tangent (the last row of `lu`)
+    prev: Vec<f64>,
+    lu: Lu,
 }
 
 impl GlobalNewton {
@@ -408,8 +460,19 @@ impl GlobalNewton {
     ) -> Result<(Point, usize), bool> {
         let d = hom.t.d;
         let pred: Vec<f64> = p.y.iter().zip(&p.t).map(|(a, b)| a + h * b).collect();
-        let (next, its, mut jac) = hom
-            .correct(pred.clone(), &p.s, &Last::Orthogonal(&p.t))
+        // the chord method first, Newton's method if it fails
+        let (next, its) = [false, true]
+            .into_iter()
+            .find_map(|newton| {
+                hom.correct(
+                    pred.clone(),
+                    &p.s,
+                    &Last::Orthogonal,
+                    &p.prev,
+                    &p.lu,
+                    newton,
+                )
+            })
             .ok_or(true)?;
         // a corrector that moves far from the prediction may have jumped to another
         // branch of the path
@@ -426,7 +489,16 @@ impl GlobalNewton {
         if let Some(first) = first_crossing(&hom.slack(&p.y[..d], &p.s), &g1) {
             let (w, k) = first;
             let guess: Vec<f64> = p.y.iter().zip(&end).map(|(a, b)| a + w * (b - a)).collect();
-            let (yb, _, _) = hom.correct(guess, &p.s, &Last::Boundary(k)).ok_or(true)?;
+            let mut a = p.jac.clone();
+            let row = hom.slack_gradient(k, &p.s);
+            a.extend_from_slice(&row);
+            let lu = Lu::new(a, d + 1).ok_or(true)?;
+            let (yb, _) = [false, true]
+                .into_iter()
+                .find_map(|newton| {
+                    hom.correct(guess.clone(), &p.s, &Last::Boundary(k), &row, &lu, newton)
+                })
+                .ok_or(true)?;
             if hom
                 .slack(&yb[..d], &p.s)
                 .iter()
@@ -437,21 +509,31 @@ impl GlobalNewton {
             }
             end = yb;
             s[k] = !s[k];
-            jac = hom.eval(&end, &s).jac;
         }
+        let jac = hom.eval(&end, &s).jac;
         let (l0, l1) = (p.y[d], end[d]);
         if (l0 > 0.0) != (l1 > 0.0) {
             let w = l0 / (l0 - l1);
             let z: Vec<f64> = (0..d).map(|k| p.y[k] + w * (end[k] - p.y[k])).collect();
             *crossing = Some(hom.zero_at_lambda_0(z, &p.s));
         }
-        let t = hom.tangent(jac, &p.t, orientation).ok_or(false)?;
+        let (t, lu) = hom.tangent(&jac, &p.t, orientation).ok_or(false)?;
         // within a piece the path is smooth: a sharp turn means the step was too long
         let turn: f64 = t.iter().zip(&p.t).map(|(a, b)| a * b).sum();
         if s == p.s && turn < 0.9 && h > 1e-9 {
             return Err(true);
         }
-        Ok((Point { y: end, s, t }, its))
+        Ok((
+            Point {
+                y: end,
+                s,
+                t,
+                jac,
+                prev: p.t.clone(),
+                lu,
+            },
+            its,
+        ))
     }
 
     /// Follows the path, calling `found` at each crossing of `λ = 0`; the termination.
@@ -470,12 +552,21 @@ impl GlobalNewton {
         for v in &mut t {
             *v *= scale;
         }
-        let mut a = hom.eval(&y, &s).jac;
+        let jac = hom.eval(&y, &s).jac;
+        let mut a = jac.clone();
         a.extend_from_slice(&t);
-        let Some(orientation) = solve_signed(&mut a, &mut vec![0.0; d + 1], d + 1) else {
+        let Some(lu) = Lu::new(a, d + 1) else {
             return Termination::Stalled;
         };
-        let mut p = Point { y, s, t };
+        let orientation = lu.sign();
+        let mut p = Point {
+            y,
+            s,
+            prev: t.clone(),
+            t,
+            jac,
+            lu,
+        };
         let mut h = self.max_step;
         let mut visited: HashMap<Vec<bool>, Vec<Vec<f64>>> = HashMap::new();
         for _ in 0..self.max_steps {
@@ -489,7 +580,7 @@ impl GlobalNewton {
                         return Termination::Stalled;
                     }
                     p = next;
-                    if its <= 2 {
+                    if its <= 5 {
                         h = (h * 2.0).min(self.max_step);
                     }
                 }
@@ -597,7 +688,12 @@ impl<G: Game + ?Sized> Solver<G> for GlobalNewton {
             };
             let perturbed = path.perturbed(&t);
             let (b, y, support) = path.start(&perturbed);
-            let hom = Homotopy { t: &perturbed, b };
+            let hom = Homotopy {
+                t: &perturbed,
+                b,
+                scratch: RefCell::default(),
+                costs: RefCell::default(),
+            };
             termination = path.follow(&hom, y, support, &mut run, &mut on_zero);
             if termination != Termination::Stalled {
                 break;

@@ -13,13 +13,24 @@ pub(crate) fn solve_signed(a: &mut [f64], b: &mut [f64], n: usize) -> Option<f64
 
 /// [`solve_signed`], calling `a` singular when a pivot is at most `rel` times its
 /// largest entry.
+pub(crate) fn solve_signed_rel(a: &mut [f64], b: &mut [f64], n: usize, rel: f64) -> Option<f64> {
+    debug_assert_eq!(b.len(), n);
+    let mut pivots = vec![0; n];
+    let sign = factor(a, n, rel, &mut pivots)?;
+    substitute(a, &pivots, b);
+    Some(sign)
+}
+
+/// Factors the `n × n` row-major `a` in place as `P a = L U` by Gaussian elimination
+/// with partial pivoting (the multipliers of `L` below the diagonal, `U` on and above
+/// it; `pivots[c]` the row swapped with row `c`); the sign of the determinant, or `None`
+/// when a pivot is at most `rel` times the largest entry.
 #[allow(
     clippy::many_single_char_names,
     reason = "matrix code in the textbook notation (n, m, i, j, k)"
 )]
-pub(crate) fn solve_signed_rel(a: &mut [f64], b: &mut [f64], n: usize, rel: f64) -> Option<f64> {
+fn factor(a: &mut [f64], n: usize, rel: f64, pivots: &mut [usize]) -> Option<f64> {
     debug_assert_eq!(a.len(), n * n);
-    debug_assert_eq!(b.len(), n);
     let mut sign = 1.0;
     let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(1e-300);
     for col in 0..n {
@@ -29,35 +40,88 @@ pub(crate) fn solve_signed_rel(a: &mut [f64], b: &mut [f64], n: usize, rel: f64)
         if best <= rel * scale {
             return None;
         }
+        pivots[col] = piv;
         if piv != col {
             for c in 0..n {
                 a.swap(piv * n + c, col * n + c);
             }
-            b.swap(piv, col);
             sign = -sign;
         }
         let d = a[col * n + col];
         if d < 0.0 {
             sign = -sign;
         }
-        for r in col + 1..n {
-            let f = a[r * n + col] / d;
+        let (top, rest) = a.split_at_mut((col + 1) * n);
+        let pivot = &top[col * n + col + 1..];
+        for row in rest.chunks_exact_mut(n) {
+            let f = row[col] / d;
+            row[col] = f;
             if f != 0.0 {
-                for c in col..n {
-                    a[r * n + c] -= f * a[col * n + c];
+                for (x, &p) in row[col + 1..].iter_mut().zip(pivot) {
+                    *x -= f * p;
                 }
-                b[r] -= f * b[col];
+            }
+        }
+    }
+    Some(sign)
+}
+
+/// Solves `a x = b` in place with the factors of [`factor`].
+fn substitute(lu: &[f64], pivots: &[usize], b: &mut [f64]) {
+    let n = pivots.len();
+    for (col, &p) in pivots.iter().enumerate() {
+        b.swap(col, p);
+    }
+    for col in 0..n {
+        let bc = b[col];
+        if bc != 0.0 {
+            for r in col + 1..n {
+                b[r] -= lu[r * n + col] * bc;
             }
         }
     }
     for col in (0..n).rev() {
-        let mut s = b[col];
-        for c in col + 1..n {
-            s -= a[col * n + c] * b[c];
-        }
-        b[col] = s / a[col * n + col];
+        let row = &lu[col * n + col + 1..(col + 1) * n];
+        let s = b[col]
+            - row
+                .iter()
+                .zip(&b[col + 1..])
+                .map(|(x, y)| x * y)
+                .sum::<f64>();
+        b[col] = s / lu[col * n + col];
     }
-    Some(sign)
+}
+
+/// An LU factorisation of a square matrix, kept to solve several right-hand sides.
+#[derive(Debug, Clone)]
+pub(crate) struct Lu {
+    factors: Vec<f64>,
+    pivots: Vec<usize>,
+    sign: f64,
+}
+
+impl Lu {
+    /// Factors the `n × n` row-major `a`; `None` if it is (numerically) singular, as
+    /// [`solve_signed`] says.
+    pub(crate) fn new(mut a: Vec<f64>, n: usize) -> Option<Self> {
+        let mut pivots = vec![0; n];
+        let sign = factor(&mut a, n, 1e-11, &mut pivots)?;
+        Some(Self {
+            factors: a,
+            pivots,
+            sign,
+        })
+    }
+
+    /// The sign of the determinant (±1).
+    pub(crate) fn sign(&self) -> f64 {
+        self.sign
+    }
+
+    /// Solves `a x = b` in place.
+    pub(crate) fn solve(&self, b: &mut [f64]) {
+        substitute(&self.factors, &self.pivots, b);
+    }
 }
 
 /// The inverse of the `n × n` row-major `a` by Gauss–Jordan elimination with partial
@@ -148,6 +212,23 @@ mod tests {
         assert!((b[0] - 0.8).abs() < 1e-12 && (b[1] - 1.4).abs() < 1e-12);
         let mut a = vec![1.0, 2.0, 2.0, 4.0];
         assert!(solve(&mut a, &mut [1.0, 2.0], 2).is_none());
+    }
+
+    #[test]
+    fn an_lu_factorisation_solves_several_right_hand_sides() {
+        let a = vec![0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 2.0, 0.0, 3.0];
+        let lu = Lu::new(a.clone(), 3).unwrap();
+        for b in [[1.0, 2.0, 3.0], [-1.0, 0.5, 4.0]] {
+            let mut x = b;
+            lu.solve(&mut x);
+            for r in 0..3 {
+                let ax: f64 = (0..3).map(|c| a[r * 3 + c] * x[c]).sum();
+                assert!((ax - b[r]).abs() < 1e-14, "{ax} {}", b[r]);
+            }
+        }
+        // det = 0·(3 − 0) − 2·(3 − 0) + 1·(0 − 2) = −8
+        assert_eq!(lu.sign(), -1.0);
+        assert!(Lu::new(vec![1.0, 2.0, 2.0, 4.0], 2).is_none());
     }
 
     #[test]

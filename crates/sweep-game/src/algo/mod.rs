@@ -27,6 +27,7 @@ mod bimatrix;
 mod correlated;
 mod enumpoly;
 mod exact;
+mod expect;
 mod gnm;
 mod ipa;
 mod lemke;

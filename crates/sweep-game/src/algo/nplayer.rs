@@ -6,8 +6,9 @@ use crate::error::Error;
 use crate::game::Game;
 use crate::profile::MixedProfile;
 use crate::solver::{Equilibrium, Limits, Run, Solution, Termination};
-use crate::space::{ProfileSpace, advance};
+use crate::space::ProfileSpace;
 
+use super::expect::Expectations;
 use super::linalg::solve;
 use super::regret::max_regret;
 
@@ -22,6 +23,9 @@ pub(crate) struct Tables {
     /// the total number of actions, `Σ k_i`
     pub(crate) d: usize,
     pub(crate) costs: Vec<Vec<f64>>,
+    /// Player `i`'s rescaled costs with its own action outermost:
+    /// `major[i][a · (P / k_i) + r]`, `r` the row-major index of the others' actions.
+    pub(crate) major: Vec<Vec<f64>>,
     /// max cost − min cost of the original game (0 for a constant game)
     pub(crate) range: f64,
 }
@@ -48,13 +52,18 @@ impl Tables {
                 what: "the range of the costs (max - min)",
             });
         }
-        let costs = raw
+        let costs: Vec<Vec<f64>> = raw
             .iter()
             .map(|row| {
                 row.iter()
                     .map(|&c| if range > 0.0 { (c - min) / range } else { 0.0 })
                     .collect()
             })
+            .collect();
+        let major = costs
+            .iter()
+            .enumerate()
+            .map(|(i, row)| own_action_outermost(row, &space, i))
             .collect();
         let mut offsets = Vec::with_capacity(n);
         let mut d = 0;
@@ -68,38 +77,25 @@ impl Tables {
             offsets,
             d,
             costs,
+            major,
             range,
         })
     }
 
     /// Player `i`'s expected cost of each action, `e[i][a]`, on the rescaled costs.
     pub(crate) fn action_costs(&self, sigma: &[Vec<f64>]) -> Vec<Vec<f64>> {
-        let n = self.n;
-        let actions = self.space.actions();
-        let mut e: Vec<Vec<f64>> = actions.iter().map(|&k| vec![0.0; k]).collect();
-        let mut p = vec![0usize; n];
-        let mut prefix = vec![1.0; n + 1];
-        let mut suffix = vec![1.0; n + 1];
-        let mut idx = 0usize;
-        loop {
-            for l in 0..n {
-                prefix[l + 1] = prefix[l] * sigma[l][p[l]];
-            }
-            for l in (0..n).rev() {
-                suffix[l] = suffix[l + 1] * sigma[l][p[l]];
-            }
-            for i in 0..n {
-                let w = prefix[i] * suffix[i + 1];
-                if w != 0.0 {
-                    e[i][p[i]] += w * self.costs[i][idx];
-                }
-            }
-            idx += 1;
-            if !advance(&mut p, actions) {
-                break;
-            }
-        }
-        e
+        let (mut flat, mut w) = (Vec::new(), Vec::new());
+        self.action_costs_into(sigma, &mut flat, &mut w);
+        self.split(&flat)
+    }
+
+    /// A flat vector of all actions, split per player.
+    pub(crate) fn split(&self, flat: &[f64]) -> Vec<Vec<f64>> {
+        self.offsets
+            .iter()
+            .zip(self.space.actions())
+            .map(|(&o, &k)| flat[o..o + k].to_vec())
+            .collect()
     }
 
     /// The largest regret at `sigma`, on the rescaled costs (multiply by `range` for
@@ -164,71 +160,23 @@ impl Tables {
     pub(crate) fn expectations(&self, sigma: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<Vec<f64>>>) {
         let n = self.n;
         let actions = self.space.actions();
-        // one flat buffer: block (i, j) at base[i * n + j]
-        let mut base = vec![0usize; n * n];
-        let mut size = 0;
-        for i in 0..n {
-            for j in 0..n {
-                base[i * n + j] = size;
-                if i != j {
-                    size += actions[i] * actions[j];
-                }
-            }
-        }
-        let mut flat = vec![0.0; size];
-        let mut e: Vec<Vec<f64>> = actions.iter().map(|&k| vec![0.0; k]).collect();
-        let mut p = vec![0usize; n];
-        let mut q = vec![0.0; n];
-        let mut prefix = vec![1.0; n + 1];
-        let mut suffix = vec![1.0; n + 1];
-        let mut c = vec![0.0; n];
-        let mut idx = 0usize;
-        loop {
-            let mut zeros = 0;
-            for l in 0..n {
-                q[l] = sigma[l][p[l]];
-                zeros += usize::from(q[l] == 0.0);
-                prefix[l + 1] = prefix[l] * q[l];
-            }
-            // with three players on strategies of probability 0, every weight below
-            // (a product over all players but one or two) is 0
-            if zeros < 3 {
-                for l in (0..n).rev() {
-                    suffix[l] = suffix[l + 1] * q[l];
-                }
-                for (l, cl) in c.iter_mut().enumerate() {
-                    *cl = self.costs[l][idx];
-                }
-                for i in 0..n {
-                    e[i][p[i]] += prefix[i] * suffix[i + 1] * c[i];
-                    // pairs (i, j) and (j, i) with i < j share the weight
-                    let mut mid = 1.0;
-                    for j in i + 1..n {
-                        let w = prefix[i] * mid * suffix[j + 1];
-                        if w != 0.0 {
-                            flat[base[i * n + j] + p[i] * actions[j] + p[j]] += w * c[i];
-                            flat[base[j * n + i] + p[j] * actions[i] + p[i]] += w * c[j];
-                        }
-                        mid *= q[j];
-                    }
-                }
-            }
-            idx += 1;
-            if !advance(&mut p, actions) {
-                break;
-            }
-        }
+        let mut ex = Expectations::default();
+        self.expect_into(sigma, &mut ex);
         let m = (0..n)
             .map(|i| {
                 (0..n)
                     .map(|j| {
                         let len = if i == j { 0 } else { actions[i] * actions[j] };
-                        flat[base[i * n + j]..base[i * n + j] + len].to_vec()
+                        if len == 0 {
+                            Vec::new()
+                        } else {
+                            ex.block(n, i, j, len).to_vec()
+                        }
                     })
                     .collect()
             })
             .collect();
-        (e, m)
+        (self.split(&ex.e), m)
     }
 
     /// Newton's method on the equilibrium equations restricted to `support`, from
@@ -301,6 +249,20 @@ impl Tables {
         }
         Some(MixedProfile::from_raw(clamp_rows(sigma, 1e-12)?))
     }
+}
+
+/// A tensor in row-major profile order rearranged with player `i`'s axis outermost.
+fn own_action_outermost(row: &[f64], space: &ProfileSpace, i: usize) -> Vec<f64> {
+    let stride = space.strides()[i];
+    let k = space.actions()[i];
+    let rest = row.len() / k.max(1);
+    let mut out = vec![0.0; row.len()];
+    for (idx, &c) in row.iter().enumerate() {
+        let a = (idx / stride) % k;
+        let r = idx / (stride * k) * stride + idx % stride;
+        out[a * rest + r] = c;
+    }
+    out
 }
 
 /// Each row of probabilities clamped at 0 and renormalised; `None` if an entry is not

@@ -74,17 +74,17 @@ impl Tableau {
     )]
     pub(crate) fn pivot(&mut self, r: usize, e: usize) {
         let w = self.vars + 1;
-        let p = self.data[r * w + e];
-        for c in 0..w {
-            self.data[r * w + c] /= p;
+        let (before, rest) = self.data.split_at_mut(r * w);
+        let (row, after) = rest.split_at_mut(w);
+        let p = row[e];
+        for x in row.iter_mut() {
+            *x /= p;
         }
-        for rr in 0..self.rows {
-            if rr != r {
-                let f = self.data[rr * w + e];
-                if f != 0.0 {
-                    for c in 0..w {
-                        self.data[rr * w + c] -= f * self.data[r * w + c];
-                    }
+        for other in before.chunks_exact_mut(w).chain(after.chunks_exact_mut(w)) {
+            let f = other[e];
+            if f != 0.0 {
+                for (x, &y) in other.iter_mut().zip(row.iter()) {
+                    *x -= f * y;
                 }
             }
         }
