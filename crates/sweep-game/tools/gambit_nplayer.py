@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""gambit_nplayer.py METHOD GAME.nfg - run one of Gambit's N-player methods (enumpure,
+"""gambit_nplayer.py METHOD GAME.nfg [REPEAT] - run one of Gambit's N-player methods (enumpure,
 logit, liap, simpdiv, gnm, ipa, enumpoly) through pygambit on a .nfg file and print one
 JSON object: the equilibria (per player, probabilities), Gambit's regret of each, the
-solve's wall time in seconds (parse excluded) and the payoff range. Used for
+solve's wall time in seconds (parse excluded; the fastest of REPEAT solves, default 1,
+no repeat after a solve of more than 2 s) and the payoff range. Used for
 docs/validation.md; needs the pygambit venv of gambit_peer.py."""
 import sys, time, json, signal
 import pygambit as gbt
@@ -16,7 +17,11 @@ def run():
     if method=='gnm': return gbt.nash.gnm_solve(g)
     if method=='ipa': return gbt.nash.ipa_solve(g)
     if method=='enumpoly': return gbt.nash.enumpoly_solve(g)
-t=time.perf_counter(); r=run(); el=time.perf_counter()-t
+repeat=int(sys.argv[3]) if len(sys.argv)>3 else 1
+el=float('inf')
+for _ in range(repeat):
+    t=time.perf_counter(); r=run(); el=min(el,time.perf_counter()-t)
+    if el>2: break
 eqs=[[[float(p[s]) for s in pl.strategies] for pl in g.players] for p in r.equilibria]
 regs=[float(p.max_regret()) for p in r.equilibria]
 pays=[float(g[prof][pl]) for prof in __import__('itertools').product(*[pl.strategies for pl in g.players]) for pl in g.players]

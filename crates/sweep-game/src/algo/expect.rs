@@ -35,6 +35,12 @@ impl Expectations {
     }
 }
 
+/// The buffer of [`Tables::action_costs_into`]: the others' joint probabilities.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Scratch {
+    w: Vec<f64>,
+}
+
 /// Contracts axis `pos` of `src` (axes `shape`) with the weights `w` into `out`, and
 /// removes the axis from `shape`.
 fn contract_axis(src: &[f64], shape: &mut Shape, pos: usize, w: &[f64], out: &mut Vec<f64>) {
@@ -97,15 +103,16 @@ impl Tables {
     }
 
     /// Player `i`'s expected cost of each action into `out[offsets[i] + a]`, for every
-    /// player, with `w` as scratch: the others' joint probabilities (an outer
+    /// player, with `scratch`: the others' joint probabilities (an outer
     /// product) against each row of [`Tables::major`], one contiguous dot product per
     /// action.
     pub(crate) fn action_costs_into(
         &self,
         sigma: &[Vec<f64>],
         out: &mut Vec<f64>,
-        w: &mut Vec<f64>,
+        scratch: &mut Scratch,
     ) {
+        let w = &mut scratch.w;
         out.clear();
         out.resize(self.d, 0.0);
         for i in 0..self.n {

@@ -9,7 +9,7 @@ use crate::game::Game;
 use crate::profile::MixedProfile;
 use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
 
-use super::expect::Expectations;
+use super::expect::{Expectations, Scratch};
 use super::liap::SplitMix;
 use super::linalg::{Lu, solve};
 use super::nplayer::Tables;
@@ -142,7 +142,7 @@ struct Homotopy<'t> {
     /// the expected costs of the last evaluation (reused buffers)
     scratch: RefCell<Expectations>,
     /// the expected costs of each action and scratch, for [`Homotopy::residual`]
-    costs: RefCell<[Vec<f64>; 2]>,
+    costs: RefCell<(Vec<f64>, Scratch)>,
 }
 
 /// `H` and its Jacobian at one point of one piece.
@@ -264,7 +264,7 @@ impl Homotopy<'_> {
         let d = t.d;
         let sigma = self.sigma(&y[..d], s);
         let mut buffers = self.costs.borrow_mut();
-        let [e, w] = &mut *buffers;
+        let (e, w) = &mut *buffers;
         t.action_costs_into(&sigma, e, w);
         let mut h = vec![0.0; d];
         for (i, row) in sigma.iter().enumerate() {

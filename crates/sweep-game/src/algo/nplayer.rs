@@ -8,7 +8,7 @@ use crate::profile::MixedProfile;
 use crate::solver::{Equilibrium, Limits, Run, Solution, Termination};
 use crate::space::ProfileSpace;
 
-use super::expect::Expectations;
+use super::expect::{Expectations, Scratch};
 use super::linalg::solve;
 use super::regret::max_regret;
 
@@ -84,7 +84,7 @@ impl Tables {
 
     /// Player `i`'s expected cost of each action, `e[i][a]`, on the rescaled costs.
     pub(crate) fn action_costs(&self, sigma: &[Vec<f64>]) -> Vec<Vec<f64>> {
-        let (mut flat, mut w) = (Vec::new(), Vec::new());
+        let (mut flat, mut w) = (Vec::new(), Scratch::default());
         self.action_costs_into(sigma, &mut flat, &mut w);
         self.split(&flat)
     }

@@ -1,11 +1,14 @@
 //! N-player mixed equilibria by simplicial subdivision with restarts on ever finer grids
 //! (the method of Gambit's `simpdiv`, after van der Laan and Talman).
 
+use std::cell::RefCell;
+
 use crate::error::Error;
 use crate::game::Game;
 use crate::profile::MixedProfile;
 use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
 
+use super::expect::Scratch;
 use super::nplayer::{Tables, finish_with};
 
 /// One mixed equilibrium of an N-player game by a variable-dimension simplicial
@@ -117,6 +120,8 @@ struct Grid<'t> {
     player: Vec<usize>,
     /// `next[f]`: the flat index of the same player's next strategy (cyclically)
     next: Vec<usize>,
+    /// reused buffers of [`Grid::vertex`]: the profile, the expected costs, scratch
+    scratch: RefCell<(Vec<Vec<f64>>, Vec<f64>, Scratch)>,
 }
 
 impl<'t> Grid<'t> {
@@ -130,7 +135,14 @@ impl<'t> Grid<'t> {
                 next.push(t.offsets[j] + (h + 1) % k);
             }
         }
-        Self { t, m, player, next }
+        let sigma = actions.iter().map(|&k| vec![0.0; k]).collect();
+        Self {
+            t,
+            m,
+            player,
+            next,
+            scratch: RefCell::new((sigma, Vec::new(), Scratch::default())),
+        }
     }
 
     fn profile(&self, counts: &[i64]) -> Vec<Vec<f64>> {
@@ -146,30 +158,40 @@ impl<'t> Grid<'t> {
 
     /// The labelled vertex at `counts`.
     fn vertex(&self, counts: Vec<i64>) -> Vertex {
-        let sigma = self.profile(&counts);
-        let e = self.t.action_costs(&sigma);
+        let m = self.m as f64;
+        let mut scratch = self.scratch.borrow_mut();
+        let (sigma, e, w) = &mut *scratch;
+        for (j, row) in sigma.iter_mut().enumerate() {
+            let o = self.t.offsets[j];
+            for (x, &c) in row.iter_mut().zip(&counts[o..]) {
+                *x = c as f64 / m;
+            }
+        }
+        self.t.action_costs_into(sigma, e, w);
+        // the gain of strategy h of player j: max(0, c_j(σ) − c_j(h, σ_{-j}))
+        let gains = |j: usize| {
+            let o = self.t.offsets[j];
+            let c = &e[o..o + sigma[j].len()];
+            let mine: f64 = c.iter().zip(&sigma[j]).map(|(a, b)| a * b).sum();
+            c.iter().map(move |&ch| (mine - ch).max(0.0))
+        };
         let mut best_player = 0;
         let mut best_gain = f64::NEG_INFINITY;
         let mut regret = 0.0_f64;
-        let mut gains: Vec<Vec<f64>> = Vec::with_capacity(self.t.n);
-        for (j, (c, s)) in e.iter().zip(&sigma).enumerate() {
-            let mine: f64 = c.iter().zip(s).map(|(a, b)| a * b).sum();
-            let g: Vec<f64> = c.iter().map(|&ch| (mine - ch).max(0.0)).collect();
-            let total: f64 = g.iter().sum();
-            regret = regret.max(g.iter().copied().fold(0.0, f64::max));
+        for j in 0..self.t.n {
+            let (total, top) = gains(j).fold((0.0, 0.0_f64), |(t, m), g| (t + g, m.max(g)));
+            regret = regret.max(top);
             if total > best_gain {
                 (best_player, best_gain) = (j, total);
             }
-            gains.push(g);
         }
         let j = best_player;
         let o = self.t.offsets[j];
-        let g = &gains[j];
         // Nash's map moves x_h to (x_h + g_h) / (1 + G): the change is
         // (g_h − x_h G) / (1 + G); the label is the played strategy it lowers most
         let mut label = o;
         let mut lowest = f64::INFINITY;
-        for (h, (&gh, &xh)) in g.iter().zip(&sigma[j]).enumerate() {
+        for (h, (gh, &xh)) in gains(j).zip(&sigma[j]).enumerate() {
             if counts[o + h] > 0 {
                 let z = gh - xh * best_gain;
                 if z < lowest {
