@@ -98,7 +98,7 @@ pub struct GlobalNewton {
     pub seed: u64,
     /// The path is followed until `λ` passes this value (default −10).
     pub lambda_end: f64,
-    /// Longest predictor step (default 0.3; on the scale of a payoff range of 1).
+    /// Longest predictor step (default 1; on the scale of a payoff range of 1).
     pub max_step: f64,
     /// Steps before the run is declared stalled (default 1,000,000).
     pub max_steps: u64,
@@ -115,7 +115,7 @@ impl Default for GlobalNewton {
             tolerance: 1e-9,
             seed: 0,
             lambda_end: -10.0,
-            max_step: 0.3,
+            max_step: 1.0,
             max_steps: 1_000_000,
             perturbation: 2e-10,
             restarts: 7,
