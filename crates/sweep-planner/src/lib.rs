@@ -55,6 +55,7 @@ pub mod optimal;
 pub mod receding;
 pub mod time_aware;
 pub mod time_cost;
+mod time_plan;
 pub mod timed;
 
 pub use choice::PlannerChoice;

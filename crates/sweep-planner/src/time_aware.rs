@@ -5,6 +5,7 @@
 use crate::error::Error;
 use crate::model::{admissible, check_state, lightest_edge};
 use crate::time_cost::TimeCost;
+use crate::time_plan::{self, Legs, Start, beaten};
 use sweep_core::{Commitment, MissionState, NodeId, Operator, Planner, Real, SectorId, Topology};
 
 /// One admissible operator of a robot in the time-aware step game.
@@ -16,8 +17,10 @@ pub struct TimedCandidate {
     pub time: Real,
     /// The dirty goal it cleans (index into [`TimeStep::goals`]), for `Clean`.
     pub cleans: Option<usize>,
-    /// The row of [`TimeStep::travel_times`] from where the operator ends.
-    pub row: usize,
+    /// The travel time (in seconds) from where the operator ends to the first job of
+    /// its robot's route in the plan (for a `Clean`, from the sector it cleans); 0 for a
+    /// robot with an empty route, infinity when no path leads there.
+    pub to_route: Real,
 }
 
 /// The time-aware step game of one planning step.
@@ -49,16 +52,14 @@ pub struct TimeStep {
     pub goals: Vec<SectorId>,
     /// `clean[g]`: the cleaning time of goal g (in seconds).
     pub clean: Vec<Real>,
-    /// Rows of travel times to every goal (in seconds; infinity when unreachable), one
-    /// after another: row g from goal g, then the candidates' and the busy robots' rows.
-    travel: Vec<Real>,
     /// The robots planned this step (active ones), by index into the mission state.
     pub planned: Vec<usize>,
     /// `candidates[k]`: the operators of robot `planned[k]`, in [`admissible`] order.
     pub candidates: Vec<Vec<TimedCandidate>>,
-    /// Each busy robot: the time it is still committed (in seconds) and the row of
-    /// [`TimeStep::travel_times`] from its operator's destination.
-    pub busy: Vec<(Real, usize)>,
+    /// Each busy robot: the time it is still committed (in seconds) and the travel time
+    /// from its operator's destination to the first job of its route (0 for an empty
+    /// route).
+    pub busy: Vec<(Real, Real)>,
     /// The idle time τ charged for a Wait.
     pub idle_time: Real,
     /// η.
@@ -72,6 +73,54 @@ pub struct TimeStep {
     tails: Vec<Real>,
 }
 
+/// An admissible operator of a planned robot, before the plan: its time, the goal it
+/// cleans, and where it leaves the robot (the node, and the sector behind a door).
+struct Choice {
+    operator: Operator,
+    time: Real,
+    cleans: Option<usize>,
+    node: NodeId,
+    back: Option<SectorId>,
+}
+
+/// The admissible operators of robot `i` of `state`, in [`admissible`] order.
+fn choices(
+    world: &dyn Topology,
+    state: &MissionState,
+    i: usize,
+    goals: &[SectorId],
+    cost: &TimeCost,
+    idle_time: Real,
+) -> Vec<Choice> {
+    let robot = &state.robots[i];
+    admissible(world, state, robot)
+        .into_iter()
+        .map(|op| {
+            let destination = op.destination(robot.node);
+            let back = match (robot.node, destination) {
+                (NodeId::Sector(s), NodeId::Door(_)) => Some(s),
+                (NodeId::Door(_), NodeId::Door(_)) => robot.came_from,
+                _ => None,
+            };
+            let cleans = match op {
+                Operator::Clean(s) => goals.iter().position(|&g| g == s),
+                _ => None,
+            };
+            Choice {
+                operator: op,
+                time: if op == Operator::Wait {
+                    idle_time
+                } else {
+                    cost.operator_time(world, op, robot.node)
+                },
+                cleans,
+                node: destination,
+                back,
+            }
+        })
+        .collect()
+}
+
 impl TimeStep {
     /// Builds the step game of `state` in `world`, with what the busy robots do in
     /// `commitments` (indexed like `state.robots`; missing entries count as `None`).
@@ -83,9 +132,12 @@ impl TimeStep {
     ///
     /// # Complexity
     ///
-    /// O((G + Σ k_i + busy) × G) look-ups of the world's shortest path costs
-    /// ([`Topology::shortest_path_cost`]; sweep-world and sweep-map cache a row per
-    /// source, so from each goal).
+    /// Look-ups of the world's shortest path costs ([`Topology::shortest_path_cost`];
+    /// sweep-world and sweep-map cache a row per source, so from each goal) only where
+    /// the plan needs them: at most G × N for the greedy plan and O(Σ k_i) for the
+    /// actions, for N working robots and G goals; the local search's moves are priced
+    /// by their insertion and removal deltas, O(Σ_r L_r) look-ups per job of the latest
+    /// robot tried, for routes of L_r jobs, fewer where bounds rule a robot out.
     pub fn build(
         world: &dyn Topology,
         state: &MissionState,
@@ -115,199 +167,87 @@ impl TimeStep {
             starts.extend(r.came_from.map(NodeId::Sector));
         }
         starts.extend(busy_robots.iter().map(|&(i, _)| state.robots[i].node));
-        let live: Vec<usize> = (0..dirty.len())
-            .filter(|&g| starts.iter().any(|&n| path(dirty[g], n).is_finite()))
+        let goals: Vec<SectorId> = dirty
+            .into_iter()
+            .filter(|&g| starts.iter().any(|&n| path(g, n).is_finite()))
             .collect();
-        let goals: Vec<SectorId> = live.iter().map(|&g| dirty[g]).collect();
         let clean: Vec<Real> = goals
             .iter()
             .map(|&g| cost.clean_time(world, g).unwrap_or(0.0))
             .collect();
-        // Travel times to every live goal from `node`; from a door no path leaves (it was
-        // found closed), from the sector behind it. Not the quicker of the two: a robot
-        // in a door is in neither sector, and counting it in both would let waiting
-        // there look better than stepping through.
-        let mut travel: Vec<Real> = Vec::new();
-        let mut add_row = |node: NodeId, back: Option<SectorId>| -> usize {
-            let row = travel.len() / goals.len().max(1);
-            travel.extend(goals.iter().map(|&g| {
-                let mut best = path(g, node);
-                if let (NodeId::Door(_), Some(b), false) = (node, back, best.is_finite()) {
-                    best = path(g, NodeId::Sector(b));
-                }
-                cost.travel_time(best)
-            }));
-            row
-        };
-        for &g in &goals {
-            add_row(NodeId::Sector(g), None);
-        }
+        let legs = Legs::new(world, cost, &goals);
         let idle_time = cost.idle_time(lightest_edge(world));
-        let candidates = planned
+        let choices: Vec<Vec<Choice>> = planned
             .iter()
-            .map(|&i| {
-                let robot = &state.robots[i];
-                admissible(world, state, robot)
-                    .into_iter()
-                    .map(|op| {
-                        let destination = op.destination(robot.node);
-                        let back = match (robot.node, destination) {
-                            (NodeId::Sector(s), NodeId::Door(_)) => Some(s),
-                            (NodeId::Door(_), NodeId::Door(_)) => robot.came_from,
-                            _ => None,
-                        };
-                        let cleans = match op {
-                            Operator::Clean(s) => goals.iter().position(|&g| g == s),
-                            _ => None,
-                        };
-                        TimedCandidate {
-                            operator: op,
-                            time: if op == Operator::Wait {
-                                idle_time
-                            } else {
-                                cost.operator_time(world, op, robot.node)
-                            },
-                            cleans,
-                            row: add_row(destination, back),
-                        }
+            .map(|&i| choices(world, state, i, &goals, cost, idle_time))
+            .collect();
+        // A planned robot starts where its Wait leaves it (Wait is always its last
+        // candidate), a busy one where its operator ends, when it is expected to end.
+        let mut route_starts: Vec<Start> = choices
+            .iter()
+            .map(|list| {
+                let (node, back) = list
+                    .last()
+                    .map_or((NodeId::Sector(SectorId(0)), None), |c| (c.node, c.back));
+                Start {
+                    free: 0.0,
+                    node,
+                    back,
+                }
+            })
+            .collect();
+        route_starts.extend(busy_robots.iter().map(|(i, c)| Start {
+            free: cost.remaining(world, c),
+            node: state.robots[*i].node,
+            back: None,
+        }));
+        let routes = time_plan::plan(&legs, &clean, &route_starts);
+        let tails = time_plan::tails(&legs, &clean, &routes);
+        // The travel from where each action (or busy robot) ends to its route's first job.
+        let to_route = |r: usize, node: NodeId, back: Option<SectorId>, cleans: Option<usize>| {
+            routes[r].first().map_or(0.0, |&j| match cleans {
+                Some(g) => legs.between(g, j),
+                None => legs.leaving_node(node, back, j),
+            })
+        };
+        let candidates = choices
+            .into_iter()
+            .enumerate()
+            .map(|(k, list)| {
+                list.into_iter()
+                    .map(|c| TimedCandidate {
+                        operator: c.operator,
+                        time: c.time,
+                        cleans: c.cleans,
+                        to_route: to_route(k, c.node, c.back, c.cleans),
                     })
                     .collect()
             })
             .collect();
-        let busy = busy_robots
+        let busy = route_starts[planned.len()..]
             .iter()
-            .map(|(i, c)| {
-                (
-                    cost.remaining(world, c),
-                    add_row(state.robots[*i].node, None),
-                )
-            })
+            .enumerate()
+            .map(|(b, s)| (s.free, to_route(planned.len() + b, s.node, None, None)))
             .collect();
-        let mut step = Self {
+        Ok(Self {
             goals,
             clean,
-            travel,
             planned,
             candidates,
             busy,
             idle_time,
             balance: cost.balance,
-            routes: Vec::new(),
-            tails: Vec::new(),
-        };
-        step.plan();
-        Ok(step)
-    }
-
-    /// The greedy plan from where the robots are now (see the type's docs).
-    fn plan(&mut self) {
-        let goals = self.goals.len();
-        let mut order: Vec<usize> = (0..goals).collect();
-        order.sort_by(|&a, &b| self.clean[b].total_cmp(&self.clean[a]).then(a.cmp(&b)));
-        // Free time and travel row of every working robot; a planned robot is where its
-        // Wait leaves it (Wait is always its last candidate).
-        let start: Vec<(Real, usize)> = self
-            .candidates
-            .iter()
-            .map(|list| (0.0, list.last().map_or(0, |c| c.row)))
-            .chain(self.busy.iter().copied())
-            .collect();
-        // Largest job first, each to the robot that would finish it soonest after the
-        // jobs it already has.
-        let goals = self.goals.len();
-        let mut routes: Vec<Vec<usize>> = vec![Vec::new(); start.len()];
-        let mut free: Vec<(Real, usize)> = start.clone();
-        for &g in &order {
-            let mut best: Option<(Real, usize)> = None;
-            for (r, &(f, row)) in free.iter().enumerate() {
-                let t = f + self.travel[row * goals + g];
-                // a later robot must be better by more than rounding
-                let better = best.is_none_or(|(b, _)| t < b - TIE * b.abs().min(1e12));
-                if t.is_finite() && better {
-                    best = Some((t, r));
-                }
-            }
-            if let Some((t, r)) = best {
-                routes[r].push(g);
-                free[r] = (t + self.clean[g], g);
-            }
-        }
-        self.improve(&start, &mut routes);
-        self.tails = routes
-            .iter()
-            .map(|route| {
-                // from the first job's own row: no travel to it
-                route
-                    .first()
-                    .map_or(0.0, |&j| self.route_finish((0.0, j), route))
-            })
-            .collect();
-        self.routes = routes;
-    }
-
-    /// When a robot free at `start.0` with travel row `start.1` finishes `route`.
-    fn route_finish(&self, start: (Real, usize), route: &[usize]) -> Real {
-        let goals = self.goals.len();
-        let (mut t, mut row) = start;
-        for &g in route {
-            t += self.travel[row * goals + g] + self.clean[g];
-            row = g;
-        }
-        t
-    }
-
-    /// Local search on the plan: moves a job of the latest robot into another robot's
-    /// route (anywhere in it) while that makes the latest finish sooner; at most 64 moves.
-    fn improve(&self, start: &[(Real, usize)], routes: &mut [Vec<usize>]) {
-        let mut finish: Vec<Real> = (0..routes.len())
-            .map(|r| self.route_finish(start[r], &routes[r]))
-            .collect();
-        for _ in 0..64 {
-            let Some((crit, &latest)) = finish
-                .iter()
-                .enumerate()
-                .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
-            else {
-                return;
-            };
-            // (resulting latest of the two, crit's job position, robot, insertion point)
-            let mut best: Option<(Real, usize, usize, usize)> = None;
-            let mut trial = Vec::new();
-            for p in 0..routes[crit].len() {
-                let job = routes[crit][p];
-                trial.clone_from(&routes[crit]);
-                trial.remove(p);
-                let crit_after = self.route_finish(start[crit], &trial);
-                for r in (0..routes.len()).filter(|&r| r != crit) {
-                    for q in 0..=routes[r].len() {
-                        let mut other = routes[r].clone();
-                        other.insert(q, job);
-                        let r_after = self.route_finish(start[r], &other);
-                        let worst = crit_after.max(r_after);
-                        if worst < latest - TIE * latest.abs().min(1e12)
-                            && best.is_none_or(|(b, ..)| worst < b - TIE * b.abs().min(1e12))
-                        {
-                            best = Some((worst, p, r, q));
-                        }
-                    }
-                }
-            }
-            let Some((_, p, r, q)) = best else { return };
-            let job = routes[crit].remove(p);
-            routes[r].insert(q, job);
-            finish[crit] = self.route_finish(start[crit], &routes[crit]);
-            finish[r] = self.route_finish(start[r], &routes[r]);
-        }
+            routes,
+            tails,
+        })
     }
 
     /// Planned robot k's finishing time if it takes action `a`.
     fn finish(&self, k: usize, a: usize) -> Real {
         let c = &self.candidates[k][a];
-        let goals = self.goals.len();
         match (c.cleans, self.routes[k].first()) {
             (Some(g), Some(&j)) if g == j => c.time + self.tails[k] - self.clean[j],
-            (Some(g), Some(&j)) => c.time + self.travel[g * goals + j] + self.tails[k],
-            (None, Some(&j)) => c.time + self.travel[c.row * goals + j] + self.tails[k],
+            (_, Some(_)) => c.time + c.to_route + self.tails[k],
             (_, None) => c.time,
         }
     }
@@ -328,33 +268,23 @@ impl TimeStep {
     #[must_use]
     #[track_caller]
     pub fn cost(&self, profile: &[usize]) -> Real {
-        let goals = self.goals.len();
         let planned = (0..self.candidates.len()).map(|k| self.finish(k, profile[k]));
-        let busy = self.busy.iter().enumerate().map(|(b, &(remaining, row))| {
-            let r = self.candidates.len() + b;
-            self.routes[r].first().map_or(remaining, |&j| {
-                remaining + self.travel[row * goals + j] + self.tails[r]
-            })
-        });
+        let busy = self
+            .busy
+            .iter()
+            .enumerate()
+            .map(|(b, &(remaining, to_route))| {
+                let r = self.candidates.len() + b;
+                self.routes[r]
+                    .first()
+                    .map_or(remaining, |_| remaining + to_route + self.tails[r])
+            });
         let (mut makespan, mut sum) = (0.0, 0.0);
         for f in planned.chain(busy) {
             makespan = Real::max(makespan, f);
             sum += f;
         }
         makespan + self.balance * sum
-    }
-
-    /// The travel times to every goal (in seconds) of a row: row g from goal g, the
-    /// others as [`TimedCandidate::row`] and [`TimeStep::busy`] name them.
-    ///
-    /// # Panics
-    ///
-    /// For a row the step does not have (a programmer error).
-    #[must_use]
-    #[track_caller]
-    pub fn travel_times(&self, row: usize) -> &[Real] {
-        let g = self.goals.len();
-        &self.travel[row * g..(row + 1) * g]
     }
 
     /// The joint action of least cost: each planned robot's action of least finishing
@@ -371,7 +301,7 @@ impl TimeStep {
                 let mut best = (Real::INFINITY, 0);
                 for a in 0..self.candidates[k].len() {
                     let f = self.finish(k, a);
-                    if f < best.0 - TIE * best.0.abs().min(1e12) {
+                    if f < beaten(best.0) {
                         best = (f, a);
                     }
                 }
@@ -396,10 +326,6 @@ impl TimeStep {
         ops
     }
 }
-
-/// The relative margin by which a choice must beat an earlier one (ties go to the
-/// first): far above rounding, far below any real difference in seconds.
-const TIE: Real = 1e-9;
 
 /// The time-aware one-step planner: every step, the [`TimeStep`] game of the robots to
 /// plan, given what the busy ones are committed to, and its team optimum. A robot waits

@@ -1,0 +1,47 @@
+//! One time-aware planning step, repeated: the building-scale case of the planner bench
+//! (`time_aware_plan/100x1000`: a generated office of 1,000 sectors, seed 1, 100 robots
+//! spread over it, every sector a dirty goal but the starts) planned `STEPS` times, for a
+//! profiler (callgrind counts the same instructions every run) and for a quick timing.
+//!
+//! `cargo run --release -p sweep-planner --example time_step -- [SECTORS [ROBOTS [STEPS]]]`
+//! (defaults 1000 100 10) prints the mean wall time of a step and the first robots'
+//! operators.
+
+use std::time::Instant;
+use sweep_core::{MissionState, Planner, SectorId, Topology};
+use sweep_planner::TimeAware;
+use sweep_world::OfficeGenerator;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<usize> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse())
+        .collect::<Result<_, _>>()?;
+    let sectors = args.first().copied().unwrap_or(1_000);
+    let robots = args.get(1).copied().unwrap_or(100).max(1);
+    let steps = args.get(2).copied().unwrap_or(10).max(1);
+    let world = OfficeGenerator::new(sectors, 1).generate()?;
+    let starts: Vec<SectorId> = (0..robots)
+        .map(|i| SectorId((i * sectors / robots) as u32))
+        .collect();
+    let state = MissionState::new(world.sector_count(), world.goals(), &starts, true);
+    let mut planner = TimeAware::default();
+    // the world's shortest-path rows are cached on first use, as in the bench's warm-up
+    let first = planner.plan(&world, &state)?;
+    let clock = Instant::now();
+    for _ in 0..steps {
+        std::hint::black_box(planner.plan(&world, &state)?);
+    }
+    let mean = clock.elapsed().as_secs_f64() / steps as f64;
+    println!(
+        "{robots} robots x {sectors} sectors: {:.3} ms a step",
+        mean * 1e3
+    );
+    let shown: Vec<String> = first
+        .iter()
+        .take(5)
+        .map(|o| o.notation(&world).to_string())
+        .collect();
+    println!("first operators: {}", shown.join(" "));
+    Ok(())
+}

@@ -1,0 +1,295 @@
+//! The plan behind the time-aware step game ([`crate::TimeStep`]): the dirty goals shared
+//! out greedily between the working robots, then improved by local search — with travel
+//! times looked up in the world's cached shortest paths only where the plan needs them,
+//! and the local search's moves priced by their insertion and removal deltas before any
+//! route is walked.
+//!
+//! Every finishing time this module compares is summed in the order of a walk along the
+//! route (`t += travel + clean`, job after job), so the plan is the same, bit for bit,
+//! as a plan that walks every trial route from its start; the deltas and bounds only
+//! skip trials that cannot win. The bounds rest on the triangle inequality, which
+//! shortest-path costs obey.
+
+use crate::time_cost::TimeCost;
+use sweep_core::{NodeId, Real, SectorId, Topology};
+
+/// The relative margin by which a choice must beat an earlier one (ties go to the
+/// first): far above rounding, far below any real difference in seconds.
+pub(crate) const TIE: Real = 1e-9;
+
+/// What `x` must beat, by [`TIE`], to count as better than `x`.
+pub(crate) fn beaten(x: Real) -> Real {
+    x - TIE * x.abs().min(1e12)
+}
+
+/// The relative slack of the local search's bounds: far above the rounding of a sum of
+/// times along a route, far below [`TIE`]'s margin in effect.
+const SLACK: Real = 1e-9;
+
+/// Where and when a working robot is free to start its route.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Start {
+    /// When it is free (in seconds from now).
+    pub(crate) free: Real,
+    /// Where it is then.
+    pub(crate) node: NodeId,
+    /// The sector behind, for a robot in a door (see [`Legs::leaving_node`]).
+    pub(crate) back: Option<SectorId>,
+}
+
+/// Travel times (in seconds) to the step's goals, from the world's shortest paths.
+#[derive(Clone, Copy)]
+pub(crate) struct Legs<'a> {
+    world: &'a dyn Topology,
+    cost: &'a TimeCost,
+    goals: &'a [SectorId],
+}
+
+impl<'a> Legs<'a> {
+    /// Travel times to `goals` in `world` at `cost`'s travel speed.
+    pub(crate) fn new(world: &'a dyn Topology, cost: &'a TimeCost, goals: &'a [SectorId]) -> Self {
+        Self { world, cost, goals }
+    }
+
+    /// From `node` to goal `g`, p_min(g, node) over the travel speed (infinity when no
+    /// path joins them); from a door no path leaves (it was found closed), from the
+    /// sector behind it, `back`. Not the quicker of the two: a robot in a door is in
+    /// neither sector, and counting it in both would let waiting there look better than
+    /// stepping through.
+    pub(crate) fn leaving_node(&self, node: NodeId, back: Option<SectorId>, g: usize) -> Real {
+        let path = |to: NodeId| {
+            self.world
+                .shortest_path_cost(NodeId::Sector(self.goals[g]), to)
+                .unwrap_or(Real::INFINITY)
+        };
+        let mut best = path(node);
+        if let (NodeId::Door(_), Some(b), false) = (node, back, best.is_finite()) {
+            best = path(NodeId::Sector(b));
+        }
+        self.cost.travel_time(best)
+    }
+
+    /// From goal `a` to goal `g`.
+    pub(crate) fn between(&self, a: usize, g: usize) -> Real {
+        self.leaving_node(NodeId::Sector(self.goals[a]), None, g)
+    }
+
+    /// From `start` to goal `g`.
+    pub(crate) fn leaving_start(&self, start: &Start, g: usize) -> Real {
+        self.leaving_node(start.node, start.back, g)
+    }
+}
+
+/// A route's times: the travel into each job and when each job is done, summed along
+/// the route.
+#[derive(Debug, Clone, Default)]
+struct Timeline {
+    /// `legs[i]`: the travel time into job i (from the start or job i − 1).
+    legs: Vec<Real>,
+    /// `done[i]`: when job i is done.
+    done: Vec<Real>,
+}
+
+impl Timeline {
+    /// The times of `route` from `start`.
+    fn walk(&mut self, legs: &Legs, clean: &[Real], start: &Start, route: &[usize]) {
+        self.legs.clear();
+        self.done.clear();
+        let mut t = start.free;
+        for (i, &g) in route.iter().enumerate() {
+            let leg = match i {
+                0 => legs.leaving_start(start, g),
+                _ => legs.between(route[i - 1], g),
+            };
+            t += leg + clean[g];
+            self.legs.push(leg);
+            self.done.push(t);
+        }
+    }
+
+    /// When the route is done (its start's free time for an empty route).
+    fn finish(&self, start: &Start) -> Real {
+        self.done.last().copied().unwrap_or(start.free)
+    }
+
+    /// When the job before position `q` is done, or the start's free time.
+    fn before(&self, start: &Start, q: usize) -> Real {
+        q.checked_sub(1).map_or(start.free, |i| self.done[i])
+    }
+}
+
+/// The greedy plan from `starts`, improved by local search: the jobs (goal indices) of
+/// every working robot in order (see [`crate::TimeStep`]).
+pub(crate) fn plan(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
+    let mut routes = greedy(legs, clean, starts);
+    improve(legs, clean, starts, &mut routes);
+    routes
+}
+
+/// Largest job first, each to the robot that would finish it soonest after the jobs it
+/// already has (ties: the first robot).
+fn greedy(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
+    let mut order: Vec<usize> = (0..clean.len()).collect();
+    order.sort_by(|&a, &b| clean[b].total_cmp(&clean[a]).then(a.cmp(&b)));
+    let mut routes: Vec<Vec<usize>> = vec![Vec::new(); starts.len()];
+    // every robot's free time and last job (None: still at its start)
+    let mut free: Vec<(Real, Option<usize>)> = starts.iter().map(|s| (s.free, None)).collect();
+    for &g in &order {
+        let mut best: Option<(Real, usize)> = None;
+        for (r, &(f, last)) in free.iter().enumerate() {
+            // travel ≥ 0: a robot free no sooner than the best cannot beat it
+            if best.is_some_and(|(b, _)| f >= beaten(b)) {
+                continue;
+            }
+            let t =
+                f + last.map_or_else(|| legs.leaving_start(&starts[r], g), |j| legs.between(j, g));
+            // a later robot must be better by more than rounding
+            let better = best.is_none_or(|(b, _)| t < beaten(b));
+            if t.is_finite() && better {
+                best = Some((t, r));
+            }
+        }
+        if let Some((t, r)) = best {
+            routes[r].push(g);
+            free[r] = (t + clean[g], Some(g));
+        }
+    }
+    routes
+}
+
+/// The best move of one local-search round so far: (resulting latest of the two robots,
+/// the critical robot's job position, robot, insertion point).
+type Move = (Real, usize, usize, usize);
+
+/// Local search on the plan: moves a job of the latest robot into another robot's route
+/// (anywhere in it) while that makes the latest finish sooner; at most 64 moves.
+///
+/// A trial's finishing times are bounded before they are summed: the critical robot's
+/// time without the job (exact, O(L)) against what the trial must beat; the other
+/// robot's at least its finish plus the job's cleaning time (the triangle inequality);
+/// then its insertion delta (two look-ups). Only trials within [`SLACK`] of winning are
+/// walked.
+fn improve(legs: &Legs, clean: &[Real], starts: &[Start], routes: &mut [Vec<usize>]) {
+    let mut times: Vec<Timeline> = vec![Timeline::default(); routes.len()];
+    for (r, route) in routes.iter().enumerate() {
+        times[r].walk(legs, clean, &starts[r], route);
+    }
+    let mut finish: Vec<Real> = (0..routes.len())
+        .map(|r| times[r].finish(&starts[r]))
+        .collect();
+    for _ in 0..64 {
+        let Some((crit, &latest)) = finish
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
+        else {
+            return;
+        };
+        let mut best: Option<Move> = None;
+        // what a trial must beat: the latest, and the best trial so far
+        let bar = |best: &Option<Move>| {
+            best.map_or(beaten(latest), |(b, ..)| beaten(latest).min(beaten(b)))
+        };
+        for p in 0..routes[crit].len() {
+            let job = routes[crit][p];
+            let crit_after = without(legs, clean, &starts[crit], &routes[crit], &times[crit], p);
+            if crit_after >= bar(&best) {
+                continue;
+            }
+            for r in (0..routes.len()).filter(|&r| r != crit) {
+                if (finish[r] + clean[job]) * (1.0 - SLACK) >= bar(&best) {
+                    continue;
+                }
+                let (start, route, timeline) = (&starts[r], &routes[r], &times[r]);
+                for q in 0..=route.len() {
+                    let into = match q {
+                        0 => legs.leaving_start(start, job),
+                        _ => legs.between(route[q - 1], job),
+                    };
+                    let out = route.get(q).map(|&next| legs.between(job, next));
+                    let delta = out.map_or(into + clean[job], |out| {
+                        into + clean[job] + out - timeline.legs[q]
+                    });
+                    if (finish[r] + delta) * (1.0 - SLACK) >= bar(&best) {
+                        continue;
+                    }
+                    let r_after = with(clean, start, route, timeline, (q, job), (into, out));
+                    let worst = crit_after.max(r_after);
+                    if worst < beaten(latest) && best.is_none_or(|(b, ..)| worst < beaten(b)) {
+                        best = Some((worst, p, r, q));
+                    }
+                }
+            }
+        }
+        let Some((_, p, r, q)) = best else { return };
+        let job = routes[crit].remove(p);
+        routes[r].insert(q, job);
+        for k in [crit, r] {
+            times[k].walk(legs, clean, &starts[k], &routes[k]);
+            finish[k] = times[k].finish(&starts[k]);
+        }
+    }
+}
+
+/// When the robot at `start` finishes `route` without its job at position `p`, summed
+/// along the route.
+fn without(
+    legs: &Legs,
+    clean: &[Real],
+    start: &Start,
+    route: &[usize],
+    timeline: &Timeline,
+    p: usize,
+) -> Real {
+    let mut t = timeline.before(start, p);
+    for i in p + 1..route.len() {
+        let leg = match (i == p + 1, p) {
+            (true, 0) => legs.leaving_start(start, route[i]),
+            (true, _) => legs.between(route[p - 1], route[i]),
+            (false, _) => timeline.legs[i],
+        };
+        t += leg + clean[route[i]];
+    }
+    t
+}
+
+/// When the robot at `start` finishes `route` with `job` inserted at position `q`,
+/// summed along the route, given the travel `into` the job and `out` of it to the job
+/// that was at `q` (none at the end).
+fn with(
+    clean: &[Real],
+    start: &Start,
+    route: &[usize],
+    timeline: &Timeline,
+    (q, job): (usize, usize),
+    (into, out): (Real, Option<Real>),
+) -> Real {
+    let mut t = timeline.before(start, q);
+    t += into + clean[job];
+    if let Some(out) = out {
+        t += out + clean[route[q]];
+        for i in q + 1..route.len() {
+            t += timeline.legs[i] + clean[route[i]];
+        }
+    }
+    t
+}
+
+/// Per route, the time from reaching its first job to finishing it (its cleaning times
+/// and the travel between them; 0 for an empty route), summed along the route.
+pub(crate) fn tails(legs: &Legs, clean: &[Real], routes: &[Vec<usize>]) -> Vec<Real> {
+    routes
+        .iter()
+        .map(|route| {
+            // from the first job's own sector: no travel to it
+            route.first().map_or(0.0, |&first| {
+                let (mut t, mut from) = (0.0, first);
+                for &g in route {
+                    t += legs.between(from, g) + clean[g];
+                    from = g;
+                }
+                t
+            })
+        })
+        .collect()
+}
