@@ -57,6 +57,7 @@ pub mod time_aware;
 pub mod time_cost;
 mod time_plan;
 pub mod timed;
+mod travel_memo;
 
 pub use choice::PlannerChoice;
 pub use cost::{ActionTerms, CostModel, CostWeights, PaperCost};

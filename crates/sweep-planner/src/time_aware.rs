@@ -6,6 +6,7 @@ use crate::error::Error;
 use crate::model::{admissible, check_state, lightest_edge};
 use crate::time_cost::TimeCost;
 use crate::time_plan::{self, Legs, Start, beaten};
+use crate::travel_memo::TravelMemo;
 use sweep_core::{Commitment, MissionState, NodeId, Operator, Planner, Real, SectorId, Topology};
 
 /// One admissible operator of a robot in the time-aware step game.
@@ -144,6 +145,17 @@ impl TimeStep {
         commitments: &[Option<Commitment>],
         cost: &TimeCost,
     ) -> Result<Self, Error> {
+        Self::build_with(world, state, commitments, cost, None)
+    }
+
+    /// [`TimeStep::build`], with the travel times kept in `memo` from earlier steps.
+    fn build_with(
+        world: &dyn Topology,
+        state: &MissionState,
+        commitments: &[Option<Commitment>],
+        cost: &TimeCost,
+        memo: Option<&mut TravelMemo>,
+    ) -> Result<Self, Error> {
         check_state(world, state)?;
         let dirty: Vec<SectorId> = state.uncleaned_goals().collect();
         // p_min(goal, node), from the world's (cached) shortest paths.
@@ -175,7 +187,11 @@ impl TimeStep {
             .iter()
             .map(|&g| cost.clean_time(world, g).unwrap_or(0.0))
             .collect();
-        let legs = Legs::new(world, cost, &goals);
+        let memo = memo.map(|m| {
+            m.prepare(world, cost.travel_speed, &goals);
+            &*m
+        });
+        let legs = Legs::new(world, cost, &goals, memo);
         let idle_time = cost.idle_time(lightest_edge(world));
         let choices: Vec<Vec<Choice>> = planned
             .iter()
@@ -347,10 +363,23 @@ impl TimeStep {
 /// assert_eq!(names, ["FD(D3,4)", "FD(D9,10)", "CL(S2)"]);
 /// # Ok::<(), sweep_planner::Error>(())
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+///
+/// The planner keeps the travel times it looked up from step to step while the world's
+/// graph (its neighbour lists and weights) and the travel speed stay the same, up to
+/// 2^22 of them (32 MiB); a change of either drops them. Two planners are equal when
+/// their costs are: what is kept changes no plan.
+#[derive(Debug, Clone)]
 pub struct TimeAware {
     /// The rates and weights.
     pub cost: TimeCost,
+    /// Travel times kept between steps.
+    memo: TravelMemo,
+}
+
+impl PartialEq for TimeAware {
+    fn eq(&self, other: &Self) -> bool {
+        self.cost == other.cost
+    }
 }
 
 impl Default for TimeAware {
@@ -363,7 +392,10 @@ impl TimeAware {
     /// The planner with `cost`.
     #[must_use]
     pub fn new(cost: TimeCost) -> Self {
-        Self { cost }
+        Self {
+            cost,
+            memo: TravelMemo::default(),
+        }
     }
 }
 
@@ -385,7 +417,8 @@ impl Planner for TimeAware {
         commitments: &[Option<Commitment>],
     ) -> Result<Vec<Operator>, Error> {
         self.cost.validate()?;
-        let step = TimeStep::build(world, state, commitments, &self.cost)?;
+        let step =
+            TimeStep::build_with(world, state, commitments, &self.cost, Some(&mut self.memo))?;
         let profile = step.solve();
         Ok(step.operators(&profile, state.robots.len()))
     }

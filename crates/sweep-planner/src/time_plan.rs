@@ -11,6 +11,8 @@
 //! shortest-path costs obey.
 
 use crate::time_cost::TimeCost;
+use crate::travel_memo::TravelMemo;
+use std::cell::Cell;
 use sweep_core::{NodeId, Real, SectorId, Topology};
 
 /// The relative margin by which a choice must beat an earlier one (ties go to the
@@ -37,18 +39,45 @@ pub(crate) struct Start {
     pub(crate) back: Option<SectorId>,
 }
 
-/// Travel times (in seconds) to the step's goals, from the world's shortest paths.
-#[derive(Clone, Copy)]
+/// Travel times (in seconds) to the step's goals, from the world's shortest paths, kept
+/// in a [`TravelMemo`]'s rows where it has them.
 pub(crate) struct Legs<'a> {
     world: &'a dyn Topology,
     cost: &'a TimeCost,
     goals: &'a [SectorId],
+    /// `rows[g]`: the memo's row of goal g (empty when not kept).
+    rows: Vec<&'a [Cell<Real>]>,
+    /// Whether every edge of the graph goes both ways with the same weight.
+    symmetric: bool,
 }
 
 impl<'a> Legs<'a> {
-    /// Travel times to `goals` in `world` at `cost`'s travel speed.
-    pub(crate) fn new(world: &'a dyn Topology, cost: &'a TimeCost, goals: &'a [SectorId]) -> Self {
-        Self { world, cost, goals }
+    /// Travel times to `goals` in `world` at `cost`'s travel speed, kept in `memo`'s rows
+    /// (readied for this world, speed and goals by [`TravelMemo::prepare`]).
+    pub(crate) fn new(
+        world: &'a dyn Topology,
+        cost: &'a TimeCost,
+        goals: &'a [SectorId],
+        memo: Option<&'a TravelMemo>,
+    ) -> Self {
+        let rows = goals
+            .iter()
+            .map(|&g| memo.and_then(|m| m.row(g)).unwrap_or(&[]))
+            .collect();
+        Self {
+            world,
+            cost,
+            goals,
+            rows,
+            symmetric: memo.is_some_and(TravelMemo::symmetric),
+        }
+    }
+
+    /// Whether every edge of the graph goes both ways with the same weight (known from
+    /// the memo; `false` without one), so that travel times are symmetric but for
+    /// rounding.
+    pub(crate) fn symmetric(&self) -> bool {
+        self.symmetric
     }
 
     /// From `node` to goal `g`, p_min(g, node) over the travel speed (infinity when no
@@ -56,7 +85,32 @@ impl<'a> Legs<'a> {
     /// sector behind it, `back`. Not the quicker of the two: a robot in a door is in
     /// neither sector, and counting it in both would let waiting there look better than
     /// stepping through.
+    #[inline]
     pub(crate) fn leaving_node(&self, node: NodeId, back: Option<SectorId>, g: usize) -> Real {
+        match node {
+            NodeId::Sector(s) => self.leaving_sector(s, g),
+            NodeId::Door(_) => self.look_up(node, back, g),
+        }
+    }
+
+    /// From sector `s` to goal `g`: the memo's time, looked up first if need be.
+    #[inline]
+    fn leaving_sector(&self, s: SectorId, g: usize) -> Real {
+        match self.rows[g].get(s.index()) {
+            Some(cell) if !cell.get().is_nan() => cell.get(),
+            Some(cell) => {
+                let time = self.look_up(NodeId::Sector(s), None, g);
+                cell.set(time);
+                time
+            }
+            None => self.look_up(NodeId::Sector(s), None, g),
+        }
+    }
+
+    /// [`Legs::leaving_node`] from the world's shortest paths.
+    #[cold]
+    #[inline(never)]
+    fn look_up(&self, node: NodeId, back: Option<SectorId>, g: usize) -> Real {
         let path = |to: NodeId| {
             self.world
                 .shortest_path_cost(NodeId::Sector(self.goals[g]), to)
@@ -70,8 +124,9 @@ impl<'a> Legs<'a> {
     }
 
     /// From goal `a` to goal `g`.
+    #[inline]
     pub(crate) fn between(&self, a: usize, g: usize) -> Real {
-        self.leaving_node(NodeId::Sector(self.goals[a]), None, g)
+        self.leaving_sector(self.goals[a], g)
     }
 
     /// From `start` to goal `g`.
@@ -167,68 +222,145 @@ type Move = (Real, usize, usize, usize);
 /// A trial's finishing times are bounded before they are summed: the critical robot's
 /// time without the job (exact, O(L)) against what the trial must beat; the other
 /// robot's at least its finish plus the job's cleaning time (the triangle inequality);
-/// then its insertion delta (two look-ups). Only trials within [`SLACK`] of winning are
+/// then each insertion delta (two look-ups). Only trials within [`SLACK`] of winning are
 /// walked.
 fn improve(legs: &Legs, clean: &[Real], starts: &[Start], routes: &mut [Vec<usize>]) {
-    let mut times: Vec<Timeline> = vec![Timeline::default(); routes.len()];
-    for (r, route) in routes.iter().enumerate() {
-        times[r].walk(legs, clean, &starts[r], route);
+    let n = routes.len();
+    let mut search = Search {
+        legs,
+        clean,
+        starts,
+        times: vec![Timeline::default(); n],
+        finish: vec![0.0; n],
+    };
+    for r in 0..n {
+        search.rewalk(routes, r);
     }
-    let mut finish: Vec<Real> = (0..routes.len())
-        .map(|r| times[r].finish(&starts[r]))
-        .collect();
     for _ in 0..64 {
-        let Some((crit, &latest)) = finish
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
-        else {
+        let Some((_, p, r, q, crit)) = search.round(routes) else {
             return;
         };
-        let mut best: Option<Move> = None;
-        // what a trial must beat: the latest, and the best trial so far
-        let bar = |best: &Option<Move>| {
-            best.map_or(beaten(latest), |(b, ..)| beaten(latest).min(beaten(b)))
-        };
-        for p in 0..routes[crit].len() {
-            let job = routes[crit][p];
-            let crit_after = without(legs, clean, &starts[crit], &routes[crit], &times[crit], p);
-            if crit_after >= bar(&best) {
-                continue;
-            }
-            for r in (0..routes.len()).filter(|&r| r != crit) {
-                if (finish[r] + clean[job]) * (1.0 - SLACK) >= bar(&best) {
-                    continue;
-                }
-                let (start, route, timeline) = (&starts[r], &routes[r], &times[r]);
-                for q in 0..=route.len() {
-                    let into = match q {
-                        0 => legs.leaving_start(start, job),
-                        _ => legs.between(route[q - 1], job),
-                    };
-                    let out = route.get(q).map(|&next| legs.between(job, next));
-                    let delta = out.map_or(into + clean[job], |out| {
-                        into + clean[job] + out - timeline.legs[q]
-                    });
-                    if (finish[r] + delta) * (1.0 - SLACK) >= bar(&best) {
-                        continue;
-                    }
-                    let r_after = with(clean, start, route, timeline, (q, job), (into, out));
-                    let worst = crit_after.max(r_after);
-                    if worst < beaten(latest) && best.is_none_or(|(b, ..)| worst < beaten(b)) {
-                        best = Some((worst, p, r, q));
-                    }
-                }
-            }
-        }
-        let Some((_, p, r, q)) = best else { return };
         let job = routes[crit].remove(p);
         routes[r].insert(q, job);
-        for k in [crit, r] {
-            times[k].walk(legs, clean, &starts[k], &routes[k]);
-            finish[k] = times[k].finish(&starts[k]);
+        search.rewalk(routes, crit);
+        search.rewalk(routes, r);
+    }
+}
+
+/// The local search's state between rounds.
+struct Search<'a> {
+    legs: &'a Legs<'a>,
+    clean: &'a [Real],
+    starts: &'a [Start],
+    /// Every route's times, and when it is done.
+    times: Vec<Timeline>,
+    finish: Vec<Real>,
+}
+
+impl Search<'_> {
+    /// Walks robot r's route afresh after a change.
+    fn rewalk(&mut self, routes: &[Vec<usize>], r: usize) {
+        let start = &self.starts[r];
+        self.times[r].walk(self.legs, self.clean, start, &routes[r]);
+        self.finish[r] = self.times[r].finish(start);
+    }
+
+    /// The best move of a round, with the critical robot: the first trial, in the order
+    /// (job position, robot, insertion point), that beats the latest and every earlier
+    /// trial by more than [`TIE`].
+    fn round(&self, routes: &[Vec<usize>]) -> Option<(Real, usize, usize, usize, usize)> {
+        let n = routes.len();
+        let (crit, &latest) = self
+            .finish
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))?;
+        let mut best: Option<Move> = None;
+        for p in 0..routes[crit].len() {
+            let job = routes[crit][p];
+            let (start, timeline) = (&self.starts[crit], &self.times[crit]);
+            let crit_after = without(self.legs, self.clean, start, &routes[crit], timeline, p);
+            if crit_after >= bar(latest, best) {
+                continue;
+            }
+            for r in (0..n).filter(|&r| r != crit) {
+                // insertion costs at least the job's cleaning time
+                if (self.finish[r] + self.clean[job]) * (1.0 - SLACK) >= bar(latest, best) {
+                    continue;
+                }
+                let trial = Trial {
+                    latest,
+                    crit_after,
+                    p,
+                    job,
+                    r,
+                };
+                self.insertions(&routes[r], &trial, &mut best);
+            }
+        }
+        best.map(|(worst, p, r, q)| (worst, p, r, q, crit))
+    }
+
+    /// Tries `trial.job` at every position of robot `trial.r`'s `route`, updating `best`.
+    ///
+    /// In a graph whose edges go both ways with the same weight the travel out of the
+    /// job to the next one is, but for rounding, the travel from that one into the job,
+    /// which the next position looks up anyway: the estimate takes it, and only a trial
+    /// that may win looks the travel out up.
+    fn insertions(&self, route: &[usize], trial: &Trial, best: &mut Option<Move>) {
+        let (legs, clean, job) = (self.legs, self.clean, trial.job);
+        let (start, timeline) = (&self.starts[trial.r], &self.times[trial.r]);
+        let finish = self.finish[trial.r];
+        let mut into = legs.leaving_start(start, job);
+        for q in 0..=route.len() {
+            // the travel into the job from the job at q, for position q + 1
+            let next_into = route.get(q).map(|&next| legs.between(next, job));
+            let out_of = |next: usize| legs.between(job, next);
+            let rough_out = if legs.symmetric() {
+                next_into
+            } else {
+                route.get(q).map(|&next| out_of(next))
+            };
+            let delta = rough_out.map_or(into + clean[job], |out| {
+                into + clean[job] + out - timeline.legs[q]
+            });
+            // NaN compares false: a NaN estimate rules nothing out
+            if (finish + delta) * (1.0 - SLACK) < bar(trial.latest, *best) {
+                let out = if legs.symmetric() {
+                    route.get(q).map(|&next| out_of(next))
+                } else {
+                    rough_out
+                };
+                let r_after = with(clean, start, route, timeline, (q, job), (into, out));
+                let worst = trial.crit_after.max(r_after);
+                if worst < beaten(trial.latest) && best.is_none_or(|(b, ..)| worst < beaten(b)) {
+                    *best = Some((worst, trial.p, trial.r, q));
+                }
+            }
+            if let Some(next) = next_into {
+                into = next;
+            }
         }
     }
+}
+
+/// One job of the critical robot tried in another robot's route.
+struct Trial {
+    /// The critical robot's finish now.
+    latest: Real,
+    /// Its finish without the job.
+    crit_after: Real,
+    /// The job's position in its route, and the job.
+    p: usize,
+    job: usize,
+    /// The robot it is tried in.
+    r: usize,
+}
+
+/// What a trial must beat: the latest finish and the best trial so far, each by
+/// more than [`TIE`].
+fn bar(latest: Real, best: Option<Move>) -> Real {
+    best.map_or(beaten(latest), |(b, ..)| beaten(latest).min(beaten(b)))
 }
 
 /// When the robot at `start` finishes `route` without its job at position `p`, summed

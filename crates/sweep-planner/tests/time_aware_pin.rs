@@ -9,6 +9,9 @@
 //!   a commitment under way, random sectors cleaned), on the office and on a generated
 //!   building with a fifth of its doors seen closed.
 //!
+//! Beside the pins, the planner that keeps travel times between steps plans as a fresh
+//! step game does while doors close between the steps.
+//!
 //! A commit that moves a pin must say why in its message; the failing assertion prints
 //! the new value.
 
@@ -17,7 +20,7 @@ use rand_chacha::ChaCha8Rng;
 use sweep_core::{
     Commitment, DoorId, DoorState, MissionState, NodeId, Operator, Planner, SectorId, Topology,
 };
-use sweep_planner::{TimeAware, TimeCost, admissible, run_timed};
+use sweep_planner::{TimeAware, TimeCost, TimeStep, admissible, run_timed};
 use sweep_world::{OfficeGenerator, World};
 
 /// Folds `bytes` into a 64-bit FNV-1a digest `hash`.
@@ -66,52 +69,64 @@ fn run_digest(sectors: usize, robots: usize, rounds: usize) -> u64 {
     fold(digest, &run.makespan_s.to_bits().to_le_bytes())
 }
 
+/// A random mission state of `world` with `robots` robots and about a `dirt` share of
+/// its goals cleaned: a quarter of the robots stand in a door next to their sector, a
+/// third are busy with an operator they began from there; and the busy robots'
+/// commitments.
+fn random_state(
+    world: &World,
+    robots: usize,
+    dirt: f64,
+    rng: &mut ChaCha8Rng,
+) -> (MissionState, Vec<Option<Commitment>>) {
+    let sectors = world.sector_count();
+    let starts: Vec<SectorId> = (0..robots)
+        .map(|_| SectorId(rng.random_range(0..sectors) as u32))
+        .collect();
+    let mut state = MissionState::new(sectors, world.goals(), &starts, false);
+    for cleaned in &mut state.cleaned {
+        *cleaned = rng.random_bool(0.9 * dirt);
+    }
+    let mut commitments = vec![None; robots];
+    for (i, commitment) in commitments.iter_mut().enumerate() {
+        if world.door_count() > 0 && rng.random_bool(0.25) {
+            let d = DoorId(rng.random_range(0..world.door_count()) as u32);
+            let sides = world.neighbours(NodeId::Door(d));
+            if let Some(side) = sides.get(rng.random_range(0..sides.len().max(1))) {
+                state.robots[i].node = NodeId::Door(d);
+                state.robots[i].came_from = side.node.sector();
+            }
+        }
+        if rng.random_bool(0.33) {
+            let from = state.robots[i];
+            let ops: Vec<Operator> = admissible(world, &state, &from)
+                .into_iter()
+                .filter(|&op| op != Operator::Wait)
+                .collect();
+            if let Some(&op) = ops.get(rng.random_range(0..ops.len().max(1))) {
+                let elapsed = rng.random_range(0.0..60.0);
+                *commitment = Some(Commitment::new(op, from.node, elapsed));
+                if let Operator::Clean(s) = op {
+                    state.cleaned[s.index()] = true;
+                }
+                state.robots[i].node = op.destination(from.node);
+                state.robots[i].came_from = from.node.sector();
+                state.robots[i].active = false;
+            }
+        }
+    }
+    (state, commitments)
+}
+
 /// The digest of the planner's actions over `steps` random states of `world` with
 /// `robots` robots, drawn from `seed`.
 fn random_states_digest(world: &World, robots: usize, steps: usize, seed: u64) -> u64 {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut planner = TimeAware::default();
     let mut digest = EMPTY;
-    let sectors = world.sector_count();
     for step in 0..steps {
-        let starts: Vec<SectorId> = (0..robots)
-            .map(|_| SectorId(rng.random_range(0..sectors) as u32))
-            .collect();
-        let mut state = MissionState::new(sectors, world.goals(), &starts, false);
         let dirt = step as f64 / steps as f64;
-        for cleaned in &mut state.cleaned {
-            *cleaned = rng.random_bool(0.9 * dirt);
-        }
-        let mut commitments = vec![None; robots];
-        for (i, commitment) in commitments.iter_mut().enumerate() {
-            // a quarter of the robots stand in a door next to their sector
-            if world.door_count() > 0 && rng.random_bool(0.25) {
-                let d = DoorId(rng.random_range(0..world.door_count()) as u32);
-                let sides = world.neighbours(NodeId::Door(d));
-                if let Some(side) = sides.get(rng.random_range(0..sides.len().max(1))) {
-                    state.robots[i].node = NodeId::Door(d);
-                    state.robots[i].came_from = side.node.sector();
-                }
-            }
-            // a third are busy with an operator they began from there
-            if rng.random_bool(0.33) {
-                let from = state.robots[i];
-                let ops: Vec<Operator> = admissible(world, &state, &from)
-                    .into_iter()
-                    .filter(|&op| op != Operator::Wait)
-                    .collect();
-                if let Some(&op) = ops.get(rng.random_range(0..ops.len().max(1))) {
-                    let elapsed = rng.random_range(0.0..60.0);
-                    *commitment = Some(Commitment::new(op, from.node, elapsed));
-                    if let Operator::Clean(s) = op {
-                        state.cleaned[s.index()] = true;
-                    }
-                    state.robots[i].node = op.destination(from.node);
-                    state.robots[i].came_from = from.node.sector();
-                    state.robots[i].active = false;
-                }
-            }
-        }
+        let (state, commitments) = random_state(world, robots, dirt, &mut rng);
         let ops = planner
             .plan_committed(world, &state, &commitments)
             .expect("plans");
@@ -164,4 +179,31 @@ fn random_states_with_closed_doors_are_pinned() {
         random_states_digest(&world, 10, 60, 5),
         14_801_884_533_360_398_306
     );
+}
+
+#[test]
+fn kept_travel_times_change_no_plan() {
+    // Doors close one by one between the steps, and the travel speed changes: the
+    // planner, which keeps the travel times it looked up while the graph and the speed
+    // stay the same, plans as a fresh step game.
+    let mut world = OfficeGenerator::new(100, 5).generate().expect("an office");
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let mut planner = TimeAware::default();
+    for step in 0..48_u32 {
+        if step % 3 == 2 {
+            let d = DoorId(rng.random_range(0..world.door_count()) as u32);
+            world.set_door_state(d, DoorState::Closed).expect("a door");
+        }
+        if step % 8 == 5 {
+            planner.cost.travel_speed = if step % 16 == 5 { 0.5 } else { 0.25 };
+        }
+        let dirt = f64::from(step) / 48.0;
+        let (state, commitments) = random_state(&world, 10, dirt, &mut rng);
+        let kept = planner
+            .plan_committed(&world, &state, &commitments)
+            .expect("plans");
+        let fresh = TimeStep::build(&world, &state, &commitments, &planner.cost).expect("a step");
+        let fresh = fresh.operators(&fresh.solve(), state.robots.len());
+        assert_eq!(kept, fresh, "step {step}");
+    }
 }
