@@ -107,6 +107,25 @@ impl<'a> Legs<'a> {
         }
     }
 
+    /// The memo's row of goal `g`, if it is kept, for [`Legs::kept`].
+    fn kept_row(&self, g: usize) -> Option<&'a [Cell<Real>]> {
+        let row = self.rows[g];
+        (row.len() == self.world.sector_count()).then_some(row)
+    }
+
+    /// From the sector with index `s` to goal `g`, in the goal's kept `row` (from
+    /// [`Legs::kept_row`]): [`Legs::leaving_node`] without the checks.
+    #[inline]
+    fn kept(&self, row: &[Cell<Real>], s: usize, g: usize) -> Real {
+        let time = row[s].get();
+        if time.is_nan() {
+            let time = self.look_up(NodeId::Sector(SectorId(s as u32)), None, g);
+            row[s].set(time);
+            return time;
+        }
+        time
+    }
+
     /// [`Legs::leaving_node`] from the world's shortest paths.
     #[cold]
     #[inline(never)]
@@ -143,6 +162,8 @@ struct Timeline {
     legs: Vec<Real>,
     /// `done[i]`: when job i is done.
     done: Vec<Real>,
+    /// `sectors[i]`: job i's sector (its index).
+    sectors: Vec<usize>,
 }
 
 impl Timeline {
@@ -150,6 +171,9 @@ impl Timeline {
     fn walk(&mut self, legs: &Legs, clean: &[Real], start: &Start, route: &[usize]) {
         self.legs.clear();
         self.done.clear();
+        self.sectors.clear();
+        self.sectors
+            .extend(route.iter().map(|&g| legs.goals[g].index()));
         let mut t = start.free;
         for (i, &g) in route.iter().enumerate() {
             let leg = match i {
@@ -191,17 +215,19 @@ fn greedy(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
     let mut free: Vec<(Real, Option<usize>)> = starts.iter().map(|s| (s.free, None)).collect();
     for &g in &order {
         let mut best: Option<(Real, usize)> = None;
+        // what a robot must beat: everything at first, then the best by more than
+        // rounding (a later robot must be better by more than [`TIE`])
+        let mut bar = Real::INFINITY;
         for (r, &(f, last)) in free.iter().enumerate() {
-            // travel ≥ 0: a robot free no sooner than the best cannot beat it
-            if best.is_some_and(|(b, _)| f >= beaten(b)) {
+            // travel ≥ 0: a robot free no sooner than the bar cannot beat it
+            if f >= bar {
                 continue;
             }
             let t =
                 f + last.map_or_else(|| legs.leaving_start(&starts[r], g), |j| legs.between(j, g));
-            // a later robot must be better by more than rounding
-            let better = best.is_none_or(|(b, _)| t < beaten(b));
-            if t.is_finite() && better {
+            if t.is_finite() && t < bar {
                 best = Some((t, r));
+                bar = beaten(t);
             }
         }
         if let Some((t, r)) = best {
@@ -275,21 +301,24 @@ impl Search<'_> {
             .iter()
             .enumerate()
             .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))?;
-        let mut best: Option<Move> = None;
+        let mut best = Best {
+            latest,
+            mv: None,
+            bar: beaten(latest),
+        };
         for p in 0..routes[crit].len() {
             let job = routes[crit][p];
             let (start, timeline) = (&self.starts[crit], &self.times[crit]);
             let crit_after = without(self.legs, self.clean, start, &routes[crit], timeline, p);
-            if crit_after >= bar(latest, best) {
+            if crit_after >= best.bar {
                 continue;
             }
             for r in (0..n).filter(|&r| r != crit) {
                 // insertion costs at least the job's cleaning time
-                if (self.finish[r] + self.clean[job]) * (1.0 - SLACK) >= bar(latest, best) {
+                if (self.finish[r] + self.clean[job]) * (1.0 - SLACK) >= best.bar {
                     continue;
                 }
                 let trial = Trial {
-                    latest,
                     crit_after,
                     p,
                     job,
@@ -298,7 +327,7 @@ impl Search<'_> {
                 self.insertions(&routes[r], &trial, &mut best);
             }
         }
-        best.map(|(worst, p, r, q)| (worst, p, r, q, crit))
+        best.mv.map(|(worst, p, r, q)| (worst, p, r, q, crit))
     }
 
     /// Tries `trial.job` at every position of robot `trial.r`'s `route`, updating `best`.
@@ -307,11 +336,32 @@ impl Search<'_> {
     /// job to the next one is, but for rounding, the travel from that one into the job,
     /// which the next position looks up anyway: the estimate takes it, and only a trial
     /// that may win looks the travel out up.
-    fn insertions(&self, route: &[usize], trial: &Trial, best: &mut Option<Move>) {
+    fn insertions(&self, route: &[usize], trial: &Trial, best: &mut Best) {
         let (legs, clean, job) = (self.legs, self.clean, trial.job);
         let (start, timeline) = (&self.starts[trial.r], &self.times[trial.r]);
         let finish = self.finish[trial.r];
         let mut into = legs.leaving_start(start, job);
+        if let (true, Some(row)) = (legs.symmetric(), legs.kept_row(job)) {
+            // the estimate, finish + clean + into + out − leg, against the bar: only the
+            // detour into + out − leg is summed per position
+            let room = |best: &Best| best.bar / (1.0 - SLACK) - finish - clean[job];
+            let mut left = room(best);
+            for q in 0..=route.len() {
+                let next_into = timeline.sectors.get(q).map(|&s| legs.kept(row, s, job));
+                let detour = next_into.map_or(into, |out| into + out - timeline.legs[q]);
+                // NaN compares false: a NaN estimate rules nothing out
+                if detour < left || detour.is_nan() {
+                    let out = route.get(q).map(|&next| legs.between(job, next));
+                    let r_after = with(clean, start, route, timeline, (q, job), (into, out));
+                    best.offer(trial.crit_after.max(r_after), (trial.p, trial.r, q));
+                    left = room(best);
+                }
+                if let Some(next) = next_into {
+                    into = next;
+                }
+            }
+            return;
+        }
         for q in 0..=route.len() {
             // the travel into the job from the job at q, for position q + 1
             let next_into = route.get(q).map(|&next| legs.between(next, job));
@@ -325,17 +375,14 @@ impl Search<'_> {
                 into + clean[job] + out - timeline.legs[q]
             });
             // NaN compares false: a NaN estimate rules nothing out
-            if (finish + delta) * (1.0 - SLACK) < bar(trial.latest, *best) {
+            if (finish + delta) * (1.0 - SLACK) < best.bar {
                 let out = if legs.symmetric() {
                     route.get(q).map(|&next| out_of(next))
                 } else {
                     rough_out
                 };
                 let r_after = with(clean, start, route, timeline, (q, job), (into, out));
-                let worst = trial.crit_after.max(r_after);
-                if worst < beaten(trial.latest) && best.is_none_or(|(b, ..)| worst < beaten(b)) {
-                    *best = Some((worst, trial.p, trial.r, q));
-                }
+                best.offer(trial.crit_after.max(r_after), (trial.p, trial.r, q));
             }
             if let Some(next) = next_into {
                 into = next;
@@ -346,9 +393,7 @@ impl Search<'_> {
 
 /// One job of the critical robot tried in another robot's route.
 struct Trial {
-    /// The critical robot's finish now.
-    latest: Real,
-    /// Its finish without the job.
+    /// The critical robot's finish without the job.
     crit_after: Real,
     /// The job's position in its route, and the job.
     p: usize,
@@ -357,10 +402,25 @@ struct Trial {
     r: usize,
 }
 
-/// What a trial must beat: the latest finish and the best trial so far, each by
-/// more than [`TIE`].
-fn bar(latest: Real, best: Option<Move>) -> Real {
-    best.map_or(beaten(latest), |(b, ..)| beaten(latest).min(beaten(b)))
+/// The best move of a round so far, and what a trial must beat to replace it.
+struct Best {
+    /// The critical robot's finish now.
+    latest: Real,
+    mv: Option<Move>,
+    /// The latest finish and the best trial's, each less [`TIE`]'s margin.
+    bar: Real,
+}
+
+impl Best {
+    /// A trial whose latest robot finishes at `worst`: the best move if it beats the
+    /// latest finish and the best so far, each by more than [`TIE`].
+    fn offer(&mut self, worst: Real, (p, r, q): (usize, usize, usize)) {
+        let beats_best = self.mv.is_none_or(|(b, ..)| worst < beaten(b));
+        if worst < beaten(self.latest) && beats_best {
+            self.mv = Some((worst, p, r, q));
+            self.bar = beaten(self.latest).min(beaten(worst));
+        }
+    }
 }
 
 /// When the robot at `start` finishes `route` without its job at position `p`, summed
