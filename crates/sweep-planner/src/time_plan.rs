@@ -49,6 +49,8 @@ pub(crate) struct Legs<'a> {
     rows: Vec<&'a [Cell<Real>]>,
     /// Whether every edge of the graph goes both ways with the same weight.
     symmetric: bool,
+    /// The world's sector count: the length of a kept row.
+    sectors: usize,
 }
 
 impl<'a> Legs<'a> {
@@ -70,6 +72,7 @@ impl<'a> Legs<'a> {
             goals,
             rows,
             symmetric: memo.is_some_and(TravelMemo::symmetric),
+            sectors: world.sector_count(),
         }
     }
 
@@ -110,7 +113,7 @@ impl<'a> Legs<'a> {
     /// The memo's row of goal `g`, if it is kept, for [`Legs::kept`].
     fn kept_row(&self, g: usize) -> Option<&'a [Cell<Real>]> {
         let row = self.rows[g];
-        (row.len() == self.world.sector_count()).then_some(row)
+        (row.len() == self.sectors).then_some(row)
     }
 
     /// From the sector with index `s` to goal `g`, in the goal's kept `row` (from
@@ -211,20 +214,27 @@ fn greedy(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
     let mut order: Vec<usize> = (0..clean.len()).collect();
     order.sort_by(|&a, &b| clean[b].total_cmp(&clean[a]).then(a.cmp(&b)));
     let mut routes: Vec<Vec<usize>> = vec![Vec::new(); starts.len()];
-    // every robot's free time and last job (None: still at its start)
-    let mut free: Vec<(Real, Option<usize>)> = starts.iter().map(|s| (s.free, None)).collect();
+    // every robot's free time, and its last job with that job's sector (None: still at
+    // its start)
+    let mut free: Vec<Real> = starts.iter().map(|s| s.free).collect();
+    let mut last: Vec<Option<(usize, usize)>> = vec![None; starts.len()];
     for &g in &order {
+        let row = legs.kept_row(g);
         let mut best: Option<(Real, usize)> = None;
         // what a robot must beat: everything at first, then the best by more than
         // rounding (a later robot must be better by more than [`TIE`])
         let mut bar = Real::INFINITY;
-        for (r, &(f, last)) in free.iter().enumerate() {
+        for (r, &f) in free.iter().enumerate() {
             // travel ≥ 0: a robot free no sooner than the bar cannot beat it
             if f >= bar {
                 continue;
             }
-            let t =
-                f + last.map_or_else(|| legs.leaving_start(&starts[r], g), |j| legs.between(j, g));
+            let leg = match (last[r], row) {
+                (Some((_, s)), Some(row)) => legs.kept(row, s, g),
+                (Some((j, _)), None) => legs.between(j, g),
+                (None, _) => legs.leaving_start(&starts[r], g),
+            };
+            let t = f + leg;
             if t.is_finite() && t < bar {
                 best = Some((t, r));
                 bar = beaten(t);
@@ -232,7 +242,8 @@ fn greedy(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
         }
         if let Some((t, r)) = best {
             routes[r].push(g);
-            free[r] = (t + clean[g], Some(g));
+            free[r] = t + clean[g];
+            last[r] = Some((g, legs.goals[g].index()));
         }
     }
     routes
