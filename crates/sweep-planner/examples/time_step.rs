@@ -3,9 +3,10 @@
 //! spread over it, every sector a dirty goal but the starts) planned `STEPS` times, for a
 //! profiler (callgrind counts the same instructions every run) and for a quick timing.
 //!
-//! `cargo run --release -p sweep-planner --example time_step -- [SECTORS [ROBOTS [STEPS]]]`
-//! (defaults 1000 100 10) prints the mean wall time of a step and the first robots'
-//! operators.
+//! `cargo run --release -p sweep-planner --example time_step -- [SECTORS [ROBOTS [STEPS
+//! [fresh]]]]` (defaults 1000 100 10) prints the mean wall time of a step and the first
+//! robots' operators. With `fresh` every step has a planner of its own, which keeps no
+//! travel times from an earlier step (the world's shortest-path rows stay cached).
 
 use std::time::Instant;
 use sweep_core::{MissionState, Planner, SectorId, Topology};
@@ -13,10 +14,12 @@ use sweep_planner::TimeAware;
 use sweep_world::OfficeGenerator;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<usize> = std::env::args()
-        .skip(1)
-        .map(|a| a.parse())
-        .collect::<Result<_, _>>()?;
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let fresh = args.last().is_some_and(|a| a == "fresh");
+    if fresh {
+        args.pop();
+    }
+    let args: Vec<usize> = args.iter().map(|a| a.parse()).collect::<Result<_, _>>()?;
     let sectors = args.first().copied().unwrap_or(1_000);
     let robots = args.get(1).copied().unwrap_or(100).max(1);
     let steps = args.get(2).copied().unwrap_or(10).max(1);
@@ -30,11 +33,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let first = planner.plan(&world, &state)?;
     let clock = Instant::now();
     for _ in 0..steps {
+        if fresh {
+            planner = TimeAware::default();
+        }
         std::hint::black_box(planner.plan(&world, &state)?);
     }
     let mean = clock.elapsed().as_secs_f64() / steps as f64;
+    let kind = if fresh {
+        "a fresh planner"
+    } else {
+        "one planner"
+    };
     println!(
-        "{robots} robots x {sectors} sectors: {:.3} ms a step",
+        "{robots} robots x {sectors} sectors, {kind}: {:.3} ms a step",
         mean * 1e3
     );
     let shown: Vec<String> = first
