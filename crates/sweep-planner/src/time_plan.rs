@@ -1,0 +1,498 @@
+//! The plan behind the time-aware step game ([`crate::TimeStep`]): the dirty goals shared
+//! out greedily between the working robots, then improved by local search — with travel
+//! times looked up in the world's cached shortest paths only where the plan needs them,
+//! and the local search's moves priced by their insertion and removal deltas before any
+//! route is walked.
+//!
+//! Every finishing time this module compares is summed in the order of a walk along the
+//! route (`t += travel + clean`, job after job), so the plan is the same, bit for bit,
+//! as a plan that walks every trial route from its start; the deltas and bounds only
+//! skip trials that cannot win. The bounds rest on the triangle inequality, which
+//! shortest-path costs obey.
+
+use crate::time_cost::TimeCost;
+use crate::travel_memo::TravelMemo;
+use std::cell::Cell;
+use sweep_core::{NodeId, Real, SectorId, Topology};
+
+/// The relative margin by which a choice must beat an earlier one (ties go to the
+/// first): far above rounding, far below any real difference in seconds.
+pub(crate) const TIE: Real = 1e-9;
+
+/// What `x` must beat, by [`TIE`], to count as better than `x`.
+pub(crate) fn beaten(x: Real) -> Real {
+    x - TIE * x.abs().min(1e12)
+}
+
+/// The relative slack of the local search's bounds: far above the rounding of a sum of
+/// times along a route, far below [`TIE`]'s margin in effect.
+const SLACK: Real = 1e-9;
+
+/// Where and when a working robot is free to start its route.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Start {
+    /// When it is free (in seconds from now).
+    pub(crate) free: Real,
+    /// Where it is then.
+    pub(crate) node: NodeId,
+    /// The sector behind, for a robot in a door (see [`Legs::leaving_node`]).
+    pub(crate) back: Option<SectorId>,
+}
+
+/// Travel times (in seconds) to the step's goals, from the world's shortest paths, kept
+/// in a [`TravelMemo`]'s rows where it has them.
+pub(crate) struct Legs<'a> {
+    world: &'a dyn Topology,
+    cost: &'a TimeCost,
+    goals: &'a [SectorId],
+    /// `rows[g]`: the memo's row of goal g (empty when not kept).
+    rows: Vec<&'a [Cell<Real>]>,
+    /// Whether every edge of the graph goes both ways with the same weight.
+    symmetric: bool,
+    /// The world's sector count: the length of a kept row.
+    sectors: usize,
+}
+
+impl<'a> Legs<'a> {
+    /// Travel times to `goals` in `world` at `cost`'s travel speed, kept in `memo`'s rows
+    /// (readied for this world, speed and goals by [`TravelMemo::prepare`]).
+    pub(crate) fn new(
+        world: &'a dyn Topology,
+        cost: &'a TimeCost,
+        goals: &'a [SectorId],
+        memo: Option<&'a TravelMemo>,
+    ) -> Self {
+        let rows = goals
+            .iter()
+            .map(|&g| memo.and_then(|m| m.row(g)).unwrap_or(&[]))
+            .collect();
+        Self {
+            world,
+            cost,
+            goals,
+            rows,
+            symmetric: memo.is_some_and(TravelMemo::symmetric),
+            sectors: world.sector_count(),
+        }
+    }
+
+    /// Whether every edge of the graph goes both ways with the same weight (known from
+    /// the memo; `false` without one), so that travel times are symmetric but for
+    /// rounding.
+    pub(crate) fn symmetric(&self) -> bool {
+        self.symmetric
+    }
+
+    /// From `node` to goal `g`, p_min(g, node) over the travel speed (infinity when no
+    /// path joins them); from a door no path leaves (it was found closed), from the
+    /// sector behind it, `back`. Not the quicker of the two: a robot in a door is in
+    /// neither sector, and counting it in both would let waiting there look better than
+    /// stepping through.
+    #[inline]
+    pub(crate) fn leaving_node(&self, node: NodeId, back: Option<SectorId>, g: usize) -> Real {
+        match node {
+            NodeId::Sector(s) => self.leaving_sector(s, g),
+            NodeId::Door(_) => self.look_up(node, back, g),
+        }
+    }
+
+    /// From sector `s` to goal `g`: the memo's time, looked up first if need be.
+    #[inline]
+    fn leaving_sector(&self, s: SectorId, g: usize) -> Real {
+        match self.rows[g].get(s.index()) {
+            Some(cell) if !cell.get().is_nan() => cell.get(),
+            Some(cell) => {
+                let time = self.look_up(NodeId::Sector(s), None, g);
+                cell.set(time);
+                time
+            }
+            None => self.look_up(NodeId::Sector(s), None, g),
+        }
+    }
+
+    /// The memo's row of goal `g`, if it is kept, for [`Legs::kept`].
+    fn kept_row(&self, g: usize) -> Option<&'a [Cell<Real>]> {
+        let row = self.rows[g];
+        (row.len() == self.sectors).then_some(row)
+    }
+
+    /// From the sector with index `s` to goal `g`, in the goal's kept `row` (from
+    /// [`Legs::kept_row`]): [`Legs::leaving_node`] without the checks.
+    #[inline]
+    fn kept(&self, row: &[Cell<Real>], s: usize, g: usize) -> Real {
+        let time = row[s].get();
+        if time.is_nan() {
+            let time = self.look_up(NodeId::Sector(SectorId(s as u32)), None, g);
+            row[s].set(time);
+            return time;
+        }
+        time
+    }
+
+    /// [`Legs::leaving_node`] from the world's shortest paths.
+    #[cold]
+    #[inline(never)]
+    fn look_up(&self, node: NodeId, back: Option<SectorId>, g: usize) -> Real {
+        let path = |to: NodeId| {
+            self.world
+                .shortest_path_cost(NodeId::Sector(self.goals[g]), to)
+                .unwrap_or(Real::INFINITY)
+        };
+        let mut best = path(node);
+        if let (NodeId::Door(_), Some(b), false) = (node, back, best.is_finite()) {
+            best = path(NodeId::Sector(b));
+        }
+        self.cost.travel_time(best)
+    }
+
+    /// From goal `a` to goal `g`.
+    #[inline]
+    pub(crate) fn between(&self, a: usize, g: usize) -> Real {
+        self.leaving_sector(self.goals[a], g)
+    }
+
+    /// From `start` to goal `g`.
+    pub(crate) fn leaving_start(&self, start: &Start, g: usize) -> Real {
+        self.leaving_node(start.node, start.back, g)
+    }
+}
+
+/// A route's times: the travel into each job and when each job is done, summed along
+/// the route.
+#[derive(Debug, Clone, Default)]
+struct Timeline {
+    /// `legs[i]`: the travel time into job i (from the start or job i − 1).
+    legs: Vec<Real>,
+    /// `done[i]`: when job i is done.
+    done: Vec<Real>,
+    /// `sectors[i]`: job i's sector (its index).
+    sectors: Vec<usize>,
+}
+
+impl Timeline {
+    /// The times of `route` from `start`.
+    fn walk(&mut self, legs: &Legs, clean: &[Real], start: &Start, route: &[usize]) {
+        self.legs.clear();
+        self.done.clear();
+        self.sectors.clear();
+        self.sectors
+            .extend(route.iter().map(|&g| legs.goals[g].index()));
+        let mut t = start.free;
+        for (i, &g) in route.iter().enumerate() {
+            let leg = match i {
+                0 => legs.leaving_start(start, g),
+                _ => legs.between(route[i - 1], g),
+            };
+            t += leg + clean[g];
+            self.legs.push(leg);
+            self.done.push(t);
+        }
+    }
+
+    /// When the route is done (its start's free time for an empty route).
+    fn finish(&self, start: &Start) -> Real {
+        self.done.last().copied().unwrap_or(start.free)
+    }
+
+    /// When the job before position `q` is done, or the start's free time.
+    fn before(&self, start: &Start, q: usize) -> Real {
+        q.checked_sub(1).map_or(start.free, |i| self.done[i])
+    }
+}
+
+/// The greedy plan from `starts`, improved by local search: the jobs (goal indices) of
+/// every working robot in order (see [`crate::TimeStep`]).
+pub(crate) fn plan(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
+    let mut routes = greedy(legs, clean, starts);
+    improve(legs, clean, starts, &mut routes);
+    routes
+}
+
+/// Largest job first, each to the robot that would finish it soonest after the jobs it
+/// already has (ties: the first robot).
+fn greedy(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
+    let mut order: Vec<usize> = (0..clean.len()).collect();
+    order.sort_by(|&a, &b| clean[b].total_cmp(&clean[a]).then(a.cmp(&b)));
+    let mut routes: Vec<Vec<usize>> = vec![Vec::new(); starts.len()];
+    // every robot's free time, and its last job with that job's sector (None: still at
+    // its start)
+    let mut free: Vec<Real> = starts.iter().map(|s| s.free).collect();
+    let mut last: Vec<Option<(usize, usize)>> = vec![None; starts.len()];
+    for &g in &order {
+        let row = legs.kept_row(g);
+        let mut best: Option<(Real, usize)> = None;
+        // what a robot must beat: everything at first, then the best by more than
+        // rounding (a later robot must be better by more than [`TIE`])
+        let mut bar = Real::INFINITY;
+        for (r, &f) in free.iter().enumerate() {
+            // travel ≥ 0: a robot free no sooner than the bar cannot beat it
+            if f >= bar {
+                continue;
+            }
+            let leg = match (last[r], row) {
+                (Some((_, s)), Some(row)) => legs.kept(row, s, g),
+                (Some((j, _)), None) => legs.between(j, g),
+                (None, _) => legs.leaving_start(&starts[r], g),
+            };
+            let t = f + leg;
+            if t.is_finite() && t < bar {
+                best = Some((t, r));
+                bar = beaten(t);
+            }
+        }
+        if let Some((t, r)) = best {
+            routes[r].push(g);
+            free[r] = t + clean[g];
+            last[r] = Some((g, legs.goals[g].index()));
+        }
+    }
+    routes
+}
+
+/// The best move of one local-search round so far: (resulting latest of the two robots,
+/// the critical robot's job position, robot, insertion point).
+type Move = (Real, usize, usize, usize);
+
+/// Local search on the plan: moves a job of the latest robot into another robot's route
+/// (anywhere in it) while that makes the latest finish sooner; at most 64 moves.
+///
+/// A trial's finishing times are bounded before they are summed: the critical robot's
+/// time without the job (exact, O(L)) against what the trial must beat; the other
+/// robot's at least its finish plus the job's cleaning time (the triangle inequality);
+/// then each insertion delta (two look-ups). Only trials within [`SLACK`] of winning are
+/// walked.
+fn improve(legs: &Legs, clean: &[Real], starts: &[Start], routes: &mut [Vec<usize>]) {
+    let n = routes.len();
+    let mut search = Search {
+        legs,
+        clean,
+        starts,
+        times: vec![Timeline::default(); n],
+        finish: vec![0.0; n],
+    };
+    for r in 0..n {
+        search.rewalk(routes, r);
+    }
+    for _ in 0..64 {
+        let Some((_, p, r, q, crit)) = search.round(routes) else {
+            return;
+        };
+        let job = routes[crit].remove(p);
+        routes[r].insert(q, job);
+        search.rewalk(routes, crit);
+        search.rewalk(routes, r);
+    }
+}
+
+/// The local search's state between rounds.
+struct Search<'a> {
+    legs: &'a Legs<'a>,
+    clean: &'a [Real],
+    starts: &'a [Start],
+    /// Every route's times, and when it is done.
+    times: Vec<Timeline>,
+    finish: Vec<Real>,
+}
+
+impl Search<'_> {
+    /// Walks robot r's route afresh after a change.
+    fn rewalk(&mut self, routes: &[Vec<usize>], r: usize) {
+        let start = &self.starts[r];
+        self.times[r].walk(self.legs, self.clean, start, &routes[r]);
+        self.finish[r] = self.times[r].finish(start);
+    }
+
+    /// The best move of a round, with the critical robot: the first trial, in the order
+    /// (job position, robot, insertion point), that beats the latest and every earlier
+    /// trial by more than [`TIE`].
+    fn round(&self, routes: &[Vec<usize>]) -> Option<(Real, usize, usize, usize, usize)> {
+        let n = routes.len();
+        let (crit, &latest) = self
+            .finish
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))?;
+        let mut best = Best {
+            latest,
+            mv: None,
+            bar: beaten(latest),
+        };
+        for p in 0..routes[crit].len() {
+            let job = routes[crit][p];
+            let (start, timeline) = (&self.starts[crit], &self.times[crit]);
+            let crit_after = without(self.legs, self.clean, start, &routes[crit], timeline, p);
+            if crit_after >= best.bar {
+                continue;
+            }
+            for r in (0..n).filter(|&r| r != crit) {
+                // insertion costs at least the job's cleaning time
+                if (self.finish[r] + self.clean[job]) * (1.0 - SLACK) >= best.bar {
+                    continue;
+                }
+                let trial = Trial {
+                    crit_after,
+                    p,
+                    job,
+                    r,
+                };
+                self.insertions(&routes[r], &trial, &mut best);
+            }
+        }
+        best.mv.map(|(worst, p, r, q)| (worst, p, r, q, crit))
+    }
+
+    /// Tries `trial.job` at every position of robot `trial.r`'s `route`, updating `best`.
+    ///
+    /// In a graph whose edges go both ways with the same weight the travel out of the
+    /// job to the next one is, but for rounding, the travel from that one into the job,
+    /// which the next position looks up anyway: the estimate takes it, and only a trial
+    /// that may win looks the travel out up.
+    fn insertions(&self, route: &[usize], trial: &Trial, best: &mut Best) {
+        let (legs, clean, job) = (self.legs, self.clean, trial.job);
+        let (start, timeline) = (&self.starts[trial.r], &self.times[trial.r]);
+        let finish = self.finish[trial.r];
+        let mut into = legs.leaving_start(start, job);
+        if let (true, Some(row)) = (legs.symmetric(), legs.kept_row(job)) {
+            // the estimate, finish + clean + into + out − leg, against the bar: only the
+            // detour into + out − leg is summed per position
+            let room = |best: &Best| best.bar / (1.0 - SLACK) - finish - clean[job];
+            let mut left = room(best);
+            for q in 0..=route.len() {
+                let next_into = timeline.sectors.get(q).map(|&s| legs.kept(row, s, job));
+                let detour = next_into.map_or(into, |out| into + out - timeline.legs[q]);
+                // NaN compares false: a NaN estimate rules nothing out
+                if detour < left || detour.is_nan() {
+                    let out = route.get(q).map(|&next| legs.between(job, next));
+                    let r_after = with(clean, start, route, timeline, (q, job), (into, out));
+                    best.offer(trial.crit_after.max(r_after), (trial.p, trial.r, q));
+                    left = room(best);
+                }
+                if let Some(next) = next_into {
+                    into = next;
+                }
+            }
+            return;
+        }
+        for q in 0..=route.len() {
+            // the travel into the job from the job at q, for position q + 1
+            let next_into = route.get(q).map(|&next| legs.between(next, job));
+            let out_of = |next: usize| legs.between(job, next);
+            let rough_out = if legs.symmetric() {
+                next_into
+            } else {
+                route.get(q).map(|&next| out_of(next))
+            };
+            let delta = rough_out.map_or(into + clean[job], |out| {
+                into + clean[job] + out - timeline.legs[q]
+            });
+            // NaN compares false: a NaN estimate rules nothing out
+            if (finish + delta) * (1.0 - SLACK) < best.bar {
+                let out = if legs.symmetric() {
+                    route.get(q).map(|&next| out_of(next))
+                } else {
+                    rough_out
+                };
+                let r_after = with(clean, start, route, timeline, (q, job), (into, out));
+                best.offer(trial.crit_after.max(r_after), (trial.p, trial.r, q));
+            }
+            if let Some(next) = next_into {
+                into = next;
+            }
+        }
+    }
+}
+
+/// One job of the critical robot tried in another robot's route.
+struct Trial {
+    /// The critical robot's finish without the job.
+    crit_after: Real,
+    /// The job's position in its route, and the job.
+    p: usize,
+    job: usize,
+    /// The robot it is tried in.
+    r: usize,
+}
+
+/// The best move of a round so far, and what a trial must beat to replace it.
+struct Best {
+    /// The critical robot's finish now.
+    latest: Real,
+    mv: Option<Move>,
+    /// The latest finish and the best trial's, each less [`TIE`]'s margin.
+    bar: Real,
+}
+
+impl Best {
+    /// A trial whose latest robot finishes at `worst`: the best move if it beats the
+    /// latest finish and the best so far, each by more than [`TIE`].
+    fn offer(&mut self, worst: Real, (p, r, q): (usize, usize, usize)) {
+        let beats_best = self.mv.is_none_or(|(b, ..)| worst < beaten(b));
+        if worst < beaten(self.latest) && beats_best {
+            self.mv = Some((worst, p, r, q));
+            self.bar = beaten(self.latest).min(beaten(worst));
+        }
+    }
+}
+
+/// When the robot at `start` finishes `route` without its job at position `p`, summed
+/// along the route.
+fn without(
+    legs: &Legs,
+    clean: &[Real],
+    start: &Start,
+    route: &[usize],
+    timeline: &Timeline,
+    p: usize,
+) -> Real {
+    let mut t = timeline.before(start, p);
+    for i in p + 1..route.len() {
+        let leg = match (i == p + 1, p) {
+            (true, 0) => legs.leaving_start(start, route[i]),
+            (true, _) => legs.between(route[p - 1], route[i]),
+            (false, _) => timeline.legs[i],
+        };
+        t += leg + clean[route[i]];
+    }
+    t
+}
+
+/// When the robot at `start` finishes `route` with `job` inserted at position `q`,
+/// summed along the route, given the travel `into` the job and `out` of it to the job
+/// that was at `q` (none at the end).
+fn with(
+    clean: &[Real],
+    start: &Start,
+    route: &[usize],
+    timeline: &Timeline,
+    (q, job): (usize, usize),
+    (into, out): (Real, Option<Real>),
+) -> Real {
+    let mut t = timeline.before(start, q);
+    t += into + clean[job];
+    if let Some(out) = out {
+        t += out + clean[route[q]];
+        for i in q + 1..route.len() {
+            t += timeline.legs[i] + clean[route[i]];
+        }
+    }
+    t
+}
+
+/// Per route, the time from reaching its first job to finishing it (its cleaning times
+/// and the travel between them; 0 for an empty route), summed along the route.
+pub(crate) fn tails(legs: &Legs, clean: &[Real], routes: &[Vec<usize>]) -> Vec<Real> {
+    routes
+        .iter()
+        .map(|route| {
+            // from the first job's own sector: no travel to it
+            route.first().map_or(0.0, |&first| {
+                let (mut t, mut from) = (0.0, first);
+                for &g in route {
+                    t += legs.between(from, g) + clean[g];
+                    from = g;
+                }
+                t
+            })
+        })
+        .collect()
+}
