@@ -22,6 +22,11 @@ use super::nplayer::{Tables, finish_with};
 /// from `seed`), so that nearby approximations tend to pick nearby equilibria. A fixed
 /// point `τ(σ) = σ` is an equilibrium of the game itself (there the approximation is
 /// exact), and near a regular equilibrium `σ ↦ τ(σ)` converges like Newton's method.
+/// Lemke's algorithm is warm-started: when the complementary basis of the previous
+/// approximation's equilibrium is still feasible for the new one (same supports and
+/// binding constraints, the usual case once the steps are small), its solution is the
+/// new equilibrium at the price of one linear solve; otherwise Lemke's algorithm starts
+/// from scratch. A restart forgets the basis.
 ///
 /// **The iteration.** From the centroid, each step solves the approximation at `σ` and
 /// moves to `σ + α (τ − σ)` with the largest `α` of `1, ½, …, 1/64` that lowers the
@@ -98,8 +103,15 @@ impl IteratedPolymatrix {
 /// Pivots allowed in one Lemke solve, per tableau row squared.
 const PIVOTS_PER_ROW2: usize = 50;
 
-/// The equilibrium of the polymatrix approximation of the game at `sigma`.
-fn approximation(t: &Tables, sigma: &[Vec<f64>], covering: &[f64]) -> Option<Vec<Vec<f64>>> {
+/// The equilibrium of the polymatrix approximation of the game at `sigma`, with its
+/// complementary basis; from the basis `warm` of the previous approximation when that
+/// is still feasible, else by Lemke's algorithm from the start.
+fn approximation(
+    t: &Tables,
+    sigma: &[Vec<f64>],
+    covering: &[f64],
+    warm: Option<&[usize]>,
+) -> Option<(Vec<Vec<f64>>, Vec<usize>)> {
     let (e, m) = t.expectations(sigma);
     let n = t.n;
     let constant: Vec<Vec<f64>> = e
@@ -113,6 +125,7 @@ fn approximation(t: &Tables, sigma: &[Vec<f64>], covering: &[f64]) -> Option<Vec
         &constant,
         covering,
         PIVOTS_PER_ROW2 * rows * rows,
+        warm,
     )
 }
 
@@ -147,6 +160,8 @@ impl IteratedPolymatrix {
         let mut best = (regret, sigma.clone());
         // this attempt's least regret and the steps since it last fell
         let (mut least, mut stale) = (regret, 0);
+        // the previous approximation's complementary basis (none after a restart)
+        let mut basis: Option<Vec<usize>> = None;
         for _ in 0..self.max_steps {
             if regret <= target {
                 return Outcome::Equilibrium(sigma);
@@ -157,13 +172,16 @@ impl IteratedPolymatrix {
                 sigma = t.space.actions().iter().map(|&k| rng.simplex(k)).collect();
                 regret = t.regret(&sigma);
                 (least, stale) = (regret, 0);
+                basis = None;
             }
             if let Some(term) = run.tick(1) {
                 return Outcome::Best(best.1, term);
             }
-            let Some(tau) = approximation(t, &sigma, &covering) else {
+            let Some((tau, next_basis)) = approximation(t, &sigma, &covering, basis.as_deref())
+            else {
                 break;
             };
+            basis = Some(next_basis);
             let mut alpha = 1.0;
             let (next, r) = loop {
                 let cand = toward(&sigma, &tau, alpha);

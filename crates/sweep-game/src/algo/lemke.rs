@@ -1,13 +1,15 @@
 //! Lemke's complementary pivoting algorithm for the linear complementarity problem, and
 //! the polymatrix games of `ipa` solved with it.
 
+use super::linalg;
 use super::tableau::Tableau;
 
 /// Lemke's algorithm with covering vector `d > 0` on the LCP
 /// `w = q + M z ≥ 0, z ≥ 0, wᵀz = 0` for a row-major `n × n` matrix `M`; the
 /// lexicographic ratio test (right-hand side `q − (ε, ε², …)`) keeps degenerate problems
-/// from cycling. `Some(z)` when the artificial variable leaves the basis within
-/// `max_pivots` pivots; `None` on ray termination, on the pivot budget, or on a
+/// from cycling. `Some((z, basis))` when the artificial variable leaves the basis within
+/// `max_pivots` pivots, with the labels of the final complementary basis (`w_i = i`,
+/// `z_i = n + i`, one per row); `None` on ray termination, on the pivot budget, or on a
 /// numerically failed ratio test. With `M` copositive-plus and the problem feasible
 /// (the polymatrix LCPs below), there is no ray termination (Eaves 1971).
 pub(crate) fn lemke(
@@ -16,10 +18,10 @@ pub(crate) fn lemke(
     d: &[f64],
     n: usize,
     max_pivots: usize,
-) -> Option<Vec<f64>> {
+) -> Option<(Vec<f64>, Vec<usize>)> {
     debug_assert_eq!(m.len(), n * n);
     if q.iter().all(|&x| x >= 0.0) {
-        return Some(vec![0.0; n]);
+        return Some((vec![0.0; n], (0..n).collect()));
     }
     // labels: w_i = i, z_i = n + i, z0 = 2n
     let vars = 2 * n + 1;
@@ -63,10 +65,46 @@ pub(crate) fn lemke(
         leaving = tab.basis[r];
         tab.pivot(r, entering);
         if leaving == 2 * n {
-            return Some((0..n).map(|j| tab.value(n + j).max(0.0)).collect());
+            let z = (0..n).map(|j| tab.value(n + j).max(0.0)).collect();
+            return Some((z, tab.basis));
         }
     }
     None
+}
+
+/// The solution `z` of the LCP `w = q + M z ≥ 0, z ≥ 0, wᵀz = 0` in the complementary
+/// basis `basis` (labels as [`lemke`]'s: `w_i = i`, `z_i = n + i`), when that basis is
+/// nonsingular and its basic solution is feasible (every basic variable ≥ 0 up to
+/// rounding); `None` otherwise. One `n × n` solve instead of Lemke's path: the warm
+/// start of a sequence of nearby problems.
+fn basic_solution(m: &[f64], q: &[f64], n: usize, basis: &[usize]) -> Option<Vec<f64>> {
+    if basis.len() != n {
+        return None;
+    }
+    // the columns of `w − M z = q`: `e_i` for `w_i`, `−M e_j` for `z_j`
+    let mut a = vec![0.0; n * n];
+    for (c, &label) in basis.iter().enumerate() {
+        for r in 0..n {
+            a[r * n + c] = if label < n {
+                f64::from(u8::from(r == label))
+            } else {
+                -m[r * n + label - n]
+            };
+        }
+    }
+    let mut x = q.to_vec();
+    linalg::solve(&mut a, &mut x, n)?;
+    let tol = 1e-12 * (1.0 + x.iter().fold(0.0_f64, |s, v| s.max(v.abs())));
+    if x.iter().any(|&v| !v.is_finite() || v < -tol) {
+        return None;
+    }
+    let mut z = vec![0.0; n];
+    for (c, &label) in basis.iter().enumerate() {
+        if label >= n {
+            z[label - n] = x[c].max(0.0);
+        }
+    }
+    Some(z)
 }
 
 /// An equilibrium of the polymatrix game whose player `i` pays, for strategy `a` against
@@ -79,13 +117,19 @@ pub(crate) fn lemke(
 /// makes every block positive
 /// — so `M` is copositive-plus and Lemke's algorithm ends at a solution. `covering` is
 /// the covering vector on the `τ` rows (the `u` rows get 1). `None` if pivoting failed.
+///
+/// `warm` is a complementary basis returned by an earlier call on a game of the same
+/// shape: when it is still feasible for this game its solution is returned without
+/// pivoting (the equilibrium with the same supports and binding constraints), otherwise
+/// Lemke's algorithm starts cold. The basis of the equilibrium comes back with it.
 pub(crate) fn polymatrix_equilibrium(
     actions: &[usize],
     pair: &[Vec<Vec<f64>>],
     constant: &[Vec<f64>],
     covering: &[f64],
     max_pivots: usize,
-) -> Option<Vec<Vec<f64>>> {
+    warm: Option<&[usize]>,
+) -> Option<(Vec<Vec<f64>>, Vec<usize>)> {
     let players = actions.len();
     let mut offsets = Vec::with_capacity(players);
     let mut total = 0;
@@ -135,14 +179,24 @@ pub(crate) fn polymatrix_equilibrium(
         q[total + i] = -1.0;
     }
     d[..total].copy_from_slice(covering);
-    let z = lemke(&m, &q, &d, n, max_pivots)?;
-    (0..players)
-        .map(|i| {
-            let row = &z[offsets[i]..offsets[i] + actions[i]];
-            let s: f64 = row.iter().sum();
-            (s > 0.0 && s.is_finite()).then(|| row.iter().map(|x| x / s).collect())
-        })
-        .collect()
+    // each player's τ, normalised; `None` if a player's block is empty
+    let strategies = |z: &[f64]| -> Option<Vec<Vec<f64>>> {
+        (0..players)
+            .map(|i| {
+                let row = &z[offsets[i]..offsets[i] + actions[i]];
+                let s: f64 = row.iter().sum();
+                (s > 0.0 && s.is_finite()).then(|| row.iter().map(|x| x / s).collect())
+            })
+            .collect()
+    };
+    if let Some(basis) = warm
+        && let Some(z) = basic_solution(&m, &q, n, basis)
+        && let Some(tau) = strategies(&z)
+    {
+        return Some((tau, basis.to_vec()));
+    }
+    let (z, basis) = lemke(&m, &q, &d, n, max_pivots)?;
+    Some((strategies(&z)?, basis))
 }
 
 #[cfg(test)]
@@ -152,25 +206,70 @@ mod tests {
     #[test]
     fn lemke_solves_a_small_lcp() {
         // M = [[2, 1], [1, 2]], q = (-5, -6): z = (4/3, 7/3), w = 0
-        let z = lemke(&[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0], &[1.0, 1.0], 2, 100).unwrap();
+        let (z, basis) = lemke(&[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0], &[1.0, 1.0], 2, 100).unwrap();
         assert!(
             (z[0] - 4.0 / 3.0).abs() < 1e-12 && (z[1] - 7.0 / 3.0).abs() < 1e-12,
             "{z:?}"
         );
-        assert_eq!(lemke(&[1.0], &[2.0], &[1.0], 1, 10), Some(vec![0.0]));
+        let mut sorted = basis.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, vec![2, 3], "both z basic");
+        assert_eq!(
+            lemke(&[1.0], &[2.0], &[1.0], 1, 10),
+            Some((vec![0.0], vec![0]))
+        );
+    }
+
+    /// A two-player 2 × 2 game as a polymatrix game: `a` player 0's costs, `b` player 1's
+    /// (row-major, own strategy first).
+    fn two_by_two(a: [f64; 4], b: [f64; 4]) -> Vec<Vec<Vec<f64>>> {
+        vec![vec![vec![], a.to_vec()], vec![b.to_vec(), vec![]]]
+    }
+
+    /// [`polymatrix_equilibrium`] on a 2 × 2 game with the covering vector 1.
+    fn solve2(
+        pair: &[Vec<Vec<f64>>],
+        constant: &[Vec<f64>],
+        max_pivots: usize,
+        warm: Option<&[usize]>,
+    ) -> (Vec<Vec<f64>>, Vec<usize>) {
+        polymatrix_equilibrium(&[2, 2], pair, constant, &[1.0; 4], max_pivots, warm).unwrap()
     }
 
     #[test]
     fn matching_pennies_as_a_polymatrix_game() {
         // player 0 pays 1 on a mismatch, player 1 on a match
-        let pair = vec![
-            vec![vec![], vec![0.0, 1.0, 1.0, 0.0]],
-            vec![vec![1.0, 0.0, 0.0, 1.0], vec![]],
-        ];
+        let pair = two_by_two([0.0, 1.0, 1.0, 0.0], [1.0, 0.0, 0.0, 1.0]);
         let constant = vec![vec![0.0; 2]; 2];
-        let t = polymatrix_equilibrium(&[2, 2], &pair, &constant, &[1.0; 4], 100).unwrap();
+        let (t, basis) = solve2(&pair, &constant, 100, None);
         for s in &t {
             assert!((s[0] - 0.5).abs() < 1e-12, "{t:?}");
         }
+        // warm from its own basis: the same equilibrium, no pivots needed
+        let (again, same) = solve2(&pair, &constant, 0, Some(&basis));
+        assert_eq!(same, basis);
+        for (s, t) in again.iter().zip(&t) {
+            assert!((s[0] - t[0]).abs() < 1e-12, "{again:?}");
+        }
+    }
+
+    #[test]
+    fn an_infeasible_warm_basis_falls_back_to_the_cold_start() {
+        // a pure coordination game: the basis of one equilibrium, warm-starting a game
+        // whose payoffs moved so that equilibrium is gone, still gives an equilibrium
+        let pair = two_by_two([0.0, 1.0, 1.0, 0.0], [0.0, 1.0, 1.0, 0.0]);
+        let constant = vec![vec![0.0; 2]; 2];
+        let (first, basis) = solve2(&pair, &constant, 100, None);
+        assert!(
+            first[0][0] > 1e-9,
+            "not already the equilibrium below: {first:?}"
+        );
+        // player 0 now pays 2 for strategy 0 whatever player 1 does: only (1, 1) is left
+        let moved = vec![vec![2.0, 0.0], vec![0.0; 2]];
+        let (t, _) = solve2(&pair, &moved, 100, Some(&basis));
+        assert!(t[0][1] > 1.0 - 1e-12 && t[1][1] > 1.0 - 1e-12, "{t:?}");
+        // a basis of the wrong size is ignored
+        let (u, _) = solve2(&pair, &moved, 100, Some(&[0]));
+        assert_eq!(u, t);
     }
 }
