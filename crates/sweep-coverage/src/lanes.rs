@@ -345,7 +345,7 @@ impl Lanes {
             // the way replans around what was found, unless the wall explains it
             let cell = map.cell();
             match self.plan.front() {
-                Some(&next) if (next - pose.position()).norm() <= 3.0 * cell => {
+                Some(&next) if (next - here).norm() <= 3.0 * cell => {
                     self.plan.pop_front();
                     self.leg_start = next;
                     if self.plan.is_empty() {

@@ -286,8 +286,7 @@ impl RegionMap {
     /// Whether `p` is in a known wall's or obstacle's reach: a reading there is
     /// explained by the region's boundary.
     pub(super) fn near_boundary(&self, p: Point2) -> bool {
-        let k = self.cell_at(p);
-        !self.inside[k] || self.wall[k] < 2.0 * self.cell
+        self.wall_distance(p) < 2.0 * self.cell
     }
 
     /// Records an obstacle at `p` (a point on the grid). Returns whether it is new.
