@@ -27,7 +27,9 @@
 //! `--map FILE.yaml` runs the mission on a real building instead: the ROS map_server map
 //! is segmented into rooms and doors (Voronoi), `--robots N` vacuum robots start at free
 //! poses spread over the floor (or one per `--start X,Y,THETA`), and the run writes
-//! `map_run.svg` and `map_run.html`.
+//! `map_run.svg` and `map_run.html`. With `--split-area A` the map's rooms above A m²
+//! are split into connected parts of their cells (Freiburg101's hall at 60 m²: 9,055 →
+//! 4,731 s; not robust on maps of many small rooms yet, docs/maps.md).
 
 #[path = "cli/office_sim.rs"]
 mod cli;

@@ -15,6 +15,33 @@ fn generated_office(seed: u64) -> SegmentedMap {
     SegmentedMap::segment(plan.plain, &VoronoiSegmenter::default()).unwrap()
 }
 
+/// The mission of two vacuums on `world`, started at free poses of `map`'s floor.
+fn two_vacuums<W>(world: W, map: &SegmentedMap) -> sweep::sim::mission::MissionReport
+where
+    W: Topology + Geometry + DoorObservation + Clone + 'static,
+{
+    let robot = KheperaParams::vacuum();
+    let starts = free_start_poses(map.grid(), map, 2, robot.radius + 0.02, 1).unwrap();
+    let mut config = MissionConfig::default();
+    config.seed = 1;
+    config.max_seconds = 20_000.0;
+    config.frame_every = 0.0;
+    config.cleaning_speed = Some(0.25);
+    let make = move |spawn: Spawn| -> Result<Khepera, RobotFactoryError> {
+        Ok(Khepera::with_rng(
+            robot.clone(),
+            spawn.pose,
+            sweep::sim::robot_rng(spawn.seed, spawn.index),
+        )?)
+    };
+    MissionBuilder::new(world, OneStepNash::default(), make)
+        .starts(starts)
+        .config(config)
+        .build()
+        .and_then(Mission::run)
+        .unwrap()
+}
+
 #[test]
 fn a_clean_covers_a_rooms_own_cells() {
     let world = generated_office(3);
@@ -35,26 +62,7 @@ fn a_clean_covers_a_rooms_own_cells() {
 #[test]
 fn the_mission_completes_on_a_generated_office_with_every_room_covered() {
     let world = generated_office(3);
-    let robot = KheperaParams::vacuum();
-    let starts = free_start_poses(world.grid(), &world, 2, robot.radius + 0.02, 1).unwrap();
-    let mut config = MissionConfig::default();
-    config.seed = 1;
-    config.max_seconds = 20_000.0;
-    config.frame_every = 0.0;
-    config.cleaning_speed = Some(0.25);
-    let make = move |spawn: Spawn| -> Result<Khepera, RobotFactoryError> {
-        Ok(Khepera::with_rng(
-            robot.clone(),
-            spawn.pose,
-            sweep::sim::robot_rng(spawn.seed, spawn.index),
-        )?)
-    };
-    let report = MissionBuilder::new(world.clone(), OneStepNash::default(), make)
-        .starts(starts)
-        .config(config)
-        .build()
-        .and_then(Mission::run)
-        .unwrap();
+    let report = two_vacuums(world.clone(), &world);
     assert!(report.completed, "{} s simulated", report.sim_seconds);
     for s in report.sectors.iter().filter(|s| s.reachable) {
         assert!(s.cleaned, "{} not cleaned", s.id);
@@ -67,5 +75,37 @@ fn the_mission_completes_on_a_generated_office_with_every_room_covered() {
         .filter(|o| matches!(o.operator, Operator::Clean(_)))
     {
         assert_eq!(o.outcome, sweep::sim::mission::Outcome::Succeeded, "{o:?}");
+    }
+}
+
+#[test]
+fn the_mission_completes_with_the_big_rooms_split_into_parts_of_their_cells() {
+    let world = generated_office(3);
+    let largest = world
+        .sector_ids()
+        .filter_map(|s| world.sector_cells(s))
+        .map(|cells| cells.area())
+        .fold(0.0, f64::max);
+    let params = sweep::sim::SplitParams::new(0.6 * largest).unwrap();
+    let split = sweep::sim::SplitSectors::new(world.clone(), params).unwrap();
+    assert!(split.sector_count() > world.sector_count(), "nothing split");
+    // Every part is one piece of its room's cells, and the parts of a room join.
+    for room in world.sector_ids() {
+        let parts: Vec<SectorId> = split.parts_of(room).collect();
+        for &p in &parts {
+            let cells = split.sector_cells(p).unwrap();
+            let centre = split.sector(p).unwrap().centre;
+            assert!(cells.contains(centre), "{p:?}'s centre off its cells");
+            for &q in &parts {
+                assert!(split.shortest_path_cost(p.into(), q.into()).is_some());
+            }
+        }
+    }
+    let report = two_vacuums(split, &world);
+    assert!(report.completed, "{} s simulated", report.sim_seconds);
+    assert!(report.unreachable.is_empty(), "{:?}", report.unreachable);
+    for s in &report.sectors {
+        assert!(s.cleaned, "{} not cleaned", s.id);
+        assert!(s.coverage >= 0.9, "{}: {:.3} covered", s.id, s.coverage);
     }
 }

@@ -5,7 +5,7 @@
 use serde_json::json;
 use std::collections::BTreeMap;
 use std::path::Path;
-use sweep::core::{Point2, Real, Rect, Topology};
+use sweep::core::{DoorObservation, Geometry, NodeId, Point2, Real, Rect, SectorId, Topology};
 use sweep::khepera::{Khepera, KheperaParams};
 use sweep::map::{Cell, SegmentedMap, VoronoiSegmenter, free_start_poses, load_ros_map};
 use sweep::sim::animation::{Floor, animation_html_over};
@@ -13,6 +13,7 @@ use sweep::sim::mission::{
     Mission, MissionBuilder, MissionConfig, MissionReport, RobotFactoryError, Spawn,
 };
 use sweep::sim::picture::{draw_heat_map, draw_trails};
+use sweep::sim::{SplitParams, SplitSectors};
 use sweep::world::{SvgCanvas, SvgOptions};
 
 /// The picture's longer side (in pixels).
@@ -76,14 +77,18 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
         args.clean_factor,
     )?;
     let clock = std::time::Instant::now();
-    let report = MissionBuilder::new(world.clone(), planner, make)
-        .starts(starts.clone())
-        .coverage(crate::coverage_factory(args.strategy, crate::VACUUM_CRUISE))
-        .events(events)
-        .config(config)
-        .build()
-        .and_then(Mission::run)
-        .map_err(|e| e.to_string())?;
+    let split = match args.split_area {
+        Some(area) => Some(
+            SplitParams::new(area)
+                .and_then(|p| SplitSectors::new(world.clone(), p))
+                .map_err(|e| format!("--split-area: {e}"))?,
+        ),
+        None => None,
+    };
+    let report = match &split {
+        Some(split) => mission_on(split.clone(), planner, make, &starts, events, config, args)?,
+        None => mission_on(world.clone(), planner, make, &starts, events, config, args)?,
+    };
     let wall = clock.elapsed().as_secs_f64();
     if args.files {
         let title = format!("sweep: {}, {} robots", path.display(), starts.len());
@@ -97,6 +102,7 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
             "{}",
             report_json(
                 &world,
+                split.as_ref(),
                 &report,
                 path,
                 (args.seed, args.strategy.name()),
@@ -109,9 +115,46 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
     Ok(report.completed)
 }
 
-/// The report as JSON (the keys of the office run where they apply, and `map`).
+/// Builds and runs the mission on `world` (the map, or the map with its big rooms
+/// split).
+fn mission_on<W: Topology + Geometry + DoorObservation + Clone>(
+    world: W,
+    planner: sweep::planner::PlannerChoice,
+    make: impl FnMut(Spawn) -> Result<Khepera, RobotFactoryError> + 'static,
+    starts: &[sweep::core::Pose],
+    events: Vec<sweep::sim::hybrid::MissionEvent>,
+    config: MissionConfig,
+    args: &crate::Args,
+) -> Result<MissionReport, String> {
+    MissionBuilder::new(world, planner, make)
+        .starts(starts.to_vec())
+        .coverage(crate::coverage_factory(args.strategy, crate::VACUUM_CRUISE))
+        .events(events)
+        .config(config)
+        .build()
+        .and_then(Mission::run)
+        .map_err(|e| e.to_string())
+}
+
+/// The name of the map's room that sector `k` of the mission's world is (part of).
+fn part_of<'a>(
+    world: &'a SegmentedMap,
+    split: Option<&SplitSectors<SegmentedMap>>,
+    k: usize,
+) -> Option<&'a str> {
+    let id = SectorId(u32::try_from(k).ok()?);
+    let room = match split {
+        Some(split) => split.sector_of(id)?,
+        None => id,
+    };
+    world.name(NodeId::Sector(room))
+}
+
+/// The report as JSON (the keys of the office run where they apply, `map`, and with
+/// `--split-area` each part's `part_of` room and the `parts` count).
 fn report_json(
     world: &SegmentedMap,
+    split: Option<&SplitSectors<SegmentedMap>>,
     report: &MissionReport,
     path: &Path,
     (seed, strategy): (u64, &str),
@@ -132,9 +175,12 @@ fn report_json(
         "unreachable": report.unreachable,
         "rooms": world.sector_count(),
         "doors": world.door_count(),
-        "sectors": report.sectors.iter().map(|s| json!({
+        "split_area": split.map(|s| s.params().max_area),
+        "parts": report.sectors.len(),
+        "sectors": report.sectors.iter().enumerate().map(|(k, s)| json!({
             "id": s.id, "coverage": s.coverage, "floor_coverage": s.floor_coverage,
             "cleaned": s.cleaned, "reachable": s.reachable,
+            "part_of": part_of(world, split, k),
         })).collect::<Vec<_>>(),
         "robots": report.robots.iter().map(|r| json!({
             "distance_m": r.distance_m, "idle_s": r.idle_s, "travel_s": r.travel_s,
@@ -143,7 +189,11 @@ fn report_json(
         })).collect::<Vec<_>>(),
         "operators": report.operators.iter().map(|o| json!({
             "robot": o.robot, "round": o.round, "start": o.start, "end": o.end,
-            "operator": o.notation(world), "outcome": o.outcome, "repeats": o.repeats,
+            "operator": match split {
+                Some(split) => o.notation(split),
+                None => o.notation(world),
+            },
+            "outcome": o.outcome, "repeats": o.repeats,
         })).collect::<Vec<_>>(),
     })
 }

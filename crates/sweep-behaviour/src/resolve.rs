@@ -23,7 +23,9 @@ const SAME_LINE: Real = 1e-6;
 ///   `min(r_D + 2 radius, depth of S − 1.5 radius)` beyond D's centre inside S, within one
 ///   radius.
 /// - `GoTo(S1, S2)`: a waypoint at the middle of the edge S1 and S2 share (when their
-///   rectangles touch), then S2's centre; end anywhere in the square around S2's centre of
+///   rectangles touch), then S2's centre; when the world gives both sectors' cells on
+///   one grid (parts of a segmented room), the corners of the shortest way through
+///   them instead (as for `FindDoor`), then S2's centre; end anywhere in the square around S2's centre of
 ///   half-side `max(min(width, height) / 4, 2 radius)`, clipped to S2.
 /// - `Wait()`: stop. `Clean(S)`: cover S's rectangle (and only S's own cells when the
 ///   world gives them, [`Topology::sector_cells`]).
@@ -173,11 +175,13 @@ pub fn resolve_goal<T: Topology + ?Sized>(
         }
         Operator::GoTo(s1, s2) => {
             let (a, b) = (sector(s1)?, sector(s2)?);
-            let mut waypoints = Vec::with_capacity(2);
-            if let Some(mid) = shared_edge_middle(&a.rect, &b.rect) {
-                waypoints.push(mid);
-            }
-            waypoints.push(b.centre);
+            let waypoints = goto_through_cells(topology, s1, s2, here, b.centre, radius)
+                .unwrap_or_else(|| {
+                    let mut way = Vec::with_capacity(2);
+                    way.extend(shared_edge_middle(&a.rect, &b.rect));
+                    way.push(b.centre);
+                    way
+                });
             let r = b.rect;
             let half = (r.width().min(r.height()) / 4.0).max(2.0 * radius);
             let lo = Point2::new(
@@ -196,6 +200,27 @@ pub fn resolve_goal<T: Topology + ?Sized>(
     };
     goal.validate()?;
     Ok(goal)
+}
+
+/// For two sectors the world gives cells of, on one grid (two parts of a segmented
+/// room): the way from `here` to `centre` through the cells of both, 1.5 radii from
+/// their edge where it can, ending at `centre`; `None` otherwise.
+fn goto_through_cells<T: Topology + ?Sized>(
+    topology: &T,
+    from: SectorId,
+    into: SectorId,
+    here: Point2,
+    centre: Point2,
+    radius: Real,
+) -> Option<Vec<Point2>> {
+    let both = topology
+        .sector_cells(from)?
+        .union(&topology.sector_cells(into)?)?;
+    let mut way = both.path(here, centre, 1.5 * radius)?;
+    if let Some(last) = way.last_mut() {
+        *last = centre;
+    }
+    Some(way)
 }
 
 /// How far from the door's centre, on the near side, the approach point lies.
@@ -436,5 +461,43 @@ mod tests {
             panic!("not a door pass");
         };
         assert!(from.y < 2.0 && to.y > 2.0, "{from} {to}");
+    }
+
+    #[test]
+    fn a_goto_between_sectors_of_cells_follows_their_cells() {
+        let world = RoomOverCorridor;
+        // from the corridor's far right to the room: the straight line to the room's
+        // centre would cross the wall above the corridor
+        let far_right = Pose::new(9.0, 1.0, 0.0);
+        let goal = resolve_goal(
+            &world,
+            Operator::GoTo(SectorId(1), SectorId(0)),
+            &far_right,
+            0.17,
+        )
+        .unwrap();
+        let Goal::ReachRegion { waypoints, .. } = goal else {
+            panic!("not a region to reach");
+        };
+        let both = world
+            .sector_cells(SectorId(0))
+            .unwrap()
+            .union(&world.sector_cells(SectorId(1)).unwrap())
+            .unwrap();
+        assert_eq!(
+            waypoints.last(),
+            Some(&RoomOverCorridor::rect(SectorId(0)).centre())
+        );
+        let mut from = far_right.position();
+        for &to in &waypoints {
+            for k in 0..=50 {
+                let p = from + (to - from) * (Real::from(k) / 50.0);
+                assert!(
+                    both.contains(p),
+                    "{p} off the cells on the way {waypoints:?}"
+                );
+            }
+            from = to;
+        }
     }
 }

@@ -184,13 +184,27 @@ impl CellMask {
                 self.min.y + (j as Real + 0.5) * self.cell,
             )
         };
+        // How far (in meters, the larger of |dx| and |dy|) `p` lies from the centre of
+        // its nearest cell: more than half a cell when `p` is off the grid.
+        let off = {
+            let c = centre(ci, cj);
+            (p.x - c.x).abs().max((p.y - c.y).abs())
+        };
         let mut best: Option<(Real, Point2)> = None;
         for ring in 0..self.nx.max(self.ny) {
             let (i0, i1) = (ci.saturating_sub(ring), (ci + ring).min(self.nx - 1));
             let (j0, j1) = (cj.saturating_sub(ring), (cj + ring).min(self.ny - 1));
             for j in j0..=j1 {
-                for i in i0..=i1 {
-                    let on_ring = i.abs_diff(ci) == ring || j.abs_diff(cj) == ring;
+                let whole_row = j.abs_diff(cj) == ring;
+                // Off the ring's top and bottom rows, only its two ends are on it.
+                let (step, last) = if whole_row || i1 == i0 {
+                    (1, i1)
+                } else {
+                    (i1 - i0, i1)
+                };
+                let mut i = i0;
+                loop {
+                    let on_ring = whole_row || i.abs_diff(ci) == ring;
                     if on_ring && self.inside[j * self.nx + i] {
                         let c = centre(i, j);
                         let d = (c - p).norm_squared();
@@ -198,18 +212,93 @@ impl CellMask {
                             best = Some((d, c));
                         }
                     }
+                    if i >= last {
+                        break;
+                    }
+                    i += step;
                 }
             }
-            // A cell of a later ring is at least `ring` cells away: stop once the best
-            // found is nearer than that.
+            // A cell of a later ring is at least `ring + 1` cells from p's nearest cell,
+            // so at least `(ring + 1)·cell − off` from p: stop once the best found is
+            // nearer than that.
             if let Some((d, c)) = best {
-                let reach = ring as Real * self.cell;
+                let reach = (ring as Real * self.cell).max((ring + 1) as Real * self.cell - off);
                 if d.sqrt() <= reach {
                     return Some(c);
                 }
             }
         }
         best.map(|(_, c)| c)
+    }
+
+    /// The cells inside either mask, on one grid over both: `None` when their cells
+    /// differ in size or their grids are not aligned (corners a whole number of cells
+    /// apart, within a thousandth of a cell), or the union would exceed
+    /// [`MAX_MASK_CELLS`]. Two parts of one segmented room share its grid.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use sweep_core::{CellMask, Point2};
+    /// let left = CellMask::new(Point2::new(0.0, 0.0), 1.0, 1, 2, vec![true, true]).unwrap();
+    /// let right = CellMask::new(Point2::new(1.0, 1.0), 1.0, 1, 1, vec![true]).unwrap();
+    /// let both = left.union(&right).unwrap();
+    /// assert_eq!(both.inside_count(), 3);
+    /// assert!(both.contains(Point2::new(1.5, 1.5)) && !both.contains(Point2::new(1.5, 0.5)));
+    /// ```
+    #[must_use]
+    pub fn union(&self, other: &Self) -> Option<Self> {
+        const ALIGNED: Real = 1e-3;
+        if (self.cell - other.cell).abs() > ALIGNED * self.cell {
+            return None;
+        }
+        let offset = |a: Real, b: Real| {
+            let cells = (b - a) / self.cell;
+            let whole = cells.round();
+            ((cells - whole).abs() <= ALIGNED).then_some(whole)
+        };
+        let (dx, dy) = (
+            offset(self.min.x, other.min.x)?,
+            offset(self.min.y, other.min.y)?,
+        );
+        // Cell offsets of `other` in `self`'s grid, and the union's span in it (all
+        // within ±2²⁷ cells, else the union is too big anyway).
+        let limit = (2 * MAX_MASK_CELLS) as Real;
+        if dx.abs() > limit || dy.abs() > limit {
+            return None;
+        }
+        let size = |n: usize| i64::try_from(n).ok();
+        // whole numbers within ±2²⁷: exact as i64
+        let (ox, oy) = (dx as i64, dy as i64);
+        let (i0, j0) = (ox.min(0), oy.min(0));
+        let i1 = size(self.nx)?.max(ox + size(other.nx)?);
+        let j1 = size(self.ny)?.max(oy + size(other.ny)?);
+        let (nx, ny) = (
+            usize::try_from(i1 - i0).ok()?,
+            usize::try_from(j1 - j0).ok()?,
+        );
+        if nx.checked_mul(ny)? > MAX_MASK_CELLS {
+            return None;
+        }
+        let mut inside = vec![false; nx * ny];
+        let mut mark = |mask: &Self, di: i64, dj: i64| -> Option<()> {
+            let (di, dj) = (usize::try_from(di).ok()?, usize::try_from(dj).ok()?);
+            for j in 0..mask.ny {
+                for i in 0..mask.nx {
+                    if mask.inside[j * mask.nx + i] {
+                        inside[(j + dj) * nx + i + di] = true;
+                    }
+                }
+            }
+            Some(())
+        };
+        mark(self, -i0, -j0)?;
+        mark(other, ox - i0, oy - j0)?;
+        let min = Point2::new(
+            self.min.x - dx.min(0.0).abs() * self.cell,
+            self.min.y - dy.min(0.0).abs() * self.cell,
+        );
+        Self::new(min, self.cell, nx, ny, inside).ok()
     }
 
     /// How far a ray from `origin` along the unit vector `dir` stays inside, stepping a
@@ -232,6 +321,80 @@ impl CellMask {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The nearest inside cell's centre by looking at every cell: the nearest first in
+    /// row order on ties.
+    fn nearest_by_every_cell(mask: &CellMask, p: Point2) -> Option<Point2> {
+        let (nx, ny) = mask.size();
+        let b = mask.bounds();
+        let mut best: Option<(Real, Point2)> = None;
+        for j in 0..ny {
+            for i in 0..nx {
+                if mask.cell_inside(i, j) {
+                    let c = Point2::new(
+                        b.min.x + (i as Real + 0.5) * mask.cell(),
+                        b.min.y + (j as Real + 0.5) * mask.cell(),
+                    );
+                    let d = (c - p).norm_squared();
+                    if best.is_none_or(|(e, _)| d < e) {
+                        best = Some((d, c));
+                    }
+                }
+            }
+        }
+        best.map(|(_, c)| c)
+    }
+
+    #[test]
+    fn nearest_inside_is_the_nearest_cell_on_and_off_the_grid() {
+        // A ring-shaped room of 0.1 m cells with a gap: 30 × 20 cells.
+        let (nx, ny) = (30, 20);
+        let inside = (0..nx * ny)
+            .map(|k| {
+                let (i, j) = (
+                    i32::try_from(k % nx).unwrap_or(i32::MAX),
+                    i32::try_from(k / nx).unwrap_or(i32::MAX),
+                );
+                let r2 = (i - 15).pow(2) + (j - 10).pow(2);
+                (25..=81).contains(&r2) && !(i > 20 && j == 10)
+            })
+            .collect();
+        let mask = CellMask::new(Point2::new(-1.0, 2.0), 0.1, nx, ny, inside).unwrap();
+        let mut checked = 0;
+        for a in -40..=70 {
+            for b in -30..=60 {
+                let p = Point2::new(-1.0 + 0.037 * Real::from(a), 2.0 + 0.041 * Real::from(b));
+                let (fast, slow) = (mask.nearest_inside(p), nearest_by_every_cell(&mask, p));
+                let (fast, slow) = (fast.unwrap(), slow.unwrap());
+                // the same distance (a tie may pick another cell at it)
+                assert!(
+                    ((fast - p).norm() - (slow - p).norm()).abs() < 1e-12,
+                    "{p:?}: {fast:?} against {slow:?}"
+                );
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 111 * 91);
+        // far off the grid, too
+        let far = Point2::new(250.0, -80.0);
+        assert_eq!(mask.nearest_inside(far), nearest_by_every_cell(&mask, far));
+    }
+
+    #[test]
+    fn union_needs_one_grid() {
+        let a = CellMask::new(Point2::new(0.0, 0.0), 0.5, 2, 2, vec![true; 4]).unwrap();
+        let b = CellMask::new(Point2::new(-1.5, 2.0), 0.5, 1, 3, vec![true, false, true]).unwrap();
+        let both = a.union(&b).unwrap();
+        assert_eq!(both.inside_count(), 6);
+        assert_eq!(both.bounds().min, Point2::new(-1.5, 0.0));
+        assert!(both.contains(Point2::new(-1.2, 2.2)) && !both.contains(Point2::new(-1.2, 2.7)));
+        assert!(both.contains(Point2::new(0.9, 0.9)));
+        // off by a quarter cell, or another cell size: no union
+        let shifted = CellMask::new(Point2::new(0.125, 0.0), 0.5, 1, 1, vec![true]).unwrap();
+        assert!(a.union(&shifted).is_none());
+        let finer = CellMask::new(Point2::new(0.0, 0.0), 0.25, 1, 1, vec![true]).unwrap();
+        assert!(a.union(&finer).is_none());
+    }
 
     fn l_room() -> CellMask {
         CellMask::new(

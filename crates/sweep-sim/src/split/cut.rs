@@ -1,7 +1,9 @@
 //! Where a sector is cut: strips across its long axis, of equal area (its rectangle's,
-//! or its cells' when the world gives them).
+//! or its cells' when the world gives them; then each strip's connected pieces, the
+//! small ones merged, see [`super::parts`]).
 
 use super::SplitParams;
+use super::parts::{Labels, PartCells};
 use sweep_core::{CellMask, Point2, Real, Rect, SectorAttributes};
 
 /// The axis a sector is cut along: strips follow one another along it.
@@ -28,6 +30,14 @@ impl Axis {
         match self {
             Self::X => p.x,
             Self::Y => p.y,
+        }
+    }
+
+    /// The coordinate of `p` across the axis.
+    fn other(self, p: Point2) -> Real {
+        match self {
+            Self::X => p.y,
+            Self::Y => p.x,
         }
     }
 
@@ -62,19 +72,37 @@ pub(super) struct Piece {
 }
 
 /// How one sector is cut: the axis and the interior cut coordinates (ascending; empty
-/// when the sector stays whole), and its pieces (one, itself, when whole).
+/// when the sector stays whole), its pieces (one, itself, when whole) and which pieces
+/// touch (index pairs, the smaller first).
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Cut {
     pub(super) axis: Axis,
     pub(super) cuts: Vec<Real>,
     pub(super) pieces: Vec<Piece>,
+    pub(super) links: Vec<(usize, usize)>,
 }
 
 impl Cut {
-    /// Which piece holds coordinate `t` along the axis: piece i spans
-    /// `[cut_{i-1}, cut_i)`, the first from −∞, the last to +∞.
-    pub(super) fn piece_at(&self, t: Real) -> usize {
-        self.cuts.partition_point(|&c| c <= t)
+    /// Which piece holds `p`: without cells, piece i spans `[cut_{i-1}, cut_i)` along
+    /// the axis, the first from −∞, the last to +∞; with cells, the piece whose cells
+    /// hold `p`, else the one with an inside cell nearest `p`.
+    pub(super) fn piece_holding(&self, p: Point2) -> usize {
+        let with_cells = || {
+            self.pieces
+                .iter()
+                .enumerate()
+                .filter_map(|(k, piece)| Some((k, piece.cells.as_ref()?)))
+        };
+        if let Some((k, _)) = with_cells().find(|(_, cells)| cells.contains(p)) {
+            return k;
+        }
+        with_cells()
+            .filter_map(|(k, cells)| cells.nearest_inside(p).map(|q| ((q - p).norm(), k)))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .map_or_else(
+                || self.cuts.partition_point(|&c| c <= self.axis.of(p)),
+                |(_, k)| k,
+            )
     }
 }
 
@@ -99,11 +127,20 @@ pub(super) fn cut(
     let axis = Axis::long_of(&rect);
     let (lo, hi) = axis.extent(&rect);
     let area = cells.as_ref().map_or_else(|| rect.area(), CellMask::area);
-    let k = part_count(params, area, hi - lo);
+    // A corridor (narrower on average than `corridor_width`) stays whole: robots pass
+    // through it, and a chain of parts would make every passage a chain of `GoTo`s,
+    // each stopping at a part's centre.
+    let corridor = area / (hi - lo) < params.corridor_width;
+    let k = if corridor {
+        1
+    } else {
+        part_count(params, area, hi - lo)
+    };
     let whole = |cells| Cut {
         axis,
         cuts: Vec::new(),
         pieces: vec![Piece { attributes, cells }],
+        links: Vec::new(),
     };
     if k < 2 {
         return whole(cells);
@@ -125,7 +162,13 @@ pub(super) fn cut(
                     }
                 })
                 .collect();
-            Cut { axis, cuts, pieces }
+            let links = (1..k).map(|i| (i - 1, i)).collect();
+            Cut {
+                axis,
+                cuts,
+                pieces,
+                links,
+            }
         }
         Some(mask) => {
             cut_cells(params, attributes, &mask, axis, k).unwrap_or_else(|| whole(Some(mask)))
@@ -193,60 +236,84 @@ fn cut_cells(
         if cuts.windows(2).any(|w| w[1] <= w[0]) || cuts.iter().any(|&c| c <= lo || c >= hi) {
             continue;
         }
-        let mut pieces = Vec::with_capacity(parts);
-        for (w, (a, b)) in edges.windows(2).zip(bounds(lo, hi, &cuts)) {
-            let sub = lines_of(mask, axis, w[0], w[1])?;
-            let strip = axis.strip(&rect, a, b);
-            let centre = sub
-                .nearest_inside(strip.centre())
-                .unwrap_or_else(|| strip.centre());
-            pieces.push(Piece {
-                attributes: SectorAttributes {
-                    rect: strip,
-                    centre,
-                    ..attributes
-                },
-                cells: Some(sub),
-            });
+        if let Some(cut) = connected_pieces(params, attributes, mask, axis, &edges, cuts) {
+            return Some(cut);
         }
-        return Some(Cut { axis, cuts, pieces });
     }
     None
 }
 
-/// The lines `[from, to)` of `mask` across `axis`, as a mask of their own.
-fn lines_of(mask: &CellMask, axis: Axis, from: usize, to: usize) -> Option<CellMask> {
-    let (nx, ny) = mask.size();
-    let cell = mask.cell();
-    let min = mask.bounds().min;
-    match axis {
-        Axis::Y => {
-            let inside = (from..to)
-                .flat_map(|j| (0..nx).map(move |i| (i, j)))
-                .map(|(i, j)| mask.cell_inside(i, j))
-                .collect();
-            CellMask::new(
-                Point2::new(min.x, min.y + from as Real * cell),
-                cell,
-                nx,
-                to - from,
-                inside,
-            )
-            .ok()
-        }
-        Axis::X => {
-            let inside = (0..ny)
-                .flat_map(|j| (from..to).map(move |i| (i, j)))
-                .map(|(i, j)| mask.cell_inside(i, j))
-                .collect();
-            CellMask::new(
-                Point2::new(min.x + from as Real * cell, min.y),
-                cell,
-                to - from,
-                ny,
-                inside,
-            )
-            .ok()
-        }
+/// The pieces of the strips between `edges` (line indices across `axis`): each strip's
+/// 4-connected pieces, those under a quarter of `params.max_area` merged into the
+/// neighbour they share most border with (and more while there are more than
+/// [`super::MAX_PARTS`]), ordered along the axis; `None` when one piece is left or
+/// they do not all join.
+fn connected_pieces(
+    params: &SplitParams,
+    attributes: SectorAttributes,
+    mask: &CellMask,
+    axis: Axis,
+    edges: &[usize],
+    cuts: Vec<Real>,
+) -> Option<Cut> {
+    let strip_of_line = |line: usize| edges.partition_point(|&e| e <= line);
+    let mut labels = Labels::pieces_of_strips(mask, |i, j| match axis {
+        Axis::X => strip_of_line(i),
+        Axis::Y => strip_of_line(j),
+    });
+    let cell_area = mask.cell() * mask.cell();
+    let small = (0.25 * params.max_area / cell_area).ceil() as usize;
+    labels.merge_small(small, super::MAX_PARTS);
+    if labels.count() < 2 {
+        return None;
     }
+    let mut parts: Vec<(usize, PartCells)> =
+        labels.part_cells(mask)?.into_iter().enumerate().collect();
+    parts.sort_by(|(a, pa), (b, pb)| {
+        let key = |p: &PartCells| (axis.of(p.centroid), axis.other(p.centroid));
+        let (ka, kb) = (key(pa), key(pb));
+        ka.0.total_cmp(&kb.0)
+            .then(ka.1.total_cmp(&kb.1))
+            .then(a.cmp(b))
+    });
+    let mut order = vec![0; parts.len()];
+    for (rank, (label, _)) in parts.iter().enumerate() {
+        order[*label] = rank;
+    }
+    let links: Vec<(usize, usize)> = labels
+        .borders()
+        .keys()
+        .map(|&(a, b)| {
+            let (x, y) = (order[a as usize], order[b as usize]);
+            (x.min(y), x.max(y))
+        })
+        .collect();
+    if !labels.connected(&links) {
+        return None;
+    }
+    let pieces = parts
+        .into_iter()
+        .map(|(_, part)| {
+            let centre = part
+                .mask
+                .nearest_inside(part.centroid)
+                .unwrap_or(part.centroid);
+            Piece {
+                attributes: SectorAttributes {
+                    rect: part.rect,
+                    centre,
+                    ..attributes
+                },
+                cells: Some(part.mask),
+            }
+        })
+        .collect();
+    let mut links = links;
+    links.sort_unstable();
+    Some(Cut {
+        axis,
+        cuts,
+        pieces,
+        links,
+    })
 }

@@ -8,6 +8,7 @@
 //! lets the planner share a room.
 
 mod cut;
+mod parts;
 
 use crate::error::Error;
 use cut::Cut;
@@ -27,7 +28,9 @@ pub const MAX_PARTS: usize = 64;
 /// A sector whose free area (its cells' when the world gives them, else its rectangle's)
 /// exceeds `max_area` is cut into `k = ⌈area ÷ max_area⌉` strips across its long axis,
 /// fewer when a strip would be shorter than `min_width` along that axis (and at most
-/// [`MAX_PARTS`]).
+/// [`MAX_PARTS`]). A corridor — a sector whose area over its long side is under
+/// `corridor_width` — is not split: robots pass through it, and a chain of parts would
+/// make every passage a chain of `GoTo`s.
 ///
 /// # Examples
 ///
@@ -39,6 +42,7 @@ pub const MAX_PARTS: usize = 64;
 /// # Ok::<(), sweep_sim::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 #[non_exhaustive]
 pub struct SplitParams {
     /// Sectors with more free floor than this are split (in m², > 0). Default 8: the
@@ -47,6 +51,10 @@ pub struct SplitParams {
     /// No part is shorter than this along the axis it is cut on (in meters, > 0), so a
     /// robot still sweeps it in lanes. Default 1.
     pub min_width: Real,
+    /// Sectors narrower than this on average (free area ÷ the long side of their
+    /// rectangle, in meters, ≥ 0) are corridors and stay whole. Default 2: the paper
+    /// office's corridor parts (2 m wide) may still be split, a narrower corridor not.
+    pub corridor_width: Real,
 }
 
 impl Default for SplitParams {
@@ -54,6 +62,7 @@ impl Default for SplitParams {
         Self {
             max_area: 8.0,
             min_width: 1.0,
+            corridor_width: 2.0,
         }
     }
 }
@@ -84,12 +93,35 @@ impl SplitParams {
         Ok(params)
     }
 
-    /// Checks both numbers are finite and > 0.
+    /// The same with sectors narrower than `corridor_width` (in meters, ≥ 0; 0 splits
+    /// every sector) kept whole.
+    ///
+    /// # Errors
+    ///
+    /// As [`SplitParams::validate`].
+    pub fn with_corridor_width(self, corridor_width: Real) -> Result<Self, Error> {
+        let params = Self {
+            corridor_width,
+            ..self
+        };
+        params.validate()?;
+        Ok(params)
+    }
+
+    /// Checks `max_area` and `min_width` are finite and > 0, `corridor_width` finite
+    /// and ≥ 0.
     ///
     /// # Errors
     ///
     /// [`Error::SplitParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
+        if !(self.corridor_width.is_finite() && self.corridor_width >= 0.0) {
+            return Err(Error::SplitParameter {
+                name: "corridor_width",
+                value: self.corridor_width,
+                reason: "must be finite and >= 0",
+            });
+        }
         for (name, value) in [("max_area", self.max_area), ("min_width", self.min_width)] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(Error::SplitParameter {
@@ -110,17 +142,23 @@ impl SplitParams {
 /// - Parts get dense ids, the parts of each sector in turn, in the world's sector order;
 ///   a sector that is not split keeps its name, attributes and cells; the parts of `S1`
 ///   are `S1.1`, `S1.2`, … from the smallest coordinate along the cut axis.
-/// - A part is a strip of its sector's rectangle, centred in it (with cells: the sector's
-///   cells in the strip, the centre the inside cell nearest the strip's centre), with
-///   the sector's cluttering coefficient. `Clean` of a part covers its strip, its edges a
-///   virtual wall like any sector's.
-/// - Consecutive parts of a sector are joined by a sector–sector edge (so the planner
-///   moves between them with `GoTo`) of weight distance × (1 + c), the DESIGN.md rule.
-/// - A door keeps its id and joins, on each side, the part that holds its centre. The
-///   world's edges are kept with their weights scaled by the distance from the part's
-///   centre over the distance from the sector's centre (the world's own weight when the
-///   sector is not split); a sector–sector edge of the world joins the parts whose
-///   rectangles touch (the nearest pair when none do).
+/// - A part is a strip of its sector's rectangle, centred in it, with the sector's
+///   cluttering coefficient. With cells (a room of a segmented map), a part is one
+///   4-connected piece of the sector's cells in a strip (a strip across both arms of a
+///   U is two parts), pieces under a quarter of `max_area` merged into the neighbour
+///   they share most border with; its rectangle is its cells' span, its centre the
+///   inside cell nearest their centroid. `Clean` of a part covers its strip (its
+///   cells), its edges a virtual wall like any sector's.
+/// - Parts of a sector that touch (consecutive strips; pieces whose cells share a side)
+///   are joined by a sector–sector edge (so the planner moves between them with `GoTo`)
+///   of weight distance × (1 + c), the DESIGN.md rule. A sector whose pieces would not
+///   all join so is not split.
+/// - A door keeps its id and joins, on each side, the part that holds its centre (with
+///   cells: whose cells hold it or lie nearest it). The world's edges are kept with
+///   their weights scaled by the distance from the part's centre over the distance from
+///   the sector's centre (the world's own weight when the sector is not split); a
+///   sector–sector edge of the world joins the parts whose rectangles touch (the
+///   nearest pair when none do).
 /// - The goals are the parts of the world's goals.
 /// - When a door is observed, the world learns it and the edges and shortest paths are
 ///   rebuilt from the world's.
@@ -269,11 +307,12 @@ impl<W: Topology> SplitSectors<W> {
         range.map(part_id)
     }
 
-    /// The part of the world's sector `sector` that holds `p` along its cut axis
-    /// (clamped to its first or last part).
+    /// The part of the world's sector `sector` that holds `p`: along its cut axis
+    /// (clamped to its first or last part), or with cells the part whose cells hold `p`
+    /// or lie nearest it.
     fn part_holding(&self, sector: SectorId, p: Point2) -> Option<SectorId> {
         let (cut, first) = self.cuts.get(sector.index())?;
-        Some(part_id(first + cut.piece_at(cut.axis.of(p))))
+        Some(part_id(first + cut.piece_holding(p)))
     }
 
     /// The piece of part `part`.
@@ -329,13 +368,14 @@ impl<W: Topology> SplitSectors<W> {
                     NodeId::Sector(_) => {}
                 }
             }
-            let mut parts_here = self.parts_of(s).peekable();
-            while let Some(a) = parts_here.next() {
-                let Some(&b) = parts_here.peek() else { break };
-                if let (Some(pa), Some(pb)) = (self.piece(a), self.piece(b)) {
-                    let c = pa.attributes.cluttering.max(0.0);
-                    let w = (pa.attributes.centre - pb.attributes.centre).norm() * (1.0 + c);
-                    join(&mut lists, a.into(), b.into(), w);
+            if let Some((cut, first)) = self.cuts.get(s.index()) {
+                for &(x, y) in &cut.links {
+                    let (a, b) = (part_id(first + x), part_id(first + y));
+                    if let (Some(pa), Some(pb)) = (self.piece(a), self.piece(b)) {
+                        let c = pa.attributes.cluttering.max(0.0);
+                        let w = (pa.attributes.centre - pb.attributes.centre).norm() * (1.0 + c);
+                        join(&mut lists, a.into(), b.into(), w);
+                    }
                 }
             }
         }

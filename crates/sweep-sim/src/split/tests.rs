@@ -215,11 +215,18 @@ fn a_closed_door_is_followed() {
     assert!(!split.observe_door(DoorId(99), DoorState::Closed));
 }
 
-/// A room of cells: the world's S9 with its top-right quarter not floor.
+/// Rooms of cells: the world's sectors with only the cells `(i, j)` of `nx × ny` for
+/// which the function says so floor.
 #[derive(Debug, Clone)]
-struct Notched(World);
+struct Shaped(World, fn(usize, usize, usize, usize) -> bool);
 
-impl Topology for Notched {
+/// Every room with its top-right quarter not floor.
+#[allow(non_snake_case)]
+fn Notched(world: World) -> Shaped {
+    Shaped(world, |i, j, nx, ny| !(i >= nx / 2 && j >= ny / 2))
+}
+
+impl Topology for Shaped {
     fn sector_count(&self) -> usize {
         self.0.sector_count()
     }
@@ -253,7 +260,7 @@ impl Topology for Notched {
         );
         let inside = (0..ny)
             .flat_map(|j| (0..nx).map(move |i| (i, j)))
-            .map(|(i, j)| !(i >= nx / 2 && j >= ny / 2))
+            .map(|(i, j)| (self.1)(i, j, nx, ny))
             .collect();
         CellMask::new(r.min, cell, nx, ny, inside).ok()
     }
@@ -301,6 +308,59 @@ fn cells_are_cut_into_equal_counts() {
     }
 }
 
+#[test]
+fn a_strip_across_both_arms_of_a_u_is_two_parts() {
+    // Every room a U opening upward: the bottom third and the outer thirds' columns
+    // (S1: 3.75 × 4 m, 15 × 16 cells of 0.25 m). Cut across y into strips, the upper
+    // strips hold both arms, which do not join inside the strip.
+    let u = |i: usize, j: usize, nx: usize, ny: usize| j < ny / 3 || i < nx / 3 || i >= nx - nx / 3;
+    let world = Shaped(World::paper_office(), u);
+    let split = SplitSectors::new(world.clone(), SplitParams::new(3.0).unwrap()).unwrap();
+    let parts: Vec<SectorId> = split.parts_of(SectorId(0)).collect();
+    assert!(parts.len() >= 3, "{parts:?}");
+    let total: usize = parts
+        .iter()
+        .map(|&p| split.sector_cells(p).unwrap().inside_count())
+        .sum();
+    assert_eq!(
+        total,
+        world.sector_cells(SectorId(0)).unwrap().inside_count()
+    );
+    for &p in &parts {
+        // each part's cells are one piece: its centre reaches every cell of it
+        let cells = split.sector_cells(p).unwrap();
+        let centre = split.sector(p).unwrap().centre;
+        assert!(cells.contains(centre));
+        let (nx, ny) = cells.size();
+        let b = cells.bounds().min;
+        for j in 0..ny {
+            for i in 0..nx {
+                if cells.cell_inside(i, j) {
+                    let c = Point2::new(
+                        b.x + (i as Real + 0.5) * 0.25,
+                        b.y + (j as Real + 0.5) * 0.25,
+                    );
+                    assert!(cells.path(centre, c, 0.0).is_some(), "{c} cut off in {p:?}");
+                }
+            }
+        }
+        // and every part reaches the others through the parts' edges
+        for &q in &parts {
+            assert!(split.shortest_path_cost(p.into(), q.into()).is_some());
+        }
+    }
+    // the arms are parts of their own: some two parts lie side by side across x
+    let rects: Vec<Rect> = parts
+        .iter()
+        .map(|&p| split.sector(p).unwrap().rect)
+        .collect();
+    assert!(
+        rects
+            .iter()
+            .any(|a| rects.iter().any(|b| a.max.x <= b.min.x + 1e-9))
+    );
+}
+
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 24,
@@ -315,4 +375,26 @@ proptest! {
         let split = SplitSectors::new(world.clone(), SplitParams::new(area).unwrap()).unwrap();
         check_split(&world, &split);
     }
+}
+
+#[test]
+fn corridors_stay_whole() {
+    let world = World::paper_office();
+    // the office's corridor parts are 2 m wide: split at the default, whole above it
+    let params = SplitParams::new(5.0).unwrap();
+    assert_eq!(params.corridor_width, 2.0);
+    let wide = params.with_corridor_width(2.5).unwrap();
+    let split = SplitSectors::new(world.clone(), wide).unwrap();
+    check_split(&world, &split);
+    assert_eq!(split.sector_count(), 8 * 3 + 4);
+    assert!(matches!(
+        params.with_corridor_width(-0.5),
+        Err(Error::SplitParameter {
+            name: "corridor_width",
+            ..
+        })
+    ));
+    // parameters written before the field existed still read
+    let old: SplitParams = serde_json::from_str(r#"{"max_area": 5.0, "min_width": 1.0}"#).unwrap();
+    assert_eq!(old, params);
 }
