@@ -67,6 +67,10 @@ pub struct CoverageGrid {
     /// The last call's `to` cap, row by row, for the next call starting there.
     #[serde(skip)]
     caps: spans::CapCache,
+    /// The thresholds of the column bounds (none for a grid read back: then every bound
+    /// is computed).
+    #[serde(skip)]
+    edges: edges::ColumnEdges,
     covered_cells: usize,
     free_cells: usize,
     path_length: Real,
@@ -148,6 +152,7 @@ impl CoverageGrid {
             disturbed: Vec::new(),
             spans: Vec::new(),
             caps: spans::CapCache::default(),
+            edges: edges::ColumnEdges::new(bounds.min.x, cell, columns),
             covered_cells: 0,
             free_cells,
             path_length: 0.0,
@@ -496,6 +501,7 @@ fn floor(x: Real) -> Real {
     if t > x { t - 1.0 } else { t }
 }
 
+mod edges;
 #[cfg(test)]
 mod pass_rule;
 mod spans;

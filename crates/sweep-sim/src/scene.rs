@@ -61,6 +61,9 @@ pub(crate) struct Scene<'a, G: Geometry + ?Sized> {
 impl<G: Geometry + ?Sized> Scene<'_, G> {
     /// Calls `visit` with the other robots whose bodies may meet `region`.
     fn bodies_near(&self, region: &Rect, mut visit: impl FnMut(&Body)) {
+        if self.bodies.is_empty() || (self.bodies.len() == 1 && self.me == 0) {
+            return; // no other robot (a lone robot's step skips the grid)
+        }
         self.grid.for_each_near(region, self.max_radius, |i| {
             if i == self.me {
                 return;

@@ -82,7 +82,12 @@ impl CoverageGrid {
         let dy = y - c.y;
         if dy * dy <= half2 {
             let s = (half2 - dy * dy).sqrt();
-            self.part_bounds(c.x - s, c.x + s)
+            let (l, h) = (c.x - s, c.x + s);
+            // (from the thresholds: no division; the same bounds, see `edges`)
+            match (self.edges.left(l), self.edges.right(h)) {
+                (Some(a), Some(b)) => (a, b),
+                _ => self.part_bounds(l, h),
+            }
         } else {
             (Real::INFINITY, Real::NEG_INFINITY)
         }
