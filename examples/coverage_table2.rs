@@ -556,19 +556,30 @@ fn main() -> Result<(), String> {
     }
     if let Some(dir) = &pictures {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        for (ai, (arena, world, _)) in arenas.iter().enumerate() {
-            let mut curves = Vec::new();
-            for (si, (strategy, _, _)) in strategies.iter().enumerate() {
-                let group = &by_key[&(ai, si, Start::Random)];
-                let first = first_random[&(ai, si)];
-                let svg = first.to_svg(
-                    world,
+        // every first random run's picture, drawn in parallel (the heat maps are the
+        // serial tail's largest part)
+        let cells: Vec<(usize, usize)> = (0..arenas.len())
+            .flat_map(|a| (0..strategies.len()).map(move |s| (a, s)))
+            .collect();
+        let drawn: Vec<String> = cells
+            .par_iter()
+            .map(|&(ai, si)| {
+                first_random[&(ai, si)].to_svg(
+                    &arenas[ai].1,
                     SvgOptions {
                         scale: 1200.0,
                         margin: 24.0,
                         labels: false,
                     },
-                );
+                )
+            })
+            .collect();
+        let mut drawn = drawn.into_iter();
+        for (ai, (arena, _, _)) in arenas.iter().enumerate() {
+            let mut curves = Vec::new();
+            for (si, (strategy, _, _)) in strategies.iter().enumerate() {
+                let group = &by_key[&(ai, si, Start::Random)];
+                let svg = drawn.next().unwrap_or_default();
                 let file = dir.join(format!("{}_{}.svg", slug(arena), slug(strategy)));
                 std::fs::write(&file, svg).map_err(|e| format!("{}: {e}", file.display()))?;
                 curves.push(band_of(strategy, group));

@@ -392,11 +392,21 @@ impl Khepera {
         let floor = self.params.ir.reflectivity_floor;
         let near = &mut self.near;
         near.clear();
+        // the last reflectivity's factor (bits, factor): patches mostly share one
+        let mut last_inv: Option<(u64, Real)> = None;
         for p in self.local.patches() {
             if p.bounding_distance_squared(centre) > reach2 {
                 continue;
             }
-            let inv_f = 1.0 / (floor + (1.0 - floor) * p.reflectivity.clamp(0.0, 1.0));
+            let bits = p.reflectivity.to_bits();
+            let inv_f = match last_inv {
+                Some((b, inv)) if b == bits => inv,
+                _ => {
+                    let inv = 1.0 / (floor + (1.0 - floor) * p.reflectivity.clamp(0.0, 1.0));
+                    last_inv = Some((bits, inv));
+                    inv
+                }
+            };
             let shape = match p.primitive {
                 Primitive::Segment { a, b } => {
                     let (a, b) = (to_robot(a), to_robot(b));
