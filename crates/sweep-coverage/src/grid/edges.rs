@@ -135,43 +135,31 @@ impl ColumnEdges {
         }
     }
 
-    /// The k in [first, last] with `t[k] ≤ x < t[k + 1]`, for `t[first] ≤ x <
-    /// t[last + 1]`, from a guess near x.
+    /// The bound of `x` from thresholds `t` whose first `first` tell nothing apart,
+    /// checked at `k`, the bound q gives near x (the guess): `below` when `k` is
+    /// below `first` and x below `t[first]`, `k` when `t[k] ≤ x < t[k + 1]`, else
+    /// `None` (no thresholds, past the last one, or a guess off by a rounding).
     #[inline]
-    fn find(&self, t: &[Real], x: Real, first: usize, last: usize) -> usize {
-        let g = (x - self.origin) * self.inv_cell - 0.5;
-        // (the guess is clamped into the range; the walks stay inside it since
-        // t[first] ≤ x < t[last + 1])
-        let mut k = if g > first as Real {
-            (g as usize).min(last)
-        } else {
-            first
-        };
-        while t[k + 1] <= x {
-            k += 1;
+    fn check(t: &[Real], x: Real, k: i64, below: Real, first: i64) -> Option<Real> {
+        if k < first {
+            // (first is 0 or 1)
+            return t
+                .get(first as usize)
+                .is_some_and(|&f| x < f)
+                .then_some(below);
         }
-        while t[k] > x {
-            k -= 1;
+        // (k ≥ first ≥ 0 here)
+        let k = k as usize;
+        match (t.get(k), t.get(k + 1)) {
+            (Some(&lo), Some(&hi)) if lo <= x && x < hi => Some(k as Real),
+            _ => None,
         }
-        k
     }
 
-    /// The bound of `x` from thresholds `t` whose first `first` tell nothing apart:
-    /// `below` under `t[first]`, `None` from the last on (or for NaN).
+    /// q(x) as a multiplication (it may differ from q(x) by a rounding or two).
     #[inline]
-    fn look(&self, t: &[Real], x: Real, below: Real, first: usize) -> Option<Real> {
-        let n = t.len();
-        // (no thresholds: n = 0)
-        if n < 3 {
-            return None;
-        }
-        if x < t[first] {
-            return Some(below);
-        }
-        if x >= t[n - 1] || x.is_nan() {
-            return None; // past the last column
-        }
-        Some(self.find(t, x, first, n - 2) as Real)
+    fn guess(&self, x: Real) -> Real {
+        (x - self.origin) * self.inv_cell - 0.5
     }
 
     /// ⌈q(x)⌉ for the left end `x` of a part, or 0 when it is 0 or less (every such
@@ -179,7 +167,15 @@ impl ColumnEdges {
     /// at least 0); `None` when no threshold tells it (compute it).
     #[inline]
     pub(super) fn left(&self, x: Real) -> Option<Real> {
-        self.look(&self.lower, x, 0.0, 1)
+        let g = self.guess(x);
+        // ⌈g⌉ (a bound too far out of range saturates, and is checked as such)
+        let t = g as i64;
+        let k = if (t as Real) < g {
+            t.saturating_add(1)
+        } else {
+            t
+        };
+        Self::check(&self.lower, x, k, 0.0, 1)
     }
 
     /// ⌊q(x)⌋ for the right end `x` of a part, or −1 when it is −1 or less (every such
@@ -187,7 +183,15 @@ impl ColumnEdges {
     /// and one below 0 is below its first); `None` when no threshold tells it.
     #[inline]
     pub(super) fn right(&self, x: Real) -> Option<Real> {
-        self.look(&self.upper, x, -1.0, 0)
+        let g = self.guess(x);
+        // ⌊g⌋
+        let t = g as i64;
+        let k = if (t as Real) > g {
+            t.saturating_sub(1)
+        } else {
+            t
+        };
+        Self::check(&self.upper, x, k, -1.0, 0)
     }
 }
 
@@ -236,17 +240,26 @@ mod tests {
             for &t in e.lower.iter().chain(&e.upper) {
                 xs.extend([down(down(t)), down(t), t, up(t)]);
             }
-            for x in xs {
+            // (the spread points first: a bound in range should rarely need computing)
+            let (mut computed, mut in_range) = (0, 0);
+            for (i, x) in xs.into_iter().enumerate() {
                 let (a, b) = (ceil(q(x, origin, cell)), floor(q(x, origin, cell)));
                 match e.left(x) {
                     Some(v) => assert_eq!(v, a.max(0.0), "left {x}"),
-                    None => assert!(a > columns as Real, "left {x}: {a}"),
+                    None if i < 20_000 && a <= columns as Real => computed += 1,
+                    None => {}
                 }
                 match e.right(x) {
                     Some(v) => assert_eq!(v, b.max(-1.0), "right {x}"),
-                    None => assert!(b > columns as Real, "right {x}: {b}"),
+                    None if i < 20_000 && b <= columns as Real => computed += 1,
+                    None => {}
                 }
+                in_range += usize::from(i < 20_000);
             }
+            assert!(
+                computed * 100 < in_range,
+                "{computed} of {in_range} computed"
+            );
         }
         assert!(
             ColumnEdges::new(0.0, 0.01, MAX_COLUMNS + 1)

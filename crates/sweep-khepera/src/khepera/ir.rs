@@ -220,7 +220,12 @@ fn ray_sums<const N: usize>(
                     // g of each ray; a ray meets the line within range only if
                     // −h g ≥ h² / range (h g ≤ 0 and |h| ≤ range |g|)
                     let g: [Real; N] = std::array::from_fn(|j| fan[j].dir.dot(&n));
-                    let toward = g.iter().fold(Real::NEG_INFINITY, |m, &g| m.max(-h * g));
+                    // (a comparison, not `f64::max`: m is never NaN, so the same value
+                    // without the NaN handling)
+                    let toward = g.iter().fold(Real::NEG_INFINITY, |m, &g| {
+                        let v = -h * g;
+                        if v > m { v } else { m }
+                    });
                     if toward * range < h * h * REACH_SLACK {
                         continue;
                     }
