@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! cargo run --release -p sweep-game --example nplayer_check -- \
-//!     [--methods liap,logit,simpdiv] [--games 50] [--players 3] [--actions 3] [--levels 100]
+//!     [--methods liap,logit,simpdiv] [--games 50] [--first 0] [--players 3] [--actions 3] [--levels 100]
 //!     [--dir DIR] [--verbose]
 //! ```
 //!
@@ -29,9 +29,12 @@ struct Args {
     /// `simpdiv-grid`: simplicial subdivision without polish, to 1e-6 of the range).
     #[arg(long, default_value = "liap,logit,simpdiv", value_delimiter = ',')]
     methods: Vec<String>,
-    /// Number of random games (seeds 0, 1, …).
+    /// Number of random games (seeds `first`, `first + 1`, …).
     #[arg(long, default_value_t = 50)]
     games: u64,
+    /// The seed of the first random game.
+    #[arg(long, default_value_t = 0)]
+    first: u64,
     /// Players of each random game.
     #[arg(long, default_value_t = 3)]
     players: usize,
@@ -63,7 +66,7 @@ fn nfg_files(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
 
 fn games(args: &Args) -> Result<Vec<(String, DenseGame)>, Box<dyn std::error::Error>> {
     let Some(dir) = &args.dir else {
-        return (0..args.games)
+        return (args.first..args.first + args.games)
             .map(|seed| {
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
                 let space = ProfileSpace::new(&vec![args.actions; args.players])?;

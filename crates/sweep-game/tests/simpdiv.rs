@@ -44,18 +44,52 @@ fn run_shapes(shapes: &[&[usize]], levels: u32, solver: &SimplicialSubdivision) 
 
 #[test]
 fn random_games_of_gambits_shapes() {
-    // 60 of these 64 complete within the pivot budget when measured: on the others the
-    // restarted paths converge only slowly (regret ~ mesh^-1/2) and the polish does not
-    // find the support, the method's known weakness
+    // (59 of 64 completed before the labels named a player's costliest played strategy:
+    // the paths converged like mesh^-1/2)
     let complete = run_shapes(&SHAPES, 100, &SimplicialSubdivision::default());
-    assert!(complete >= 59, "{complete}/64");
+    assert_eq!(complete, 64);
 }
 
 #[test]
 fn degenerate_games_of_gambits_shapes() {
-    // (62 of 64 within the pivot budget when measured; the same slow convergence)
+    // (62 of 64 before the costliest-strategy labels and the dropped grid units)
     let complete = run_shapes(&SHAPES, 3, &SimplicialSubdivision::default());
-    assert!(complete >= 60, "{complete}/64");
+    assert_eq!(complete, 64);
+}
+
+/// Seeded 5×5×5 and 4×4×4×4 games, costs from `0..levels`: every one completes within
+/// `budget` pivots at regret ≤ 1e-6 of the range; returns the pivots of the longest solve.
+fn every_one_completes(levels: u32, seeds: u64, budget: u64) -> u64 {
+    let mut longest = 0;
+    for shape in [&[5, 5, 5][..], &[4, 4, 4, 4]] {
+        for seed in 0..seeds {
+            let g = random_game(shape, levels, seed);
+            let limits = Limits::default().with_max_iterations(budget);
+            let s = SimplicialSubdivision::default().solve(&g, &limits).unwrap();
+            let what = format!("{shape:?} levels {levels} seed {seed}");
+            assert!(s.is_complete(), "{what}: {:?}", s.termination);
+            let r = max_regret(&g, &s.mixed()[0], &Limits::default()).unwrap();
+            assert!(r <= 1e-6 * range(&g), "{what}: regret {r}");
+            longest = longest.max(s.iterations);
+        }
+    }
+    longest
+}
+
+#[test]
+fn every_random_game_of_the_speed_shapes_completes() {
+    // 200 + 200 games; the longest needs 208,041 pivots (4×4×4×4 seed 73). Before the
+    // costliest-strategy labels, Gambit's `r3_5_4` and `r4_4_4` (and e.g. 4×4×4×4 seed
+    // 63 here) did not finish in 10 s: the regret fell like mesh^-1/2, then like 1/m
+    // with a few grid units stuck on strategies that were not best replies
+    let longest = every_one_completes(100, 200, 250_000);
+    assert!(longest > 100_000, "the budget is not slack: {longest}");
+}
+
+#[test]
+fn every_degenerate_game_of_the_speed_shapes_completes() {
+    // costs from 0..3: ties everywhere, equilibria that are not regular
+    every_one_completes(3, 100, 250_000);
 }
 
 #[test]

@@ -23,8 +23,8 @@ use super::nplayer::{Tables, finish_with};
 /// Freudenthal simplices of the grid in `λ`, so that the faces `λ_jh = 0` and the faces
 /// `x_jh = 0` of the product of simplices are unions of faces of the triangulation.
 /// Every grid point gets an integer label `(j, h)`: `j` is the player of largest total
-/// gain `Σ_h max(0, c_j(σ) − c_j(h, σ_{-j}))` (Nash's map), `h` the strategy, among
-/// those it plays, whose probability Nash's map lowers the most. A `|T|`-simplex of
+/// gain `Σ_h max(0, c_j(σ) − c_j(h, σ_{-j}))` (Nash's map), `h` the strategy of highest
+/// expected cost among those it plays. A `|T|`-simplex of
 /// `A(T)` is *complete* when its labels include `T`; complete simplices form a path that
 /// starts at `{v}` (`T = ∅`), goes up a dimension when a vertex brings a label not in
 /// `T` (the direction joins `T`), down when it reaches a face `λ_jh = 0` (the direction
@@ -32,17 +32,24 @@ use super::nplayer::{Tables, finish_with};
 /// otherwise. A vertex labelled `(j, h)` plays `h`, so the path never leaves the
 /// product of simplices, and it cannot cycle (its first simplex has one neighbour and
 /// every other two); it ends when a label completes one player's set of strategies.
-/// The labels then say that this player's gain — the largest of all players' gains at
-/// those grid points — vanishes to within the grid's resolution: the grid points are
-/// ε-equilibria with ε of order `1/m`.
+/// Each of that player's strategies is then played, and the costliest of those it plays,
+/// at some vertex of one small simplex: its strategies' costs agree to within the
+/// grid's resolution, so its gain — the largest of all players' at those grid points —
+/// vanishes to within it: the grid points are ε-equilibria with ε of order `1/m`. (The
+/// label "the played strategy Nash's map lowers the most", used before, gives only
+/// ε of order `m^-1/2`: a strategy of small probability can keep a large gain.)
 ///
 /// **Restarts.** The first grid has mesh 1/2 and starts at every player's first
-/// strategy; each next grid halves the mesh and starts at the point of least regret
-/// the path met. The run stops as soon as a grid point's regret is at most
+/// strategy; each next grid halves the mesh and starts at the vertex of least regret of
+/// the last simplex. The run stops as soon as a grid point's regret is at most
 /// `tolerance × (max cost − min cost)`. With `polish` (the default), after each grid
-/// the best point is also "polished" — Newton's method on the indifference equations of
-/// its support — and the polished profile is returned if its measured regret meets the
-/// tolerance; without it the grid is refined until a grid point does. The run ends with
+/// the best point and that vertex are also "polished" — Newton's method on the
+/// indifference equations of the support, then, failing that, the point with the
+/// strategies of at most 1, 2, 4, 8 or 16 grid units dropped (the path leaves a few
+/// units on strategies that are not best replies, and where a player is indifferent at
+/// the others' pure strategies Newton's system is singular) — and the first candidate
+/// whose measured regret meets the tolerance is returned; without it the grid is
+/// refined until a grid point does. The run ends with
 /// [`Termination::Stalled`] (reporting its best point with its regret) when the mesh
 /// would pass `2^-max_doublings`, and with [`Termination::IterationLimit`] /
 /// [`Termination::TimeLimit`] when a budget of [`Limits`] runs out. An iteration is one
@@ -187,16 +194,12 @@ impl<'t> Grid<'t> {
         }
         let j = best_player;
         let o = self.t.offsets[j];
-        // Nash's map moves x_h to (x_h + g_h) / (1 + G): the change is
-        // (g_h − x_h G) / (1 + G); the label is the played strategy it lowers most
+        // the label: the played strategy of that player that costs the most
         let mut label = o;
-        let mut lowest = f64::INFINITY;
-        for (h, (gh, &xh)) in gains(j).zip(&sigma[j]).enumerate() {
-            if counts[o + h] > 0 {
-                let z = gh - xh * best_gain;
-                if z < lowest {
-                    (label, lowest) = (o + h, z);
-                }
+        let mut highest = f64::NEG_INFINITY;
+        for (h, &ch) in e[o..o + sigma[j].len()].iter().enumerate() {
+            if counts[o + h] > 0 && ch > highest {
+                (label, highest) = (o + h, ch);
             }
         }
         Vertex {
@@ -377,6 +380,47 @@ fn left_label(s: &Simplex) -> Option<usize> {
     s.verts.iter().position(|v| !s.in_t[v.label])
 }
 
+/// The first candidate made from the grid point `counts` whose regret (on the rescaled
+/// costs) is at most `target`, with that regret: the point polished by Newton's method
+/// ([`Tables::polish`]), then the point with every strategy of at most 1, 2, 4, 8 or 16
+/// grid units dropped (and the rest renormalised). The path leaves a few units on
+/// strategies that are not best replies, which costs regret of order `1/m` on every
+/// grid; where the equilibrium is not regular (a player indifferent at the others' pure
+/// strategies, common in games with integer costs) Newton's method cannot remove them,
+/// as its system is singular, but dropping them gives the equilibrium exactly.
+fn polished(grid: &Grid<'_>, counts: &[i64], target: f64) -> Option<(f64, MixedProfile)> {
+    let t = grid.t;
+    let scored = |p: MixedProfile| (t.regret(p.probabilities()), p);
+    let start = MixedProfile::from_raw(grid.profile(counts));
+    if let Some(hit) = t.polish(&start).map(scored).filter(|(r, _)| *r <= target) {
+        return Some(hit);
+    }
+    let mut last: Option<Vec<i64>> = None;
+    for units in [1, 2, 4, 8, 16] {
+        let mut kept = counts.to_vec();
+        for (j, &o) in t.offsets.iter().enumerate() {
+            let row = &mut kept[o..o + t.space.actions()[j]];
+            if row.iter().any(|&c| c > units) {
+                row.iter_mut().filter(|c| **c <= units).for_each(|c| *c = 0);
+            }
+        }
+        if kept == counts || last.as_ref() == Some(&kept) {
+            continue;
+        }
+        let rows = (0..t.n).map(|j| {
+            let row = &kept[t.offsets[j]..t.offsets[j] + t.space.actions()[j]];
+            let total: i64 = row.iter().sum();
+            row.iter().map(|&c| c as f64 / total as f64).collect()
+        });
+        let hit = scored(MixedProfile::from_raw(rows.collect()));
+        if hit.0 <= target {
+            return Some(hit);
+        }
+        last = Some(kept);
+    }
+    None
+}
+
 impl<G: Game + ?Sized> Solver<G> for SimplicialSubdivision {
     fn name(&self) -> &'static str {
         "simpdiv"
@@ -416,9 +460,7 @@ impl<G: Game + ?Sized> Solver<G> for SimplicialSubdivision {
             if self.polish
                 && let Some((r, p)) = [&end, &met]
                     .iter()
-                    .filter_map(|v| t.polish(&MixedProfile::from_raw(grid.profile(&v.counts))))
-                    .map(|p| (t.regret(p.probabilities()), p))
-                    .find(|(r, _)| *r <= target)
+                    .find_map(|v| polished(&grid, &v.counts, target))
             {
                 best = Some((r, p));
                 termination = Termination::Complete;
