@@ -10,6 +10,13 @@
 //!
 //! With `--dir`, the games are the directory's `.nfg` files with three or more players
 //! (searched recursively) instead of random games.
+//!
+//! The method `logit-branch` measures the logit tracer's ends instead: per game, whether
+//! `logit` (as `solve_nfg`) reaches regret ≤ 1e-6 of the range; whether its trace stalls
+//! (the same tracer without the pure-equilibrium fallback ends `Stalled`, and whether
+//! above that regret); and whether the point it returns is the end of the branch, that is within
+//! 1e-4 (max-norm) of the end of the pure trace (no polish, no fallback) where that
+//! trace reaches the tolerance.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -17,7 +24,7 @@ use std::time::Instant;
 use clap::Parser;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sweep_game::algo::{SimplicialSubdivision, max_regret, solver_by_name};
+use sweep_game::algo::{LogitQre, SimplicialSubdivision, max_regret, solver_by_name};
 use sweep_game::nfg;
 use sweep_game::prelude::*;
 
@@ -90,10 +97,79 @@ fn games(args: &Args) -> Result<Vec<(String, DenseGame)>, Box<dyn std::error::Er
     Ok(out)
 }
 
+/// The relative regret of each profile `s` reports (the largest) and the first profile.
+fn outcome(g: &DenseGame, s: &Solution) -> Result<(f64, Option<MixedProfile>), Error> {
+    let max = g.costs().iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let min = g.costs().iter().copied().fold(f64::INFINITY, f64::min);
+    let mut worst = 0.0_f64;
+    for p in s.mixed() {
+        worst = worst.max(max_regret(g, &p, &Limits::default())? / (max - min).max(1e-300));
+    }
+    Ok((worst, s.mixed().first().cloned()))
+}
+
+/// The `logit-branch` measurement (see the crate docs above).
+fn logit_branch(games: &[(String, DenseGame)], verbose: bool) -> Result<(), Error> {
+    let limits = Limits::default();
+    let no_fallback = LogitQre {
+        pure_fallback: false,
+        ..LogitQre::default()
+    };
+    let pure_trace = LogitQre {
+        polish_from: 0.0,
+        ..no_fallback
+    };
+    let (mut solved, mut stalled, mut stalled_far) = (0, 0, 0);
+    let (mut traced, mut on_branch, mut off_branch) = (0, 0, 0);
+    for (name, g) in games {
+        let t = Instant::now();
+        let (r, p) = outcome(g, &LogitQre::default().solve(g, &limits)?)?;
+        let dt = t.elapsed().as_secs_f64();
+        let stall = no_fallback.solve(g, &limits)?;
+        let (rs, _) = outcome(g, &stall)?;
+        let (rt, end) = outcome(g, &pure_trace.solve(g, &limits)?)?;
+        solved += usize::from(r <= 1e-6);
+        stalled += usize::from(stall.termination == Termination::Stalled);
+        stalled_far += usize::from(rs > 1e-6);
+        let mut verdict = "trace stalls";
+        if rt <= 1e-6
+            && let (Some(p), Some(end)) = (&p, &end)
+        {
+            traced += 1;
+            if p.distance(end) <= 1e-4 {
+                on_branch += 1;
+                verdict = "on the branch";
+            } else {
+                off_branch += 1;
+                verdict = "OFF the branch";
+            }
+        }
+        if verbose || rs > 1e-6 || verdict == "OFF the branch" {
+            println!(
+                "logit-branch: {name}: logit {r:.1e} in {dt:.3} s, without fallback {rs:.1e} \
+                 ({:?}, {} steps), pure trace {rt:.1e}: {verdict}",
+                stall.termination, stall.iterations
+            );
+        }
+    }
+    println!(
+        "logit-branch: {} games: logit reaches 1e-6 of the range on {solved}; without the \
+         fallback the trace stalls on {stalled}, above 1e-6 on {stalled_far}; the pure trace \
+         reaches 1e-6 on {traced}, where logit's answer is its end on {on_branch} and \
+         elsewhere on {off_branch}",
+        games.len()
+    );
+    Ok(())
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     let games = games(&args)?;
     for method in &args.methods {
+        if method == "logit-branch" {
+            logit_branch(&games, args.verbose)?;
+            continue;
+        }
         let solver: Box<dyn Solver<DenseGame>> = if method == "simpdiv-grid" {
             Box::new(SimplicialSubdivision::grid_only(1e-6))
         } else {

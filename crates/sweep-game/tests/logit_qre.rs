@@ -1,5 +1,12 @@
 //! The N-player logit QRE tracer returns ε-equilibria with honestly measured regret.
 
+#[allow(
+    dead_code,
+    reason = "the shared games module; this file uses two of its items"
+)]
+mod common;
+
+use common::{random_game, range};
 use proptest::prelude::*;
 use sweep_game::algo::{LogitQre, VertexEnumeration, max_regret};
 use sweep_game::prelude::*;
@@ -55,4 +62,24 @@ fn qre_on_two_player_games_lands_on_an_enummixed_equilibrium() {
         .unwrap()
         .mixed();
     assert!(all.iter().any(|p| p.distance(&q) < 1e-6), "{q:?}");
+}
+
+#[test]
+fn a_trace_whose_step_no_longer_moves_it_ends() {
+    // 3 players × 4 actions, seed 142 of `nplayer_check`: at λ ≈ 7.2e5 (regret 3.7e-7 of
+    // the range) the step that converges, 1.1e-10, no longer changes λ in floating
+    // point; the trace repeated that point forever (no budget ended it). Now the step
+    // floor is relative to |z|: the trace stalls there, the polish of its end completes.
+    let g = random_game(&[4, 4, 4], 100, 142);
+    let limits = Limits::default().with_max_iterations(10_000);
+    let s = LogitQre::default().solve(&g, &limits).unwrap();
+    assert!(
+        s.is_complete(),
+        "{:?} after {}",
+        s.termination,
+        s.iterations
+    );
+    assert!(s.iterations < 1_000, "{}", s.iterations);
+    let r = max_regret(&g, &s.mixed()[0], &limits).unwrap();
+    assert!(r <= 1e-9 * range(&g), "{r}");
 }

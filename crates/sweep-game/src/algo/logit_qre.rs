@@ -34,9 +34,12 @@ use super::regret::max_regret;
 /// unchecked polish could jump to another equilibrium than the branch's, as on Gambit's
 /// `g3.nfg` and `perfect3.nfg`). If λ
 /// passes
-/// `max_lambda` or the step size collapses (the trace stalls — rare: about one random
-/// game in several hundred), the first pure equilibrium is reported instead when the
-/// game has one (found by [`PureNash`] within the limits; it is exact). Otherwise, or when
+/// `max_lambda` or the step size collapses — below `1e-12 × (1 + |z|)`, where a step no
+/// longer moves the point in floating point (the trace stalls: 3 of 1,000 seeded random
+/// games of 3–4 players, docs/validation.md) — its end is polished, and if that fails
+/// the pure equilibrium nearest the end is reported instead when the game has one (found
+/// by [`PureNash`] within the limits; it is exact, and off the branch unless the end is
+/// that pure profile). Otherwise, or when
 /// a limit is hit, the last profile is still reported with its (larger) regret, and the
 /// termination says why
 /// ([`Termination::Stalled`], [`Termination::IterationLimit`], [`Termination::TimeLimit`]).
@@ -79,8 +82,9 @@ pub struct LogitQre {
     /// Accept a polished point only within this distance (max-norm on probabilities)
     /// of the traced profile (default 1e-2).
     pub on_branch: f64,
-    /// When the trace stalls, report the game's first pure equilibrium (if it has one)
-    /// instead of the stalled profile (default true; it is off the branch).
+    /// When the trace stalls, report the game's pure equilibrium nearest the stalled
+    /// profile (if it has one) instead of that profile (default true; it is off the
+    /// branch unless the trace ended at it).
     pub pure_fallback: bool,
 }
 
@@ -237,11 +241,19 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
                 }
             }
             // A stalled trace falls back to a pure equilibrium (exact) where one exists:
-            // the lexicographically first.
+            // the one nearest the trace's end (on the branch when the end is pure).
             if regret > target && t == Termination::Stalled && self.pure_fallback {
                 if let Ok(pure) = PureNash.solve(game, limits) {
-                    if let Some(p) = pure.pure().first() {
-                        profile = MixedProfile::pure(game, p)?;
+                    let mut nearest: Option<(f64, MixedProfile)> = None;
+                    for p in pure.pure() {
+                        let q = MixedProfile::pure(game, &p)?;
+                        let dist = q.distance(&profile);
+                        if nearest.as_ref().is_none_or(|(d, _)| dist < *d) {
+                            nearest = Some((dist, q));
+                        }
+                    }
+                    if let Some((_, q)) = nearest {
+                        profile = q;
                         regret = max_regret(game, &profile, limits)?;
                     }
                 }
@@ -301,10 +313,6 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
             }
             let current = br.profile(&z);
             let regret = max_regret(game, &current, limits)?;
-            if regret <= target {
-                let t = report(&mut run, &z, Termination::Complete)?;
-                return Ok(run.finish(t));
-            }
             // Near the end of the branch, polish; the polished point becomes a candidate,
             // accepted once the trace has gone on to 10x the precision λ and come at least
             // twice as close to it (so the branch does converge there, rather than pass
@@ -348,10 +356,13 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
 /// One predictor–corrector step along the branch from `z` with unit tangent `tan`: a
 /// step of `h` along the tangent, then up to 8 Newton corrections on the augmented
 /// system, halving `h` until they converge. Returns the new point and the corrections it
-/// took, or `None` once `h` falls below 1e-12 (the trace stalls).
+/// took, or `None` once `h` falls below `1e-12 × (1 + |z|)` (the trace stalls).
 fn predict_correct(br: &Branch, z: &[f64], tan: &[f64], h: &mut f64) -> Option<(Vec<f64>, usize)> {
+    // a step below this no longer moves z in floating point (λ and the log-probabilities
+    // grow without bound along the branch): the trace would repeat the same point forever
+    let smallest = 1e-12 * (1.0 + norm(z));
     loop {
-        if *h < 1e-12 {
+        if *h < smallest {
             return None;
         }
         let zp: Vec<f64> = z.iter().zip(tan).map(|(a, b)| a + *h * b).collect();
