@@ -85,6 +85,21 @@ use sweep_coverage::CoverageGrid;
 /// leave), retrying forever would keep the mission from ending.
 pub const MAX_FAILURES_SINCE_SUCCESS: usize = 12;
 
+/// How long (in simulated seconds) a robot that turned back at a door another robot
+/// stands near keeps away from that door: it waits instead of heading for it again.
+///
+/// Two robots facing each other at a door (one inside a room wanting out, one outside
+/// wanting in) can make the one-step plan flip: from the room, "out through the door";
+/// at the door, with the other robot beyond it, "back into the room" — each operator
+/// ending "succeeded", the robot back at the door at once, the other held off (traced
+/// on `office_f`, docs/maps.md). After such a turn-back the robot yields this long, so
+/// the other passes.
+pub const TURN_BACK_YIELD_S: Real = 20.0;
+
+/// A robot near a door (its centre within this many meters of the door's) makes a
+/// robot that turns back there yield ([`TURN_BACK_YIELD_S`]).
+pub const TURN_BACK_NEAR_M: Real = 2.0;
+
 /// A robot's task: what it is doing and since when.
 #[derive(Debug, Clone, Copy)]
 struct Task {
@@ -105,6 +120,8 @@ struct Member<R> {
     failures_in_row: usize,
     /// Failures since the last success (see [`MAX_FAILURES_SINCE_SUCCESS`]).
     failures_since_success: usize,
+    /// The door this robot keeps away from, and until when ([`TURN_BACK_YIELD_S`]).
+    yielding: Option<(DoorId, Real)>,
     report: RobotReport,
 }
 

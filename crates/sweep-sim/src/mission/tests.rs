@@ -228,3 +228,59 @@ fn a_door_seen_closed_is_not_tried_again() {
     give_up_on(&mut mission, &doors, sweep_behaviour::Failure::DoorClosed);
     assert!(!mission.retry_given_up_doors());
 }
+
+#[test]
+fn a_robot_that_turns_back_at_a_door_another_robot_stands_by_yields() {
+    let mut mission = short_office(10.0);
+    let door = DoorId(0);
+    let attrs = mission.map.door(door).expect("the office has door 0");
+    let from = attrs.sectors[0];
+    let place = |mission: &mut Mission<_, _, _>, robot: usize, at: sweep_core::Point2| {
+        let pose = Pose::new(at.x, at.y, 0.0);
+        mission.members[robot].localisation = crate::localisation::Localisation::new(
+            crate::localisation::LocalisationParams::perfect(),
+            pose,
+            pose,
+            0,
+        )
+        .unwrap();
+    };
+    // Robot 0 came to the door from `from` and goes back into it.
+    let turn_back = |mission: &mut Mission<_, _, _>, time: Real| {
+        mission.members[0].node = RobotNode {
+            node: NodeId::Door(door),
+            came_from: Some(from),
+            active: true,
+        };
+        mission.members[0].task = Some(Task {
+            operator: Operator::TraverseDoor(door, from),
+            round: 0,
+            start: time - 3.0,
+        });
+        let mut events = Vec::new();
+        mission.succeeded(0, time, &mut events);
+    };
+    let c = attrs.circle.centre;
+    for k in 1..mission.members.len() {
+        place(&mut mission, k, c + sweep_core::Vector2::new(30.0, 30.0));
+    }
+    turn_back(&mut mission, 5.0);
+    assert_eq!(
+        mission.members[0].yielding, None,
+        "nobody by the door: no yield"
+    );
+    place(&mut mission, 1, c + sweep_core::Vector2::new(0.0, 0.6));
+    turn_back(&mut mission, 6.0);
+    assert_eq!(
+        mission.members[0].yielding,
+        Some((door, 6.0 + TURN_BACK_YIELD_S))
+    );
+    // Waiting, it may go again once the yield is over.
+    mission.members[0].task = Some(Task {
+        operator: Operator::Wait,
+        round: 1,
+        start: 6.0,
+    });
+    assert!(!mission.yield_ended(6.0 + TURN_BACK_YIELD_S - 0.1));
+    assert!(mission.yield_ended(6.0 + TURN_BACK_YIELD_S));
+}

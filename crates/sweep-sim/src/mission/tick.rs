@@ -6,8 +6,8 @@ use crate::animation::AnimationFrame;
 use crate::error::Error;
 use sweep_behaviour::{Failure, Observation, Status, resolve_goal};
 use sweep_core::{
-    Commitment, DoorObservation, DoorState, Geometry, NodeId, Operator, Planner, Real, Robot,
-    RobotNode, SectorId, Topology, VelocitySetPoint,
+    Commitment, DoorId, DoorObservation, DoorState, Geometry, NodeId, Operator, Planner, Real,
+    Robot, RobotNode, SectorId, Topology, VelocitySetPoint,
 };
 
 impl<W, R, P> Mission<W, R, P>
@@ -48,6 +48,9 @@ where
             self.plan_round(time, &mut events)?;
         }
         let all_waiting = self.execute(time, &mut events)?;
+        if !self.need_plan && self.yield_ended(time) {
+            self.need_plan = true;
+        }
         if all_waiting && !self.need_plan && step % self.clock.idle_replan_steps == 0 {
             // Everyone waits and nobody will finish anything: ask again now and then
             // (a robot broke down, a door was found closed…), and stop when nothing is
@@ -154,6 +157,11 @@ where
         self.log.rounds += 1;
         let round = self.log.rounds;
         let mut planning = self.state.clone();
+        for m in &mut self.members {
+            if m.yielding.is_some_and(|(_, until)| time >= until) {
+                m.yielding = None;
+            }
+        }
         for (i, m) in self.members.iter().enumerate() {
             let idle = !m.broken && m.task.is_none_or(|t| matches!(t.operator, Operator::Wait));
             planning.robots[i] = if idle {
@@ -196,7 +204,14 @@ where
             if !planning.robots[i].active {
                 continue;
             }
-            let op = ops.get(i).copied().unwrap_or(Operator::Wait);
+            let mut op = ops.get(i).copied().unwrap_or(Operator::Wait);
+            if let Some((door, _)) = m.yielding {
+                if let Operator::FindDoor(d) | Operator::TraverseDoor(d, _) = op {
+                    if d == door {
+                        op = Operator::Wait;
+                    }
+                }
+            }
             if let Some(old) = m.task.take() {
                 // a Wait ends with the new round
                 self.log
@@ -269,13 +284,16 @@ where
     }
 
     /// Robot `i`'s operator succeeded: the map and the mission state follow.
-    fn succeeded(&mut self, i: usize, time: Real, events: &mut Vec<StepEvent>) {
+    pub(super) fn succeeded(&mut self, i: usize, time: Real, events: &mut Vec<StepEvent>) {
         let m = &mut self.members[i];
         let Some(task) = m.task.take() else { return };
         m.failures_in_row = 0;
         m.failures_since_success = 0;
         if let Operator::TraverseDoor(d, s) = task.operator {
             let passes_door = m.node.came_from != Some(s);
+            if !passes_door {
+                self.yield_if_faced(i, d, time);
+            }
             if passes_door
                 && self
                     .map
@@ -295,6 +313,7 @@ where
                 });
             }
         }
+        let m = &mut self.members[i];
         m.node = advance_node(m.node, task.operator);
         self.end_task(i, task, time, Outcome::Succeeded, events);
         self.need_plan = true;
@@ -403,6 +422,30 @@ where
             m.failures_in_row = 0;
         }
         true
+    }
+
+    /// Whether a robot that waits while it yields at a door may go again.
+    pub(super) fn yield_ended(&self, time: Real) -> bool {
+        self.members.iter().any(|m| {
+            m.yielding.is_some_and(|(_, until)| time >= until)
+                && m.task.is_none_or(|t| matches!(t.operator, Operator::Wait))
+        })
+    }
+
+    /// Robot `i` turned back at door `d` (a `TraverseDoor` into the sector it came to
+    /// the door from): if another working robot stands near the door, `i` keeps away
+    /// from it for [`super::TURN_BACK_YIELD_S`].
+    fn yield_if_faced(&mut self, i: usize, d: DoorId, time: Real) {
+        let Some(door) = self.map.door(d) else { return };
+        let faced = self.members.iter().enumerate().any(|(k, o)| {
+            k != i
+                && !o.broken
+                && (o.localisation.estimate().position() - door.circle.centre).norm()
+                    <= super::TURN_BACK_NEAR_M
+        });
+        if faced {
+            self.members[i].yielding = Some((d, time + super::TURN_BACK_YIELD_S));
+        }
     }
 
     /// Whether robot `i`'s failed operator has done what it was for anyway: a
