@@ -173,6 +173,20 @@ pub trait Topology {
         let _ = id;
         None
     }
+
+    /// The minimal path costs from `from` to every node, lent from the world's own
+    /// cache: entry [`NodeId::dense_index`] (sectors first, then doors) is
+    /// [`Topology::shortest_path_cost`]`(from, node)`, bit for bit, with infinity where
+    /// no usable path leads. `None` when the world keeps no such row (the default) or
+    /// `from` is unknown; callers then ask [`Topology::shortest_path_cost`] per node.
+    ///
+    /// A caller that reads many costs from one source (a planner's travel times to a
+    /// goal from every robot) reads the slice instead of copying the costs into a
+    /// table of its own.
+    fn shortest_path_row(&self, from: NodeId) -> Option<&[Real]> {
+        let _ = from;
+        None
+    }
 }
 
 macro_rules! forward_topology {
@@ -196,6 +210,9 @@ macro_rules! forward_topology {
             fn goals(&self) -> &[SectorId] { (**self).goals() }
             fn sector_cells(&self, id: SectorId) -> Option<crate::mask::CellMask> {
                 (**self).sector_cells(id)
+            }
+            fn shortest_path_row(&self, from: NodeId) -> Option<&[Real]> {
+                (**self).shortest_path_row(from)
             }
         }
     )*};

@@ -187,8 +187,12 @@ impl TimeStep {
             .iter()
             .map(|&g| cost.clean_time(world, g).unwrap_or(0.0))
             .collect();
+        // a world that lends its shortest-path rows needs no copies of them
+        let lent = goals
+            .first()
+            .is_some_and(|&g| world.shortest_path_row(NodeId::Sector(g)).is_some());
         let memo = memo.map(|m| {
-            m.prepare(world, cost.travel_speed, &goals);
+            m.prepare(world, cost.travel_speed, if lent { &[] } else { &goals });
             &*m
         });
         let legs = Legs::new(world, cost, &goals, memo);

@@ -39,32 +39,51 @@ pub(crate) struct Start {
     pub(crate) back: Option<SectorId>,
 }
 
-/// Travel times (in seconds) to the step's goals, from the world's shortest paths, kept
-/// in a [`TravelMemo`]'s rows where it has them.
+/// A goal's travel times from every sector: the world's own row of path costs
+/// ([`Topology::shortest_path_row`], divided by the travel speed as it is read), or a
+/// [`TravelMemo`] row of times (NaN where not looked up yet).
+#[derive(Clone, Copy)]
+pub(crate) enum Kept<'a> {
+    /// The world's path costs from the goal, by dense node index.
+    Paths(&'a [Real]),
+    /// The memo's travel times, by sector index.
+    Memo(&'a [Cell<Real>]),
+}
+
+/// Travel times (in seconds) to the step's goals, from the world's shortest paths: its
+/// own rows where it lends them, else kept in a [`TravelMemo`]'s rows where it has them.
 pub(crate) struct Legs<'a> {
     world: &'a dyn Topology,
     cost: &'a TimeCost,
     goals: &'a [SectorId],
-    /// `rows[g]`: the memo's row of goal g (empty when not kept).
-    rows: Vec<&'a [Cell<Real>]>,
+    /// `rows[g]`: the row of goal g, if the world lends it or the memo keeps it.
+    rows: Vec<Option<Kept<'a>>>,
     /// Whether every edge of the graph goes both ways with the same weight.
     symmetric: bool,
-    /// The world's sector count: the length of a kept row.
+    /// The world's sector count: the length of a memo row.
     sectors: usize,
 }
 
 impl<'a> Legs<'a> {
-    /// Travel times to `goals` in `world` at `cost`'s travel speed, kept in `memo`'s rows
-    /// (readied for this world, speed and goals by [`TravelMemo::prepare`]).
+    /// Travel times to `goals` in `world` at `cost`'s travel speed, from the world's
+    /// rows where it lends them, else kept in `memo`'s rows (readied for this world,
+    /// speed and goals by [`TravelMemo::prepare`]).
     pub(crate) fn new(
         world: &'a dyn Topology,
         cost: &'a TimeCost,
         goals: &'a [SectorId],
         memo: Option<&'a TravelMemo>,
     ) -> Self {
+        let nodes = world.node_count();
         let rows = goals
             .iter()
-            .map(|&g| memo.and_then(|m| m.row(g)).unwrap_or(&[]))
+            .map(|&g| {
+                world
+                    .shortest_path_row(NodeId::Sector(g))
+                    .filter(|row| row.len() == nodes)
+                    .map(Kept::Paths)
+                    .or_else(|| memo.and_then(|m| m.row(g)).map(Kept::Memo))
+            })
             .collect();
         Self {
             world,
@@ -96,47 +115,54 @@ impl<'a> Legs<'a> {
         }
     }
 
-    /// From sector `s` to goal `g`: the memo's time, looked up first if need be.
+    /// From sector `s` to goal `g`: from the goal's row, looked up first if need be.
     #[inline]
     fn leaving_sector(&self, s: SectorId, g: usize) -> Real {
-        match self.rows[g].get(s.index()) {
-            Some(cell) if !cell.get().is_nan() => cell.get(),
-            Some(cell) => {
-                let time = self.look_up(NodeId::Sector(s), None, g);
-                cell.set(time);
+        match self.rows[g] {
+            Some(row) if s.index() < self.sectors => self.kept(row, s.index(), g),
+            _ => self.look_up(NodeId::Sector(s), None, g),
+        }
+    }
+
+    /// The row of goal `g`, if the world lends it or the memo keeps it, for
+    /// [`Legs::kept`].
+    fn kept_row(&self, g: usize) -> Option<Kept<'a>> {
+        self.rows[g]
+    }
+
+    /// From the sector with index `s` (< the sector count) to goal `g`, in the goal's
+    /// `row` (from [`Legs::kept_row`]): [`Legs::leaving_node`] without the checks.
+    #[inline]
+    fn kept(&self, row: Kept, s: usize, g: usize) -> Real {
+        match row {
+            Kept::Paths(costs) => self.cost.travel_time(costs[s]),
+            Kept::Memo(times) => {
+                let time = times[s].get();
+                if time.is_nan() {
+                    let time = self.look_up(NodeId::Sector(SectorId(s as u32)), None, g);
+                    times[s].set(time);
+                    return time;
+                }
                 time
             }
-            None => self.look_up(NodeId::Sector(s), None, g),
         }
     }
 
-    /// The memo's row of goal `g`, if it is kept, for [`Legs::kept`].
-    fn kept_row(&self, g: usize) -> Option<&'a [Cell<Real>]> {
-        let row = self.rows[g];
-        (row.len() == self.sectors).then_some(row)
-    }
-
-    /// From the sector with index `s` to goal `g`, in the goal's kept `row` (from
-    /// [`Legs::kept_row`]): [`Legs::leaving_node`] without the checks.
-    #[inline]
-    fn kept(&self, row: &[Cell<Real>], s: usize, g: usize) -> Real {
-        let time = row[s].get();
-        if time.is_nan() {
-            let time = self.look_up(NodeId::Sector(SectorId(s as u32)), None, g);
-            row[s].set(time);
-            return time;
-        }
-        time
-    }
-
-    /// [`Legs::leaving_node`] from the world's shortest paths.
+    /// [`Legs::leaving_node`] from the world's shortest paths (its lent row of goal
+    /// `g`, if any: the same costs).
     #[cold]
     #[inline(never)]
     fn look_up(&self, node: NodeId, back: Option<SectorId>, g: usize) -> Real {
-        let path = |to: NodeId| {
-            self.world
+        let path = |to: NodeId| match self.rows[g] {
+            Some(Kept::Paths(costs)) => costs
+                .get(to.dense_index(self.sectors))
+                .copied()
+                .filter(|_| self.world.contains(to))
+                .unwrap_or(Real::INFINITY),
+            _ => self
+                .world
                 .shortest_path_cost(NodeId::Sector(self.goals[g]), to)
-                .unwrap_or(Real::INFINITY)
+                .unwrap_or(Real::INFINITY),
         };
         let mut best = path(node);
         if let (NodeId::Door(_), Some(b), false) = (node, back, best.is_finite()) {

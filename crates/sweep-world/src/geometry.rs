@@ -2,6 +2,7 @@
 //! furniture, as parry2d shapes in a bounding-volume hierarchy, so that a ray cast or a
 //! disc query costs O(log n) in the number of surfaces.
 
+use crate::sector_grid::SectorGrid;
 use crate::validate::EPSILON;
 use crate::world::{FurnitureShape, Sector, World};
 use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
@@ -51,6 +52,8 @@ pub(crate) struct GeometricLayer {
     obstacles: Vec<Obstacle>,
     obstacle_index: Bvh,
     sector_index: Bvh,
+    /// The sectors again, for point queries.
+    sector_grid: SectorGrid,
     bounds: Option<Rect>,
     /// Every obstacle as segments and circles, for [`Geometry::surfaces_in`].
     patches: Vec<Patch>,
@@ -348,6 +351,7 @@ impl GeometricLayer {
             walls,
             obstacle_index: Bvh::from_leaves(BvhBuildStrategy::default(), &aabbs),
             sector_index: Bvh::from_leaves(BvhBuildStrategy::default(), &sector_aabbs),
+            sector_grid: SectorGrid::new(world.sectors()),
             obstacles,
             bounds: Some(world.bounds()),
             patches,
@@ -383,14 +387,9 @@ impl GeometricLayer {
             .map(SectorId)
     }
 
+    /// The sector of least id whose rectangle holds `p` (boundary included).
     pub(crate) fn sector_at(&self, sectors: &[Sector], p: Point2) -> Option<SectorId> {
-        if !(p.x.is_finite() && p.y.is_finite()) {
-            return None;
-        }
-        let probe = Rect { min: p, max: p };
-        self.sectors_touching(&probe)
-            .filter(|s| sectors[s.index()].rect.contains(&p))
-            .min()
+        self.sector_grid.sector_at(sectors, p)
     }
 
     fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {

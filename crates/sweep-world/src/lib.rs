@@ -45,6 +45,7 @@ pub mod geometry;
 pub mod lint;
 mod office;
 pub mod paths;
+mod sector_grid;
 pub mod spec;
 pub mod svg;
 pub mod validate;

@@ -67,10 +67,18 @@ impl Adjacency {
 
 /// One Dijkstra tree: the cost from the source to every node and each node's
 /// predecessor on a minimal path (`u32::MAX` for the source and unreached nodes).
+///
+/// The costs are the unique solution of the Bellman equations in floating point
+/// (cost[v] = min over neighbours u of cost[u] + w(u, v), cost[source] = 0: with
+/// positive weights, induction over the nodes in cost order shows there is one), so
+/// costs brought up to date after a change ([`Row::lower_door`], [`Row::keeps_without`])
+/// are those of a fresh Dijkstra, bit for bit. The predecessors are then dropped and
+/// recomputed by a fresh Dijkstra when a path is asked for, so that ties go as a fresh
+/// one breaks them.
 #[derive(Debug, Clone)]
 pub(crate) struct Row {
     cost: Box<[Real]>,
-    pred: Box<[u32]>,
+    pred: OnceLock<Box<[u32]>>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -99,104 +107,225 @@ impl PartialOrd for Entry {
     }
 }
 
-impl Row {
-    /// Dijkstra from `source`. Doors are passed through rather than queued: every door
-    /// has at most two neighbours, both sectors (the world forbids door–door edges), so
-    /// when a sector is settled each door beside it gets its cost and the sector beyond
-    /// is relaxed at once. The heap then holds sectors only, about half the nodes.
-    fn dijkstra(adjacency: &Adjacency, source: usize) -> Self {
-        let n = adjacency.node_count();
-        let sectors = adjacency.sector_count;
-        let mut cost = vec![Real::INFINITY; n].into_boxed_slice();
-        let mut pred = vec![NONE; n].into_boxed_slice();
-        let mut heap = BinaryHeap::new();
-        cost[source] = 0.0;
-        let relax = |heap: &mut BinaryHeap<Entry>,
-                     cost: &mut [Real],
-                     pred: &mut [u32],
-                     from: usize,
-                     c: Real| {
-            for nb in adjacency.neighbours(from) {
-                let v = nb.node.dense_index(sectors);
-                let next = c + nb.weight;
-                if next >= cost[v] {
-                    continue;
-                }
-                cost[v] = next;
-                pred[v] = from as u32;
-                if v < sectors {
-                    heap.push(Entry {
-                        cost: next,
-                        node: v as u32,
-                    });
-                } else {
-                    // A door: pass through to the sector(s) beyond it.
-                    for beyond in adjacency.neighbours(v) {
-                        let w = beyond.node.dense_index(sectors);
-                        let through = next + beyond.weight;
-                        if w != from && through < cost[w] {
-                            cost[w] = through;
-                            pred[w] = v as u32;
-                            heap.push(Entry {
-                                cost: through,
-                                node: w as u32,
-                            });
-                        }
-                    }
-                }
-            }
-        };
-        if source < sectors {
+/// Relaxes the edges out of sector `from`, settled at cost `c`. Doors are passed
+/// through rather than queued: every door has at most two neighbours, both sectors (the
+/// world forbids door–door edges), so each door beside `from` gets its cost and the
+/// sector beyond is relaxed at once. The heap then holds sectors only.
+fn relax(
+    adjacency: &Adjacency,
+    heap: &mut BinaryHeap<Entry>,
+    cost: &mut [Real],
+    mut pred: Option<&mut [u32]>,
+    from: usize,
+    c: Real,
+) {
+    let sectors = adjacency.sector_count;
+    for nb in adjacency.neighbours(from) {
+        let v = nb.node.dense_index(sectors);
+        let next = c + nb.weight;
+        if next >= cost[v] {
+            continue;
+        }
+        cost[v] = next;
+        if let Some(p) = pred.as_deref_mut() {
+            p[v] = from as u32;
+        }
+        if v < sectors {
             heap.push(Entry {
-                cost: 0.0,
-                node: source as u32,
+                cost: next,
+                node: v as u32,
             });
         } else {
-            for nb in adjacency.neighbours(source) {
-                let v = nb.node.dense_index(sectors);
-                if nb.weight < cost[v] {
-                    cost[v] = nb.weight;
-                    pred[v] = source as u32;
+            // A door: pass through to the sector(s) beyond it.
+            for beyond in adjacency.neighbours(v) {
+                let w = beyond.node.dense_index(sectors);
+                let through = next + beyond.weight;
+                if w != from && through < cost[w] {
+                    cost[w] = through;
+                    if let Some(p) = pred.as_deref_mut() {
+                        p[w] = v as u32;
+                    }
                     heap.push(Entry {
-                        cost: nb.weight,
-                        node: v as u32,
+                        cost: through,
+                        node: w as u32,
                     });
                 }
             }
         }
-        while let Some(Entry { cost: c, node }) = heap.pop() {
-            let u = node as usize;
-            if c > cost[u] {
-                continue;
-            }
-            relax(&mut heap, &mut cost, &mut pred, u, c);
+    }
+}
+
+/// Settles the queued sectors, in order of cost, relaxing each (see [`relax`]).
+fn settle(
+    adjacency: &Adjacency,
+    heap: &mut BinaryHeap<Entry>,
+    cost: &mut [Real],
+    mut pred: Option<&mut [u32]>,
+) {
+    while let Some(Entry { cost: c, node }) = heap.pop() {
+        let u = node as usize;
+        if c > cost[u] {
+            continue;
         }
-        Self { cost, pred }
+        relax(adjacency, heap, cost, pred.as_deref_mut(), u, c);
+    }
+}
+
+/// Dijkstra from `source`: the costs and predecessors (see [`Row`]).
+fn dijkstra(adjacency: &Adjacency, source: usize) -> (Box<[Real]>, Box<[u32]>) {
+    let n = adjacency.node_count();
+    let sectors = adjacency.sector_count;
+    let mut cost = vec![Real::INFINITY; n].into_boxed_slice();
+    let mut pred = vec![NONE; n].into_boxed_slice();
+    let mut heap = BinaryHeap::new();
+    cost[source] = 0.0;
+    if source < sectors {
+        heap.push(Entry {
+            cost: 0.0,
+            node: source as u32,
+        });
+    } else {
+        for nb in adjacency.neighbours(source) {
+            let v = nb.node.dense_index(sectors);
+            if nb.weight < cost[v] {
+                cost[v] = nb.weight;
+                pred[v] = source as u32;
+                heap.push(Entry {
+                    cost: nb.weight,
+                    node: v as u32,
+                });
+            }
+        }
+    }
+    settle(adjacency, &mut heap, &mut cost, Some(&mut pred));
+    (cost, pred)
+}
+
+impl Row {
+    /// Dijkstra from `source` (see [`relax`] for how doors are passed).
+    fn dijkstra(adjacency: &Adjacency, source: usize) -> Self {
+        let (cost, pred) = dijkstra(adjacency, source);
+        Self {
+            cost,
+            pred: OnceLock::from(pred),
+        }
+    }
+
+    /// The cost from the source to every node, by dense index (infinity: unreached).
+    pub(crate) fn costs(&self) -> &[Real] {
+        &self.cost
     }
 
     pub(crate) fn cost(&self, to: usize) -> Option<Real> {
         self.cost.get(to).copied().filter(|c| c.is_finite())
     }
 
+    /// One least path from `source` (this row's) to `to`, the predecessors recomputed
+    /// first if a change dropped them.
     pub(crate) fn path(
         &self,
+        adjacency: &Adjacency,
         source: usize,
         to: usize,
-        sector_count: usize,
     ) -> Option<Vec<NodeId>> {
         self.cost(to)?;
+        let sector_count = adjacency.sector_count;
+        let pred = self.pred.get_or_init(|| dijkstra(adjacency, source).1);
         let mut nodes = vec![NodeId::from_dense_index(to, sector_count)];
         let mut at = to;
         while at != source {
-            at = self.pred[at] as usize;
+            at = pred[at] as usize;
             nodes.push(NodeId::from_dense_index(at, sector_count));
         }
         nodes.reverse();
         Some(nodes)
     }
 
+    /// Brings the costs up to date after the edges of door `door` became lighter (or
+    /// appeared) in `adjacency`: the door is re-priced from its sides, and whatever got
+    /// cheaper is settled again from there, as a Dijkstra would. The predecessors are
+    /// dropped when any cost changed or tied.
+    fn lower_door(&mut self, adjacency: &Adjacency, source: usize, door: usize) {
+        let sectors = adjacency.sector_count;
+        let cost = &mut self.cost;
+        let mut heap = BinaryHeap::new();
+        let mut touched = false;
+        // queues `v` at cost `c` if that is cheaper; whether it ties or is cheaper
+        let offer = |heap: &mut BinaryHeap<Entry>, cost: &mut [Real], v: usize, c: Real| {
+            let tied = c.is_finite() && c <= cost[v];
+            if c < cost[v] {
+                cost[v] = c;
+                heap.push(Entry {
+                    cost: c,
+                    node: v as u32,
+                });
+            }
+            tied
+        };
+        let sides = adjacency.neighbours(door);
+        if source == door {
+            for nb in sides {
+                touched |= offer(&mut heap, cost, nb.node.dense_index(sectors), nb.weight);
+            }
+        } else {
+            let via = sides
+                .iter()
+                .map(|nb| cost[nb.node.dense_index(sectors)] + nb.weight)
+                .fold(Real::INFINITY, Real::min);
+            touched |= via.is_finite() && via <= cost[door];
+            if via < cost[door] {
+                cost[door] = via;
+                for nb in sides {
+                    touched |= offer(
+                        &mut heap,
+                        cost,
+                        nb.node.dense_index(sectors),
+                        via + nb.weight,
+                    );
+                }
+            }
+        }
+        settle(adjacency, &mut heap, cost, None);
+        if touched {
+            self.pred = OnceLock::new();
+        }
+    }
+
+    /// Whether the costs stay those of a fresh Dijkstra once door `door`, beside the
+    /// sectors `sides`, lost its edges (`adjacency` is the graph without them): every
+    /// side's cost is still reached through another neighbour. If so the door is marked
+    /// unreached and the predecessors dropped.
+    fn keeps_without(
+        &mut self,
+        adjacency: &Adjacency,
+        source: usize,
+        door: usize,
+        sides: &[usize],
+    ) -> bool {
+        let sectors = adjacency.sector_count;
+        if source == door {
+            return false;
+        }
+        let cost = &self.cost;
+        let reached_otherwise = |x: usize| {
+            x == source
+                || !cost[x].is_finite()
+                || adjacency
+                    .neighbours(x)
+                    .iter()
+                    .any(|nb| cost[nb.node.dense_index(sectors)] + nb.weight == cost[x])
+        };
+        if !sides.iter().all(|&x| reached_otherwise(x)) {
+            return false;
+        }
+        self.cost[door] = Real::INFINITY;
+        self.pred = OnceLock::new();
+        true
+    }
+
     fn heap_bytes(&self) -> usize {
-        self.cost.len() * (size_of::<Real>() + size_of::<u32>())
+        self.cost.len() * size_of::<Real>()
+            + self.pred.get().map_or(0, |p| p.len() * size_of::<u32>())
     }
 }
 
@@ -217,6 +346,35 @@ impl PathCache {
         self.rows
             .get(source)
             .map(|cell| cell.get_or_init(|| Row::dijkstra(adjacency, source)))
+    }
+
+    /// Brings every computed row up to date after the edges of door node `door` (a
+    /// dense index) became lighter or appeared in `adjacency` — none heavier — instead
+    /// of dropping them: the same costs as fresh rows, bit for bit (see [`Row`]).
+    ///
+    /// # Complexity
+    ///
+    /// O(1) per row the door does not improve; a partial Dijkstra over what it does.
+    pub(crate) fn lower_door(&mut self, adjacency: &Adjacency, door: usize) {
+        for (source, cell) in self.rows.iter_mut().enumerate() {
+            if let Some(row) = cell.get_mut() {
+                row.lower_door(adjacency, source, door);
+            }
+        }
+    }
+
+    /// Keeps the computed rows whose costs do not change once door node `door`, beside
+    /// the sectors `sides` (dense indices), lost its edges (`adjacency` is the graph
+    /// without them); drops the others, to be recomputed on use.
+    pub(crate) fn remove_door(&mut self, adjacency: &Adjacency, door: usize, sides: &[usize]) {
+        for (source, cell) in self.rows.iter_mut().enumerate() {
+            let keep = cell
+                .get_mut()
+                .is_none_or(|row| row.keeps_without(adjacency, source, door, sides));
+            if !keep {
+                cell.take();
+            }
+        }
     }
 
     pub(crate) fn computed_rows(&self) -> usize {
@@ -308,6 +466,19 @@ impl ShortestPaths {
         self.cache.row(&self.adjacency, a)?.cost(b)
     }
 
+    /// The least path costs from `from` to every node, by dense index (infinity where
+    /// no path leads); `None` for an unknown node. Entry i is [`ShortestPaths::cost`]
+    /// to node i, bit for bit.
+    ///
+    /// # Complexity
+    ///
+    /// As [`ShortestPaths::cost`]: one Dijkstra on the first query from `from`.
+    #[must_use]
+    pub fn row(&self, from: NodeId) -> Option<&[Real]> {
+        let a = self.index(from)?;
+        self.cache.row(&self.adjacency, a).map(Row::costs)
+    }
+
     /// The nodes of one least path from `from` to `to`, both included; `None` as for
     /// [`ShortestPaths::cost`].
     #[must_use]
@@ -315,7 +486,7 @@ impl ShortestPaths {
         let (a, b) = (self.index(from)?, self.index(to)?);
         self.cache
             .row(&self.adjacency, a)?
-            .path(a, b, self.adjacency.sector_count)
+            .path(&self.adjacency, a, b)
     }
 }
 
@@ -348,7 +519,7 @@ mod tests {
         let row = cache.row(&adjacency, 0).unwrap();
         assert_eq!(row.cost(3), Some(3.5));
         assert_eq!(
-            row.path(0, 3, 4).unwrap(),
+            row.path(&adjacency, 0, 3).unwrap(),
             (0..4)
                 .map(|i| NodeId::Sector(SectorId(i)))
                 .collect::<Vec<_>>()
@@ -364,6 +535,6 @@ mod tests {
         let row = cache.row(&adjacency, 0).unwrap();
         assert_eq!(row.cost(0), Some(0.0));
         assert_eq!(row.cost(1), None);
-        assert!(row.path(0, 1, 2).is_none());
+        assert!(row.path(&adjacency, 0, 1).is_none());
     }
 }

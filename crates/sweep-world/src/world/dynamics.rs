@@ -53,27 +53,52 @@ impl World {
 
     /// Recomputes the two edges of `door` after its state or probability changed: in
     /// place when both edges stay usable (a door seen open), else by a full rebuild.
-    /// The path cache is dropped either way.
+    /// The cached shortest paths are brought up to date when no edge got heavier (a door
+    /// seen open, or no longer known closed) and kept where they do not need a door that
+    /// lost its edges (a door seen closed) — the same costs as recomputed rows, bit for
+    /// bit; otherwise they are dropped.
     fn reweigh_door(&mut self, door: DoorId) -> Result<(), Error> {
         let sector_count = self.sectors.len();
         let d = &self.doors[door.index()];
         let di = NodeId::Door(door).dense_index(sector_count);
+        let sides: Vec<usize> = d.sectors.iter().map(|s| s.index()).collect();
+        // the edges now (infinity: absent) and as they will be
+        let old: Vec<Real> = d
+            .sectors
+            .iter()
+            .map(|&s| {
+                self.adjacency
+                    .neighbours(s.index())
+                    .iter()
+                    .find(|n| n.node == NodeId::Door(door))
+                    .map_or(Real::INFINITY, |n| n.weight)
+            })
+            .collect();
         let weights: Vec<(SectorId, Real)> = d
             .sectors
             .iter()
             .map(|&s| (s, self.weight_rule.sector_door(&self.sectors[s.index()], d)))
             .collect();
-        let in_place = weights.iter().all(|&(s, w)| {
-            w.is_finite()
-                && w >= 0.0
-                && self
-                    .adjacency
-                    .neighbours(s.index())
-                    .iter()
-                    .any(|n| n.node == NodeId::Door(door))
-        });
+        let lighter = weights.iter().zip(&old).all(|(&(_, w), &o)| w <= o);
+        let in_place = weights
+            .iter()
+            .zip(&old)
+            .all(|(&(_, w), &o)| w.is_finite() && w >= 0.0 && o.is_finite());
+        let gone = weights.iter().all(|&(_, w)| !w.is_finite());
         if !in_place {
-            return self.rebuild_graph();
+            let paths = std::mem::take(&mut self.paths);
+            if let Err(e) = self.rebuild_graph() {
+                self.paths = paths;
+                return Err(e);
+            }
+            if lighter {
+                self.paths = paths;
+                self.paths.lower_door(&self.adjacency, di);
+            } else if gone {
+                self.paths = paths;
+                self.paths.remove_door(&self.adjacency, di, &sides);
+            }
+            return Ok(());
         }
         for (s, w) in weights {
             self.adjacency.set_weight(s.index(), di, w);
@@ -82,7 +107,11 @@ impl World {
                 self.graph[e] = w;
             }
         }
-        self.paths = PathCache::new(sector_count + self.doors.len());
+        if lighter {
+            self.paths.lower_door(&self.adjacency, di);
+        } else {
+            self.paths = PathCache::new(sector_count + self.doors.len());
+        }
         Ok(())
     }
 

@@ -62,7 +62,16 @@ impl Topology for World {
         let source = from.dense_index(n);
         self.paths
             .row(&self.adjacency, source)?
-            .path(source, to.dense_index(n), n)
+            .path(&self.adjacency, source, to.dense_index(n))
+    }
+
+    fn shortest_path_row(&self, from: NodeId) -> Option<&[Real]> {
+        if !self.contains(from) {
+            return None;
+        }
+        self.paths
+            .row(&self.adjacency, from.dense_index(self.sectors.len()))
+            .map(crate::paths::Row::costs)
     }
 
     fn find(&self, name: &str) -> Option<NodeId> {
