@@ -291,34 +291,100 @@ impl Row {
         }
     }
 
-    /// Whether the costs stay those of a fresh Dijkstra once door `door`, beside the
-    /// sectors `sides`, lost its edges (`adjacency` is the graph without them): every
-    /// side's cost is still reached through another neighbour. If so the door is marked
-    /// unreached and the predecessors dropped.
-    fn keeps_without(
+    /// Brings the costs up to date once door `door`, beside the sectors `sides`, lost
+    /// its edges (`adjacency` is the graph without them). The nodes whose cost no longer
+    /// holds are found in order of cost — a node is lost when no neighbour that is not
+    /// lost reaches it at its cost — then priced afresh from the nodes around them and
+    /// settled again. `false` (the row must be recomputed) when the door is the source.
+    fn raise_door(
         &mut self,
         adjacency: &Adjacency,
         source: usize,
         door: usize,
         sides: &[usize],
     ) -> bool {
-        let sectors = adjacency.sector_count;
         if source == door {
             return false;
         }
-        let cost = &self.cost;
-        let reached_otherwise = |x: usize| {
-            x == source
-                || !cost[x].is_finite()
-                || adjacency
-                    .neighbours(x)
-                    .iter()
-                    .any(|nb| cost[nb.node.dense_index(sectors)] + nb.weight == cost[x])
+        let sectors = adjacency.sector_count;
+        let cost = &mut self.cost;
+        cost[door] = Real::INFINITY;
+        let needs = |cost: &[Real], lost: &[bool], x: usize| {
+            x != source
+                && cost[x].is_finite()
+                && !adjacency.neighbours(x).iter().any(|nb| {
+                    let u = nb.node.dense_index(sectors);
+                    !lost.get(u).copied().unwrap_or(false) && cost[u] + nb.weight == cost[x]
+                })
         };
-        if !sides.iter().all(|&x| reached_otherwise(x)) {
-            return false;
+        if !sides.iter().any(|&x| needs(cost, &[], x)) {
+            self.pred = OnceLock::new();
+            return true;
         }
-        self.cost[door] = Real::INFINITY;
+        let mut lost = vec![false; cost.len()];
+        lost[door] = true;
+        let mut queue: BinaryHeap<Entry> = sides
+            .iter()
+            .map(|&x| Entry {
+                cost: cost[x],
+                node: x as u32,
+            })
+            .collect();
+        let mut found = Vec::new();
+        while let Some(Entry { node, .. }) = queue.pop() {
+            let x = node as usize;
+            if lost[x] || !needs(cost, &lost, x) {
+                continue;
+            }
+            lost[x] = true;
+            found.push(x);
+            // the neighbours x reached at their cost may be lost with it
+            for nb in adjacency.neighbours(x) {
+                let v = nb.node.dense_index(sectors);
+                if !lost[v] && cost[x] + nb.weight == cost[v] {
+                    queue.push(Entry {
+                        cost: cost[v],
+                        node: v as u32,
+                    });
+                }
+            }
+        }
+        for &x in &found {
+            cost[x] = Real::INFINITY;
+        }
+        // price each lost node from its neighbours (a door passes its price through to
+        // the sector beyond), then settle what was queued
+        let mut heap = BinaryHeap::new();
+        for &x in &found {
+            let best = adjacency
+                .neighbours(x)
+                .iter()
+                .map(|nb| cost[nb.node.dense_index(sectors)] + nb.weight)
+                .fold(Real::INFINITY, Real::min);
+            if best >= cost[x] {
+                continue;
+            }
+            cost[x] = best;
+            if x < sectors {
+                heap.push(Entry {
+                    cost: best,
+                    node: x as u32,
+                });
+                continue;
+            }
+            for nb in adjacency.neighbours(x) {
+                let w = nb.node.dense_index(sectors);
+                let through = best + nb.weight;
+                if through < cost[w] {
+                    cost[w] = through;
+                    heap.push(Entry {
+                        cost: through,
+                        node: w as u32,
+                    });
+                }
+            }
+        }
+        settle(adjacency, &mut heap, cost, None);
         self.pred = OnceLock::new();
         true
     }
@@ -363,14 +429,20 @@ impl PathCache {
         }
     }
 
-    /// Keeps the computed rows whose costs do not change once door node `door`, beside
-    /// the sectors `sides` (dense indices), lost its edges (`adjacency` is the graph
-    /// without them); drops the others, to be recomputed on use.
+    /// Brings every computed row up to date once door node `door`, beside the sectors
+    /// `sides` (dense indices), lost its edges (`adjacency` is the graph without them),
+    /// instead of dropping them: the same costs as fresh rows, bit for bit (see
+    /// [`Row`]); the door's own row is dropped, to be recomputed on use.
+    ///
+    /// # Complexity
+    ///
+    /// O(1) per row that does not need the door; a partial Dijkstra over the nodes
+    /// whose cost did.
     pub(crate) fn remove_door(&mut self, adjacency: &Adjacency, door: usize, sides: &[usize]) {
         for (source, cell) in self.rows.iter_mut().enumerate() {
             let keep = cell
                 .get_mut()
-                .is_none_or(|row| row.keeps_without(adjacency, source, door, sides));
+                .is_none_or(|row| row.raise_door(adjacency, source, door, sides));
             if !keep {
                 cell.take();
             }
