@@ -25,8 +25,9 @@ const SAME_LINE: Real = 1e-6;
 /// - `GoTo(S1, S2)`: a waypoint at the middle of the edge S1 and S2 share (when their
 ///   rectangles touch), then S2's centre; when the world gives both sectors' cells on
 ///   one grid (parts of a segmented room), the corners of the shortest way through
-///   them instead (as for `FindDoor`), then S2's centre; end anywhere in the square around S2's centre of
-///   half-side `max(min(width, height) / 4, 2 radius)`, clipped to S2.
+///   them instead (as for `FindDoor`), then S2's centre; end anywhere in the square
+///   around S2's centre of half-side `max(min(width, height) / 4, 2 radius)`, clipped
+///   to S2.
 /// - `Wait()`: stop. `Clean(S)`: cover S's rectangle (and only S's own cells when the
 ///   world gives them, [`Topology::sector_cells`]).
 ///

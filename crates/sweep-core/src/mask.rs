@@ -295,8 +295,8 @@ impl CellMask {
         mark(self, -i0, -j0)?;
         mark(other, ox - i0, oy - j0)?;
         let min = Point2::new(
-            self.min.x - dx.min(0.0).abs() * self.cell,
-            self.min.y - dy.min(0.0).abs() * self.cell,
+            self.min.x + i0 as Real * self.cell,
+            self.min.y + j0 as Real * self.cell,
         );
         Self::new(min, self.cell, nx, ny, inside).ok()
     }

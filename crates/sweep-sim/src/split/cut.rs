@@ -71,9 +71,10 @@ pub(super) struct Piece {
     pub(super) cells: Option<CellMask>,
 }
 
-/// How one sector is cut: the axis and the interior cut coordinates (ascending; empty
-/// when the sector stays whole), its pieces (one, itself, when whole) and which pieces
-/// touch (index pairs, the smaller first).
+/// How one sector is cut: the axis and, for a sector without cells, the interior cut
+/// coordinates of its strips (ascending; empty when the sector stays whole or is cut by
+/// its cells, whose pieces carry their cells), its pieces (one, itself, when whole) and
+/// which pieces touch (index pairs, the smaller first, ascending).
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Cut {
     pub(super) axis: Axis,
@@ -202,9 +203,6 @@ fn cut_cells(
     };
     let per_line: Vec<usize> = (0..lines).map(count).collect();
     let total: usize = per_line.iter().sum();
-    let rect = attributes.rect;
-    let (lo, hi) = axis.extent(&rect);
-    let origin = axis.of(mask.bounds().min);
     let min_lines = (params.min_width / cell).ceil().max(1.0) as usize;
     for parts in (2..=k).rev() {
         // the first line at which the running count reaches i / parts of the total
@@ -229,14 +227,7 @@ fn cut_cells(
         if !runs_ok {
             continue;
         }
-        let cuts: Vec<Real> = breaks
-            .iter()
-            .map(|&b| (origin + b as Real * cell).clamp(lo, hi))
-            .collect();
-        if cuts.windows(2).any(|w| w[1] <= w[0]) || cuts.iter().any(|&c| c <= lo || c >= hi) {
-            continue;
-        }
-        if let Some(cut) = connected_pieces(params, attributes, mask, axis, &edges, cuts) {
+        if let Some(cut) = connected_pieces(params, attributes, mask, axis, &edges) {
             return Some(cut);
         }
     }
@@ -254,7 +245,6 @@ fn connected_pieces(
     mask: &CellMask,
     axis: Axis,
     edges: &[usize],
-    cuts: Vec<Real>,
 ) -> Option<Cut> {
     let strip_of_line = |line: usize| edges.partition_point(|&e| e <= line);
     let mut labels = Labels::pieces_of_strips(mask, |i, j| match axis {
@@ -280,7 +270,7 @@ fn connected_pieces(
     for (rank, (label, _)) in parts.iter().enumerate() {
         order[*label] = rank;
     }
-    let links: Vec<(usize, usize)> = labels
+    let mut links: Vec<(usize, usize)> = labels
         .borders()
         .keys()
         .map(|&(a, b)| {
@@ -288,9 +278,11 @@ fn connected_pieces(
             (x.min(y), x.max(y))
         })
         .collect();
+    // (renumbering the parts does not change whether their links join them all)
     if !labels.connected(&links) {
         return None;
     }
+    links.sort_unstable();
     let pieces = parts
         .into_iter()
         .map(|(_, part)| {
@@ -308,11 +300,9 @@ fn connected_pieces(
             }
         })
         .collect();
-    let mut links = links;
-    links.sort_unstable();
     Some(Cut {
         axis,
-        cuts,
+        cuts: Vec::new(),
         pieces,
         links,
     })
