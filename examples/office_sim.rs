@@ -8,7 +8,12 @@
 //!
 //! Run with `cargo run --release --example office_sim -- [--seed S] [--json]
 //! [--khepera] [--close DOOR@SECONDS]... [--break ROBOT@SECONDS]... [--strategy NAME]
-//! [--paper] [--perfect-localisation] [--max-seconds S] [--split-area A] [--no-files]`.
+//! [--arbiter turn-through|fixed] [--paper] [--perfect-localisation] [--max-seconds S]
+//! [--split-area A] [--no-files]`.
+//!
+//! `--arbiter fixed` runs the paper's fixed-priority arbiter; the default `turn-through`
+//! (`sweep_behaviour::TurnThroughPriority`) lets the coverage strategy choose the side
+//! of a turn on the spot the emergency stop makes (office median 1,195 → 1,134 s).
 //!
 //! `--split-area 8` splits every sector above 8 m² into parts joined by `GoTo`
 //! (`sweep_sim::SplitSectors`: the office's rooms halved), so robots can share a room;
@@ -66,6 +71,7 @@ struct Args {
     /// `--paper`: the paper's system.
     paper: bool,
     planner: cli::PlannerKind,
+    arbiter: cli::ArbiterKind,
     clean_factor: Real,
     files: bool,
     perfect_localisation: bool,
@@ -137,6 +143,11 @@ fn parse() -> Result<Args, String> {
             cli::PlannerKind::Paper
         } else {
             cli::PlannerKind::Time
+        }),
+        arbiter: c.arbiter.unwrap_or(if c.paper {
+            cli::ArbiterKind::Fixed
+        } else {
+            cli::ArbiterKind::TurnThrough
         }),
         clean_factor: c.clean_factor.unwrap_or(match strategy {
             cli::Strategy::Random => sweep::sim::mission::RANDOM_WALK_CLEAN_FACTOR,
@@ -448,6 +459,7 @@ fn main() -> ExitCode {
         seed: args.seed,
         robot,
         cleaning_speed: Some(cruise),
+        arbiter: args.arbiter.choice(),
         max_seconds: args.max_seconds,
         localisation: if args.perfect_localisation {
             sweep::sim::localisation::LocalisationParams::perfect()
@@ -513,6 +525,7 @@ fn main() -> ExitCode {
             "strategy": args.strategy.name(),
             "paper": args.paper,
             "planner": args.planner.name(),
+            "arbiter": args.arbiter.name(),
             "split_area": args.split_area,
             "rounds": report.rounds,
             "unreachable": report.unreachable,

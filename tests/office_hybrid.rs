@@ -241,3 +241,35 @@ fn systematic_lanes_clean_the_office_in_under_half_the_random_walks_time() {
     }
     assert!(report.sim_seconds < 1_800.0, "{} s", report.sim_seconds);
 }
+
+/// Under `TurnThroughPriority` the emergency stop's turn on the spot gives way to the
+/// lanes' own: the same office, the same seed, done sooner than under the paper's fixed
+/// priority (`office_sim`'s default since 2026-12-24; docs/experiments.md).
+#[test]
+fn lanes_under_turn_through_finish_sooner_than_under_fixed_priority() {
+    use sweep::coverage::{Lanes, LanesParams};
+    use sweep::sim::mission::MissionBuilder;
+    let run = |turn_through: bool| {
+        let builder = MissionBuilder::paper_office()
+            .expect("the office")
+            .seed(1)
+            .coverage(|_| Box::new(Lanes::new(LanesParams::at_speed(0.25)).expect("valid")));
+        let builder = if turn_through {
+            builder.arbiter(|_| Box::new(sweep::behaviour::TurnThroughPriority))
+        } else {
+            builder
+        };
+        builder.build().expect("a mission").run().expect("a run")
+    };
+    let (fixed, turn_through) = (run(false), run(true));
+    assert!(fixed.completed && turn_through.completed);
+    for s in turn_through.sectors.iter().filter(|s| s.reachable) {
+        assert!(s.coverage >= 0.93, "{} covered {:.3}", s.id, s.coverage);
+    }
+    assert!(
+        turn_through.sim_seconds < 0.97 * fixed.sim_seconds,
+        "turn-through {} s, fixed {} s",
+        turn_through.sim_seconds,
+        fixed.sim_seconds
+    );
+}

@@ -126,11 +126,13 @@ fn mission_on<W: Topology + Geometry + DoorObservation + Clone>(
     config: MissionConfig,
     args: &crate::Args,
 ) -> Result<MissionReport, String> {
+    let arbiter = args.arbiter.choice();
     MissionBuilder::new(world, planner, make)
         .starts(starts.to_vec())
         .coverage(crate::coverage_factory(args.strategy, crate::VACUUM_CRUISE))
         .events(events)
         .config(config)
+        .arbiter(move |_| arbiter.make())
         .build()
         .and_then(Mission::run)
         .map_err(|e| e.to_string())

@@ -34,8 +34,13 @@ pub(crate) struct Cli {
     /// The paper's system as the paper describes it: the random walk for `Clean`, the
     /// paper's one-step Nash planner with its cost terms (and the fix that keeps it from
     /// stalling). Without it, the best system we have.
-    #[arg(long, conflicts_with_all = ["strategy", "planner", "split_area"])]
+    #[arg(long, conflicts_with_all = ["strategy", "planner", "split_area", "arbiter"])]
     pub(crate) paper: bool,
+    /// The executor's arbiter: `turn-through` (the default: fixed priority, with the
+    /// emergency stop's turn on the spot giving way to the strategy's) or `fixed` (the
+    /// paper's fixed-priority arbiter, the one `--paper` runs).
+    #[arg(long, value_enum)]
+    pub(crate) arbiter: Option<ArbiterKind>,
     /// The planner: `time` (the default: the time-aware one-step planner, balancing the
     /// makespan) or `paper` (the paper's one-step Nash planner with the progress fix;
     /// the one `--paper` runs).
@@ -79,6 +84,33 @@ pub(crate) struct Cli {
     /// (repeatable; with `--map`).
     #[arg(long = "start", value_name = "X,Y,THETA", value_parser = start_pose, requires = "map")]
     pub(crate) starts: Vec<sweep::core::Pose>,
+}
+
+/// Which arbiter each robot's executor runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum ArbiterKind {
+    /// Fixed priority, turns on the spot passed down to the strategy.
+    TurnThrough,
+    /// The paper's fixed-priority arbiter.
+    Fixed,
+}
+
+impl ArbiterKind {
+    /// Its name on the command line and in the JSON.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Self::TurnThrough => "turn-through",
+            Self::Fixed => "fixed",
+        }
+    }
+
+    /// The library's choice.
+    pub(crate) fn choice(self) -> sweep::sim::hybrid::ArbiterChoice {
+        match self {
+            Self::TurnThrough => sweep::sim::hybrid::ArbiterChoice::TurnThrough,
+            Self::Fixed => sweep::sim::hybrid::ArbiterChoice::FixedPriority,
+        }
+    }
 }
 
 /// Which planner chooses the operators.

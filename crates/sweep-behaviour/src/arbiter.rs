@@ -40,6 +40,69 @@ impl Arbiter for FixedPriority {
     }
 }
 
+/// Fixed priority with turns on the spot passed down: as [`FixedPriority`], except when
+/// the winning behaviour stands still to turn and the next behaviour below it that
+/// speaks also stands still to turn — then that behaviour's turn is taken, and it is
+/// reported the winner. Forward and backward motion are always the winner's.
+///
+/// A round body turning on the spot reaches no new ground, so the choice of side is
+/// safe to leave to the behaviour that knows where it is going. Under [`FixedPriority`]
+/// the executor's emergency stop turns away from the side that reads more: at a lane's
+/// end by a wall, or in a corner, that is often the other way from the turn the
+/// coverage strategy is making, and the two take turns — the stop turns until the
+/// front is clear, the strategy turns back until the stop fires again. The escape's
+/// random turn gives way the same way to a strategy that is turning toward its plan.
+/// In the office under fixed priority the lanes asked for a turn on the spot on a fifth
+/// of their `Clean`s' ticks (docs/experiments.md, 2026-12-24).
+///
+/// # Examples
+///
+/// ```
+/// use sweep_behaviour::TurnThroughPriority;
+/// use sweep_core::{Arbiter, VelocitySetPoint};
+/// let stop_turning_right = VelocitySetPoint::new(0.0, -1.5);
+/// let turn_left = VelocitySetPoint::new(0.0, 2.0);
+/// let go = VelocitySetPoint::new(0.2, 0.0);
+/// let mut arbiter = TurnThroughPriority;
+/// // the stop's turn gives way to the strategy's turn on the spot…
+/// let d = arbiter.arbitrate(&[Some(stop_turning_right), None, Some(turn_left)]);
+/// assert_eq!((d.set_point, d.winner), (turn_left, Some(2)));
+/// // …but never to forward motion
+/// let d = arbiter.arbitrate(&[Some(stop_turning_right), None, Some(go)]);
+/// assert_eq!((d.set_point, d.winner), (stop_turning_right, Some(0)));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct TurnThroughPriority;
+
+impl Arbiter for TurnThroughPriority {
+    fn name(&self) -> &'static str {
+        "fixed priority, turns through"
+    }
+
+    fn arbitrate(&mut self, opinions: &[Option<VelocitySetPoint>]) -> Decision {
+        let decision = FixedPriority.arbitrate(opinions);
+        let turns_on_the_spot = |v: &VelocitySetPoint| v.linear == 0.0 && v.angular != 0.0;
+        let Some(winner) = decision.winner else {
+            return decision;
+        };
+        if !turns_on_the_spot(&decision.set_point) {
+            return decision;
+        }
+        let next = opinions
+            .iter()
+            .enumerate()
+            .skip(winner + 1)
+            .find_map(|(i, o)| o.map(|v| (i, v)));
+        match next {
+            Some((i, v)) if turns_on_the_spot(&v) => Decision {
+                set_point: v,
+                winner: Some(i),
+            },
+            _ => decision,
+        }
+    }
+}
+
 /// Command fusion: the weighted mean of the opinions given, weight `weights[i]` for the
 /// behaviour of priority rank `i` (the last weight for ranks beyond the list). The
 /// winner reported is the speaking behaviour of largest weight (the highest-priority one
@@ -141,7 +204,37 @@ mod tests {
         )
     }
 
+    /// Opinions of which about half turn on the spot.
+    fn opinion_or_turn() -> impl Strategy<Value = Option<VelocitySetPoint>> {
+        proptest::option::of(prop_oneof![
+            (-1.0f64..1.0, -3.0f64..3.0).prop_map(|(v, w)| VelocitySetPoint::new(v, w)),
+            (-3.0f64..3.0).prop_map(|w| VelocitySetPoint::new(0.0, w)),
+        ])
+    }
+
     proptest! {
+        #![proptest_config(ProptestConfig { rng_seed: proptest::test_runner::RngSeed::Fixed(11), ..ProptestConfig::default() })]
+
+        #[test]
+        fn turn_through_never_moves_more_than_fixed_priority(
+            opinions in proptest::collection::vec(opinion_or_turn(), 0..8)
+        ) {
+            let fixed = FixedPriority.arbitrate(&opinions);
+            let d = TurnThroughPriority.arbitrate(&opinions);
+            // the same forward motion, always: only the side of a turn on the spot moves
+            prop_assert_eq!(d.set_point.linear, fixed.set_point.linear);
+            let fixed_turns = fixed.set_point.linear == 0.0 && fixed.set_point.angular != 0.0;
+            if fixed_turns && d.winner != fixed.winner {
+                // given away to the next behaviour that speaks, which turns on the spot
+                let (w, i) = (fixed.winner.unwrap(), d.winner.unwrap());
+                prop_assert!(i > w && opinions[w + 1..i].iter().all(Option::is_none));
+                prop_assert_eq!(Some(d.set_point), opinions[i]);
+                prop_assert!(d.set_point.angular != 0.0);
+            } else {
+                prop_assert_eq!(d, fixed);
+            }
+        }
+
         #[test]
         fn fixed_priority_returns_the_highest_priority_opinion(
             opinions in proptest::collection::vec(opinion(), 0..12)

@@ -112,7 +112,7 @@ pub mod resolve;
 mod sensing;
 pub mod wall;
 
-pub use arbiter::{FixedPriority, WeightedFusion};
+pub use arbiter::{FixedPriority, TurnThroughPriority, WeightedFusion};
 pub use avoid::{AvoidCollision, AvoidCollisionParams};
 pub use cover::{Cover, CoverParams};
 pub use door::{DoorTraversal, DoorTraversalParams};

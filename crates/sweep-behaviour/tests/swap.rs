@@ -143,3 +143,65 @@ fn an_own_behaviour_list() {
         .is_err()
     );
 }
+
+/// A coverage strategy that turns left on the spot, or drives straight on.
+#[derive(Debug)]
+struct Constant(VelocitySetPoint);
+
+impl CoverageStrategy for Constant {
+    fn name(&self) -> &'static str {
+        "constant"
+    }
+    fn reset(&mut self) {}
+    fn command(&mut self, _: &CoveragePercept<'_>, _: &mut dyn RngCore) -> VelocitySetPoint {
+        self.0
+    }
+}
+
+/// One step of a `Clean` with a wall close ahead, read more on the left; the set-point
+/// and the role that won.
+fn step_at_a_wall(
+    arbiter: Box<dyn sweep_core::Arbiter>,
+    strategy: VelocitySetPoint,
+) -> (VelocitySetPoint, Option<Role>) {
+    let mut ex = Executor::new(ExecutorParams::khepera_ii(), Box::new(Constant(strategy))).unwrap();
+    ex.set_arbiter(arbiter);
+    let room = sweep_core::Rect::new(Point2::new(-1.0, -1.0), Point2::new(1.0, 1.0)).unwrap();
+    ex.start_at(
+        Operator::Clean(SectorId(0)),
+        Goal::cover(room),
+        &Pose::default(),
+        0.0,
+    )
+    .unwrap();
+    let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
+    let obs = Observation {
+        proximity: &[50, 300, 700, 700, 50, 50, 50, 50],
+        layout: &layout,
+        pose: Pose::default(),
+        bumped: false,
+        bump_bearing: None,
+        time: 0.02,
+        dt: 0.02,
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let step = ex.step(&obs, &mut rng).unwrap();
+    (step.set_point, step.winner)
+}
+
+#[test]
+fn turn_through_lets_the_strategy_choose_the_side_of_a_turn_on_the_spot() {
+    let turn_left = VelocitySetPoint::new(0.0, 1.0);
+    // the paper's arbiter: the emergency stop turns away from the left, to the right
+    let (v, winner) = step_at_a_wall(Box::new(sweep_behaviour::FixedPriority), turn_left);
+    assert_eq!(winner, Some(Role::AvoidCollision));
+    assert!(v.linear == 0.0 && v.angular < 0.0, "{v:?}");
+    // turns through: the strategy's own turn to the left
+    let (v, winner) = step_at_a_wall(Box::new(sweep_behaviour::TurnThroughPriority), turn_left);
+    assert_eq!((v, winner), (turn_left, Some(Role::Cover)));
+    // forward motion toward the wall is still stopped
+    let ahead = VelocitySetPoint::new(0.05, 0.0);
+    let (v, winner) = step_at_a_wall(Box::new(sweep_behaviour::TurnThroughPriority), ahead);
+    assert_eq!(winner, Some(Role::AvoidCollision));
+    assert!(v.linear == 0.0 && v.angular < 0.0, "{v:?}");
+}

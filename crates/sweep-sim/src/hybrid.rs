@@ -13,7 +13,9 @@ use crate::mission::{
 use crate::split::SplitSectors;
 use serde::{Deserialize, Serialize};
 use sweep_behaviour::ExecutorParams;
-use sweep_core::{CoverageStrategy, DoorObservation, Geometry, Planner, Pose, Real, Topology};
+use sweep_core::{
+    Arbiter, CoverageStrategy, DoorObservation, Geometry, Planner, Pose, Real, Topology,
+};
 use sweep_khepera::{Khepera, KheperaParams};
 use sweep_world::World;
 
@@ -55,6 +57,33 @@ pub struct HybridConfig {
     pub power: PowerModel,
     /// As [`MissionConfig::cleaning_speed`].
     pub cleaning_speed: Option<Real>,
+    /// The arbiter of every robot's executor. Default [`ArbiterChoice::FixedPriority`],
+    /// the paper's.
+    #[serde(default)]
+    pub arbiter: ArbiterChoice,
+}
+
+/// The arbiter [`run_hybrid`] gives every robot's executor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum ArbiterChoice {
+    /// The paper's fixed-priority arbiter ([`sweep_behaviour::FixedPriority`]).
+    #[default]
+    FixedPriority,
+    /// Fixed priority, with the emergency stop's turn on the spot giving way to the next
+    /// behaviour's ([`sweep_behaviour::TurnThroughPriority`]).
+    TurnThrough,
+}
+
+impl ArbiterChoice {
+    /// A new arbiter of this kind.
+    #[must_use]
+    pub fn make(self) -> Box<dyn Arbiter> {
+        match self {
+            Self::FixedPriority => Box::new(sweep_behaviour::FixedPriority),
+            Self::TurnThrough => Box::new(sweep_behaviour::TurnThroughPriority),
+        }
+    }
 }
 
 impl Default for HybridConfig {
@@ -75,6 +104,7 @@ impl Default for HybridConfig {
             give_up_after: m.give_up_after,
             power: m.power,
             cleaning_speed: m.cleaning_speed,
+            arbiter: ArbiterChoice::default(),
         }
     }
 }
@@ -165,6 +195,7 @@ where
     P: Planner + ?Sized,
 {
     let params = config.robot.clone();
+    let arbiter = config.arbiter;
     let mut strategies: Vec<Option<Box<dyn CoverageStrategy>>> =
         (0..starts.len()).map(|i| Some(make_coverage(i))).collect();
     let robots = move |spawn: Spawn| -> Result<Khepera, RobotFactoryError> {
@@ -185,6 +216,7 @@ where
         })
         .events(events.iter().cloned())
         .config(config.mission())
+        .arbiter(move |_| arbiter.make())
         .build()?;
     mission.run()
 }
