@@ -133,7 +133,7 @@ pub fn resolve_goal<T: Topology + ?Sized>(
             // a rectangle's straight line otherwise.
             let waypoints = topology
                 .sector_cells(near)
-                .and_then(|cells| cells.path(here, target, 1.5 * radius))
+                .and_then(|cells| cells.path_for(here, target, radius, 1.5 * radius))
                 .map_or_else(
                     || vec![target],
                     |mut way| {
@@ -176,22 +176,32 @@ pub fn resolve_goal<T: Topology + ?Sized>(
         }
         Operator::GoTo(s1, s2) => {
             let (a, b) = (sector(s1)?, sector(s2)?);
-            let waypoints = goto_through_cells(topology, s1, s2, here, b.centre, radius)
+            // In a sector of cells, the place nearest its centre where the body fits
+            // (the centre of an L-shaped part can be in its wall); its centre otherwise.
+            let target = topology
+                .sector_cells(s2)
+                .and_then(|cells| {
+                    cells
+                        .clear_point_near(b.centre, 1.5 * radius)
+                        .or_else(|| cells.nearest_inside(b.centre))
+                })
+                .unwrap_or(b.centre);
+            let waypoints = goto_through_cells(topology, s1, s2, here, target, radius)
                 .unwrap_or_else(|| {
                     let mut way = Vec::with_capacity(2);
                     way.extend(shared_edge_middle(&a.rect, &b.rect));
-                    way.push(b.centre);
+                    way.push(target);
                     way
                 });
             let r = b.rect;
             let half = (r.width().min(r.height()) / 4.0).max(2.0 * radius);
             let lo = Point2::new(
-                (b.centre.x - half).max(r.min.x),
-                (b.centre.y - half).max(r.min.y),
+                (target.x - half).max(r.min.x),
+                (target.y - half).max(r.min.y),
             );
             let hi = Point2::new(
-                (b.centre.x + half).min(r.max.x),
-                (b.centre.y + half).min(r.max.y),
+                (target.x + half).min(r.max.x),
+                (target.y + half).min(r.max.y),
             );
             Goal::ReachRegion {
                 region: Rect::new(lo, hi)?,
@@ -217,7 +227,7 @@ fn goto_through_cells<T: Topology + ?Sized>(
     let both = topology
         .sector_cells(from)?
         .union(&topology.sector_cells(into)?)?;
-    let mut way = both.path(here, centre, 1.5 * radius)?;
+    let mut way = both.path_for(here, centre, radius, 1.5 * radius)?;
     if let Some(last) = way.last_mut() {
         *last = centre;
     }
@@ -373,11 +383,15 @@ mod tests {
     /// A room (x 0-2, y 2-4) above a long corridor (x 0-10, y 0-2), their rectangles
     /// overlapping by a cell as a segmented map's bounding boxes do, joined by a door at
     /// (1, 2); the corridor's centre lies far to the right, so the way between the
-    /// centres points along x.
-    struct RoomOverCorridor;
+    /// centres points along x. `l_shaped`: the corridor keeps only its bottom 0.6 m and
+    /// its right 2 m, so its centre (5, 1.025) is wall.
+    struct RoomOverCorridor {
+        l_shaped: bool,
+    }
 
     impl RoomOverCorridor {
         const CELL: Real = 0.05;
+        const PLAIN: Self = Self { l_shaped: false };
         fn rect(id: SectorId) -> Rect {
             if id.0 == 0 {
                 Rect::new(Point2::new(0.0, 1.95), Point2::new(2.0, 4.0)).unwrap()
@@ -424,7 +438,8 @@ mod tests {
                 .map(|(i, j)| {
                     let y = r.min.y + (j as Real + 0.5) * Self::CELL;
                     let x = r.min.x + (i as Real + 0.5) * Self::CELL;
-                    (x < 10.0) && if id.0 == 0 { y > 2.0 } else { y < 2.0 }
+                    let cut = self.l_shaped && id.0 == 1 && y > 0.6 && x < 8.0;
+                    (x < 10.0) && !cut && if id.0 == 0 { y > 2.0 } else { y < 2.0 }
                 })
                 .collect();
             sweep_core::CellMask::new(r.min, Self::CELL, nx, ny, inside).ok()
@@ -442,7 +457,7 @@ mod tests {
 
     #[test]
     fn a_door_between_rooms_of_any_shape_is_crossed_along_its_cells() {
-        let world = RoomOverCorridor;
+        let world = RoomOverCorridor::PLAIN;
         let in_room = Pose::new(1.0, 3.0, 0.0);
         let down = Operator::TraverseDoor(DoorId(0), SectorId(1));
         let Goal::PassDoor { from, to, .. } = resolve_goal(&world, down, &in_room, 0.17).unwrap()
@@ -466,7 +481,7 @@ mod tests {
 
     #[test]
     fn a_goto_between_sectors_of_cells_follows_their_cells() {
-        let world = RoomOverCorridor;
+        let world = RoomOverCorridor::PLAIN;
         // from the corridor's far right to the room: the straight line to the room's
         // centre would cross the wall above the corridor
         let far_right = Pose::new(9.0, 1.0, 0.0);
@@ -500,5 +515,29 @@ mod tests {
             }
             from = to;
         }
+    }
+
+    #[test]
+    fn a_goto_into_a_part_whose_centre_is_wall_aims_where_the_body_fits() {
+        let world = RoomOverCorridor { l_shaped: true };
+        let cells = world.sector_cells(SectorId(1)).unwrap();
+        let centre = world.sector(SectorId(1)).unwrap().centre;
+        assert!(!cells.contains(centre), "the test's centre should be wall");
+        let goal = resolve_goal(
+            &world,
+            Operator::GoTo(SectorId(0), SectorId(1)),
+            &Pose::new(1.0, 3.0, 0.0),
+            0.17,
+        )
+        .unwrap();
+        let Goal::ReachRegion { region, waypoints } = goal else {
+            panic!("not a region to reach");
+        };
+        let last = *waypoints.last().unwrap();
+        assert!(
+            cells.contains(last),
+            "{last} is not in the corridor's cells"
+        );
+        assert!(region.contains(&last), "{last} is not in {region:?}");
     }
 }
