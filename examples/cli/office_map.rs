@@ -105,7 +105,7 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
                 split.as_ref(),
                 &report,
                 path,
-                (args.seed, args.strategy.name()),
+                (args.seed, args.strategy.name(), args.arbiter.name()),
                 wall
             )
         );
@@ -159,7 +159,7 @@ fn report_json(
     split: Option<&SplitSectors<SegmentedMap>>,
     report: &MissionReport,
     path: &Path,
-    (seed, strategy): (u64, &str),
+    (seed, strategy, arbiter): (u64, &str, &str),
     wall: f64,
 ) -> serde_json::Value {
     json!({
@@ -173,6 +173,7 @@ fn report_json(
         "real_time_factor": report.sim_seconds / wall.max(1e-9),
         "seed": seed,
         "strategy": strategy,
+        "arbiter": arbiter,
         "rounds": report.rounds,
         "unreachable": report.unreachable,
         "rooms": world.sector_count(),
