@@ -5,6 +5,8 @@ use crate::motion::bearing_to;
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
 use sweep_core::sensor::Ambient;
+use sweep_core::wall::WallLaw;
+pub use sweep_core::wall::WallSide;
 use sweep_core::{Behaviour, BehaviourPercept, Goal, Real, VelocitySetPoint};
 
 /// The parameters of [`WallFollow`]; `docs/behaviour.md` explains the defaults.
@@ -57,25 +59,6 @@ impl WallFollowParams {
         positive("gain", self.gain)?;
         positive("turn_rate", self.turn_rate)?;
         non_negative("lost_radii", self.lost_radii)
-    }
-}
-
-/// Which side the followed wall is on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum WallSide {
-    /// The wall is on the robot's left.
-    Left,
-    /// The wall is on the robot's right.
-    Right,
-}
-
-impl WallSide {
-    /// +1 for left, −1 for right: the sign of a turn toward the wall.
-    fn toward(self) -> Real {
-        match self {
-            Self::Left => 1.0,
-            Self::Right => -1.0,
-        }
     }
 }
 
@@ -189,10 +172,9 @@ impl Behaviour for WallFollow {
             self.lost_for = 0.0;
         }
         let side = self.side?;
-        let toward = side.toward();
         let cruise = p.cruise_fraction * percept.max_speed;
         if front >= p.front_level {
-            return Some(VelocitySetPoint::new(0.0, -toward * p.turn_rate));
+            return Some(WallLaw::turn_away(side, p.turn_rate));
         }
         let level = match side {
             WallSide::Left => left,
@@ -201,9 +183,10 @@ impl Behaviour for WallFollow {
         if level >= p.engage_level / 2 || front >= p.engage_level {
             self.lost_for = 0.0;
             // Too close (level above the set one): turn away; too far: turn toward.
-            let error = Real::from(level.max(front)) - Real::from(p.follow_level);
-            let angular = (-toward * p.gain * error).clamp(-p.turn_rate, p.turn_rate);
-            return Some(VelocitySetPoint::new(cruise, angular));
+            // A proportional law at cruise speed on the nearer of side and front.
+            let law =
+                WallLaw::proportional(Real::from(p.follow_level), p.gain, p.turn_rate, cruise);
+            return Some(law.follow(side, Real::from(level.max(front)), 0.0, true));
         }
         self.lost_for += moved;
         if self.lost_for > p.lost_radii * percept.radius {
@@ -211,9 +194,12 @@ impl Behaviour for WallFollow {
             return None;
         }
         // Round the corner: an arc of about 1.5 body radii toward the lost wall.
-        let v = 0.6 * cruise;
-        let w = (v / (1.5 * percept.radius)).min(p.turn_rate);
-        Some(VelocitySetPoint::new(v, toward * w))
+        Some(WallLaw::arc_toward(
+            side,
+            0.6 * cruise,
+            1.5 * percept.radius,
+            p.turn_rate,
+        ))
     }
 }
 
@@ -227,15 +213,20 @@ mod tests {
         crate::sensing::test_percept(goal, pose, proximity, 0.0)
     }
 
-    #[test]
-    fn holds_the_side_reading() {
+    /// A goal 5 m ahead and a wall follower that has learnt a zero ambient level.
+    fn follower() -> (Goal, WallFollow, rand_chacha::ChaCha8Rng) {
         let goal = Goal::Reach {
             waypoints: vec![Point2::new(5.0, 0.0)],
             tolerance: 0.1,
         };
         let mut w = WallFollow::default();
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
         w.ambient.update(&[0; 8]);
+        (goal, w, rand_chacha::ChaCha8Rng::seed_from_u64(1))
+    }
+
+    #[test]
+    fn holds_the_side_reading() {
+        let (goal, mut w, mut rng) = follower();
         // Wall on the right, too close: turn left (away).
         let close = [0, 0, 0, 0, 300, 400, 0, 0];
         let v = w
@@ -253,13 +244,7 @@ mod tests {
 
     #[test]
     fn gives_up_a_lost_wall_after_a_while() {
-        let goal = Goal::Reach {
-            waypoints: vec![Point2::new(5.0, 0.0)],
-            tolerance: 0.1,
-        };
-        let mut w = WallFollow::default();
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-        w.ambient.update(&[0; 8]);
+        let (goal, mut w, mut rng) = follower();
         let _ = w.opinion(
             &percept(&goal, Pose::default(), &[0, 0, 0, 0, 300, 300, 0, 0]),
             &mut rng,

@@ -50,6 +50,7 @@ pub mod sensor;
 pub mod shape;
 pub mod topology;
 mod trig;
+pub mod wall;
 
 pub use behaviour::{Arbiter, Behaviour, BehaviourPercept, Decision, Goal};
 pub use coverage::{CoveragePercept, CoverageRegion, CoverageStrategy};

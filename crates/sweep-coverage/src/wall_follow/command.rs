@@ -5,6 +5,7 @@ use crate::motion::{Breakout, Turn};
 use rand::RngCore;
 use sweep_core::math::wrap_angle;
 use sweep_core::sensor::SensorLayout;
+use sweep_core::wall::WallLaw;
 use sweep_core::{CoveragePercept, CoverageStrategy, Pose, Real, VelocitySetPoint};
 
 use super::{LAP_START_RUN, Mode, WallFollow};
@@ -84,8 +85,6 @@ struct Tick<'a> {
     narrow: bool,
     /// Whether the turn away from the wall may end.
     turning_clear: bool,
-    /// The sign of a turn toward the following side.
-    toward: Real,
 }
 
 impl WallFollow {
@@ -123,7 +122,6 @@ impl WallFollow {
             ahead,
             narrow,
             turning_clear,
-            toward: p.side.side().sign(),
         }
     }
 
@@ -151,7 +149,7 @@ impl WallFollow {
     fn inside(&mut self, t: &Tick<'_>) -> Option<VelocitySetPoint> {
         let p = self.params;
         if !t.turning_clear || t.bumped {
-            return Some(VelocitySetPoint::new(0.0, -t.toward * p.turn_rate));
+            return Some(WallLaw::turn_away(p.side, p.turn_rate));
         }
         self.mode = Mode::Follow;
         self.filtered = None;
@@ -185,7 +183,7 @@ impl WallFollow {
         if diagonal > p.corner_threshold {
             // A corner ahead beside the body: turn away in place until the
             // diagonal sensor reads less, then follow on.
-            return Some(VelocitySetPoint::new(0.0, -t.toward * p.turn_rate));
+            return Some(WallLaw::turn_away(p.side, p.turn_rate));
         }
         Some(v)
     }
@@ -218,9 +216,12 @@ impl WallFollow {
             start,
             turned: turned.max(1e-9),
         };
-        Some(VelocitySetPoint::new(
+        // The arc is not capped at a turning rate.
+        Some(WallLaw::arc_toward(
+            p.side,
             p.speed,
-            t.toward * p.speed / p.corner_radius,
+            p.corner_radius,
+            Real::INFINITY,
         ))
     }
 

@@ -177,7 +177,7 @@ impl WallFollow {
     /// loops a shifted path makes at inside corners).
     fn offset_path(&self, k: u32) -> Vec<Pose> {
         let shift = f64::from(k) * self.params.lane_spacing;
-        let away = -self.params.side.side().sign();
+        let away = -self.params.side.toward();
         let path = &self.lap.path;
         let min2 = (0.9 * shift).powi(2);
         path.iter()
@@ -195,7 +195,7 @@ impl WallFollow {
     /// What to do once a lap has closed.
     fn lap_closed(&mut self, pose: &Pose, rng: &mut dyn RngCore) -> Mode {
         let p = self.params;
-        let toward = p.side.side().sign();
+        let toward = p.side.toward();
         let island = self.lap.turned * toward > PI;
         if !island && self.offset < p.offset_laps {
             self.offset += 1;
@@ -224,6 +224,10 @@ impl WallFollow {
         ))
     }
 
+    /// The follow controller's set-point for side reading `y` and diagonal reading
+    /// `diagonal`: the shared [`WallLaw`](sweep_core::wall::WallLaw) with the rate of
+    /// the low-pass filtered reading; no turn toward the wall while the diagonal reads
+    /// it ending ahead.
     fn pd(&mut self, y: Real, diagonal: Real, dt: Real) -> VelocitySetPoint {
         let p = self.params;
         let alpha = dt / (p.filter_time + dt);
@@ -231,25 +235,9 @@ impl WallFollow {
         let filtered = previous + alpha * (y - previous);
         self.filtered = Some(filtered);
         let rate = (filtered - previous) / dt.max(1e-9);
-        let error = y - f64::from(p.target);
-        // Too close (error > 0) turns away from the wall.
-        let away = -p.side.side().sign();
-        let w = (p.kp * error + p.kd * rate).clamp(-p.max_turn_rate, p.max_turn_rate);
-        let v = if y > 1.5 * f64::from(p.target) {
-            // Touching or nearly: turn away in place.
-            0.0
-        } else {
-            p.speed * (1.0 - w.abs() / p.max_turn_rate).max(0.0)
-        };
-        // Toward the wall (w < 0): no tighter than the smallest radius.
-        let w = w.max(-v / p.min_follow_radius);
         // The wall ends ahead (an outside corner): no turn toward it until it is lost.
-        let w = if diagonal < f64::from(p.wall_end_threshold) {
-            w.max(0.0)
-        } else {
-            w
-        };
-        VelocitySetPoint::new(v, away * w)
+        let toward_allowed = diagonal >= f64::from(p.wall_end_threshold);
+        p.law().follow(p.side, y, rate, toward_allowed)
     }
 
     /// Where to join the offset path: its point nearest to `pose` among its first

@@ -4,42 +4,8 @@ use crate::error::{Error, check};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_4, PI};
 use sweep_core::Real;
-use sweep_core::sensor::{SensorLayout, Side};
-
-/// The side the wall is kept on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum WallSide {
-    /// The wall on the left (a Khepera's sensors 0 and 1); the robot goes clockwise
-    /// round a room.
-    Left,
-    /// The wall on the right (a Khepera's sensors 5 and 4), the usual choice of vacuum
-    /// robots; the
-    /// robot goes counter-clockwise round a room and clockwise round furniture.
-    #[default]
-    Right,
-}
-
-impl WallSide {
-    pub(super) fn side(self) -> Side {
-        match self {
-            Self::Left => Side::Left,
-            Self::Right => Side::Right,
-        }
-    }
-
-    /// The side sensor and the diagonal one of `layout` on this side.
-    pub(super) fn sensors(self, layout: &SensorLayout) -> (Option<usize>, Option<usize>) {
-        let side = self.side();
-        (layout.side_sensor(side), layout.diagonal(side))
-    }
-
-    /// The side sensor and the diagonal one on the other side, away from the wall.
-    pub(super) fn far_sensors(self, layout: &SensorLayout) -> (Option<usize>, Option<usize>) {
-        let side = self.side().opposite();
-        (layout.side_sensor(side), layout.diagonal(side))
-    }
-}
+use sweep_core::wall::WallLaw;
+pub use sweep_core::wall::WallSide;
 
 /// The parameters of [`WallFollow`](super::WallFollow); `docs/coverage.md` justifies the defaults.
 ///
@@ -224,7 +190,24 @@ impl Default for WallFollowParams {
 impl WallFollowParams {
     /// The sign of a turn toward the wall (−1 for a right-hand wall).
     pub(crate) fn side_sign(&self) -> Real {
-        self.side.side().sign()
+        self.side.toward()
+    }
+
+    /// The law of the follow controller: the PD steer on the side reading, slowing in
+    /// turns, stopping at 1.5 × `target`, never tighter than `min_follow_radius` toward
+    /// the wall.
+    pub(super) fn law(&self) -> WallLaw {
+        let target = f64::from(self.target);
+        WallLaw {
+            target,
+            kp: self.kp,
+            kd: self.kd,
+            max_turn_rate: self.max_turn_rate,
+            speed: self.speed,
+            slow_in_turns: true,
+            touch_level: Some(1.5 * target),
+            min_toward_radius: Some(self.min_follow_radius),
+        }
     }
 
     /// Checks every parameter.
