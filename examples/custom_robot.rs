@@ -14,7 +14,7 @@ mod cli;
 mod common;
 
 use std::process::ExitCode;
-use sweep::core::robot::arc_step;
+use sweep::core::robot::{DiscStop, clamp_wheel_speeds, drive_disc};
 use sweep::core::{
     ContactEvent, Error as CoreError, Geometry, Point2, Pose, Real, Robot, Sensor, SensorLayout,
     Vector2, WheelSpeeds,
@@ -70,14 +70,7 @@ impl Robot for DiscRobot {
         Self::MAX_SPEED
     }
     fn set_wheel_speeds(&mut self, speeds: WheelSpeeds) -> Result<(), CoreError> {
-        if speeds.left.is_nan() || speeds.right.is_nan() {
-            return Err(CoreError::NonFinite {
-                what: "wheel speed",
-                value: Real::NAN,
-            });
-        }
-        let m = Self::MAX_SPEED;
-        self.speeds = WheelSpeeds::new(speeds.left.clamp(-m, m), speeds.right.clamp(-m, m));
+        self.speeds = clamp_wheel_speeds(speeds, Self::MAX_SPEED)?;
         Ok(())
     }
     fn wheel_speeds(&self) -> WheelSpeeds {
@@ -86,32 +79,19 @@ impl Robot for DiscRobot {
     fn advance(&mut self, dt: Real, world: &dyn Geometry) -> Result<(), CoreError> {
         sweep::core::error::require_positive("time step", dt)?;
         self.contacts.clear();
-        let (end, chord) = arc_step(
+        let travel = (self.speeds.left * dt, self.speeds.right * dt);
+        // stop just short of what it would hit; what it moves away from lets it go
+        let stop = DiscStop::released(1e-7);
+        let (pose, contact) = drive_disc(
+            world,
             &self.pose,
-            self.speeds.left * dt,
-            self.speeds.right * dt,
+            Self::RADIUS,
+            travel,
             Self::WHEEL_BASE,
+            stop,
         );
-        let len = chord.norm();
-        let from = self.pose.position();
-        self.pose = end;
-        if len > 0.0 {
-            let hit = world
-                .cast_disc(from, Self::RADIUS, chord, len)
-                // a surface it touches and moves away from does not hold it
-                .filter(|h| {
-                    chord.dot(&h.normal) < 0.0 || !world.disc_is_free(end.position(), Self::RADIUS)
-                });
-            if let Some(hit) = hit {
-                let c = from + chord / len * (hit.distance - 1e-7).max(0.0);
-                self.contacts.push(ContactEvent {
-                    point: c - hit.normal * Self::RADIUS,
-                    normal: hit.normal,
-                    surface: hit.surface,
-                });
-                self.pose = Pose::new(c.x, c.y, end.theta);
-            }
-        }
+        self.pose = pose;
+        self.contacts.extend(contact);
         self.sense(world);
         Ok(())
     }

@@ -236,6 +236,112 @@ pub fn arc_step_from(
     )
 }
 
+/// `speeds` with each wheel clamped to ±`max` m/s: the usual
+/// [`Robot::set_wheel_speeds`] of a robot without wheel dynamics.
+///
+/// # Errors
+///
+/// [`Error::NonFinite`] when a wheel speed is NaN.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::robot::clamp_wheel_speeds;
+/// use sweep_core::WheelSpeeds;
+/// let w = clamp_wheel_speeds(WheelSpeeds::new(0.5, -0.1), 0.3).unwrap();
+/// assert_eq!(w, WheelSpeeds::new(0.3, -0.1));
+/// assert!(clamp_wheel_speeds(WheelSpeeds::new(f64::NAN, 0.0), 0.3).is_err());
+/// ```
+pub fn clamp_wheel_speeds(speeds: WheelSpeeds, max: Real) -> Result<WheelSpeeds, Error> {
+    if speeds.left.is_nan() || speeds.right.is_nan() {
+        return Err(Error::NonFinite {
+            what: "wheel speed",
+            value: Real::NAN,
+        });
+    }
+    Ok(WheelSpeeds::new(
+        speeds.left.clamp(-max, max),
+        speeds.right.clamp(-max, max),
+    ))
+}
+
+/// How [`drive_disc`] stops a disc at what it meets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiscStop {
+    /// The disc stops this far short of the surface hit (in meters).
+    pub backoff: Real,
+    /// Whether a surface the disc already touches and moves away from lets it go
+    /// (`false`: every hit stops it).
+    pub release: bool,
+}
+
+impl DiscStop {
+    /// Stops `backoff` meters short of every hit.
+    #[must_use]
+    pub const fn held(backoff: Real) -> Self {
+        Self {
+            backoff,
+            release: false,
+        }
+    }
+
+    /// Stops `backoff` meters short of a hit, but lets a disc that touches a surface
+    /// move away from it.
+    #[must_use]
+    pub const fn released(backoff: Real) -> Self {
+        Self {
+            backoff,
+            release: true,
+        }
+    }
+}
+
+/// Drives a disc of `radius` meters from `pose` along the exact arc of wheels that
+/// travel `(left, right)` meters, `wheel_base` meters apart ([`arc_step`]), and
+/// stops it `stop.backoff` short of the first surface it would hit: the pose reached
+/// and the contact, if any. The motion of a robot without wheel dynamics.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::robot::{DiscStop, drive_disc};
+/// use sweep_core::{OpenSpace, Pose};
+/// let stop = DiscStop::released(1e-7);
+/// let (p, contact) = drive_disc(&OpenSpace, &Pose::default(), 0.1, (0.5, 0.5), 0.1, stop);
+/// assert!((p.x - 0.5).abs() < 1e-12 && contact.is_none());
+/// ```
+#[must_use]
+pub fn drive_disc(
+    world: &dyn Geometry,
+    pose: &Pose,
+    radius: Real,
+    (left, right): (Real, Real),
+    wheel_base: Real,
+    stop: DiscStop,
+) -> (Pose, Option<ContactEvent>) {
+    let (end, chord) = arc_step(pose, left, right, wheel_base);
+    let len = chord.norm();
+    if len > 0.0 {
+        let from = pose.position();
+        let hit = world.cast_disc(from, radius, chord, len).filter(|h| {
+            // a surface it touches and moves away from does not hold it
+            !stop.release
+                || chord.dot(&h.normal) < 0.0
+                || !world.disc_is_free(end.position(), radius)
+        });
+        if let Some(hit) = hit {
+            let c = from + chord / len * (hit.distance - stop.backoff).max(0.0);
+            let contact = ContactEvent {
+                point: c - hit.normal * radius,
+                normal: hit.normal,
+                surface: hit.surface,
+            };
+            return (Pose::new(c.x, c.y, end.theta), Some(contact));
+        }
+    }
+    (end, None)
+}
+
 /// A test double: an ideal differential-drive disc that moves by exact arcs, never
 /// slips, senses nothing (no sensors) and stops dead at the first contact.
 ///
@@ -305,14 +411,7 @@ impl Robot for GhostRobot {
     }
 
     fn set_wheel_speeds(&mut self, speeds: WheelSpeeds) -> Result<(), Error> {
-        if speeds.left.is_nan() || speeds.right.is_nan() {
-            return Err(Error::NonFinite {
-                what: "wheel speed",
-                value: Real::NAN,
-            });
-        }
-        let m = self.max_speed;
-        self.command = WheelSpeeds::new(speeds.left.clamp(-m, m), speeds.right.clamp(-m, m));
+        self.command = clamp_wheel_speeds(speeds, self.max_speed)?;
         Ok(())
     }
 
@@ -327,28 +426,21 @@ impl Robot for GhostRobot {
     fn advance(&mut self, dt: Real, world: &dyn Geometry) -> Result<(), Error> {
         require_positive("time step", dt)?;
         self.contacts.clear();
-        let (end, d) = arc_step(
+        let travel = (self.command.left * dt, self.command.right * dt);
+        let stop = DiscStop {
+            backoff: 1e-7,
+            release: false,
+        };
+        let (pose, contact) = drive_disc(
+            world,
             &self.pose,
-            self.command.left * dt,
-            self.command.right * dt,
+            self.radius,
+            travel,
             self.wheel_base,
+            stop,
         );
-        let len = d.norm();
-        if len > 0.0 {
-            if let Some(hit) = world.cast_disc(self.pose.position(), self.radius, d, len) {
-                let dir = d / len;
-                let t = (hit.distance - 1e-7).max(0.0);
-                let c = self.pose.position() + dir * t;
-                self.contacts.push(ContactEvent {
-                    point: c - hit.normal * self.radius,
-                    normal: hit.normal,
-                    surface: hit.surface,
-                });
-                self.pose = Pose::new(c.x, c.y, end.theta);
-                return Ok(());
-            }
-        }
-        self.pose = end;
+        self.pose = pose;
+        self.contacts.extend(contact);
         Ok(())
     }
 
