@@ -68,7 +68,8 @@ impl DoorTraversalParams {
             f64::from(self.stop_level),
             self.stop_level > self.slow_level,
             "must be above slow_level",
-        )
+        )?;
+        Ok(())
     }
 }
 

@@ -7,15 +7,8 @@ use sweep_core::{NodeId, Operator};
 #[non_exhaustive]
 pub enum Error {
     /// A parameter is NaN, infinite or out of its range.
-    #[error("invalid {name} = {value}: {reason}")]
-    InvalidParameter {
-        /// Which parameter.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// Why it is invalid.
-        reason: &'static str,
-    },
+    #[error(transparent)]
+    InvalidParameter(#[from] sweep_core::param::InvalidParameter),
     /// A number of an observation (pose, time, time step) is unusable; the robot
     /// should be stopped.
     #[error("unusable observation: {what} = {value}")]
@@ -61,40 +54,4 @@ pub enum Error {
     },
 }
 
-/// Checks `ok` for a finite `value`, naming it `name`.
-pub(crate) fn check(
-    name: &'static str,
-    value: f64,
-    ok: bool,
-    reason: &'static str,
-) -> Result<(), Error> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            reason,
-        })
-    }
-}
-
-/// Checks that `value` is finite and positive, naming it `name`.
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), Error> {
-    check(name, value, value > 0.0, "must be positive")
-}
-
-/// Checks that `value` is finite and not negative, naming it `name`.
-pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), Error> {
-    check(name, value, value >= 0.0, "must be >= 0")
-}
-
-/// Checks that `value` is in (0, 1], naming it `name`.
-pub(crate) fn fraction(name: &'static str, value: f64) -> Result<(), Error> {
-    check(
-        name,
-        value,
-        value > 0.0 && value <= 1.0,
-        "must be in (0, 1]",
-    )
-}
+pub(crate) use sweep_core::param::{check, fraction, non_negative, positive};

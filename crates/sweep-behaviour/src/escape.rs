@@ -81,7 +81,8 @@ impl EscapeParams {
             "must be >= turn_min",
         )?;
         positive("turn_rate", self.turn_rate)?;
-        non_negative("trying_fraction", self.trying_fraction)
+        non_negative("trying_fraction", self.trying_fraction)?;
+        Ok(())
     }
 }
 

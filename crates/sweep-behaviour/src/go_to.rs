@@ -90,7 +90,8 @@ impl GoToPointParams {
             f64::from(self.block_level),
             self.block_level > self.slow_level && self.block_level > self.free_level,
             "must be above slow_level and free_level",
-        )
+        )?;
+        Ok(())
     }
 }
 

@@ -43,6 +43,7 @@ pub mod mask_path;
 pub mod math;
 pub mod motion;
 pub mod operator;
+pub mod param;
 pub mod planning;
 pub mod prelude;
 pub mod robot;

@@ -735,7 +735,7 @@ mod tests {
         ] {
             assert!(matches!(
                 Boustrophedon::new(p),
-                Err(Error::InvalidParameter { .. })
+                Err(Error::InvalidParameter(_))
             ));
         }
     }

@@ -436,10 +436,7 @@ mod tests {
                 ..CompositeParams::default()
             },
         ] {
-            assert!(matches!(
-                Composite::new(p),
-                Err(Error::InvalidParameter { .. })
-            ));
+            assert!(matches!(Composite::new(p), Err(Error::InvalidParameter(_))));
         }
     }
 }

@@ -5,15 +5,8 @@
 #[non_exhaustive]
 pub enum Error {
     /// A parameter is NaN, infinite or out of its range.
-    #[error("invalid {name} = {value}: {reason}")]
-    InvalidParameter {
-        /// Which parameter.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// Why it is invalid.
-        reason: &'static str,
-    },
+    #[error(transparent)]
+    InvalidParameter(#[from] sweep_core::param::InvalidParameter),
     /// The grid would have more cells than the limit.
     #[error("a coverage grid of {cells} cells is beyond the limit of {limit}")]
     TooManyCells {
@@ -50,39 +43,4 @@ pub enum Error {
     },
 }
 
-pub(crate) fn check(
-    name: &'static str,
-    value: f64,
-    ok: bool,
-    reason: &'static str,
-) -> Result<(), Error> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            reason,
-        })
-    }
-}
-
-/// Checks that `value` is finite and positive, naming it `name`.
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), Error> {
-    check(name, value, value > 0.0, "must be positive")
-}
-
-/// Checks that `value` is finite and not negative, naming it `name`.
-pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), Error> {
-    check(name, value, value >= 0.0, "must be >= 0")
-}
-
-/// Checks that `value` is in (0, 1], naming it `name`.
-pub(crate) fn fraction(name: &'static str, value: f64) -> Result<(), Error> {
-    check(
-        name,
-        value,
-        value > 0.0 && value <= 1.0,
-        "must be in (0, 1]",
-    )
-}
+pub(crate) use sweep_core::param::{check, fraction, non_negative, positive};

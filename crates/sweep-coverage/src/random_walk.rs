@@ -75,7 +75,8 @@ impl RandomWalkParams {
             self.turn_max,
             self.turn_max >= self.turn_min,
             "must be >= turn_min",
-        )
+        )?;
+        Ok(())
     }
 }
 

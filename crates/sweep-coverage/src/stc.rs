@@ -270,7 +270,8 @@ impl SpiralStcParams {
             f64::from(self.guard_threshold),
             self.guard_threshold >= self.obstacle_threshold,
             "must be >= obstacle_threshold",
-        )
+        )?;
+        Ok(())
     }
 }
 

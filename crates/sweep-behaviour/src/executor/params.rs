@@ -156,7 +156,8 @@ impl ExecutorParams {
         if let Some(v) = self.cleaning_speed {
             check("cleaning_speed", v, v.is_finite() && v > 0.0, "positive")?;
         }
-        fraction("coverage_target", self.coverage_target)
+        fraction("coverage_target", self.coverage_target)?;
+        Ok(())
     }
 
     pub(super) fn cruise(&self) -> Real {

@@ -291,7 +291,7 @@ fn bad_input_is_an_error_not_a_panic() {
     let p = SpiralStcParams::default();
     let r = world.bounds;
     let e = SpiralStc::new(&world, r, Pose::new(f64::NAN, 0.1, 0.0), R, p);
-    assert!(matches!(e, Err(Error::InvalidParameter { .. })));
+    assert!(matches!(e, Err(Error::InvalidParameter(_))));
     let e = SpiralStc::new(&world, r, Pose::new(0.2, 0.2, 0.0), R, p);
     assert!(matches!(e, Err(Error::StartNotFree { .. })));
     let flat = Rect {

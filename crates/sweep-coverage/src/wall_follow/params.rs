@@ -273,6 +273,7 @@ impl WallFollowParams {
             f64::from(self.front_clear),
             self.front_clear <= self.front_threshold,
             "must be <= front_threshold",
-        )
+        )?;
+        Ok(())
     }
 }

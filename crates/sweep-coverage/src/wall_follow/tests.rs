@@ -312,7 +312,7 @@ fn bad_parameters_are_refused() {
     ] {
         assert!(matches!(
             WallFollow::new(p),
-            Err(Error::InvalidParameter { .. })
+            Err(Error::InvalidParameter(_))
         ));
     }
 }
