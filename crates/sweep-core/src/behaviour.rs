@@ -16,6 +16,7 @@ use crate::sensor::SensorLayout;
 use crate::shape::{Circle, Rect};
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
+use std::ops::DerefMut;
 
 /// The geometric goal of the current operator, resolved from the map (world frame, in
 /// meters). It is what the behaviours steer toward; the executor decides when it is met.
@@ -290,26 +291,13 @@ pub trait Behaviour {
     }
 }
 
-impl<B: Behaviour + ?Sized> Behaviour for Box<B> {
-    fn name(&self) -> &str {
-        (**self).name()
-    }
-    fn reset(&mut self) {
-        (**self).reset();
-    }
-    fn opinion(
-        &mut self,
-        percept: &BehaviourPercept<'_>,
-        rng: &mut dyn RngCore,
-    ) -> Option<VelocitySetPoint> {
-        (**self).opinion(percept, rng)
-    }
-    fn finished(&self) -> bool {
-        (**self).finished()
-    }
-}
-
-impl<B: Behaviour + ?Sized> Behaviour for &mut B {
+/// Any pointer to a behaviour is one (`Box<dyn Behaviour>`, `&mut B`, …), as `rand_core`
+/// forwards `RngCore` through `DerefMut`.
+impl<P> Behaviour for P
+where
+    P: DerefMut,
+    P::Target: Behaviour,
+{
     fn name(&self) -> &str {
         (**self).name()
     }
@@ -348,16 +336,12 @@ pub trait Arbiter {
     fn arbitrate(&mut self, opinions: &[Option<VelocitySetPoint>]) -> Decision;
 }
 
-impl<T: Arbiter + ?Sized> Arbiter for Box<T> {
-    fn name(&self) -> &str {
-        (**self).name()
-    }
-    fn arbitrate(&mut self, opinions: &[Option<VelocitySetPoint>]) -> Decision {
-        (**self).arbitrate(opinions)
-    }
-}
-
-impl<T: Arbiter + ?Sized> Arbiter for &mut T {
+/// Any pointer to an arbiter is one (`Box<dyn Arbiter>`, `&mut A`, …).
+impl<P> Arbiter for P
+where
+    P: DerefMut,
+    P::Target: Arbiter,
+{
     fn name(&self) -> &str {
         (**self).name()
     }

@@ -7,6 +7,7 @@ use crate::motion::VelocitySetPoint;
 use crate::sensor::SensorLayout;
 use crate::shape::Rect;
 use rand_core::RngCore;
+use std::ops::DerefMut;
 
 /// What a coverage strategy perceives at one control tick.
 #[derive(Debug, Clone, Copy)]
@@ -90,29 +91,12 @@ pub trait CoverageStrategy {
     }
 }
 
-impl<S: CoverageStrategy + ?Sized> CoverageStrategy for Box<S> {
-    fn name(&self) -> &str {
-        (**self).name()
-    }
-    fn reset(&mut self) {
-        (**self).reset();
-    }
-    fn command(
-        &mut self,
-        percept: &CoveragePercept<'_>,
-        rng: &mut dyn RngCore,
-    ) -> VelocitySetPoint {
-        (**self).command(percept, rng)
-    }
-    fn begin(&mut self, region: &CoverageRegion<'_>) {
-        (**self).begin(region);
-    }
-    fn finished(&self) -> bool {
-        (**self).finished()
-    }
-}
-
-impl<S: CoverageStrategy + ?Sized> CoverageStrategy for &mut S {
+/// Any pointer to a strategy is one (`Box<dyn CoverageStrategy>`, `&mut S`, …).
+impl<P> CoverageStrategy for P
+where
+    P: DerefMut,
+    P::Target: CoverageStrategy,
+{
     fn name(&self) -> &str {
         (**self).name()
     }
