@@ -44,7 +44,7 @@ use sweep::coverage::{
 };
 use sweep::khepera::KheperaParams;
 use sweep::sim::coverage::{CoverageRun, CoverageRunConfig, CoverageSample, run_coverage};
-use sweep::world::{FurnitureSpec, SectorSpec, ShapeSpec, SvgOptions, World, WorldSpec};
+use sweep::world::{SvgOptions, World};
 
 const DT: f64 = 0.01;
 const CELL: f64 = 0.005;
@@ -115,65 +115,14 @@ fn strategies() -> Vec<(&'static str, MakeStrategy, Option<usize>)> {
     ]
 }
 
-/// The paper's four arenas (meters). Obstacle positions are ours (the paper does not
-/// give them): one 10 × 10 cm block right of centre; five 5.48 × 5.48 cm blocks
-/// (30 cm² each, 150 cm² in all) spread over the arena.
+/// The paper's four arenas (`sweep_world::arena::table2_arenas`: the block positions are
+/// ours, the paper does not give them) with the paper's figures.
 fn arenas() -> Vec<(&'static str, World, [f64; 2])> {
-    let arena = |w: f64, h: f64, blocks: &[(f64, f64, f64)]| {
-        let spec = WorldSpec {
-            name: String::new(),
-            wall_reflectivity: 0.9,
-            sectors: vec![SectorSpec {
-                id: "arena".into(),
-                top_left: [0.0, h],
-                bottom_right: [w, 0.0],
-                centre: None,
-                cluttering: 0.0,
-            }],
-            doors: vec![],
-            links: vec![],
-            furniture: blocks
-                .iter()
-                .enumerate()
-                .map(|(i, &(x, y, side))| FurnitureSpec {
-                    id: format!("block {i}"),
-                    shape: ShapeSpec::Rectangle {
-                        top_left: [x - side / 2.0, y + side / 2.0],
-                        bottom_right: [x + side / 2.0, y - side / 2.0],
-                    },
-                    reflectivity: 0.9,
-                })
-                .collect(),
-            goals: None,
-            starts: vec![],
-        };
-        World::from_spec(&spec).expect("a valid arena")
-    };
-    let s5 = 30f64.sqrt() / 100.0;
-    vec![
-        ("400x500 empty", arena(0.4, 0.5, &[]), [1114.0, 1430.0]),
-        ("800x500 empty", arena(0.8, 0.5, &[]), [1850.0, 2034.0]),
-        (
-            "800x500 one obstacle 100 cm2",
-            arena(0.8, 0.5, &[(0.58, 0.25, 0.1)]),
-            [1532.0, 1296.0],
-        ),
-        (
-            "800x500 five obstacles 150 cm2",
-            arena(
-                0.8,
-                0.5,
-                &[
-                    (0.2, 0.15, s5),
-                    (0.2, 0.35, s5),
-                    (0.4, 0.25, s5),
-                    (0.6, 0.15, s5),
-                    (0.6, 0.35, s5),
-                ],
-            ),
-            [870.0, 540.0],
-        ),
-    ]
+    sweep::world::arena::table2_arenas()
+        .expect("the Table 2 arenas are valid")
+        .into_iter()
+        .map(|a| (a.name, a.world, a.paper_cm2))
+        .collect()
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]

@@ -9,51 +9,18 @@ use sweep::coverage::{AfterCoverage, SpiralStc, SpiralStcParams};
 use sweep::khepera::KheperaParams;
 use sweep::sim::arena;
 use sweep::sim::coverage::{CoverageRun, CoverageRunConfig, run_coverage};
-use sweep::world::{FurnitureSpec, ShapeSpec, World};
+use sweep::world::World;
+use sweep::world::arena::block;
 
 const RADIUS: f64 = 0.035;
 
-fn block(i: usize, x: f64, y: f64, side: f64, reflectivity: f64) -> FurnitureSpec {
-    FurnitureSpec {
-        id: format!("block {i}"),
-        shape: ShapeSpec::Rectangle {
-            top_left: [x - side / 2.0, y + side / 2.0],
-            bottom_right: [x + side / 2.0, y - side / 2.0],
-        },
-        reflectivity,
-    }
-}
-
-/// The paper's four arenas, with the obstacle positions of `examples/coverage_table2.rs`.
+/// The paper's four arenas (`sweep_world::arena::table2_arenas`, as `examples/coverage_table2.rs`).
 fn arenas() -> Vec<(&'static str, World)> {
-    let s5 = 30f64.sqrt() / 100.0;
-    let five = [
-        (0.2, 0.15),
-        (0.2, 0.35),
-        (0.4, 0.25),
-        (0.6, 0.15),
-        (0.6, 0.35),
-    ];
-    vec![
-        ("400x500 empty", arena(0.4, 0.5, Vec::new()).unwrap()),
-        ("800x500 empty", arena(0.8, 0.5, Vec::new()).unwrap()),
-        (
-            "800x500 one block",
-            arena(0.8, 0.5, vec![block(0, 0.58, 0.25, 0.1, 0.9)]).unwrap(),
-        ),
-        (
-            "800x500 five blocks",
-            arena(
-                0.8,
-                0.5,
-                five.iter()
-                    .enumerate()
-                    .map(|(i, &(x, y))| block(i, x, y, s5, 0.9))
-                    .collect(),
-            )
-            .unwrap(),
-        ),
-    ]
+    sweep::world::arena::table2_arenas()
+        .expect("valid arenas")
+        .into_iter()
+        .map(|a| (a.name, a.world))
+        .collect()
 }
 
 /// Starts: the free point nearest the centre, near the west wall facing north, and
@@ -185,7 +152,7 @@ fn it_finishes_the_region_and_stops() {
 fn unmapped_furniture_is_avoided_or_bumped_and_the_run_still_finishes() {
     let map = arena(0.8, 0.5, Vec::new()).unwrap();
     for (reflectivity, seen) in [(0.9, true), (0.05, false)] {
-        let world = arena(0.8, 0.5, vec![block(0, 0.58, 0.25, 0.1, reflectivity)]).unwrap();
+        let world = arena(0.8, 0.5, vec![block(0, (0.58, 0.25), 0.1, reflectivity)]).unwrap();
         for (start_name, start) in starts(&world) {
             let mut stc = plan(&map, start, &SpiralStcParams::default());
             let r = run(&world, &mut stc, start, 5, 180.0);

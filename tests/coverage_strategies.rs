@@ -14,50 +14,16 @@ use sweep::core::{CoverageStrategy, Geometry, Point2, Pose};
 use sweep::coverage::{Boustrophedon, Composite, HybridSpiral, RandomWalk, WallFollow};
 use sweep::khepera::KheperaParams;
 use sweep::sim::coverage::{CoverageRun, CoverageRunConfig, run_coverage};
-use sweep::world::{FurnitureSpec, ShapeSpec, World};
-
-/// Square blocks (centre x, centre y, side, in meters) as furniture of reflectivity 0.9.
-fn blocks(list: &[(f64, f64, f64)]) -> Vec<FurnitureSpec> {
-    list.iter()
-        .enumerate()
-        .map(|(i, &(x, y, side))| FurnitureSpec {
-            id: format!("block {i}"),
-            shape: ShapeSpec::Rectangle {
-                top_left: [x - side / 2.0, y + side / 2.0],
-                bottom_right: [x + side / 2.0, y - side / 2.0],
-            },
-            reflectivity: 0.9,
-        })
-        .collect()
-}
+use sweep::world::World;
 
 /// The four Table 2 arenas, furniture where `examples/coverage_table2.rs` puts it: one
 /// 10 × 10 cm block right of centre; five blocks of 30 cm² spread over the arena.
 fn arenas() -> Vec<(&'static str, World)> {
-    let s5 = 30f64.sqrt() / 100.0;
-    let arena = |w, h, furniture| sweep::sim::arena(w, h, furniture).expect("a valid arena");
-    vec![
-        ("400x500 empty", arena(0.4, 0.5, Vec::new())),
-        ("800x500 empty", arena(0.8, 0.5, Vec::new())),
-        (
-            "800x500 one obstacle",
-            arena(0.8, 0.5, blocks(&[(0.58, 0.25, 0.1)])),
-        ),
-        (
-            "800x500 five obstacles",
-            arena(
-                0.8,
-                0.5,
-                blocks(&[
-                    (0.2, 0.15, s5),
-                    (0.2, 0.35, s5),
-                    (0.4, 0.25, s5),
-                    (0.6, 0.15, s5),
-                    (0.6, 0.35, s5),
-                ]),
-            ),
-        ),
-    ]
+    sweep::world::arena::table2_arenas()
+        .expect("valid arenas")
+        .into_iter()
+        .map(|a| (a.name, a.world))
+        .collect()
 }
 
 type Make = fn() -> Box<dyn CoverageStrategy>;

@@ -8,27 +8,14 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use sweep::core::local::LocalGeometry;
 use sweep::khepera::{IrResponse, K_TEAM_TABLE, Khepera, KheperaParams};
 use sweep::prelude::*;
-use sweep::world::{FurnitureSpec, SectorSpec, ShapeSpec, World, WorldSpec};
+use sweep::world::arena::arena_spec;
+use sweep::world::{FurnitureSpec, ShapeSpec, World};
 
 /// A 1 × 1 m arena whose walls have reflectivity `walls`.
 fn room(walls: f64, furniture: Vec<FurnitureSpec>) -> World {
-    World::from_spec(&WorldSpec {
-        name: "room".to_owned(),
-        wall_reflectivity: walls,
-        sectors: vec![SectorSpec {
-            id: "R".to_owned(),
-            top_left: [0.0, 1.0],
-            bottom_right: [1.0, 0.0],
-            centre: None,
-            cluttering: 0.0,
-        }],
-        doors: Vec::new(),
-        links: Vec::new(),
-        furniture,
-        goals: None,
-        starts: Vec::new(),
-    })
-    .unwrap()
+    let mut spec = arena_spec("room".to_owned(), "R", 1.0, 1.0, furniture);
+    spec.wall_reflectivity = walls;
+    World::from_spec(&spec).unwrap()
 }
 
 /// The readings of a noise-free Khepera whose front sensors (2 and 3, 29 mm ahead of

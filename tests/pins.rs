@@ -23,7 +23,7 @@ use sweep::sim::coverage::{CoverageRunConfig, run_coverage};
 use sweep::sim::hybrid::{HybridConfig, run_hybrid};
 use sweep::sim::mission::paper_office_starts;
 use sweep::sim::{BumpAndTurn, SimConfig, Simulation, arena};
-use sweep::world::{FurnitureSpec, SectorSpec, ShapeSpec, World, WorldSpec};
+use sweep::world::World;
 
 /// 64-bit FNV-1a.
 struct Digest(u64);
@@ -135,53 +135,11 @@ fn office_sim_seed_7_trace_is_pinned() {
 
 /// The four arenas of `coverage_table2`.
 fn table2_arenas() -> Vec<World> {
-    let arena = |w: f64, h: f64, blocks: &[(f64, f64, f64)]| {
-        let spec = WorldSpec {
-            name: String::new(),
-            wall_reflectivity: 0.9,
-            sectors: vec![SectorSpec {
-                id: "arena".into(),
-                top_left: [0.0, h],
-                bottom_right: [w, 0.0],
-                centre: None,
-                cluttering: 0.0,
-            }],
-            doors: vec![],
-            links: vec![],
-            furniture: blocks
-                .iter()
-                .enumerate()
-                .map(|(i, &(x, y, side))| FurnitureSpec {
-                    id: format!("block {i}"),
-                    shape: ShapeSpec::Rectangle {
-                        top_left: [x - side / 2.0, y + side / 2.0],
-                        bottom_right: [x + side / 2.0, y - side / 2.0],
-                    },
-                    reflectivity: 0.9,
-                })
-                .collect(),
-            goals: None,
-            starts: vec![],
-        };
-        World::from_spec(&spec).expect("a valid arena")
-    };
-    let s5 = 30f64.sqrt() / 100.0;
-    vec![
-        arena(0.4, 0.5, &[]),
-        arena(0.8, 0.5, &[]),
-        arena(0.8, 0.5, &[(0.58, 0.25, 0.1)]),
-        arena(
-            0.8,
-            0.5,
-            &[
-                (0.2, 0.15, s5),
-                (0.2, 0.35, s5),
-                (0.4, 0.25, s5),
-                (0.6, 0.15, s5),
-                (0.6, 0.35, s5),
-            ],
-        ),
-    ]
+    sweep::world::arena::table2_arenas()
+        .expect("valid arenas")
+        .into_iter()
+        .map(|a| a.world)
+        .collect()
 }
 
 /// A random free start, as `coverage_table2 --starts random` draws it.

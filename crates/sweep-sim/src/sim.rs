@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use sweep_core::error::require_positive;
 use sweep_core::{Geometry, Pose, Real, Robot, WheelSpeeds};
 use sweep_khepera::{Khepera, KheperaParams};
-use sweep_world::{FurnitureSpec, SectorSpec, World, WorldSpec};
+use sweep_world::{FurnitureSpec, World};
 
 /// How a simulation runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -60,22 +60,8 @@ fn controller_rng(seed: u64, index: usize) -> ChaCha8Rng {
 ///
 /// [`Error::World`] when the sizes or the furniture do not validate.
 pub fn arena(width: Real, height: Real, furniture: Vec<FurnitureSpec>) -> Result<World, Error> {
-    let spec = WorldSpec {
-        name: format!("arena {width} x {height} m"),
-        wall_reflectivity: sweep_world::spec::DEFAULT_WALL_REFLECTIVITY,
-        sectors: vec![SectorSpec {
-            id: "A".to_owned(),
-            top_left: [0.0, height],
-            bottom_right: [width, 0.0],
-            centre: None,
-            cluttering: 0.0,
-        }],
-        doors: Vec::new(),
-        links: Vec::new(),
-        furniture,
-        goals: None,
-        starts: Vec::new(),
-    };
+    let name = format!("arena {width} x {height} m");
+    let spec = sweep_world::arena::arena_spec(name, "A", width, height, furniture);
     Ok(World::from_spec(&spec)?)
 }
 

@@ -39,6 +39,7 @@
 #![warn(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
 
+pub mod arena;
 pub mod error;
 pub mod generator;
 pub mod geometry;
