@@ -46,8 +46,7 @@ impl AvoidCollisionParams {
     pub fn validate(&self) -> Result<(), Error> {
         positive("back_off_radii", self.back_off_radii)?;
         fraction("back_off_fraction", self.back_off_fraction)?;
-        positive("turn_rate", self.turn_rate)?;
-        Ok(())
+        Ok(positive("turn_rate", self.turn_rate)?)
     }
 }
 

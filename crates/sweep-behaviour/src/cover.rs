@@ -69,8 +69,7 @@ impl CoverParams {
         non_negative("virtual_range", self.virtual_range)?;
         positive("speed_scale", self.speed_scale)?;
         positive("turn_rate", self.turn_rate)?;
-        fraction("slow_floor", self.slow_floor)?;
-        Ok(())
+        Ok(fraction("slow_floor", self.slow_floor)?)
     }
 }
 

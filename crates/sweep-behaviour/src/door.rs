@@ -63,13 +63,12 @@ impl DoorTraversalParams {
         positive("heading_gain", self.heading_gain)?;
         positive("turn_rate", self.turn_rate)?;
         positive("turn_in_place", self.turn_in_place)?;
-        check(
+        Ok(check(
             "stop_level",
             f64::from(self.stop_level),
             self.stop_level > self.slow_level,
             "must be above slow_level",
-        )?;
-        Ok(())
+        )?)
     }
 }
 

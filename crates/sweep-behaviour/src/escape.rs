@@ -81,8 +81,7 @@ impl EscapeParams {
             "must be >= turn_min",
         )?;
         positive("turn_rate", self.turn_rate)?;
-        non_negative("trying_fraction", self.trying_fraction)?;
-        Ok(())
+        Ok(non_negative("trying_fraction", self.trying_fraction)?)
     }
 }
 

@@ -85,13 +85,12 @@ impl GoToPointParams {
         }
         non_negative("leave_radii", self.leave_radii)?;
         fraction("cruise_fraction", self.cruise_fraction)?;
-        check(
+        Ok(check(
             "block_level",
             f64::from(self.block_level),
             self.block_level > self.slow_level && self.block_level > self.free_level,
             "must be above slow_level and free_level",
-        )?;
-        Ok(())
+        )?)
     }
 }
 

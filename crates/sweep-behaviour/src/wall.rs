@@ -58,8 +58,7 @@ impl WallFollowParams {
         fraction("cruise_fraction", self.cruise_fraction)?;
         positive("gain", self.gain)?;
         positive("turn_rate", self.turn_rate)?;
-        non_negative("lost_radii", self.lost_radii)?;
-        Ok(())
+        Ok(non_negative("lost_radii", self.lost_radii)?)
     }
 }
 

@@ -141,8 +141,7 @@ impl LanesParams {
         positive("back_off_time", self.back_off_time)?;
         fraction("finish_share", self.finish_share)?;
         positive("retry_time", self.retry_time)?;
-        positive("struggle_time", self.struggle_time)?;
-        Ok(())
+        Ok(positive("struggle_time", self.struggle_time)?)
     }
 }
 

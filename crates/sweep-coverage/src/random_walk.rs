@@ -70,13 +70,12 @@ impl RandomWalkParams {
         positive("speed", self.speed)?;
         positive("turn_rate", self.turn_rate)?;
         non_negative("turn_min", self.turn_min)?;
-        check(
+        Ok(check(
             "turn_max",
             self.turn_max,
             self.turn_max >= self.turn_min,
             "must be >= turn_min",
-        )?;
-        Ok(())
+        )?)
     }
 }
 

@@ -179,8 +179,7 @@ impl HybridSpiralParams {
         positive("turn_rate", self.turn_rate)?;
         positive("breakout_cell", self.breakout_cell)?;
         non_negative("breakout_time", self.breakout_time)?;
-        non_negative("breakout_distance", self.breakout_distance)?;
-        Ok(())
+        Ok(non_negative("breakout_distance", self.breakout_distance)?)
     }
 }
 

@@ -265,13 +265,12 @@ impl SpiralStcParams {
         non_negative("reading_relative_noise", self.reading_relative_noise)?;
         non_negative("ambient_bias", self.ambient_bias)?;
         non_negative("min_signal", self.min_signal)?;
-        check(
+        Ok(check(
             "guard_threshold",
             f64::from(self.guard_threshold),
             self.guard_threshold >= self.obstacle_threshold,
             "must be >= obstacle_threshold",
-        )?;
-        Ok(())
+        )?)
     }
 }
 

@@ -156,8 +156,7 @@ impl ExecutorParams {
         if let Some(v) = self.cleaning_speed {
             check("cleaning_speed", v, v.is_finite() && v > 0.0, "positive")?;
         }
-        fraction("coverage_target", self.coverage_target)?;
-        Ok(())
+        Ok(fraction("coverage_target", self.coverage_target)?)
     }
 
     pub(super) fn cruise(&self) -> Real {

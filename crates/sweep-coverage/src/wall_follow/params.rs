@@ -268,12 +268,11 @@ impl WallFollowParams {
             self.corner_threshold > self.wall_end_threshold,
             "must be above wall_end_threshold",
         )?;
-        check(
+        Ok(check(
             "front_clear",
             f64::from(self.front_clear),
             self.front_clear <= self.front_threshold,
             "must be <= front_threshold",
-        )?;
-        Ok(())
+        )?)
     }
 }
