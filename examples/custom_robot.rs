@@ -13,124 +13,30 @@ mod cli;
 #[path = "cli/common.rs"]
 mod common;
 
+/// The robot, written against sweep-core's `Robot` alone (`tests/swap_everything.rs`
+/// runs it too).
+#[path = "parts/disc_robot.rs"]
+mod disc_robot;
+
+use disc_robot::{DiscBody, DiscRobot};
 use std::process::ExitCode;
-use sweep::core::robot::{DiscStop, clamp_wheel_speeds, drive_disc};
-use sweep::core::{
-    ContactEvent, Error as CoreError, Geometry, Point2, Pose, Real, Robot, Sensor, SensorLayout,
-    Vector2, WheelSpeeds,
-};
 use sweep::sim::mission::{MissionBuilder, MissionConfig, RobotFactoryError, Spawn};
 
-/// Where the sensors point (robot frame, degrees, counter-clockwise from ahead).
-const BEARINGS_DEG: [Real; 5] = [70.0, 30.0, 0.0, -30.0, -70.0];
-/// The sensors' range (in meters).
-const RANGE: Real = 0.2;
-
-/// A disc robot: unicycle kinematics, stops at whatever it would hit.
-#[derive(Debug)]
-struct DiscRobot {
-    pose: Pose,
-    speeds: WheelSpeeds,
-    readings: [u16; 5],
-    contacts: Vec<ContactEvent>,
-    layout: SensorLayout,
-}
-
-impl DiscRobot {
-    const RADIUS: Real = 0.17;
-    const WHEEL_BASE: Real = 0.25;
-    const MAX_SPEED: Real = 0.3;
-
-    /// Its five sensors on the rim, grouped by bearing (front 2, left 0 and 1, right 3
-    /// and 4): the layout it publishes, which the behaviours and strategies read.
-    fn layout() -> SensorLayout {
-        let sensors = BEARINGS_DEG
-            .iter()
-            .map(|d| {
-                let b = d.to_radians();
-                let rim = Point2::new(Self::RADIUS * b.cos(), Self::RADIUS * b.sin());
-                Sensor::new(rim, b, RANGE)
-            })
-            .collect();
-        SensorLayout::from_sensors(sensors).expect("five finite sensors are a valid layout")
-    }
-}
-
-impl Robot for DiscRobot {
-    fn pose(&self) -> Pose {
-        self.pose
-    }
-    fn radius(&self) -> Real {
-        Self::RADIUS
-    }
-    fn wheel_base(&self) -> Real {
-        Self::WHEEL_BASE
-    }
-    fn max_wheel_speed(&self) -> Real {
-        Self::MAX_SPEED
-    }
-    fn set_wheel_speeds(&mut self, speeds: WheelSpeeds) -> Result<(), CoreError> {
-        self.speeds = clamp_wheel_speeds(speeds, Self::MAX_SPEED)?;
-        Ok(())
-    }
-    fn wheel_speeds(&self) -> WheelSpeeds {
-        self.speeds
-    }
-    fn advance(&mut self, dt: Real, world: &dyn Geometry) -> Result<(), CoreError> {
-        sweep::core::error::require_positive("time step", dt)?;
-        self.contacts.clear();
-        let travel = (self.speeds.left * dt, self.speeds.right * dt);
-        // stop just short of what it would hit; what it moves away from lets it go
-        let stop = DiscStop::released(1e-7);
-        let (pose, contact) = drive_disc(
-            world,
-            &self.pose,
-            Self::RADIUS,
-            travel,
-            Self::WHEEL_BASE,
-            stop,
-        );
-        self.pose = pose;
-        self.contacts.extend(contact);
-        self.sense(world);
-        Ok(())
-    }
-    fn name(&self) -> &'static str {
-        "disc robot"
-    }
-    fn sense(&mut self, world: &dyn Geometry) {
-        for (reading, bearing) in self.readings.iter_mut().zip(BEARINGS_DEG) {
-            let a = self.pose.theta + bearing.to_radians();
-            let dir = Vector2::new(a.cos(), a.sin());
-            let origin = self.pose.position() + dir * Self::RADIUS;
-            let d = world
-                .cast_ray(origin, dir, RANGE)
-                .map_or(RANGE, |h| h.distance);
-            // 1023 counts at contact, an ambient 40 at the range, linear between
-            *reading = (40.0 + 983.0 * (1.0 - d / RANGE)).round() as u16;
-        }
-    }
-    fn proximity(&self) -> &[u16] {
-        &self.readings
-    }
-    fn sensor_layout(&self) -> &SensorLayout {
-        &self.layout
-    }
-    fn contacts(&self) -> &[ContactEvent] {
-        &self.contacts
-    }
-}
-
-/// The robot factory the mission calls once per start pose.
+/// The robot factory the mission calls once per start pose: a 34 cm disc with five
+/// sensors on its rim at ±70°, ±30° and 0°, seeing 0.2 m (front 2, left 0 and 1, right
+/// 3 and 4).
 #[allow(clippy::unnecessary_wraps)] // a factory may fail; this one cannot
 fn make_robot(spawn: Spawn) -> Result<DiscRobot, RobotFactoryError> {
-    Ok(DiscRobot {
-        pose: spawn.pose,
-        speeds: WheelSpeeds::default(),
-        readings: [40; 5],
-        contacts: Vec::new(),
-        layout: DiscRobot::layout(),
-    })
+    let body = DiscBody {
+        name: "disc robot",
+        radius: 0.17,
+        wheel_base: 0.25,
+        max_speed: 0.3,
+        bearings_deg: vec![70.0, 30.0, 0.0, -30.0, -70.0],
+        range: 0.2,
+        backoff: 1e-7,
+    };
+    Ok(DiscRobot::new(body, spawn.pose))
 }
 
 fn main() -> ExitCode {

@@ -2,7 +2,9 @@
 //! API of the facade only (no sweep-world, no sweep-khepera):
 //! (a) a world — a two-room occupancy grid with one door — implementing `Topology`,
 //!     `Geometry` and `DoorObservation`;
-//! (b) a robot — a disc with six proximity sensors of its own — implementing `Robot`;
+//! (b) a robot — a disc with six proximity sensors of its own — implementing `Robot`
+//!     (the disc robot of `examples/parts/disc_robot.rs`, written against the trait
+//!     alone, with this test's numbers);
 //! (c) an arbiter — weighted fusion — implementing `Arbiter`;
 //! (d) a coverage strategy — bump-and-turn — implementing `CoverageStrategy`;
 //! (e) a planner — nearest uncleaned goal, robots taken in turn — implementing `Planner`.
@@ -12,14 +14,16 @@
 use rand::RngCore;
 use std::convert::Infallible;
 use sweep::behaviour::ExecutorParams;
-use sweep::core::robot::{DiscStop, clamp_wheel_speeds, drive_disc};
 use sweep::core::{
-    Arbiter, Circle, ContactEvent, CoveragePercept, CoverageStrategy, Decision, DiscCastHit,
-    DiscContact, DoorAttributes, DoorId, DoorObservation, DoorState, Error as CoreError, Geometry,
-    MissionState, Neighbour, NodeId, Operator, Planner, Point2, Pose, RayHit, Real, Rect, Robot,
-    SectorAttributes, SectorId, Sensor, SensorLayout, Surface, Topology, Vector2, VelocitySetPoint,
-    WheelSpeeds,
+    Arbiter, Circle, CoveragePercept, CoverageStrategy, Decision, DiscCastHit, DiscContact,
+    DoorAttributes, DoorId, DoorObservation, DoorState, Geometry, MissionState, Neighbour, NodeId,
+    Operator, Planner, Point2, Pose, RayHit, Real, Rect, Robot, SectorAttributes, SectorId,
+    Surface, Topology, Vector2, VelocitySetPoint,
 };
+#[path = "../examples/parts/disc_robot.rs"]
+mod disc_robot;
+
+use disc_robot::{DiscBody, DiscRobot};
 use sweep::sim::mission::{MissionBuilder, MissionConfig, MissionReport, Spawn, StepEvent};
 
 // ---------------------------------------------------------------------------------------
@@ -283,116 +287,32 @@ impl Geometry for TwoRooms {
 }
 
 // ---------------------------------------------------------------------------------------
-// (b) A disc robot with six proximity sensors at its own bearings.
+// (b) A disc robot with six proximity sensors at its own bearings (the example's
+// `DiscRobot`, public API only, with a body of its own).
 
-const BEARINGS_DEG: [Real; 6] = [75.0, 35.0, 0.0, -35.0, -75.0, 180.0];
-const SENSOR_RANGE: Real = 0.2;
+/// Its body radius (in meters).
+const BOT_RADIUS: Real = 0.1;
+/// Its top wheel speed (in m/s).
+const BOT_MAX_SPEED: Real = 0.3;
 
-#[derive(Debug)]
-struct DiscBot {
-    pose: Pose,
-    speeds: WheelSpeeds,
-    readings: [u16; 6],
-    contacts: Vec<ContactEvent>,
-    layout: SensorLayout,
-}
-
-impl DiscBot {
-    const RADIUS: Real = 0.1;
-    const WHEEL_BASE: Real = 0.18;
-    const MAX_SPEED: Real = 0.3;
-
-    /// The six sensors on the rim, grouped by bearing: front 2, left 0 and 1, right 3
-    /// and 4, rear 5.
-    fn layout() -> SensorLayout {
-        let sensors = BEARINGS_DEG
-            .iter()
-            .map(|d| {
-                let b = d.to_radians();
-                let rim = Point2::new(Self::RADIUS * b.cos(), Self::RADIUS * b.sin());
-                Sensor::new(rim, b, SENSOR_RANGE)
-            })
-            .collect();
-        SensorLayout::from_sensors(sensors).expect("a valid layout")
-    }
-}
-
-impl Robot for DiscBot {
-    fn pose(&self) -> Pose {
-        self.pose
-    }
-    fn radius(&self) -> Real {
-        Self::RADIUS
-    }
-    fn wheel_base(&self) -> Real {
-        Self::WHEEL_BASE
-    }
-    fn max_wheel_speed(&self) -> Real {
-        Self::MAX_SPEED
-    }
-    fn set_wheel_speeds(&mut self, speeds: WheelSpeeds) -> Result<(), CoreError> {
-        self.speeds = clamp_wheel_speeds(speeds, Self::MAX_SPEED)?;
-        Ok(())
-    }
-    fn wheel_speeds(&self) -> WheelSpeeds {
-        self.speeds
-    }
-    fn advance(&mut self, dt: Real, world: &dyn Geometry) -> Result<(), CoreError> {
-        sweep::core::error::require_positive("time step", dt)?;
-        self.contacts.clear();
-        let travel = (self.speeds.left * dt, self.speeds.right * dt);
-        let stop = DiscStop::released(1e-6);
-        let (pose, contact) = drive_disc(
-            world,
-            &self.pose,
-            Self::RADIUS,
-            travel,
-            Self::WHEEL_BASE,
-            stop,
-        );
-        self.pose = pose;
-        self.contacts.extend(contact);
-        self.sense(world);
-        Ok(())
-    }
-    fn name(&self) -> &'static str {
-        "disc bot"
-    }
-    fn sense(&mut self, world: &dyn Geometry) {
-        for (reading, bearing) in self.readings.iter_mut().zip(BEARINGS_DEG) {
-            let a = self.pose.theta + bearing.to_radians();
-            let dir = Vector2::new(a.cos(), a.sin());
-            let origin = self.pose.position() + dir * Self::RADIUS;
-            let d = world
-                .cast_ray(origin, dir, SENSOR_RANGE)
-                .map_or(SENSOR_RANGE, |h| h.distance);
-            // 1023 counts at contact, the ambient 40 at the range, linear between
-            *reading = (40.0 + 983.0 * (1.0 - d / SENSOR_RANGE)).round() as u16;
-        }
-    }
-    fn proximity(&self) -> &[u16] {
-        &self.readings
-    }
-    fn sensor_layout(&self) -> &SensorLayout {
-        &self.layout
-    }
-    fn contacts(&self) -> &[ContactEvent] {
-        &self.contacts
-    }
-}
-
-/// The robot factory (it cannot fail, but factories may). The sensors reach 0.2 m: at
-/// 0.15 m the default behaviours, reading this layout, let the disc wedge itself in
-/// the office's furniture (seeds 2–5: a room left dirty or half covered).
+/// The robot factory (it cannot fail, but factories may): the disc robot of
+/// `examples/parts/disc_robot.rs` (written against the `Robot` trait alone), 20 cm
+/// across with six sensors at bearings of its own — front 2, left 0 and 1, right 3 and
+/// 4, rear 5. The sensors reach 0.2 m: at 0.15 m the default behaviours, reading this
+/// layout, let the disc wedge itself in the office's furniture (seeds 2–5: a room left
+/// dirty or half covered).
 #[allow(clippy::unnecessary_wraps)] // the factory signature the mission takes
-fn disc_bot(spawn: Spawn) -> Result<DiscBot, Box<dyn std::error::Error + Send + Sync>> {
-    Ok(DiscBot {
-        pose: spawn.pose,
-        speeds: WheelSpeeds::default(),
-        readings: [40; 6],
-        contacts: Vec::new(),
-        layout: DiscBot::layout(),
-    })
+fn disc_bot(spawn: Spawn) -> Result<DiscRobot, Box<dyn std::error::Error + Send + Sync>> {
+    let body = DiscBody {
+        name: "disc bot",
+        radius: BOT_RADIUS,
+        wheel_base: 0.18,
+        max_speed: BOT_MAX_SPEED,
+        bearings_deg: vec![75.0, 35.0, 0.0, -35.0, -75.0, 180.0],
+        range: 0.2,
+        backoff: 1e-6,
+    };
+    Ok(DiscRobot::new(body, spawn.pose))
 }
 
 // ---------------------------------------------------------------------------------------
@@ -545,7 +465,7 @@ fn a_mission_with_every_part_swapped_completes() {
     config.frame_every = 0.0;
     config.doors_open = Some(vec![true]);
     config.clean_target = 0.99;
-    let mut params = ExecutorParams::new(DiscBot::RADIUS, DiscBot::MAX_SPEED).unwrap();
+    let mut params = ExecutorParams::new(BOT_RADIUS, BOT_MAX_SPEED).unwrap();
     params.coverage_target = config.clean_target;
     config.executor = Some(params);
     let mut mission = MissionBuilder::new(TwoRooms::new(), NearestGoal, disc_bot)
@@ -569,7 +489,7 @@ fn a_mission_with_every_part_swapped_completes() {
             assert!(
                 mission
                     .floor()
-                    .disc_is_free(p.position(), DiscBot::RADIUS - 1e-3)
+                    .disc_is_free(p.position(), BOT_RADIUS - 1e-3)
             );
         }
     }
