@@ -15,10 +15,10 @@ use rand::RngCore;
 use std::convert::Infallible;
 use sweep::behaviour::ExecutorParams;
 use sweep::core::{
-    Arbiter, Circle, CoveragePercept, CoverageStrategy, Decision, DiscCastHit, DiscContact,
-    DoorAttributes, DoorId, DoorObservation, DoorState, Geometry, MissionState, Neighbour, NodeId,
-    Operator, Planner, Point2, Pose, RayHit, Real, Rect, Robot, SectorAttributes, SectorId,
-    Surface, Topology, Vector2, VelocitySetPoint,
+    Arbiter, Circle, CoveragePercept, CoverageStrategy, Decision, DiscContact, DoorAttributes,
+    DoorId, DoorObservation, DoorState, Geometry, MissionState, Neighbour, NodeId, Operator,
+    Planner, Point2, Pose, RayHit, Real, Rect, Robot, SectorAttributes, SectorId, Surface,
+    Topology, Vector2, VelocitySetPoint,
 };
 #[path = "../examples/parts/disc_robot.rs"]
 mod disc_robot;
@@ -251,31 +251,7 @@ impl Geometry for TwoRooms {
         best
     }
 
-    fn cast_disc(
-        &self,
-        centre: Point2,
-        radius: Real,
-        direction: Vector2,
-        max_distance: Real,
-    ) -> Option<DiscCastHit> {
-        let d = direction.normalize();
-        let step: Real = 0.001;
-        let mut t: Real = 0.0;
-        loop {
-            let next = (t + step).min(max_distance);
-            if let Some(c) = self.disc_contact(centre + d * next, radius) {
-                return Some(DiscCastHit {
-                    distance: t,
-                    normal: c.normal,
-                    surface: c.surface,
-                });
-            }
-            if next >= max_distance {
-                return None;
-            }
-            t = next;
-        }
-    }
+    // cast_disc: the trait's default, a march of disc_contact in 1 mm steps.
 
     fn bounds(&self) -> Rect {
         Rect::new(

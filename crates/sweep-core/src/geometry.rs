@@ -80,13 +80,39 @@ pub trait Geometry {
     /// The first surface a disc of `radius` meters at `centre` meets when moved along
     /// `direction` (need not be unit) for at most `max_distance` meters. A disc that
     /// already touches something and moves into it hits at distance 0.
+    ///
+    /// The default marches the disc in steps of [`CAST_DISC_STEP`] with
+    /// [`disc_contact`](Self::disc_contact) and reports the last free distance, with
+    /// the contact's normal: slow, and blind to obstacles thinner than a step, so a
+    /// world that can sweep a disc exactly (as `sweep-world`'s and the maps' do)
+    /// overrides it. `None` for non-finite input or a zero direction.
     fn cast_disc(
         &self,
         centre: Point2,
         radius: Real,
         direction: Vector2,
         max_distance: Real,
-    ) -> Option<DiscCastHit>;
+    ) -> Option<DiscCastHit> {
+        let d = direction.try_normalize(0.0)?;
+        if !(centre.x.is_finite() && centre.y.is_finite() && max_distance.is_finite()) {
+            return None;
+        }
+        let mut t: Real = 0.0;
+        loop {
+            let next = (t + CAST_DISC_STEP).min(max_distance);
+            if let Some(c) = self.disc_contact(centre + d * next, radius) {
+                return Some(DiscCastHit {
+                    distance: t,
+                    normal: c.normal,
+                    surface: c.surface,
+                });
+            }
+            if next >= max_distance {
+                return None;
+            }
+            t = next;
+        }
+    }
 
     /// A rectangle holding every surface of the world.
     fn bounds(&self) -> Rect;
@@ -119,6 +145,9 @@ pub trait Geometry {
         self.disc_contact(p, OCCUPIED_PROBE).is_some()
     }
 }
+
+/// The step of the default [`Geometry::cast_disc`] (in meters): one millimetre.
+pub const CAST_DISC_STEP: Real = 0.001;
 
 /// The radius of the probe disc of the default [`Geometry::occupied`] (in meters): one
 /// micrometre.
@@ -168,5 +197,53 @@ impl Geometry for OpenSpace {
             min: Point2::new(Real::MIN, Real::MIN),
             max: Point2::new(Real::MAX, Real::MAX),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wall along x = 1, known only by its disc contacts.
+    struct WallAtOne;
+
+    impl Geometry for WallAtOne {
+        fn cast_ray(&self, _: Point2, _: Vector2, _: Real) -> Option<RayHit> {
+            None
+        }
+        fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
+            let depth = centre.x + radius - 1.0;
+            (depth > 0.0).then(|| DiscContact {
+                point: Point2::new(1.0, centre.y),
+                normal: -Vector2::x(),
+                depth,
+                surface: Surface::Wall,
+            })
+        }
+        fn bounds(&self) -> Rect {
+            OpenSpace.bounds()
+        }
+    }
+
+    #[test]
+    fn the_default_disc_cast_marches_to_the_last_free_step() {
+        let w = WallAtOne;
+        let hit = w
+            .cast_disc(Point2::origin(), 0.1, Vector2::new(2.0, 0.0), 5.0)
+            .unwrap();
+        assert!(hit.distance <= 0.9 && hit.distance > 0.9 - CAST_DISC_STEP - 1e-9);
+        assert_eq!((hit.normal, hit.surface), (-Vector2::x(), Surface::Wall));
+        assert!(
+            w.cast_disc(Point2::origin(), 0.1, Vector2::y(), 5.0)
+                .is_none()
+        );
+        assert!(
+            w.cast_disc(Point2::origin(), 0.1, Vector2::zeros(), 5.0)
+                .is_none()
+        );
+        assert!(
+            w.cast_disc(Point2::origin(), 0.1, Vector2::x(), Real::NAN)
+                .is_none()
+        );
     }
 }
