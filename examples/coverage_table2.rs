@@ -168,19 +168,9 @@ fn start_pose(world: &World, start: Start, rng: &mut ChaCha8Rng) -> Pose {
             b.centre().y,
             std::f64::consts::FRAC_PI_2,
         ),
-        Start::Random => loop {
-            let p = Point2::new(
-                rng.random_range(b.min.x + r..b.max.x - r),
-                rng.random_range(b.min.y + r..b.max.y - r),
-            );
-            if world.disc_is_free(p, r + 0.005) {
-                break Pose::new(
-                    p.x,
-                    p.y,
-                    rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
-                );
-            }
-        },
+        Start::Random => {
+            sweep::world::arena::random_start(world, r, 0.005, rng).expect("a free start")
+        }
     }
 }
 

@@ -10,18 +10,9 @@ use sweep::khepera::KheperaParams;
 use sweep::sim::arena;
 use sweep::sim::coverage::{CoverageRun, CoverageRunConfig, run_coverage};
 use sweep::world::World;
-use sweep::world::arena::block;
+use sweep::world::arena::{Table2Arena, block, table2_arenas};
 
 const RADIUS: f64 = 0.035;
-
-/// The paper's four arenas (`sweep_world::arena::table2_arenas`, as `examples/coverage_table2.rs`).
-fn arenas() -> Vec<(&'static str, World)> {
-    sweep::world::arena::table2_arenas()
-        .expect("valid arenas")
-        .into_iter()
-        .map(|a| (a.name, a.world))
-        .collect()
-}
 
 /// Starts: the free point nearest the centre, near the west wall facing north, and
 /// the bottom-left corner facing diagonally.
@@ -77,7 +68,7 @@ fn table2_arenas_high_coverage_no_contact_monotone() {
         "{:<22} {:<10} {:>4} {:>8} {:>9} {:>6} {:>6}  progress",
         "arena", "start", "seed", "cm2", "coverage", "eta", "rho"
     );
-    for (a, (name, world)) in arenas().into_iter().enumerate() {
+    for (a, Table2Arena { name, world, .. }) in table2_arenas().unwrap().into_iter().enumerate() {
         for (start_name, start) in starts(&world) {
             for seed in [1, 2] {
                 let mut stc = plan(&world, start, &SpiralStcParams::default());
@@ -107,7 +98,7 @@ fn table2_arenas_high_coverage_no_contact_monotone() {
 
 #[test]
 fn same_seed_same_run_other_seed_other_run() {
-    let (_, world) = arenas().swap_remove(3);
+    let world = table2_arenas().unwrap().swap_remove(3).world;
     let start = starts(&world)[2].1;
     let go = |seed| {
         let mut stc = plan(&world, start, &SpiralStcParams::default());
@@ -126,7 +117,7 @@ fn same_seed_same_run_other_seed_other_run() {
 #[test]
 fn it_finishes_the_region_and_stops() {
     const FINISHED: [f64; 4] = [0.9, 0.9, 0.84, 0.77];
-    for (a, (name, world)) in arenas().into_iter().enumerate() {
+    for (a, Table2Arena { name, world, .. }) in table2_arenas().unwrap().into_iter().enumerate() {
         let start = starts(&world)[0].1;
         let mut stc = plan(&world, start, &SpiralStcParams::default());
         let r = run(&world, &mut stc, start, 3, 150.0);
@@ -175,7 +166,7 @@ fn unmapped_furniture_is_avoided_or_bumped_and_the_run_still_finishes() {
 
 #[test]
 fn a_random_walk_can_take_over_when_done() {
-    let (_, world) = arenas().swap_remove(0);
+    let world = table2_arenas().unwrap().swap_remove(0).world;
     let start = starts(&world)[0].1;
     let params = SpiralStcParams {
         after: AfterCoverage::RandomWalk,

@@ -8,9 +8,9 @@
 //! Run with `cargo test --release --test coverage_strategies` (a few seconds); a debug
 //! build is a few times slower.
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use sweep::core::{CoverageStrategy, Geometry, Point2, Pose};
+use sweep::core::{CoverageStrategy, Pose};
 use sweep::coverage::{Boustrophedon, Composite, HybridSpiral, RandomWalk, WallFollow};
 use sweep::khepera::KheperaParams;
 use sweep::sim::coverage::{CoverageRun, CoverageRunConfig, run_coverage};
@@ -49,18 +49,7 @@ fn all_strategies() -> Vec<(&'static str, Make)> {
 /// A random free start pose (5 mm clear of everything), drawn from `seed`.
 fn start(world: &World, seed: u64) -> Pose {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
-    let b = world.bounds();
-    let r = 0.035;
-    loop {
-        let p = Point2::new(
-            rng.random_range(b.min.x + r..b.max.x - r),
-            rng.random_range(b.min.y + r..b.max.y - r),
-        );
-        if world.disc_is_free(p, r + 0.005) {
-            let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-            return Pose::new(p.x, p.y, heading);
-        }
-    }
+    sweep::world::arena::random_start(world, 0.035, 0.005, &mut rng).expect("a free start")
 }
 
 fn run(world: &World, make: Make, seed: u64, seconds: f64) -> CoverageRun {

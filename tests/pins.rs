@@ -12,7 +12,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sweep::core::{CoverageStrategy, Geometry, Point2, Pose, Real, Robot};
+use sweep::core::{CoverageStrategy, Pose, Real, Robot};
 use sweep::coverage::{
     Boustrophedon, Composite, HybridSpiral, RandomWalk, RandomWalkParams, SpiralStc,
     SpiralStcParams, WallFollow,
@@ -144,21 +144,7 @@ fn table2_arenas() -> Vec<World> {
 
 /// A random free start, as `coverage_table2 --starts random` draws it.
 fn random_start(world: &World, rng: &mut ChaCha8Rng) -> Pose {
-    let b = world.bounds();
-    let r = 0.035;
-    loop {
-        let p = Point2::new(
-            rng.random_range(b.min.x + r..b.max.x - r),
-            rng.random_range(b.min.y + r..b.max.y - r),
-        );
-        if world.disc_is_free(p, r + 0.005) {
-            break Pose::new(
-                p.x,
-                p.y,
-                rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
-            );
-        }
-    }
+    sweep::world::arena::random_start(world, 0.035, 0.005, rng).expect("a free start")
 }
 
 fn table2_strategy(index: usize, world: &World, start: Pose) -> Box<dyn CoverageStrategy> {

@@ -4,6 +4,8 @@
 use crate::error::Error;
 use crate::spec::{DEFAULT_WALL_REFLECTIVITY, FurnitureSpec, SectorSpec, ShapeSpec, WorldSpec};
 use crate::world::World;
+use rand::Rng;
+use sweep_core::{Geometry, Point2, Pose};
 
 /// A square block of furniture `side` meters wide centred at `(x, y)` (in meters), of
 /// `reflectivity`, with the id `block {index}`.
@@ -122,4 +124,46 @@ pub fn table2_arenas() -> Result<Vec<Table2Arena>, Error> {
             })
         })
         .collect()
+}
+
+/// How many positions [`random_start`] draws before it gives up.
+pub const RANDOM_START_DRAWS: usize = 1_000_000;
+
+/// A random start pose for a body of `radius` meters in `world`: positions drawn
+/// uniformly inside its bounds, `radius` from their edges, until one is `clearance`
+/// meters clear of every surface, then a heading drawn uniformly from [−π, π) — as
+/// `coverage_table2 --starts random` draws them. `None` after [`RANDOM_START_DRAWS`]
+/// positions none of which was free.
+///
+/// # Examples
+///
+/// ```
+/// use rand::SeedableRng;
+/// use sweep_core::Geometry;
+/// let arena = &sweep_world::arena::table2_arenas().unwrap()[0].world;
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let p = sweep_world::arena::random_start(arena, 0.035, 0.005, &mut rng).unwrap();
+/// assert!(arena.disc_is_free(p.position(), 0.04));
+/// ```
+pub fn random_start<G, R>(world: &G, radius: f64, clearance: f64, rng: &mut R) -> Option<Pose>
+where
+    G: Geometry + ?Sized,
+    R: Rng + ?Sized,
+{
+    let b = world.bounds();
+    let (x, y) = (
+        b.min.x + radius..b.max.x - radius,
+        b.min.y + radius..b.max.y - radius,
+    );
+    if x.is_empty() || y.is_empty() {
+        return None;
+    }
+    for _ in 0..RANDOM_START_DRAWS {
+        let p = Point2::new(rng.random_range(x.clone()), rng.random_range(y.clone()));
+        if world.disc_is_free(p, radius + clearance) {
+            let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+            return Some(Pose::new(p.x, p.y, heading));
+        }
+    }
+    None
 }
