@@ -489,6 +489,17 @@ fn office_with(
     swap(builder)
 }
 
+/// Runs the office mission of builder `$b` with [`office_config`] to its end.
+macro_rules! run_office {
+    ($b:expr) => {
+        $b.config(office_config())
+            .build()
+            .expect("a mission")
+            .run()
+            .expect("a run")
+    };
+}
+
 fn office_config() -> MissionConfig {
     let mut config = MissionConfig::default();
     config.seed = 2;
@@ -500,40 +511,19 @@ fn office_config() -> MissionConfig {
 
 #[test]
 fn the_office_with_another_planner_completes() {
-    let report = office_with(|b| {
-        b.planner(NearestGoal)
-            .config(office_config())
-            .build()
-            .expect("a mission")
-            .run()
-            .expect("a run")
-    });
+    let report = office_with(|b| run_office!(b.planner(NearestGoal)));
     assert_done(&report, 0.85);
 }
 
 #[test]
 fn the_office_with_another_arbiter_completes() {
-    let report = office_with(|b| {
-        b.arbiter(|_| Box::new(WeightedFusion))
-            .config(office_config())
-            .build()
-            .expect("a mission")
-            .run()
-            .expect("a run")
-    });
+    let report = office_with(|b| run_office!(b.arbiter(|_| Box::new(WeightedFusion))));
     assert_done(&report, 0.85);
 }
 
 #[test]
 fn the_office_with_another_coverage_strategy_completes() {
-    let report = office_with(|b| {
-        b.coverage(|_| Box::new(BumpTurn::default()))
-            .config(office_config())
-            .build()
-            .expect("a mission")
-            .run()
-            .expect("a run")
-    });
+    let report = office_with(|b| run_office!(b.coverage(|_| Box::new(BumpTurn::default()))));
     assert_done(&report, 0.75);
 }
 
@@ -543,13 +533,10 @@ fn the_office_with_another_robot_completes() {
     // (seed 2) the run does not complete in 12,000 s — by the end only robot 1 is still
     // at work, with S5, S6 and S8 left. This test is about the disc's behaviours.
     let report = office_with(|b| {
-        b.robots(disc_bot)
-            .planner(sweep::planner::PlannerChoice::paper())
-            .config(office_config())
-            .build()
-            .expect("a mission")
-            .run()
-            .expect("a run")
+        run_office!(
+            b.robots(disc_bot)
+                .planner(sweep::planner::PlannerChoice::paper())
+        )
     });
     assert_done(&report, 0.75);
 }
