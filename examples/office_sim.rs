@@ -501,21 +501,12 @@ fn main() -> ExitCode {
         None => &world,
     };
     if args.json {
-        let out = json!({
-            "completed": report.completed,
-            "sim_seconds": report.sim_seconds,
-            "bound_seconds": report.bound_seconds,
-            "makespan_ratio": report.makespan_ratio,
-            "redundancy": report.redundancy,
-            "wall_seconds": wall,
-            "real_time_factor": report.sim_seconds / wall.max(1e-9),
+        let mut out = json!({
             "seed": args.seed,
             "strategy": args.strategy.name(),
             "paper": args.paper,
             "planner": args.planner.name(),
             "split_area": args.split_area,
-            "rounds": report.rounds,
-            "unreachable": report.unreachable,
             // with --split-area, "part_of" names the office's sector a part is part of
             "sectors": report.sectors.iter().enumerate().map(|(k, s)| json!({
                 "id": s.id, "coverage": s.coverage, "floor_coverage": s.floor_coverage, "cleaned": s.cleaned,
@@ -535,6 +526,7 @@ fn main() -> ExitCode {
                 "id": world.name(d.into()), "open": report.doors_open[d.index()]
             })).collect::<Vec<_>>(),
         });
+        office_map::with_figures(&mut out, &report, wall);
         outln!("{out}");
     } else {
         print_tables(map, &report, starts.len());

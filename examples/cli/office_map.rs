@@ -160,19 +160,10 @@ fn report_json(
     (seed, strategy): (u64, &str),
     wall: f64,
 ) -> serde_json::Value {
-    json!({
+    let mut out = json!({
         "map": path.display().to_string(),
-        "completed": report.completed,
-        "sim_seconds": report.sim_seconds,
-        "bound_seconds": report.bound_seconds,
-        "makespan_ratio": report.makespan_ratio,
-        "redundancy": report.redundancy,
-        "wall_seconds": wall,
-        "real_time_factor": report.sim_seconds / wall.max(1e-9),
         "seed": seed,
         "strategy": strategy,
-        "rounds": report.rounds,
-        "unreachable": report.unreachable,
         "rooms": world.sector_count(),
         "doors": world.door_count(),
         "split_area": split.map(|s| s.params().max_area),
@@ -195,7 +186,29 @@ fn report_json(
             },
             "outcome": o.outcome, "repeats": o.repeats,
         })).collect::<Vec<_>>(),
-    })
+    });
+    with_figures(&mut out, report, wall);
+    out
+}
+
+/// Adds to the JSON object `out` the figures every mission report has: completion, the
+/// simulated and the bound seconds, makespan ratio, redundancy, wall time and real-time
+/// factor, planning rounds and the unreachable sectors (the keys stay sorted).
+pub(crate) fn with_figures(out: &mut serde_json::Value, report: &MissionReport, wall: f64) {
+    let figures = json!({
+        "completed": report.completed,
+        "sim_seconds": report.sim_seconds,
+        "bound_seconds": report.bound_seconds,
+        "makespan_ratio": report.makespan_ratio,
+        "redundancy": report.redundancy,
+        "wall_seconds": wall,
+        "real_time_factor": report.sim_seconds / wall.max(1e-9),
+        "rounds": report.rounds,
+        "unreachable": report.unreachable,
+    });
+    if let (Some(out), serde_json::Value::Object(figures)) = (out.as_object_mut(), figures) {
+        out.extend(figures);
+    }
 }
 
 /// The report as text: the rooms' coverage and the summary.
