@@ -2,11 +2,11 @@
 //! covers its room's own cells (not its bounding box, which also holds parts of the
 //! corridor and the neighbouring rooms), so the mission ends with every room covered.
 
-use sweep::khepera::{Khepera, KheperaParams};
+use sweep::khepera::KheperaParams;
 use sweep::map::{FloorPlanGenerator, SegmentedMap, VoronoiSegmenter, free_start_poses};
 use sweep::planner::OneStepNash;
 use sweep::prelude::*;
-use sweep::sim::mission::{Mission, MissionBuilder, MissionConfig, RobotFactoryError, Spawn};
+use sweep::sim::mission::{Mission, MissionBuilder, MissionConfig};
 
 fn generated_office(seed: u64) -> SegmentedMap {
     let mut generator = FloorPlanGenerator::new(seed);
@@ -27,13 +27,7 @@ where
     config.max_seconds = 20_000.0;
     config.frame_every = 0.0;
     config.cleaning_speed = Some(0.25);
-    let make = move |spawn: Spawn| -> Result<Khepera, RobotFactoryError> {
-        Ok(Khepera::with_rng(
-            robot.clone(),
-            spawn.pose,
-            sweep::sim::robot_rng(spawn.seed, spawn.index),
-        )?)
-    };
+    let make = sweep::sim::khepera_factory(robot.clone());
     MissionBuilder::new(world, OneStepNash::default(), make)
         .starts(starts)
         .config(config)

@@ -48,14 +48,7 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
     if args.perfect_localisation {
         config.localisation = sweep::sim::localisation::LocalisationParams::perfect();
     }
-    let params = robot.clone();
-    let make = move |spawn: Spawn| -> Result<Khepera, RobotFactoryError> {
-        Ok(Khepera::with_rng(
-            params.clone(),
-            spawn.pose,
-            sweep::sim::robot_rng(spawn.seed, spawn.index),
-        )?)
-    };
+    let make = sweep::sim::khepera_factory(robot.clone());
     let mut events = Vec::new();
     for (door, at) in &args.closes {
         let d = world

@@ -7,13 +7,12 @@ use crate::spec::{
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use sweep::core::{Planner, Pose, Real, SectorId, Topology};
-use sweep::khepera::{Khepera, KheperaParams};
+use sweep::khepera::KheperaParams;
 use sweep::map::{SegmentedMap, free_start_poses, load_ros_map, segmenter_by_name};
 use sweep::planner::{Greedy, OneStepNash, Optimal, RecedingHorizon};
 use sweep::sim::localisation::LocalisationParams;
 use sweep::sim::mission::{
-    Mission, MissionBuilder, MissionConfig, MoveFurniture, RobotFactoryError, Spawn, free_starts,
-    world_furniture_mover,
+    Mission, MissionBuilder, MissionConfig, MoveFurniture, free_starts, world_furniture_mover,
 };
 use sweep::world::{OfficeGenerator, World};
 
@@ -214,13 +213,7 @@ where
         config.localisation = LocalisationParams::perfect();
     }
     let robots = starts.len();
-    let make = move |spawn: Spawn| -> Result<Khepera, RobotFactoryError> {
-        Ok(Khepera::with_rng(
-            params.clone(),
-            spawn.pose,
-            sweep::sim::robot_rng(spawn.seed, spawn.index),
-        )?)
-    };
+    let make = sweep::sim::khepera_factory(params.clone());
     let strategy = id.strategy;
     let mut builder = MissionBuilder::new(world.clone(), planner_of(id.planner), make)
         .starts(starts)

@@ -7,14 +7,13 @@
 use crate::error::Error;
 use crate::localisation::LocalisationParams;
 use crate::mission::{
-    MissionBuilder, MissionConfig, MoveFurniture, RobotFactoryError, Spawn, split_furniture_mover,
-    world_furniture_mover,
+    MissionBuilder, MissionConfig, MoveFurniture, split_furniture_mover, world_furniture_mover,
 };
 use crate::split::SplitSectors;
 use serde::{Deserialize, Serialize};
 use sweep_behaviour::ExecutorParams;
 use sweep_core::{CoverageStrategy, DoorObservation, Geometry, Planner, Pose, Real, Topology};
-use sweep_khepera::{Khepera, KheperaParams};
+use sweep_khepera::KheperaParams;
 use sweep_world::World;
 
 pub use crate::mission::{
@@ -164,16 +163,9 @@ where
     W: Topology + Geometry + DoorObservation + Clone,
     P: Planner + ?Sized,
 {
-    let params = config.robot.clone();
     let mut strategies: Vec<Option<Box<dyn CoverageStrategy>>> =
         (0..starts.len()).map(|i| Some(make_coverage(i))).collect();
-    let robots = move |spawn: Spawn| -> Result<Khepera, RobotFactoryError> {
-        Ok(Khepera::with_rng(
-            params.clone(),
-            spawn.pose,
-            crate::sim::robot_rng(spawn.seed, spawn.index),
-        )?)
-    };
+    let robots = crate::sim::khepera_factory(config.robot.clone());
     let mission = MissionBuilder::new(world, planner, robots)
         .furniture_mover(mover)
         .starts(starts.to_vec())

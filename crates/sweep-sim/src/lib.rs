@@ -76,6 +76,6 @@ pub use coverage::{
     CoverageController, CoverageRun, CoverageRunConfig, run_coverage, run_coverage_with,
 };
 pub use error::Error;
-pub use sim::{SimConfig, Simulation, arena, robot_rng};
+pub use sim::{SimConfig, Simulation, arena, khepera_factory, robot_rng};
 pub use split::{SplitParams, SplitSectors};
 pub use trace::{Frame, RobotFrame, Trace};

@@ -47,6 +47,32 @@ pub fn robot_rng(seed: u64, index: usize) -> ChaCha8Rng {
     rng
 }
 
+/// The robot factory of a team of Kheperas with `params`: robot `spawn.index` at
+/// `spawn.pose` with the noise stream [`robot_rng`]`(spawn.seed, spawn.index)`.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_khepera::KheperaParams;
+/// use sweep_sim::mission::MissionBuilder;
+/// let world = sweep_world::World::paper_office();
+/// let builder = MissionBuilder::new(world, sweep_planner::OneStepNash::default(),
+///     sweep_sim::khepera_factory(KheperaParams::khepera_ii()));
+/// # let _ = builder;
+/// ```
+pub fn khepera_factory(
+    params: KheperaParams,
+) -> impl FnMut(crate::mission::Spawn) -> Result<Khepera, crate::mission::RobotFactoryError> + Clone
+{
+    move |spawn| {
+        Ok(Khepera::with_rng(
+            params.clone(),
+            spawn.pose,
+            robot_rng(spawn.seed, spawn.index),
+        )?)
+    }
+}
+
 fn controller_rng(seed: u64, index: usize) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(2 * index as u64 + 1);
