@@ -98,7 +98,7 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
                 split.as_ref(),
                 &report,
                 path,
-                (args.seed, args.strategy.name()),
+                (args.seed, args.strategy.name(), args.arbiter.name()),
                 wall
             )
         );
@@ -119,11 +119,13 @@ fn mission_on<W: Topology + Geometry + DoorObservation + Clone>(
     config: MissionConfig,
     args: &crate::Args,
 ) -> Result<MissionReport, String> {
+    let arbiter = args.arbiter.choice();
     MissionBuilder::new(world, planner, make)
         .starts(starts.to_vec())
         .coverage(crate::coverage_factory(args.strategy, crate::VACUUM_CRUISE))
         .events(events)
         .config(config)
+        .arbiter(move |_| arbiter.make())
         .build()
         .and_then(Mission::run)
         .map_err(|e| e.to_string())
@@ -150,13 +152,14 @@ fn report_json(
     split: Option<&SplitSectors<SegmentedMap>>,
     report: &MissionReport,
     path: &Path,
-    (seed, strategy): (u64, &str),
+    (seed, strategy, arbiter): (u64, &str, &str),
     wall: f64,
 ) -> serde_json::Value {
     let mut out = json!({
         "map": path.display().to_string(),
         "seed": seed,
         "strategy": strategy,
+        "arbiter": arbiter,
         "rooms": world.sector_count(),
         "doors": world.door_count(),
         "split_area": split.map(|s| s.params().max_area),

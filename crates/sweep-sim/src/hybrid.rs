@@ -12,7 +12,9 @@ use crate::mission::{
 use crate::split::SplitSectors;
 use serde::{Deserialize, Serialize};
 use sweep_behaviour::ExecutorParams;
-use sweep_core::{CoverageStrategy, DoorObservation, Geometry, Planner, Pose, Real, Topology};
+use sweep_core::{
+    Arbiter, CoverageStrategy, DoorObservation, Geometry, Planner, Pose, Real, Topology,
+};
 use sweep_khepera::KheperaParams;
 use sweep_world::World;
 
@@ -54,6 +56,33 @@ pub struct HybridConfig {
     pub power: PowerModel,
     /// As [`MissionConfig::cleaning_speed`].
     pub cleaning_speed: Option<Real>,
+    /// The arbiter of every robot's executor. Default [`ArbiterChoice::FixedPriority`],
+    /// the paper's.
+    #[serde(default)]
+    pub arbiter: ArbiterChoice,
+}
+
+/// The arbiter [`run_hybrid`] gives every robot's executor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum ArbiterChoice {
+    /// The paper's fixed-priority arbiter ([`sweep_behaviour::FixedPriority`]).
+    #[default]
+    FixedPriority,
+    /// Fixed priority, with the emergency stop's turn on the spot giving way to the next
+    /// behaviour's ([`sweep_behaviour::TurnThroughPriority`]).
+    TurnThrough,
+}
+
+impl ArbiterChoice {
+    /// A new arbiter of this kind.
+    #[must_use]
+    pub fn make(self) -> Box<dyn Arbiter> {
+        match self {
+            Self::FixedPriority => Box::new(sweep_behaviour::FixedPriority),
+            Self::TurnThrough => Box::new(sweep_behaviour::TurnThroughPriority),
+        }
+    }
 }
 
 impl Default for HybridConfig {
@@ -74,6 +103,7 @@ impl Default for HybridConfig {
             give_up_after: m.give_up_after,
             power: m.power,
             cleaning_speed: m.cleaning_speed,
+            arbiter: ArbiterChoice::default(),
         }
     }
 }
@@ -163,6 +193,7 @@ where
     W: Topology + Geometry + DoorObservation + Clone,
     P: Planner + ?Sized,
 {
+    let arbiter = config.arbiter;
     let mut strategies: Vec<Option<Box<dyn CoverageStrategy>>> =
         (0..starts.len()).map(|i| Some(make_coverage(i))).collect();
     let robots = crate::sim::khepera_factory(config.robot.clone());
@@ -177,6 +208,7 @@ where
         })
         .events(events.iter().cloned())
         .config(config.mission())
+        .arbiter(move |_| arbiter.make())
         .build()?;
     mission.run()
 }
