@@ -9,52 +9,10 @@ use sweep::coverage::{AfterCoverage, SpiralStc, SpiralStcParams};
 use sweep::khepera::KheperaParams;
 use sweep::sim::arena;
 use sweep::sim::coverage::{CoverageRun, CoverageRunConfig, run_coverage};
-use sweep::world::{FurnitureSpec, ShapeSpec, World};
+use sweep::world::World;
+use sweep::world::arena::{Table2Arena, block, table2_arenas};
 
 const RADIUS: f64 = 0.035;
-
-fn block(i: usize, x: f64, y: f64, side: f64, reflectivity: f64) -> FurnitureSpec {
-    FurnitureSpec {
-        id: format!("block {i}"),
-        shape: ShapeSpec::Rectangle {
-            top_left: [x - side / 2.0, y + side / 2.0],
-            bottom_right: [x + side / 2.0, y - side / 2.0],
-        },
-        reflectivity,
-    }
-}
-
-/// The paper's four arenas, with the obstacle positions of `examples/coverage_table2.rs`.
-fn arenas() -> Vec<(&'static str, World)> {
-    let s5 = 30f64.sqrt() / 100.0;
-    let five = [
-        (0.2, 0.15),
-        (0.2, 0.35),
-        (0.4, 0.25),
-        (0.6, 0.15),
-        (0.6, 0.35),
-    ];
-    vec![
-        ("400x500 empty", arena(0.4, 0.5, Vec::new()).unwrap()),
-        ("800x500 empty", arena(0.8, 0.5, Vec::new()).unwrap()),
-        (
-            "800x500 one block",
-            arena(0.8, 0.5, vec![block(0, 0.58, 0.25, 0.1, 0.9)]).unwrap(),
-        ),
-        (
-            "800x500 five blocks",
-            arena(
-                0.8,
-                0.5,
-                five.iter()
-                    .enumerate()
-                    .map(|(i, &(x, y))| block(i, x, y, s5, 0.9))
-                    .collect(),
-            )
-            .unwrap(),
-        ),
-    ]
-}
 
 /// Starts: the free point nearest the centre, near the west wall facing north, and
 /// the bottom-left corner facing diagonally.
@@ -110,7 +68,7 @@ fn table2_arenas_high_coverage_no_contact_monotone() {
         "{:<22} {:<10} {:>4} {:>8} {:>9} {:>6} {:>6}  progress",
         "arena", "start", "seed", "cm2", "coverage", "eta", "rho"
     );
-    for (a, (name, world)) in arenas().into_iter().enumerate() {
+    for (a, Table2Arena { name, world, .. }) in table2_arenas().unwrap().into_iter().enumerate() {
         for (start_name, start) in starts(&world) {
             for seed in [1, 2] {
                 let mut stc = plan(&world, start, &SpiralStcParams::default());
@@ -140,7 +98,7 @@ fn table2_arenas_high_coverage_no_contact_monotone() {
 
 #[test]
 fn same_seed_same_run_other_seed_other_run() {
-    let (_, world) = arenas().swap_remove(3);
+    let world = table2_arenas().unwrap().swap_remove(3).world;
     let start = starts(&world)[2].1;
     let go = |seed| {
         let mut stc = plan(&world, start, &SpiralStcParams::default());
@@ -159,7 +117,7 @@ fn same_seed_same_run_other_seed_other_run() {
 #[test]
 fn it_finishes_the_region_and_stops() {
     const FINISHED: [f64; 4] = [0.9, 0.9, 0.84, 0.77];
-    for (a, (name, world)) in arenas().into_iter().enumerate() {
+    for (a, Table2Arena { name, world, .. }) in table2_arenas().unwrap().into_iter().enumerate() {
         let start = starts(&world)[0].1;
         let mut stc = plan(&world, start, &SpiralStcParams::default());
         let r = run(&world, &mut stc, start, 3, 150.0);
@@ -185,7 +143,7 @@ fn it_finishes_the_region_and_stops() {
 fn unmapped_furniture_is_avoided_or_bumped_and_the_run_still_finishes() {
     let map = arena(0.8, 0.5, Vec::new()).unwrap();
     for (reflectivity, seen) in [(0.9, true), (0.05, false)] {
-        let world = arena(0.8, 0.5, vec![block(0, 0.58, 0.25, 0.1, reflectivity)]).unwrap();
+        let world = arena(0.8, 0.5, vec![block(0, (0.58, 0.25), 0.1, reflectivity)]).unwrap();
         for (start_name, start) in starts(&world) {
             let mut stc = plan(&map, start, &SpiralStcParams::default());
             let r = run(&world, &mut stc, start, 5, 180.0);
@@ -208,7 +166,7 @@ fn unmapped_furniture_is_avoided_or_bumped_and_the_run_still_finishes() {
 
 #[test]
 fn a_random_walk_can_take_over_when_done() {
-    let (_, world) = arenas().swap_remove(0);
+    let world = table2_arenas().unwrap().swap_remove(0).world;
     let start = starts(&world)[0].1;
     let params = SpiralStcParams {
         after: AfterCoverage::RandomWalk,

@@ -43,6 +43,7 @@ pub mod mask_path;
 pub mod math;
 pub mod motion;
 pub mod operator;
+pub mod param;
 pub mod planning;
 pub mod prelude;
 pub mod robot;
@@ -50,6 +51,7 @@ pub mod sensor;
 pub mod shape;
 pub mod topology;
 mod trig;
+pub mod wall;
 
 pub use behaviour::{Arbiter, Behaviour, BehaviourPercept, Decision, Goal};
 pub use coverage::{CoveragePercept, CoverageRegion, CoverageStrategy};
