@@ -85,7 +85,8 @@ pub trait Geometry {
     /// [`disc_contact`](Self::disc_contact) and reports the last free distance, with
     /// the contact's normal: slow, and blind to obstacles thinner than a step, so a
     /// world that can sweep a disc exactly (as `sweep-world`'s and the maps' do)
-    /// overrides it. `None` for non-finite input or a zero direction.
+    /// overrides it. The march ends past [`bounds`](Self::bounds), whatever
+    /// `max_distance` says. `None` for non-finite input or a zero direction.
     fn cast_disc(
         &self,
         centre: Point2,
@@ -97,6 +98,12 @@ pub trait Geometry {
         if !(centre.x.is_finite() && centre.y.is_finite() && max_distance.is_finite()) {
             return None;
         }
+        // every surface lies in `bounds`: beyond it there is nothing to hit, so the march
+        // is bounded by the world's size whatever `max_distance` says
+        let b = self.bounds();
+        let half_diagonal = 0.5 * b.width().hypot(b.height());
+        let max_distance =
+            max_distance.min((centre - b.centre()).norm() + half_diagonal + radius.abs());
         let mut t: Real = 0.0;
         loop {
             let next = (t + CAST_DISC_STEP).min(max_distance);
@@ -245,5 +252,27 @@ mod tests {
             w.cast_disc(Point2::origin(), 0.1, Vector2::x(), Real::NAN)
                 .is_none()
         );
+    }
+
+    /// Nothing inside a 2 m box.
+    struct EmptyBox;
+
+    impl Geometry for EmptyBox {
+        fn cast_ray(&self, _: Point2, _: Vector2, _: Real) -> Option<RayHit> {
+            None
+        }
+        fn disc_contact(&self, _: Point2, _: Real) -> Option<DiscContact> {
+            None
+        }
+        fn bounds(&self) -> Rect {
+            Rect::new(Point2::origin(), Point2::new(2.0, 2.0)).unwrap()
+        }
+    }
+
+    #[test]
+    fn the_default_disc_cast_stops_at_the_worlds_bounds() {
+        // 1e15 m in 1 mm steps would never end; past the bounds there is nothing to hit
+        let hit = EmptyBox.cast_disc(Point2::new(1.0, 1.0), 0.1, Vector2::x(), 1e15);
+        assert!(hit.is_none());
     }
 }
