@@ -6,7 +6,8 @@ use crate::game::Game;
 use crate::profile::MixedProfile;
 use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
 
-use super::lemke::polymatrix_equilibrium;
+use super::expect::{Expectations, Scratch};
+use super::lemke::PolymatrixLcp;
 use super::liap::SplitMix;
 use super::nplayer::{Tables, finish_with};
 
@@ -29,13 +30,14 @@ use super::nplayer::{Tables, finish_with};
 /// from scratch. A restart forgets the basis.
 ///
 /// **The iteration.** From the centroid, each step solves the approximation at `σ` and
-/// moves to `σ + α (τ − σ)` with the largest `α` of `1, ½, …, 1/64` that lowers the
-/// regret (`1/64` if none does), the damping of Govindan and Wilson's method. Once the
-/// regret is below 10⁻³ of the cost range, every step that reaches a new least regret
-/// also tries the polish (Newton's method on the indifference equations of the
+/// moves to `σ + α (τ − σ)` with the largest `α` of `1, ½, ¼, ⅛` that lowers the
+/// regret (a damping of Govindan and Wilson's method, which Gambit applies in the
+/// Kohlberg–Mertens coordinates instead, with a fixed `α = 0.2`). Once the
+/// regret is below 10⁻³ of the cost range, every step also tries the polish (Newton's method on the indifference equations of the
 /// support). The damped iteration can cycle between equilibria of successive
-/// approximations: after `patience` steps without a new least regret it restarts from a
-/// random profile with a new covering vector (both seeded). The run ends as soon as a
+/// approximations (a step that lowers the regret is then not found): when none does,
+/// it restarts from a random profile with a new covering vector (both seeded). The
+/// run ends as soon as a
 /// profile's regret is at most `tolerance × (max cost − min cost)`, with
 /// [`Termination::Stalled`] (reporting the best profile met, with its regret) after
 /// `max_steps` approximations or when Lemke's algorithm fails (it does not in exact
@@ -73,9 +75,6 @@ pub struct IteratedPolymatrix {
     pub max_steps: u64,
     /// Seed of the covering vector (the ray) of Lemke's algorithm (default 0).
     pub seed: u64,
-    /// Steps without a new least regret after which a run restarts from a random
-    /// profile with another covering vector (default 5).
-    pub patience: u64,
 }
 
 impl Default for IteratedPolymatrix {
@@ -84,7 +83,6 @@ impl Default for IteratedPolymatrix {
             tolerance: 1e-9,
             max_steps: 1_000,
             seed: 0,
-            patience: 5,
         }
     }
 }
@@ -103,6 +101,14 @@ impl IteratedPolymatrix {
 /// Pivots allowed in one Lemke solve, per tableau row squared.
 const PIVOTS_PER_ROW2: usize = 50;
 
+/// The buffers of one run: the expected costs, the LCP and the regret's.
+#[derive(Default)]
+struct Work {
+    ex: Expectations,
+    lcp: PolymatrixLcp,
+    regret: (Vec<f64>, Scratch),
+}
+
 /// The equilibrium of the polymatrix approximation of the game at `sigma`, with its
 /// complementary basis; from the basis `warm` of the previous approximation when that
 /// is still feasible, else by Lemke's algorithm from the start.
@@ -111,18 +117,17 @@ fn approximation(
     sigma: &[Vec<f64>],
     covering: &[f64],
     warm: Option<&[usize]>,
+    work: &mut Work,
 ) -> Option<(Vec<Vec<f64>>, Vec<usize>)> {
-    let (e, m) = t.expectations(sigma);
+    let Work { ex, lcp, .. } = work;
+    t.expect_into(sigma, ex);
     let n = t.n;
-    let constant: Vec<Vec<f64>> = e
-        .iter()
-        .map(|row| row.iter().map(|&c| -(n as f64 - 2.0) * c).collect())
-        .collect();
+    let actions = t.space.actions();
     let rows = t.d + n;
-    polymatrix_equilibrium(
-        t.space.actions(),
-        &m,
-        &constant,
+    lcp.equilibrium(
+        actions,
+        |i, j| ex.block(n, i, j, actions[i] * actions[j]),
+        |i, a| -(n as f64 - 2.0) * ex.e[t.offsets[i] + a],
         covering,
         PIVOTS_PER_ROW2 * rows * rows,
         warm,
@@ -137,6 +142,31 @@ fn toward(a: &[Vec<f64>], b: &[Vec<f64>], alpha: f64) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// The shortest damping factor of the iteration, `α ≥ MIN_ALPHA`.
+const MIN_ALPHA: f64 = 1.0 / 8.0;
+
+/// The damped step from `sigma` (of regret `regret`) toward the approximation's
+/// equilibrium `tau`: `sigma + α (tau − sigma)` and its regret for the largest `α` of
+/// `1, ½, …, MIN_ALPHA` that lowers the regret; `None` if none does.
+fn damped_step(
+    t: &Tables,
+    sigma: &[Vec<f64>],
+    tau: &[Vec<f64>],
+    regret: f64,
+    work: &mut Work,
+) -> Option<(Vec<Vec<f64>>, f64)> {
+    let mut alpha = 1.0;
+    while alpha >= MIN_ALPHA {
+        let cand = toward(sigma, tau, alpha);
+        let r = t.regret_with(&cand, &mut work.regret);
+        if r < regret {
+            return Some((cand, r));
+        }
+        alpha /= 2.0;
+    }
+    None
+}
+
 /// How the iteration ended: an equilibrium (within the target), or the best profile met
 /// and why it stopped.
 enum Outcome {
@@ -148,61 +178,50 @@ impl IteratedPolymatrix {
     fn iterate(&self, t: &Tables, run: &mut Run<'_>) -> Outcome {
         let target = self.tolerance;
         let mut rng = SplitMix(self.seed);
-        let covering: Vec<f64> = (0..t.d).map(|_| 1.0 + 0.5 * rng.next_f64()).collect();
+        let mut covering: Vec<f64> = (0..t.d).map(|_| 1.0 + 0.5 * rng.next_f64()).collect();
         let mut sigma: Vec<Vec<f64>> = t
             .space
             .actions()
             .iter()
             .map(|&k| vec![1.0 / k as f64; k])
             .collect();
-        let mut covering = covering;
-        let mut regret = t.regret(&sigma);
+        let mut work = Work::default();
+        let mut regret = t.regret_with(&sigma, &mut work.regret);
         let mut best = (regret, sigma.clone());
-        // this attempt's least regret and the steps since it last fell
-        let (mut least, mut stale) = (regret, 0);
         // the previous approximation's complementary basis (none after a restart)
         let mut basis: Option<Vec<usize>> = None;
+        let mut restart = false;
         for _ in 0..self.max_steps {
             if regret <= target {
                 return Outcome::Equilibrium(sigma);
             }
-            if stale >= self.patience.max(1) {
+            if restart {
                 // another ray from another start
                 covering = (0..t.d).map(|_| 1.0 + 0.5 * rng.next_f64()).collect();
                 sigma = t.space.actions().iter().map(|&k| rng.simplex(k)).collect();
-                regret = t.regret(&sigma);
-                (least, stale) = (regret, 0);
+                regret = t.regret_with(&sigma, &mut work.regret);
                 basis = None;
+                restart = false;
             }
             if let Some(term) = run.tick(1) {
                 return Outcome::Best(best.1, term);
             }
-            let Some((tau, next_basis)) = approximation(t, &sigma, &covering, basis.as_deref())
+            let Some((tau, next_basis)) =
+                approximation(t, &sigma, &covering, basis.as_deref(), &mut work)
             else {
                 break;
             };
             basis = Some(next_basis);
-            let mut alpha = 1.0;
-            let (next, r) = loop {
-                let cand = toward(&sigma, &tau, alpha);
-                let r = t.regret(&cand);
-                if r < regret || alpha <= 1.0 / 64.0 {
-                    break (cand, r);
-                }
-                alpha /= 2.0;
+            // every step lowers the regret; where none does, the iteration would cycle
+            let Some((next, r)) = damped_step(t, &sigma, &tau, regret, &mut work) else {
+                restart = true;
+                continue;
             };
             (sigma, regret) = (next, r);
-            let improved = regret < least;
-            if improved {
-                (least, stale) = (regret, 0);
-            } else {
-                stale += 1;
-            }
             if regret < best.0 {
                 best = (regret, sigma.clone());
             }
-            if improved
-                && regret < 1e-3
+            if regret < 1e-3
                 && regret > target
                 && let Some(p) = t.polish(&MixedProfile::from_raw(sigma.clone()))
                 && t.regret(p.probabilities()) <= target

@@ -2,7 +2,7 @@
 //! the polymatrix games of `ipa` solved with it.
 
 use super::linalg;
-use super::tableau::Tableau;
+use super::tableau::CompactTableau;
 
 /// Lemke's algorithm with covering vector `d > 0` on the LCP
 /// `w = q + M z ≥ 0, z ≥ 0, wᵀz = 0` for a row-major `n × n` matrix `M`; the
@@ -23,26 +23,14 @@ pub(crate) fn lemke(
     if q.iter().all(|&x| x >= 0.0) {
         return Some((vec![0.0; n], (0..n).collect()));
     }
-    // labels: w_i = i, z_i = n + i, z0 = 2n
-    let vars = 2 * n + 1;
-    let width = vars + 1;
-    let mut data = vec![0.0; n * width];
+    // labels: w_i = i, z_i = n + i, z0 = 2n; the tableau w − M z − d z0 = q, compact
+    // (w basic): the columns of z and z0
+    let mut data = Vec::with_capacity(n * (n + 2));
     for i in 0..n {
-        let row = &mut data[i * width..(i + 1) * width];
-        row[i] = 1.0;
-        for j in 0..n {
-            row[n + j] = -m[i * n + j];
-        }
-        row[2 * n] = -d[i];
-        row[vars] = q[i];
+        data.extend(m[i * n..(i + 1) * n].iter().map(|v| -v));
+        data.extend([-d[i], q[i]]);
     }
-    let mut tab = Tableau {
-        data,
-        rows: n,
-        vars,
-        basis: (0..n).collect(),
-        slack: (0..n).collect(),
-    };
+    let mut tab = CompactTableau::new(data, (n..=2 * n).collect());
     // z0 enters; the row of the largest −q_i / d_i leaves (the first on a tie: the
     // lexicographic rule of the perturbation −(ε, ε², …))
     let mut r = 0;
@@ -53,8 +41,7 @@ pub(crate) fn lemke(
             (r, best) = (i, v);
         }
     }
-    let mut leaving = tab.basis[r];
-    tab.pivot(r, 2 * n);
+    let mut leaving = tab.pivot(r, 2 * n)?;
     for _ in 0..max_pivots {
         let entering = if leaving < n {
             leaving + n
@@ -62,8 +49,7 @@ pub(crate) fn lemke(
             leaving - n
         };
         let r = tab.ratio_row(entering)?;
-        leaving = tab.basis[r];
-        tab.pivot(r, entering);
+        leaving = tab.pivot(r, entering)?;
         if leaving == 2 * n {
             let z = (0..n).map(|j| tab.value(n + j).max(0.0)).collect();
             return Some((z, tab.basis));
@@ -75,14 +61,22 @@ pub(crate) fn lemke(
 /// The solution `z` of the LCP `w = q + M z ≥ 0, z ≥ 0, wᵀz = 0` in the complementary
 /// basis `basis` (labels as [`lemke`]'s: `w_i = i`, `z_i = n + i`), when that basis is
 /// nonsingular and its basic solution is feasible (every basic variable ≥ 0 up to
-/// rounding); `None` otherwise. One `n × n` solve instead of Lemke's path: the warm
-/// start of a sequence of nearby problems.
-fn basic_solution(m: &[f64], q: &[f64], n: usize, basis: &[usize]) -> Option<Vec<f64>> {
+/// rounding); `None` otherwise. One `n × n` solve (in the buffers `a`, `x`) instead of
+/// Lemke's path: the warm start of a sequence of nearby problems.
+fn basic_solution(
+    m: &[f64],
+    q: &[f64],
+    n: usize,
+    basis: &[usize],
+    a: &mut Vec<f64>,
+    x: &mut Vec<f64>,
+) -> Option<Vec<f64>> {
     if basis.len() != n {
         return None;
     }
     // the columns of `w − M z = q`: `e_i` for `w_i`, `−M e_j` for `z_j`
-    let mut a = vec![0.0; n * n];
+    a.clear();
+    a.resize(n * n, 0.0);
     for (c, &label) in basis.iter().enumerate() {
         for r in 0..n {
             a[r * n + c] = if label < n {
@@ -92,8 +86,9 @@ fn basic_solution(m: &[f64], q: &[f64], n: usize, basis: &[usize]) -> Option<Vec
             };
         }
     }
-    let mut x = q.to_vec();
-    linalg::solve(&mut a, &mut x, n)?;
+    x.clear();
+    x.extend_from_slice(q);
+    linalg::solve(a, x, n)?;
     let tol = 1e-12 * (1.0 + x.iter().fold(0.0_f64, |s, v| s.max(v.abs())));
     if x.iter().any(|&v| !v.is_finite() || v < -tol) {
         return None;
@@ -107,22 +102,120 @@ fn basic_solution(m: &[f64], q: &[f64], n: usize, basis: &[usize]) -> Option<Vec
     Some(z)
 }
 
-/// An equilibrium of the polymatrix game whose player `i` pays, for strategy `a` against
-/// the others' mixed strategies `τ`,
-/// `cost_i(a) = Σ_{j≠i} Σ_b pair[i][j][a·k_j + b] τ_j(b) + constant[i][a]`, by Lemke's algorithm on the LCP of Miller and Zucker (1991):
-/// unknowns `τ` and one value `u_i` per player, `w_ia = cost_i(a) − u_i ≥ 0`,
-/// `Σ_a τ_i(a) − 1 ≥ 0`, complementary to `τ` and `u`. The constant goes into the
-/// diagonal block (`constant[i][a]` against every `τ_i(b)`) and a shift `K` into every
-/// block, which changes no equilibrium since every `τ_j` sums to 1 at a solution, and
-/// makes every block positive
-/// — so `M` is copositive-plus and Lemke's algorithm ends at a solution. `covering` is
-/// the covering vector on the `τ` rows (the `u` rows get 1). `None` if pivoting failed.
-///
-/// `warm` is a complementary basis returned by an earlier call on a game of the same
-/// shape: when it is still feasible for this game its solution is returned without
-/// pivoting (the equilibrium with the same supports and binding constraints), otherwise
-/// Lemke's algorithm starts cold. The basis of the equilibrium comes back with it.
-pub(crate) fn polymatrix_equilibrium(
+/// The linear complementarity problem of a polymatrix game, with its buffers kept
+/// between the calls of [`PolymatrixLcp::equilibrium`] (a method's hot loop then
+/// allocates little).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct PolymatrixLcp {
+    m: Vec<f64>,
+    q: Vec<f64>,
+    d: Vec<f64>,
+    a: Vec<f64>,
+    x: Vec<f64>,
+}
+
+impl PolymatrixLcp {
+    /// An equilibrium of the polymatrix game whose player `i` pays, for strategy `a`
+    /// against the others' mixed strategies `τ`,
+    /// `cost_i(a) = Σ_{j≠i} Σ_b pair(i, j)[a·k_j + b] τ_j(b) + constant(i, a)`, by
+    /// Lemke's algorithm on the LCP of Miller and Zucker (1991): unknowns `τ` and one
+    /// value `u_i` per player, `w_ia = cost_i(a) − u_i ≥ 0`, `Σ_a τ_i(a) − 1 ≥ 0`,
+    /// complementary to `τ` and `u`. The constant goes into the diagonal block
+    /// (`constant(i, a)` against every `τ_i(b)`) and a shift `K` into every block, which
+    /// changes no equilibrium since every `τ_j` sums to 1 at a solution, and makes every
+    /// block positive — so `M` is copositive-plus and Lemke's algorithm ends at a
+    /// solution. `covering` is the covering vector on the `τ` rows (the `u` rows get 1).
+    /// `None` if pivoting failed.
+    ///
+    /// `warm` is a complementary basis returned by an earlier call on a game of the same
+    /// shape: when it is still feasible for this game its solution is returned without
+    /// pivoting (the equilibrium with the same supports and binding constraints),
+    /// otherwise Lemke's algorithm starts cold. The basis of the equilibrium comes back
+    /// with it.
+    pub(crate) fn equilibrium<'p>(
+        &mut self,
+        actions: &[usize],
+        pair: impl Fn(usize, usize) -> &'p [f64],
+        constant: impl Fn(usize, usize) -> f64,
+        covering: &[f64],
+        max_pivots: usize,
+        warm: Option<&[usize]>,
+    ) -> Option<(Vec<Vec<f64>>, Vec<usize>)> {
+        let players = actions.len();
+        let mut offsets = Vec::with_capacity(players);
+        let mut total = 0;
+        for &k in actions {
+            offsets.push(total);
+            total += k;
+        }
+        // the smallest entry of a block, to shift every block to at least 1
+        let mut low = f64::INFINITY;
+        for (i, &k) in actions.iter().enumerate() {
+            for a in 0..k {
+                low = low.min(constant(i, a));
+            }
+            for j in (0..players).filter(|&j| j != i) {
+                low = pair(i, j).iter().fold(low, |l, &v| l.min(v));
+            }
+        }
+        if !low.is_finite() {
+            return None;
+        }
+        let shift = 1.0 - low.min(0.0);
+        let n = total + players;
+        let m = &mut self.m;
+        m.clear();
+        m.resize(n * n, 0.0);
+        for i in 0..players {
+            for a in 0..actions[i] {
+                let row = offsets[i] + a;
+                let r = &mut m[row * n..(row + 1) * n];
+                for j in 0..players {
+                    let cols = &mut r[offsets[j]..offsets[j] + actions[j]];
+                    if i == j {
+                        cols.fill(constant(i, a) + shift);
+                    } else {
+                        let block = &pair(i, j)[a * actions[j]..(a + 1) * actions[j]];
+                        for (dst, &v) in cols.iter_mut().zip(block) {
+                            *dst = v + shift;
+                        }
+                    }
+                }
+                r[total + i] = -1.0;
+                m[(total + i) * n + row] = 1.0;
+            }
+        }
+        self.q.clear();
+        self.q.resize(n, 0.0);
+        self.q[total..].fill(-1.0);
+        self.d.clear();
+        self.d.extend_from_slice(covering);
+        self.d.resize(n, 1.0);
+        // each player's τ, normalised; `None` if a player's block is empty
+        let strategies = |z: &[f64]| -> Option<Vec<Vec<f64>>> {
+            (0..players)
+                .map(|i| {
+                    let row = &z[offsets[i]..offsets[i] + actions[i]];
+                    let s: f64 = row.iter().sum();
+                    (s > 0.0 && s.is_finite()).then(|| row.iter().map(|x| x / s).collect())
+                })
+                .collect()
+        };
+        if let Some(basis) = warm
+            && let Some(z) = basic_solution(&self.m, &self.q, n, basis, &mut self.a, &mut self.x)
+            && let Some(tau) = strategies(&z)
+        {
+            return Some((tau, basis.to_vec()));
+        }
+        let (z, basis) = lemke(&self.m, &self.q, &self.d, n, max_pivots)?;
+        Some((strategies(&z)?, basis))
+    }
+}
+
+/// [`PolymatrixLcp::equilibrium`] with the pair blocks `pair[i][j]` (empty for `j = i`)
+/// and the constants `constant[i][a]` as nested vectors, in fresh buffers.
+#[cfg(test)]
+fn polymatrix_equilibrium(
     actions: &[usize],
     pair: &[Vec<Vec<f64>>],
     constant: &[Vec<f64>],
@@ -130,73 +223,14 @@ pub(crate) fn polymatrix_equilibrium(
     max_pivots: usize,
     warm: Option<&[usize]>,
 ) -> Option<(Vec<Vec<f64>>, Vec<usize>)> {
-    let players = actions.len();
-    let mut offsets = Vec::with_capacity(players);
-    let mut total = 0;
-    for &k in actions {
-        offsets.push(total);
-        total += k;
-    }
-    let entry = |i: usize, j: usize, a: usize, b: usize| {
-        if i == j {
-            constant[i][a]
-        } else {
-            pair[i][j][a * actions[j] + b]
-        }
-    };
-    // the smallest entry of a block, to shift every block to at least 1
-    let mut low = f64::INFINITY;
-    for i in 0..players {
-        for j in 0..players {
-            for a in 0..actions[i] {
-                for b in 0..actions[j] {
-                    low = low.min(entry(i, j, a, b));
-                }
-            }
-        }
-    }
-    if !low.is_finite() {
-        return None;
-    }
-    let shift = 1.0 - low.min(0.0);
-    let n = total + players;
-    let mut m = vec![0.0; n * n];
-    for i in 0..players {
-        for a in 0..actions[i] {
-            let row = offsets[i] + a;
-            for j in 0..players {
-                for b in 0..actions[j] {
-                    m[row * n + offsets[j] + b] = entry(i, j, a, b) + shift;
-                }
-            }
-            m[row * n + total + i] = -1.0;
-            m[(total + i) * n + row] = 1.0;
-        }
-    }
-    let mut q = vec![0.0; n];
-    let mut d = vec![1.0; n];
-    for i in 0..players {
-        q[total + i] = -1.0;
-    }
-    d[..total].copy_from_slice(covering);
-    // each player's τ, normalised; `None` if a player's block is empty
-    let strategies = |z: &[f64]| -> Option<Vec<Vec<f64>>> {
-        (0..players)
-            .map(|i| {
-                let row = &z[offsets[i]..offsets[i] + actions[i]];
-                let s: f64 = row.iter().sum();
-                (s > 0.0 && s.is_finite()).then(|| row.iter().map(|x| x / s).collect())
-            })
-            .collect()
-    };
-    if let Some(basis) = warm
-        && let Some(z) = basic_solution(&m, &q, n, basis)
-        && let Some(tau) = strategies(&z)
-    {
-        return Some((tau, basis.to_vec()));
-    }
-    let (z, basis) = lemke(&m, &q, &d, n, max_pivots)?;
-    Some((strategies(&z)?, basis))
+    PolymatrixLcp::default().equilibrium(
+        actions,
+        |i, j| &pair[i][j],
+        |i, a| constant[i][a],
+        covering,
+        max_pivots,
+        warm,
+    )
 }
 
 #[cfg(test)]

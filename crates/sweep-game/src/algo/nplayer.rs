@@ -101,10 +101,18 @@ impl Tables {
     /// The largest regret at `sigma`, on the rescaled costs (multiply by `range` for
     /// the original game's).
     pub(crate) fn regret(&self, sigma: &[Vec<f64>]) -> f64 {
-        let e = self.action_costs(sigma);
-        e.iter()
+        self.regret_with(sigma, &mut (Vec::new(), Scratch::default()))
+    }
+
+    /// [`Tables::regret`] in the buffers `work` (the expected costs and their scratch).
+    pub(crate) fn regret_with(&self, sigma: &[Vec<f64>], work: &mut (Vec<f64>, Scratch)) -> f64 {
+        let (flat, w) = work;
+        self.action_costs_into(sigma, flat, w);
+        self.offsets
+            .iter()
             .zip(sigma)
-            .map(|(c, s)| {
+            .map(|(&o, s)| {
+                let c = &flat[o..o + s.len()];
                 let mine: f64 = c.iter().zip(s).map(|(a, b)| a * b).sum();
                 let best = c.iter().copied().fold(f64::INFINITY, f64::min);
                 mine - best

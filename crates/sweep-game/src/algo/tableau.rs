@@ -32,40 +32,16 @@ impl Tableau {
     /// rows with a positive pivot, the smallest ratio rhs / pivot; on a tie, for each slack
     /// column in label order, the largest ratio column / pivot (the lexicographic rule for
     /// the right-hand side `1 − (ε, ε², …)`).
-    #[allow(
-        clippy::many_single_char_names,
-        reason = "matrix code in the textbook notation (n, m, i, j, k)"
-    )]
     pub(crate) fn ratio_row(&self, e: usize) -> Option<usize> {
-        let mut best: Option<usize> = None;
-        for r in 0..self.rows {
-            let p = self.at(r, e);
-            if p <= 1e-12 {
-                continue;
-            }
-            best = Some(match best {
-                None => r,
-                Some(b) => {
-                    let q = self.at(b, e);
-                    let mut choice = b;
-                    // key 0 is the rhs (smallest ratio wins), keys 1.. the slack columns
-                    // (largest ratio wins)
-                    let keys = std::iter::once(self.vars).chain(self.slack.iter().copied());
-                    for (k, c) in keys.enumerate() {
-                        let x = self.at(r, c) / p;
-                        let y = self.at(b, c) / q;
-                        if (x - y).abs() > 1e-12 * (1.0 + x.abs().max(y.abs())) {
-                            if (x < y) == (k == 0) {
-                                choice = r;
-                            }
-                            break;
-                        }
-                    }
-                    choice
-                }
-            });
-        }
-        best
+        let w = self.vars + 1;
+        let data = &self.data[..self.rows * w];
+        lexicographic_row(
+            data,
+            w,
+            e,
+            |r, k| self.at(r, self.slack[k]),
+            self.slack.len(),
+        )
     }
 
     #[allow(
@@ -91,6 +67,145 @@ impl Tableau {
         self.basis[r] = e;
     }
 
+    pub(crate) fn value(&self, label: usize) -> f64 {
+        self.basis
+            .iter()
+            .position(|&b| b == label)
+            .map_or(0.0, |r| self.rhs(r))
+    }
+}
+
+/// The lexicographic ratio test on a row-major tableau `data` of rows of `width`
+/// entries, the last the right-hand side: among the rows whose entry in column `col`
+/// (the pivot) is positive, the smallest ratio rhs / pivot; on a tie, for each slack
+/// key `k < keys` in order, the largest ratio `slack(r, k) / pivot`. `None` if no
+/// pivot is positive.
+pub(crate) fn lexicographic_row(
+    data: &[f64],
+    width: usize,
+    col: usize,
+    slack: impl Fn(usize, usize) -> f64,
+    keys: usize,
+) -> Option<usize> {
+    let differ = |x: f64, y: f64| (x - y).abs() > 1e-12 * (1.0 + x.abs().max(y.abs()));
+    // the best row, its pivot and its ratio
+    let mut best: Option<(usize, f64, f64)> = None;
+    for (r, row) in data.chunks_exact(width).enumerate() {
+        let p = row[col];
+        if p <= 1e-12 {
+            continue;
+        }
+        let ratio = row[width - 1] / p;
+        let Some((b, q, y)) = best else {
+            best = Some((r, p, ratio));
+            continue;
+        };
+        // key 0 is the rhs (smallest ratio wins), keys 1.. the slack columns (largest
+        // ratio wins)
+        let wins = if differ(ratio, y) {
+            ratio < y
+        } else {
+            (0..keys)
+                .map(|k| (slack(r, k) / p, slack(b, k) / q))
+                .find(|&(x, y)| differ(x, y))
+                .is_some_and(|(x, y)| x > y)
+        };
+        if wins {
+            best = Some((r, p, ratio));
+        }
+    }
+    best.map(|(r, _, _)| r)
+}
+
+/// A simplex tableau of Lemke's algorithm in compact form: `x_B + A x_N = b` with only
+/// the nonbasic columns stored (one per nonbasic label), so a pivot updates
+/// `rows × (nonbasic + 1)` entries instead of every variable's column.
+#[derive(Clone)]
+pub(crate) struct CompactTableau {
+    /// `rows × (nonbasic + 1)` entries, row-major; the last column is `b`.
+    data: Vec<f64>,
+    /// label of the basic variable of each row
+    pub(crate) basis: Vec<usize>,
+    /// label of the variable of each stored column
+    nonbasic: Vec<usize>,
+    /// the labels of the initial basis `0..rows`, for the lexicographic ratio test
+    slack_rows: usize,
+}
+
+impl CompactTableau {
+    /// The tableau `x_B + A x_N = b` with `x_B` the labels `0..rows` (the slack
+    /// basis): row `r` of `data` is `A`'s row (its column `c` of label `nonbasic[c]`)
+    /// followed by `b_r`.
+    pub(crate) fn new(data: Vec<f64>, nonbasic: Vec<usize>) -> Self {
+        let rows = data.len() / (nonbasic.len() + 1);
+        Self {
+            data,
+            basis: (0..rows).collect(),
+            nonbasic,
+            slack_rows: rows,
+        }
+    }
+
+    fn width(&self) -> usize {
+        self.nonbasic.len() + 1
+    }
+
+    /// The entry of row `r` in the column of `label` of the full tableau
+    /// (`B⁻¹` times the label's original column): a unit vector for a basic label.
+    fn column_entry(&self, r: usize, label: usize) -> f64 {
+        match self.nonbasic.iter().position(|&l| l == label) {
+            Some(c) => self.data[r * self.width() + c],
+            None => f64::from(u8::from(self.basis[r] == label)),
+        }
+    }
+
+    /// The right-hand side of row `r`: the value of its basic variable.
+    pub(crate) fn rhs(&self, r: usize) -> f64 {
+        self.data[r * self.width() + self.width() - 1]
+    }
+
+    /// The leaving row for the nonbasic `label` entering, by [`lexicographic_row`] on
+    /// the slack labels `0..rows`; `None` if `label` is basic or no row bounds it.
+    pub(crate) fn ratio_row(&self, label: usize) -> Option<usize> {
+        let c = self.nonbasic.iter().position(|&l| l == label)?;
+        lexicographic_row(
+            &self.data,
+            self.width(),
+            c,
+            |r, k| self.column_entry(r, k),
+            self.slack_rows,
+        )
+    }
+
+    /// Exchanges the basic variable of row `r` with the nonbasic `label`; the label
+    /// that left the basis (`None` if `label` is basic).
+    pub(crate) fn pivot(&mut self, r: usize, label: usize) -> Option<usize> {
+        let c = self.nonbasic.iter().position(|&l| l == label)?;
+        let w = self.width();
+        let (before, rest) = self.data.split_at_mut(r * w);
+        let (row, after) = rest.split_at_mut(w);
+        let p = row[c];
+        // the leaving variable's column takes the entering one's place: 1 in row r
+        row[c] = 1.0;
+        for x in row.iter_mut() {
+            *x /= p;
+        }
+        for other in before.chunks_exact_mut(w).chain(after.chunks_exact_mut(w)) {
+            let f = other[c];
+            if f != 0.0 {
+                other[c] = 0.0;
+                for (x, &y) in other.iter_mut().zip(row.iter()) {
+                    *x -= f * y;
+                }
+            }
+        }
+        let leaving = self.basis[r];
+        self.basis[r] = label;
+        self.nonbasic[c] = leaving;
+        Some(leaving)
+    }
+
+    /// The value of `label` (0 if nonbasic).
     pub(crate) fn value(&self, label: usize) -> f64 {
         self.basis
             .iter()
