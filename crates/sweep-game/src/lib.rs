@@ -52,6 +52,11 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
+// the unit tests (`mod tests` of each module) compare exactly representable values
+#![cfg_attr(
+    test,
+    allow(clippy::float_cmp, reason = "unit tests compare exact values")
+)]
 
 pub mod algo;
 mod error;

@@ -685,10 +685,6 @@ pub fn write<G: Game + ?Sized>(
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::float_cmp,
-    reason = "tests compare exactly representable values"
-)]
 mod tests {
     use super::*;
 

@@ -291,10 +291,6 @@ pub(crate) fn advance(profile: &mut [usize], actions: &[usize]) -> bool {
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::float_cmp,
-    reason = "tests compare exactly representable values"
-)]
 mod tests {
     use super::*;
 

@@ -127,10 +127,6 @@ pub fn min_cost_assignment(costs: &[f64], rows: usize, cols: usize) -> Result<As
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::float_cmp,
-    reason = "tests compare exactly representable values"
-)]
 mod tests {
     use super::*;
     use proptest::prelude::*;

@@ -135,10 +135,6 @@ fn cost_checked<G: Game + ?Sized>(
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::float_cmp,
-    reason = "tests compare exactly representable values"
-)]
 mod tests {
     use super::*;
     use crate::game::DenseGame;

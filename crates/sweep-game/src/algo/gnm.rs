@@ -7,12 +7,12 @@ use std::collections::HashMap;
 use crate::error::Error;
 use crate::game::Game;
 use crate::profile::MixedProfile;
-use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
+use crate::solver::{Equilibrium, Run, Solution, Termination};
 
 use super::expect::{Expectations, Scratch};
 use super::liap::SplitMix;
 use super::linalg::{Lu, solve};
-use super::nplayer::Tables;
+use super::nplayer::{OnTables, Tables, tables_solver};
 use super::regret::max_regret;
 
 /// Mixed equilibria of an N-player game on the path of the global Newton method: a
@@ -627,19 +627,12 @@ fn first_crossing(g0: &[f64], g1: &[f64]) -> Option<(f64, usize)> {
         .min_by(|x, y| x.0.total_cmp(&y.0))
 }
 
-impl<G: Game + ?Sized> Solver<G> for GlobalNewton {
-    fn name(&self) -> &'static str {
-        "gnm"
-    }
+tables_solver!(GlobalNewton, "gnm");
 
-    fn solve_with(
-        &self,
-        game: &G,
-        limits: &Limits,
-        on_equilibrium: &mut dyn FnMut(&Equilibrium) -> Flow,
-    ) -> Result<Solution, Error> {
-        let t = Tables::new(game, limits)?;
-        let mut run = Run::new(limits, on_equilibrium);
+impl GlobalNewton {
+    /// Solves the game of `c`, as [`Solver::solve_with`](crate::solver::Solver::solve_with).
+    fn on_tables<G: Game + ?Sized>(&self, c: OnTables<'_, '_, G>) -> Result<Solution, Error> {
+        let (game, t, mut run, limits) = c.into_parts();
         let mut found: Vec<MixedProfile> = Vec::new();
         let mut error = None;
         let target = self.tolerance;

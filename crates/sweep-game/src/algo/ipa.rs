@@ -4,12 +4,12 @@
 use crate::error::Error;
 use crate::game::Game;
 use crate::profile::MixedProfile;
-use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
+use crate::solver::{Run, Solution, Termination};
 
 use super::expect::{Expectations, Scratch};
 use super::lemke::PolymatrixLcp;
 use super::liap::SplitMix;
-use super::nplayer::{Tables, finish_with};
+use super::nplayer::{OnTables, Tables, finish_with, tables_solver};
 
 /// One mixed equilibrium of an N-player game by iterated polymatrix approximation.
 ///
@@ -233,19 +233,12 @@ impl IteratedPolymatrix {
     }
 }
 
-impl<G: Game + ?Sized> Solver<G> for IteratedPolymatrix {
-    fn name(&self) -> &'static str {
-        "ipa"
-    }
+tables_solver!(IteratedPolymatrix, "ipa");
 
-    fn solve_with(
-        &self,
-        game: &G,
-        limits: &Limits,
-        on_equilibrium: &mut dyn FnMut(&Equilibrium) -> Flow,
-    ) -> Result<Solution, Error> {
-        let t = Tables::new(game, limits)?;
-        let mut run = Run::new(limits, on_equilibrium);
+impl IteratedPolymatrix {
+    /// Solves the game of `c`, as [`Solver::solve_with`](crate::solver::Solver::solve_with).
+    fn on_tables<G: Game + ?Sized>(&self, c: OnTables<'_, '_, G>) -> Result<Solution, Error> {
+        let (game, t, mut run, limits) = c.into_parts();
         let (sigma, termination) = match self.iterate(&t, &mut run) {
             Outcome::Equilibrium(s) => (s, Termination::Complete),
             Outcome::Best(s, term) => (s, term),
@@ -261,6 +254,7 @@ mod tests {
     use crate::algo::max_regret;
     use crate::algo::nplayer::fixtures::{assert_cyclic_pennies_solved, cyclic_pennies};
     use crate::game::DenseGame;
+    use crate::solver::{Limits, Solver};
     use crate::space::ProfileSpace;
 
     #[test]

@@ -3,9 +3,9 @@
 use crate::error::Error;
 use crate::game::Game;
 use crate::profile::MixedProfile;
-use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
+use crate::solver::{Equilibrium, Run, Solution, Termination};
 
-use super::nplayer::Tables;
+use super::nplayer::{OnTables, Tables, tables_solver};
 use super::regret::max_regret;
 
 /// Mixed equilibria of N-player games as the zeros of the Lyapunov function
@@ -229,19 +229,12 @@ fn descend(
     }
 }
 
-impl<G: Game + ?Sized> Solver<G> for Liapunov {
-    fn name(&self) -> &'static str {
-        "liap"
-    }
+tables_solver!(Liapunov, "liap");
 
-    fn solve_with(
-        &self,
-        game: &G,
-        limits: &Limits,
-        on_equilibrium: &mut dyn FnMut(&Equilibrium) -> Flow,
-    ) -> Result<Solution, Error> {
-        let t = Tables::new(game, limits)?;
-        let mut run = Run::new(limits, on_equilibrium);
+impl Liapunov {
+    /// Solves the game of `c`, as [`Solver::solve_with`](crate::solver::Solver::solve_with).
+    fn on_tables<G: Game + ?Sized>(&self, c: OnTables<'_, '_, G>) -> Result<Solution, Error> {
+        let (game, t, mut run, limits) = c.into_parts();
         let target = self.tolerance;
         let mut rng = SplitMix(self.seed);
         let mut found: Vec<MixedProfile> = Vec::new();

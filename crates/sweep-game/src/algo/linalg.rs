@@ -197,10 +197,6 @@ pub(crate) fn for_each_subset(n: usize, k: usize, mut f: impl FnMut(u64) -> bool
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::float_cmp,
-    reason = "tests compare exactly representable values"
-)]
 mod tests {
     use super::*;
 

@@ -259,6 +259,54 @@ impl Tables {
     }
 }
 
+/// What an N-player method solves a game from: the game, its [`Tables`], the run (with
+/// the caller's callback) and the limits.
+pub(crate) struct OnTables<'a, 'r, G: ?Sized> {
+    pub(crate) game: &'a G,
+    pub(crate) t: Tables,
+    pub(crate) run: Run<'r>,
+    pub(crate) limits: &'a Limits,
+}
+
+impl<'a, 'r, G: ?Sized> OnTables<'a, 'r, G> {
+    /// The game, its tables, the run and the limits.
+    pub(crate) fn into_parts(self) -> (&'a G, Tables, Run<'r>, &'a Limits) {
+        (self.game, self.t, self.run, self.limits)
+    }
+}
+
+/// Implements [`Solver`](crate::solver::Solver), named `$name`, for the N-player method
+/// `$ty`, whose inherent `on_tables` solves a game from its [`OnTables`]: the tables are
+/// built and the run begun here, once for every such method.
+macro_rules! tables_solver {
+    ($ty:ty, $name:literal) => {
+        impl<G: $crate::game::Game + ?Sized> $crate::solver::Solver<G> for $ty {
+            fn name(&self) -> &'static str {
+                $name
+            }
+
+            fn solve_with(
+                &self,
+                game: &G,
+                limits: &$crate::solver::Limits,
+                on_equilibrium: &mut dyn FnMut(
+                    &$crate::solver::Equilibrium,
+                ) -> $crate::solver::Flow,
+            ) -> Result<$crate::solver::Solution, $crate::error::Error> {
+                let t = $crate::algo::nplayer::Tables::new(game, limits)?;
+                let run = $crate::solver::Run::new(limits, on_equilibrium);
+                self.on_tables($crate::algo::nplayer::OnTables {
+                    game,
+                    t,
+                    run,
+                    limits,
+                })
+            }
+        }
+    };
+}
+pub(crate) use tables_solver;
+
 /// A tensor in row-major profile order rearranged with player `i`'s axis outermost.
 fn own_action_outermost(row: &[f64], space: &ProfileSpace, i: usize) -> Vec<f64> {
     let stride = space.strides()[i];

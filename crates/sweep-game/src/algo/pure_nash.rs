@@ -138,10 +138,6 @@ impl<G: Game + ?Sized> Solver<G> for PureNash {
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::float_cmp,
-    reason = "tests compare exactly representable values"
-)]
 mod tests {
     use super::*;
     use crate::game::{ClosureGame, DenseGame};

@@ -6,10 +6,10 @@ use std::cell::RefCell;
 use crate::error::Error;
 use crate::game::Game;
 use crate::profile::MixedProfile;
-use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
+use crate::solver::{Run, Solution, Termination};
 
 use super::expect::Scratch;
-use super::nplayer::{Tables, finish_with};
+use super::nplayer::{OnTables, Tables, finish_with, tables_solver};
 
 /// One mixed equilibrium of an N-player game by a variable-dimension simplicial
 /// algorithm on the product of the players' simplices, restarted on a grid twice as fine
@@ -421,19 +421,12 @@ fn polished(grid: &Grid<'_>, counts: &[i64], target: f64) -> Option<(f64, MixedP
     None
 }
 
-impl<G: Game + ?Sized> Solver<G> for SimplicialSubdivision {
-    fn name(&self) -> &'static str {
-        "simpdiv"
-    }
+tables_solver!(SimplicialSubdivision, "simpdiv");
 
-    fn solve_with(
-        &self,
-        game: &G,
-        limits: &Limits,
-        on_equilibrium: &mut dyn FnMut(&Equilibrium) -> Flow,
-    ) -> Result<Solution, Error> {
-        let t = Tables::new(game, limits)?;
-        let mut run = Run::new(limits, on_equilibrium);
+impl SimplicialSubdivision {
+    /// Solves the game of `c`, as [`Solver::solve_with`](crate::solver::Solver::solve_with).
+    fn on_tables<G: Game + ?Sized>(&self, c: OnTables<'_, '_, G>) -> Result<Solution, Error> {
+        let (game, t, mut run, limits) = c.into_parts();
         let target = self.tolerance;
         let mut m: i64 = 2;
         let mut counts = vec![0; t.d];
@@ -482,6 +475,7 @@ mod tests {
     use super::*;
     use crate::algo::nplayer::fixtures::{assert_cyclic_pennies_solved, cyclic_pennies};
     use crate::game::DenseGame;
+    use crate::solver::{Equilibrium, Limits, Solver};
     use crate::space::ProfileSpace;
 
     /// Cyclic pennies where player 0 pays 2 for a mismatch on action 0: the unique

@@ -68,10 +68,6 @@ impl<F: Fn(usize, &[usize]) -> f64> Game for ClosureGame<F> {
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::float_cmp,
-    reason = "tests compare exactly representable values"
-)]
 mod tests {
     use super::*;
     use crate::space::ProfileSpace;

@@ -241,10 +241,6 @@ impl Game for DenseGame {
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::float_cmp,
-    reason = "tests compare exactly representable values"
-)]
 mod tests {
     use super::*;
 

@@ -272,10 +272,6 @@ impl Game for SharedRewardGame {
 }
 
 #[cfg(test)]
-#[allow(
-    clippy::float_cmp,
-    reason = "tests compare exactly representable values"
-)]
 mod tests {
     use super::*;
     use crate::space::ProfileSpace;
