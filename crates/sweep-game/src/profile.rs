@@ -2,6 +2,7 @@
 
 use crate::error::Error;
 use crate::game::Game;
+use crate::space::check_actions;
 
 /// Tolerance on Σ probabilities = 1 accepted by [`MixedProfile::new`].
 pub const PROBABILITY_TOLERANCE: f64 = 1e-9;
@@ -71,27 +72,16 @@ impl MixedProfile {
     ///
     /// [`Error::LengthMismatch`] or [`Error::ActionOutOfRange`].
     pub fn pure<G: Game + ?Sized>(game: &G, profile: &[usize]) -> Result<Self, Error> {
-        if profile.len() != game.num_players() {
-            return Err(Error::LengthMismatch {
-                what: "profile",
-                expected: game.num_players(),
-                got: profile.len(),
-            });
-        }
-        let mut probabilities = Vec::with_capacity(profile.len());
-        for (player, &action) in profile.iter().enumerate() {
-            let actions = game.num_actions(player);
-            if action >= actions {
-                return Err(Error::ActionOutOfRange {
-                    player,
-                    action,
-                    actions,
-                });
-            }
-            let mut row = vec![0.0; actions];
-            row[action] = 1.0;
-            probabilities.push(row);
-        }
+        check_pure(game, profile)?;
+        let probabilities = profile
+            .iter()
+            .enumerate()
+            .map(|(player, &action)| {
+                let mut row = vec![0.0; game.num_actions(player)];
+                row[action] = 1.0;
+                row
+            })
+            .collect();
         Ok(Self { probabilities })
     }
 
@@ -167,4 +157,15 @@ impl MixedProfile {
         }
         d
     }
+}
+
+/// Checks that `profile` is a pure profile of `game`: one action per player, each in
+/// range.
+///
+/// # Errors
+///
+/// [`Error::LengthMismatch`] or [`Error::ActionOutOfRange`] (the first player out of
+/// range).
+pub(crate) fn check_pure<G: Game + ?Sized>(game: &G, profile: &[usize]) -> Result<(), Error> {
+    check_actions(game.num_players(), |i| game.num_actions(i), profile)
 }

@@ -75,6 +75,38 @@ pub struct ProfileSpace {
     len: usize,
 }
 
+/// Checks that `profile` picks one action for each of `n` players, player `i`'s below
+/// `actions(i)`.
+///
+/// # Errors
+///
+/// [`Error::LengthMismatch`] or [`Error::ActionOutOfRange`] (the first player out of
+/// range).
+pub(crate) fn check_actions(
+    n: usize,
+    actions: impl Fn(usize) -> usize,
+    profile: &[usize],
+) -> Result<(), Error> {
+    if profile.len() != n {
+        return Err(Error::LengthMismatch {
+            what: "profile",
+            expected: n,
+            got: profile.len(),
+        });
+    }
+    for (player, &action) in profile.iter().enumerate() {
+        let actions = actions(player);
+        if action >= actions {
+            return Err(Error::ActionOutOfRange {
+                player,
+                action,
+                actions,
+            });
+        }
+    }
+    Ok(())
+}
+
 impl ProfileSpace {
     /// The space of `actions[i]` actions for each player `i`, with the default limit
     /// [`DEFAULT_MAX_PROFILES`].
@@ -103,6 +135,17 @@ impl ProfileSpace {
             strides,
             len,
         })
+    }
+
+    /// This space, when it has at most `max_profiles` profiles (a game's
+    /// [`Game::profile_space`](crate::game::Game::profile_space) for a stored space).
+    pub(crate) fn within(&self, max_profiles: usize) -> Result<Self, Error> {
+        if self.len > max_profiles {
+            return Err(Error::TooManyProfiles {
+                limit: max_profiles,
+            });
+        }
+        Ok(self.clone())
     }
 
     /// Number of players.
@@ -171,23 +214,7 @@ impl ProfileSpace {
     ///
     /// [`Error::LengthMismatch`] or [`Error::ActionOutOfRange`].
     pub fn check_profile(&self, profile: &[usize]) -> Result<(), Error> {
-        if profile.len() != self.actions.len() {
-            return Err(Error::LengthMismatch {
-                what: "profile",
-                expected: self.actions.len(),
-                got: profile.len(),
-            });
-        }
-        for (player, (&action, &actions)) in profile.iter().zip(&self.actions).enumerate() {
-            if action >= actions {
-                return Err(Error::ActionOutOfRange {
-                    player,
-                    action,
-                    actions,
-                });
-            }
-        }
-        Ok(())
+        check_actions(self.actions.len(), |i| self.actions[i], profile)
     }
 
     /// The profile with row-major index `index`.

@@ -2,7 +2,7 @@
 
 use crate::error::Error;
 use crate::game::Game;
-use crate::profile::MixedProfile;
+use crate::profile::{MixedProfile, check_pure};
 use crate::solver::Limits;
 use crate::space::advance;
 
@@ -32,24 +32,8 @@ use crate::space::advance;
 ///
 /// `Σ_i k_i` cost evaluations.
 pub fn pure_regrets<G: Game + ?Sized>(game: &G, profile: &[usize]) -> Result<Vec<f64>, Error> {
+    check_pure(game, profile)?;
     let n = game.num_players();
-    if profile.len() != n {
-        return Err(Error::LengthMismatch {
-            what: "profile",
-            expected: n,
-            got: profile.len(),
-        });
-    }
-    for (player, &action) in profile.iter().enumerate() {
-        let actions = game.num_actions(player);
-        if action >= actions {
-            return Err(Error::ActionOutOfRange {
-                player,
-                action,
-                actions,
-            });
-        }
-    }
     let mut dev = profile.to_vec();
     let mut out = Vec::with_capacity(n);
     for i in 0..n {

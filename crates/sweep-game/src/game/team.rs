@@ -99,12 +99,7 @@ impl Game for TeamGame {
         self.space.actions().to_vec()
     }
     fn profile_space(&self, max_profiles: usize) -> Result<ProfileSpace, Error> {
-        if self.space.len() > max_profiles {
-            return Err(Error::TooManyProfiles {
-                limit: max_profiles,
-            });
-        }
-        Ok(self.space.clone())
+        self.space.within(max_profiles)
     }
     fn is_identical_interest(&self) -> bool {
         true
