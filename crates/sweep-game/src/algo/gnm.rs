@@ -141,8 +141,9 @@ struct Homotopy<'t> {
     b: Vec<f64>,
     /// the expected costs of the last evaluation (reused buffers)
     scratch: RefCell<Expectations>,
-    /// the expected costs of each action and scratch, for [`Homotopy::residual`]
-    costs: RefCell<(Vec<f64>, Scratch)>,
+    /// the expected costs of each action, scratch and the profile, for
+    /// [`Homotopy::residual`]
+    costs: RefCell<(Vec<f64>, Scratch, Vec<Vec<f64>>)>,
 }
 
 /// `H` and its Jacobian at one point of one piece.
@@ -178,16 +179,26 @@ impl Homotopy<'_> {
     /// `r(z)` on the piece `s` (its linear extension beyond the piece): `z_a − v_i` on
     /// the support, 0 off it.
     fn sigma(&self, z: &[f64], s: &[bool]) -> Vec<Vec<f64>> {
+        let mut out = Vec::new();
+        self.sigma_into(z, s, &mut out);
+        out
+    }
+
+    /// [`Homotopy::sigma`] into `out` (its rows reused).
+    fn sigma_into(&self, z: &[f64], s: &[bool], out: &mut Vec<Vec<f64>>) {
         let t = self.t;
-        let v = self.values(z, s);
-        (0..t.n)
-            .map(|i| {
-                let o = t.offsets[i];
-                (o..o + t.space.actions()[i])
-                    .map(|k| if s[k] { z[k] - v[i] } else { 0.0 })
-                    .collect()
-            })
-            .collect()
+        out.resize(t.n, Vec::new());
+        for (i, row) in out.iter_mut().enumerate() {
+            let o = t.offsets[i];
+            let range = o..o + t.space.actions()[i];
+            let (sum, count) = range
+                .clone()
+                .filter(|&k| s[k])
+                .fold((0.0, 0.0), |(a, c), k| (a + z[k], c + 1.0));
+            let v = (sum - 1.0) / count;
+            row.clear();
+            row.extend(range.map(|k| if s[k] { z[k] - v } else { 0.0 }));
+        }
     }
 
     /// The piece's constraints, `≤ 0` inside it: `−σ_a` on the support, `z_a − v_i`
@@ -262,10 +273,10 @@ impl Homotopy<'_> {
     fn residual(&self, y: &[f64], s: &[bool]) -> Vec<f64> {
         let t = self.t;
         let d = t.d;
-        let sigma = self.sigma(&y[..d], s);
         let mut buffers = self.costs.borrow_mut();
-        let (e, w) = &mut *buffers;
-        t.action_costs_into(&sigma, e, w);
+        let (e, w, sigma) = &mut *buffers;
+        self.sigma_into(&y[..d], s, sigma);
+        t.action_costs_into(sigma, e, w);
         let mut h = vec![0.0; d];
         for (i, row) in sigma.iter().enumerate() {
             for (a, &p) in row.iter().enumerate() {

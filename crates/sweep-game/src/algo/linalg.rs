@@ -72,13 +72,17 @@ fn substitute(lu: &[f64], pivots: &[usize], b: &mut [f64]) {
     for (col, &p) in pivots.iter().enumerate() {
         b.swap(col, p);
     }
-    for col in 0..n {
-        let bc = b[col];
-        if bc != 0.0 {
-            for r in col + 1..n {
-                b[r] -= lu[r * n + col] * bc;
+    // forward: row by row, each row's subtractions in column order (the arithmetic of
+    // eliminating column by column), skipping zeros
+    for r in 1..n {
+        let (done, rest) = b.split_at_mut(r);
+        let mut acc = rest[0];
+        for (&l, &x) in lu[r * n..r * n + r].iter().zip(done.iter()) {
+            if x != 0.0 {
+                acc -= l * x;
             }
         }
+        rest[0] = acc;
     }
     for col in (0..n).rev() {
         let row = &lu[col * n + col + 1..(col + 1) * n];
