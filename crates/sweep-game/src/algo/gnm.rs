@@ -63,8 +63,8 @@ use super::regret::max_regret;
 /// `λ = lambda_end`; with [`Termination::Stalled`] if every path stalls (its step
 /// collapses below 1e-12, it loops, or it takes `max_steps` steps); with
 /// [`Termination::IterationLimit`] / [`Termination::TimeLimit`] when a budget of
-/// [`Limits`] runs out — each keeps what it has reported. An iteration is one
-/// predictor–corrector step (a halved step counts again).
+/// [`Limits`](crate::solver::Limits) runs out — each keeps what it has reported. An
+/// iteration is one predictor–corrector step (a halved step counts again).
 ///
 /// # Examples
 ///

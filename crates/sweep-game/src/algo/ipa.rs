@@ -32,18 +32,18 @@ use super::nplayer::{OnTables, Tables, finish_with, tables_solver};
 /// **The iteration.** From the centroid, each step solves the approximation at `σ` and
 /// moves to `σ + α (τ − σ)` with the largest `α` of `1, ½, ¼, ⅛` that lowers the
 /// regret (a damping of Govindan and Wilson's method, which Gambit applies in the
-/// Kohlberg–Mertens coordinates instead, with a fixed `α = 0.2`). Once the
-/// regret is below 10⁻³ of the cost range, every step also tries the polish (Newton's method on the indifference equations of the
-/// support). The damped iteration can cycle between equilibria of successive
-/// approximations (a step that lowers the regret is then not found): when none does,
-/// it restarts from a random profile with a new covering vector (both seeded). The
-/// run ends as soon as a
-/// profile's regret is at most `tolerance × (max cost − min cost)`, with
+/// Kohlberg–Mertens coordinates instead, with a fixed `α = 0.2`). Once the regret is
+/// below 10⁻³ of the cost range, every step also tries the polish (Newton's method on
+/// the indifference equations of the support). The damped iteration can cycle between
+/// equilibria of successive approximations (a step that lowers the regret is then not
+/// found): when none does, it restarts from a random profile with a new covering vector
+/// (both seeded). The run ends as soon as a profile's regret is at most
+/// `tolerance × (max cost − min cost)`, with
 /// [`Termination::Stalled`] (reporting the best profile met, with its regret) after
 /// `max_steps` approximations or when Lemke's algorithm fails (it does not in exact
 /// arithmetic: the LCP is copositive-plus), and with [`Termination::IterationLimit`] /
-/// [`Termination::TimeLimit`] when a budget of [`Limits`] runs out. An iteration is one
-/// polymatrix approximation solved.
+/// [`Termination::TimeLimit`] when a budget of [`Limits`](crate::solver::Limits) runs
+/// out. An iteration is one polymatrix approximation solved.
 ///
 /// # Examples
 ///

@@ -52,8 +52,8 @@ use super::nplayer::{OnTables, Tables, finish_with, tables_solver};
 /// refined until a grid point does. The run ends with
 /// [`Termination::Stalled`] (reporting its best point with its regret) when the mesh
 /// would pass `2^-max_doublings`, and with [`Termination::IterationLimit`] /
-/// [`Termination::TimeLimit`] when a budget of [`Limits`] runs out. An iteration is one
-/// vertex of the path (one pivot).
+/// [`Termination::TimeLimit`] when a budget of [`Limits`](crate::solver::Limits) runs
+/// out. An iteration is one vertex of the path (one pivot).
 ///
 /// # Examples
 ///
