@@ -7,12 +7,12 @@ use std::collections::HashMap;
 use crate::error::Error;
 use crate::game::Game;
 use crate::profile::MixedProfile;
-use crate::solver::{Equilibrium, Flow, Limits, Run, Solution, Solver, Termination};
+use crate::solver::{Equilibrium, Run, Solution, Termination};
 
 use super::expect::{Expectations, Scratch};
 use super::liap::SplitMix;
 use super::linalg::{Lu, solve};
-use super::nplayer::Tables;
+use super::nplayer::{OnTables, Tables, tables_solver};
 use super::regret::max_regret;
 
 /// Mixed equilibria of an N-player game on the path of the global Newton method: a
@@ -63,8 +63,8 @@ use super::regret::max_regret;
 /// `λ = lambda_end`; with [`Termination::Stalled`] if every path stalls (its step
 /// collapses below 1e-12, it loops, or it takes `max_steps` steps); with
 /// [`Termination::IterationLimit`] / [`Termination::TimeLimit`] when a budget of
-/// [`Limits`] runs out — each keeps what it has reported. An iteration is one
-/// predictor–corrector step (a halved step counts again).
+/// [`Limits`](crate::solver::Limits) runs out — each keeps what it has reported. An
+/// iteration is one predictor–corrector step (a halved step counts again).
 ///
 /// # Examples
 ///
@@ -141,8 +141,9 @@ struct Homotopy<'t> {
     b: Vec<f64>,
     /// the expected costs of the last evaluation (reused buffers)
     scratch: RefCell<Expectations>,
-    /// the expected costs of each action and scratch, for [`Homotopy::residual`]
-    costs: RefCell<(Vec<f64>, Scratch)>,
+    /// the expected costs of each action, scratch and the profile, for
+    /// [`Homotopy::residual`]
+    costs: RefCell<(Vec<f64>, Scratch, Vec<Vec<f64>>)>,
 }
 
 /// `H` and its Jacobian at one point of one piece.
@@ -178,16 +179,26 @@ impl Homotopy<'_> {
     /// `r(z)` on the piece `s` (its linear extension beyond the piece): `z_a − v_i` on
     /// the support, 0 off it.
     fn sigma(&self, z: &[f64], s: &[bool]) -> Vec<Vec<f64>> {
+        let mut out = Vec::new();
+        self.sigma_into(z, s, &mut out);
+        out
+    }
+
+    /// [`Homotopy::sigma`] into `out` (its rows reused).
+    fn sigma_into(&self, z: &[f64], s: &[bool], out: &mut Vec<Vec<f64>>) {
         let t = self.t;
-        let v = self.values(z, s);
-        (0..t.n)
-            .map(|i| {
-                let o = t.offsets[i];
-                (o..o + t.space.actions()[i])
-                    .map(|k| if s[k] { z[k] - v[i] } else { 0.0 })
-                    .collect()
-            })
-            .collect()
+        out.resize(t.n, Vec::new());
+        for (i, row) in out.iter_mut().enumerate() {
+            let o = t.offsets[i];
+            let range = o..o + t.space.actions()[i];
+            let (sum, count) = range
+                .clone()
+                .filter(|&k| s[k])
+                .fold((0.0, 0.0), |(a, c), k| (a + z[k], c + 1.0));
+            let v = (sum - 1.0) / count;
+            row.clear();
+            row.extend(range.map(|k| if s[k] { z[k] - v } else { 0.0 }));
+        }
     }
 
     /// The piece's constraints, `≤ 0` inside it: `−σ_a` on the support, `z_a − v_i`
@@ -262,10 +273,10 @@ impl Homotopy<'_> {
     fn residual(&self, y: &[f64], s: &[bool]) -> Vec<f64> {
         let t = self.t;
         let d = t.d;
-        let sigma = self.sigma(&y[..d], s);
         let mut buffers = self.costs.borrow_mut();
-        let (e, w) = &mut *buffers;
-        t.action_costs_into(&sigma, e, w);
+        let (e, w, sigma) = &mut *buffers;
+        self.sigma_into(&y[..d], s, sigma);
+        t.action_costs_into(sigma, e, w);
         let mut h = vec![0.0; d];
         for (i, row) in sigma.iter().enumerate() {
             for (a, &p) in row.iter().enumerate() {
@@ -627,19 +638,12 @@ fn first_crossing(g0: &[f64], g1: &[f64]) -> Option<(f64, usize)> {
         .min_by(|x, y| x.0.total_cmp(&y.0))
 }
 
-impl<G: Game + ?Sized> Solver<G> for GlobalNewton {
-    fn name(&self) -> &'static str {
-        "gnm"
-    }
+tables_solver!(GlobalNewton, "gnm");
 
-    fn solve_with(
-        &self,
-        game: &G,
-        limits: &Limits,
-        on_equilibrium: &mut dyn FnMut(&Equilibrium) -> Flow,
-    ) -> Result<Solution, Error> {
-        let t = Tables::new(game, limits)?;
-        let mut run = Run::new(limits, on_equilibrium);
+impl GlobalNewton {
+    /// Solves the game of `c`, as [`Solver::solve_with`](crate::solver::Solver::solve_with).
+    fn on_tables<G: Game + ?Sized>(&self, c: OnTables<'_, '_, G>) -> Result<Solution, Error> {
+        let (game, t, mut run, limits) = c.into_parts();
         let mut found: Vec<MixedProfile> = Vec::new();
         let mut error = None;
         let target = self.tolerance;

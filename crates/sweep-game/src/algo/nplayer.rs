@@ -101,10 +101,18 @@ impl Tables {
     /// The largest regret at `sigma`, on the rescaled costs (multiply by `range` for
     /// the original game's).
     pub(crate) fn regret(&self, sigma: &[Vec<f64>]) -> f64 {
-        let e = self.action_costs(sigma);
-        e.iter()
+        self.regret_with(sigma, &mut (Vec::new(), Scratch::default()))
+    }
+
+    /// [`Tables::regret`] in the buffers `work` (the expected costs and their scratch).
+    pub(crate) fn regret_with(&self, sigma: &[Vec<f64>], work: &mut (Vec<f64>, Scratch)) -> f64 {
+        let (flat, w) = work;
+        self.action_costs_into(sigma, flat, w);
+        self.offsets
+            .iter()
             .zip(sigma)
-            .map(|(c, s)| {
+            .map(|(&o, s)| {
+                let c = &flat[o..o + s.len()];
                 let mine: f64 = c.iter().zip(s).map(|(a, b)| a * b).sum();
                 let best = c.iter().copied().fold(f64::INFINITY, f64::min);
                 mine - best
@@ -250,6 +258,54 @@ impl Tables {
         Some(MixedProfile::from_raw(clamp_rows(sigma, 1e-12)?))
     }
 }
+
+/// What an N-player method solves a game from: the game, its [`Tables`], the run (with
+/// the caller's callback) and the limits.
+pub(crate) struct OnTables<'a, 'r, G: ?Sized> {
+    pub(crate) game: &'a G,
+    pub(crate) t: Tables,
+    pub(crate) run: Run<'r>,
+    pub(crate) limits: &'a Limits,
+}
+
+impl<'a, 'r, G: ?Sized> OnTables<'a, 'r, G> {
+    /// The game, its tables, the run and the limits.
+    pub(crate) fn into_parts(self) -> (&'a G, Tables, Run<'r>, &'a Limits) {
+        (self.game, self.t, self.run, self.limits)
+    }
+}
+
+/// Implements [`Solver`](crate::solver::Solver), named `$name`, for the N-player method
+/// `$ty`, whose inherent `on_tables` solves a game from its [`OnTables`]: the tables are
+/// built and the run begun here, once for every such method.
+macro_rules! tables_solver {
+    ($ty:ty, $name:literal) => {
+        impl<G: $crate::game::Game + ?Sized> $crate::solver::Solver<G> for $ty {
+            fn name(&self) -> &'static str {
+                $name
+            }
+
+            fn solve_with(
+                &self,
+                game: &G,
+                limits: &$crate::solver::Limits,
+                on_equilibrium: &mut dyn FnMut(
+                    &$crate::solver::Equilibrium,
+                ) -> $crate::solver::Flow,
+            ) -> Result<$crate::solver::Solution, $crate::error::Error> {
+                let t = $crate::algo::nplayer::Tables::new(game, limits)?;
+                let run = $crate::solver::Run::new(limits, on_equilibrium);
+                self.on_tables($crate::algo::nplayer::OnTables {
+                    game,
+                    t,
+                    run,
+                    limits,
+                })
+            }
+        }
+    };
+}
+pub(crate) use tables_solver;
 
 /// A tensor in row-major profile order rearranged with player `i`'s axis outermost.
 fn own_action_outermost(row: &[f64], space: &ProfileSpace, i: usize) -> Vec<f64> {
