@@ -4,21 +4,33 @@
 //! profiler (callgrind counts the same instructions every run) and for a quick timing.
 //!
 //! `cargo run --release -p sweep-planner --example time_step -- [SECTORS [ROBOTS [STEPS
-//! [fresh]]]]` (defaults 1000 100 10) prints the mean wall time of a step and the first
-//! robots' operators. With `fresh` every step has a planner of its own, which keeps no
-//! travel times from an earlier step (the world's shortest-path rows stay cached).
+//! [WORDS]]]]` (defaults 1000 100 10) prints the mean wall time of a step, the plan's
+//! makespan estimate and the first robots' operators. The trailing words: `fresh` gives
+//! every step a planner of its own, which keeps no travel times from an earlier step
+//! (the world's shortest-path rows stay cached); `exact` plans exactly at any size,
+//! `narrowed` narrows at any size ([`sweep_planner::Candidates`]; by default, above
+//! 250,000 robots × goals).
 
 use std::time::Instant;
 use sweep_core::{MissionState, Planner, SectorId, Topology};
-use sweep_planner::TimeAware;
+use sweep_planner::{Candidates, TimeAware, TimeCost, TimeStep};
 use sweep_world::OfficeGenerator;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
-    let fresh = args.last().is_some_and(|a| a == "fresh");
-    if fresh {
-        args.pop();
-    }
+    let word = |args: &mut Vec<String>, w: &str| {
+        let found = args.iter().any(|a| a == w);
+        args.retain(|a| a != w);
+        found
+    };
+    let fresh = word(&mut args, "fresh");
+    let candidates = if word(&mut args, "exact") {
+        Candidates::exact()
+    } else if word(&mut args, "narrowed") {
+        Candidates::narrowed()
+    } else {
+        Candidates::default()
+    };
     let args: Vec<usize> = args.iter().map(|a| a.parse()).collect::<Result<_, _>>()?;
     let sectors = args.first().copied().unwrap_or(1_000);
     let robots = args.get(1).copied().unwrap_or(100).max(1);
@@ -28,13 +40,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|i| SectorId((i * sectors / robots) as u32))
         .collect();
     let state = MissionState::new(world.sector_count(), world.goals(), &starts, true);
-    let mut planner = TimeAware::default();
+    let cost = TimeCost::default();
+    let mut planner = TimeAware::with_candidates(cost, candidates);
     // the world's shortest-path rows are cached on first use, as in the bench's warm-up
     let first = planner.plan(&world, &state)?;
     let clock = Instant::now();
     for _ in 0..steps {
         if fresh {
-            planner = TimeAware::default();
+            planner = TimeAware::with_candidates(cost, candidates);
         }
         std::hint::black_box(planner.plan(&world, &state)?);
     }
@@ -47,6 +60,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
         "{robots} robots x {sectors} sectors, {kind}: {:.3} ms a step",
         mean * 1e3
+    );
+    let step = TimeStep::build_narrowed(&world, &state, &[], &cost, &candidates)?;
+    let narrowed = candidates.narrows(robots, step.goals.len());
+    println!(
+        "plan ({}): makespan estimate {:.1} s",
+        if narrowed { "narrowed" } else { "exact" },
+        step.makespan(&step.solve())
     );
     let shown: Vec<String> = first
         .iter()

@@ -43,6 +43,7 @@
     reason = "the docs use the paper's math notation (x_i, I_R, p_min), not code"
 )]
 
+pub mod candidates;
 pub mod choice;
 pub mod cost;
 pub mod error;
@@ -59,6 +60,7 @@ mod time_plan;
 pub mod timed;
 mod travel_memo;
 
+pub use candidates::Candidates;
 pub use choice::PlannerChoice;
 pub use cost::{ActionTerms, CostModel, CostWeights, PaperCost};
 pub use error::Error;

@@ -2,6 +2,7 @@
 //! team's cost in expected seconds — an estimate of the makespan the joint action leads
 //! to — instead of the paper's distance terms. `docs/planner.md` explains the cost.
 
+use crate::candidates::{Candidates, Near};
 use crate::error::Error;
 use crate::model::{admissible, check_state, lightest_edge};
 use crate::time_cost::TimeCost;
@@ -139,21 +140,56 @@ impl TimeStep {
     /// actions, for N working robots and G goals; the local search's moves are priced
     /// by their insertion and removal deltas, O(Σ_r L_r) look-ups per job of the latest
     /// robot tried, for routes of L_r jobs, fewer where bounds rule a robot out.
+    ///
+    /// Above [`Candidates::default`]'s size the plan is narrowed, as
+    /// [`TimeStep::build_narrowed`] says.
     pub fn build(
         world: &dyn Topology,
         state: &MissionState,
         commitments: &[Option<Commitment>],
         cost: &TimeCost,
     ) -> Result<Self, Error> {
-        Self::build_with(world, state, commitments, cost, None)
+        Self::build_with(
+            world,
+            state,
+            commitments,
+            cost,
+            &Candidates::default(),
+            None,
+        )
     }
 
-    /// [`TimeStep::build`], with the travel times kept in `memo` from earlier steps.
+    /// [`TimeStep::build`], with the plan narrowed to `candidates` when its size is
+    /// above theirs ([`Candidates`]): each goal tried by about k + s robots, not N.
+    ///
+    /// # Errors
+    ///
+    /// As [`TimeStep::build`].
+    ///
+    /// # Complexity
+    ///
+    /// Narrowed, the greedy looks up O(G (k + s)) travel times instead of up to G × N,
+    /// for k = [`Candidates::nearest`] and s = [`Candidates::soonest`] (every robot's
+    /// for a goal none of them reaches), after O((N + G) log(N + G)) to find the
+    /// nearest places; the local search tries a job in about k + s routes, not N − 1.
+    pub fn build_narrowed(
+        world: &dyn Topology,
+        state: &MissionState,
+        commitments: &[Option<Commitment>],
+        cost: &TimeCost,
+        candidates: &Candidates,
+    ) -> Result<Self, Error> {
+        Self::build_with(world, state, commitments, cost, candidates, None)
+    }
+
+    /// [`TimeStep::build_narrowed`], with the travel times kept in `memo` from earlier
+    /// steps.
     fn build_with(
         world: &dyn Topology,
         state: &MissionState,
         commitments: &[Option<Commitment>],
         cost: &TimeCost,
+        candidates: &Candidates,
         memo: Option<&mut TravelMemo>,
     ) -> Result<Self, Error> {
         check_state(world, state)?;
@@ -221,7 +257,10 @@ impl TimeStep {
             node: state.robots[*i].node,
             back: None,
         }));
-        let routes = time_plan::plan(&legs, &clean, &route_starts);
+        let near = candidates
+            .narrows(route_starts.len(), goals.len())
+            .then(|| Near::new(world, &goals, &route_starts, candidates));
+        let routes = time_plan::plan(&legs, &clean, &route_starts, near.as_ref());
         let tails = time_plan::tails(&legs, &clean, &routes);
         // The travel from where each action (or busy robot) ends to its route's first job.
         let to_route = |r: usize, node: NodeId, back: Option<SectorId>, cleans: Option<usize>| {
@@ -288,6 +327,41 @@ impl TimeStep {
     #[must_use]
     #[track_caller]
     pub fn cost(&self, profile: &[usize]) -> Real {
+        let (makespan, sum) = self.finishing(profile);
+        makespan + self.balance * sum
+    }
+
+    /// The plan's makespan estimate under a profile: max_i F_i, the latest working
+    /// robot's finishing time (in seconds from now; see the type's docs).
+    ///
+    /// # Panics
+    ///
+    /// As [`TimeStep::cost`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use sweep_core::MissionState;
+    /// use sweep_planner::{TimeCost, TimeStep};
+    /// use sweep_world::World;
+    ///
+    /// let office = World::paper_office();
+    /// let state = MissionState::new(12, office.goals(), office.starts(), false);
+    /// let step = TimeStep::build(&office, &state, &[], &TimeCost::default())?;
+    /// let profile = step.solve();
+    /// let makespan = step.makespan(&profile);
+    /// assert!(makespan > 0.0 && makespan < step.cost(&profile));
+    /// # Ok::<(), sweep_planner::Error>(())
+    /// ```
+    #[must_use]
+    #[track_caller]
+    pub fn makespan(&self, profile: &[usize]) -> Real {
+        self.finishing(profile).0
+    }
+
+    /// The latest finishing time and the sum of all, under `profile`.
+    #[track_caller]
+    fn finishing(&self, profile: &[usize]) -> (Real, Real) {
         let planned = (0..self.candidates.len()).map(|k| self.finish(k, profile[k]));
         let busy = self
             .busy
@@ -304,7 +378,7 @@ impl TimeStep {
             makespan = Real::max(makespan, f);
             sum += f;
         }
-        makespan + self.balance * sum
+        (makespan, sum)
     }
 
     /// The joint action of least cost: each planned robot's action of least finishing
@@ -371,18 +445,24 @@ impl TimeStep {
 /// The planner keeps the travel times it looked up from step to step while the world's
 /// graph (its neighbour lists and weights) and the travel speed stay the same, up to
 /// 2^22 of them (32 MiB); a change of either drops them. Two planners are equal when
-/// their costs are: what is kept changes no plan.
+/// their costs and candidates are: what is kept changes no plan.
+///
+/// Above a size, working robots × goals > [`Candidates::exact_pairs`] (250,000 by
+/// default), the plan tries each goal only with nearby robots and the few free soonest
+/// ([`Candidates`]); at or below it, exactly as above.
 #[derive(Debug, Clone)]
 pub struct TimeAware {
     /// The rates and weights.
     pub cost: TimeCost,
+    /// When and how widely the plan is narrowed at building scale.
+    pub candidates: Candidates,
     /// Travel times kept between steps.
     memo: TravelMemo,
 }
 
 impl PartialEq for TimeAware {
     fn eq(&self, other: &Self) -> bool {
-        self.cost == other.cost
+        self.cost == other.cost && self.candidates == other.candidates
     }
 }
 
@@ -398,7 +478,17 @@ impl TimeAware {
     pub fn new(cost: TimeCost) -> Self {
         Self {
             cost,
+            candidates: Candidates::default(),
             memo: TravelMemo::default(),
+        }
+    }
+
+    /// The planner with `cost`, narrowed to `candidates` at their size.
+    #[must_use]
+    pub fn with_candidates(cost: TimeCost, candidates: Candidates) -> Self {
+        Self {
+            candidates,
+            ..Self::new(cost)
         }
     }
 }
@@ -421,8 +511,8 @@ impl Planner for TimeAware {
         commitments: &[Option<Commitment>],
     ) -> Result<Vec<Operator>, Error> {
         self.cost.validate()?;
-        let step =
-            TimeStep::build_with(world, state, commitments, &self.cost, Some(&mut self.memo))?;
+        let (cost, candidates, memo) = (&self.cost, &self.candidates, Some(&mut self.memo));
+        let step = TimeStep::build_with(world, state, commitments, cost, candidates, memo)?;
         let profile = step.solve();
         Ok(step.operators(&profile, state.robots.len()))
     }

@@ -10,6 +10,7 @@
 //! skip trials that cannot win. The bounds rest on the triangle inequality, which
 //! shortest-path costs obey.
 
+use crate::candidates::{self, Near};
 use crate::time_cost::TimeCost;
 use crate::travel_memo::TravelMemo;
 use std::cell::Cell;
@@ -126,14 +127,14 @@ impl<'a> Legs<'a> {
 
     /// The row of goal `g`, if the world lends it or the memo keeps it, for
     /// [`Legs::kept`].
-    fn kept_row(&self, g: usize) -> Option<Kept<'a>> {
+    pub(crate) fn kept_row(&self, g: usize) -> Option<Kept<'a>> {
         self.rows[g]
     }
 
     /// From the sector with index `s` (< the sector count) to goal `g`, in the goal's
     /// `row` (from [`Legs::kept_row`]): [`Legs::leaving_node`] without the checks.
     #[inline]
-    fn kept(&self, row: Kept, s: usize, g: usize) -> Real {
+    pub(crate) fn kept(&self, row: Kept, s: usize, g: usize) -> Real {
         match row {
             Kept::Paths(costs) => self.cost.travel_time(costs[s]),
             Kept::Memo(times) => {
@@ -227,35 +228,75 @@ impl Timeline {
 }
 
 /// The greedy plan from `starts`, improved by local search: the jobs (goal indices) of
-/// every working robot in order (see [`crate::TimeStep`]).
-pub(crate) fn plan(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
-    let mut routes = greedy(legs, clean, starts);
-    improve(legs, clean, starts, &mut routes);
+/// every working robot in order (see [`crate::TimeStep`]); with `near`, each narrowed to
+/// its candidates ([`crate::Candidates`]).
+pub(crate) fn plan(
+    legs: &Legs,
+    clean: &[Real],
+    starts: &[Start],
+    near: Option<&Near>,
+) -> Vec<Vec<usize>> {
+    let mut routes = match near {
+        Some(near) => candidates::greedy(legs, clean, starts, near),
+        None => greedy(legs, clean, starts),
+    };
+    improve(legs, clean, starts, near, &mut routes);
     routes
 }
 
-/// Largest job first, each to the robot that would finish it soonest after the jobs it
-/// already has (ties: the first robot).
-fn greedy(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
+/// The greedy's order of the goals: largest cleaning time first (ties: the lower index).
+pub(crate) fn greedy_order(clean: &[Real]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..clean.len()).collect();
     order.sort_by(|&a, &b| clean[b].total_cmp(&clean[a]).then(a.cmp(&b)));
-    let mut routes: Vec<Vec<usize>> = vec![Vec::new(); starts.len()];
-    // every robot's free time, and its last job with that job's sector (None: still at
-    // its start)
-    let mut free: Vec<Real> = starts.iter().map(|s| s.free).collect();
-    let mut last: Vec<Option<(usize, usize)>> = vec![None; starts.len()];
-    for &g in &order {
+    order
+}
+
+/// The greedy's state: every robot's route so far, its free time, and its last job with
+/// that job's sector (None: still at its start).
+pub(crate) struct Fleet {
+    routes: Vec<Vec<usize>>,
+    free: Vec<Real>,
+    last: Vec<Option<(usize, usize)>>,
+}
+
+impl Fleet {
+    /// Every robot at its start, free when the start says.
+    pub(crate) fn new(starts: &[Start]) -> Self {
+        Self {
+            routes: vec![Vec::new(); starts.len()],
+            free: starts.iter().map(|s| s.free).collect(),
+            last: vec![None; starts.len()],
+        }
+    }
+
+    /// Robot r's free time.
+    pub(crate) fn free(&self, r: usize) -> Real {
+        self.free[r]
+    }
+
+    /// Of `robots` (in the order given), the one that would finish goal `g` soonest
+    /// after the jobs it already has, and when it would reach it: the first that beats
+    /// every earlier one by more than [`TIE`]; `None` if none can reach it.
+    #[inline]
+    pub(crate) fn best(
+        &self,
+        legs: &Legs,
+        starts: &[Start],
+        g: usize,
+        robots: impl Iterator<Item = usize>,
+    ) -> Option<(Real, usize)> {
         let row = legs.kept_row(g);
         let mut best: Option<(Real, usize)> = None;
         // what a robot must beat: everything at first, then the best by more than
         // rounding (a later robot must be better by more than [`TIE`])
         let mut bar = Real::INFINITY;
-        for (r, &f) in free.iter().enumerate() {
+        for r in robots {
+            let f = self.free[r];
             // travel ≥ 0: a robot free no sooner than the bar cannot beat it
             if f >= bar {
                 continue;
             }
-            let leg = match (last[r], row) {
+            let leg = match (self.last[r], row) {
                 (Some((_, s)), Some(row)) => legs.kept(row, s, g),
                 (Some((j, _)), None) => legs.between(j, g),
                 (None, _) => legs.leaving_start(&starts[r], g),
@@ -266,13 +307,32 @@ fn greedy(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
                 bar = beaten(t);
             }
         }
-        if let Some((t, r)) = best {
-            routes[r].push(g);
-            free[r] = t + clean[g];
-            last[r] = Some((g, legs.goals[g].index()));
+        best
+    }
+
+    /// Gives goal `g` to robot `r`, which reaches it at `t`.
+    pub(crate) fn assign(&mut self, legs: &Legs, clean: &[Real], g: usize, (t, r): (Real, usize)) {
+        self.routes[r].push(g);
+        self.free[r] = t + clean[g];
+        self.last[r] = Some((g, legs.goals[g].index()));
+    }
+
+    /// The routes.
+    pub(crate) fn into_routes(self) -> Vec<Vec<usize>> {
+        self.routes
+    }
+}
+
+/// Largest job first, each to the robot that would finish it soonest after the jobs it
+/// already has (ties: the first robot).
+fn greedy(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
+    let mut fleet = Fleet::new(starts);
+    for g in greedy_order(clean) {
+        if let Some(best) = fleet.best(legs, starts, g, 0..starts.len()) {
+            fleet.assign(legs, clean, g, best);
         }
     }
-    routes
+    fleet.into_routes()
 }
 
 /// The best move of one local-search round so far: (resulting latest of the two robots,
@@ -286,8 +346,15 @@ type Move = (Real, usize, usize, usize);
 /// time without the job (exact, O(L)) against what the trial must beat; the other
 /// robot's at least its finish plus the job's cleaning time (the triangle inequality);
 /// then each insertion delta (two look-ups). Only trials within [`SLACK`] of winning are
-/// walked.
-fn improve(legs: &Legs, clean: &[Real], starts: &[Start], routes: &mut [Vec<usize>]) {
+/// walked. With `near`, a job is tried only in its candidates' routes
+/// ([`crate::Candidates`]).
+fn improve(
+    legs: &Legs,
+    clean: &[Real],
+    starts: &[Start],
+    near: Option<&Near>,
+    routes: &mut [Vec<usize>],
+) {
     let n = routes.len();
     let mut search = Search {
         legs,
@@ -295,6 +362,15 @@ fn improve(legs: &Legs, clean: &[Real], starts: &[Start], routes: &mut [Vec<usiz
         starts,
         times: vec![Timeline::default(); n],
         finish: vec![0.0; n],
+        near: near.map(|near| {
+            let mut owner = vec![None; clean.len()];
+            for (r, route) in routes.iter().enumerate() {
+                for &g in route {
+                    owner[g] = Some(r as u32);
+                }
+            }
+            (near, owner)
+        }),
     };
     for r in 0..n {
         search.rewalk(routes, r);
@@ -305,6 +381,9 @@ fn improve(legs: &Legs, clean: &[Real], starts: &[Start], routes: &mut [Vec<usiz
         };
         let job = routes[crit].remove(p);
         routes[r].insert(q, job);
+        if let Some((_, owner)) = &mut search.near {
+            owner[job] = Some(r as u32);
+        }
         search.rewalk(routes, crit);
         search.rewalk(routes, r);
     }
@@ -318,6 +397,8 @@ struct Search<'a> {
     /// Every route's times, and when it is done.
     times: Vec<Timeline>,
     finish: Vec<Real>,
+    /// When narrowed: the candidates, and the robot of every goal.
+    near: Option<(&'a Near, Vec<Option<u32>>)>,
 }
 
 impl Search<'_> {
@@ -343,6 +424,11 @@ impl Search<'_> {
             mv: None,
             bar: beaten(latest),
         };
+        let by_finish = self
+            .near
+            .as_ref()
+            .map(|(near, _)| self.done_soonest(near.soonest()));
+        let mut pool = Vec::new();
         for p in 0..routes[crit].len() {
             let job = routes[crit][p];
             let (start, timeline) = (&self.starts[crit], &self.times[crit]);
@@ -350,7 +436,13 @@ impl Search<'_> {
             if crit_after >= best.bar {
                 continue;
             }
-            for r in (0..n).filter(|&r| r != crit) {
+            if let (Some((near, owner)), Some(soonest)) = (&self.near, &by_finish) {
+                candidates::search_pool(near, owner, soonest, (job, crit), &mut pool);
+            } else {
+                pool.clear();
+                pool.extend((0..n).filter(|&r| r != crit));
+            }
+            for &r in &pool {
                 // insertion costs at least the job's cleaning time
                 if (self.finish[r] + self.clean[job]) * (1.0 - SLACK) >= best.bar {
                     continue;
@@ -365,6 +457,19 @@ impl Search<'_> {
             }
         }
         best.mv.map(|(worst, p, r, q)| (worst, p, r, q, crit))
+    }
+
+    /// The `count` robots done soonest (ties: the lower index), soonest first.
+    fn done_soonest(&self, count: usize) -> Vec<usize> {
+        let mut order: Vec<usize> = (0..self.finish.len()).collect();
+        let by_finish =
+            |a: &usize, b: &usize| self.finish[*a].total_cmp(&self.finish[*b]).then(a.cmp(b));
+        if count < order.len() {
+            order.select_nth_unstable_by(count, by_finish);
+            order.truncate(count);
+        }
+        order.sort_unstable_by(by_finish);
+        order
     }
 
     /// Tries `trial.job` at every position of robot `trial.r`'s `route`, updating `best`.
