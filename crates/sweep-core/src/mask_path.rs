@@ -168,8 +168,9 @@ impl CellMask {
 
     /// `p` itself when its cell is inside and at least `clearance` from the edge (a
     /// place a body of that radius fits), else the centre of the nearest such cell;
-    /// `None` when no cell is that clear or `p` is not finite. The middle of an L-shaped or U-shaped room can lie
-    /// outside it, or in a gap by a wall: a robot sent there never arrives.
+    /// `None` when no cell is that clear or `p` is not finite. The middle of an
+    /// L-shaped or U-shaped room can lie outside it, or in a gap by a wall: a robot
+    /// sent there never arrives.
     ///
     /// # Examples
     ///
