@@ -73,6 +73,8 @@ struct Args {
     planner: cli::PlannerKind,
     arbiter: cli::ArbiterKind,
     clean_factor: Real,
+    /// `--exact-plan`: never narrow the time-aware plan.
+    exact_plan: bool,
     files: bool,
     perfect_localisation: bool,
     max_seconds: Real,
@@ -101,7 +103,7 @@ fn planner_of(
     kind: cli::PlannerKind,
     radius: Real,
     cruise: Real,
-    clean_factor: Real,
+    (clean_factor, exact): (Real, bool),
 ) -> Result<PlannerChoice, String> {
     match kind {
         cli::PlannerKind::Paper => Ok(PlannerChoice::paper()),
@@ -111,7 +113,12 @@ fn planner_of(
             cost.clean_factor = clean_factor;
             cost.validate()
                 .map_err(|e| format!("--clean-factor: {e}"))?;
-            Ok(TimeAware::new(cost).into())
+            let candidates = if exact {
+                sweep::planner::Candidates::exact()
+            } else {
+                sweep::planner::Candidates::default()
+            };
+            Ok(TimeAware::with_candidates(cost, candidates).into())
         }
     }
 }
@@ -154,6 +161,7 @@ fn parse() -> Result<Args, String> {
             cli::Strategy::Lanes => sweep::sim::mission::LANES_CLEAN_FACTOR,
             _ => 1.0,
         }),
+        exact_plan: c.exact_plan,
         files: !c.no_files,
         perfect_localisation: c.perfect_localisation,
         max_seconds: c.max_seconds,
@@ -469,7 +477,12 @@ fn main() -> ExitCode {
         ..HybridConfig::default()
     };
     let clock = std::time::Instant::now();
-    let mut planner = match planner_of(args.planner, radius, cruise, args.clean_factor) {
+    let mut planner = match planner_of(
+        args.planner,
+        radius,
+        cruise,
+        (args.clean_factor, args.exact_plan),
+    ) {
         Ok(p) => p,
         Err(e) => {
             eprintln!("{e}");

@@ -46,6 +46,11 @@ pub(crate) struct Cli {
     /// the one `--paper` runs).
     #[arg(long, value_enum)]
     pub(crate) planner: Option<PlannerKind>,
+    /// The time-aware planner plans exactly at any size (default: above 250,000 working
+    /// robots × goals it narrows each goal's candidates to the robots nearby,
+    /// `sweep_planner::Candidates`).
+    #[arg(long)]
+    pub(crate) exact_plan: bool,
     /// The time-aware planner expects a `Clean` to take this many times the ideal sweep
     /// time (free area × (1 + c) ÷ (width × speed)). Default: as measured in the office,
     /// 4.4 with the random walk, 1.6 with the lanes, 1 with the other strategies.
