@@ -178,15 +178,17 @@ pub fn resolve_goal<T: Topology + ?Sized>(
             let (a, b) = (sector(s1)?, sector(s2)?);
             // In a sector of cells, the place nearest its centre where the body fits
             // (the centre of an L-shaped part can be in its wall); its centre otherwise.
-            let target = topology
-                .sector_cells(s2)
+            let into = topology.sector_cells(s2);
+            let target = into
+                .as_ref()
                 .and_then(|cells| {
                     cells
                         .clear_point_near(b.centre, 1.5 * radius)
                         .or_else(|| cells.nearest_inside(b.centre))
                 })
                 .unwrap_or(b.centre);
-            let waypoints = goto_through_cells(topology, s1, s2, here, target, radius)
+            let waypoints = into
+                .and_then(|into| goto_through_cells(topology, s1, &into, here, target, radius))
                 .unwrap_or_else(|| {
                     let mut way = Vec::with_capacity(2);
                     way.extend(shared_edge_middle(&a.rect, &b.rect));
@@ -213,23 +215,22 @@ pub fn resolve_goal<T: Topology + ?Sized>(
     Ok(goal)
 }
 
-/// For two sectors the world gives cells of, on one grid (two parts of a segmented
-/// room): the way from `here` to `centre` through the cells of both, 1.5 radii from
-/// their edge where it can, ending at `centre`; `None` otherwise.
+/// For a sector the world gives cells of and the cells `into` of the sector beyond, on
+/// one grid (two parts of a segmented room): the way from `here` to `target` through the
+/// cells of both, 1.5 radii from their edge where it can, ending at `target`; `None`
+/// otherwise.
 fn goto_through_cells<T: Topology + ?Sized>(
     topology: &T,
     from: SectorId,
-    into: SectorId,
+    into: &sweep_core::CellMask,
     here: Point2,
-    centre: Point2,
+    target: Point2,
     radius: Real,
 ) -> Option<Vec<Point2>> {
-    let both = topology
-        .sector_cells(from)?
-        .union(&topology.sector_cells(into)?)?;
-    let mut way = both.path_for(here, centre, radius, 1.5 * radius)?;
+    let both = topology.sector_cells(from)?.union(into)?;
+    let mut way = both.path_for(here, target, radius, 1.5 * radius)?;
     if let Some(last) = way.last_mut() {
-        *last = centre;
+        *last = target;
     }
     Some(way)
 }
