@@ -163,7 +163,11 @@ fn planners() -> Vec<Box<dyn Planner<Error = sweep::planner::Error>>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(ProptestConfig {
+        cases: 24,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+        ..ProptestConfig::default()
+    })]
 
     /// run_mission refuses any inadmissible operator with an error, so Ok means every
     /// operator of the trace met its preconditions.
@@ -237,7 +241,11 @@ fn static_office(sectors: usize, seed: u64) -> World {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(12))]
+    #![proptest_config(ProptestConfig {
+        cases: 12,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+        ..ProptestConfig::default()
+    })]
 
     /// Guaranteed orderings in a static world with perfect actions: the optimum needs no
     /// more steps than any planner, and the roll-out planner no more than its one-step

@@ -56,7 +56,11 @@ fn overlaps(world: &World, sim: &Simulation<World>) -> Option<String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig {
+        cases: 48,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+        ..ProptestConfig::default()
+    })]
 
     /// Random furniture, random starts, random wheel commands up to full speed (and
     /// beyond: they are clamped) and random steps up to 50 ms: no overlap after any step.

@@ -532,7 +532,11 @@ fn numbers(v: &serde_json::Value, path: &mut Vec<String>, out: &mut Vec<Vec<Stri
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(ProptestConfig {
+        cases: 24,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn generated_offices_validate_and_are_connected(sectors in 1usize..200, seed in any::<u64>()) {

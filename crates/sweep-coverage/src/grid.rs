@@ -685,6 +685,11 @@ mod tests {
     }
 
     proptest::proptest! {
+        #![proptest_config(proptest::test_runner::Config {
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+            ..proptest::test_runner::Config::default()
+        })]
+
         /// A straight pass of length L sweeps the footprint's stadium, width × L plus the
         /// two half-disc end caps, to within one cell's width along its outline: every
         /// boundary point of the raster is within half a cell of the true one, so the

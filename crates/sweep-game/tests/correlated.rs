@@ -92,7 +92,11 @@ fn range(g: &DenseGame) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn the_lp_answer_obeys_every_constraint_and_is_optimal(g in arb_game()) {

@@ -28,7 +28,11 @@ fn to_f64(q: &BigRational) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn exact_equilibria_match_the_floating_point_ones(g in arb_bimatrix()) {

@@ -638,6 +638,11 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(proptest::test_runner::Config {
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+            ..proptest::test_runner::Config::default()
+        })]
+
         /// The sweep finds an overlap exactly when one pair overlaps, on rectangles
         /// snapped to a coarse grid (so shared sides, shared x coordinates and touching
         /// corners are common) with a few nudged by less than the tolerance.

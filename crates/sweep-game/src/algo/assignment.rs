@@ -167,6 +167,11 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(proptest::test_runner::Config {
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+            ..proptest::test_runner::Config::default()
+        })]
+
         #[test]
         fn matches_brute_force(
             (rows, cols, costs) in (1usize..=5, 0usize..=3).prop_flat_map(|(r, extra)| {

@@ -309,6 +309,11 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(proptest::test_runner::Config {
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
+            ..proptest::test_runner::Config::default()
+        })]
+
         #[test]
         fn assignment_equals_exhaustive(g in arb_game()) {
             let space = ProfileSpace::new(&g.actions()).unwrap();
