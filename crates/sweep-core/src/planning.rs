@@ -205,17 +205,35 @@ pub trait DoorObservation: Topology {
     /// Records what is known of `door`. Returns `false` (and changes nothing) for an
     /// unknown door.
     fn observe_door(&mut self, door: DoorId, state: DoorState) -> bool;
+
+    /// Records whether the sector–sector edge between `a` and `b` (the way a `GoTo`
+    /// drives, where no door stands) can be driven: `false` takes the edge out of the
+    /// graph, `true` puts it back. Returns whether the world keeps such observations
+    /// and knows the edge; the default keeps none and returns `false` (a mission then
+    /// takes out a robot that keeps failing a `GoTo`, having nothing to plan around).
+    fn observe_link(&mut self, a: SectorId, b: SectorId, usable: bool) -> bool {
+        let _ = (a, b, usable);
+        false
+    }
 }
 
 impl<T: DoorObservation + ?Sized> DoorObservation for &mut T {
     fn observe_door(&mut self, door: DoorId, state: DoorState) -> bool {
         (**self).observe_door(door, state)
     }
+
+    fn observe_link(&mut self, a: SectorId, b: SectorId, usable: bool) -> bool {
+        (**self).observe_link(a, b, usable)
+    }
 }
 
 impl<T: DoorObservation + ?Sized> DoorObservation for Box<T> {
     fn observe_door(&mut self, door: DoorId, state: DoorState) -> bool {
         (**self).observe_door(door, state)
+    }
+
+    fn observe_link(&mut self, a: SectorId, b: SectorId, usable: bool) -> bool {
+        (**self).observe_link(a, b, usable)
     }
 }
 

@@ -370,6 +370,7 @@ where
             clock,
             need_plan: true,
             given_up_doors: Vec::new(),
+            given_up_links: Vec::new(),
             door_retries_left,
             width,
             move_furniture: self.move_furniture,

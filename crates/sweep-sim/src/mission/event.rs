@@ -145,6 +145,16 @@ pub enum StepEvent {
         /// The door.
         door: DoorId,
     },
+    /// `robot`'s `GoTo`s from `from` to `to` kept failing: the map takes the edge between
+    /// the two as not drivable (until the retries of [`crate::mission::MissionConfig::door_retries`]).
+    LinkGivenUp {
+        /// The robot.
+        robot: usize,
+        /// The sector the `GoTo`s left from.
+        from: SectorId,
+        /// The sector they were for.
+        to: SectorId,
+    },
     /// `robot` is out of the mission: broken down, stopped, or failing too often.
     RobotFailed {
         /// The robot.

@@ -233,6 +233,9 @@ pub struct Mission<W, R, P> {
     /// Doors taken as closed because robots could not get through them (not seen
     /// closed), to be tried again (see [`MissionConfig::door_retries`]).
     given_up_doors: Vec<DoorId>,
+    /// Sector–sector edges taken out of the map because robots' `GoTo`s along them kept
+    /// failing, to be tried again like the doors.
+    given_up_links: Vec<(SectorId, SectorId)>,
     /// Rounds of door retries left.
     door_retries_left: usize,
     /// The robots' cleaning width (in meters): the first robot's diameter.

@@ -173,11 +173,13 @@ fn doors_round_a_goal(
 }
 
 /// Robot 0 fails `FindDoor` at each of `doors` as often as it takes to give it up.
-fn give_up_on(
-    mission: &mut Mission<sweep_world::World, sweep_khepera::Khepera, sweep_planner::PlannerChoice>,
+fn give_up_on<W>(
+    mission: &mut Mission<W, sweep_khepera::Khepera, sweep_planner::PlannerChoice>,
     doors: &[DoorId],
     failure: sweep_behaviour::Failure,
-) {
+) where
+    W: Topology + Geometry + DoorObservation + Clone,
+{
     let mut events = Vec::new();
     for &door in doors {
         for _ in 0..mission.config.give_up_after {
@@ -283,4 +285,108 @@ fn a_robot_that_turns_back_at_a_door_another_robot_stands_by_yields() {
     });
     assert!(!mission.yield_ended(6.0 + TURN_BACK_YIELD_S - 0.1));
     assert!(mission.yield_ended(6.0 + TURN_BACK_YIELD_S));
+}
+
+/// Robot 0, placed at `at`, fails `GoTo(from, to)` as often as it takes to give it up.
+fn give_up_go_to<W>(
+    mission: &mut Mission<W, sweep_khepera::Khepera, sweep_planner::PlannerChoice>,
+    at: sweep_core::Point2,
+    from: SectorId,
+    to: SectorId,
+) -> Vec<StepEvent>
+where
+    W: Topology + Geometry + DoorObservation + Clone,
+{
+    let pose = Pose::new(at.x, at.y, 0.0);
+    mission.members[0].localisation = crate::localisation::Localisation::new(
+        crate::localisation::LocalisationParams::perfect(),
+        pose,
+        pose,
+        0,
+    )
+    .unwrap();
+    let mut events = Vec::new();
+    for _ in 0..mission.config.give_up_after {
+        mission.members[0].task = Some(Task {
+            operator: Operator::GoTo(from, to),
+            round: 0,
+            start: 0.0,
+        });
+        mission.failed(0, sweep_behaviour::Failure::Stuck, 0.0, &mut events);
+    }
+    events
+}
+
+#[test]
+fn go_tos_that_keep_failing_take_the_link_out_of_a_map_that_keeps_links() {
+    let split = crate::SplitSectors::new(
+        sweep_world::World::paper_office(),
+        crate::SplitParams::default(),
+    )
+    .unwrap();
+    let part = |name: &str| split.find(name).unwrap().sector().unwrap();
+    let (a, b) = (part("S1.1"), part("S1.2"));
+    let at = split.sector(a).unwrap().centre;
+    let config = MissionConfig {
+        seed: 4,
+        max_seconds: 10.0,
+        frame_every: 0.0,
+        ..MissionConfig::default()
+    };
+    let mut mission = MissionBuilder::paper_office()
+        .unwrap()
+        .world(split)
+        .config(config)
+        .build()
+        .unwrap();
+    assert!(mission.map.edge_weight(a.into(), b.into()).is_some());
+    let events = give_up_go_to(&mut mission, at, a, b);
+    assert!(events.contains(&StepEvent::LinkGivenUp {
+        robot: 0,
+        from: a,
+        to: b
+    }));
+    assert!(!events.contains(&StepEvent::RobotFailed { robot: 0 }));
+    assert!(!mission.members[0].broken, "the robot stays in the mission");
+    assert_eq!(mission.members[0].failures_in_row, 0);
+    assert_eq!(mission.map.edge_weight(a.into(), b.into()), None);
+    // S1.2 is still reached through its doors: nothing to try again
+    let unreachable = mission.unreachable_goals().len();
+    assert!(!mission.retry_given_up_doors());
+    assert_eq!(mission.map.edge_weight(a.into(), b.into()), None);
+    // with its doors given up too it is cut off: tried again, doors and link
+    let doors: Vec<DoorId> = mission
+        .map
+        .neighbours(b.into())
+        .iter()
+        .filter_map(|nb| nb.node.door())
+        .collect();
+    assert!(!doors.is_empty());
+    give_up_on(&mut mission, &doors, sweep_behaviour::Failure::Stuck);
+    assert!(mission.unreachable_goals().len() > unreachable);
+    assert!(mission.retry_given_up_doors());
+    assert_eq!(mission.unreachable_goals().len(), unreachable);
+    assert!(mission.map.edge_weight(a.into(), b.into()).is_some());
+}
+
+#[test]
+fn go_tos_that_keep_failing_on_a_map_without_links_take_the_robot_out() {
+    let mut mission = short_office(10.0);
+    let (from, to) = mission
+        .map
+        .sector_ids()
+        .find_map(|s| {
+            mission
+                .map
+                .neighbours(s.into())
+                .iter()
+                .find_map(|nb| nb.node.sector())
+                .map(|t| (s, t))
+        })
+        .expect("the office's corridor parts are joined by GoTo edges");
+    let at = mission.map.sector(from).unwrap().centre;
+    let events = give_up_go_to(&mut mission, at, from, to);
+    assert!(events.contains(&StepEvent::RobotFailed { robot: 0 }));
+    assert!(mission.members[0].broken);
+    assert!(mission.map.edge_weight(from.into(), to.into()).is_some());
 }

@@ -324,9 +324,11 @@ where
     /// same goal point), or a `GoTo` that failed in its target sector, has done what it
     /// was for: the robot is there. Otherwise a
     /// closed door goes on the map; after `give_up_after` failures in a row the target
-    /// is given up (a door taken as closed, a sector as cleaned as far as it goes) or,
-    /// where there is nothing to plan around (a `GoTo`, the way back through the door the
-    /// robot stands in), the robot is taken out of the mission — as it is after
+    /// is given up (a door taken as closed, a sector as cleaned as far as it goes, the
+    /// edge a `GoTo` drives taken out of the map where the map keeps such observations:
+    /// [`DoorObservation::observe_link`]) or, where there is nothing to plan around (a
+    /// `GoTo` on a map that keeps none, the way back through the door the robot stands
+    /// in), the robot is taken out of the mission — as it is after
     /// [`MAX_FAILURES_SINCE_SUCCESS`] failures with no success between, so no failure
     /// loops forever.
     pub(super) fn failed(
@@ -349,6 +351,7 @@ where
         let give_up = m.failures_in_row >= give_up_after;
         let going_back = |s: SectorId| m.node.came_from == Some(s);
         let mut closed = None;
+        let mut link = None;
         let mut take_out = m.failures_since_success >= MAX_FAILURES_SINCE_SUCCESS;
         match (task.operator, failure) {
             (Operator::TraverseDoor(d, s), Failure::DoorClosed) if !going_back(s) => {
@@ -373,9 +376,20 @@ where
                 }
                 m.failures_in_row = 0;
             }
+            (Operator::GoTo(from, to), _) if give_up => link = Some((from, to)),
             (_, _) if give_up => take_out = true,
             _ => {}
         }
+        if let Some((from, to)) = link {
+            if self.map.observe_link(from, to, false) {
+                self.given_up_links.push((from, to));
+                self.members[i].failures_in_row = 0;
+                events.push(StepEvent::LinkGivenUp { robot: i, from, to });
+            } else {
+                take_out = true;
+            }
+        }
+        let m = &mut self.members[i];
         if take_out {
             m.broken = true;
             m.report.broken = true;
@@ -400,28 +414,44 @@ where
     }
 
     /// When nothing else is left to do, makes the doors given up on (taken as closed on
-    /// failures, not seen closed) unknown again, if a round of retries is left and
-    /// a goal behind one of them is still dirty; returns whether it did.
+    /// failures, not seen closed) unknown again and puts the given-up `GoTo` edges back,
+    /// if a round of retries is left and a goal behind one of them is still dirty;
+    /// returns whether it did.
     pub(super) fn retry_given_up_doors(&mut self) -> bool {
-        if self.door_retries_left == 0 || self.given_up_doors.is_empty() {
+        if self.door_retries_left == 0
+            || (self.given_up_doors.is_empty() && self.given_up_links.is_empty())
+        {
             return false;
         }
         let before = self.unreachable_goals().len();
-        for &door in &self.given_up_doors {
-            self.map.observe_door(door, DoorState::Unknown);
-        }
+        self.set_given_up(true);
         if self.unreachable_goals().len() >= before {
-            for &door in &self.given_up_doors {
-                self.map.observe_door(door, DoorState::Closed);
-            }
+            self.set_given_up(false);
             return false;
         }
         self.door_retries_left -= 1;
         self.given_up_doors.clear();
+        self.given_up_links.clear();
         for m in &mut self.members {
             m.failures_in_row = 0;
         }
         true
+    }
+
+    /// Makes the given-up doors unknown and the given-up edges drivable (`retry`), or
+    /// the doors closed and the edges not drivable again.
+    fn set_given_up(&mut self, retry: bool) {
+        let door_state = if retry {
+            DoorState::Unknown
+        } else {
+            DoorState::Closed
+        };
+        for &door in &self.given_up_doors {
+            self.map.observe_door(door, door_state);
+        }
+        for &(from, to) in &self.given_up_links {
+            self.map.observe_link(from, to, retry);
+        }
     }
 
     /// Whether a robot that waits while it yields at a door may go again.

@@ -191,6 +191,9 @@ pub struct SplitSectors<W> {
     /// Per door: the part on each side.
     door_sides: Vec<[SectorId; 2]>,
     goals: Vec<SectorId>,
+    /// Part pairs whose edge was observed not drivable ([`DoorObservation::observe_link`]),
+    /// the lower id first: left out of the graph.
+    blocked_links: Vec<(SectorId, SectorId)>,
     graph: ShortestPaths,
 }
 
@@ -237,6 +240,7 @@ impl<W: Topology> SplitSectors<W> {
             names,
             door_sides: Vec::new(),
             goals: Vec::new(),
+            blocked_links: Vec::new(),
             graph: ShortestPaths::new(0, Vec::new()),
         };
         for d in split.inner.door_ids() {
@@ -335,8 +339,14 @@ impl<W: Topology> SplitSectors<W> {
             }
             _ => w,
         };
+        let blocked = &self.blocked_links;
         let join = |lists: &mut Vec<Vec<Neighbour>>, a: NodeId, b: NodeId, weight: Real| {
             if !(weight.is_finite() && weight >= 0.0) {
+                return;
+            }
+            if let (NodeId::Sector(x), NodeId::Sector(y)) = (a, b)
+                && blocked.contains(&ordered(x, y))
+            {
                 return;
             }
             lists[a.dense_index(parts)].push(Neighbour { node: b, weight });
@@ -540,6 +550,37 @@ impl<W: DoorObservation> DoorObservation for SplitSectors<W> {
         }
         self.rebuild_graph();
         true
+    }
+
+    /// Keeps the observation for an edge between two parts (of one sector, or of two
+    /// sectors the world joins without a door); `false` for a pair with no such edge.
+    fn observe_link(&mut self, a: SectorId, b: SectorId, usable: bool) -> bool {
+        let pair = ordered(a, b);
+        let listed = self.blocked_links.iter().position(|&p| p == pair);
+        match (usable, listed) {
+            (true, Some(k)) => {
+                self.blocked_links.swap_remove(k);
+            }
+            (true, None) => return self.edge_weight(a.into(), b.into()).is_some(),
+            (false, Some(_)) => return true,
+            (false, None) => {
+                if self.edge_weight(a.into(), b.into()).is_none() {
+                    return false;
+                }
+                self.blocked_links.push(pair);
+            }
+        }
+        self.rebuild_graph();
+        true
+    }
+}
+
+/// A part pair with the lower id first.
+fn ordered(a: SectorId, b: SectorId) -> (SectorId, SectorId) {
+    if a.index() <= b.index() {
+        (a, b)
+    } else {
+        (b, a)
     }
 }
 

@@ -215,6 +215,38 @@ fn a_closed_door_is_followed() {
     assert!(!split.observe_door(DoorId(99), DoorState::Closed));
 }
 
+#[test]
+fn a_link_observed_not_drivable_leaves_the_graph_until_observed_drivable() {
+    let mut split = office();
+    let a = split.find("S1.1").unwrap().sector().unwrap();
+    let b = split.find("S1.2").unwrap().sector().unwrap();
+    let weight = split.edge_weight(a.into(), b.into()).unwrap();
+    let way = split.shortest_path_cost(a.into(), b.into()).unwrap();
+    assert!(
+        split.observe_link(b, a, false),
+        "either order names the edge"
+    );
+    assert_eq!(split.edge_weight(a.into(), b.into()), None);
+    assert_eq!(split.edge_weight(b.into(), a.into()), None);
+    let detour = split.shortest_path_cost(a.into(), b.into());
+    assert!(detour.is_none_or(|d| d > way), "{detour:?} against {way}");
+    assert!(
+        split.observe_link(a, b, false),
+        "already blocked: still known"
+    );
+    // a door seen closed rebuilds the graph: the blocked edge stays out
+    let door = split.find("D1,8").unwrap().door().unwrap();
+    assert!(split.observe_door(door, DoorState::Closed));
+    assert_eq!(split.edge_weight(a.into(), b.into()), None);
+    assert!(split.observe_link(a, b, true));
+    assert_eq!(split.edge_weight(a.into(), b.into()), Some(weight));
+    // no edge between these two, and no such sector
+    let s8 = split.find("S8").unwrap().sector().unwrap();
+    assert!(!split.observe_link(a, s8, false));
+    assert!(!split.observe_link(a, SectorId(999), false));
+    assert_eq!(split.edge_weight(a.into(), b.into()), Some(weight));
+}
+
 /// Rooms of cells: the world's sectors with only the cells `(i, j)` of `nx × ny` for
 /// which the function says so floor.
 #[derive(Debug, Clone)]
