@@ -69,7 +69,7 @@ pub use segment::{
     DistanceSegmenter, MorphologicalSegmenter, RoomParams, Segmentation, Segmenter,
     VoronoiSegmenter, WatershedSegmenter, segmenter_by_name,
 };
-pub use start::free_start_poses;
+pub use start::{START_CLEARANCE_RADII, free_start_poses};
 pub use world::{MapDoor, MapSector, SegmentedMap};
 
 #[doc(no_inline)]

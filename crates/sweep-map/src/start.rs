@@ -15,6 +15,12 @@ const CAP: usize = 50_000;
 /// pick), no two closer than `2 · radius` plus one cell, with seeded headings. Pass the
 /// grid itself as `geometry`, or a segmented map built on it (closed doors count).
 ///
+/// The poses are first drawn among the cells with [`START_CLEARANCE_RADII`] times `radius` of
+/// clearance, so that a robot starts where it can turn and drive off: farthest-point
+/// sampling favours the map's extremities, and on `office_e` (furnished) it put a robot
+/// in a pocket a body's width wide that it never left. Only when `count` poses do not
+/// fit so are they drawn among every cell where the disc is free.
+///
 /// # Errors
 ///
 /// [`Error::InvalidParameter`] for a radius that is not finite and > 0;
@@ -59,7 +65,39 @@ pub fn free_start_poses(
     };
     let clearance = grid.clearance();
     let need = (radius / grid.resolution()) as f32;
-    let mut candidates: Vec<usize> = (0..free.len())
+    let roomy = spread(
+        grid,
+        geometry,
+        (&comp, biggest),
+        (&clearance, need * START_CLEARANCE_RADII as f32),
+        (count, radius, seed),
+    );
+    match roomy {
+        Ok(poses) => Ok(poses),
+        Err(_) => spread(
+            grid,
+            geometry,
+            (&comp, biggest),
+            (&clearance, need),
+            (count, radius, seed),
+        ),
+    }
+}
+
+/// Start poses are first drawn where the clearance is this many radii.
+pub const START_CLEARANCE_RADII: Real = 2.0;
+
+/// Farthest-point sampling of `count` poses over the cells of component `biggest` with
+/// more than `need` cells of clearance where the disc is free.
+fn spread(
+    grid: &OccupancyGrid,
+    geometry: &impl Geometry,
+    (comp, biggest): (&[u32], usize),
+    (clearance, need): (&[f32], f32),
+    (count, radius, seed): (usize, Real, u64),
+) -> Result<Vec<Pose>, Error> {
+    let w = grid.width();
+    let mut candidates: Vec<usize> = (0..comp.len())
         .filter(|&i| comp[i] as usize == biggest && clearance[i] > need)
         .filter(|&i| geometry.disc_is_free(grid.cell_centre(i % w, i / w), radius))
         .collect();
@@ -113,4 +151,63 @@ pub fn free_start_poses(
             )
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Cell;
+    use sweep_core::Point2;
+
+    /// A 4 × 2 m room (cells 10..90 × 10..50 of a 100 × 60 grid at 5 cm) and, when
+    /// `slot`, a dead-end slot 0.3 m wide and 0.45 m long off its left wall.
+    fn room(slot: bool) -> OccupancyGrid {
+        let (w, h) = (100, 60);
+        let cells = (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                let in_room = (10..90).contains(&x) && (10..50).contains(&y);
+                let in_slot = slot && (1..10).contains(&x) && (27..33).contains(&y);
+                if in_room || in_slot {
+                    Cell::Free
+                } else {
+                    Cell::Occupied
+                }
+            })
+            .collect();
+        OccupancyGrid::from_cells(w, h, 0.05, Point2::origin(), cells).unwrap()
+    }
+
+    #[test]
+    fn robots_start_where_they_can_turn_not_in_a_dead_end_slot() {
+        let grid = room(true);
+        let radius = 0.12;
+        // the slot holds the disc: only the clearance keeps the poses out of it
+        assert!(grid.disc_is_free(Point2::new(0.2, 1.5), radius));
+        for seed in 0..20 {
+            let poses = free_start_poses(&grid, &grid, 3, radius, seed).unwrap();
+            assert_eq!(poses.len(), 3);
+            for p in &poses {
+                assert!(p.x > 0.5, "seed {seed}: {p:?} in the slot");
+                // clearance is to cell centres: half a cell more than to their edges
+                let room = START_CLEARANCE_RADII * radius - 0.5 * grid.resolution();
+                assert!(grid.disc_is_free(p.position(), room), "seed {seed}: {p:?}");
+            }
+        }
+        let same = free_start_poses(&grid, &grid, 3, radius, 7).unwrap();
+        assert_eq!(same, free_start_poses(&grid, &grid, 3, radius, 7).unwrap());
+    }
+
+    #[test]
+    fn without_room_to_turn_robots_start_where_they_fit() {
+        let grid = room(false);
+        // 2 m high: a disc of 0.45 m has no START_CLEARANCE_RADII room, but fits
+        let poses = free_start_poses(&grid, &grid, 2, 0.45, 3).unwrap();
+        assert_eq!(poses.len(), 2);
+        assert!(poses.iter().all(|p| grid.disc_is_free(p.position(), 0.45)));
+        assert!(matches!(
+            free_start_poses(&grid, &grid, 2, 1.2, 3),
+            Err(Error::NotEnoughSpace(_))
+        ));
+    }
 }
