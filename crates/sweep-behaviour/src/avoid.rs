@@ -1,6 +1,6 @@
 //! Priority 1: avoid collision (emergency stop).
 
-use crate::error::{Error, fraction, positive};
+use crate::error::Error;
 use crate::motion::Drive;
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
@@ -44,9 +44,12 @@ impl AvoidCollisionParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        positive("back_off_radii", self.back_off_radii)?;
-        fraction("back_off_fraction", self.back_off_fraction)?;
-        Ok(positive("turn_rate", self.turn_rate)?)
+        sweep_core::check_fields!(self;
+            positive: back_off_radii;
+            fraction: back_off_fraction;
+            positive: turn_rate;
+        );
+        Ok(())
     }
 }
 

@@ -1,6 +1,6 @@
 //! Priority 6: cover a region with a coverage strategy.
 
-use crate::error::{Error, fraction, non_negative, positive};
+use crate::error::Error;
 use crate::motion::{bearing_to, steer};
 use crate::sensing::clearance_factor;
 use rand_core::RngCore;
@@ -65,11 +65,12 @@ impl CoverParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        non_negative("margin_radii", self.margin_radii)?;
-        non_negative("virtual_range", self.virtual_range)?;
-        positive("speed_scale", self.speed_scale)?;
-        positive("turn_rate", self.turn_rate)?;
-        Ok(fraction("slow_floor", self.slow_floor)?)
+        sweep_core::check_fields!(self;
+            non_negative: margin_radii, virtual_range;
+            positive: speed_scale, turn_rate;
+            fraction: slow_floor;
+        );
+        Ok(())
     }
 }
 

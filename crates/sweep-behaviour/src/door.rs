@@ -1,6 +1,6 @@
 //! Priority 3: traverse a door.
 
-use crate::error::{Error, check, fraction, positive};
+use crate::error::Error;
 use crate::motion::{bearing_to, steer};
 use crate::sensing::clearance_factor;
 use rand_core::RngCore;
@@ -57,18 +57,12 @@ impl DoorTraversalParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        fraction("cruise_fraction", self.cruise_fraction)?;
-        fraction("lateral_fraction", self.lateral_fraction)?;
-        positive("lookahead_radii", self.lookahead_radii)?;
-        positive("heading_gain", self.heading_gain)?;
-        positive("turn_rate", self.turn_rate)?;
-        positive("turn_in_place", self.turn_in_place)?;
-        Ok(check(
-            "stop_level",
-            f64::from(self.stop_level),
-            self.stop_level > self.slow_level,
-            "must be above slow_level",
-        )?)
+        sweep_core::check_fields!(self;
+            fraction: cruise_fraction, lateral_fraction;
+            positive: lookahead_radii, heading_gain, turn_rate, turn_in_place;
+            above(slow_level): stop_level;
+        );
+        Ok(())
     }
 }
 

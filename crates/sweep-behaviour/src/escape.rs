@@ -1,6 +1,6 @@
 //! Priority 2: escape from a trap.
 
-use crate::error::{Error, check, fraction, non_negative, positive};
+use crate::error::{Error, check};
 use crate::motion::Drive;
 use rand::Rng;
 use rand_core::RngCore;
@@ -63,25 +63,22 @@ impl EscapeParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        positive("window", self.window)?;
-        positive("trap_radii", self.trap_radii)?;
+        sweep_core::check_fields!(self; positive: window, trap_radii;);
         check(
             "trap_bumps",
             self.trap_bumps as Real,
             (1..=MAX_BUMPS).contains(&self.trap_bumps),
             "must be in 1..=8",
         )?;
-        non_negative("back_radii", self.back_radii)?;
-        fraction("back_fraction", self.back_fraction)?;
-        non_negative("turn_min", self.turn_min)?;
-        check(
-            "turn_max",
-            self.turn_max,
-            self.turn_max >= self.turn_min,
-            "must be >= turn_min",
-        )?;
-        positive("turn_rate", self.turn_rate)?;
-        Ok(non_negative("trying_fraction", self.trying_fraction)?)
+        sweep_core::check_fields!(self;
+            non_negative: back_radii;
+            fraction: back_fraction;
+            non_negative: turn_min;
+            at_least(turn_min): turn_max;
+            positive: turn_rate;
+            non_negative: trying_fraction;
+        );
+        Ok(())
     }
 }
 

@@ -1,6 +1,6 @@
 //! Priority 4: go to a point.
 
-use crate::error::{Error, check, fraction, non_negative};
+use crate::error::{Error, check};
 use crate::motion::{bearing_to, steer};
 use crate::sensing::clearance_factor;
 use rand_core::RngCore;
@@ -71,20 +71,12 @@ impl GoToPointParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        let positive = [
-            ("waypoint_radii", self.waypoint_radii),
-            ("heading_gain", self.heading_gain),
-            ("turn_rate", self.turn_rate),
-            ("turn_in_place", self.turn_in_place),
-            ("slow_radii", self.slow_radii),
-            ("cone", self.cone),
-            ("max_follow_time", self.max_follow_time),
-        ];
-        for (name, v) in positive {
-            check(name, v, v > 0.0, "must be positive")?;
-        }
-        non_negative("leave_radii", self.leave_radii)?;
-        fraction("cruise_fraction", self.cruise_fraction)?;
+        sweep_core::check_fields!(self;
+            positive: waypoint_radii, heading_gain, turn_rate, turn_in_place, slow_radii, cone,
+                max_follow_time;
+            non_negative: leave_radii;
+            fraction: cruise_fraction;
+        );
         Ok(check(
             "block_level",
             f64::from(self.block_level),

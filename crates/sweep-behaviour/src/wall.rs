@@ -1,6 +1,6 @@
 //! Priority 5: follow a wall.
 
-use crate::error::{Error, fraction, non_negative, positive};
+use crate::error::Error;
 use crate::motion::bearing_to;
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
@@ -55,10 +55,12 @@ impl WallFollowParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        fraction("cruise_fraction", self.cruise_fraction)?;
-        positive("gain", self.gain)?;
-        positive("turn_rate", self.turn_rate)?;
-        Ok(non_negative("lost_radii", self.lost_radii)?)
+        sweep_core::check_fields!(self;
+            fraction: cruise_fraction;
+            positive: gain, turn_rate;
+            non_negative: lost_radii;
+        );
+        Ok(())
     }
 }
 

@@ -75,3 +75,82 @@ pub fn fraction(name: &'static str, value: f64) -> Result<(), InvalidParameter> 
         "must be in (0, 1]",
     )
 }
+
+/// Checks the numeric fields of a parameter struct in the order written, each named by
+/// its field name, and returns from the enclosing function with the first failure
+/// (through `?`, so into any error type that takes an [`InvalidParameter`] by `From`).
+///
+/// A rule is one of this module's checks — `positive`, `non_negative`, `fraction` — or a
+/// bound on another field: `above(other)` (`> other`, "must be above other"),
+/// `at_least(other)` (`>= other`, "must be >= other") or `at_most(other)` (`<= other`,
+/// "must be <= other"). Each rule is followed by `:` and its fields, and ends with `;`.
+/// A field may be of any type `f64: From` takes (`f64`, `f32`, `u16`, …); a check that
+/// is none of these is written with [`check`] beside it.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::param::InvalidParameter;
+///
+/// struct Params { speed: f64, spacing: f64, low: u16, high: u16 }
+///
+/// impl Params {
+///     fn validate(&self) -> Result<(), InvalidParameter> {
+///         sweep_core::check_fields!(self;
+///             positive: speed;
+///             non_negative: spacing;
+///             above(low): high;
+///         );
+///         Ok(())
+///     }
+/// }
+///
+/// let ok = Params { speed: 0.3, spacing: 0.0, low: 100, high: 250 };
+/// assert!(ok.validate().is_ok());
+/// let e = Params { high: 50, ..ok }.validate().unwrap_err();
+/// assert_eq!((e.name, e.reason), ("high", "must be above low"));
+/// let e = Params { speed: f64::NAN, spacing: -1.0, ..ok }.validate().unwrap_err();
+/// assert_eq!(e.name, "speed"); // the first bad one, in the order written
+/// ```
+#[macro_export]
+macro_rules! check_fields {
+    ($params:expr; $($rules:tt)*) => {
+        let params = &$params;
+        $crate::__check_fields!(params; $($rules)*);
+    };
+}
+
+/// The rules of [`check_fields!`], one at a time.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __check_fields {
+    ($p:ident;) => {};
+    ($p:ident; above($other:ident): $($field:ident),+; $($rest:tt)*) => {
+        $crate::__check_fields!(@bound $p, >, "must be above ", $other, $($field),+);
+        $crate::__check_fields!($p; $($rest)*);
+    };
+    ($p:ident; at_least($other:ident): $($field:ident),+; $($rest:tt)*) => {
+        $crate::__check_fields!(@bound $p, >=, "must be >= ", $other, $($field),+);
+        $crate::__check_fields!($p; $($rest)*);
+    };
+    ($p:ident; at_most($other:ident): $($field:ident),+; $($rest:tt)*) => {
+        $crate::__check_fields!(@bound $p, <=, "must be <= ", $other, $($field),+);
+        $crate::__check_fields!($p; $($rest)*);
+    };
+    ($p:ident; $rule:ident: $($field:ident),+; $($rest:tt)*) => {
+        $(
+            $crate::param::$rule(::core::stringify!($field), f64::from($p.$field))?;
+        )+
+        $crate::__check_fields!($p; $($rest)*);
+    };
+    (@bound $p:ident, $op:tt, $reason:literal, $other:ident, $($field:ident),+) => {
+        $(
+            $crate::param::check(
+                ::core::stringify!($field),
+                f64::from($p.$field),
+                $p.$field $op $p.$other,
+                ::core::concat!($reason, ::core::stringify!($other)),
+            )?;
+        )+
+    };
+}

@@ -1,7 +1,7 @@
 //! Boustrophedon on odometry: back-and-forth lanes from a corner, with lane headings
 //! kept on odometry.
 
-use crate::error::{Error, check, non_negative};
+use crate::error::{Error, check};
 use crate::motion::{Breakout, Drive, Explored, Turn, TurnTo, ambient, front_half, sides};
 use crate::wall_follow::{WallFollow, WallFollowParams};
 use rand::Rng;
@@ -161,48 +161,23 @@ impl BoustrophedonParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        let positive = [
-            ("speed", self.speed),
-            ("creep_speed", self.creep_speed),
-            ("lane_spacing", self.lane_spacing),
-            ("heading_gain", self.heading_gain),
-            ("turn_rate", self.turn_rate),
-            ("max_lane_length", self.max_lane_length),
-            ("square_gain", self.square_gain),
-            ("breakout_cell", self.breakout_cell),
-        ];
-        for (name, v) in positive {
-            check(name, v, v > 0.0, "must be positive")?;
-        }
-        for (name, v) in [
-            ("square_time", self.square_time),
-            ("min_wall_run", self.min_wall_run),
-            ("max_correction", self.max_correction),
-            ("breakout_time", self.breakout_time),
-            ("breakout_distance", self.breakout_distance),
-        ] {
-            check(name, v, v >= 0.0, "must be >= 0")?;
-        }
-        non_negative("side_turn_rate", self.side_turn_rate)?;
+        sweep_core::check_fields!(self;
+            positive: speed, creep_speed, lane_spacing, heading_gain, turn_rate, max_lane_length,
+                square_gain, breakout_cell;
+            non_negative: square_time, min_wall_run, max_correction, breakout_time,
+                breakout_distance, side_turn_rate;
+        );
         check(
             "min_shift_fraction",
             self.min_shift_fraction,
             (0.0..=1.0).contains(&self.min_shift_fraction),
             "must be in [0, 1]",
         )?;
-        non_negative("restart_turn_min", self.restart_turn_min)?;
-        check(
-            "restart_turn_max",
-            self.restart_turn_max,
-            self.restart_turn_max >= self.restart_turn_min,
-            "must be >= restart_turn_min",
-        )?;
-        check(
-            "stop_threshold",
-            f64::from(self.stop_threshold),
-            self.stop_threshold > self.slow_threshold,
-            "must be above slow_threshold",
-        )?;
+        sweep_core::check_fields!(self;
+            non_negative: restart_turn_min;
+            at_least(restart_turn_min): restart_turn_max;
+            above(slow_threshold): stop_threshold;
+        );
         self.wall.validate()
     }
 }

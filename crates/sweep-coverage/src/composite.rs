@@ -73,15 +73,10 @@ impl CompositeParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        for (name, v) in [
-            ("spiral_time", self.spiral_time),
-            ("wall_time", self.wall_time),
-            ("bounce_time", self.bounce_time),
-        ] {
-            check(name, v, v > 0.0, "must be positive")?;
-        }
-        positive("breakout_cell", self.breakout_cell)?;
-        non_negative("breakout_time", self.breakout_time)?;
+        sweep_core::check_fields!(self;
+            positive: spiral_time, wall_time, bounce_time, breakout_cell;
+            non_negative: breakout_time;
+        );
         self.spiral.validate()?;
         self.wall.validate()?;
         self.bounce.validate()

@@ -134,14 +134,12 @@ impl LanesParams {
                 && (0.0..=2.0).contains(&self.obstacle_range_radii),
             "in [0, 2]",
         )?;
-        positive("heading_gain", self.heading_gain)?;
-        positive("turn_rate", self.turn_rate)?;
-        positive("turn_in_place", self.turn_in_place)?;
-        positive("stall_time", self.stall_time)?;
-        positive("back_off_time", self.back_off_time)?;
-        fraction("finish_share", self.finish_share)?;
-        positive("retry_time", self.retry_time)?;
-        Ok(positive("struggle_time", self.struggle_time)?)
+        sweep_core::check_fields!(self;
+            positive: heading_gain, turn_rate, turn_in_place, stall_time, back_off_time;
+            fraction: finish_share;
+            positive: retry_time, struggle_time;
+        );
+        Ok(())
     }
 }
 

@@ -1,6 +1,6 @@
 //! The paper's algorithm I: random walk (§4.3, fig. 4–5).
 
-use crate::error::{Error, check, non_negative, positive};
+use crate::error::Error;
 use crate::motion::{Turn, ambient, away_from_obstacle};
 use rand::Rng;
 use rand::RngCore;
@@ -67,15 +67,12 @@ impl RandomWalkParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        positive("speed", self.speed)?;
-        positive("turn_rate", self.turn_rate)?;
-        non_negative("turn_min", self.turn_min)?;
-        Ok(check(
-            "turn_max",
-            self.turn_max,
-            self.turn_max >= self.turn_min,
-            "must be >= turn_min",
-        )?)
+        sweep_core::check_fields!(self;
+            positive: speed, turn_rate;
+            non_negative: turn_min;
+            at_least(turn_min): turn_max;
+        );
+        Ok(())
     }
 }
 

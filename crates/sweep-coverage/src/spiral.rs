@@ -1,6 +1,6 @@
 //! The paper's algorithm II: the hybrid spiral (§4.3, fig. 6–7).
 
-use crate::error::{Error, check, non_negative, positive};
+use crate::error::{Error, check, non_negative};
 use crate::motion::{Breakout, Drive, Explored, Turn, ambient, away_from_obstacle, sides};
 use rand::{Rng, RngCore};
 use serde::{Deserialize, Serialize};
@@ -161,11 +161,10 @@ impl HybridSpiralParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        positive("speed", self.speed)?;
-        positive("initial_radius", self.initial_radius)?;
-        non_negative("spacing", self.spacing)?;
-        non_negative("heading_time", self.heading_time)?;
-        non_negative("escape_angle", self.escape_angle)?;
+        sweep_core::check_fields!(self;
+            positive: speed, initial_radius;
+            non_negative: spacing, heading_time, escape_angle;
+        );
         if let EscapeTurn::Random { min, max } = self.escape_turn {
             non_negative("escape_turn min", min)?;
             check(
@@ -175,11 +174,12 @@ impl HybridSpiralParams {
                 "must be >= escape_turn min",
             )?;
         }
-        non_negative("escape_distance", self.escape_distance)?;
-        positive("turn_rate", self.turn_rate)?;
-        positive("breakout_cell", self.breakout_cell)?;
-        non_negative("breakout_time", self.breakout_time)?;
-        Ok(non_negative("breakout_distance", self.breakout_distance)?)
+        sweep_core::check_fields!(self;
+            non_negative: escape_distance;
+            positive: turn_rate, breakout_cell;
+            non_negative: breakout_time, breakout_distance;
+        );
+        Ok(())
     }
 }
 

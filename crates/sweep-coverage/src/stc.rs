@@ -37,7 +37,7 @@
 //! nothing reachable is left the run is finished: the robot stops, or hands over to a
 //! random walk ([`AfterCoverage`]).
 
-use crate::error::{Error, check, fraction, non_negative, positive};
+use crate::error::{Error, check, non_negative, positive};
 use localise::Localiser;
 use serde::{Deserialize, Serialize};
 use sweep_core::{Geometry, Point2, Pose, Real, Rect, Vector2};
@@ -218,10 +218,10 @@ impl SpiralStcParams {
         if let Some(s) = self.cell_size {
             positive("cell_size", s)?;
         }
-        non_negative("clearance", self.clearance)?;
-        positive("speed", self.speed)?;
-        positive("turn_rate", self.turn_rate)?;
-        positive("look_ahead", self.look_ahead)?;
+        sweep_core::check_fields!(self;
+            non_negative: clearance;
+            positive: speed, turn_rate, look_ahead;
+        );
         check(
             "turn_in_place_angle",
             self.turn_in_place_angle,
@@ -234,12 +234,11 @@ impl SpiralStcParams {
             self.align_tolerance > 0.0 && self.align_tolerance <= self.turn_in_place_angle,
             "must be in (0, turn_in_place_angle]",
         )?;
-        positive("reach_tolerance", self.reach_tolerance)?;
-        non_negative("expected_range", self.expected_range)?;
-        non_negative("obstacle_distance", self.obstacle_distance)?;
-        non_negative("block_margin", self.block_margin)?;
-        non_negative("back_off", self.back_off)?;
-        positive("waypoint_timeout", self.waypoint_timeout)?;
+        sweep_core::check_fields!(self;
+            positive: reach_tolerance;
+            non_negative: expected_range, obstacle_distance, block_margin, back_off;
+            positive: waypoint_timeout;
+        );
         for w in self.ir_table.windows(2) {
             check(
                 "ir_table distance",
@@ -258,19 +257,14 @@ impl SpiralStcParams {
             (0.0..std::f64::consts::FRAC_PI_2).contains(&self.ir_half_aperture),
             "must be in [0, pi/2)",
         )?;
-        fraction("reflectivity_floor", self.reflectivity_floor)?;
-        non_negative("odometry_noise", self.odometry_noise)?;
-        positive("wheel_base", self.wheel_base)?;
-        positive("reading_noise", self.reading_noise)?;
-        non_negative("reading_relative_noise", self.reading_relative_noise)?;
-        non_negative("ambient_bias", self.ambient_bias)?;
-        non_negative("min_signal", self.min_signal)?;
-        Ok(check(
-            "guard_threshold",
-            f64::from(self.guard_threshold),
-            self.guard_threshold >= self.obstacle_threshold,
-            "must be >= obstacle_threshold",
-        )?)
+        sweep_core::check_fields!(self;
+            fraction: reflectivity_floor;
+            non_negative: odometry_noise;
+            positive: wheel_base, reading_noise;
+            non_negative: reading_relative_noise, ambient_bias, min_signal;
+            at_least(obstacle_threshold): guard_threshold;
+        );
+        Ok(())
     }
 }
 

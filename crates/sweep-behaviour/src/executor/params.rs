@@ -126,33 +126,13 @@ impl ExecutorParams {
         if let Some(layout) = &self.layout {
             layout.validate()?;
         }
-        let positive = [
-            ("radius", self.radius),
-            ("max_speed", self.max_speed),
-            ("max_turn_rate", self.max_turn_rate),
-            ("waypoint_radii", self.waypoint_radii),
-            ("stuck_time", self.stuck_time),
-            ("progress_radii", self.progress_radii),
-            ("door_closed_time", self.door_closed_time),
-            ("coverage_cell_radii", self.coverage_cell_radii),
-            ("coverage_period", self.coverage_period),
-        ];
-        for (name, v) in positive {
-            check(name, v, v > 0.0, "must be positive")?;
-        }
-        let non_negative = [
-            ("door_probe", self.door_probe),
-            ("occupied_range", self.occupied_range),
-            ("way_budget_base", self.way_budget_base),
-            ("way_budget_factor", self.way_budget_factor),
-            ("clean_budget_base", self.clean_budget_base),
-            ("clean_budget_factor", self.clean_budget_factor),
-            ("wait_time", self.wait_time),
-        ];
-        for (name, v) in non_negative {
-            check(name, v, v >= 0.0, "must be >= 0")?;
-        }
-        fraction("cruise_fraction", self.cruise_fraction)?;
+        sweep_core::check_fields!(self;
+            positive: radius, max_speed, max_turn_rate, waypoint_radii, stuck_time,
+                progress_radii, door_closed_time, coverage_cell_radii, coverage_period;
+            non_negative: door_probe, occupied_range, way_budget_base, way_budget_factor,
+                clean_budget_base, clean_budget_factor, wait_time;
+            fraction: cruise_fraction;
+        );
         if let Some(v) = self.cleaning_speed {
             check("cleaning_speed", v, v.is_finite() && v > 0.0, "positive")?;
         }

@@ -1,6 +1,6 @@
 //! The wall follower's parameters and the side it keeps the wall on.
 
-use crate::error::{Error, check};
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_4, PI};
 use sweep_core::Real;
@@ -216,63 +216,17 @@ impl WallFollowParams {
     ///
     /// [`Error::InvalidParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        let positive = [
-            ("speed", self.speed),
-            ("kp", self.kp),
-            ("max_turn_rate", self.max_turn_rate),
-            ("corner_radius", self.corner_radius),
-            ("min_follow_radius", self.min_follow_radius),
-            ("max_search_turn", self.max_search_turn),
-            ("turn_rate", self.turn_rate),
-            ("lap_radius", self.lap_radius),
-            ("lane_spacing", self.lane_spacing),
-            ("lookahead", self.lookahead),
-            ("breakout_cell", self.breakout_cell),
-        ];
-        for (name, v) in positive {
-            check(name, v, v > 0.0, "must be positive")?;
-        }
-        let non_negative = [
-            ("kd", self.kd),
-            ("filter_time", self.filter_time),
-            ("corner_advance", self.corner_advance),
-            ("min_lap_length", self.min_lap_length),
-            ("leave_turn_min", self.leave_turn_min),
-            ("breakout_time", self.breakout_time),
-            ("breakout_distance", self.breakout_distance),
-        ];
-        for (name, v) in non_negative {
-            check(name, v, v >= 0.0, "must be >= 0")?;
-        }
-        check(
-            "max_lap_length",
-            self.max_lap_length,
-            self.max_lap_length >= self.min_lap_length,
-            "must be >= min_lap_length",
-        )?;
-        check(
-            "leave_turn_max",
-            self.leave_turn_max,
-            self.leave_turn_max >= self.leave_turn_min,
-            "must be >= leave_turn_min",
-        )?;
-        check(
-            "target",
-            f64::from(self.target),
-            self.target > self.lost_threshold,
-            "must be above lost_threshold",
-        )?;
-        check(
-            "corner_threshold",
-            f64::from(self.corner_threshold),
-            self.corner_threshold > self.wall_end_threshold,
-            "must be above wall_end_threshold",
-        )?;
-        Ok(check(
-            "front_clear",
-            f64::from(self.front_clear),
-            self.front_clear <= self.front_threshold,
-            "must be <= front_threshold",
-        )?)
+        sweep_core::check_fields!(self;
+            positive: speed, kp, max_turn_rate, corner_radius, min_follow_radius,
+                max_search_turn, turn_rate, lap_radius, lane_spacing, lookahead, breakout_cell;
+            non_negative: kd, filter_time, corner_advance, min_lap_length, leave_turn_min,
+                breakout_time, breakout_distance;
+            at_least(min_lap_length): max_lap_length;
+            at_least(leave_turn_min): leave_turn_max;
+            above(lost_threshold): target;
+            above(wall_end_threshold): corner_threshold;
+            at_most(front_threshold): front_clear;
+        );
+        Ok(())
     }
 }
