@@ -68,33 +68,11 @@
 #![warn(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
 
-/// `Default` (the default parameters), `new` (validated parameters) and `params` for a
-/// behaviour `$ty` with parameters `$params` and an infallible `fn with($params) -> Self`.
+/// `sweep_core::validated_constructors!` for a behaviour of this crate (errors
+/// [`Error`]).
 macro_rules! validated_constructors {
     ($ty:ident, $params:ident) => {
-        impl Default for $ty {
-            fn default() -> Self {
-                Self::with($params::default())
-            }
-        }
-
-        impl $ty {
-            /// The behaviour with `params`.
-            ///
-            /// # Errors
-            ///
-            #[doc = concat!("As [`", stringify!($params), "::validate`].")]
-            pub fn new(params: $params) -> Result<Self, crate::error::Error> {
-                params.validate()?;
-                Ok(Self::with(params))
-            }
-
-            /// The parameters.
-            #[must_use]
-            pub fn params(&self) -> &$params {
-                &self.params
-            }
-        }
+        sweep_core::validated_constructors!($ty, $params, crate::error::Error);
     };
 }
 

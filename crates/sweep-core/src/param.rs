@@ -154,3 +154,59 @@ macro_rules! __check_fields {
         )+
     };
 }
+
+/// `Default` (the default parameters), `new` (checked parameters) and `params` for a
+/// type `$ty` made from parameters `$params` — a behaviour, a coverage strategy — that
+/// has an infallible `fn with(params: $params) -> Self` and a `params` field, and whose
+/// parameters check themselves with `fn validate(&self) -> Result<(), $error>`.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::param::{InvalidParameter, positive};
+///
+/// #[derive(Debug, Clone, Copy, Default)]
+/// pub struct CreepParams { pub speed: f64 }
+/// impl CreepParams {
+///     fn validate(&self) -> Result<(), InvalidParameter> { positive("speed", self.speed) }
+/// }
+///
+/// /// Drives ahead at a creep.
+/// pub struct Creep { params: CreepParams }
+/// impl Creep {
+///     fn with(params: CreepParams) -> Self { Self { params } }
+/// }
+/// sweep_core::validated_constructors!(Creep, CreepParams, InvalidParameter);
+///
+/// assert!(Creep::new(CreepParams { speed: 0.1 }).is_ok());
+/// assert!(Creep::new(CreepParams { speed: -1.0 }).is_err());
+/// assert_eq!(Creep::default().params().speed, 0.0);
+/// ```
+#[macro_export]
+macro_rules! validated_constructors {
+    ($ty:ident, $params:ident, $error:ty) => {
+        impl Default for $ty {
+            fn default() -> Self {
+                Self::with($params::default())
+            }
+        }
+
+        impl $ty {
+            #[doc = ::core::concat!("A [`", ::core::stringify!($ty), "`] with `params`.")]
+            ///
+            /// # Errors
+            ///
+            #[doc = ::core::concat!("As [`", ::core::stringify!($params), "::validate`].")]
+            pub fn new(params: $params) -> Result<Self, $error> {
+                params.validate()?;
+                Ok(Self::with(params))
+            }
+
+            /// The parameters.
+            #[must_use]
+            pub fn params(&self) -> &$params {
+                &self.params
+            }
+        }
+    };
+}

@@ -225,24 +225,10 @@ pub struct Lanes {
     wall_bump: Option<(Point2, Real)>,
 }
 
-impl Default for Lanes {
-    fn default() -> Self {
-        Self::with_params(LanesParams::default())
-    }
-}
+sweep_core::validated_constructors!(Lanes, LanesParams, Error);
 
 impl Lanes {
-    /// The strategy with `params`.
-    ///
-    /// # Errors
-    ///
-    /// As [`LanesParams::validate`].
-    pub fn new(params: LanesParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self::with_params(params))
-    }
-
-    fn with_params(params: LanesParams) -> Self {
+    fn with(params: LanesParams) -> Self {
         Self {
             params,
             map: None,
@@ -267,12 +253,6 @@ impl Lanes {
             anchor: None,
             wall_bump: None,
         }
-    }
-
-    /// The parameters.
-    #[must_use]
-    pub fn params(&self) -> &LanesParams {
-        &self.params
     }
 
     /// How many lane runs and gap visits the robot has planned since `begin`.

@@ -16,7 +16,7 @@ impl CoverageStrategy for WallFollow {
     }
 
     fn reset(&mut self) {
-        *self = Self::from_valid(self.params);
+        *self = Self::with(self.params);
     }
 
     fn command(

@@ -84,24 +84,10 @@ pub struct WallFollow {
 /// (in meters), so that it starts on a steady stretch, not in a corner.
 const LAP_START_RUN: Real = 0.05;
 
-impl Default for WallFollow {
-    fn default() -> Self {
-        Self::from_valid(WallFollowParams::default())
-    }
-}
+sweep_core::validated_constructors!(WallFollow, WallFollowParams, Error);
 
 impl WallFollow {
-    /// A wall follower with `params`.
-    ///
-    /// # Errors
-    ///
-    /// As [`WallFollowParams::validate`].
-    pub fn new(params: WallFollowParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self::from_valid(params))
-    }
-
-    fn from_valid(params: WallFollowParams) -> Self {
+    fn with(params: WallFollowParams) -> Self {
         Self {
             params,
             mode: Mode::Seek,
@@ -115,12 +101,6 @@ impl WallFollow {
             run: 0.0,
             explored: Explored::default(),
         }
-    }
-
-    /// The parameters.
-    #[must_use]
-    pub fn params(&self) -> &WallFollowParams {
-        &self.params
     }
 
     /// How many inside corners (walls met ahead while following) it has turned.
@@ -151,7 +131,7 @@ impl WallFollow {
     pub(crate) fn restart(&mut self) {
         let baseline = std::mem::take(&mut self.baseline);
         let explored = std::mem::take(&mut self.explored);
-        *self = Self::from_valid(self.params);
+        *self = Self::with(self.params);
         self.baseline = baseline;
         self.explored = explored;
     }
