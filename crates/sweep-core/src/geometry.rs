@@ -160,27 +160,67 @@ pub const CAST_DISC_STEP: Real = 0.001;
 /// micrometre.
 pub const OCCUPIED_PROBE: Real = 1e-6;
 
+/// Implements [`Geometry`] for a type by handing every query, the provided ones too, to
+/// the geometry an expression reaches from it: for pointers (`&T`, `Box<T>`, …) and for
+/// wrappers that change the topology but not the geometry (`sweep-sim`'s split sectors).
+/// Write the impl's generics in brackets, the type, and a closure from `&self` to the
+/// inner geometry.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::{Geometry, OpenSpace, Point2, Vector2};
+///
+/// /// A world with a name, whose geometry is the inner one's.
+/// struct Named<G> { name: &'static str, inner: G }
+/// sweep_core::forward_geometry!(impl[G: Geometry] Named<G> => |w| &w.inner);
+///
+/// let w = Named { name: "open", inner: OpenSpace };
+/// assert!(w.cast_ray(Point2::origin(), Vector2::x(), 1.0).is_none());
+/// assert_eq!(w.bounds(), OpenSpace.bounds());
+/// # let _ = w.name;
+/// ```
+#[macro_export]
 macro_rules! forward_geometry {
-    ($($ty:ty),*) => {$(
-        impl<T: Geometry + ?Sized> Geometry for $ty {
-            fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
-                (**self).cast_ray(origin, direction, max_distance)
+    (impl[$($generics:tt)*] $ty:ty => |$s:ident| $inner:expr) => {
+        impl<$($generics)*> $crate::Geometry for $ty {
+            fn cast_ray(&self, origin: $crate::Point2, direction: $crate::Vector2, max_distance: $crate::Real) -> Option<$crate::RayHit> {
+                let $s = self;
+                $crate::Geometry::cast_ray($inner, origin, direction, max_distance)
             }
-            fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
-                (**self).disc_contact(centre, radius)
+            fn disc_contact(&self, centre: $crate::Point2, radius: $crate::Real) -> Option<$crate::DiscContact> {
+                let $s = self;
+                $crate::Geometry::disc_contact($inner, centre, radius)
             }
-            fn cast_disc(&self, centre: Point2, radius: Real, direction: Vector2, max_distance: Real) -> Option<DiscCastHit> {
-                (**self).cast_disc(centre, radius, direction, max_distance)
+            fn cast_disc(&self, centre: $crate::Point2, radius: $crate::Real, direction: $crate::Vector2, max_distance: $crate::Real) -> Option<$crate::DiscCastHit> {
+                let $s = self;
+                $crate::Geometry::cast_disc($inner, centre, radius, direction, max_distance)
             }
-            fn bounds(&self) -> Rect { (**self).bounds() }
-            fn disc_is_free(&self, centre: Point2, radius: Real) -> bool { (**self).disc_is_free(centre, radius) }
-            fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool { (**self).surfaces_in(region, out) }
-            fn occupied(&self, p: Point2) -> bool { (**self).occupied(p) }
+            fn bounds(&self) -> $crate::Rect {
+                let $s = self;
+                $crate::Geometry::bounds($inner)
+            }
+            fn disc_is_free(&self, centre: $crate::Point2, radius: $crate::Real) -> bool {
+                let $s = self;
+                $crate::Geometry::disc_is_free($inner, centre, radius)
+            }
+            fn surfaces_in(&self, region: &$crate::Rect, out: &mut Vec<$crate::Patch>) -> bool {
+                let $s = self;
+                $crate::Geometry::surfaces_in($inner, region, out)
+            }
+            fn occupied(&self, p: $crate::Point2) -> bool {
+                let $s = self;
+                $crate::Geometry::occupied($inner, p)
+            }
         }
-    )*};
+    };
 }
 
-forward_geometry!(&T, &mut T, Box<T>, std::sync::Arc<T>, std::rc::Rc<T>);
+forward_geometry!(impl[T: Geometry + ?Sized] &T => |s| &**s);
+forward_geometry!(impl[T: Geometry + ?Sized] &mut T => |s| &**s);
+forward_geometry!(impl[T: Geometry + ?Sized] Box<T> => |s| &**s);
+forward_geometry!(impl[T: Geometry + ?Sized] std::sync::Arc<T> => |s| &**s);
+forward_geometry!(impl[T: Geometry + ?Sized] std::rc::Rc<T> => |s| &**s);
 
 /// A test double: unbounded empty space, where nothing is ever hit.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

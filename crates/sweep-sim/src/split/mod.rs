@@ -14,9 +14,8 @@ use crate::error::Error;
 use cut::Cut;
 use serde::{Deserialize, Serialize};
 use sweep_core::{
-    CellMask, DiscCastHit, DiscContact, DoorAttributes, DoorId, DoorObservation, DoorState,
-    Geometry, Neighbour, NodeId, Point2, RayHit, Real, Rect, SectorAttributes, SectorId, Topology,
-    Vector2,
+    CellMask, DoorAttributes, DoorId, DoorObservation, DoorState, Geometry, Neighbour, NodeId,
+    Point2, Real, Rect, SectorAttributes, SectorId, Topology,
 };
 use sweep_world::paths::ShortestPaths;
 
@@ -496,42 +495,8 @@ impl<W: Topology> Topology for SplitSectors<W> {
     }
 }
 
-impl<W: Geometry> Geometry for SplitSectors<W> {
-    fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
-        self.inner.cast_ray(origin, direction, max_distance)
-    }
-
-    fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
-        self.inner.disc_contact(centre, radius)
-    }
-
-    fn cast_disc(
-        &self,
-        centre: Point2,
-        radius: Real,
-        direction: Vector2,
-        max_distance: Real,
-    ) -> Option<DiscCastHit> {
-        self.inner
-            .cast_disc(centre, radius, direction, max_distance)
-    }
-
-    fn bounds(&self) -> Rect {
-        self.inner.bounds()
-    }
-
-    fn disc_is_free(&self, centre: Point2, radius: Real) -> bool {
-        self.inner.disc_is_free(centre, radius)
-    }
-
-    fn surfaces_in(&self, region: &Rect, out: &mut Vec<sweep_core::local::Patch>) -> bool {
-        self.inner.surfaces_in(region, out)
-    }
-
-    fn occupied(&self, p: Point2) -> bool {
-        self.inner.occupied(p)
-    }
-}
+// The parts change the topology only: every geometric query is the inner world's.
+sweep_core::forward_geometry!(impl[W: Geometry] SplitSectors<W> => |s| &s.inner);
 
 impl<W: DoorObservation> DoorObservation for SplitSectors<W> {
     fn observe_door(&mut self, door: DoorId, state: DoorState) -> bool {

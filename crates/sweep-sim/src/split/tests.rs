@@ -1,6 +1,7 @@
 use super::*;
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
+use sweep_core::Vector2;
 use sweep_world::{OfficeGenerator, World};
 
 fn office() -> SplitSectors<World> {
