@@ -452,33 +452,31 @@ pub(crate) fn surfaces_in<S: SolidCells + ?Sized>(
 
 /// The grid as a world: its solid cells (occupied or unknown, and everything outside
 /// the grid) are walls.
-impl Geometry for OccupancyGrid {
-    fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
-        cast_ray(self, origin, direction, max_distance)
-    }
-
-    fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
-        disc_contact(self, centre, radius)
-    }
-
-    fn cast_disc(
-        &self,
-        centre: Point2,
-        radius: Real,
-        direction: Vector2,
-        max_distance: Real,
-    ) -> Option<DiscCastHit> {
-        cast_disc(self, centre, radius, direction, max_distance)
-    }
-
-    fn bounds(&self) -> Rect {
-        OccupancyGrid::bounds(self)
-    }
-
-    fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool {
-        surfaces_in(self, region, out)
-    }
+/// Implements [`Geometry`] for grids whose solid cells [`SolidCells`] tells: the queries
+/// above, bounded by the grid's bounds.
+macro_rules! geometry_of_solid_cells {
+    ($($ty:ty),+) => {$(
+        impl Geometry for $ty {
+            fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
+                cast_ray(self, origin, direction, max_distance)
+            }
+            fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
+                disc_contact(self, centre, radius)
+            }
+            fn cast_disc(&self, centre: Point2, radius: Real, direction: Vector2, max_distance: Real) -> Option<DiscCastHit> {
+                cast_disc(self, centre, radius, direction, max_distance)
+            }
+            fn bounds(&self) -> Rect {
+                OccupancyGrid::bounds(self.grid())
+            }
+            fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool {
+                surfaces_in(self, region, out)
+            }
+        }
+    )+};
 }
+
+geometry_of_solid_cells!(OccupancyGrid, crate::world::SegmentedMap);
 
 #[cfg(test)]
 mod tests {

@@ -3,15 +3,13 @@
 
 use crate::doors::{self, FoundDoor};
 use crate::error::Error;
-use crate::geometry::{self, SolidCells};
+use crate::geometry::SolidCells;
 use crate::grid::{Cell, OccupancyGrid, clearance_of};
 use crate::segment::{Segmentation, components};
 use petgraph::graph::{NodeIndex, UnGraph};
-use sweep_core::local::Patch;
 use sweep_core::{
-    Circle, DiscCastHit, DiscContact, DoorAttributes, DoorId, DoorObservation, DoorState, Geometry,
-    Neighbour, NodeId, Point2, RayHit, Real, Rect, SectorAttributes, SectorId, Surface, Topology,
-    Vector2,
+    Circle, DoorAttributes, DoorId, DoorObservation, DoorState, Neighbour, NodeId, Point2, Real,
+    Rect, SectorAttributes, SectorId, Surface, Topology, Vector2,
 };
 
 const NO_DOOR: u32 = u32::MAX;
@@ -443,33 +441,8 @@ impl SolidCells for SegmentedMap {
     }
 }
 
-impl Geometry for SegmentedMap {
-    fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
-        geometry::cast_ray(self, origin, direction, max_distance)
-    }
-
-    fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
-        geometry::disc_contact(self, centre, radius)
-    }
-
-    fn cast_disc(
-        &self,
-        centre: Point2,
-        radius: Real,
-        direction: Vector2,
-        max_distance: Real,
-    ) -> Option<DiscCastHit> {
-        geometry::cast_disc(self, centre, radius, direction, max_distance)
-    }
-
-    fn bounds(&self) -> Rect {
-        self.grid.bounds()
-    }
-
-    fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool {
-        geometry::surfaces_in(self, region, out)
-    }
-}
+// `Geometry for SegmentedMap` is the grid's, with closed doors solid: `geometry.rs`
+// implements it for every `SolidCells`.
 
 impl Topology for SegmentedMap {
     fn sector_count(&self) -> usize {
