@@ -42,6 +42,24 @@ impl SolidCells for OccupancyGrid {
     }
 }
 
+/// One axis of a ray's walk through the cells, for a direction component `d` from
+/// coordinate `at` (in cells) in cell `cell`: the cell step (±1), the distance along the
+/// ray per cell, and the distance to the first cell line (both in cells, infinite when
+/// the ray runs along the axis' lines).
+fn axis_walk(d: Real, cell: i64, at: Real) -> (i64, Real, Real) {
+    let step = if d > 0.0 { 1 } else { -1 };
+    if d == 0.0 {
+        return (step, Real::INFINITY, Real::INFINITY);
+    }
+    let inv = 1.0 / d.abs();
+    let next = if d > 0.0 {
+        (cell as Real + 1.0 - at) * inv
+    } else {
+        (at - cell as Real) * inv
+    };
+    (step, inv, next)
+}
+
 /// Cell coordinates with y up: `(i, j)` is column i, j-th row from the bottom.
 #[inline]
 fn solid_at<S: SolidCells + ?Sized>(s: &S, i: i64, j: i64) -> Option<Surface> {
@@ -111,33 +129,9 @@ pub(crate) fn cast_ray<S: SolidCells + ?Sized>(
     if let Some(surface) = solid_at(s, i, j) {
         return Some(hit(0.0, -d, surface));
     }
-    let step_i: i64 = if d.x > 0.0 { 1 } else { -1 };
-    let step_j: i64 = if d.y > 0.0 { 1 } else { -1 };
-    let inv_x = if d.x == 0.0 {
-        Real::INFINITY
-    } else {
-        1.0 / d.x.abs()
-    };
-    let inv_y = if d.y == 0.0 {
-        Real::INFINITY
-    } else {
-        1.0 / d.y.abs()
-    };
     // Distances (in cells along the ray) to the next vertical and horizontal lines.
-    let mut next_x = if d.x == 0.0 {
-        Real::INFINITY
-    } else if d.x > 0.0 {
-        (i as Real + 1.0 - u) * inv_x
-    } else {
-        (u - i as Real) * inv_x
-    };
-    let mut next_y = if d.y == 0.0 {
-        Real::INFINITY
-    } else if d.y > 0.0 {
-        (j as Real + 1.0 - v) * inv_y
-    } else {
-        (v - j as Real) * inv_y
-    };
+    let (step_i, inv_x, mut next_x) = axis_walk(d.x, i, u);
+    let (step_j, inv_y, mut next_y) = axis_walk(d.y, j, v);
     let limit = max_distance / res;
     // The walk leaves the grid (solid) after at most width + height + 2 steps.
     let steps = g.width() + g.height() + 4;
