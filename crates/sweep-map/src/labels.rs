@@ -54,18 +54,7 @@ pub fn read_label_image(path: impl AsRef<Path>) -> Result<(usize, usize, Vec<u16
         path: path.to_owned(),
         source,
     };
-    let reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
-        .with_guessed_format()
-        .map_err(|e| err(image::ImageError::IoError(e)))?;
-    let (w, h) = reader.into_dimensions().map_err(err)?;
-    if u64::from(w) * u64::from(h) > options.max_pixels {
-        return Err(Error::ImageTooLarge {
-            path: path.to_owned(),
-            width: w.into(),
-            height: h.into(),
-            limit: options.max_pixels,
-        });
-    }
+    let (w, h) = crate::ros::image_dimensions(&bytes, path, options.max_pixels)?;
     let img = image::load_from_memory(&bytes).map_err(err)?;
     // 8-bit labels are taken as they are (not scaled to 16 bits).
     let labels = match img {

@@ -271,6 +271,37 @@ pub fn parse_metadata(text: &str, path: &Path) -> Result<MapMetadata, Error> {
     Ok(meta)
 }
 
+/// The width and height of an image in memory, read from its header alone; `path` names
+/// it in errors.
+///
+/// # Errors
+///
+/// [`Error::Image`] for bytes that are not an image, [`Error::ImageTooLarge`] above
+/// `max_pixels`.
+pub(crate) fn image_dimensions(
+    bytes: &[u8],
+    path: &Path,
+    max_pixels: u64,
+) -> Result<(u32, u32), Error> {
+    let image_err = |source| Error::Image {
+        path: path.to_owned(),
+        source,
+    };
+    let reader = image::ImageReader::new(Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| image_err(image::ImageError::IoError(e)))?;
+    let (w, h) = reader.into_dimensions().map_err(image_err)?;
+    if u64::from(w) * u64::from(h) > max_pixels {
+        return Err(Error::ImageTooLarge {
+            path: path.to_owned(),
+            width: w.into(),
+            height: h.into(),
+            limit: max_pixels,
+        });
+    }
+    Ok((w, h))
+}
+
 /// Grey values (row 0 at the top) of an image in memory; `path` names it in errors.
 ///
 /// # Errors
@@ -286,18 +317,7 @@ pub fn decode_grey(
         path: path.to_owned(),
         source,
     };
-    let reader = image::ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| image_err(image::ImageError::IoError(e)))?;
-    let (w, h) = reader.into_dimensions().map_err(image_err)?;
-    if u64::from(w) * u64::from(h) > options.max_pixels {
-        return Err(Error::ImageTooLarge {
-            path: path.to_owned(),
-            width: w.into(),
-            height: h.into(),
-            limit: options.max_pixels,
-        });
-    }
+    let (w, h) = image_dimensions(bytes, path, options.max_pixels)?;
     let mut reader = image::ImageReader::new(Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|e| image_err(image::ImageError::IoError(e)))?;
