@@ -53,17 +53,7 @@ pub(crate) fn detect(labels: &[u16], width: usize, height: usize) -> Vec<FoundDo
             mask[i] = true;
         }
         // Stretches: 8-connected runs of border cells (computed on a bounding window).
-        let (x0, y0, x1, y1) =
-            cells
-                .iter()
-                .fold((usize::MAX, usize::MAX, 0, 0), |(x0, y0, x1, y1), &i| {
-                    (
-                        x0.min(i % width),
-                        y0.min(i / width),
-                        x1.max(i % width),
-                        y1.max(i / width),
-                    )
-                });
+        let (x0, y0, x1, y1) = cell_bounds(&cells, width);
         let (ww, wh) = (x1 - x0 + 1, y1 - y0 + 1);
         let local: Vec<bool> = (0..ww * wh)
             .map(|k| mask[(y0 + k / ww) * width + x0 + k % ww])
@@ -93,17 +83,7 @@ pub(crate) fn detect(labels: &[u16], width: usize, height: usize) -> Vec<FoundDo
                 })
                 .unwrap_or(&group[0]);
             // Width: the largest distance between two cells of the stretch, plus one.
-            let (gx0, gy0, gx1, gy1) =
-                group
-                    .iter()
-                    .fold((usize::MAX, usize::MAX, 0, 0), |(x0, y0, x1, y1), &i| {
-                        (
-                            x0.min(i % width),
-                            y0.min(i / width),
-                            x1.max(i % width),
-                            y1.max(i / width),
-                        )
-                    });
+            let (gx0, gy0, gx1, gy1) = cell_bounds(&group, width);
             let width_cells =
                 (((gx1 - gx0) as f64).powi(2) + ((gy1 - gy0) as f64).powi(2)).sqrt() + 1.0;
             doors.push(FoundDoor {
@@ -115,6 +95,21 @@ pub(crate) fn detect(labels: &[u16], width: usize, height: usize) -> Vec<FoundDo
         }
     }
     doors
+}
+
+/// The smallest and largest column and row `(x0, y0, x1, y1)` of cells given by image
+/// index in a grid `width` cells wide.
+fn cell_bounds(cells: &[usize], width: usize) -> (usize, usize, usize, usize) {
+    cells
+        .iter()
+        .fold((usize::MAX, usize::MAX, 0, 0), |(x0, y0, x1, y1), &i| {
+            (
+                x0.min(i % width),
+                y0.min(i / width),
+                x1.max(i % width),
+                y1.max(i / width),
+            )
+        })
 }
 
 #[cfg(test)]
