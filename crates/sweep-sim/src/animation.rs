@@ -2,7 +2,7 @@
 //! JavaScript, no network), with play/pause, a time slider, a speed choice, each robot's
 //! trail, and the operator each robot is executing.
 
-use crate::picture::{PALETTE, draw_heat_map};
+use crate::picture::{PALETTE, draw_heat_map, escape};
 use core::fmt::Write as _;
 use serde::{Deserialize, Serialize};
 use sweep_core::{Pose, Real};
@@ -243,13 +243,6 @@ setInterval(tick, 33);
         radii = radii_px.join(","),
         colours = colours.join(","),
     )
-}
-
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 #[cfg(test)]

@@ -287,7 +287,8 @@ pub fn coverage_plot_svg(
     svg
 }
 
-fn escape(text: &str) -> String {
+/// `text` with the characters XML gives a meaning escaped (for SVG and HTML text).
+pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
