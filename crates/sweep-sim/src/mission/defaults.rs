@@ -55,6 +55,21 @@ pub fn free_start_near<W>(world: &W, sector: SectorId, radius: Real) -> Option<P
 where
     W: Topology + Geometry + ?Sized,
 {
+    free_point_near(world, sector, radius, |_| true).map(|p| Pose::new(p.x, p.y, 0.0))
+}
+
+/// The search of [`free_start_near`]: the first point on the rings around the centre of
+/// `sector` that lies in the sector with the body and 2 cm to spare free, and for which
+/// `also` holds.
+fn free_point_near<W>(
+    world: &W,
+    sector: SectorId,
+    radius: Real,
+    also: impl Fn(Point2) -> bool,
+) -> Option<Point2>
+where
+    W: Topology + Geometry + ?Sized,
+{
     let c = world.sector(sector)?.centre;
     (0..400)
         .flat_map(|ring| (0..16).map(move |k| (ring, k)))
@@ -63,8 +78,9 @@ where
             let d = radius * 0.25 * f64::from(ring);
             Point2::new(c.x + d * a.cos(), c.y + d * a.sin())
         })
-        .find(|&p| world.sector_at(p) == Some(sector) && world.disc_is_free(p, radius + 0.02))
-        .map(|p| Pose::new(p.x, p.y, 0.0))
+        .find(|&p| {
+            world.sector_at(p) == Some(sector) && world.disc_is_free(p, radius + 0.02) && also(p)
+        })
 }
 
 /// One free start pose per entry of `sectors` (a sector may be named several times) for
@@ -104,22 +120,7 @@ where
                 })
             })
         };
-        let pose = world.sector(sector).and_then(|a| {
-            let c = a.centre;
-            (0..400)
-                .flat_map(|ring| (0..16).map(move |k| (ring, k)))
-                .map(|(ring, k)| {
-                    let angle = f64::from(k) * std::f64::consts::TAU / 16.0;
-                    let d = radius * 0.25 * f64::from(ring);
-                    Point2::new(c.x + d * angle.cos(), c.y + d * angle.sin())
-                })
-                .find(|&p| {
-                    world.sector_at(p) == Some(sector)
-                        && world.disc_is_free(p, radius + 0.02)
-                        && clear_of_others(p)
-                })
-        });
-        let Some(p) = pose else {
+        let Some(p) = free_point_near(world, sector, radius, clear_of_others) else {
             return Err(Error::NoFreeStart {
                 sector: world.name(sector.into()).unwrap_or("?").to_owned(),
             });
