@@ -81,6 +81,17 @@ impl SpiralStc {
         }
     }
 
+    /// Counts `k`, the route's front, as reached at `at` at `time`: off the route, covered,
+    /// the cell the robot is at and the point the next leg starts from.
+    fn reach_front(&mut self, k: usize, at: Point2, time: Real) {
+        self.run.route.pop_front();
+        self.run.queued[k] = false;
+        self.mark_covered(k);
+        self.run.at = Some(k);
+        self.run.prev = at;
+        self.run.since = time;
+    }
+
     /// Blocks `k`; returns whether it was new.
     pub(super) fn block(&mut self, k: usize) -> bool {
         if self.run.blocked[k] {
@@ -403,12 +414,7 @@ impl CoverageStrategy for SpiralStc {
             };
             let half = 0.5 * self.plan.lattice.pitch.x.min(self.plan.lattice.pitch.y);
             if (pos - c).norm() <= p.reach_tolerance || (t >= 1.0 && lateral <= half) {
-                self.run.route.pop_front();
-                self.run.queued[k] = false;
-                self.mark_covered(k);
-                self.run.at = Some(k);
-                self.run.prev = c;
-                self.run.since = percept.time;
+                self.reach_front(k, c, percept.time);
             } else {
                 break;
             }
@@ -446,12 +452,7 @@ impl CoverageStrategy for SpiralStc {
             let c = self.centre(target);
             if (pos - c).norm() <= 0.5 * self.plan.lattice.pitch.x.min(self.plan.lattice.pitch.y) {
                 // As close as it gets: count it as reached.
-                self.run.route.pop_front();
-                self.run.queued[target] = false;
-                self.mark_covered(target);
-                self.run.at = Some(target);
-                self.run.prev = pos;
-                self.run.since = percept.time;
+                self.reach_front(target, pos, percept.time);
             } else {
                 self.block(target);
                 self.replan(pos);
