@@ -36,6 +36,7 @@ pub mod behaviour;
 pub mod coverage;
 pub mod error;
 pub mod geometry;
+pub mod heap;
 pub mod id;
 pub mod local;
 pub mod mask;

@@ -10,38 +10,18 @@
 //! The grid is small and regular, so the search is written here over flat arrays rather
 //! than as a graph of 10⁵–10⁶ nodes.
 
+use crate::heap::Cheapest;
 use crate::mask::CellMask;
 use crate::math::{Point2, Real};
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// Extra cost, per cell of missing clearance, of stepping on a cell nearer the edge than
 /// the body's clearance: a way along a wall is taken only when there is no other.
 const TIGHT_PENALTY: Real = 8.0;
 
-/// An open cell of the search, ordered by its estimated total cost (smallest first).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Open {
-    estimate: Real,
-    cell: usize,
-}
-
-impl Eq for Open {}
-
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .estimate
-            .total_cmp(&self.estimate)
-            .then_with(|| other.cell.cmp(&self.cell))
-    }
-}
-
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
+/// An open cell of the search (`item`), ordered by its estimated total cost (`cost`,
+/// smallest first).
+type Open = Cheapest<usize>;
 
 impl CellMask {
     /// Each inside cell's distance (in cells, chamfer 3-4 ÷ 3, so within 6% of the
@@ -259,8 +239,8 @@ impl CellMask {
         let mut open = BinaryHeap::new();
         cost[start] = 0.0;
         open.push(Open {
-            estimate: heuristic(start),
-            cell: start,
+            cost: heuristic(start),
+            item: start,
         });
         let steps: [(isize, isize, Real); 8] = [
             (1, 0, 1.0),
@@ -272,7 +252,11 @@ impl CellMask {
             (-1, 1, std::f64::consts::SQRT_2),
             (-1, -1, std::f64::consts::SQRT_2),
         ];
-        while let Some(Open { estimate, cell }) = open.pop() {
+        while let Some(Open {
+            cost: estimate,
+            item: cell,
+        }) = open.pop()
+        {
             if cell == goal {
                 break;
             }
@@ -299,8 +283,8 @@ impl CellMask {
                     cost[next] = c;
                     parent[next] = cell;
                     open.push(Open {
-                        estimate: c + heuristic(next),
-                        cell: next,
+                        cost: c + heuristic(next),
+                        item: next,
                     });
                 }
             }

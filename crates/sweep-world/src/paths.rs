@@ -1,9 +1,9 @@
 //! Shortest paths over the usable edges: Dijkstra from each source, computed on first
 //! use and cached until the graph changes.
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::sync::OnceLock;
+use sweep_core::heap::Cheapest;
 use sweep_core::{Neighbour, NodeId, Real};
 
 /// The usable edges in compressed-sparse-row form, indexed by dense node index
@@ -83,29 +83,9 @@ pub(crate) struct Row {
 
 const NONE: u32 = u32::MAX;
 
-#[derive(Clone, Copy, PartialEq)]
-struct Entry {
-    cost: Real,
-    node: u32,
-}
-
-impl Eq for Entry {}
-
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // Min-heap on cost, ties by node index: deterministic paths.
-        other
-            .cost
-            .total_cmp(&self.cost)
-            .then_with(|| other.node.cmp(&self.node))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
+/// A queued node (its dense index), popped cheapest first, ties by node index:
+/// deterministic paths.
+type Entry = Cheapest<u32>;
 
 /// Relaxes the edges out of sector `from`, settled at cost `c`. Doors are passed
 /// through rather than queued: every door has at most two neighbours, both sectors (the
@@ -133,7 +113,7 @@ fn relax(
         if v < sectors {
             heap.push(Entry {
                 cost: next,
-                node: v as u32,
+                item: v as u32,
             });
         } else {
             // A door: pass through to the sector(s) beyond it.
@@ -147,7 +127,7 @@ fn relax(
                     }
                     heap.push(Entry {
                         cost: through,
-                        node: w as u32,
+                        item: w as u32,
                     });
                 }
             }
@@ -162,7 +142,11 @@ fn settle(
     cost: &mut [Real],
     mut pred: Option<&mut [u32]>,
 ) {
-    while let Some(Entry { cost: c, node }) = heap.pop() {
+    while let Some(Entry {
+        cost: c,
+        item: node,
+    }) = heap.pop()
+    {
         let u = node as usize;
         if c > cost[u] {
             continue;
@@ -182,7 +166,7 @@ fn dijkstra(adjacency: &Adjacency, source: usize) -> (Box<[Real]>, Box<[u32]>) {
     if source < sectors {
         heap.push(Entry {
             cost: 0.0,
-            node: source as u32,
+            item: source as u32,
         });
     } else {
         for nb in adjacency.neighbours(source) {
@@ -192,7 +176,7 @@ fn dijkstra(adjacency: &Adjacency, source: usize) -> (Box<[Real]>, Box<[u32]>) {
                 pred[v] = source as u32;
                 heap.push(Entry {
                     cost: nb.weight,
-                    node: v as u32,
+                    item: v as u32,
                 });
             }
         }
@@ -257,7 +241,7 @@ impl Row {
                 cost[v] = c;
                 heap.push(Entry {
                     cost: c,
-                    node: v as u32,
+                    item: v as u32,
                 });
             }
             tied
@@ -327,11 +311,11 @@ impl Row {
             .iter()
             .map(|&x| Entry {
                 cost: cost[x],
-                node: x as u32,
+                item: x as u32,
             })
             .collect();
         let mut found = Vec::new();
-        while let Some(Entry { node, .. }) = queue.pop() {
+        while let Some(Entry { item: node, .. }) = queue.pop() {
             let x = node as usize;
             if lost[x] || !needs(cost, &lost, x) {
                 continue;
@@ -344,7 +328,7 @@ impl Row {
                 if !lost[v] && cost[x] + nb.weight == cost[v] {
                     queue.push(Entry {
                         cost: cost[v],
-                        node: v as u32,
+                        item: v as u32,
                     });
                 }
             }
@@ -368,7 +352,7 @@ impl Row {
             if x < sectors {
                 heap.push(Entry {
                     cost: best,
-                    node: x as u32,
+                    item: x as u32,
                 });
                 continue;
             }
@@ -379,7 +363,7 @@ impl Row {
                     cost[w] = through;
                     heap.push(Entry {
                         cost: through,
-                        node: w as u32,
+                        item: w as u32,
                     });
                 }
             }
