@@ -50,22 +50,19 @@ pub(crate) fn ids(spec: &WorldSpec) -> Result<HashMap<String, NodeId>, Error> {
         }
     };
     let duplicate = |id: &str| Error::DuplicateId { id: id.to_owned() };
-    for (i, s) in spec.sectors.iter().enumerate() {
-        check("sector", i, &s.id)?;
-        if names
-            .insert(s.id.clone(), NodeId::Sector(SectorId(i as u32)))
-            .is_some()
-        {
-            return Err(duplicate(&s.id));
-        }
-    }
-    for (i, d) in spec.doors.iter().enumerate() {
-        check("door", i, &d.id)?;
-        if names
-            .insert(d.id.clone(), NodeId::Door(DoorId(i as u32)))
-            .is_some()
-        {
-            return Err(duplicate(&d.id));
+    // Sectors, then doors: the first bad one named.
+    let sectors = spec.sectors.iter().enumerate().map(|(i, s)| {
+        let node = NodeId::Sector(SectorId(i as u32));
+        ("sector", i, &s.id, node)
+    });
+    let doors = spec.doors.iter().enumerate().map(|(i, d)| {
+        let node = NodeId::Door(DoorId(i as u32));
+        ("door", i, &d.id, node)
+    });
+    for (kind, i, id, node) in sectors.chain(doors) {
+        check(kind, i, id)?;
+        if names.insert(id.clone(), node).is_some() {
+            return Err(duplicate(id));
         }
     }
     for (i, f) in spec.furniture.iter().enumerate() {
