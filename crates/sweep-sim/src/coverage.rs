@@ -342,24 +342,37 @@ mod tests {
         crate::arena(0.4, 0.5, Vec::new()).unwrap()
     }
 
+    /// The defaults for `seconds` seconds on `seed`.
+    fn config(seconds: Real, seed: u64) -> CoverageRunConfig {
+        CoverageRunConfig {
+            seconds,
+            seed,
+            ..Default::default()
+        }
+    }
+
+    /// A Khepera II's run in [`arena`] from `start` with `strategy`.
+    fn run_in_arena(
+        start: Pose,
+        strategy: &mut dyn CoverageStrategy,
+        config: &CoverageRunConfig,
+    ) -> Result<CoverageRun, Error> {
+        run_coverage(
+            &arena(),
+            KheperaParams::khepera_ii(),
+            start,
+            strategy,
+            config,
+        )
+    }
+
     #[test]
     fn the_generic_run_is_the_world_run_for_a_khepera() {
-        let config = CoverageRunConfig {
-            seconds: 10.0,
-            seed: 9,
-            ..Default::default()
-        };
+        let config = config(10.0, 9);
         let start = Pose::new(0.2, 0.2, 0.5);
-        let world = crate::arena(0.4, 0.5, Vec::new()).unwrap();
+        let world = arena();
+        let a = run_in_arena(start, &mut RandomWalk::default(), &config).unwrap();
         let params = KheperaParams::khepera_ii();
-        let a = run_coverage(
-            &world,
-            params.clone(),
-            start,
-            &mut RandomWalk::default(),
-            &config,
-        )
-        .unwrap();
         let khepera = Khepera::with_rng(params, start, ChaCha8Rng::seed_from_u64(9)).unwrap();
         let b = run_coverage_with(&world, khepera, &mut RandomWalk::default(), &config).unwrap();
         assert_eq!(a, b);
@@ -371,50 +384,20 @@ mod tests {
 
     #[test]
     fn same_seed_same_run_and_other_seed_other_run() {
-        let config = CoverageRunConfig {
-            seconds: 10.0,
-            seed: 3,
-            ..Default::default()
-        };
+        let config = config(10.0, 3);
         let start = Pose::new(0.2, 0.2, 0.0);
-        let params = KheperaParams::khepera_ii();
-        let a = run_coverage(
-            &arena(),
-            params.clone(),
-            start,
-            &mut RandomWalk::default(),
-            &config,
-        )
-        .unwrap();
-        let b = run_coverage(
-            &arena(),
-            params.clone(),
-            start,
-            &mut RandomWalk::default(),
-            &config,
-        )
-        .unwrap();
+        let a = run_in_arena(start, &mut RandomWalk::default(), &config).unwrap();
+        let b = run_in_arena(start, &mut RandomWalk::default(), &config).unwrap();
         assert_eq!(a, b);
         let other = CoverageRunConfig { seed: 4, ..config };
-        let c = run_coverage(&arena(), params, start, &mut RandomWalk::default(), &other).unwrap();
+        let c = run_in_arena(start, &mut RandomWalk::default(), &other).unwrap();
         assert_ne!(a.path, c.path);
     }
 
     #[test]
     fn the_series_never_falls_and_ends_at_the_covered_area() {
-        let config = CoverageRunConfig {
-            seconds: 20.0,
-            seed: 5,
-            ..Default::default()
-        };
-        let run = run_coverage(
-            &arena(),
-            KheperaParams::khepera_ii(),
-            Pose::new(0.2, 0.25, 1.0),
-            &mut HybridSpiral::default(),
-            &config,
-        )
-        .unwrap();
+        let start = Pose::new(0.2, 0.25, 1.0);
+        let run = run_in_arena(start, &mut HybridSpiral::default(), &config(20.0, 5)).unwrap();
         assert_eq!(run.series.len(), 21);
         assert!(
             run.series
@@ -431,17 +414,10 @@ mod tests {
 
     #[test]
     fn bad_setups_are_errors() {
-        let params = KheperaParams::khepera_ii();
         let mut walk = RandomWalk::default();
         let inside_wall = Pose::new(0.01, 0.25, 0.0);
         assert!(matches!(
-            run_coverage(
-                &arena(),
-                params.clone(),
-                inside_wall,
-                &mut walk,
-                &CoverageRunConfig::default()
-            ),
+            run_in_arena(inside_wall, &mut walk, &CoverageRunConfig::default()),
             Err(Error::RobotInObstacle { .. })
         ));
         for config in [
@@ -466,15 +442,9 @@ mod tests {
                 ..Default::default()
             },
         ] {
+            let start = Pose::new(0.2, 0.25, 0.0);
             assert!(
-                run_coverage(
-                    &arena(),
-                    params.clone(),
-                    Pose::new(0.2, 0.25, 0.0),
-                    &mut walk,
-                    &config
-                )
-                .is_err(),
+                run_in_arena(start, &mut walk, &config).is_err(),
                 "{config:?}"
             );
         }

@@ -244,20 +244,26 @@ mod tests {
         );
     }
 
+    /// The robots `g` files near (x, y), within 0.1 m.
+    fn near(g: &Grid, x: Real, y: Real) -> Vec<usize> {
+        let r = Rect::new(Point2::new(x - 0.1, y - 0.1), Point2::new(x + 0.1, y + 0.1)).unwrap();
+        let mut v = Vec::new();
+        g.for_each_near(&r, 0.0, |i| v.push(i));
+        v
+    }
+
+    /// A 10 × 10 m floor and its grid of 1 m cells.
+    fn ten_metres() -> (Rect, Grid) {
+        let bounds = Rect::new(Point2::new(0.0, 0.0), Point2::new(10.0, 10.0)).unwrap();
+        (bounds, Grid::new(bounds, 1.0))
+    }
+
     #[test]
     fn finds_neighbours_only() {
-        let bounds = Rect::new(Point2::new(0.0, 0.0), Point2::new(10.0, 10.0)).unwrap();
-        let mut g = Grid::new(bounds, 1.0);
+        let (_, mut g) = ten_metres();
         g.insert(0, Point2::new(0.5, 0.5));
         g.insert(1, Point2::new(5.5, 5.5));
         g.insert(2, Point2::new(20.0, -3.0)); // outside: a border cell
-        let near = |g: &Grid, x: Real, y: Real| {
-            let r =
-                Rect::new(Point2::new(x - 0.1, y - 0.1), Point2::new(x + 0.1, y + 0.1)).unwrap();
-            let mut v = Vec::new();
-            g.for_each_near(&r, 0.0, |i| v.push(i));
-            v
-        };
         assert_eq!(near(&g, 0.5, 0.5), vec![0]);
         assert_eq!(near(&g, 9.9, 0.1), vec![2]);
         g.update(1, Point2::new(0.7, 0.2));
@@ -269,22 +275,13 @@ mod tests {
 
     #[test]
     fn a_lone_robot_is_filed_when_another_comes() {
-        let bounds = Rect::new(Point2::new(0.0, 0.0), Point2::new(10.0, 10.0)).unwrap();
-        let mut g = Grid::new(bounds, 1.0);
+        let (all, mut g) = ten_metres();
         g.insert(0, Point2::new(0.5, 0.5));
         g.update(0, Point2::new(7.5, 7.5));
-        let all = Rect::new(Point2::new(0.0, 0.0), Point2::new(10.0, 10.0)).unwrap();
         let mut v = Vec::new();
         g.for_each_near(&all, 0.0, |i| v.push(i));
         assert_eq!(v, vec![0]);
         g.insert(1, Point2::new(0.5, 0.5));
-        let near = |g: &Grid, x: Real, y: Real| {
-            let r =
-                Rect::new(Point2::new(x - 0.1, y - 0.1), Point2::new(x + 0.1, y + 0.1)).unwrap();
-            let mut v = Vec::new();
-            g.for_each_near(&r, 0.0, |i| v.push(i));
-            v
-        };
         assert_eq!(near(&g, 7.5, 7.5), vec![0]);
         assert_eq!(near(&g, 0.5, 0.5), vec![1]);
     }
