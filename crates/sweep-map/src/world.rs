@@ -67,7 +67,7 @@ impl MapDoor {
     }
 }
 
-/// A segmented occupancy grid: a world with [`Topology`], [`Geometry`] and
+/// A segmented occupancy grid: a world with [`Topology`], [`Geometry`](sweep_core::Geometry) and
 /// [`DoorObservation`].
 ///
 /// Edge weights follow DESIGN.md's rule: the distance between the sector's centre and
