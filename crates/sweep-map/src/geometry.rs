@@ -42,6 +42,24 @@ impl SolidCells for OccupancyGrid {
     }
 }
 
+/// One axis of a ray's walk through the cells, for a direction component `d` from
+/// coordinate `at` (in cells) in cell `cell`: the cell step (±1), the distance along the
+/// ray per cell, and the distance to the first cell line (both in cells, infinite when
+/// the ray runs along the axis' lines).
+fn axis_walk(d: Real, cell: i64, at: Real) -> (i64, Real, Real) {
+    let step = if d > 0.0 { 1 } else { -1 };
+    if d == 0.0 {
+        return (step, Real::INFINITY, Real::INFINITY);
+    }
+    let inv = 1.0 / d.abs();
+    let next = if d > 0.0 {
+        (cell as Real + 1.0 - at) * inv
+    } else {
+        (at - cell as Real) * inv
+    };
+    (step, inv, next)
+}
+
 /// Cell coordinates with y up: `(i, j)` is column i, j-th row from the bottom.
 #[inline]
 fn solid_at<S: SolidCells + ?Sized>(s: &S, i: i64, j: i64) -> Option<Surface> {
@@ -111,33 +129,9 @@ pub(crate) fn cast_ray<S: SolidCells + ?Sized>(
     if let Some(surface) = solid_at(s, i, j) {
         return Some(hit(0.0, -d, surface));
     }
-    let step_i: i64 = if d.x > 0.0 { 1 } else { -1 };
-    let step_j: i64 = if d.y > 0.0 { 1 } else { -1 };
-    let inv_x = if d.x == 0.0 {
-        Real::INFINITY
-    } else {
-        1.0 / d.x.abs()
-    };
-    let inv_y = if d.y == 0.0 {
-        Real::INFINITY
-    } else {
-        1.0 / d.y.abs()
-    };
     // Distances (in cells along the ray) to the next vertical and horizontal lines.
-    let mut next_x = if d.x == 0.0 {
-        Real::INFINITY
-    } else if d.x > 0.0 {
-        (i as Real + 1.0 - u) * inv_x
-    } else {
-        (u - i as Real) * inv_x
-    };
-    let mut next_y = if d.y == 0.0 {
-        Real::INFINITY
-    } else if d.y > 0.0 {
-        (j as Real + 1.0 - v) * inv_y
-    } else {
-        (v - j as Real) * inv_y
-    };
+    let (step_i, inv_x, mut next_x) = axis_walk(d.x, i, u);
+    let (step_j, inv_y, mut next_y) = axis_walk(d.y, j, v);
     let limit = max_distance / res;
     // The walk leaves the grid (solid) after at most width + height + 2 steps.
     let steps = g.width() + g.height() + 4;
@@ -452,33 +446,31 @@ pub(crate) fn surfaces_in<S: SolidCells + ?Sized>(
 
 /// The grid as a world: its solid cells (occupied or unknown, and everything outside
 /// the grid) are walls.
-impl Geometry for OccupancyGrid {
-    fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
-        cast_ray(self, origin, direction, max_distance)
-    }
-
-    fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
-        disc_contact(self, centre, radius)
-    }
-
-    fn cast_disc(
-        &self,
-        centre: Point2,
-        radius: Real,
-        direction: Vector2,
-        max_distance: Real,
-    ) -> Option<DiscCastHit> {
-        cast_disc(self, centre, radius, direction, max_distance)
-    }
-
-    fn bounds(&self) -> Rect {
-        OccupancyGrid::bounds(self)
-    }
-
-    fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool {
-        surfaces_in(self, region, out)
-    }
+/// Implements [`Geometry`] for grids whose solid cells [`SolidCells`] tells: the queries
+/// above, bounded by the grid's bounds.
+macro_rules! geometry_of_solid_cells {
+    ($($ty:ty),+) => {$(
+        impl Geometry for $ty {
+            fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
+                cast_ray(self, origin, direction, max_distance)
+            }
+            fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
+                disc_contact(self, centre, radius)
+            }
+            fn cast_disc(&self, centre: Point2, radius: Real, direction: Vector2, max_distance: Real) -> Option<DiscCastHit> {
+                cast_disc(self, centre, radius, direction, max_distance)
+            }
+            fn bounds(&self) -> Rect {
+                OccupancyGrid::bounds(self.grid())
+            }
+            fn surfaces_in(&self, region: &Rect, out: &mut Vec<Patch>) -> bool {
+                surfaces_in(self, region, out)
+            }
+        }
+    )+};
 }
+
+geometry_of_solid_cells!(OccupancyGrid, crate::world::SegmentedMap);
 
 #[cfg(test)]
 mod tests {
