@@ -39,6 +39,7 @@ impl Expectations {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Scratch {
     w: Vec<f64>,
+    spare: Vec<f64>,
 }
 
 /// Contracts axis `pos` of `src` (axes `shape`) with the weights `w` into `out`, and
@@ -112,11 +113,11 @@ impl Tables {
         out: &mut Vec<f64>,
         scratch: &mut Scratch,
     ) {
-        let w = &mut scratch.w;
+        let Scratch { w, spare } = scratch;
         out.clear();
         out.resize(self.d, 0.0);
         for i in 0..self.n {
-            joint(sigma, i, w);
+            joint(sigma, i, w, spare);
             let o = self.offsets[i];
             for (c, row) in self.major[i].chunks_exact(w.len()).enumerate() {
                 out[o + c] = dot(row, w);
@@ -233,22 +234,23 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// The joint probabilities of the players other than `i` (an outer product, row-major)
-/// into `w`.
-fn joint(sigma: &[Vec<f64>], i: usize, w: &mut Vec<f64>) {
+/// into `w`, with `spare` as scratch.
+fn joint(sigma: &[Vec<f64>], i: usize, w: &mut Vec<f64>, spare: &mut Vec<f64>) {
     w.clear();
     w.push(1.0);
     for (l, s) in sigma.iter().enumerate() {
         if l == i {
             continue;
         }
-        let (len, k) = (w.len(), s.len());
-        w.resize(len * k, 0.0);
-        // in place, from the end: entry r moves to r·k … r·k + k − 1
-        for r in (0..len).rev() {
-            let p = w[r];
-            for (dst, &q) in w[r * k..(r + 1) * k].iter_mut().zip(s) {
-                *dst = p * q;
+        // entry r of `w` becomes entries r·k … r·k + k − 1
+        let k = s.len();
+        spare.clear();
+        spare.resize(w.len() * k, 0.0);
+        for (dst, &p) in spare.chunks_exact_mut(k).zip(w.iter()) {
+            for (d, &q) in dst.iter_mut().zip(s) {
+                *d = p * q;
             }
         }
+        std::mem::swap(w, spare);
     }
 }

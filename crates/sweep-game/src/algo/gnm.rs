@@ -11,7 +11,7 @@ use crate::solver::{Equilibrium, Run, Solution, Termination};
 
 use super::expect::{Expectations, Scratch};
 use super::liap::SplitMix;
-use super::linalg::{Lu, solve};
+use super::linalg::{Broyden, Lu, solve};
 use super::nplayer::{OnTables, Tables, tables_solver};
 use super::regret::max_regret;
 
@@ -38,14 +38,16 @@ use super::regret::max_regret;
 /// or leaves the support, the step ends on the piece's boundary (found exactly, by
 /// Newton's method with the boundary's equation) and the next piece's tangent gets the
 /// same orientation. Each step predicts `y + h t` and corrects on `H = 0` orthogonally
-/// to the previous tangent by the chord method (the Jacobian of the step's start, kept
-/// while the residual falls tenfold per iteration and refreshed when it does not; only
-/// `H` itself, the expected cost of each action, is evaluated in between), then by
-/// Newton's method if that fails; a step whose corrector does not converge is halved,
-/// one that converges within 5 iterations lengthens the next (up to `max_step`). Between two points
-/// on either side of `λ = 0` the zero of `H(·, 0)` is found by Newton's method from the
-/// interpolated point, and `r(z)` there (polished, below) is reported when its measured
-/// regret is at most `tolerance × (max cost − min cost)`.
+/// to the previous tangent by Broyden's method (the Jacobian of the step's start with
+/// rank-one updates, kept while the residual falls by 0.6 per iteration and refreshed
+/// when it does not; only `H` itself, the expected cost of each action, is evaluated in
+/// between), then by Newton's method if that fails; a residual that grows ends the
+/// corrector at once. A step whose corrector does not converge is halved, one that
+/// converges within 7 iterations lengthens the next (up to `max_step`). Between two
+/// points on either side of `λ = 0` the zero of `H(·, 0)` is found by Newton's method
+/// from the interpolated point (a step whose zero Newton's method does not reach inside
+/// the piece is halved, down to 10⁻³), and `r(z)` there (polished, below) is reported
+/// when its measured regret is at most `tolerance × (max cost − min cost)`.
 ///
 /// **Degenerate games.** The path is followed on the game with every (rescaled) cost
 /// moved by at most `perturbation / 2` (a seeded draw), which makes a degenerate game's
@@ -223,12 +225,16 @@ impl Homotopy<'_> {
         let t = self.t;
         let d = t.d;
         let actions = t.space.actions();
-        let sigma = self.sigma(&y[..d], s);
+        let mut buffers = self.costs.borrow_mut();
+        let sigma = &mut buffers.2;
+        self.sigma_into(&y[..d], s, sigma);
         let mut ex = self.scratch.borrow_mut();
-        t.expect_into(&sigma, &mut ex);
+        t.expect_into(sigma, &mut ex);
         let lambda = y[d];
         let mut h = vec![0.0; d];
-        let mut jac = vec![0.0; d * (d + 1)];
+        // room for the row a factorisation appends
+        let mut jac = Vec::with_capacity((d + 1) * (d + 1));
+        jac.resize(d * (d + 1), 0.0);
         for (i, row) in sigma.iter().enumerate() {
             for (a, &p) in row.iter().enumerate() {
                 let k = t.offsets[i] + a;
@@ -240,10 +246,12 @@ impl Homotopy<'_> {
         }
         // − Dr + M Dr, where M[(i,a),(j,b)] = ∂e_i(a)/∂σ_j(b) and Dr is block
         // diagonal: δ − 1/|S_j| on each support S_j
+        let mut support = Vec::with_capacity(actions.iter().max().copied().unwrap_or(0));
         for j in 0..t.n {
             let oj = t.offsets[j];
             let kj = actions[j];
-            let support: Vec<usize> = (0..kj).filter(|&b| s[oj + b]).collect();
+            support.clear();
+            support.extend((0..kj).filter(|&b| s[oj + b]));
             let inv = 1.0 / support.len() as f64;
             for (i, &ki) in actions.iter().enumerate() {
                 for a in 0..ki {
@@ -277,7 +285,9 @@ impl Homotopy<'_> {
         let (e, w, sigma) = &mut *buffers;
         self.sigma_into(&y[..d], s, sigma);
         t.action_costs_into(sigma, e, w);
-        let mut h = vec![0.0; d];
+        // room for the corrector's last equation
+        let mut h = Vec::with_capacity(d + 1);
+        h.resize(d, 0.0);
         for (i, row) in sigma.iter().enumerate() {
             for (a, &p) in row.iter().enumerate() {
                 let k = t.offsets[i] + a;
@@ -307,23 +317,20 @@ impl Homotopy<'_> {
     /// `det [DH; tᵀ]`), using `prev` for the last row, and the factorisation of that
     /// matrix; `None` if it is singular.
     fn tangent(&self, jac: &[f64], prev: &[f64], orientation: f64) -> Option<(Vec<f64>, Lu)> {
-        let n = self.t.d + 1;
-        let mut a = jac.to_vec();
+        let mut a = Vec::with_capacity(jac.len() + prev.len());
+        a.extend_from_slice(jac);
         a.extend_from_slice(prev);
-        let lu = Lu::new(a, n)?;
-        let mut x = vec![0.0; n];
-        x[n - 1] = 1.0;
-        lu.solve(&mut x);
-        let scale = lu.sign() * orientation / norm(&x);
-        Some((x.into_iter().map(|v| v * scale).collect(), lu))
+        let lu = Lu::new(a, self.t.d + 1)?;
+        Some((null_vector(&lu, orientation), lu))
     }
 
     /// Newton's method on `H = 0` on the piece `s` from `y`, with `last` as the extra
-    /// equation (whose row is `row`), as the chord method: the Jacobian `lu` (of the
-    /// step's start) is kept while the residual falls tenfold per iteration, and
-    /// refreshed at the current point (up to 3 times) when it does not; with `newton`,
-    /// refreshed at every iteration (until the residual fails to halve). The point if it
-    /// converges within 16 iterations, and how many it took.
+    /// equation (whose row is `row`), as Broyden's method: the Jacobian `lu` (of the
+    /// step's start) with the rank-one ("good" Broyden) updates of the steps taken since,
+    /// kept while the residual falls to 0.6 of the last one per iteration, and refreshed
+    /// at the current point (up to 3 times) when it does not; with `newton`, refreshed at
+    /// every iteration (until the residual fails to halve). A residual that grows ends
+    /// it (the step is too long). The point if it converges within 16 iterations.
     fn correct(
         &self,
         mut y: Vec<f64>,
@@ -332,11 +339,12 @@ impl Homotopy<'_> {
         row: &[f64],
         lu: &Lu,
         newton: bool,
-    ) -> Option<(Vec<f64>, usize)> {
+    ) -> Option<Corrected> {
         let n = self.t.d + 1;
         let mut previous = f64::INFINITY;
         let mut fresh: Option<Lu> = None;
         let mut refreshes = 0;
+        let mut broyden = Broyden::default();
         for it in 0..16 {
             let mut rhs = self.residual(&y, s);
             let res = norm(&rhs);
@@ -345,12 +353,14 @@ impl Homotopy<'_> {
                 Last::Boundary(k) => self.slack(&y[..n - 1], s)[*k],
             };
             if res <= 1e-11 && gap.abs() <= 1e-13 {
-                return Some((y, it));
+                return Some(Corrected { y, iterations: it });
             }
-            if !res.is_finite() || (newton && it > 1 && res > 0.5 * previous) {
+            // a residual that grows: the step is too long (or, for Newton's method,
+            // one that fails to halve)
+            if !res.is_finite() || res > previous || (newton && it > 1 && res > 0.5 * previous) {
                 return None;
             }
-            if it > 0 && (newton || res > 0.1 * previous) {
+            if it > 0 && (newton || res > 0.6 * previous) {
                 if !newton && refreshes == 3 {
                     return None;
                 }
@@ -358,6 +368,7 @@ impl Homotopy<'_> {
                 let mut a = self.eval(&y, s).jac;
                 a.extend_from_slice(row);
                 fresh = Some(Lu::new(a, n)?);
+                broyden.clear();
             }
             previous = res;
             for v in &mut rhs {
@@ -365,6 +376,7 @@ impl Homotopy<'_> {
             }
             rhs.push(-gap);
             fresh.as_ref().unwrap_or(lu).solve(&mut rhs);
+            broyden.step(&mut rhs)?;
             for (v, dv) in y.iter_mut().zip(&rhs) {
                 *v += dv;
             }
@@ -372,14 +384,19 @@ impl Homotopy<'_> {
         None
     }
 
-    /// The zero of `H(·, 0)` on the piece `s` near `z` by Newton's method, as a profile.
-    fn zero_at_lambda_0(&self, mut z: Vec<f64>, s: &[bool]) -> Vec<Vec<f64>> {
+    /// The zero of `H(·, 0)` on the piece `s` near `z` by Newton's method, as a profile,
+    /// and whether it is one: Newton's method converged there, and inside the piece (no
+    /// negative probability).
+    fn zero_at_lambda_0(&self, mut z: Vec<f64>, s: &[bool]) -> (Vec<Vec<f64>>, bool) {
         let d = self.t.d;
+        let mut converged = false;
         for _ in 0..30 {
             let mut y = z.clone();
             y.push(0.0);
             let ev = self.eval(&y, s);
-            if norm(&ev.h) <= 1e-15 {
+            let res = norm(&ev.h);
+            if res <= 1e-15 {
+                converged = true;
                 break;
             }
             let mut a: Vec<f64> = (0..d)
@@ -392,9 +409,35 @@ impl Homotopy<'_> {
             for (v, dv) in z.iter_mut().zip(&rhs) {
                 *v += dv;
             }
+            // the step just taken lowers a residual this small further
+            converged = res <= 1e-9;
         }
-        self.sigma(&z, s)
+        let sigma = self.sigma(&z, s);
+        let inside = sigma.iter().flatten().all(|&p| p >= -1e-9);
+        (sigma, converged && inside)
     }
+}
+
+/// The unit vector `t` with `DH t = 0` from the factors `lu` of `[DH; cᵀ]` (any `c`
+/// with `cᵀ t ≠ 0`), oriented so that `det [DH; tᵀ]` has the sign `orientation`: the
+/// determinant is linear in its last row, and `[DH; cᵀ] x = e_n` gives `cᵀ x = 1`, so
+/// `det [DH; xᵀ]` has the sign of `det [DH; cᵀ]`.
+fn null_vector(lu: &Lu, orientation: f64) -> Vec<f64> {
+    let n = lu.len();
+    let mut x = vec![0.0; n];
+    x[n - 1] = 1.0;
+    lu.solve(&mut x);
+    let scale = lu.sign() * orientation / norm(&x);
+    for v in &mut x {
+        *v *= scale;
+    }
+    x
+}
+
+/// A converged corrector: the point and the iterations it took.
+struct Corrected {
+    y: Vec<f64>,
+    iterations: usize,
 }
 
 fn norm(v: &[f64]) -> f64 {
@@ -472,7 +515,7 @@ impl GlobalNewton {
         let d = hom.t.d;
         let pred: Vec<f64> = p.y.iter().zip(&p.t).map(|(a, b)| a + h * b).collect();
         // the chord method first, Newton's method if it fails
-        let (next, its) = [false, true]
+        let next = [false, true]
             .into_iter()
             .find_map(|newton| {
                 hom.correct(
@@ -485,9 +528,11 @@ impl GlobalNewton {
                 )
             })
             .ok_or(true)?;
+        let its = next.iterations;
         // a corrector that moves far from the prediction may have jumped to another
         // branch of the path
         let moved = next
+            .y
             .iter()
             .zip(&pred)
             .map(|(a, b)| (a - b) * (a - b))
@@ -495,8 +540,9 @@ impl GlobalNewton {
         if moved.sqrt() > 0.3 * h {
             return Err(true);
         }
-        let g1 = hom.slack(&next[..d], &p.s);
-        let (mut s, mut end) = (p.s.clone(), next);
+        let g1 = hom.slack(&next.y[..d], &p.s);
+        let (mut s, mut end) = (p.s.clone(), next.y);
+
         if let Some(first) = first_crossing(&hom.slack(&p.y[..d], &p.s), &g1) {
             let (w, k) = first;
             let guess: Vec<f64> = p.y.iter().zip(&end).map(|(a, b)| a + w * (b - a)).collect();
@@ -504,12 +550,13 @@ impl GlobalNewton {
             let row = hom.slack_gradient(k, &p.s);
             a.extend_from_slice(&row);
             let lu = Lu::new(a, d + 1).ok_or(true)?;
-            let (yb, _) = [false, true]
+            let yb = [false, true]
                 .into_iter()
                 .find_map(|newton| {
                     hom.correct(guess.clone(), &p.s, &Last::Boundary(k), &row, &lu, newton)
                 })
-                .ok_or(true)?;
+                .ok_or(true)?
+                .y;
             if hom
                 .slack(&yb[..d], &p.s)
                 .iter()
@@ -521,13 +568,19 @@ impl GlobalNewton {
             end = yb;
             s[k] = !s[k];
         }
-        let jac = hom.eval(&end, &s).jac;
         let (l0, l1) = (p.y[d], end[d]);
         if (l0 > 0.0) != (l1 > 0.0) {
             let w = l0 / (l0 - l1);
             let z: Vec<f64> = (0..d).map(|k| p.y[k] + w * (end[k] - p.y[k])).collect();
-            *crossing = Some(hom.zero_at_lambda_0(z, &p.s));
+            let (sigma, found) = hom.zero_at_lambda_0(z, &p.s);
+            // a shorter step starts Newton's method nearer the zero (where its system is
+            // singular, as on a continuum of equilibria, the last try is reported)
+            if !found && h > 1e-3 {
+                return Err(true);
+            }
+            *crossing = Some(sigma);
         }
+        let jac = hom.eval(&end, &s).jac;
         let (t, lu) = hom.tangent(&jac, &p.t, orientation).ok_or(false)?;
         // within a piece the path is smooth: a sharp turn means the step was too long
         let turn: f64 = t.iter().zip(&p.t).map(|(a, b)| a * b).sum();
@@ -591,7 +644,7 @@ impl GlobalNewton {
                         return Termination::Stalled;
                     }
                     p = next;
-                    if its <= 5 {
+                    if its <= 7 {
                         h = (h * 2.0).min(self.max_step);
                     }
                 }

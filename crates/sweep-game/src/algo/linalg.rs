@@ -117,6 +117,11 @@ impl Lu {
         })
     }
 
+    /// The order `n` of the matrix.
+    pub(crate) fn len(&self) -> usize {
+        self.pivots.len()
+    }
+
     /// The sign of the determinant (±1).
     pub(crate) fn sign(&self) -> f64 {
         self.sign
@@ -126,6 +131,54 @@ impl Lu {
     pub(crate) fn solve(&self, b: &mut [f64]) {
         substitute(&self.factors, &self.pivots, b);
     }
+}
+
+/// The steps of Broyden's method since the last factorisation `B₀` of the Jacobian,
+/// which stand for its "good" rank-one updates `B_{k+1} = B_k + F_{k+1} s_kᵀ / |s_k|²`
+/// (full steps, so `B_k s_k = −F_k`): by Sherman and Morrison's formula the next step
+/// `−B_{k+1}⁻¹ F_{k+1}` follows from `u = −B₀⁻¹ F_{k+1}` in O(k · n) (Kelley 1995, §7.3).
+#[derive(Debug, Default)]
+pub(crate) struct Broyden {
+    /// the steps `s_0, …, s_k` and their squared norms
+    steps: Vec<(Vec<f64>, f64)>,
+}
+
+impl Broyden {
+    /// Forgets the steps (a new `B₀`).
+    pub(crate) fn clear(&mut self) {
+        self.steps.clear();
+    }
+
+    /// Turns `u = −B₀⁻¹ F` (at the point the last step reached) into the next step and
+    /// records it; `None` if the update is singular.
+    pub(crate) fn step(&mut self, u: &mut [f64]) -> Option<()> {
+        // B_{j+1}⁻¹ v = B_j⁻¹ v + s_{j+1} (s_jᵀ B_j⁻¹ v) / |s_j|²
+        for w in self.steps.windows(2) {
+            let ((sj, nj), (sk, _)) = (&w[0], &w[1]);
+            let f = dot(sj, u) / nj;
+            for (x, &v) in u.iter_mut().zip(sk) {
+                *x += f * v;
+            }
+        }
+        if let Some((sk, nk)) = self.steps.last() {
+            let denominator = 1.0 - dot(sk, u) / nk;
+            if denominator.abs() < 1e-12 || !denominator.is_finite() {
+                return None;
+            }
+            for x in u.iter_mut() {
+                *x /= denominator;
+            }
+        }
+        let nu = dot(u, u);
+        if nu > 0.0 {
+            self.steps.push((u.to_vec(), nu));
+        }
+        Some(())
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// The inverse of the `n × n` row-major `a` by Gauss–Jordan elimination with partial
