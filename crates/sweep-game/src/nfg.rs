@@ -283,6 +283,16 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// Strings up to the next `}`, which is consumed; `what` names one in an error.
+    fn strings_to_close(&mut self, what: &str) -> Result<Vec<String>, Error> {
+        let mut out = Vec::new();
+        while !self.is(Tok::Close)? {
+            out.push(self.string(what)?);
+        }
+        self.next()?;
+        Ok(out)
+    }
+
     fn is_string(&mut self) -> Result<bool, Error> {
         Ok(matches!(
             self.peek()?,
@@ -467,11 +477,7 @@ fn parse_header(parser: &mut Parser<'_>) -> Result<Header, Error> {
     }
     let title = parser.string("the title string")?;
     parser.expect(Tok::Open, "'{' before the player names")?;
-    let mut players = Vec::new();
-    while !parser.is(Tok::Close)? {
-        players.push(parser.string("a player name or '}'")?);
-    }
-    parser.next()?;
+    let players = parser.strings_to_close("a player name or '}'")?;
     if players.is_empty() {
         let (line, col) = parser.here()?;
         return Err(err(line, col, "the game has no players"));
@@ -484,11 +490,7 @@ fn parse_header(parser: &mut Parser<'_>) -> Result<Header, Error> {
         let (line, col) = parser.here()?;
         if named {
             parser.expect(Tok::Open, "'{' before a player's strategy names")?;
-            let mut own = Vec::new();
-            while !parser.is(Tok::Close)? {
-                own.push(parser.string("a strategy name or '}'")?);
-            }
-            parser.next()?;
+            let own = parser.strings_to_close("a strategy name or '}'")?;
             if own.is_empty() {
                 return Err(err(line, col, format!("player {player} has no strategies")));
             }

@@ -10,36 +10,13 @@ use sweep_game::algo::{
 };
 use sweep_game::prelude::*;
 use sweep_game::{Correlated, Equilibrium};
-
-fn arb_game() -> impl Strategy<Value = DenseGame> {
-    (2usize..=4)
-        .prop_flat_map(|n| proptest::collection::vec(1usize..=4, n))
-        .prop_filter("at most 256 profiles", |a| {
-            a.iter().product::<usize>() <= 256
-        })
-        .prop_flat_map(|actions| {
-            let len = actions.iter().product::<usize>() * actions.len();
-            (Just(actions), proptest::collection::vec(0i32..20, len))
-        })
-        .prop_map(|(actions, costs)| {
-            let space = ProfileSpace::new(&actions).unwrap();
-            DenseGame::from_player_costs(space, costs.into_iter().map(f64::from).collect()).unwrap()
-        })
-}
-
-fn arb_bimatrix() -> impl Strategy<Value = DenseGame> {
-    (1usize..=4, 1usize..=4)
-        .prop_flat_map(|(n, m)| {
-            (
-                Just((n, m)),
-                proptest::collection::vec(-10i32..10, 2 * n * m),
-            )
-        })
-        .prop_map(|((n, m), c)| {
-            let c: Vec<f64> = c.into_iter().map(f64::from).collect();
-            DenseGame::from_player_costs(ProfileSpace::new(&[n, m]).unwrap(), c).unwrap()
-        })
-}
+#[allow(
+    dead_code,
+    reason = "the shared strategies; this file uses some of them"
+)]
+#[path = "common/strategies.rs"]
+mod strategies;
+use strategies::{arb_game, arb_integer_bimatrix};
 
 fn solve_ce(g: &DenseGame, solver: CorrelatedLp) -> Correlated {
     let s = solver.solve(g, &Limits::default()).unwrap();
@@ -95,7 +72,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
-    fn the_lp_answer_obeys_every_constraint_and_is_optimal(g in arb_game()) {
+    fn the_lp_answer_obeys_every_constraint_and_is_optimal(g in arb_game(2..=4, 1..=4, 256, 0..20)) {
         let l = Limits::default();
         let ce = solve_ce(&g, CorrelatedLp::default());
         let total: f64 = ce.probabilities.iter().sum();
@@ -121,7 +98,7 @@ proptest! {
     }
 
     #[test]
-    fn every_mixed_nash_equilibrium_is_a_correlated_equilibrium(g in arb_bimatrix()) {
+    fn every_mixed_nash_equilibrium_is_a_correlated_equilibrium(g in arb_integer_bimatrix(-10..10)) {
         let l = Limits::default();
         let ce = solve_ce(&g, CorrelatedLp::default());
         for m in VertexEnumeration.solve(&g, &l).unwrap().mixed() {
@@ -132,7 +109,7 @@ proptest! {
     }
 
     #[test]
-    fn the_zero_sum_lp_finds_an_equilibrium_of_the_game_value(g in arb_bimatrix()) {
+    fn the_zero_sum_lp_finds_an_equilibrium_of_the_game_value(g in arb_integer_bimatrix(-10..10)) {
         let zs = DenseGame::from_fn(g.space().clone(), |i, p| {
             if i == 0 { g.cost(0, p) } else { 3.0 - g.cost(0, p) }
         }).unwrap();

@@ -4,21 +4,13 @@ use num_rational::BigRational;
 use proptest::prelude::*;
 use sweep_game::algo::{VertexEnumeration, exact_bimatrix, format_rational};
 use sweep_game::prelude::*;
-
-/// Two-player games with integer costs spread widely (nondegenerate almost surely).
-fn arb_bimatrix() -> impl Strategy<Value = DenseGame> {
-    (1usize..=4, 1usize..=4)
-        .prop_flat_map(|(n, m)| {
-            (
-                Just((n, m)),
-                proptest::collection::vec(-1000i32..1000, 2 * n * m),
-            )
-        })
-        .prop_map(|((n, m), c)| {
-            let c: Vec<f64> = c.into_iter().map(f64::from).collect();
-            DenseGame::from_player_costs(ProfileSpace::new(&[n, m]).unwrap(), c).unwrap()
-        })
-}
+#[allow(
+    dead_code,
+    reason = "the shared strategies; this file uses some of them"
+)]
+#[path = "common/strategies.rs"]
+mod strategies;
+use strategies::arb_integer_bimatrix;
 
 fn to_f64(q: &BigRational) -> f64 {
     format_rational(q).split_once('/').map_or_else(
@@ -31,7 +23,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
-    fn exact_equilibria_match_the_floating_point_ones(g in arb_bimatrix()) {
+    fn exact_equilibria_match_the_floating_point_ones(g in arb_integer_bimatrix(-1000..1000)) {
         let l = Limits::default();
         for p in VertexEnumeration.solve(&g, &l).unwrap().mixed() {
             let Some(q) = exact_bimatrix(&g, &p, &l).unwrap() else { continue };

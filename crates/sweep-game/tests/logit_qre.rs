@@ -10,28 +10,19 @@ use common::{random_game, range};
 use proptest::prelude::*;
 use sweep_game::algo::{LogitQre, VertexEnumeration, max_regret};
 use sweep_game::prelude::*;
-
-fn arb_game() -> impl Strategy<Value = DenseGame> {
-    (2usize..=5)
-        .prop_flat_map(|n| proptest::collection::vec(1usize..=4, n))
-        .prop_filter("at most 400 profiles", |a| {
-            a.iter().product::<usize>() <= 400
-        })
-        .prop_flat_map(|actions| {
-            let len = actions.iter().product::<usize>() * actions.len();
-            (Just(actions), proptest::collection::vec(0i32..100, len))
-        })
-        .prop_map(|(actions, costs)| {
-            let space = ProfileSpace::new(&actions).unwrap();
-            DenseGame::from_player_costs(space, costs.into_iter().map(f64::from).collect()).unwrap()
-        })
-}
+#[allow(
+    dead_code,
+    reason = "the shared strategies; this file uses some of them"
+)]
+#[path = "common/strategies.rs"]
+mod strategies;
+use strategies::arb_game;
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(64), ..ProptestConfig::default() })]
 
     #[test]
-    fn qre_reaches_an_epsilon_equilibrium(g in arb_game()) {
+    fn qre_reaches_an_epsilon_equilibrium(g in arb_game(2..=5, 1..=4, 400, 0..100)) {
         let limits = Limits::default();
         let solver = LogitQre::default();
         let s = solver.solve(&g, &limits).unwrap();

@@ -8,29 +8,19 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sweep_game::algo::{Liapunov, LogitQre, max_regret};
 use sweep_game::prelude::*;
-
-/// Random games of 3–4 players with 2–4 actions each; costs drawn from `0..levels`.
-fn arb_game(levels: i32) -> impl Strategy<Value = DenseGame> {
-    (3usize..=4)
-        .prop_flat_map(|n| proptest::collection::vec(2usize..=4, n))
-        .prop_filter("at most 128 profiles", |a| {
-            a.iter().product::<usize>() <= 128
-        })
-        .prop_flat_map(move |actions| {
-            let len = actions.iter().product::<usize>() * actions.len();
-            (Just(actions), proptest::collection::vec(0..levels, len))
-        })
-        .prop_map(|(actions, costs)| {
-            let space = ProfileSpace::new(&actions).unwrap();
-            DenseGame::from_player_costs(space, costs.into_iter().map(f64::from).collect()).unwrap()
-        })
-}
-
-fn range(g: &DenseGame) -> f64 {
-    let max = g.costs().iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let min = g.costs().iter().copied().fold(f64::INFINITY, f64::min);
-    max - min
-}
+#[allow(
+    dead_code,
+    reason = "the shared games module; this file uses one of its items"
+)]
+mod common;
+#[allow(
+    dead_code,
+    reason = "the shared strategies; this file uses some of them"
+)]
+#[path = "common/strategies.rs"]
+mod strategies;
+use common::range;
+use strategies::arb_game;
 
 fn check_all(g: &DenseGame, s: &Solution) -> Result<(), TestCaseError> {
     prop_assert!(!s.equilibria.is_empty());
@@ -45,7 +35,7 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 12, rng_seed: proptest::test_runner::RngSeed::Fixed(12), ..ProptestConfig::default() })]
 
     #[test]
-    fn liap_is_deterministic(g in arb_game(100), seed in 0u64..1000) {
+    fn liap_is_deterministic(g in arb_game(3..=4, 2..=4, 128, 0..100), seed in 0u64..1000) {
         let mut solver = Liapunov::default();
         solver.seed = seed;
         let a = solver.solve(&g, &Limits::default()).unwrap();
@@ -61,7 +51,7 @@ proptest! {
     /// The logit answer is the end of the branch it traces: a pure trace (no polish at
     /// all), followed until its own regret is 1e-9 of the range, ends within 1e-4 of it.
     #[test]
-    fn logit_returns_the_end_of_its_branch(g in arb_game(100)) {
+    fn logit_returns_the_end_of_its_branch(g in arb_game(3..=4, 2..=4, 128, 0..100)) {
         let fine = LogitQre::default().solve(&g, &Limits::default()).unwrap();
         check_all(&g, &fine)?;
         let pure_trace = LogitQre { polish_from: 0.0, pure_fallback: false, ..LogitQre::default() }

@@ -7,31 +7,22 @@ use sweep_game::algo::{
 };
 use sweep_game::nfg::{self, NfgForm};
 use sweep_game::prelude::*;
+#[allow(
+    dead_code,
+    reason = "the shared strategies; this file uses some of them"
+)]
+#[path = "common/strategies.rs"]
+mod strategies;
+use strategies::{arb_actions, arb_game};
 
 /// Random games of 2–6 players with 1–5 actions each (at most 4096 profiles), with
 /// small integer costs so ties (and degenerate games) are common.
-fn arb_game() -> impl Strategy<Value = DenseGame> {
-    (2usize..=6)
-        .prop_flat_map(|n| proptest::collection::vec(1usize..=5, n))
-        .prop_filter("at most 4096 profiles", |a| {
-            a.iter().product::<usize>() <= 4096
-        })
-        .prop_flat_map(|actions| {
-            let len = actions.iter().product::<usize>() * actions.len();
-            (Just(actions), proptest::collection::vec(0i32..6, len))
-        })
-        .prop_map(|(actions, costs)| {
-            let space = ProfileSpace::new(&actions).unwrap();
-            DenseGame::from_player_costs(space, costs.into_iter().map(f64::from).collect()).unwrap()
-        })
+fn arb_small_game() -> impl Strategy<Value = DenseGame> {
+    arb_game(2..=6, 1..=5, 4096, 0..6)
 }
 
 fn arb_team_game() -> impl Strategy<Value = TeamGame> {
-    (2usize..=6)
-        .prop_flat_map(|n| proptest::collection::vec(1usize..=5, n))
-        .prop_filter("at most 4096 profiles", |a| {
-            a.iter().product::<usize>() <= 4096
-        })
+    arb_actions(2..=6, 1..=5, 4096)
         .prop_flat_map(|actions| {
             let len = actions.iter().product::<usize>();
             (Just(actions), proptest::collection::vec(0i32..20, len))
@@ -63,7 +54,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
     #[test]
-    fn pure_equilibria_are_sound_and_complete(g in arb_game()) {
+    fn pure_equilibria_are_sound_and_complete(g in arb_small_game()) {
         let eqs = PureNash.solve(&g, &Limits::default()).unwrap().pure();
         let mut sorted = eqs.clone();
         sorted.sort();
@@ -152,7 +143,7 @@ proptest! {
 
     #[test]
     fn nfg_write_read_is_identity(
-        g in arb_game(),
+        g in arb_small_game(),
         scale in prop_oneof![Just(1.0), Just(0.1), Just(1e-7), Just(3.5e12)],
         outcomes in any::<bool>(),
     ) {

@@ -137,15 +137,7 @@ fn cost_checked<G: Game + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::game::DenseGame;
-
-    fn pennies() -> DenseGame {
-        DenseGame::from_bimatrix(
-            &[vec![-1.0, 1.0], vec![1.0, -1.0]],
-            &[vec![1.0, -1.0], vec![-1.0, 1.0]],
-        )
-        .unwrap()
-    }
+    use crate::algo::fixtures::{matching_pennies as pennies, prisoners_dilemma};
 
     #[test]
     fn detects_cycles_and_limits() {
@@ -166,11 +158,7 @@ mod tests {
 
     #[test]
     fn converges_on_prisoners_dilemma() {
-        let pd = DenseGame::from_bimatrix(
-            &[vec![1.0, 3.0], vec![0.0, 2.0]],
-            &[vec![1.0, 0.0], vec![3.0, 2.0]],
-        )
-        .unwrap();
+        let pd = prisoners_dilemma();
         let s = BestResponseDynamics::default()
             .solve(&pd, &Limits::default())
             .unwrap();

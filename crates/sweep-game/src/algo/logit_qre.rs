@@ -157,6 +157,17 @@ impl Branch {
         (h, jac)
     }
 
+    /// The unit tangent where the Jacobian is `jac`: the solution of `[J; t] x = e_last`
+    /// (`e_last` the last unit vector), normalised; `None` if the system is singular.
+    fn unit_tangent(&self, jac: &[f64], t: &[f64], e_last: &[f64]) -> Option<Vec<f64>> {
+        let mut tan = self.augmented(jac, t, e_last)?;
+        let s = norm(&tan);
+        for x in &mut tan {
+            *x /= s;
+        }
+        Some(tan)
+    }
+
     /// Solves [J; t] x = rhs for the (d + 1)-square augmented system.
     fn augmented(&self, jac: &[f64], t: &[f64], rhs: &[f64]) -> Option<Vec<f64>> {
         let w = self.d + 1;
@@ -279,14 +290,10 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
         let mut e_last = vec![0.0; d + 1];
         e_last[d] = 1.0;
         let (_, jac) = br.eval(&z);
-        let Some(mut tan) = br.augmented(&jac, &e_last, &e_last) else {
+        let Some(mut tan) = br.unit_tangent(&jac, &e_last, &e_last) else {
             let t = report(&mut run, &z, Termination::Stalled)?;
             return Ok(run.finish(t));
         };
-        let s = norm(&tan);
-        for x in &mut tan {
-            *x /= s;
-        }
         let mut h = 0.03;
         loop {
             if let Some(t) = run.tick(1) {
@@ -298,14 +305,10 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
                 return Ok(run.finish(t));
             };
             let (_, jac) = br.eval(&znew);
-            let Some(mut newtan) = br.augmented(&jac, &tan, &e_last) else {
+            let Some(newtan) = br.unit_tangent(&jac, &tan, &e_last) else {
                 let t = report(&mut run, &znew, Termination::Stalled)?;
                 return Ok(run.finish(t));
             };
-            let s = norm(&newtan);
-            for x in &mut newtan {
-                *x /= s;
-            }
             z = znew;
             tan = newtan;
             if iters <= 3 {
@@ -394,15 +397,11 @@ fn predict_correct(br: &Branch, z: &[f64], tan: &[f64], h: &mut f64) -> Option<(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::game::DenseGame;
+    use crate::algo::fixtures::{matching_pennies, prisoners_dilemma};
 
     #[test]
     fn matching_pennies_converges_to_half_half() {
-        let g = DenseGame::from_bimatrix(
-            &[vec![-1.0, 1.0], vec![1.0, -1.0]],
-            &[vec![1.0, -1.0], vec![-1.0, 1.0]],
-        )
-        .unwrap();
+        let g = matching_pennies();
         let s = LogitQre::default().solve(&g, &Limits::default()).unwrap();
         assert!(s.is_complete(), "{s:?}");
         let p = s.mixed()[0].clone();
@@ -413,11 +412,7 @@ mod tests {
     fn reports_when_it_runs_out_of_iterations() {
         // prisoner's dilemma: the uniform start is far from the pure equilibrium, and the
         // full-support indifference system is singular, so nothing can be polished
-        let g = DenseGame::from_bimatrix(
-            &[vec![1.0, 3.0], vec![0.0, 2.0]],
-            &[vec![1.0, 0.0], vec![3.0, 2.0]],
-        )
-        .unwrap();
+        let g = prisoners_dilemma();
         let s = LogitQre::default()
             .solve(&g, &Limits::default().with_max_iterations(1))
             .unwrap();

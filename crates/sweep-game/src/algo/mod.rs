@@ -28,6 +28,8 @@ mod correlated;
 mod enumpoly;
 mod exact;
 mod expect;
+#[cfg(test)]
+pub(crate) mod fixtures;
 mod gnm;
 mod ipa;
 mod lemke;
