@@ -41,13 +41,14 @@ use super::regret::max_regret;
 /// to the previous tangent by Broyden's method (the Jacobian of the step's start with
 /// rank-one updates, kept while the residual falls by 0.6 per iteration and refreshed
 /// when it does not; only `H` itself, the expected cost of each action, is evaluated in
-/// between), then by Newton's method if that fails; a residual that grows ends the
-/// corrector at once. A step whose corrector does not converge is halved, one that
-/// converges within 7 iterations lengthens the next (up to `max_step`). Between two
-/// points on either side of `λ = 0` the zero of `H(·, 0)` is found by Newton's method
-/// from the interpolated point (a step whose zero Newton's method does not reach inside
-/// the piece is halved, down to 10⁻³), and `r(z)` there (polished, below) is reported
-/// when its measured regret is at most `tolerance × (max cost − min cost)`.
+/// between), then by Newton's method if that fails other than by a residual that
+/// grows, which ends the step at once. A step whose corrector does not converge is
+/// halved, one that converges within 7 iterations lengthens the next (up to
+/// `max_step`). Between two points on either side of `λ = 0` the zero of `H(·, 0)` is
+/// found by Newton's method from the interpolated point (a step whose zero Newton's
+/// method does not reach inside the piece is halved, down to 10⁻³; its iterate of least
+/// residual is kept), and `r(z)` there (polished, below) is reported when its measured
+/// regret is at most `tolerance × (max cost − min cost)`.
 ///
 /// **Degenerate games.** The path is followed on the game with every (rescaled) cost
 /// moved by at most `perturbation / 2` (a seeded draw), which makes a degenerate game's
@@ -339,7 +340,7 @@ impl Homotopy<'_> {
         row: &[f64],
         lu: &Lu,
         newton: bool,
-    ) -> Option<Corrected> {
+    ) -> Result<Corrected, Grew> {
         let n = self.t.d + 1;
         let mut previous = f64::INFINITY;
         let mut fresh: Option<Lu> = None;
@@ -353,21 +354,21 @@ impl Homotopy<'_> {
                 Last::Boundary(k) => self.slack(&y[..n - 1], s)[*k],
             };
             if res <= 1e-11 && gap.abs() <= 1e-13 {
-                return Some(Corrected { y, iterations: it });
+                return Ok(Corrected { y, iterations: it });
             }
             // a residual that grows: the step is too long (or, for Newton's method,
             // one that fails to halve)
             if !res.is_finite() || res > previous || (newton && it > 1 && res > 0.5 * previous) {
-                return None;
+                return Err(Grew(!newton && res > previous));
             }
             if it > 0 && (newton || res > 0.6 * previous) {
                 if !newton && refreshes == 3 {
-                    return None;
+                    return Err(Grew(false));
                 }
                 refreshes += 1;
                 let mut a = self.eval(&y, s).jac;
                 a.extend_from_slice(row);
-                fresh = Some(Lu::new(a, n)?);
+                fresh = Some(Lu::new(a, n).ok_or(Grew(false))?);
                 broyden.clear();
             }
             previous = res;
@@ -376,12 +377,12 @@ impl Homotopy<'_> {
             }
             rhs.push(-gap);
             fresh.as_ref().unwrap_or(lu).solve(&mut rhs);
-            broyden.step(&mut rhs)?;
+            broyden.step(&mut rhs).ok_or(Grew(false))?;
             for (v, dv) in y.iter_mut().zip(&rhs) {
                 *v += dv;
             }
         }
-        None
+        Err(Grew(false))
     }
 
     /// The zero of `H(·, 0)` on the piece `s` near `z` by Newton's method, as a profile,
@@ -389,14 +390,18 @@ impl Homotopy<'_> {
     /// negative probability).
     fn zero_at_lambda_0(&self, mut z: Vec<f64>, s: &[bool]) -> (Vec<Vec<f64>>, bool) {
         let d = self.t.d;
-        let mut converged = false;
+        // the iterate of least residual (Newton's method may run off where its system is
+        // nearly singular)
+        let mut best = (f64::INFINITY, z.clone());
         for _ in 0..30 {
             let mut y = z.clone();
             y.push(0.0);
             let ev = self.eval(&y, s);
             let res = norm(&ev.h);
+            if res < best.0 {
+                best = (res, z.clone());
+            }
             if res <= 1e-15 {
-                converged = true;
                 break;
             }
             let mut a: Vec<f64> = (0..d)
@@ -409,12 +414,10 @@ impl Homotopy<'_> {
             for (v, dv) in z.iter_mut().zip(&rhs) {
                 *v += dv;
             }
-            // the step just taken lowers a residual this small further
-            converged = res <= 1e-9;
         }
-        let sigma = self.sigma(&z, s);
+        let sigma = self.sigma(&best.1, s);
         let inside = sigma.iter().flatten().all(|&p| p >= -1e-9);
-        (sigma, converged && inside)
+        (sigma, best.0 <= 1e-9 && inside)
     }
 }
 
@@ -433,6 +436,10 @@ fn null_vector(lu: &Lu, orientation: f64) -> Vec<f64> {
     }
     x
 }
+
+/// A corrector that failed; `Grew(true)` when Broyden's method saw its residual grow
+/// (the step is too long).
+struct Grew(bool);
 
 /// A converged corrector: the point and the iterations it took.
 struct Corrected {
@@ -514,20 +521,23 @@ impl GlobalNewton {
     ) -> Result<(Point, usize), bool> {
         let d = hom.t.d;
         let pred: Vec<f64> = p.y.iter().zip(&p.t).map(|(a, b)| a + h * b).collect();
-        // the chord method first, Newton's method if it fails
-        let next = [false, true]
-            .into_iter()
-            .find_map(|newton| {
-                hom.correct(
-                    pred.clone(),
-                    &p.s,
-                    &Last::Orthogonal,
-                    &p.prev,
-                    &p.lu,
-                    newton,
-                )
-            })
-            .ok_or(true)?;
+        // Broyden's method first, Newton's method if it fails other than by a growing
+        // residual (the step is too long: shortened)
+        let correct = |newton| {
+            hom.correct(
+                pred.clone(),
+                &p.s,
+                &Last::Orthogonal,
+                &p.prev,
+                &p.lu,
+                newton,
+            )
+        };
+        let next = match correct(false) {
+            Ok(c) => c,
+            Err(Grew(true)) => return Err(true),
+            Err(Grew(false)) => correct(true).map_err(|_| true)?,
+        };
         let its = next.iterations;
         // a corrector that moves far from the prediction may have jumped to another
         // branch of the path
@@ -554,6 +564,7 @@ impl GlobalNewton {
                 .into_iter()
                 .find_map(|newton| {
                     hom.correct(guess.clone(), &p.s, &Last::Boundary(k), &row, &lu, newton)
+                        .ok()
                 })
                 .ok_or(true)?
                 .y;
