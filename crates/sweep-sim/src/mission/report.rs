@@ -161,9 +161,14 @@ where
             origin.y + ((i / columns) as Real + 0.5) * cell,
         )
     };
+    // blocks of cells free of everything for a body anywhere over them: there the body
+    // fits at every cell and no cell is under furniture, without asking per cell
+    let clear = ClearBlocks::new(floor, grid, radius);
     // where the body fits, then grown by one radius
     let fits: Vec<bool> = (0..columns * rows)
-        .map(|i| grid.free_cells()[i] && floor.disc_is_free(centre_of(i), radius))
+        .map(|i| {
+            grid.free_cells()[i] && (clear.holds(i) || floor.disc_is_free(centre_of(i), radius))
+        })
         .collect();
     let reach = (radius / cell).ceil() as isize;
     let stencil: Vec<(isize, isize)> = (-reach..=reach)
@@ -196,7 +201,7 @@ where
         }
     }
     for (i, (&f, &passes)) in grid.free_cells().iter().zip(grid.pass_counts()).enumerate() {
-        if !f || floor.occupied(centre_of(i)) {
+        if !f || (!clear.holds(i) && floor.occupied(centre_of(i))) {
             continue;
         }
         if let Some(s) = map.sector_at(centre_of(i)) {
@@ -227,6 +232,74 @@ where
         } else {
             0.0
         },
+    }
+}
+
+/// The side of a small block of cells (in cells), and how many small blocks a large
+/// block's side holds.
+const SMALL_BLOCK: usize = 4;
+/// See [`SMALL_BLOCK`].
+const SMALL_PER_LARGE: usize = 4;
+
+/// Which square blocks of a coverage grid's cells are clear: a disc over the whole
+/// block grown by the body's radius (and a nanometre, so rounding in the contact
+/// query cannot matter) touches nothing on the floor. Every cell centre in a clear
+/// block then has room for the body (a smaller disc inside a free one is free) and
+/// lies under no furniture (a free disc holds no point of a solid obstacle), so
+/// [`sector_coverage`] skips both per-cell queries there and gives the same answer.
+/// Large blocks are asked first, the small blocks of a large one that is not clear
+/// next.
+struct ClearBlocks {
+    /// Grid columns.
+    columns: usize,
+    /// Small blocks along a row of the grid.
+    block_columns: usize,
+    /// Per small block (row-major): whether it is clear.
+    clear: Vec<bool>,
+}
+
+impl ClearBlocks {
+    fn new<G: Geometry + ?Sized>(floor: &G, grid: &CoverageGrid, radius: Real) -> Self {
+        let (columns, rows, cell, origin) =
+            (grid.columns(), grid.rows(), grid.cell(), grid.bounds().min);
+        let block_columns = columns.div_ceil(SMALL_BLOCK);
+        let block_rows = rows.div_ceil(SMALL_BLOCK);
+        let large = SMALL_BLOCK * SMALL_PER_LARGE;
+        // is the square of `side` cells with its lower corner at cell (c, r) clear?
+        let square_clear = |c: usize, r: usize, side: usize| {
+            let half = 0.5 * side as Real * cell;
+            let centre = Point2::new(
+                origin.x + c as Real * cell + half,
+                origin.y + r as Real * cell + half,
+            );
+            floor.disc_is_free(centre, radius + half * core::f64::consts::SQRT_2 + 1e-9)
+        };
+        let mut clear = vec![false; block_columns * block_rows];
+        for lr in 0..block_rows.div_ceil(SMALL_PER_LARGE) {
+            for lc in 0..block_columns.div_ceil(SMALL_PER_LARGE) {
+                let whole = square_clear(lc * large, lr * large, large);
+                let small_rows = lr * SMALL_PER_LARGE..((lr + 1) * SMALL_PER_LARGE).min(block_rows);
+                for br in small_rows {
+                    let small_columns =
+                        lc * SMALL_PER_LARGE..((lc + 1) * SMALL_PER_LARGE).min(block_columns);
+                    for bc in small_columns {
+                        clear[br * block_columns + bc] =
+                            whole || square_clear(bc * SMALL_BLOCK, br * SMALL_BLOCK, SMALL_BLOCK);
+                    }
+                }
+            }
+        }
+        Self {
+            columns,
+            block_columns,
+            clear,
+        }
+    }
+
+    /// Whether cell `i` (row-major) lies in a clear block.
+    fn holds(&self, i: usize) -> bool {
+        let (c, r) = (i % self.columns, i / self.columns);
+        self.clear[(r / SMALL_BLOCK) * self.block_columns + c / SMALL_BLOCK]
     }
 }
 
