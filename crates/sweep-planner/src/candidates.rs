@@ -190,39 +190,37 @@ impl Grid {
         r * self.cols + c
     }
 
-    /// Calls `f` with every point in the cells at Chebyshev distance `ring` from
-    /// (`cx`, `cy`).
-    fn visit_ring(&self, centre: (usize, usize), ring: usize, mut f: impl FnMut(u32)) {
-        self.visit_ring_cells(centre, ring, |c| {
-            for &i in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
+    /// Calls `f` with the cells (row-major indices `range`) of every grid row within
+    /// Chebyshev distance `rings` of cell `(cx, cy)`: the (2 `rings` + 1)² cells
+    /// around it that lie in the grid, one run of a row at a time.
+    fn visit_square_rows(
+        &self,
+        (cx, cy): (usize, usize),
+        rings: usize,
+        mut f: impl FnMut(core::ops::Range<usize>),
+    ) {
+        let (left, right) = (
+            cx.saturating_sub(rings),
+            cx.saturating_add(rings).min(self.cols - 1),
+        );
+        let (top, bottom) = (
+            cy.saturating_sub(rings),
+            cy.saturating_add(rings).min(self.rows - 1),
+        );
+        for y in top..=bottom {
+            f(y * self.cols + left..y * self.cols + right + 1);
+        }
+    }
+
+    /// Calls `f` with every point in the cells within Chebyshev distance `rings` of
+    /// `centre`: a row's run of cells holds one contiguous run of `items`.
+    fn visit_square(&self, centre: (usize, usize), rings: usize, mut f: impl FnMut(u32)) {
+        self.visit_square_rows(centre, rings, |cells| {
+            let run = self.start[cells.start] as usize..self.start[cells.end] as usize;
+            for &i in &self.items[run] {
                 f(i);
             }
         });
-    }
-
-    /// Calls `f` with every cell (row-major index) at Chebyshev distance `ring` from
-    /// (`cx`, `cy`).
-    fn visit_ring_cells(&self, (cx, cy): (usize, usize), ring: usize, mut f: impl FnMut(usize)) {
-        let (top, bottom) = (cy.checked_sub(ring), cy.checked_add(ring));
-        let (left, right) = (cx.checked_sub(ring), cx.checked_add(ring));
-        let x_span = left.unwrap_or(0)..=right.map_or(self.cols - 1, |x| x.min(self.cols - 1));
-        let y_span = top.unwrap_or(0)..=bottom.map_or(self.rows - 1, |y| y.min(self.rows - 1));
-        for y in y_span {
-            if Some(y) == top || Some(y) == bottom {
-                for x in x_span.clone() {
-                    f(y * self.cols + x);
-                }
-            } else {
-                // ring > 0 here: the two sides of the ring, where in the grid
-                for x in [left, right]
-                    .into_iter()
-                    .flatten()
-                    .filter(|&x| x < self.cols)
-                {
-                    f(y * self.cols + x);
-                }
-            }
-        }
     }
 }
 
@@ -367,18 +365,15 @@ impl Near {
     /// Calls `f` with goal g's nearest places (in no particular order).
     pub(crate) fn around_goal(&self, g: usize, mut f: impl FnMut(usize)) {
         if let Some(cell) = self.cells[g] {
-            for ring in 0..=self.rings {
-                self.grid.visit_ring(cell, ring, |p| f(p as usize));
-            }
+            self.grid.visit_square(cell, self.rings, |p| f(p as usize));
         }
     }
 
-    /// Calls `f` with the cells (row-major index) around goal g's.
-    fn cells_around_goal(&self, g: usize, mut f: impl FnMut(usize)) {
+    /// Calls `f` with the cells (row-major index) around goal g's, a row's run at a
+    /// time.
+    fn cells_around_goal(&self, g: usize, f: impl FnMut(core::ops::Range<usize>)) {
         if let Some(cell) = self.cells[g] {
-            for ring in 0..=self.rings {
-                self.grid.visit_ring_cells(cell, ring, &mut f);
-            }
+            self.grid.visit_square_rows(cell, self.rings, f);
         }
     }
 
@@ -427,7 +422,11 @@ pub(crate) fn greedy(
     let mut pool: Vec<usize> = Vec::new();
     for g in greedy_order(clean) {
         pool.clear();
-        near.cells_around_goal(g, |c| at.each(c, |r| pool.push(r)));
+        near.cells_around_goal(g, |cells| {
+            for c in cells {
+                at.each(c, |r| pool.push(r));
+            }
+        });
         pool.extend(soon.iter().take(near.soonest).map(|&(_, r)| r));
         pool.sort_unstable();
         pool.dedup();
