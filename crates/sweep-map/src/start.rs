@@ -69,7 +69,7 @@ pub fn free_start_poses(
         grid,
         geometry,
         (&comp, biggest),
-        (&clearance, need * START_CLEARANCE_RADII as f32),
+        (clearance, need * START_CLEARANCE_RADII as f32),
         (count, radius, seed),
     );
     match roomy {
@@ -78,7 +78,7 @@ pub fn free_start_poses(
             grid,
             geometry,
             (&comp, biggest),
-            (&clearance, need),
+            (clearance, need),
             (count, radius, seed),
         ),
     }
