@@ -382,7 +382,10 @@ where
         }
         if let Some((from, to)) = link {
             if self.map.observe_link(from, to, false) {
-                self.given_up_links.push((from, to));
+                // another robot may have given the same edge up while this one drove it
+                if !self.given_up_links.contains(&(from, to)) {
+                    self.given_up_links.push((from, to));
+                }
                 self.members[i].failures_in_row = 0;
                 events.push(StepEvent::LinkGivenUp { robot: i, from, to });
             } else {
