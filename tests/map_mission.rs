@@ -15,15 +15,16 @@ fn generated_office(seed: u64) -> SegmentedMap {
     SegmentedMap::segment(plan.plain, &VoronoiSegmenter::default()).unwrap()
 }
 
-/// The mission of two vacuums on `world`, started at free poses of `map`'s floor.
-fn two_vacuums<W>(world: W, map: &SegmentedMap) -> sweep::sim::mission::MissionReport
+/// The mission of two vacuums on `world`, started at free poses of `map`'s floor, on
+/// `seed`.
+fn two_vacuums<W>(world: W, map: &SegmentedMap, seed: u64) -> sweep::sim::mission::MissionReport
 where
     W: Topology + Geometry + DoorObservation + Clone + 'static,
 {
     let robot = KheperaParams::vacuum();
     let starts = free_start_poses(map.grid(), map, 2, robot.radius + 0.02, 1).unwrap();
     let mut config = MissionConfig::default();
-    config.seed = 1;
+    config.seed = seed;
     config.max_seconds = 20_000.0;
     config.frame_every = 0.0;
     config.cleaning_speed = Some(0.25);
@@ -56,7 +57,7 @@ fn a_clean_covers_a_rooms_own_cells() {
 #[test]
 fn the_mission_completes_on_a_generated_office_with_every_room_covered() {
     let world = generated_office(3);
-    let report = two_vacuums(world.clone(), &world);
+    let report = two_vacuums(world.clone(), &world, 1);
     assert!(report.completed, "{} s simulated", report.sim_seconds);
     for s in report.sectors.iter().filter(|s| s.reachable) {
         assert!(s.cleaned, "{} not cleaned", s.id);
@@ -114,11 +115,22 @@ fn the_mission_completes_with_the_big_rooms_split_into_parts_of_their_cells() {
             }
         }
     }
-    let report = two_vacuums(split, &world);
-    assert!(report.completed, "{} s simulated", report.sim_seconds);
-    assert!(report.unreachable.is_empty(), "{:?}", report.unreachable);
-    for s in &report.sectors {
-        assert!(s.cleaned, "{} not cleaned", s.id);
-        assert!(s.coverage >= 0.9, "{}: {:.3} covered", s.id, s.coverage);
+    // Room S4 is a T cut down its stem: without `neck_width` one part held the right
+    // of the band and the right of the stem, joined by a 0.5 m neck between a wall and
+    // the cut that a robot keeping to the part's cells could not clean through; its
+    // Clean ended at 66 % on 7 of seeds 0-11 (4 of 12 before the touch tolerance).
+    for seed in 0..3 {
+        let report = two_vacuums(split.clone(), &world, seed);
+        assert!(report.completed, "seed {seed}: {} s", report.sim_seconds);
+        assert!(report.unreachable.is_empty(), "{:?}", report.unreachable);
+        for s in &report.sectors {
+            assert!(s.cleaned, "seed {seed}: {} not cleaned", s.id);
+            assert!(
+                s.coverage >= 0.9,
+                "seed {seed}: {}: {:.3} covered",
+                s.id,
+                s.coverage
+            );
+        }
     }
 }

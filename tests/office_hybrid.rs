@@ -217,59 +217,86 @@ fn no_robot_oscillates_between_two_operators_on_random_offices() {
     }
 }
 
-/// Systematic lanes (`office_sim --strategy lanes`) clean the paper office as well as the
-/// random walk and in well under half its time: seed 1 takes the random walk 3,720 s.
+/// The office as `office_sim --seed SEED` runs it by default: systematic lanes at the
+/// vacuum's 0.25 m/s, the time-aware planner expecting the lanes' cleaning time, and
+/// `TurnThroughPriority` (or, with `turn_through` false, the paper's fixed priority,
+/// `--arbiter fixed`).
+fn lanes_office(seed: u64, turn_through: bool) -> sweep::sim::mission::MissionReport {
+    use sweep::coverage::{Lanes, LanesParams};
+    use sweep::planner::{TimeAware, TimeCost};
+    use sweep::sim::mission::{LANES_CLEAN_FACTOR, MissionBuilder};
+    let radius = sweep::khepera::KheperaParams::vacuum().radius;
+    let cost = TimeCost {
+        clean_factor: LANES_CLEAN_FACTOR,
+        ..TimeCost::new(2.0 * radius, 0.25, 0.25).expect("valid")
+    };
+    let builder = MissionBuilder::paper_office()
+        .expect("the office")
+        .seed(seed)
+        .planner(TimeAware::new(cost))
+        .coverage(|_| Box::new(Lanes::new(LanesParams::at_speed(0.25)).expect("valid")));
+    let builder = if turn_through {
+        builder.arbiter(|_| Box::new(sweep::behaviour::TurnThroughPriority))
+    } else {
+        builder
+    };
+    builder.build().expect("a mission").run().expect("a run")
+}
+
+/// The default office runs of seeds 0-9, made once for the tests that read them.
+fn default_office_runs() -> &'static [sweep::sim::mission::MissionReport] {
+    static RUNS: std::sync::OnceLock<Vec<sweep::sim::mission::MissionReport>> =
+        std::sync::OnceLock::new();
+    RUNS.get_or_init(|| (0..10).map(|seed| lanes_office(seed, true)).collect())
+}
+
+/// Systematic lanes (`office_sim`'s default) clean the paper office as well as the
+/// random walk and in well under half its time (seed 1 takes the random walk 3,720 s),
+/// on every one of seeds 0-9 (docs/experiments.md: 1,045-1,741 s over seeds 0-19).
 #[test]
 fn systematic_lanes_clean_the_office_in_under_half_the_random_walks_time() {
-    use sweep::coverage::{Lanes, LanesParams};
-    use sweep::sim::mission::MissionBuilder;
-    let report = MissionBuilder::paper_office()
-        .expect("the office")
-        .seed(1)
-        .coverage(|_| Box::new(Lanes::new(LanesParams::at_speed(0.25)).expect("valid")))
-        .build()
-        .expect("a mission")
-        .run()
-        .expect("a run");
-    assert!(
-        report.completed,
-        "not completed in {} s",
-        report.sim_seconds
-    );
-    for s in report.sectors.iter().filter(|s| s.reachable) {
-        assert!(s.coverage >= 0.93, "{} covered {:.3}", s.id, s.coverage);
+    for (seed, report) in default_office_runs().iter().enumerate() {
+        assert!(
+            report.completed,
+            "seed {seed}: not completed in {} s",
+            report.sim_seconds
+        );
+        for s in report.sectors.iter().filter(|s| s.reachable) {
+            assert!(
+                s.coverage >= 0.93,
+                "seed {seed}: {} covered {:.3}",
+                s.id,
+                s.coverage
+            );
+        }
+        assert!(
+            report.sim_seconds < 1_800.0,
+            "seed {seed}: {} s",
+            report.sim_seconds
+        );
     }
-    assert!(report.sim_seconds < 1_800.0, "{} s", report.sim_seconds);
 }
 
 /// Under `TurnThroughPriority` the emergency stop's turn on the spot gives way to the
-/// lanes' own: the same office, the same seed, done sooner than under the paper's fixed
-/// priority (`office_sim`'s default since 2026-12-24; docs/experiments.md).
+/// lanes' own: over seeds 0-9 the office is done sooner on average than under the
+/// paper's fixed priority (`office_sim`'s default since 2026-12-24). The gain is in the
+/// long runs (fixed priority's seed 5 takes 1,501 s against 1,178 s): seed by seed
+/// either arbiter may win, and over seeds 0-9 the medians are 1,151 s against 1,127 s,
+/// over seeds 0-19 1,134 s against 1,160 s (docs/experiments.md).
 #[test]
-fn lanes_under_turn_through_finish_sooner_than_under_fixed_priority() {
-    use sweep::coverage::{Lanes, LanesParams};
-    use sweep::sim::mission::MissionBuilder;
-    let run = |turn_through: bool| {
-        let builder = MissionBuilder::paper_office()
-            .expect("the office")
-            .seed(1)
-            .coverage(|_| Box::new(Lanes::new(LanesParams::at_speed(0.25)).expect("valid")));
-        let builder = if turn_through {
-            builder.arbiter(|_| Box::new(sweep::behaviour::TurnThroughPriority))
-        } else {
-            builder
-        };
-        builder.build().expect("a mission").run().expect("a run")
-    };
-    let (fixed, turn_through) = (run(false), run(true));
-    assert!(fixed.completed && turn_through.completed);
-    for s in turn_through.sectors.iter().filter(|s| s.reachable) {
-        assert!(s.coverage >= 0.93, "{} covered {:.3}", s.id, s.coverage);
+fn lanes_under_turn_through_finish_sooner_on_average_than_under_fixed_priority() {
+    let turn_through = default_office_runs();
+    let fixed: Vec<_> = (0..10).map(|seed| lanes_office(seed, false)).collect();
+    for (seed, r) in fixed.iter().enumerate() {
+        assert!(r.completed, "fixed priority, seed {seed}: not completed");
     }
+    let total = |runs: &[sweep::sim::mission::MissionReport]| {
+        runs.iter().map(|r| r.sim_seconds).sum::<Real>()
+    };
     assert!(
-        turn_through.sim_seconds < 0.97 * fixed.sim_seconds,
-        "turn-through {} s, fixed {} s",
-        turn_through.sim_seconds,
-        fixed.sim_seconds
+        total(turn_through) < 0.98 * total(&fixed),
+        "seeds 0-9: turn-through {} s in all, fixed {} s",
+        total(turn_through),
+        total(&fixed)
     );
 }

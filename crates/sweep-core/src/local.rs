@@ -64,6 +64,14 @@ pub struct Patch {
 /// [`LocalGeometry::cast_disc`] to skip it.
 const SWEEP_SLACK: Real = 1e-9;
 
+/// A disc whose rim is within this distance (in meters) of a patch touches it, for
+/// [`Patch::cast_disc`]: a body that slid to a stop against a wall lies a rounding
+/// error beyond its radius from it, and the sweep from there, solved as a ray against
+/// the patch grown by the radius, met the wall at `-0.0` even moving straight away —
+/// a robot touching a wall could then never leave it (found on `office_c` furnished,
+/// where one sat 5,500 s against a wall it could have backed away from).
+pub const TOUCH_TOLERANCE: Real = 1e-9;
+
 /// The closest point of segment `a`–`b` to `p`.
 fn closest_on_segment(a: Point2, b: Point2, p: Point2) -> Point2 {
     let ab = b - a;
@@ -229,8 +237,9 @@ impl Patch {
 
     /// How far a disc of `radius` meters at `centre` moves along the unit vector `dir`
     /// (at most `max_distance`) before it touches the patch, and the unit contact normal
-    /// pointing toward the disc. A disc already touching or overlapping the patch hits at
-    /// 0 when it moves into it and is free when it moves away or along it.
+    /// pointing toward the disc. A disc already touching or overlapping the patch (to
+    /// within [`TOUCH_TOLERANCE`]) hits at 0 when it moves into it and is free when it
+    /// moves away or along it.
     #[must_use]
     pub fn cast_disc(
         &self,
@@ -240,7 +249,7 @@ impl Patch {
         max_distance: Real,
     ) -> Option<(Real, Vector2)> {
         let (d, q) = self.closest_point(centre);
-        if d <= radius {
+        if d <= radius + TOUCH_TOLERANCE {
             let away = match self.primitive {
                 Primitive::Circle { centre: c, .. } if d == 0.0 => centre - c,
                 _ => centre - q,
@@ -553,6 +562,39 @@ fn rects_touch(a: &Rect, b: &Rect) -> bool {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn a_disc_a_rounding_error_off_a_wall_moves_away_and_along_it_freely() {
+        // The wall of office_c's cells at x = 20.15 and a robot that slid to a stop
+        // against it: its centre on each of the 200 floats just left of touching.
+        let wall = seg(20.15, 19.95, 20.15, 20.1);
+        let r = 0.17;
+        let mut x: Real = 20.15 - r + 1e-13;
+        let mut off_by_rounding = 0;
+        for _ in 0..200 {
+            x = Real::from_bits(x.to_bits() - 1);
+            let centre = Point2::new(x, 20.074);
+            let (d, _) = wall.closest_point(centre);
+            off_by_rounding += usize::from(d > r);
+            for angle in [-1.60_f64, -2.1, -3.1, 2.6, 1.6] {
+                let dir = Vector2::new(angle.cos(), angle.sin());
+                assert_eq!(wall.cast_disc(centre, r, dir, 0.01), None, "{x} at {angle}");
+            }
+            for angle in [-1.1_f64, 0.0, 0.9] {
+                let dir = Vector2::new(angle.cos(), angle.sin());
+                let hit = wall.cast_disc(centre, r, dir, 0.01);
+                assert!(
+                    hit.is_some_and(|(t, _)| t < 1e-12),
+                    "{x} at {angle}: {hit:?}"
+                );
+            }
+        }
+        assert!(off_by_rounding > 0, "no centre just off the wall was tried");
+        // a disc clearly off the wall still meets it where it should
+        let off = Point2::new(19.9, 20.0);
+        let (t, _) = wall.cast_disc(off, r, Vector2::x(), 1.0).unwrap();
+        assert_relative_eq!(t, 20.15 - r - 19.9, epsilon = 1e-12);
+    }
 
     fn seg(ax: Real, ay: Real, bx: Real, by: Real) -> Patch {
         Patch {

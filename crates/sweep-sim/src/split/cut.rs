@@ -247,10 +247,14 @@ fn connected_pieces(
     edges: &[usize],
 ) -> Option<Cut> {
     let strip_of_line = |line: usize| edges.partition_point(|&e| e <= line);
-    let mut labels = Labels::pieces_of_strips(mask, |i, j| match axis {
-        Axis::X => strip_of_line(i),
-        Axis::Y => strip_of_line(j),
-    });
+    let mut labels = Labels::pieces_of_strips(
+        mask,
+        |i, j| match axis {
+            Axis::X => strip_of_line(i),
+            Axis::Y => strip_of_line(j),
+        },
+        params.neck_width / mask.cell(),
+    );
     let cell_area = mask.cell() * mask.cell();
     let small = (0.25 * params.max_area / cell_area).ceil() as usize;
     labels.merge_small(small, super::MAX_PARTS);

@@ -54,6 +54,13 @@ pub struct SplitParams {
     /// rectangle, in meters, ≥ 0) are corridors and stay whole. Default 2: the paper
     /// office's corridor parts (2 m wide) may still be split, a narrower corridor not.
     pub corridor_width: Real,
+    /// Within a part of a sector the world gives cells of, two places join only through
+    /// a passage at least this wide (in meters, ≥ 0; 0 joins any touching cells): a
+    /// strip's cells behind a narrower neck are a piece of their own (merged into a
+    /// neighbour when small). There is no wall between parts, but a robot cleaning a
+    /// part keeps to its cells, so a neck between a wall and a cut is one it cannot
+    /// clean through. Default 0.6: a vacuum-sized body (0.34 m) with room to steer.
+    pub neck_width: Real,
 }
 
 impl Default for SplitParams {
@@ -62,6 +69,7 @@ impl Default for SplitParams {
             max_area: 8.0,
             min_width: 1.0,
             corridor_width: 2.0,
+            neck_width: 0.6,
         }
     }
 }
@@ -107,19 +115,36 @@ impl SplitParams {
         Ok(params)
     }
 
-    /// Checks `max_area` and `min_width` are finite and > 0, `corridor_width` finite
-    /// and ≥ 0.
+    /// The same with parts joined inside only through passages at least `neck_width`
+    /// (in meters, ≥ 0) wide.
+    ///
+    /// # Errors
+    ///
+    /// As [`SplitParams::validate`].
+    pub fn with_neck_width(self, neck_width: Real) -> Result<Self, Error> {
+        let params = Self { neck_width, ..self };
+        params.validate()?;
+        Ok(params)
+    }
+
+    /// Checks `max_area` and `min_width` are finite and > 0, `corridor_width` and
+    /// `neck_width` finite and ≥ 0.
     ///
     /// # Errors
     ///
     /// [`Error::SplitParameter`] naming the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        if !(self.corridor_width.is_finite() && self.corridor_width >= 0.0) {
-            return Err(Error::SplitParameter {
-                name: "corridor_width",
-                value: self.corridor_width,
-                reason: "must be finite and >= 0",
-            });
+        for (name, value) in [
+            ("corridor_width", self.corridor_width),
+            ("neck_width", self.neck_width),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(Error::SplitParameter {
+                    name,
+                    value,
+                    reason: "must be finite and >= 0",
+                });
+            }
         }
         for (name, value) in [("max_area", self.max_area), ("min_width", self.min_width)] {
             if !(value.is_finite() && value > 0.0) {

@@ -33,45 +33,85 @@ pub(super) struct PartCells {
 
 impl Labels {
     /// The 4-connected pieces of `mask`'s inside cells, two cells joined only when
-    /// `strip(i, j)` gives both the same strip.
-    pub(super) fn pieces_of_strips(mask: &CellMask, strip: impl Fn(usize, usize) -> usize) -> Self {
+    /// `strip(i, j)` gives both the same strip, and a strip's cells joined only through
+    /// passages at least `neck` cells wide: the cells with at least `neck / 2` of their
+    /// strip around them (roomy) are joined 4-connected; the rest of a strip's cells join
+    /// the roomy piece they reach first (breadth first, within the strip); cells of a
+    /// strip no roomy cell reaches are pieces as they join. With `neck` 0 every cell is
+    /// roomy.
+    pub(super) fn pieces_of_strips(
+        mask: &CellMask,
+        strip: impl Fn(usize, usize) -> usize,
+        neck: Real,
+    ) -> Self {
         let (nx, ny) = mask.size();
-        let mut label = vec![OUTSIDE; nx * ny];
-        let mut count = 0u32;
+        let clearance = strip_clearance(mask, &strip);
+        let roomy = |k: usize| clearance[k] - 0.5 >= 0.5 * neck;
+        let mut labels = Self {
+            label: vec![OUTSIDE; nx * ny],
+            nx,
+            ny,
+            count: 0,
+        };
+        let joined = |k: usize, n: usize| {
+            let (i, j, a, b) = (k % nx, k / nx, n % nx, n / nx);
+            mask.cell_inside(a, b) && strip(a, b) == strip(i, j)
+        };
+        labels.flood(
+            |k| mask.cell_inside(k % nx, k / nx) && roomy(k),
+            |k, n| roomy(n) && joined(k, n),
+        );
+        // the rest of each strip, breadth first from its roomy pieces
+        let mut queue: std::collections::VecDeque<usize> = (0..nx * ny)
+            .filter(|&k| labels.label[k] != OUTSIDE)
+            .collect();
+        while let Some(k) = queue.pop_front() {
+            for n in labels.around(k) {
+                if labels.label[n] == OUTSIDE && joined(k, n) {
+                    labels.label[n] = labels.label[k];
+                    queue.push_back(n);
+                }
+            }
+        }
+        labels.flood(|k| mask.cell_inside(k % nx, k / nx), joined);
+        labels
+    }
+
+    /// The 4-neighbours of cell `k` on the grid.
+    fn around(&self, k: usize) -> impl Iterator<Item = usize> + use<> {
+        let (nx, ny) = (self.nx, self.ny);
+        let (i, j) = (k % nx, k / nx);
+        [
+            (i.wrapping_sub(1), j),
+            (i + 1, j),
+            (i, j.wrapping_sub(1)),
+            (i, j + 1),
+        ]
+        .into_iter()
+        .filter(move |&(a, b)| a < nx && b < ny)
+        .map(move |(a, b)| b * nx + a)
+    }
+
+    /// Labels, as new pieces, the still unlabelled cells `start` accepts, each with the
+    /// unlabelled cells it reaches through pairs `join(k, n)` accepts.
+    fn flood(&mut self, start: impl Fn(usize) -> bool, join: impl Fn(usize, usize) -> bool) {
         let mut stack = Vec::new();
-        for start in 0..nx * ny {
-            let (i, j) = (start % nx, start / nx);
-            if label[start] != OUTSIDE || !mask.cell_inside(i, j) {
+        for first in 0..self.nx * self.ny {
+            if self.label[first] != OUTSIDE || !start(first) {
                 continue;
             }
-            let here = strip(i, j);
-            label[start] = count;
-            stack.push(start);
+            let piece = self.count as u32;
+            self.label[first] = piece;
+            stack.push(first);
             while let Some(k) = stack.pop() {
-                let (i, j) = (k % nx, k / nx);
-                let around = [
-                    (i.wrapping_sub(1), j),
-                    (i + 1, j),
-                    (i, j.wrapping_sub(1)),
-                    (i, j + 1),
-                ];
-                for (a, b) in around {
-                    if mask.cell_inside(a, b) && strip(a, b) == here {
-                        let n = b * nx + a;
-                        if label[n] == OUTSIDE {
-                            label[n] = count;
-                            stack.push(n);
-                        }
+                for n in self.around(k) {
+                    if self.label[n] == OUTSIDE && join(k, n) {
+                        self.label[n] = piece;
+                        stack.push(n);
                     }
                 }
             }
-            count += 1;
-        }
-        Self {
-            label,
-            nx,
-            ny,
-            count: count as usize,
+            self.count += 1;
         }
     }
 
@@ -264,6 +304,32 @@ impl Labels {
     }
 }
 
+/// Each cell's distance (in cells, as [`CellMask::edge_distances`]) to the nearest cell
+/// that is outside `mask` or in another strip; 0 outside.
+fn strip_clearance(mask: &CellMask, strip: &impl Fn(usize, usize) -> usize) -> Vec<Real> {
+    let (nx, ny) = mask.size();
+    let strip_of = |k: usize| {
+        let (i, j) = (k % nx, k / nx);
+        mask.cell_inside(i, j).then(|| strip(i, j))
+    };
+    let mut strips: Vec<usize> = (0..nx * ny).filter_map(strip_of).collect();
+    strips.sort_unstable();
+    strips.dedup();
+    let mut clearance = vec![0.0; nx * ny];
+    for s in strips {
+        let inside = (0..nx * ny).map(|k| strip_of(k) == Some(s)).collect();
+        let Ok(own) = CellMask::new(mask.bounds().min, mask.cell(), nx, ny, inside) else {
+            continue;
+        };
+        for (k, d) in own.edge_distances().into_iter().enumerate() {
+            if strip_of(k) == Some(s) {
+                clearance[k] = d;
+            }
+        }
+    }
+    clearance
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -282,7 +348,7 @@ mod tests {
     #[test]
     fn a_strip_across_both_arms_of_a_u_is_two_pieces() {
         // strips: the bottom row, and the two rows above (which hold both arms)
-        let labels = Labels::pieces_of_strips(&u_room(), |_, j| usize::from(j > 0));
+        let labels = Labels::pieces_of_strips(&u_room(), |_, j| usize::from(j > 0), 0.0);
         assert_eq!(labels.count(), 3);
         let borders = labels.borders();
         // each arm touches the bottom row by one cell side, the arms not each other
@@ -296,16 +362,55 @@ mod tests {
         assert!(!labels.connected(&links[..1]));
     }
 
+    /// A T of 0.1 m cells cut down its middle (strips `i < 6` and `i >= 6`): a band of
+    /// 5 rows on top, a wall row open at `opening`, a stem of 8 cells below.
+    fn t_room(opening: std::ops::Range<usize>) -> CellMask {
+        let inside = (0..12 * 11)
+            .map(|k| {
+                let (i, j) = (k % 12, k / 12);
+                match j {
+                    6.. => true,
+                    5 => opening.contains(&i),
+                    _ => (2..10).contains(&i),
+                }
+            })
+            .collect();
+        CellMask::new(Point2::new(0.0, 0.0), 0.1, 12, 11, inside).unwrap()
+    }
+
+    #[test]
+    fn a_neck_between_a_wall_and_the_cut_parts_a_strip() {
+        let halves = |i: usize, _| usize::from(i >= 6);
+        // a 0.4 m opening: each strip's half is a 0.2 m neck between the wall and the cut
+        let narrow = t_room(4..8);
+        // touching cells: each half is one piece through its 0.2 m of the opening
+        assert_eq!(Labels::pieces_of_strips(&narrow, halves, 0.0).count(), 2);
+        // joined only through passages of 0.3 m: band and stem apart in each half
+        let labels = Labels::pieces_of_strips(&narrow, halves, 3.0);
+        assert_eq!(labels.count(), 4);
+        let parts = labels.part_cells(&narrow).unwrap();
+        assert_eq!(
+            parts.iter().map(|p| p.mask.inside_count()).sum::<usize>(),
+            narrow.inside_count(),
+            "every cell in one piece"
+        );
+        let in_band = |p: &PartCells| p.centroid.y > 0.6;
+        assert_eq!(parts.iter().filter(|p| in_band(p)).count(), 2);
+        // an opening of 0.8 m (0.4 m each side of the cut) keeps each half whole
+        let wide = t_room(2..10);
+        assert_eq!(Labels::pieces_of_strips(&wide, halves, 3.0).count(), 2);
+    }
+
     #[test]
     fn small_pieces_merge_into_their_neighbour() {
-        let mut labels = Labels::pieces_of_strips(&u_room(), |_, j| usize::from(j > 0));
+        let mut labels = Labels::pieces_of_strips(&u_room(), |_, j| usize::from(j > 0), 0.0);
         // the arms have 2 cells each, the bottom 5: both arms merge into it
         labels.merge_small(3, 64);
         assert_eq!(labels.count(), 1);
         let parts = labels.part_cells(&u_room()).unwrap();
         assert_eq!(parts[0].mask.inside_count(), 9);
         // and a limit on the count merges the smallest first
-        let mut labels = Labels::pieces_of_strips(&u_room(), |_, j| usize::from(j > 0));
+        let mut labels = Labels::pieces_of_strips(&u_room(), |_, j| usize::from(j > 0), 0.0);
         labels.merge_small(0, 2);
         assert_eq!(labels.count(), 2);
     }
@@ -324,7 +429,7 @@ mod tests {
             .flat_map(|r| r.chars().map(|c| c == '#'))
             .collect();
         let mask = CellMask::new(Point2::new(0.0, 0.0), 1.0, 8, 3, inside).unwrap();
-        let mut labels = Labels::pieces_of_strips(&mask, |_, _| 0);
+        let mut labels = Labels::pieces_of_strips(&mask, |_, _| 0, 0.0);
         assert_eq!(labels.count(), 2);
         let links: Vec<(usize, usize)> = labels
             .borders()
@@ -339,7 +444,7 @@ mod tests {
 
     #[test]
     fn part_cells_keep_the_grid() {
-        let labels = Labels::pieces_of_strips(&u_room(), |_, j| usize::from(j > 0));
+        let labels = Labels::pieces_of_strips(&u_room(), |_, j| usize::from(j > 0), 0.0);
         let parts = labels.part_cells(&u_room()).unwrap();
         let right_arm = parts
             .iter()
