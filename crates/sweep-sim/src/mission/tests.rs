@@ -19,6 +19,16 @@ fn short_office(
         .unwrap()
 }
 
+/// Ten seconds of seed 4, no frames.
+fn ten_seconds() -> MissionConfig {
+    MissionConfig {
+        seed: 4,
+        max_seconds: 10.0,
+        frame_every: 0.0,
+        ..MissionConfig::default()
+    }
+}
+
 #[test]
 fn every_robot_second_is_travel_cleaning_or_idle() {
     let report = short_office(120.0).run().unwrap();
@@ -287,6 +297,65 @@ fn a_robot_that_turns_back_at_a_door_another_robot_stands_by_yields() {
     assert!(mission.yield_ended(6.0 + TURN_BACK_YIELD_S));
 }
 
+/// Sends robot 1 through door `.0` while robot 1 can be planned, else robot 0.
+struct DoorToRobotOneElseZero(DoorId);
+
+impl Planner for DoorToRobotOneElseZero {
+    type Error = std::convert::Infallible;
+
+    fn name(&self) -> &'static str {
+        "door to robot 1, else robot 0"
+    }
+
+    fn plan(
+        &mut self,
+        _: &dyn Topology,
+        state: &MissionState,
+    ) -> Result<Vec<Operator>, Self::Error> {
+        let through = usize::from(state.robots[1].active);
+        Ok((0..state.robots.len())
+            .map(|i| {
+                if i == through {
+                    Operator::FindDoor(self.0)
+                } else {
+                    Operator::Wait
+                }
+            })
+            .collect())
+    }
+}
+
+#[test]
+fn a_door_the_plan_gives_a_yielding_robot_goes_to_another() {
+    let door = DoorId(0);
+    let config = ten_seconds();
+    let mut mission = MissionBuilder::paper_office()
+        .unwrap()
+        .planner(DoorToRobotOneElseZero(door))
+        .config(config)
+        .build()
+        .unwrap();
+    let from = mission.map.door(door).unwrap().sectors[0];
+    for m in &mut mission.members {
+        m.node = RobotNode {
+            node: NodeId::Sector(from),
+            came_from: None,
+            active: true,
+        };
+    }
+    // Robot 1 turned back at the door a moment ago and keeps away from it.
+    mission.members[1].yielding = Some((door, 1.0 + TURN_BACK_YIELD_S));
+    let mut events = Vec::new();
+    mission.plan_round(1.0, &mut events).unwrap();
+    let task = |i: usize| mission.members[i].task.map(|t| t.operator);
+    assert_eq!(task(1), Some(Operator::Wait), "the yielding robot waits");
+    assert_eq!(
+        task(0),
+        Some(Operator::FindDoor(door)),
+        "planned again knowing robot 1 waits, robot 0 takes the door"
+    );
+}
+
 /// Robot 0, placed at `at`, fails `GoTo(from, to)` as often as it takes to give it up.
 fn give_up_go_to<W>(
     mission: &mut Mission<W, sweep_khepera::Khepera, sweep_planner::PlannerChoice>,
@@ -327,12 +396,7 @@ fn go_tos_that_keep_failing_take_the_link_out_of_a_map_that_keeps_links() {
     let part = |name: &str| split.find(name).unwrap().sector().unwrap();
     let (a, b) = (part("S1.1"), part("S1.2"));
     let at = split.sector(a).unwrap().centre;
-    let config = MissionConfig {
-        seed: 4,
-        max_seconds: 10.0,
-        frame_every: 0.0,
-        ..MissionConfig::default()
-    };
+    let config = ten_seconds();
     let mut mission = MissionBuilder::paper_office()
         .unwrap()
         .world(split)

@@ -6,8 +6,8 @@ use crate::animation::AnimationFrame;
 use crate::error::Error;
 use sweep_behaviour::{Failure, Observation, Status, resolve_goal};
 use sweep_core::{
-    Commitment, DoorId, DoorObservation, DoorState, Geometry, NodeId, Operator, Planner, Real,
-    Robot, RobotNode, SectorId, Topology, VelocitySetPoint,
+    Commitment, DoorId, DoorObservation, DoorState, Geometry, MissionState, NodeId, Operator,
+    Planner, Real, Robot, RobotNode, SectorId, Topology, VelocitySetPoint,
 };
 
 impl<W, R, P> Mission<W, R, P>
@@ -153,7 +153,11 @@ where
 
     /// One planning round: robots that wait (or have nothing to do) get new operators;
     /// busy ones are planned as if at their operator's destination, but keep it.
-    fn plan_round(&mut self, time: Real, events: &mut Vec<StepEvent>) -> Result<(), Error> {
+    pub(super) fn plan_round(
+        &mut self,
+        time: Real,
+        events: &mut Vec<StepEvent>,
+    ) -> Result<(), Error> {
         self.log.rounds += 1;
         let round = self.log.rounds;
         let mut planning = self.state.clone();
@@ -182,7 +186,7 @@ where
                 }
             };
         }
-        let commitments: Vec<Option<Commitment>> = self
+        let mut commitments: Vec<Option<Commitment>> = self
             .members
             .iter()
             .enumerate()
@@ -193,25 +197,31 @@ where
                     .map(|t| Commitment::new(t.operator, m.node.node, time - t.start))
             })
             .collect();
-        let ops = self
-            .planner
-            .plan_committed(&self.map, &planning, &commitments)
-            .map_err(|e| Error::Planner {
-                planner: self.planner.name().to_owned(),
-                source: std::sync::Arc::new(e),
-            })?;
+        let mut ops = self.plan_ops(&planning, &commitments)?;
+        // A robot that keeps away from a door it turned back at waits instead of the
+        // operator through it: plan the others again knowing it waits, or the door
+        // goes to nobody (the one the plan sent away turns back too, and the two take
+        // turns at it for hours: lab_f split at 60 m², seed 1).
+        let mut held = vec![false; self.members.len()];
+        for (i, m) in self.members.iter().enumerate() {
+            let op = ops.get(i).copied().unwrap_or(Operator::Wait);
+            if planning.robots[i].active && yields_from(m.yielding, op) {
+                held[i] = true;
+                planning.robots[i].active = false;
+                commitments[i] = Some(Commitment::new(Operator::Wait, m.node.node, 0.0));
+            }
+        }
+        if held.contains(&true) {
+            ops = self.plan_ops(&planning, &commitments)?;
+        }
         for (i, m) in self.members.iter_mut().enumerate() {
-            if !planning.robots[i].active {
+            if !planning.robots[i].active && !held[i] {
                 continue;
             }
-            let mut op = ops.get(i).copied().unwrap_or(Operator::Wait);
-            if let Some((door, _)) = m.yielding {
-                if let Operator::FindDoor(d) | Operator::TraverseDoor(d, _) = op {
-                    if d == door {
-                        op = Operator::Wait;
-                    }
-                }
-            }
+            let op = match ops.get(i).copied() {
+                Some(op) if !held[i] && !yields_from(m.yielding, op) => op,
+                _ => Operator::Wait,
+            };
             if let Some(old) = m.task.take() {
                 // a Wait ends with the new round
                 self.log
@@ -465,6 +475,20 @@ where
         })
     }
 
+    /// The planner's operators for `planning` with `commitments`.
+    fn plan_ops(
+        &mut self,
+        planning: &MissionState,
+        commitments: &[Option<Commitment>],
+    ) -> Result<Vec<Operator>, Error> {
+        self.planner
+            .plan_committed(&self.map, planning, commitments)
+            .map_err(|e| Error::Planner {
+                planner: self.planner.name().to_owned(),
+                source: std::sync::Arc::new(e),
+            })
+    }
+
     /// Robot `i` turned back at door `d` (a `TraverseDoor` into the sector it came to
     /// the door from): if another working robot stands near the door, `i` keeps away
     /// from it for [`super::TURN_BACK_YIELD_S`].
@@ -600,4 +624,13 @@ pub(super) fn advance_node(node: RobotNode, operator: Operator) -> RobotNode {
         },
         Operator::Wait | Operator::Clean(_) => node,
     }
+}
+
+/// Whether `op` goes through the door a robot keeps away from (`yielding`: the door and
+/// until when).
+fn yields_from(yielding: Option<(DoorId, Real)>, op: Operator) -> bool {
+    matches!(
+        (yielding, op),
+        (Some((door, _)), Operator::FindDoor(d) | Operator::TraverseDoor(d, _)) if d == door
+    )
 }
