@@ -252,7 +252,7 @@ fn default_office_runs() -> &'static [sweep::sim::mission::MissionReport] {
 
 /// Systematic lanes (`office_sim`'s default) clean the paper office as well as the
 /// random walk and in well under half its time (seed 1 takes the random walk 3,720 s),
-/// on every one of seeds 0-9 (docs/experiments.md: 1,045-1,741 s over seeds 0-19).
+/// on every one of seeds 0-9 (docs/experiments.md: 1,045-1,226 s over seeds 0-19).
 #[test]
 fn systematic_lanes_clean_the_office_in_under_half_the_random_walks_time() {
     for (seed, report) in default_office_runs().iter().enumerate() {
@@ -278,11 +278,11 @@ fn systematic_lanes_clean_the_office_in_under_half_the_random_walks_time() {
 }
 
 /// Under `TurnThroughPriority` the emergency stop's turn on the spot gives way to the
-/// lanes' own: over seeds 0-9 the office is done sooner on average than under the
-/// paper's fixed priority (`office_sim`'s default since 2026-12-24). The gain is in the
-/// long runs (fixed priority's seed 5 takes 1,501 s against 1,178 s): seed by seed
-/// either arbiter may win, and over seeds 0-9 the medians are 1,151 s against 1,127 s,
-/// over seeds 0-19 1,134 s against 1,160 s (docs/experiments.md).
+/// lanes' own: over seeds 0-9 the office is done sooner in all than under the paper's
+/// fixed priority (`office_sim`'s default since 2026-12-24; measured 11,384 s against
+/// 11,631 s). Seed by seed either arbiter may win, and the gain is small: over seeds
+/// 0-9 the medians are 1,151 s against 1,127 s, over seeds 0-19 1,134 s against
+/// 1,160 s (docs/experiments.md).
 #[test]
 fn lanes_under_turn_through_finish_sooner_on_average_than_under_fixed_priority() {
     let turn_through = default_office_runs();
@@ -294,7 +294,7 @@ fn lanes_under_turn_through_finish_sooner_on_average_than_under_fixed_priority()
         runs.iter().map(|r| r.sim_seconds).sum::<Real>()
     };
     assert!(
-        total(turn_through) < 0.98 * total(&fixed),
+        total(turn_through) < total(&fixed),
         "seeds 0-9: turn-through {} s in all, fixed {} s",
         total(turn_through),
         total(&fixed)

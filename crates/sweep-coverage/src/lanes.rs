@@ -63,6 +63,12 @@ pub struct LanesParams {
     pub finish_share: Real,
     /// See `finish_share` (in seconds). Default 15.
     pub retry_time: Real,
+    /// Walking short of `finish_share`, the strategy says it is finished once its
+    /// plans of the gaps have raised the swept share by less than one percentage point
+    /// over this long (in seconds): what its map still counts as reachable is then most
+    /// likely not (the inside or the back of furniture it never saw the sides of).
+    /// Default 120.
+    pub stale_walk_time: Real,
     /// A robot that stays this long within one body radius of a point while it plans
     /// (in seconds) gives up every target within two radii of it and of the target it
     /// was heading for: a way it cannot find (a gap narrower than the body, the inside
@@ -89,6 +95,7 @@ impl Default for LanesParams {
             back_off_time: 0.4,
             finish_share: 0.9,
             retry_time: 15.0,
+            stale_walk_time: 120.0,
             struggle_time: 12.0,
             ambient_cap: 160,
         }
@@ -137,7 +144,7 @@ impl LanesParams {
         sweep_core::check_fields!(self;
             positive: heading_gain, turn_rate, turn_in_place, stall_time, back_off_time;
             fraction: finish_share;
-            positive: retry_time, struggle_time;
+            positive: retry_time, stale_walk_time, struggle_time;
         );
         Ok(())
     }
@@ -218,6 +225,12 @@ pub struct Lanes {
     /// The share of what the footprint can reach that it swept, when the plans ran
     /// out.
     done_share: Real,
+    /// Since when (and from what `done_share`) the walks and gap plans have not raised
+    /// the swept share by a percentage point; `Some(_)` only while short of
+    /// `finish_share`.
+    stale_since: Option<(Real, Real)>,
+    /// The walks found nothing new for `stale_walk_time`.
+    stale: bool,
     /// Where the robot was when it last moved a body radius away from the point
     /// before, and when.
     anchor: Option<(Point2, Real)>,
@@ -250,6 +263,8 @@ impl Lanes {
             .unwrap_or_default(),
             walking_since: None,
             done_share: 0.0,
+            stale_since: None,
+            stale: false,
             anchor: None,
             wall_bump: None,
         }
@@ -429,6 +444,15 @@ impl Lanes {
         if self.finished() {
             return VelocitySetPoint::STOP;
         }
+        let (t0, share0) = *self
+            .stale_since
+            .get_or_insert((percept.time, self.done_share));
+        if self.done_share >= share0 + 0.01 {
+            self.stale_since = Some((percept.time, self.done_share));
+        } else if percept.time - t0 >= self.params.stale_walk_time {
+            self.stale = true;
+            return VelocitySetPoint::STOP;
+        }
         let since = *self.walking_since.get_or_insert(percept.time);
         if percept.time - since >= self.params.retry_time {
             self.walking_since = None;
@@ -494,6 +518,8 @@ impl CoverageStrategy for Lanes {
         self.ambient.clear();
         self.walk.reset();
         self.walking_since = None;
+        self.stale_since = None;
+        self.stale = false;
         self.anchor = None;
         self.wall_bump = None;
         if self.phase == Phase::Done {
@@ -530,7 +556,7 @@ impl CoverageStrategy for Lanes {
     fn finished(&self) -> bool {
         self.map.is_some()
             && self.phase == Phase::Done
-            && self.done_share >= self.params.finish_share
+            && (self.done_share >= self.params.finish_share || self.stale)
     }
 
     fn command(
@@ -816,28 +842,30 @@ mod tests {
         assert!(seconds < 100.0, "{seconds} s");
     }
 
-    #[test]
-    fn a_part_it_cannot_reach_keeps_it_walking_not_finished() {
-        // two 1 m rooms joined by a 10 cm slot: the robot (0.34 m) never gets through
+    /// Two 1 m rooms joined by a 10 cm slot (the robot, 0.34 m, never gets through),
+    /// 600 s of `Lanes` with `params` from the left one: whether it ended finished, when
+    /// it first said so, and how many of the last 10,000 steps it moved.
+    fn beyond_a_slot(params: LanesParams) -> (bool, Option<Real>, u32) {
         let (cols, rows) = (21usize, 10usize);
         let inside: Vec<bool> = (0..rows)
             .flat_map(|j| (0..cols).map(move |i| i != 10 || j == 5))
             .collect();
         let cells = CellMask::new(Point2::new(0.0, 0.0), 0.1, cols, rows, inside).unwrap();
         let bounds = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.1, 1.0)).unwrap();
-        let mut lanes = Lanes::default();
+        let mut lanes = Lanes::new(params).unwrap();
         lanes.begin(&CoverageRegion::new(bounds, Some(&cells), R, 0.3));
         let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
         let mut pose = Pose::new(0.3, 0.3, 0.0);
-        let mut moving = 0;
+        let (mut moving, mut finished_at) = (0, None);
         for step in 0..30_000u32 {
+            let time = f64::from(step) * DT;
             let p = CoveragePercept {
                 proximity: &[0; 8],
                 layout: &layout,
                 odometry: pose,
                 bumped: false,
-                time: f64::from(step) * DT,
+                time,
                 dt: DT,
             };
             let v = lanes.command(&p, &mut rng);
@@ -849,8 +877,30 @@ mod tests {
             if step > 20_000 && v != VelocitySetPoint::STOP {
                 moving += 1;
             }
+            if lanes.finished() && finished_at.is_none() {
+                finished_at = Some(time);
+            }
         }
-        assert!(!lanes.finished(), "half the room is left");
+        (lanes.finished(), finished_at, moving)
+    }
+
+    #[test]
+    fn a_part_it_cannot_reach_keeps_it_walking_until_its_walks_go_stale() {
+        // Half the room is left: it walks and plans the gaps again for
+        // `stale_walk_time`, then says it is finished (and stands still).
+        let (finished, at, moving) = beyond_a_slot(LanesParams::default());
+        assert!(finished, "the walks found nothing new");
+        let at = at.unwrap();
+        let stale = LanesParams::default().stale_walk_time;
+        assert!((stale..stale + 100.0).contains(&at), "finished at {at} s");
+        assert_eq!(moving, 0, "standing still once finished");
+        // Never stale: it keeps walking, and the executor's estimate or budget decides.
+        let never = LanesParams {
+            stale_walk_time: 1e9,
+            ..LanesParams::default()
+        };
+        let (finished, _, moving) = beyond_a_slot(never);
+        assert!(!finished, "half the room is left");
         assert!(moving > 5_000, "it keeps walking: {moving} steps of 10,000");
     }
 
