@@ -99,8 +99,9 @@ fn reduce(
 }
 
 impl Tables {
-    fn full_shape(&self) -> Shape {
-        self.space.actions().iter().copied().enumerate().collect()
+    /// Every player's axis, in player order.
+    fn full_shape(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.space.actions().iter().copied().enumerate()
     }
 
     /// Player `i`'s expected cost of each action into `out[offsets[i] + a]`, for every

@@ -26,8 +26,9 @@ use super::nplayer::{OnTables, Tables, finish_with, tables_solver};
 /// Lemke's algorithm is warm-started: when the complementary basis of the previous
 /// approximation's equilibrium is still feasible for the new one (same supports and
 /// binding constraints, the usual case once the steps are small), its solution is the
-/// new equilibrium at the price of one linear solve; otherwise Lemke's algorithm starts
-/// from scratch. A restart forgets the basis.
+/// new equilibrium at the price of one linear solve; otherwise Lemke's path runs from
+/// that basis (a few pivots, to an equilibrium near the last one), and only where that
+/// fails does Lemke's algorithm start from scratch. A restart forgets the basis.
 ///
 /// **The iteration.** From the centroid, each step solves the approximation at `σ` and
 /// moves to `σ + α (τ − σ)` with the largest `α` of `1, ½, ¼, ⅛` that lowers the
@@ -101,12 +102,14 @@ impl IteratedPolymatrix {
 /// Pivots allowed in one Lemke solve, per tableau row squared.
 const PIVOTS_PER_ROW2: usize = 50;
 
-/// The buffers of one run: the expected costs, the LCP and the regret's.
+/// The buffers of one run: the expected costs, the LCP, the regret's and the damped
+/// step's candidate profile.
 #[derive(Default)]
 struct Work {
     ex: Expectations,
     lcp: PolymatrixLcp,
     regret: (Vec<f64>, Scratch),
+    cand: Vec<Vec<f64>>,
 }
 
 /// The equilibrium of the polymatrix approximation of the game at `sigma`, with its
@@ -134,33 +137,34 @@ fn approximation(
     )
 }
 
-/// `a + alpha (b − a)`, per player.
-fn toward(a: &[Vec<f64>], b: &[Vec<f64>], alpha: f64) -> Vec<Vec<f64>> {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| x.iter().zip(y).map(|(p, q)| p + alpha * (q - p)).collect())
-        .collect()
+/// `a + alpha (b − a)`, per player, into `out` (its rows reused).
+fn toward(a: &[Vec<f64>], b: &[Vec<f64>], alpha: f64, out: &mut Vec<Vec<f64>>) {
+    out.resize_with(a.len(), Vec::new);
+    for ((x, y), o) in a.iter().zip(b).zip(out.iter_mut()) {
+        o.clear();
+        o.extend(x.iter().zip(y).map(|(p, q)| p + alpha * (q - p)));
+    }
 }
 
 /// The shortest damping factor of the iteration, `α ≥ MIN_ALPHA`.
 const MIN_ALPHA: f64 = 1.0 / 8.0;
 
 /// The damped step from `sigma` (of regret `regret`) toward the approximation's
-/// equilibrium `tau`: `sigma + α (tau − sigma)` and its regret for the largest `α` of
-/// `1, ½, …, MIN_ALPHA` that lowers the regret; `None` if none does.
+/// equilibrium `tau`: `sigma + α (tau − sigma)` into `work.cand`, and its regret, for
+/// the largest `α` of `1, ½, …, MIN_ALPHA` that lowers the regret; `None` if none does.
 fn damped_step(
     t: &Tables,
     sigma: &[Vec<f64>],
     tau: &[Vec<f64>],
     regret: f64,
     work: &mut Work,
-) -> Option<(Vec<Vec<f64>>, f64)> {
+) -> Option<f64> {
     let mut alpha = 1.0;
     while alpha >= MIN_ALPHA {
-        let cand = toward(sigma, tau, alpha);
-        let r = t.regret_with(&cand, &mut work.regret);
+        toward(sigma, tau, alpha, &mut work.cand);
+        let r = t.regret_with(&work.cand, &mut work.regret);
         if r < regret {
-            return Some((cand, r));
+            return Some(r);
         }
         alpha /= 2.0;
     }
@@ -213,13 +217,15 @@ impl IteratedPolymatrix {
             };
             basis = Some(next_basis);
             // every step lowers the regret; where none does, the iteration would cycle
-            let Some((next, r)) = damped_step(t, &sigma, &tau, regret, &mut work) else {
+            let Some(r) = damped_step(t, &sigma, &tau, regret, &mut work) else {
                 restart = true;
                 continue;
             };
-            (sigma, regret) = (next, r);
+            std::mem::swap(&mut sigma, &mut work.cand);
+            regret = r;
             if regret < best.0 {
-                best = (regret, sigma.clone());
+                best.0 = regret;
+                best.1.clone_from(&sigma);
             }
             if regret < 1e-3
                 && regret > target

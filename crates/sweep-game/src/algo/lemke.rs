@@ -11,13 +11,15 @@ use super::tableau::CompactTableau;
 /// `max_pivots` pivots, with the labels of the final complementary basis (`w_i = i`,
 /// `z_i = n + i`, one per row); `None` on ray termination, on the pivot budget, or on a
 /// numerically failed ratio test. With `M` copositive-plus and the problem feasible
-/// (the polymatrix LCPs below), there is no ray termination (Eaves 1971).
+/// (the polymatrix LCPs below), there is no ray termination (Eaves 1971). The tableau
+/// is built in the buffers of `tab`.
 pub(crate) fn lemke(
     m: &[f64],
     q: &[f64],
     d: &[f64],
     n: usize,
     max_pivots: usize,
+    tab: &mut CompactTableau,
 ) -> Option<(Vec<f64>, Vec<usize>)> {
     debug_assert_eq!(m.len(), n * n);
     if q.iter().all(|&x| x >= 0.0) {
@@ -25,12 +27,13 @@ pub(crate) fn lemke(
     }
     // labels: w_i = i, z_i = n + i, z0 = 2n; the tableau w − M z − d z0 = q, compact
     // (w basic): the columns of z and z0
-    let mut data = Vec::with_capacity(n * (n + 2));
-    for i in 0..n {
-        data.extend(m[i * n..(i + 1) * n].iter().map(|v| -v));
-        data.extend([-d[i], q[i]]);
-    }
-    let mut tab = CompactTableau::new(data, (n..=2 * n).collect());
+    tab.reset(n, n + 1, |i, row| {
+        for (dst, v) in row.iter_mut().zip(&m[i * n..(i + 1) * n]) {
+            *dst = -v;
+        }
+        row[n] = -d[i];
+        row[n + 1] = q[i];
+    });
     // z0 enters; the row of the largest −q_i / d_i leaves (the first on a tie: the
     // lexicographic rule of the perturbation −(ε, ε², …))
     let mut r = 0;
@@ -41,8 +44,20 @@ pub(crate) fn lemke(
             (r, best) = (i, v);
         }
     }
+    let (z, _) = complementary_path(tab, n, r, max_pivots)?;
+    Some((z, tab.basis.clone()))
+}
+
+/// Lemke's path on `tab` (labels as [`lemke`]'s, `z0 = 2n`) from `z0` entering at row
+/// `r`, until `z0` leaves (then `z` and the pivots taken) or `max_pivots` pivots.
+fn complementary_path(
+    tab: &mut CompactTableau,
+    n: usize,
+    r: usize,
+    max_pivots: usize,
+) -> Option<(Vec<f64>, usize)> {
     let mut leaving = tab.pivot(r, 2 * n)?;
-    for _ in 0..max_pivots {
+    for pivots in 0..max_pivots {
         let entering = if leaving < n {
             leaving + n
         } else {
@@ -51,55 +66,167 @@ pub(crate) fn lemke(
         let r = tab.ratio_row(entering)?;
         leaving = tab.pivot(r, entering)?;
         if leaving == 2 * n {
-            let z = (0..n).map(|j| tab.value(n + j).max(0.0)).collect();
-            return Some((z, tab.basis));
+            let mut z = vec![0.0; n];
+            for (r, &label) in tab.basis.iter().enumerate() {
+                if (n..2 * n).contains(&label) {
+                    z[label - n] = tab.rhs(r).max(0.0);
+                }
+            }
+            return Some((z, pivots + 2));
         }
     }
     None
 }
 
-/// The solution `z` of the LCP `w = q + M z ≥ 0, z ≥ 0, wᵀz = 0` in the complementary
-/// basis `basis` (labels as [`lemke`]'s: `w_i = i`, `z_i = n + i`), when that basis is
-/// nonsingular and its basic solution is feasible (every basic variable ≥ 0 up to
-/// rounding); `None` otherwise. One `n × n` solve (in the buffers `a`, `x`) instead of
-/// Lemke's path: the warm start of a sequence of nearby problems.
-fn basic_solution(
+/// Whether each index's `z_i` is basic in the complementary `basis` (labels as
+/// [`lemke`]'s); `None` if `basis` is not a complementary basis of `n` rows.
+fn complementary(basis: &[usize], n: usize) -> Option<Vec<bool>> {
+    if basis.len() != n {
+        return None;
+    }
+    let mut in_s = vec![false; n];
+    let mut seen = vec![false; n];
+    for &label in basis {
+        let i = if label < n { label } else { label - n };
+        if i >= n || seen[i] {
+            return None;
+        }
+        seen[i] = true;
+        in_s[i] = label >= n;
+    }
+    Some(in_s)
+}
+
+/// The LCP `w = q + M z ≥ 0, z ≥ 0, wᵀz = 0` solved from the complementary basis
+/// `basis` (labels as [`lemke`]'s) of an earlier, nearby problem: the warm start of a
+/// sequence of such problems. With `S` the indices whose `z_i` is basic, `B` the basis
+/// matrix and `M_SS` factored once, `B y = c` is `y_S = −M_SS⁻¹ c_S` on the z-basic
+/// rows and `y_i = c_i + M_iS y_S` on the others.
+///
+/// When `basis` is still feasible (`B⁻¹ q ≥ 0` up to rounding) its solution is the
+/// answer, without pivoting. Otherwise Lemke's path runs from `basis`: the tableau
+/// brought into it (`B⁻¹` of every nonbasic column) with the covering vector `B·1`, so
+/// that `z0`'s column is `−1` on every row and `z0` enters at the most negative basic
+/// variable; where the problem moved little the path ends in a few pivots, at a
+/// solution near the old one, where a cold start from the slack basis would take a
+/// path of its own (about 1.4 pivots a row on 5×5×5 games) to whichever solution its
+/// covering vector leads to. `Some((z, basis))`; `None` if `basis` is not
+/// complementary, `M_SS` is singular, or the path does not end within `max_pivots`
+/// (the caller then starts cold). The tableau is built in the buffers of `tab`.
+fn from_basis(
     m: &[f64],
     q: &[f64],
     n: usize,
     basis: &[usize],
-    a: &mut Vec<f64>,
-    x: &mut Vec<f64>,
-) -> Option<Vec<f64>> {
-    if basis.len() != n {
+    max_pivots: usize,
+    tab: &mut CompactTableau,
+) -> Option<(Vec<f64>, Vec<usize>)> {
+    let in_s = complementary(basis, n)?;
+    let s: Vec<usize> = (0..n).filter(|&i| in_s[i]).collect();
+    let k = s.len();
+    let mut mss = Vec::with_capacity(k * k);
+    for &r in &s {
+        mss.extend(s.iter().map(|&c| m[r * n + c]));
+    }
+    let lu = if k > 0 {
+        Some(linalg::Lu::new(mss, k)?)
+    } else {
+        None
+    };
+    // the columns c of B y = c, each y_S = −M_SS⁻¹ c_S (`ys`, k entries a column), then
+    // row r of y: y_S's entry for a z-basic label, c_i + M_iS y_S for w_i basic
+    let y_s = |c_s: &mut [f64]| {
+        for v in c_s.iter_mut() {
+            *v = -*v;
+        }
+        if let Some(lu) = &lu {
+            lu.solve(c_s);
+        }
+    };
+    let row_of = |r: usize, c_label: f64, ys: &[f64]| -> f64 {
+        let label = basis[r];
+        if label < n {
+            let row = &m[label * n..(label + 1) * n];
+            c_label + s.iter().zip(ys).map(|(&j, v)| row[j] * v).sum::<f64>()
+        } else {
+            ys[s.partition_point(|&j| j < label - n)]
+        }
+    };
+    let mut ys: Vec<f64> = s.iter().map(|&i| q[i]).collect();
+    y_s(&mut ys);
+    let b: Vec<f64> = (0..n)
+        .map(|r| row_of(r, if basis[r] < n { q[basis[r]] } else { 0.0 }, &ys))
+        .collect();
+    let largest = b.iter().fold(0.0_f64, |l, v| l.max(v.abs()));
+    if !largest.is_finite() {
         return None;
     }
-    // the columns of `w − M z = q`: `e_i` for `w_i`, `−M e_j` for `z_j`
-    a.clear();
-    a.resize(n * n, 0.0);
-    for (c, &label) in basis.iter().enumerate() {
-        for r in 0..n {
-            a[r * n + c] = if label < n {
-                f64::from(u8::from(r == label))
+    let z_of = |values: &[f64], basis: &[usize]| {
+        let mut z = vec![0.0; n];
+        for (&label, &v) in basis.iter().zip(values) {
+            if (n..2 * n).contains(&label) {
+                z[label - n] = v.max(0.0);
+            }
+        }
+        z
+    };
+    // the row of the most negative basic variable (the first on a tie)
+    let mut r = 0;
+    let mut lowest = f64::INFINITY;
+    for (row, &v) in b.iter().enumerate() {
+        if v < lowest - 1e-12 * (1.0 + v.abs()) {
+            (r, lowest) = (row, v);
+        }
+    }
+    if lowest >= -1e-12 * (1.0 + largest) {
+        return Some((z_of(&b, basis), basis.to_vec()));
+    }
+    // nonbasic: w_i for i in S (column e_i), z_j for j not in S (column −M e_j), then
+    // z0 (column −1 in this basis); b last. Y_S for all of them at once, column-major.
+    let w = n + 2;
+    let mut cols = vec![0.0; n * k];
+    for (col, chunk) in cols
+        .chunks_exact_mut(k.max(1))
+        .enumerate()
+        .take(n * usize::from(k > 0))
+    {
+        for (p, &i) in s.iter().enumerate() {
+            chunk[p] = if in_s[col] {
+                f64::from(u8::from(i == col))
             } else {
-                -m[r * n + label - n]
+                -m[i * n + col]
             };
         }
+        y_s(chunk);
     }
-    x.clear();
-    x.extend_from_slice(q);
-    linalg::solve(a, x, n)?;
-    let tol = 1e-12 * (1.0 + x.iter().fold(0.0_f64, |s, v| s.max(v.abs())));
-    if x.iter().any(|&v| !v.is_finite() || v < -tol) {
-        return None;
-    }
-    let mut z = vec![0.0; n];
-    for (c, &label) in basis.iter().enumerate() {
-        if label >= n {
-            z[label - n] = x[c].max(0.0);
+    let mut data = vec![0.0; n * w];
+    for (r, row) in data.chunks_exact_mut(w).enumerate() {
+        let label = basis[r];
+        if label < n {
+            // c_i + M_iS y_S for every column at once
+            for col in 0..n {
+                row[col] = if in_s[col] { 0.0 } else { -m[label * n + col] };
+            }
+            let mrow = &m[label * n..(label + 1) * n];
+            for col in 0..n {
+                let yc = &cols[col * k..(col + 1) * k];
+                row[col] += s.iter().zip(yc).map(|(&j, v)| mrow[j] * v).sum::<f64>();
+            }
+        } else {
+            let p = s.partition_point(|&j| j < label - n);
+            for col in 0..n {
+                row[col] = cols[col * k + p];
+            }
         }
+        row[n] = -1.0;
+        row[n + 1] = b[r];
     }
-    Some(z)
+    let nonbasic = (0..n)
+        .map(|i| if in_s[i] { i } else { n + i })
+        .chain([2 * n]);
+    tab.reset_in_basis(basis, nonbasic, |d| *d = data);
+    let (z, _) = complementary_path(tab, n, r, max_pivots)?;
+    Some((z, tab.basis.clone()))
 }
 
 /// The linear complementarity problem of a polymatrix game, with its buffers kept
@@ -110,8 +237,7 @@ pub(crate) struct PolymatrixLcp {
     m: Vec<f64>,
     q: Vec<f64>,
     d: Vec<f64>,
-    a: Vec<f64>,
-    x: Vec<f64>,
+    tab: CompactTableau,
 }
 
 impl PolymatrixLcp {
@@ -130,8 +256,9 @@ impl PolymatrixLcp {
     /// `warm` is a complementary basis returned by an earlier call on a game of the same
     /// shape: when it is still feasible for this game its solution is returned without
     /// pivoting (the equilibrium with the same supports and binding constraints),
-    /// otherwise Lemke's algorithm starts cold. The basis of the equilibrium comes back
-    /// with it.
+    /// otherwise Lemke's path runs from it (within ⌈n / 2⌉ pivots, `n` the LCP's rows),
+    /// and Lemke's algorithm starts cold only where that fails. The basis of the
+    /// equilibrium comes back with it.
     pub(crate) fn equilibrium<'p>(
         &mut self,
         actions: &[usize],
@@ -201,13 +328,17 @@ impl PolymatrixLcp {
                 })
                 .collect()
         };
+        // warm: the old basis's solution, or Lemke's path from it within half a pivot a
+        // row (a cold start takes about 1.4 a row on 5×5×5; budgets of 1/3 and 1 a row
+        // measured worse, docs/validation.md)
         if let Some(basis) = warm
-            && let Some(z) = basic_solution(&self.m, &self.q, n, basis, &mut self.a, &mut self.x)
+            && let Some((z, basis)) =
+                from_basis(&self.m, &self.q, n, basis, n.div_ceil(2), &mut self.tab)
             && let Some(tau) = strategies(&z)
         {
-            return Some((tau, basis.to_vec()));
+            return Some((tau, basis));
         }
-        let (z, basis) = lemke(&self.m, &self.q, &self.d, n, max_pivots)?;
+        let (z, basis) = lemke(&self.m, &self.q, &self.d, n, max_pivots, &mut self.tab)?;
         Some((strategies(&z)?, basis))
     }
 }
@@ -240,7 +371,15 @@ mod tests {
     #[test]
     fn lemke_solves_a_small_lcp() {
         // M = [[2, 1], [1, 2]], q = (-5, -6): z = (4/3, 7/3), w = 0
-        let (z, basis) = lemke(&[2.0, 1.0, 1.0, 2.0], &[-5.0, -6.0], &[1.0, 1.0], 2, 100).unwrap();
+        let (z, basis) = lemke(
+            &[2.0, 1.0, 1.0, 2.0],
+            &[-5.0, -6.0],
+            &[1.0, 1.0],
+            2,
+            100,
+            &mut CompactTableau::default(),
+        )
+        .unwrap();
         assert!(
             (z[0] - 4.0 / 3.0).abs() < 1e-12 && (z[1] - 7.0 / 3.0).abs() < 1e-12,
             "{z:?}"
@@ -249,7 +388,14 @@ mod tests {
         sorted.sort_unstable();
         assert_eq!(sorted, vec![2, 3], "both z basic");
         assert_eq!(
-            lemke(&[1.0], &[2.0], &[1.0], 1, 10),
+            lemke(
+                &[1.0],
+                &[2.0],
+                &[1.0],
+                1,
+                10,
+                &mut CompactTableau::default()
+            ),
             Some((vec![0.0], vec![0]))
         );
     }
@@ -288,9 +434,10 @@ mod tests {
     }
 
     #[test]
-    fn an_infeasible_warm_basis_falls_back_to_the_cold_start() {
+    fn an_infeasible_warm_basis_still_gives_an_equilibrium() {
         // a pure coordination game: the basis of one equilibrium, warm-starting a game
         // whose payoffs moved so that equilibrium is gone, still gives an equilibrium
+        // (by Lemke's path from that basis, or cold)
         let pair = two_by_two([0.0, 1.0, 1.0, 0.0], [0.0, 1.0, 1.0, 0.0]);
         let constant = vec![vec![0.0; 2]; 2];
         let (first, basis) = solve2(&pair, &constant, 100, None);
@@ -305,5 +452,82 @@ mod tests {
         // a basis of the wrong size is ignored
         let (u, _) = solve2(&pair, &moved, 100, Some(&[0]));
         assert_eq!(u, t);
+    }
+
+    /// `w = q + M z`, and whether `(z, w)` solves the LCP to `tol`.
+    fn solves(m: &[f64], q: &[f64], z: &[f64], tol: f64) -> bool {
+        let n = q.len();
+        (0..n).all(|i| {
+            let w = q[i] + (0..n).map(|j| m[i * n + j] * z[j]).sum::<f64>();
+            z[i] >= -tol && w >= -tol && (z[i] * w).abs() <= tol
+        })
+    }
+
+    #[test]
+    fn lemkes_path_from_an_infeasible_basis_solves_the_moved_problem() {
+        // random 3 × 3 × 3 polymatrix LCPs (Miller–Zucker, as `equilibrium` builds them),
+        // solved cold; then every pair block moved a little: where the old basis is
+        // infeasible, the path from it ends at a solution of the new problem
+        let mut rng = crate::algo::liap::SplitMix(7);
+        let actions = [3, 3, 3];
+        let mut repaired = 0;
+        for _ in 0..40 {
+            let pair: Vec<Vec<Vec<f64>>> = (0..3)
+                .map(|i| {
+                    (0..3)
+                        .map(|j| {
+                            if i == j {
+                                vec![]
+                            } else {
+                                (0..9).map(|_| rng.next_f64()).collect()
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            let constant = vec![vec![0.0; 3]; 3];
+            let mut lcp = PolymatrixLcp::default();
+            let covering = [1.0; 9];
+            let (_, basis) = lcp
+                .equilibrium(
+                    &actions,
+                    |i, j| &pair[i][j],
+                    |i, a| constant[i][a],
+                    &covering,
+                    1000,
+                    None,
+                )
+                .unwrap();
+            let moved: Vec<Vec<Vec<f64>>> = pair
+                .iter()
+                .map(|row| {
+                    row.iter()
+                        .map(|b| b.iter().map(|v| v + 0.2 * rng.next_f64()).collect())
+                        .collect()
+                })
+                .collect();
+            // the moved problem's LCP, built by a call that must not pivot (budget 0)
+            let _ = lcp.equilibrium(
+                &actions,
+                |i, j| &moved[i][j],
+                |i, a| constant[i][a],
+                &covering,
+                0,
+                None,
+            );
+            let n = 12;
+            let mut tab = CompactTableau::default();
+            if let Some((z, new_basis)) = from_basis(&lcp.m, &lcp.q, n, &basis, n, &mut tab) {
+                assert!(solves(&lcp.m, &lcp.q, &z, 1e-9), "{z:?}");
+                assert!(complementary(&new_basis, n).is_some(), "{new_basis:?}");
+                if new_basis != basis {
+                    repaired += 1;
+                }
+            }
+        }
+        assert!(
+            repaired >= 5,
+            "only {repaired} of 40 needed and took the path"
+        );
     }
 }

@@ -209,29 +209,34 @@ impl Tables {
                 row
             })
             .collect();
-        let (e0, _) = self.expectations(&sigma);
-        let mut values: Vec<f64> = (0..n).map(|i| e0[i][support[i][0]]).collect();
-        for _ in 0..30 {
-            let (e, m) = self.expectations(&sigma);
-            let mut jac = vec![0.0; size * size];
-            let mut rhs = vec![0.0; size];
-            // unknown layout: supports in player order, then the n values
-            let mut col_of = vec![Vec::new(); n];
-            let mut c = 0;
-            for i in 0..n {
-                for _ in &support[i] {
-                    col_of[i].push(c);
-                    c += 1;
-                }
+        let mut ex = Expectations::default();
+        self.expect_into(&sigma, &mut ex);
+        let mut values: Vec<f64> = (0..n)
+            .map(|i| ex.e[self.offsets[i] + support[i][0]])
+            .collect();
+        // unknown layout: supports in player order, then the n values
+        let mut col_of = vec![Vec::new(); n];
+        let mut c = 0;
+        for i in 0..n {
+            for _ in &support[i] {
+                col_of[i].push(c);
+                c += 1;
             }
+        }
+        let mut jac = vec![0.0; size * size];
+        let mut rhs = vec![0.0; size];
+        for _ in 0..30 {
+            self.expect_into(&sigma, &mut ex);
+            jac.fill(0.0);
             let mut r = 0;
             for i in 0..n {
                 for &a in &support[i] {
-                    rhs[r] = -(e[i][a] - values[i]);
+                    rhs[r] = -(ex.e[self.offsets[i] + a] - values[i]);
                     jac[r * size + size - n + i] = -1.0;
                     for j in (0..n).filter(|&j| j != i) {
+                        let block = ex.block(n, i, j, actions[i] * actions[j]);
                         for (bi, &b) in support[j].iter().enumerate() {
-                            jac[r * size + col_of[j][bi]] = m[i][j][a * actions[j] + b];
+                            jac[r * size + col_of[j][bi]] = block[a * actions[j] + b];
                         }
                     }
                     r += 1;

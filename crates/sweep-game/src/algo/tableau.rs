@@ -120,7 +120,7 @@ pub(crate) fn lexicographic_row(
 /// A simplex tableau of Lemke's algorithm in compact form: `x_B + A x_N = b` with only
 /// the nonbasic columns stored (one per nonbasic label), so a pivot updates
 /// `rows × (nonbasic + 1)` entries instead of every variable's column.
-#[derive(Clone)]
+#[derive(Debug, Clone, Default)]
 pub(crate) struct CompactTableau {
     /// `rows × (nonbasic + 1)` entries, row-major; the last column is `b`.
     data: Vec<f64>,
@@ -128,21 +128,68 @@ pub(crate) struct CompactTableau {
     pub(crate) basis: Vec<usize>,
     /// label of the variable of each stored column
     nonbasic: Vec<usize>,
+    /// the stored column of each label, `NONE` for a basic one (the inverse of
+    /// `nonbasic`, so a label's column is found in O(1) in the ratio test)
+    column: Vec<usize>,
     /// the labels of the initial basis `0..rows`, for the lexicographic ratio test
     slack_rows: usize,
 }
 
+/// [`CompactTableau::column`] of a basic label.
+const NONE: usize = usize::MAX;
+
 impl CompactTableau {
-    /// The tableau `x_B + A x_N = b` with `x_B` the labels `0..rows` (the slack
-    /// basis): row `r` of `data` is `A`'s row (its column `c` of label `nonbasic[c]`)
-    /// followed by `b_r`.
-    pub(crate) fn new(data: Vec<f64>, nonbasic: Vec<usize>) -> Self {
-        let rows = data.len() / (nonbasic.len() + 1);
-        Self {
-            data,
-            basis: (0..rows).collect(),
-            nonbasic,
-            slack_rows: rows,
+    /// Makes this the tableau `x_B + A x_N = b` of `rows` rows with `x_B` the labels
+    /// `0..rows` (the slack basis) and `x_N` the labels `rows..rows + nonbasic`, in the
+    /// buffers of the last one: `fill(r, row)` writes row `r`, `A`'s row (its column
+    /// `c` of label `rows + c`) followed by `b_r`.
+    pub(crate) fn reset(
+        &mut self,
+        rows: usize,
+        nonbasic: usize,
+        mut fill: impl FnMut(usize, &mut [f64]),
+    ) {
+        let w = nonbasic + 1;
+        self.data.clear();
+        self.data.resize(rows * w, 0.0);
+        for (r, row) in self.data.chunks_exact_mut(w).enumerate() {
+            fill(r, row);
+        }
+        self.basis.clear();
+        self.basis.extend(0..rows);
+        self.nonbasic.clear();
+        self.nonbasic.extend(rows..rows + nonbasic);
+        self.slack_rows = rows;
+        self.index();
+    }
+
+    /// Makes this the tableau `x_B + A x_N = b` in the basis `basis` (the label of each
+    /// row), `nonbasic` the label of each stored column, `data` its `basis.len()` rows
+    /// of `A` and `b` (filled by the caller, `(nonbasic.len() + 1)` entries a row); the
+    /// lexicographic keys stay the labels `0..basis.len()`.
+    pub(crate) fn reset_in_basis(
+        &mut self,
+        basis: &[usize],
+        nonbasic: impl Iterator<Item = usize>,
+        fill: impl FnOnce(&mut Vec<f64>),
+    ) {
+        self.basis.clear();
+        self.basis.extend_from_slice(basis);
+        self.nonbasic.clear();
+        self.nonbasic.extend(nonbasic);
+        self.slack_rows = basis.len();
+        self.data.clear();
+        fill(&mut self.data);
+        self.index();
+    }
+
+    /// Rebuilds `column` from `nonbasic`.
+    fn index(&mut self) {
+        self.column.clear();
+        self.column
+            .resize(self.slack_rows + self.nonbasic.len(), NONE);
+        for (c, &l) in self.nonbasic.iter().enumerate() {
+            self.column[l] = c;
         }
     }
 
@@ -150,10 +197,15 @@ impl CompactTableau {
         self.nonbasic.len() + 1
     }
 
+    /// The stored column of `label`, if it is nonbasic.
+    fn column_of(&self, label: usize) -> Option<usize> {
+        self.column.get(label).copied().filter(|&c| c != NONE)
+    }
+
     /// The entry of row `r` in the column of `label` of the full tableau
     /// (`B⁻¹` times the label's original column): a unit vector for a basic label.
     fn column_entry(&self, r: usize, label: usize) -> f64 {
-        match self.nonbasic.iter().position(|&l| l == label) {
+        match self.column_of(label) {
             Some(c) => self.data[r * self.width() + c],
             None => f64::from(u8::from(self.basis[r] == label)),
         }
@@ -167,7 +219,7 @@ impl CompactTableau {
     /// The leaving row for the nonbasic `label` entering, by [`lexicographic_row`] on
     /// the slack labels `0..rows`; `None` if `label` is basic or no row bounds it.
     pub(crate) fn ratio_row(&self, label: usize) -> Option<usize> {
-        let c = self.nonbasic.iter().position(|&l| l == label)?;
+        let c = self.column_of(label)?;
         lexicographic_row(
             &self.data,
             self.width(),
@@ -180,7 +232,7 @@ impl CompactTableau {
     /// Exchanges the basic variable of row `r` with the nonbasic `label`; the label
     /// that left the basis (`None` if `label` is basic).
     pub(crate) fn pivot(&mut self, r: usize, label: usize) -> Option<usize> {
-        let c = self.nonbasic.iter().position(|&l| l == label)?;
+        let c = self.column_of(label)?;
         let w = self.width();
         let (before, rest) = self.data.split_at_mut(r * w);
         let (row, after) = rest.split_at_mut(w);
@@ -202,14 +254,8 @@ impl CompactTableau {
         let leaving = self.basis[r];
         self.basis[r] = label;
         self.nonbasic[c] = leaving;
+        self.column[label] = NONE;
+        self.column[leaving] = c;
         Some(leaving)
-    }
-
-    /// The value of `label` (0 if nonbasic).
-    pub(crate) fn value(&self, label: usize) -> f64 {
-        self.basis
-            .iter()
-            .position(|&b| b == label)
-            .map_or(0.0, |r| self.rhs(r))
     }
 }
