@@ -3,6 +3,7 @@
 
 use std::collections::BinaryHeap;
 use std::sync::OnceLock;
+use std::sync::atomic::{AtomicU64, Ordering};
 use sweep_core::heap::Cheapest;
 use sweep_core::{Neighbour, NodeId, Real};
 
@@ -75,11 +76,36 @@ impl Adjacency {
 /// are those of a fresh Dijkstra, bit for bit. The predecessors are then dropped and
 /// recomputed by a fresh Dijkstra when a path is asked for, so that ties go as a fresh
 /// one breaks them.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub(crate) struct Row {
     cost: Box<[Real]>,
     pred: OnceLock<Box<[u32]>>,
+    /// The cache's count of door changes when the row was last read (see
+    /// [`KEEP_UNREAD`]).
+    read: AtomicU64,
 }
+
+impl Clone for Row {
+    fn clone(&self) -> Self {
+        Self {
+            cost: self.cost.clone(),
+            pred: self.pred.clone(),
+            read: AtomicU64::new(self.read.load(Ordering::Relaxed)),
+        }
+    }
+}
+
+/// How many door changes a cached row is brought up to date through without being
+/// read: at the next it is dropped instead, to be computed afresh (the same costs, bit
+/// for bit) if it is read again. A mission reads the rows of the goals still dirty at
+/// every planning round; a cleaned goal's row, read no more, would otherwise cost a
+/// partial Dijkstra at every door seen open or closed for the rest of the run.
+const KEEP_UNREAD: u64 = 64;
+
+/// From this many rows on, the rows are brought up to date on every core (rayon, the
+/// `parallel` feature): each row is on its own.
+#[cfg(feature = "parallel")]
+const PARALLEL_ROWS: usize = 512;
 
 const NONE: u32 = u32::MAX;
 
@@ -186,12 +212,14 @@ fn dijkstra(adjacency: &Adjacency, source: usize) -> (Box<[Real]>, Box<[u32]>) {
 }
 
 impl Row {
-    /// Dijkstra from `source` (see [`relax`] for how doors are passed).
-    fn dijkstra(adjacency: &Adjacency, source: usize) -> Self {
+    /// Dijkstra from `source` (see [`relax`] for how doors are passed), read at door
+    /// change `now`.
+    fn dijkstra(adjacency: &Adjacency, source: usize, now: u64) -> Self {
         let (cost, pred) = dijkstra(adjacency, source);
         Self {
             cost,
             pred: OnceLock::from(pred),
+            read: AtomicU64::new(now),
         }
     }
 
@@ -383,54 +411,85 @@ impl Row {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct PathCache {
     rows: Vec<OnceLock<Row>>,
+    /// Door changes the rows were brought up to date through.
+    changes: u64,
 }
 
 impl PathCache {
     pub(crate) fn new(node_count: usize) -> Self {
         Self {
             rows: (0..node_count).map(|_| OnceLock::new()).collect(),
+            changes: 0,
         }
     }
 
     pub(crate) fn row(&self, adjacency: &Adjacency, source: usize) -> Option<&Row> {
-        self.rows
-            .get(source)
-            .map(|cell| cell.get_or_init(|| Row::dijkstra(adjacency, source)))
+        let now = self.changes;
+        let row = self
+            .rows
+            .get(source)?
+            .get_or_init(|| Row::dijkstra(adjacency, source, now));
+        if row.read.load(Ordering::Relaxed) != now {
+            row.read.store(now, Ordering::Relaxed);
+        }
+        Some(row)
+    }
+
+    /// Brings every computed row up to date by `update` (which says whether the row
+    /// is kept), on every core for many rows; a row unread through [`KEEP_UNREAD`]
+    /// changes is dropped instead.
+    fn update_rows(&mut self, update: impl Fn(&mut Row, usize) -> bool + Sync) {
+        let now = self.changes;
+        self.changes += 1;
+        let each = |(source, cell): (usize, &mut OnceLock<Row>)| {
+            let keep = cell.get_mut().is_none_or(|row| {
+                now.saturating_sub(row.read.load(Ordering::Relaxed)) < KEEP_UNREAD
+                    && update(row, source)
+            });
+            if !keep {
+                cell.take();
+            }
+        };
+        #[cfg(feature = "parallel")]
+        if self.rows.len() >= PARALLEL_ROWS {
+            use rayon::prelude::*;
+            self.rows
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(64)
+                .for_each(each);
+            return;
+        }
+        self.rows.iter_mut().enumerate().for_each(each);
     }
 
     /// Brings every computed row up to date after the edges of door node `door` (a
     /// dense index) became lighter or appeared in `adjacency` — none heavier — instead
-    /// of dropping them: the same costs as fresh rows, bit for bit (see [`Row`]).
+    /// of dropping them: the same costs as fresh rows, bit for bit (see [`Row`]). A row
+    /// not read through the last [`KEEP_UNREAD`] changes is dropped.
     ///
     /// # Complexity
     ///
     /// O(1) per row the door does not improve; a partial Dijkstra over what it does.
     pub(crate) fn lower_door(&mut self, adjacency: &Adjacency, door: usize) {
-        for (source, cell) in self.rows.iter_mut().enumerate() {
-            if let Some(row) = cell.get_mut() {
-                row.lower_door(adjacency, source, door);
-            }
-        }
+        self.update_rows(|row, source| {
+            row.lower_door(adjacency, source, door);
+            true
+        });
     }
 
     /// Brings every computed row up to date once door node `door`, beside the sectors
     /// `sides` (dense indices), lost its edges (`adjacency` is the graph without them),
     /// instead of dropping them: the same costs as fresh rows, bit for bit (see
-    /// [`Row`]); the door's own row is dropped, to be recomputed on use.
+    /// [`Row`]); the door's own row, and a row not read through the last
+    /// [`KEEP_UNREAD`] changes, are dropped, to be recomputed on use.
     ///
     /// # Complexity
     ///
     /// O(1) per row that does not need the door; a partial Dijkstra over the nodes
     /// whose cost did.
     pub(crate) fn remove_door(&mut self, adjacency: &Adjacency, door: usize, sides: &[usize]) {
-        for (source, cell) in self.rows.iter_mut().enumerate() {
-            let keep = cell
-                .get_mut()
-                .is_none_or(|row| row.raise_door(adjacency, source, door, sides));
-            if !keep {
-                cell.take();
-            }
-        }
+        self.update_rows(|row, source| row.raise_door(adjacency, source, door, sides));
     }
 
     pub(crate) fn computed_rows(&self) -> usize {

@@ -64,3 +64,35 @@ fn rows_kept_through_door_changes_are_fresh_rows() {
     // most rows are kept, not dropped
     assert!(2 * kept > total, "{kept} of {total} rows kept");
 }
+
+/// Rows nobody reads are dropped after a run of door changes (and computed afresh,
+/// the same costs, when read again); rows read all along are kept and up to date.
+#[test]
+fn unread_rows_are_dropped_and_come_back_fresh() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut world = OfficeGenerator::new(40, 3).generate().unwrap();
+    world.compute_all_shortest_paths();
+    let all = world.cached_path_sources();
+    assert_eq!(all, world.node_count());
+    let read: Vec<NodeId> = nodes(&world).into_iter().step_by(5).collect();
+    let doors = world.door_count();
+    let mut changes = 0;
+    while changes < 200 {
+        let door = DoorId(rng.random_range(0..doors) as u32);
+        // seen open or closed: changes that keep the rows (a door no longer known
+        // open makes its edges heavier, and drops every row)
+        let state = if rng.random_range(0..3) == 0 {
+            DoorState::Closed
+        } else {
+            DoorState::Open
+        };
+        let before = world.door(door).unwrap().state;
+        world.set_door_state(door, state).unwrap();
+        changes += usize::from(before != state);
+        for &from in &read {
+            assert!(world.shortest_path_row(from).is_some());
+        }
+    }
+    assert_eq!(world.cached_path_sources(), read.len());
+    assert_fresh(&world, changes);
+}
