@@ -75,6 +75,8 @@ struct Args {
     clean_factor: Real,
     /// `--exact-plan`: never narrow the time-aware plan.
     exact_plan: bool,
+    /// `--round-every`: the fewest steps between planning rounds.
+    round_every: Option<u64>,
     files: bool,
     perfect_localisation: bool,
     max_seconds: Real,
@@ -162,6 +164,7 @@ fn parse() -> Result<Args, String> {
             _ => 1.0,
         }),
         exact_plan: c.exact_plan,
+        round_every: c.round_every,
         files: !c.no_files,
         perfect_localisation: c.perfect_localisation,
         max_seconds: c.max_seconds,
@@ -469,6 +472,7 @@ fn main() -> ExitCode {
         cleaning_speed: Some(cruise),
         arbiter: args.arbiter.choice(),
         max_seconds: args.max_seconds,
+        round_every_steps: args.round_every,
         localisation: if args.perfect_localisation {
             sweep::sim::localisation::LocalisationParams::perfect()
         } else {

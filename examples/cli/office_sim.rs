@@ -51,6 +51,10 @@ pub(crate) struct Cli {
     /// `sweep_planner::Candidates`).
     #[arg(long)]
     pub(crate) exact_plan: bool,
+    /// The fewest steps between two planning rounds (default: one per 100 robots,
+    /// rounded up: `sweep_sim::mission::MissionConfig::round_every_steps`).
+    #[arg(long, value_name = "STEPS")]
+    pub(crate) round_every: Option<u64>,
     /// The time-aware planner expects a `Clean` to take this many times the ideal sweep
     /// time (free area × (1 + c) ÷ (width × speed)). Default: as measured in the office,
     /// 4.4 with the random walk, 1.6 with the lanes, 1 with the other strategies.

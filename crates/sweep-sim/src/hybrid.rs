@@ -60,6 +60,9 @@ pub struct HybridConfig {
     /// the paper's.
     #[serde(default)]
     pub arbiter: ArbiterChoice,
+    /// As [`MissionConfig::round_every_steps`].
+    #[serde(default)]
+    pub round_every_steps: Option<u64>,
 }
 
 /// The arbiter [`run_hybrid`] gives every robot's executor.
@@ -104,6 +107,7 @@ impl Default for HybridConfig {
             power: m.power,
             cleaning_speed: m.cleaning_speed,
             arbiter: ArbiterChoice::default(),
+            round_every_steps: m.round_every_steps,
         }
     }
 }
@@ -126,6 +130,7 @@ impl HybridConfig {
             give_up_after: self.give_up_after,
             power: self.power,
             cleaning_speed: self.cleaning_speed,
+            round_every_steps: self.round_every_steps,
             ..MissionConfig::default()
         }
     }

@@ -1,7 +1,7 @@
 //! Building a [`Mission`]: the world, the robots, the planner, the executors, the
 //! coverage strategies, events and the configuration — each replaceable on its own.
 
-use super::config::IDLE_REPLAN_EVERY;
+use super::config::{IDLE_REPLAN_EVERY, ROBOTS_PER_ROUND_STEP};
 use super::report::RobotReport;
 use super::{Clock, Log, Member, Mission, MissionConfig, MissionEvent, Physics};
 use crate::error::Error;
@@ -345,6 +345,11 @@ where
                 0
             },
             idle_replan_steps: ((IDLE_REPLAN_EVERY / dt).round() as u64).max(1),
+            round_steps: config
+                .round_every_steps
+                .unwrap_or(members.len().div_ceil(ROBOTS_PER_ROUND_STEP) as u64)
+                .max(1),
+            last_round: None,
             time: 0.0,
             finished: false,
         };

@@ -32,6 +32,12 @@ pub const MAX_FRAME_POSES: usize = 250_000;
 /// How often the planner is asked again while every robot waits (in seconds).
 pub const IDLE_REPLAN_EVERY: Real = 5.0;
 
+/// How many robots one step's planning round is for, by default (see
+/// [`MissionConfig::round_every_steps`]): a team of up to this many is planned again in
+/// the step after any of its robots finished or failed; a larger one at most every
+/// ⌈robots / this⌉ steps.
+pub const ROBOTS_PER_ROUND_STEP: usize = 100;
+
 /// A robot's power draw, for the energy figures (the vacuum's defaults).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PowerModel {
@@ -119,6 +125,14 @@ pub struct MissionConfig {
     /// The most robot poses the animation frames hold (frames × robots). Default
     /// [`MAX_FRAME_POSES`].
     pub max_frame_poses: usize,
+    /// The fewest steps between two planning rounds (at least 1): a robot whose
+    /// operator ended in between waits for the next round, with the others whose
+    /// operators ended by then. `None` = ⌈robots / [`ROBOTS_PER_ROUND_STEP`]⌉, so a
+    /// team of up to 100 robots is planned again in the step after any operator ended,
+    /// and 1,000 robots (whose operators end in almost every other step, each round a
+    /// plan over every dirty goal) at most every 10 steps. Default `None`.
+    #[serde(default)]
+    pub round_every_steps: Option<u64>,
 }
 
 impl Default for MissionConfig {
@@ -139,6 +153,7 @@ impl Default for MissionConfig {
             power: PowerModel::default(),
             cleaning_speed: None,
             max_frame_poses: MAX_FRAME_POSES,
+            round_every_steps: None,
         }
     }
 }

@@ -57,7 +57,7 @@ pub use builder::{
 pub use config::{
     DEFAULT_CLEAN_TARGET, DEFAULT_COVERAGE_CELL, DEFAULT_DOOR_RETRIES, DEFAULT_DT,
     DEFAULT_FRAME_EVERY, DEFAULT_GIVE_UP_AFTER, DEFAULT_MAX_SECONDS, IDLE_REPLAN_EVERY,
-    MAX_FRAME_POSES, MissionConfig, PowerModel,
+    MAX_FRAME_POSES, MissionConfig, PowerModel, ROBOTS_PER_ROUND_STEP,
 };
 pub use defaults::{
     DEFAULT_CRUISE_SPEED, LANES_CLEAN_FACTOR, RANDOM_WALK_CLEAN_FACTOR, free_start_near,
@@ -162,6 +162,11 @@ struct Clock {
     steps: u64,
     frame_steps: u64,
     idle_replan_steps: u64,
+    /// The fewest steps between two planning rounds
+    /// ([`MissionConfig::round_every_steps`]).
+    round_steps: u64,
+    /// The step of the last planning round.
+    last_round: Option<u64>,
     /// Simulated time (in seconds) at the end of the last step.
     time: Real,
     finished: bool,

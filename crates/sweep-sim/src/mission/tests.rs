@@ -74,6 +74,46 @@ fn a_stopped_team_with_dirty_goals_has_not_completed() {
     );
 }
 
+/// The steps at which planning rounds started operators, running `mission` to its end.
+fn round_steps(
+    mut mission: Mission<sweep_world::World, sweep_khepera::Khepera, sweep_planner::PlannerChoice>,
+) -> (Vec<usize>, MissionReport) {
+    let (mut steps, mut last_round, mut step) = (Vec::new(), 0, 0);
+    while !mission.is_finished() {
+        for e in mission.step().unwrap() {
+            if let StepEvent::OperatorStarted { round, .. } = e {
+                if round != last_round {
+                    last_round = round;
+                    steps.push(step);
+                }
+            }
+        }
+        step += 1;
+    }
+    (steps, mission.into_report())
+}
+
+#[test]
+fn planning_rounds_are_spaced_by_round_every_steps() {
+    let spaced = |every| {
+        let mut config = short_office(150.0).config().clone();
+        config.round_every_steps = every;
+        let builder = MissionBuilder::paper_office().unwrap().config(config);
+        round_steps(builder.build().unwrap())
+    };
+    // a team of three is planned again in the step after an operator ends, as before
+    let (steps, report) = spaced(None);
+    assert_eq!(report.rounds, round_steps(short_office(150.0)).1.rounds);
+    assert!(steps.windows(2).any(|w| w[1] - w[0] < 200), "{steps:?}");
+    let (wide, wide_report) = spaced(Some(200));
+    assert!(wide.windows(2).all(|w| w[1] - w[0] >= 200), "{wide:?}");
+    let operators: usize = wide_report.robots.iter().map(|r| r.operators).sum();
+    assert!(
+        operators > wide_report.robots.len(),
+        "{operators} operators"
+    );
+}
+
 #[test]
 fn a_door_closes_between_steps_unless_a_robot_stands_in_it() {
     let mut mission = short_office(10.0);

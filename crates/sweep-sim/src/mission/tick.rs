@@ -38,8 +38,13 @@ where
         let dt = self.config.dt;
         let time = step as Real * dt;
         self.apply_due_events(time, &mut events)?;
-        if self.need_plan {
+        let round_due = self
+            .clock
+            .last_round
+            .is_none_or(|last| step >= last + self.clock.round_steps);
+        if self.need_plan && round_due {
             self.need_plan = false;
+            self.clock.last_round = Some(step);
             if self.nothing_left_to_do() && !self.retry_given_up_doors() {
                 self.clock.time = time;
                 self.finish(&mut events);
