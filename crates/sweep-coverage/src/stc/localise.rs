@@ -5,7 +5,7 @@
 use super::SpiralStcParams;
 use sweep_core::math::wrap_angle;
 use sweep_core::nalgebra::{Matrix3, RowVector3, Vector3};
-use sweep_core::{Ambient, Patch, Pose, Real, Sensor, SensorLayout, Vector2};
+use sweep_core::{Ambient, Patch, Point2, Pose, Real, Sensor, SensorLayout, Vector2};
 
 /// The sensor model: how a reading depends on distance (where each sensor sits, points
 /// and how far it sees come from the robot's layout).
@@ -58,13 +58,39 @@ impl SensorModel {
         }
     }
 
-    /// The reading of `sensor` (counts above background) at `pose` among `patches`.
-    pub(super) fn predict(&self, pose: &Pose, sensor: &Sensor, patches: &[Patch]) -> Real {
-        let origin = pose.transform_point(&sensor.position);
+    /// Where `sensor` sits and where its fan's rays point at heading `theta`: the
+    /// heading's sine and cosine and the rays' unit directions, computed once and
+    /// shared by the predictions at poses of that heading (the same values as
+    /// computing them for each).
+    pub(super) fn aim(&self, theta: Real, sensor: &Sensor) -> Aim {
+        let dirs = self.fan.map(|(a, _, _)| {
+            let angle = theta + sensor.bearing + a;
+            Vector2::new(angle.cos(), angle.sin())
+        });
+        Aim {
+            sin_cos: theta.sin_cos(),
+            dirs,
+        }
+    }
+
+    /// The reading of `sensor` (counts above background) at `pose` among `patches`,
+    /// `aim` being [`SensorModel::aim`] of `pose.theta`.
+    pub(super) fn predict_aimed(
+        &self,
+        pose: &Pose,
+        aim: &Aim,
+        sensor: &Sensor,
+        patches: &[Patch],
+    ) -> Real {
+        // (Pose::transform_point with the heading's sine and cosine given)
+        let (s, c) = aim.sin_cos;
+        let local = sensor.position;
+        let origin = Point2::new(
+            pose.x + c * local.x - s * local.y,
+            pose.y + s * local.x + c * local.y,
+        );
         let mut value = 0.0;
-        for &(a, cos, weight) in &self.fan {
-            let angle = pose.theta + sensor.bearing + a;
-            let dir = Vector2::new(angle.cos(), angle.sin());
+        for (&(_, cos, weight), &dir) in self.fan.iter().zip(&aim.dirs) {
             let mut best: Option<(Real, Real)> = None;
             for patch in patches {
                 let max = best.map_or(sensor.range, |b| b.0);
@@ -81,6 +107,15 @@ impl SensorModel {
         }
         value
     }
+}
+
+/// A sensor's aim at one heading ([`SensorModel::aim`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Aim {
+    /// The heading's sine and cosine.
+    sin_cos: (Real, Real),
+    /// The fan's ray directions (world frame).
+    dirs: [Vector2; 3],
 }
 
 /// The pose estimate and its covariance.
@@ -213,26 +248,19 @@ impl Localiser {
             }
             let measured = (Real::from(ambient.level(proximity, i)) - self.ambient_bias).max(0.0);
             let x = self.estimate;
-            let predicted = self.model.predict(&x, sensor, &near);
+            // the first three poses share the heading, so its aim
+            let aim = self.model.aim(x.theta, sensor);
+            let predicted = self.model.predict_aimed(&x, &aim, sensor, &near);
             if measured.max(predicted) < self.min_signal {
                 continue;
             }
             let (dp, da) = (1e-3, 1e-2);
-            let gx = (self
-                .model
-                .predict(&Pose::new(x.x + dp, x.y, x.theta), sensor, &near)
-                - predicted)
-                / dp;
-            let gy = (self
-                .model
-                .predict(&Pose::new(x.x, x.y + dp, x.theta), sensor, &near)
-                - predicted)
-                / dp;
-            let gt = (self
-                .model
-                .predict(&Pose::new(x.x, x.y, x.theta + da), sensor, &near)
-                - predicted)
-                / da;
+            let turned = Pose::new(x.x, x.y, x.theta + da);
+            let turned_aim = self.model.aim(turned.theta, sensor);
+            let at = |pose: Pose, aim: &Aim| self.model.predict_aimed(&pose, aim, sensor, &near);
+            let gx = (at(Pose::new(x.x + dp, x.y, x.theta), &aim) - predicted) / dp;
+            let gy = (at(Pose::new(x.x, x.y + dp, x.theta), &aim) - predicted) / dp;
+            let gt = (at(turned, &turned_aim) - predicted) / da;
             let hm = RowVector3::new(gx, gy, gt);
             let sigma = self.noise_counts + self.noise_relative * measured.max(predicted);
             let s = (hm * self.covariance * hm.transpose())[(0, 0)] + sigma * sigma;

@@ -2,6 +2,7 @@
 //! surroundings.
 
 use super::Khepera;
+use super::lanes::{Cast, MAX_FAST_RAYS, MAX_FAST_SENSORS, ray_sums};
 use crate::ziggurat::standard_normal;
 use sweep_core::local::Primitive;
 use sweep_core::{Point2, RayHit, Real, Rect, Vector2};
@@ -10,14 +11,14 @@ use sweep_core::{Point2, RayHit, Real, Rect, Vector2};
 /// forward, y left, origin at the centre).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct NearPatch {
-    shape: NearShape,
+    pub(super) shape: NearShape,
     /// 1 / (floor + (1 − floor) ρ): the reflectivity rule's distance factor.
-    inv_f: Real,
+    pub(super) inv_f: Real,
 }
 
 /// A [`NearPatch`]'s shape, robot frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum NearShape {
+pub(super) enum NearShape {
     /// A segment of positive length from `a` to `b`: its unit normal `n` and unit
     /// direction `t` (`b − a` over its length `len`), and the offsets `na` = n·a and
     /// `ta` = t·a of its line.
@@ -163,134 +164,8 @@ fn enki(k: Real, x0: Real, c: Real, range: Real, distance: Real) -> Real {
     k / (x * x - 2.0 * x0 * x + c)
 }
 
-/// A sensor–segment pair is skipped when no ray meets the line within range by this
-/// factor of margin (the per-ray tests then decide exactly).
-const REACH_SLACK: Real = 1.0 - 1e-9;
-
 /// Buckets of the prepared response table's index.
 const BUCKETS: usize = 64;
-
-/// The fast sensing path handles up to this many sensors.
-const MAX_FAST_SENSORS: usize = 16;
-
-/// The fast sensing path handles up to this many rays per sensor.
-const MAX_FAST_RAYS: usize = 8;
-
-/// Each sensor's response before background and noise, into `out`: for each ray of its
-/// fan (`N` rays a sensor, robot frame), the nearest hit among `near` within `range`
-/// through `response` at the hit's distance × the ray's cosine to the axis × the patch's
-/// reflectivity factor, weighted.
-///
-/// A segment is cast against as a line. A sensor at signed distance h from it skips it
-/// when farther than `range`, when its rays all head away from the line or reach it
-/// only beyond `range`, or when it lies beyond the segment's ends by more than `range`
-/// (no ray can reach it then). A ray with g = ray · normal meets the line at t = −h / g
-/// when h g ≤ 0, inside the segment when the hit's coordinate along it is within its
-/// length, and counts when t is not beyond the nearest hit so far.
-fn ray_sums<const N: usize>(
-    near: &[NearPatch],
-    sensors: &[Point2],
-    rays: &[RayProfile],
-    range: Real,
-    response: &Response,
-    out: &mut [Real],
-) {
-    let range2 = range * range;
-    for ((&o, fan), out) in sensors.iter().zip(rays.chunks_exact(N)).zip(out) {
-        let Ok(fan) = <&[RayProfile; N]>::try_from(fan) else {
-            continue; // (chunks_exact gives N)
-        };
-        let mut best = [range; N];
-        let mut inv = [0.0; N];
-        for np in near {
-            match np.shape {
-                NearShape::Line {
-                    a,
-                    b,
-                    n,
-                    t,
-                    len,
-                    na,
-                    ta,
-                } => {
-                    let h = o.x * n.x + o.y * n.y - na;
-                    if h.abs() > range {
-                        continue;
-                    }
-                    // g of each ray; a ray meets the line within range only if
-                    // −h g ≥ h² / range (h g ≤ 0 and |h| ≤ range |g|)
-                    let g: [Real; N] = std::array::from_fn(|j| fan[j].dir.dot(&n));
-                    // (a comparison, not `f64::max`: m is never NaN, so the same value
-                    // without the NaN handling)
-                    let toward = g.iter().fold(Real::NEG_INFINITY, |m, &g| {
-                        let v = -h * g;
-                        if v > m { v } else { m }
-                    });
-                    if toward * range < h * h * REACH_SLACK {
-                        continue;
-                    }
-                    let u = o.x * t.x + o.y * t.y - ta;
-                    if u < -range || u > len + range {
-                        continue;
-                    }
-                    for j in 0..N {
-                        let (d, g) = (fan[j].dir, g[j]);
-                        if h * g > 0.0 {
-                            continue; // heading away from the line
-                        }
-                        if g == 0.0 {
-                            // along the line: the general routine settles it
-                            if let Some(tt) = along_line(a, b, o, d, best[j]) {
-                                best[j] = tt;
-                                inv[j] = np.inv_f;
-                            }
-                            continue;
-                        }
-                        if h.abs() > best[j] * g.abs() {
-                            continue; // meets the line beyond the nearest hit so far
-                        }
-                        let tt = -h / g;
-                        let along = u + tt * (d.x * t.x + d.y * t.y);
-                        if along < 0.0 || along > len {
-                            continue;
-                        }
-                        if tt < best[j] {
-                            best[j] = tt;
-                        }
-                        inv[j] = np.inv_f;
-                    }
-                }
-                NearShape::Other { primitive, lo, hi } => {
-                    let dx = (lo.x - o.x).max(o.x - hi.x).max(0.0);
-                    let dy = (lo.y - o.y).max(o.y - hi.y).max(0.0);
-                    if dx * dx + dy * dy > range2 {
-                        continue;
-                    }
-                    for j in 0..N {
-                        if let Some(tt) = primitive.ray_distance(o, fan[j].dir, best[j]) {
-                            best[j] = tt;
-                            inv[j] = np.inv_f;
-                        }
-                    }
-                }
-            }
-        }
-        let mut sum = 0.0;
-        for j in 0..N {
-            if inv[j] > 0.0 {
-                sum += fan[j].weight * response.value(best[j] * fan[j].cos * inv[j]);
-            }
-        }
-        *out = sum;
-    }
-}
-
-/// A ray parallel to the segment `a`–`b` (rare: left out of the hot loop).
-#[cold]
-#[inline(never)]
-fn along_line(a: Point2, b: Point2, o: Point2, d: Vector2, max: Real) -> Option<Real> {
-    Primitive::Segment { a, b }.ray_distance(o, d, max)
-}
 
 /// One ray of a sensor's fan, in the robot frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -453,16 +328,22 @@ impl Khepera {
         let values = &mut values[..n];
         if !near.is_empty() {
             let range = self.params.ir.range;
-            let (near, sensors, rays, r) = (&self.near, &self.sensors, &self.rays, &self.response);
+            let cast = Cast {
+                near: &self.near,
+                lanes: &self.lanes,
+                rays: &self.rays,
+                range,
+                response: &self.response,
+            };
             match per {
-                1 => ray_sums::<1>(near, sensors, rays, range, r, values),
-                2 => ray_sums::<2>(near, sensors, rays, range, r, values),
-                3 => ray_sums::<3>(near, sensors, rays, range, r, values),
-                4 => ray_sums::<4>(near, sensors, rays, range, r, values),
-                5 => ray_sums::<5>(near, sensors, rays, range, r, values),
-                6 => ray_sums::<6>(near, sensors, rays, range, r, values),
-                7 => ray_sums::<7>(near, sensors, rays, range, r, values),
-                _ => ray_sums::<MAX_FAST_RAYS>(near, sensors, rays, range, r, values),
+                1 => ray_sums::<1>(&cast, values),
+                2 => ray_sums::<2>(&cast, values),
+                3 => ray_sums::<3>(&cast, values),
+                4 => ray_sums::<4>(&cast, values),
+                5 => ray_sums::<5>(&cast, values),
+                6 => ray_sums::<6>(&cast, values),
+                7 => ray_sums::<7>(&cast, values),
+                _ => ray_sums::<MAX_FAST_RAYS>(&cast, values),
             }
         }
         self.finish(values);

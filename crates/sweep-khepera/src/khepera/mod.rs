@@ -7,6 +7,7 @@
 
 mod contact;
 mod ir;
+mod lanes;
 #[cfg(test)]
 mod tests;
 
@@ -15,6 +16,7 @@ use crate::params::{Background, KheperaParams};
 use crate::ziggurat::standard_normal;
 use contact::{SWEEP_CLEARANCE, sweep_disc};
 use ir::{NearPatch, RayProfile, Response};
+use lanes::Lanes;
 use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sweep_core::error::require_positive;
@@ -75,6 +77,8 @@ pub struct Khepera {
     sensor_reach: Real,
     /// Each sensor's position, robot frame.
     sensors: Vec<Point2>,
+    /// The sensors and their rays as lanes, for the fast sensing path.
+    lanes: Lanes,
     /// The sensors as published ([`Robot::sensor_layout`]).
     layout: SensorLayout,
     /// The largest speed in whole units (quantisation).
@@ -144,7 +148,8 @@ impl Khepera {
                 })
                 .collect(),
         };
-        let sensors = ir.mounts.iter().map(|m| m.position).collect();
+        let sensors: Vec<Point2> = ir.mounts.iter().map(|m| m.position).collect();
+        let lanes = Lanes::new(&sensors, &rays, n);
         let layout = ir.layout()?;
         let max_units = if params.speed_unit > 0.0 {
             (params.max_speed / params.speed_unit + 1e-9).floor()
@@ -155,6 +160,7 @@ impl Khepera {
         let mut k = Self {
             response,
             sensors,
+            lanes,
             layout,
             max_units,
             readings: vec![0; ir.mounts.len()],
