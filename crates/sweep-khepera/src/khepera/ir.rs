@@ -39,6 +39,45 @@ pub(super) enum NearShape {
     },
 }
 
+impl NearShape {
+    /// The shape of `primitive` (robot frame).
+    pub(super) fn new(primitive: Primitive) -> Self {
+        match primitive {
+            Primitive::Segment { a, b } => {
+                let e = b - a;
+                let len = e.norm();
+                if len > 0.0 {
+                    let t = e / len;
+                    let n = Vector2::new(-t.y, t.x);
+                    Self::Line {
+                        a,
+                        b,
+                        n,
+                        t,
+                        len,
+                        na: a.coords.dot(&n),
+                        ta: a.coords.dot(&t),
+                    }
+                } else {
+                    Self::Other {
+                        primitive,
+                        lo: a,
+                        hi: a,
+                    }
+                }
+            }
+            Primitive::Circle { centre, radius } => {
+                let r = Vector2::repeat(radius);
+                Self::Other {
+                    primitive,
+                    lo: centre - r,
+                    hi: centre + r,
+                }
+            }
+        }
+    }
+}
+
 /// An [`IrResponse::Table`](crate::IrResponse::Table) prepared for evaluation: each
 /// segment's slope, so a reading costs no division, and a bucket index into the rows.
 #[derive(Debug, Clone, PartialEq)]
@@ -287,41 +326,16 @@ impl Khepera {
                     inv
                 }
             };
-            let shape = match p.primitive {
-                Primitive::Segment { a, b } => {
-                    let (a, b) = (to_robot(a), to_robot(b));
-                    let e = b - a;
-                    let len = e.norm();
-                    if len > 0.0 {
-                        let t = e / len;
-                        let n = Vector2::new(-t.y, t.x);
-                        NearShape::Line {
-                            a,
-                            b,
-                            n,
-                            t,
-                            len,
-                            na: a.coords.dot(&n),
-                            ta: a.coords.dot(&t),
-                        }
-                    } else {
-                        NearShape::Other {
-                            primitive: Primitive::Segment { a, b },
-                            lo: a,
-                            hi: a,
-                        }
-                    }
-                }
-                Primitive::Circle { centre, radius } => {
-                    let q = to_robot(centre);
-                    let r = Vector2::repeat(radius);
-                    NearShape::Other {
-                        primitive: Primitive::Circle { centre: q, radius },
-                        lo: q - r,
-                        hi: q + r,
-                    }
-                }
-            };
+            let shape = NearShape::new(match p.primitive {
+                Primitive::Segment { a, b } => Primitive::Segment {
+                    a: to_robot(a),
+                    b: to_robot(b),
+                },
+                Primitive::Circle { centre, radius } => Primitive::Circle {
+                    centre: to_robot(centre),
+                    radius,
+                },
+            });
             near.push(NearPatch { shape, inv_f });
         }
         let mut values = [0.0; MAX_FAST_SENSORS];

@@ -125,6 +125,8 @@ fn ray_sums_in<const N: usize, const L: usize>(cast: &Cast<'_>, out: &mut [Real]
     // per ray j and sensor i: the nearest hit so far and its patch's factor
     let mut best = [[range; L]; N];
     let mut inv = [[0.0; L]; N];
+    // the sensors whose rays were cast against some patch (the others read 0)
+    let mut cast_any = [false; L];
     let (mut h, mut u, mut pass) = ([0.0; L], [0.0; L], [false; L]);
     let mut g = [[0.0; L]; N];
     for np in near {
@@ -176,6 +178,7 @@ fn ray_sums_in<const N: usize, const L: usize>(cast: &Cast<'_>, out: &mut [Real]
                     if !pass[i] {
                         continue;
                     }
+                    cast_any[i] = true;
                     let (o, hi, ui) = (Point2::new(ox[i], oy[i]), h[i], u[i]);
                     for j in 0..N {
                         let d = Vector2::new(dx[j][i], dy[j][i]);
@@ -214,6 +217,7 @@ fn ray_sums_in<const N: usize, const L: usize>(cast: &Cast<'_>, out: &mut [Real]
                     if ex * ex + ey * ey > range2 {
                         continue;
                     }
+                    cast_any[i] = true;
                     for j in 0..N {
                         let d = Vector2::new(dx[j][i], dy[j][i]);
                         if let Some(tt) = primitive.ray_distance(o, d, best[j][i]) {
@@ -227,6 +231,10 @@ fn ray_sums_in<const N: usize, const L: usize>(cast: &Cast<'_>, out: &mut [Real]
     }
     for (i, (out, fan)) in out[..n].iter_mut().zip(rays.chunks_exact(N)).enumerate() {
         let mut sum = 0.0;
+        if !cast_any[i] {
+            *out = sum; // (no hit: the sum of no terms)
+            continue;
+        }
         for (j, ray) in fan.iter().enumerate() {
             if inv[j][i] > 0.0 {
                 sum += ray.weight * response.value(best[j][i] * ray.cos * inv[j][i]);
@@ -241,4 +249,152 @@ fn ray_sums_in<const N: usize, const L: usize>(cast: &Cast<'_>, out: &mut [Real]
 #[inline(never)]
 fn along_line(a: Point2, b: Point2, o: Point2, d: Vector2, max: Real) -> Option<Real> {
     Primitive::Segment { a, b }.ray_distance(o, d, max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// One sensor at a time: the casts as they were before the lanes (the same tests in
+    /// the same order, sensor by sensor), for the comparison.
+    fn one_at_a_time<const N: usize>(cast: &Cast<'_>, sensors: &[Point2], out: &mut [Real]) {
+        let range = cast.range;
+        for ((&o, fan), out) in sensors.iter().zip(cast.rays.chunks_exact(N)).zip(out) {
+            let (mut best, mut inv) = ([range; N], [0.0; N]);
+            for np in cast.near {
+                if let NearShape::Line {
+                    a,
+                    b,
+                    n,
+                    t,
+                    len,
+                    na,
+                    ta,
+                } = np.shape
+                {
+                    let h = o.x * n.x + o.y * n.y - na;
+                    let g: [Real; N] = std::array::from_fn(|j| fan[j].dir.dot(&n));
+                    let toward = g.iter().fold(Real::NEG_INFINITY, |m, &g| m.max(-h * g));
+                    let u = o.x * t.x + o.y * t.y - ta;
+                    if h.abs() > range
+                        || toward * range < h * h * REACH_SLACK
+                        || u < -range
+                        || u > len + range
+                    {
+                        continue;
+                    }
+                    for j in 0..N {
+                        let (d, g) = (fan[j].dir, g[j]);
+                        let hit = if h * g > 0.0 {
+                            None
+                        } else if g == 0.0 {
+                            along_line(a, b, o, d, best[j])
+                        } else if h.abs() > best[j] * g.abs() {
+                            None
+                        } else {
+                            let tt = -h / g;
+                            let along = u + tt * (d.x * t.x + d.y * t.y);
+                            (along >= 0.0 && along <= len).then_some(tt.min(best[j]))
+                        };
+                        if let Some(tt) = hit {
+                            (best[j], inv[j]) = (tt, np.inv_f);
+                        }
+                    }
+                } else if let NearShape::Other { primitive, lo, hi } = np.shape {
+                    let dx = (lo.x - o.x).max(o.x - hi.x).max(0.0);
+                    let dy = (lo.y - o.y).max(o.y - hi.y).max(0.0);
+                    if dx * dx + dy * dy > range * range {
+                        continue;
+                    }
+                    for j in 0..N {
+                        if let Some(tt) = primitive.ray_distance(o, fan[j].dir, best[j]) {
+                            (best[j], inv[j]) = (tt, np.inv_f);
+                        }
+                    }
+                }
+            }
+            let mut sum = 0.0;
+            for (j, ray) in fan.iter().enumerate() {
+                if inv[j] > 0.0 {
+                    sum += ray.weight * cast.response.value(best[j] * ray.cos * inv[j]);
+                }
+            }
+            *out = sum;
+        }
+    }
+
+    /// The Khepera's eight sensors and three-ray fans, their response table and range.
+    fn khepera() -> (Vec<Point2>, Vec<RayProfile>, Response, Real) {
+        let params = crate::KheperaParams::khepera_ii();
+        let k = super::super::Khepera::new(params.clone(), sweep_core::Pose::default(), 1).unwrap();
+        let response = Response::new(&params.ir.response, params.ir.range);
+        (k.sensors.clone(), k.rays.clone(), response, params.ir.range)
+    }
+
+    /// Random segments and circles around the robot, some of no length, some meeting a
+    /// sensor's ray head on or along its line.
+    fn patches(rng: &mut ChaCha8Rng, count: usize) -> Vec<NearPatch> {
+        (0..count)
+            .map(|_| {
+                let p = Point2::new(rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2));
+                let primitive = match rng.random_range(0..10) {
+                    0 => Primitive::Circle {
+                        centre: p,
+                        radius: rng.random_range(0.0..0.05),
+                    },
+                    1 => Primitive::Segment { a: p, b: p },
+                    2 => Primitive::Segment {
+                        a: p,
+                        b: Point2::new(p.x, p.y + 0.1), // axis-aligned
+                    },
+                    _ => Primitive::Segment {
+                        a: p,
+                        b: Point2::new(
+                            p.x + rng.random_range(-0.2..0.2),
+                            p.y + rng.random_range(-0.2..0.2),
+                        ),
+                    },
+                };
+                NearPatch {
+                    shape: NearShape::new(primitive),
+                    inv_f: [1.0, 1.25, 3.0][rng.random_range(0..3)],
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn lanes_read_as_one_sensor_at_a_time() {
+        let (sensors, rays, response, range) = khepera();
+        let lanes = Lanes::new(&sensors, &rays, 3);
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let mut hits = 0;
+        for round in 0..20_000 {
+            let near = patches(&mut rng, 1 + round % 6);
+            let cast = Cast {
+                near: &near,
+                lanes: &lanes,
+                rays: &rays,
+                range,
+                response: &response,
+            };
+            let (mut got, mut want) = ([0.0; 8], [0.0; 8]);
+            ray_sums::<3>(&cast, &mut got);
+            one_at_a_time::<3>(&cast, &sensors, &mut want);
+            for (g, w) in got.iter().zip(&want) {
+                assert_eq!(
+                    g.to_bits(),
+                    w.to_bits(),
+                    "round {round}: {got:?} vs {want:?}"
+                );
+            }
+            hits += want.iter().filter(|&&v| v > 0.0).count();
+        }
+        assert!(
+            hits > 20_000,
+            "the patches reach the sensors often ({hits})"
+        );
+    }
 }
