@@ -41,6 +41,8 @@ pub(super) enum NearShape {
 
 impl NearShape {
     /// The shape of `primitive` (robot frame).
+    #[allow(clippy::inline_always, reason = "once a patch a step, measured")]
+    #[inline(always)]
     pub(super) fn new(primitive: Primitive) -> Self {
         match primitive {
             Primitive::Segment { a, b } => {
