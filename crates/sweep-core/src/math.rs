@@ -123,7 +123,16 @@ impl Pose {
 #[must_use]
 pub fn wrap_angle(angle: Real) -> Real {
     use std::f64::consts::{PI, TAU};
-    let a = angle.rem_euclid(TAU);
+    // `rem_euclid(TAU)` without its `fmod` call for the angles within one turn of 0
+    // (−2π itself excluded: its `fmod` is −0), where `fmod` returns the angle itself:
+    // the same value, bit for bit
+    let a = if (0.0..TAU).contains(&angle) {
+        angle
+    } else if angle > -TAU && angle < 0.0 {
+        angle + TAU
+    } else {
+        angle.rem_euclid(TAU)
+    };
     if a > PI { a - TAU } else { a }
 }
 
@@ -149,6 +158,42 @@ mod tests {
         let b = p.to_isometry() * local;
         assert_relative_eq!(a.x, b.x, epsilon = 1e-12);
         assert_relative_eq!(a.y, b.y, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn wrap_is_rem_euclid_bit_for_bit() {
+        use std::f64::consts::{PI, TAU};
+        let reference = |x: Real| {
+            let a = x.rem_euclid(TAU);
+            if a > PI { a - TAU } else { a }
+        };
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut special = vec![0.0, -0.0, PI, -PI, TAU, -TAU, 1e-300, -1e-300, 7.0, -7.0];
+        for k in -3..=3 {
+            let t = Real::from(k) * TAU;
+            special.extend([t, t + 1e-15, t - 1e-15, t + PI, t - PI]);
+        }
+        for v in special {
+            for v in [
+                v,
+                f64::from_bits(v.to_bits() + 1),
+                f64::from_bits(v.to_bits().wrapping_sub(1)),
+            ] {
+                assert_eq!(wrap_angle(v).to_bits(), reference(v).to_bits(), "{v:e}");
+            }
+        }
+        for _ in 0..400_000 {
+            // xorshift: angles of ±20 rad, and of every size
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = (x as Real / u64::MAX as Real - 0.5) * 40.0;
+            let w = f64::from_bits(x);
+            for v in [v, w] {
+                assert_eq!(wrap_angle(v).to_bits(), reference(v).to_bits(), "{v:e}");
+            }
+        }
+        assert!(wrap_angle(Real::NAN).is_nan());
     }
 
     #[test]
