@@ -63,14 +63,26 @@ impl SensorModel {
     /// shared by the predictions at poses of that heading (the same values as
     /// computing them for each).
     pub(super) fn aim(&self, theta: Real, sensor: &Sensor) -> Aim {
+        self.aim_with(theta, theta.sin_cos(), sensor)
+    }
+
+    /// [`SensorModel::aim`] with the heading's sine and cosine (`theta.sin_cos()`) given.
+    fn aim_with(&self, theta: Real, sin_cos: (Real, Real), sensor: &Sensor) -> Aim {
         let dirs = self.fan.map(|(a, _, _)| {
             let angle = theta + sensor.bearing + a;
             Vector2::new(angle.cos(), angle.sin())
         });
-        Aim {
-            sin_cos: theta.sin_cos(),
-            dirs,
-        }
+        Aim { sin_cos, dirs }
+    }
+
+    /// Where `sensor` sits at `pose` (world frame), `sin_cos` being `pose.theta`'s:
+    /// [`Pose::transform_point`] with the sine and cosine given.
+    fn origin(pose: &Pose, (s, c): (Real, Real), sensor: &Sensor) -> Point2 {
+        let local = sensor.position;
+        Point2::new(
+            pose.x + c * local.x - s * local.y,
+            pose.y + s * local.x + c * local.y,
+        )
     }
 
     /// The reading of `sensor` (counts above background) at `pose` among `patches`,
@@ -82,13 +94,7 @@ impl SensorModel {
         sensor: &Sensor,
         patches: &[Patch],
     ) -> Real {
-        // (Pose::transform_point with the heading's sine and cosine given)
-        let (s, c) = aim.sin_cos;
-        let local = sensor.position;
-        let origin = Point2::new(
-            pose.x + c * local.x - s * local.y,
-            pose.y + s * local.x + c * local.y,
-        );
+        let origin = Self::origin(pose, aim.sin_cos, sensor);
         let mut value = 0.0;
         for (&(_, cos, weight), &dir) in self.fan.iter().zip(&aim.dirs) {
             let mut best: Option<(Real, Real)> = None;
@@ -241,6 +247,8 @@ impl Localiser {
             return;
         }
         let near = std::mem::take(&mut self.near);
+        // the estimate's heading (bits) and its sine and cosine, while it holds
+        let mut heading: Option<(u64, (Real, Real))> = None;
         for (i, sensor) in layout.sensors().iter().enumerate().take(proximity.len()) {
             // A saturated reading says only "very close".
             if proximity[i] >= 1015 {
@@ -248,8 +256,29 @@ impl Localiser {
             }
             let measured = (Real::from(ambient.level(proximity, i)) - self.ambient_bias).max(0.0);
             let x = self.estimate;
+            let sin_cos = match heading {
+                Some((bits, sc)) if bits == x.theta.to_bits() => sc,
+                _ => {
+                    let sc = x.theta.sin_cos();
+                    heading = Some((x.theta.to_bits(), sc));
+                    sc
+                }
+            };
+            // A weak reading of a sensor no patch lies within range of (a margin far
+            // above rounding added) is not used: every ray misses, so the prediction
+            // is 0 and both are below the least signal; its aim is not needed.
+            if measured < self.min_signal {
+                let o = SensorModel::origin(&x, sin_cos, sensor);
+                let reach = sensor.range + 1e-6;
+                if !near
+                    .iter()
+                    .any(|p| p.bounding_distance_squared(o) <= reach * reach)
+                {
+                    continue;
+                }
+            }
             // the first three poses share the heading, so its aim
-            let aim = self.model.aim(x.theta, sensor);
+            let aim = self.model.aim_with(x.theta, sin_cos, sensor);
             let predicted = self.model.predict_aimed(&x, &aim, sensor, &near);
             if measured.max(predicted) < self.min_signal {
                 continue;
