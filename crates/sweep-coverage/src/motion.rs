@@ -124,6 +124,9 @@ impl TurnTo {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct Explored {
     visited: HashSet<(i64, i64)>,
+    /// The cell of the last visit (in `visited`): the robot stays in one for many ticks,
+    /// and a cell already visited needs no lookup.
+    last: Option<(i64, i64)>,
     /// When a new cell was last entered, or the clock last restarted (in seconds).
     last_new: Option<Real>,
 }
@@ -136,7 +139,9 @@ impl Explored {
             (pose.x / cell).floor() as i64,
             (pose.y / cell).floor() as i64,
         );
-        if self.visited.insert(key) || self.last_new.is_none() {
+        let new = self.last != Some(key) && self.visited.insert(key);
+        self.last = Some(key);
+        if new || self.last_new.is_none() {
             self.last_new = Some(time);
         }
         time - self.last_new.unwrap_or(time)
