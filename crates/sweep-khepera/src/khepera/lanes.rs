@@ -24,16 +24,19 @@ pub(super) const MAX_FAST_RAYS: usize = 8;
 
 /// The sensors' positions and rays (robot frame) as lanes, for [`ray_sums`]: sensor i
 /// in lane i, the lanes past the sensors 0.
+///
+/// Rows start on 64-byte cache lines, so the first 8 lanes of a row are one line.
 #[derive(Debug, Clone, PartialEq)]
+#[repr(C, align(64))]
 pub(super) struct Lanes {
-    /// The sensors.
-    n: usize,
     /// Each sensor's position, x and y.
     ox: [Real; MAX_FAST_SENSORS],
     oy: [Real; MAX_FAST_SENSORS],
     /// Ray j of each sensor: its direction, x and y.
     dx: [[Real; MAX_FAST_SENSORS]; MAX_FAST_RAYS],
     dy: [[Real; MAX_FAST_SENSORS]; MAX_FAST_RAYS],
+    /// The sensors.
+    n: usize,
 }
 
 impl Lanes {

@@ -77,8 +77,9 @@ pub struct Khepera {
     sensor_reach: Real,
     /// Each sensor's position, robot frame.
     sensors: Vec<Point2>,
-    /// The sensors and their rays as lanes, for the fast sensing path.
-    lanes: Lanes,
+    /// The sensors and their rays as lanes, for the fast sensing path (boxed: 2.3 KB,
+    /// of which a step reads a few cache lines, kept out of the robot's own lines).
+    lanes: Box<Lanes>,
     /// The sensors as published ([`Robot::sensor_layout`]).
     layout: SensorLayout,
     /// The largest speed in whole units (quantisation).
@@ -149,7 +150,7 @@ impl Khepera {
                 .collect(),
         };
         let sensors: Vec<Point2> = ir.mounts.iter().map(|m| m.position).collect();
-        let lanes = Lanes::new(&sensors, &rays, n);
+        let lanes = Box::new(Lanes::new(&sensors, &rays, n));
         let layout = ir.layout()?;
         let max_units = if params.speed_unit > 0.0 {
             (params.max_speed / params.speed_unit + 1e-9).floor()
