@@ -5,7 +5,7 @@
 use super::SpiralStcParams;
 use sweep_core::math::wrap_angle;
 use sweep_core::nalgebra::{Matrix3, RowVector3, Vector3};
-use sweep_core::{Ambient, Patch, Pose, Real, Sensor, SensorLayout, Vector2};
+use sweep_core::{Ambient, Patch, Point2, Pose, Real, Sensor, SensorLayout, Vector2};
 
 /// The sensor model: how a reading depends on distance (where each sensor sits, points
 /// and how far it sees come from the robot's layout).
@@ -58,13 +58,45 @@ impl SensorModel {
         }
     }
 
-    /// The reading of `sensor` (counts above background) at `pose` among `patches`.
-    pub(super) fn predict(&self, pose: &Pose, sensor: &Sensor, patches: &[Patch]) -> Real {
-        let origin = pose.transform_point(&sensor.position);
+    /// Where `sensor` sits and where its fan's rays point at heading `theta`: the
+    /// heading's sine and cosine and the rays' unit directions, computed once and
+    /// shared by the predictions at poses of that heading (the same values as
+    /// computing them for each).
+    pub(super) fn aim(&self, theta: Real, sensor: &Sensor) -> Aim {
+        self.aim_with(theta, theta.sin_cos(), sensor)
+    }
+
+    /// [`SensorModel::aim`] with the heading's sine and cosine (`theta.sin_cos()`) given.
+    fn aim_with(&self, theta: Real, sin_cos: (Real, Real), sensor: &Sensor) -> Aim {
+        let dirs = self.fan.map(|(a, _, _)| {
+            let angle = theta + sensor.bearing + a;
+            Vector2::new(angle.cos(), angle.sin())
+        });
+        Aim { sin_cos, dirs }
+    }
+
+    /// Where `sensor` sits at `pose` (world frame), `sin_cos` being `pose.theta`'s:
+    /// [`Pose::transform_point`] with the sine and cosine given.
+    fn origin(pose: &Pose, (s, c): (Real, Real), sensor: &Sensor) -> Point2 {
+        let local = sensor.position;
+        Point2::new(
+            pose.x + c * local.x - s * local.y,
+            pose.y + s * local.x + c * local.y,
+        )
+    }
+
+    /// The reading of `sensor` (counts above background) at `pose` among `patches`,
+    /// `aim` being [`SensorModel::aim`] of `pose.theta`.
+    pub(super) fn predict_aimed(
+        &self,
+        pose: &Pose,
+        aim: &Aim,
+        sensor: &Sensor,
+        patches: &[Patch],
+    ) -> Real {
+        let origin = Self::origin(pose, aim.sin_cos, sensor);
         let mut value = 0.0;
-        for &(a, cos, weight) in &self.fan {
-            let angle = pose.theta + sensor.bearing + a;
-            let dir = Vector2::new(angle.cos(), angle.sin());
+        for (&(_, cos, weight), &dir) in self.fan.iter().zip(&aim.dirs) {
             let mut best: Option<(Real, Real)> = None;
             for patch in patches {
                 let max = best.map_or(sensor.range, |b| b.0);
@@ -81,6 +113,15 @@ impl SensorModel {
         }
         value
     }
+}
+
+/// A sensor's aim at one heading ([`SensorModel::aim`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Aim {
+    /// The heading's sine and cosine.
+    sin_cos: (Real, Real),
+    /// The fan's ray directions (world frame).
+    dirs: [Vector2; 3],
 }
 
 /// The pose estimate and its covariance.
@@ -206,6 +247,8 @@ impl Localiser {
             return;
         }
         let near = std::mem::take(&mut self.near);
+        // the estimate's heading (bits) and its sine and cosine, while it holds
+        let mut heading: Option<(u64, (Real, Real))> = None;
         for (i, sensor) in layout.sensors().iter().enumerate().take(proximity.len()) {
             // A saturated reading says only "very close".
             if proximity[i] >= 1015 {
@@ -213,26 +256,40 @@ impl Localiser {
             }
             let measured = (Real::from(ambient.level(proximity, i)) - self.ambient_bias).max(0.0);
             let x = self.estimate;
-            let predicted = self.model.predict(&x, sensor, &near);
+            let sin_cos = match heading {
+                Some((bits, sc)) if bits == x.theta.to_bits() => sc,
+                _ => {
+                    let sc = x.theta.sin_cos();
+                    heading = Some((x.theta.to_bits(), sc));
+                    sc
+                }
+            };
+            // A weak reading of a sensor no patch lies within range of (a margin far
+            // above rounding added) is not used: every ray misses, so the prediction
+            // is 0 and both are below the least signal; its aim is not needed.
+            if measured < self.min_signal {
+                let o = SensorModel::origin(&x, sin_cos, sensor);
+                let reach = sensor.range + 1e-6;
+                if !near
+                    .iter()
+                    .any(|p| p.bounding_distance_squared(o) <= reach * reach)
+                {
+                    continue;
+                }
+            }
+            // the first three poses share the heading, so its aim
+            let aim = self.model.aim_with(x.theta, sin_cos, sensor);
+            let predicted = self.model.predict_aimed(&x, &aim, sensor, &near);
             if measured.max(predicted) < self.min_signal {
                 continue;
             }
             let (dp, da) = (1e-3, 1e-2);
-            let gx = (self
-                .model
-                .predict(&Pose::new(x.x + dp, x.y, x.theta), sensor, &near)
-                - predicted)
-                / dp;
-            let gy = (self
-                .model
-                .predict(&Pose::new(x.x, x.y + dp, x.theta), sensor, &near)
-                - predicted)
-                / dp;
-            let gt = (self
-                .model
-                .predict(&Pose::new(x.x, x.y, x.theta + da), sensor, &near)
-                - predicted)
-                / da;
+            let turned = Pose::new(x.x, x.y, x.theta + da);
+            let turned_aim = self.model.aim(turned.theta, sensor);
+            let at = |pose: Pose, aim: &Aim| self.model.predict_aimed(&pose, aim, sensor, &near);
+            let gx = (at(Pose::new(x.x + dp, x.y, x.theta), &aim) - predicted) / dp;
+            let gy = (at(Pose::new(x.x, x.y + dp, x.theta), &aim) - predicted) / dp;
+            let gt = (at(turned, &turned_aim) - predicted) / da;
             let hm = RowVector3::new(gx, gy, gt);
             let sigma = self.noise_counts + self.noise_relative * measured.max(predicted);
             let s = (hm * self.covariance * hm.transpose())[(0, 0)] + sigma * sigma;
