@@ -205,8 +205,8 @@ where
         let mut ops = self.plan_ops(&planning, &commitments)?;
         // A robot that keeps away from a door it turned back at waits instead of the
         // operator through it: plan the others again knowing it waits, or the door
-        // goes to nobody (the one the plan sent away turns back too, and the two take
-        // turns at it for hours: lab_f split at 60 m², seed 1).
+        // goes to nobody (the plan sent the others elsewhere, often the one already at
+        // the door back the way it came).
         let mut held = vec![false; self.members.len()];
         for (i, m) in self.members.iter().enumerate() {
             let op = ops.get(i).copied().unwrap_or(Operator::Wait);

@@ -45,8 +45,13 @@ impl Labels {
         neck: Real,
     ) -> Self {
         let (nx, ny) = mask.size();
-        let clearance = strip_clearance(mask, &strip);
-        let roomy = |k: usize| clearance[k] - 0.5 >= 0.5 * neck;
+        // (with `neck` 0 every inside cell is roomy: no clearance needed)
+        let clearance = if neck > 0.0 {
+            strip_clearance(mask, &strip)
+        } else {
+            Vec::new()
+        };
+        let roomy = |k: usize| neck <= 0.0 || clearance[k] - 0.5 >= 0.5 * neck;
         let mut labels = Self {
             label: vec![OUTSIDE; nx * ny],
             nx,
@@ -308,21 +313,23 @@ impl Labels {
 /// that is outside `mask` or in another strip; 0 outside.
 fn strip_clearance(mask: &CellMask, strip: &impl Fn(usize, usize) -> usize) -> Vec<Real> {
     let (nx, ny) = mask.size();
-    let strip_of = |k: usize| {
-        let (i, j) = (k % nx, k / nx);
-        mask.cell_inside(i, j).then(|| strip(i, j))
-    };
-    let mut strips: Vec<usize> = (0..nx * ny).filter_map(strip_of).collect();
+    let strip_of: Vec<Option<usize>> = (0..nx * ny)
+        .map(|k| {
+            let (i, j) = (k % nx, k / nx);
+            mask.cell_inside(i, j).then(|| strip(i, j))
+        })
+        .collect();
+    let mut strips: Vec<usize> = strip_of.iter().flatten().copied().collect();
     strips.sort_unstable();
     strips.dedup();
     let mut clearance = vec![0.0; nx * ny];
     for s in strips {
-        let inside = (0..nx * ny).map(|k| strip_of(k) == Some(s)).collect();
+        let inside = strip_of.iter().map(|&t| t == Some(s)).collect();
         let Ok(own) = CellMask::new(mask.bounds().min, mask.cell(), nx, ny, inside) else {
             continue;
         };
         for (k, d) in own.edge_distances().into_iter().enumerate() {
-            if strip_of(k) == Some(s) {
+            if strip_of[k] == Some(s) {
                 clearance[k] = d;
             }
         }
