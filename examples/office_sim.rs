@@ -75,6 +75,8 @@ struct Args {
     clean_factor: Real,
     /// `--exact-plan`: never narrow the time-aware plan.
     exact_plan: bool,
+    /// `--claims`: which robots standing in a dirty room are given it first.
+    claims: cli::ClaimsKind,
     /// `--round-every`: the fewest steps between planning rounds.
     round_every: Option<u64>,
     files: bool,
@@ -100,12 +102,13 @@ fn coverage_factory(
 }
 
 /// The planner `kind` for robots of `radius` (in meters) cleaning at `cruise` (in m/s).
-/// The time-aware planner expects a `Clean` to take `clean_factor` × the ideal sweep time.
+/// The time-aware planner expects a `Clean` to take `clean_factor` × the ideal sweep time,
+/// plans exactly at any size with `exact`, and gives rooms first as `claims` says.
 fn planner_of(
     kind: cli::PlannerKind,
     radius: Real,
     cruise: Real,
-    (clean_factor, exact): (Real, bool),
+    (clean_factor, exact, claims): (Real, bool, cli::ClaimsKind),
 ) -> Result<PlannerChoice, String> {
     match kind {
         cli::PlannerKind::Paper => Ok(PlannerChoice::paper()),
@@ -120,7 +123,9 @@ fn planner_of(
             } else {
                 sweep::planner::Candidates::default()
             };
-            Ok(TimeAware::with_candidates(cost, candidates).into())
+            let mut planner = TimeAware::with_candidates(cost, candidates);
+            planner.claims = claims.claims();
+            Ok(planner.into())
         }
     }
 }
@@ -164,6 +169,7 @@ fn parse() -> Result<Args, String> {
             _ => 1.0,
         }),
         exact_plan: c.exact_plan,
+        claims: c.claims.unwrap_or(cli::ClaimsKind::Heading),
         round_every: c.round_every,
         files: !c.no_files,
         perfect_localisation: c.perfect_localisation,
@@ -485,7 +491,7 @@ fn main() -> ExitCode {
         args.planner,
         radius,
         cruise,
-        (args.clean_factor, args.exact_plan),
+        (args.clean_factor, args.exact_plan, args.claims),
     ) {
         Ok(p) => p,
         Err(e) => {
@@ -535,6 +541,7 @@ fn main() -> ExitCode {
             "strategy": args.strategy.name(),
             "paper": args.paper,
             "planner": args.planner.name(),
+            "claims": args.claims.name(),
             "arbiter": args.arbiter.name(),
             "split_area": args.split_area,
             // with --split-area, "part_of" names the office's sector a part is part of

@@ -67,7 +67,7 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
         args.planner,
         robot.radius,
         crate::VACUUM_CRUISE,
-        (args.clean_factor, args.exact_plan),
+        (args.clean_factor, args.exact_plan, args.claims),
     )?;
     let clock = std::time::Instant::now();
     let split = match args.split_area {

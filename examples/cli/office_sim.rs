@@ -34,7 +34,7 @@ pub(crate) struct Cli {
     /// The paper's system as the paper describes it: the random walk for `Clean`, the
     /// paper's one-step Nash planner with its cost terms (and the fix that keeps it from
     /// stalling). Without it, the best system we have.
-    #[arg(long, conflicts_with_all = ["strategy", "planner", "split_area", "arbiter"])]
+    #[arg(long, conflicts_with_all = ["strategy", "planner", "split_area", "arbiter", "claims"])]
     pub(crate) paper: bool,
     /// The executor's arbiter: `turn-through` (the default: fixed priority, with the
     /// emergency stop's turn on the spot giving way to the strategy's) or `fixed` (the
@@ -51,6 +51,11 @@ pub(crate) struct Cli {
     /// `sweep_planner::Candidates`).
     #[arg(long)]
     pub(crate) exact_plan: bool,
+    /// Which robots standing in a dirty room the time-aware planner gives it first:
+    /// `heading` (the default: a robot that reached the room its last plan led it to)
+    /// or `standing` (any robot standing in it: `sweep_planner::Claims`).
+    #[arg(long, value_enum)]
+    pub(crate) claims: Option<ClaimsKind>,
     /// The fewest steps between two planning rounds (default: one per 100 robots,
     /// rounded up: `sweep_sim::mission::MissionConfig::round_every_steps`).
     #[arg(long, value_name = "STEPS")]
@@ -118,6 +123,33 @@ impl ArbiterKind {
         match self {
             Self::TurnThrough => sweep::sim::hybrid::ArbiterChoice::TurnThrough,
             Self::Fixed => sweep::sim::hybrid::ArbiterChoice::FixedPriority,
+        }
+    }
+}
+
+/// Which robots standing in a dirty room the time-aware planner gives it first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum ClaimsKind {
+    /// A robot that reached the room it was heading for.
+    Heading,
+    /// Any robot standing in the room.
+    Standing,
+}
+
+impl ClaimsKind {
+    /// Its name on the command line and in the JSON.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Self::Heading => "heading",
+            Self::Standing => "standing",
+        }
+    }
+
+    /// The planner's option.
+    pub(crate) fn claims(self) -> sweep::planner::Claims {
+        match self {
+            Self::Heading => sweep::planner::Claims::Heading,
+            Self::Standing => sweep::planner::Claims::Standing,
         }
     }
 }

@@ -420,7 +420,21 @@ pub(crate) fn greedy(
     }
     let mut soon: BTreeSet<(u64, usize)> = (0..n).map(|r| (time_key(fleet.free(r)), r)).collect();
     let mut pool: Vec<usize> = Vec::new();
-    for g in greedy_order(clean) {
+    let taken = fleet.claim(legs, clean, starts);
+    for (r, start) in starts.iter().enumerate() {
+        if let Some(g) = start
+            .claim
+            .filter(|&g| fleet.routes_of(r).first() == Some(&g))
+        {
+            soon.remove(&(time_key(start.free), r));
+            soon.insert((time_key(fleet.free(r)), r));
+            at.remove(r);
+            if let Some(c) = near.goal_cell(g) {
+                at.insert(r, c);
+            }
+        }
+    }
+    for g in greedy_order(clean).into_iter().filter(|&g| !taken[g]) {
         pool.clear();
         near.cells_around_goal(g, |cells| {
             for c in cells {

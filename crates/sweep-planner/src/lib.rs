@@ -71,6 +71,6 @@ pub use model::{Candidate, StepModel, StepTerms, admissible};
 pub use one_step::{Formulation, OneStepNash, OneStepWithSolver, StepSolver};
 pub use optimal::{Optimal, OptimalPlan, optimal_plan};
 pub use receding::RecedingHorizon;
-pub use time_aware::{TimeAware, TimeStep, TimedCandidate};
+pub use time_aware::{Claims, TimeAware, TimeStep, TimedCandidate};
 pub use time_cost::TimeCost;
 pub use timed::{TimedRun, run_timed};

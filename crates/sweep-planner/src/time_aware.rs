@@ -8,6 +8,7 @@ use crate::model::{admissible, check_state, lightest_edge};
 use crate::time_cost::TimeCost;
 use crate::time_plan::{self, Legs, Start, beaten};
 use crate::travel_memo::TravelMemo;
+use serde::{Deserialize, Serialize};
 use sweep_core::{Commitment, MissionState, NodeId, Operator, Planner, Real, SectorId, Topology};
 
 /// One admissible operator of a robot in the time-aware step game.
@@ -31,7 +32,15 @@ pub struct TimedCandidate {
 /// a busy one when its operator is expected to end, at its destination), the dirty goals
 /// are shared out greedily — largest cleaning time first, each to the robot that would
 /// finish it soonest (free time + travel + cleaning time C) — which gives every robot a
-/// route (its jobs in order; empty for a robot the plan needs nowhere).
+/// route (its jobs in order; empty for a robot the plan needs nowhere). A planned robot
+/// that stands in the dirty goal its last plan led it to ([`TimeAware`] remembers where
+/// each robot was heading; a step built on its own has no such memory) — or, with
+/// [`Claims::Standing`], any planned robot standing in a dirty goal — is given that goal
+/// first, before the greedy shares the rest, and the local search leaves it there: a
+/// greedy that starts afresh each step would otherwise give a room a robot has just
+/// entered to another robot behind it when a larger room comes first in its order, and
+/// the two can take turns at the door for hours (lab_f split into 60 m² parts:
+/// docs/maps.md).
 ///
 /// Then the **cost** of a joint action: each robot's finishing time F_i is its action's
 /// time (a busy robot's: the time it is still committed; a `Clean(g)`: C(g); a Wait:
@@ -156,6 +165,7 @@ impl TimeStep {
             cost,
             &Candidates::default(),
             None,
+            (Claims::Heading, &[]),
         )
     }
 
@@ -179,11 +189,20 @@ impl TimeStep {
         cost: &TimeCost,
         candidates: &Candidates,
     ) -> Result<Self, Error> {
-        Self::build_with(world, state, commitments, cost, candidates, None)
+        Self::build_with(
+            world,
+            state,
+            commitments,
+            cost,
+            candidates,
+            None,
+            (Claims::Heading, &[]),
+        )
     }
 
     /// [`TimeStep::build_narrowed`], with the travel times kept in `memo` from earlier
-    /// steps.
+    /// steps, and the robots standing in a dirty goal given it first as `claims` says
+    /// (`heading[i]`: the goal robot i's last plan led it to).
     fn build_with(
         world: &dyn Topology,
         state: &MissionState,
@@ -191,6 +210,7 @@ impl TimeStep {
         cost: &TimeCost,
         candidates: &Candidates,
         memo: Option<&mut TravelMemo>,
+        (claims, heading): (Claims, &[Option<SectorId>]),
     ) -> Result<Self, Error> {
         check_state(world, state)?;
         let dirty: Vec<SectorId> = state.uncleaned_goals().collect();
@@ -239,16 +259,25 @@ impl TimeStep {
             .collect();
         // A planned robot starts where its Wait leaves it (Wait is always its last
         // candidate), a busy one where its operator ends, when it is expected to end.
+        // A planned robot standing in the dirty goal it was heading for claims it.
         let mut route_starts: Vec<Start> = choices
             .iter()
-            .map(|list| {
+            .zip(&planned)
+            .map(|(list, &i)| {
                 let (node, back) = list
                     .last()
                     .map_or((NodeId::Sector(SectorId(0)), None), |c| (c.node, c.back));
+                let claim = match (state.robots[i].node, heading.get(i).copied().flatten()) {
+                    (NodeId::Sector(s), h) if claims == Claims::Standing || h == Some(s) => {
+                        goals.iter().position(|&g| g == s)
+                    }
+                    _ => None,
+                };
                 Start {
                     free: 0.0,
                     node,
                     back,
+                    claim,
                 }
             })
             .collect();
@@ -256,6 +285,7 @@ impl TimeStep {
             free: cost.remaining(world, c),
             node: state.robots[*i].node,
             back: None,
+            claim: None,
         }));
         let near = candidates
             .narrows(route_starts.len(), goals.len())
@@ -442,10 +472,16 @@ impl TimeStep {
 /// # Ok::<(), sweep_planner::Error>(())
 /// ```
 ///
+/// The planner remembers, for every robot it planned, the first goal of its route —
+/// where it was heading — and a robot found standing in that goal, still dirty, is given
+/// it first ([`TimeStep`]'s plan); [`TimeAware::forget_headings`] clears that memory for
+/// states of another mission.
+///
 /// The planner keeps the travel times it looked up from step to step while the world's
 /// graph (its neighbour lists and weights) and the travel speed stay the same, up to
 /// 2^22 of them (32 MiB); a change of either drops them. Two planners are equal when
-/// their costs and candidates are: what is kept changes no plan.
+/// their costs and candidates are: the kept travel times change no plan (the headings
+/// do, and are not compared).
 ///
 /// Above a size, working robots × goals > [`Candidates::exact_pairs`] (250,000 by
 /// default), the plan tries each goal only with nearby robots and the few free soonest
@@ -456,14 +492,37 @@ pub struct TimeAware {
     pub cost: TimeCost,
     /// When and how widely the plan is narrowed at building scale.
     pub candidates: Candidates,
+    /// Which robots standing in a dirty goal are given it first.
+    pub claims: Claims,
     /// Travel times kept between steps.
     memo: TravelMemo,
+    /// Per robot: the goal its route led to when it was last planned.
+    heading: Vec<Option<SectorId>>,
 }
 
 impl PartialEq for TimeAware {
     fn eq(&self, other: &Self) -> bool {
-        self.cost == other.cost && self.candidates == other.candidates
+        self.cost == other.cost
+            && self.candidates == other.candidates
+            && self.claims == other.claims
     }
+}
+
+/// Which planned robots standing in a dirty goal the time-aware plan gives that goal
+/// first, before the greedy shares out the rest (see [`TimeStep`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
+pub enum Claims {
+    /// A robot that reached the goal its last plan led it to (the default): it cleans
+    /// the room it came for, where a plan made afresh may give the room to a robot
+    /// behind it and send it on.
+    #[default]
+    Heading,
+    /// Any robot standing in a dirty goal, whether it came for it or passes through:
+    /// the office's makespan 6 % lower over seeds 0–39, but more sectors below 95 %
+    /// and more idle time (docs/experiments.md).
+    Standing,
 }
 
 impl Default for TimeAware {
@@ -479,8 +538,17 @@ impl TimeAware {
         Self {
             cost,
             candidates: Candidates::default(),
+            claims: Claims::default(),
             memo: TravelMemo::default(),
+            heading: Vec::new(),
         }
+    }
+
+    /// Forgets the goal each robot was heading for (see the type's docs): for a planner
+    /// that goes on with states of another mission, or with states that do not follow
+    /// each other.
+    pub fn forget_headings(&mut self) {
+        self.heading.clear();
     }
 
     /// The planner with `cost`, narrowed to `candidates` at their size.
@@ -512,8 +580,13 @@ impl Planner for TimeAware {
     ) -> Result<Vec<Operator>, Error> {
         self.cost.validate()?;
         let (cost, candidates, memo) = (&self.cost, &self.candidates, Some(&mut self.memo));
-        let step = TimeStep::build_with(world, state, commitments, cost, candidates, memo)?;
+        let claims = (self.claims, &self.heading[..]);
+        let step = TimeStep::build_with(world, state, commitments, cost, candidates, memo, claims)?;
         let profile = step.solve();
+        self.heading.resize(state.robots.len(), None);
+        for (k, &i) in step.planned.iter().enumerate() {
+            self.heading[i] = step.routes[k].first().map(|&j| step.goals[j]);
+        }
         Ok(step.operators(&profile, state.robots.len()))
     }
 }

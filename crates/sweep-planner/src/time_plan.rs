@@ -38,6 +38,9 @@ pub(crate) struct Start {
     pub(crate) node: NodeId,
     /// The sector behind, for a robot in a door (see [`Legs::leaving_node`]).
     pub(crate) back: Option<SectorId>,
+    /// The goal (index) the robot is given first, before the greedy shares the rest:
+    /// the goal it stands in, reached on its way there (see [`crate::TimeAware`]).
+    pub(crate) claim: Option<usize>,
 }
 
 /// A goal's travel times from every sector: the world's own row of path costs
@@ -269,6 +272,27 @@ impl Fleet {
         }
     }
 
+    /// Gives every robot with a claim its claimed goal first (the first claim of a goal
+    /// wins), and says which goals are taken so.
+    pub(crate) fn claim(&mut self, legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<bool> {
+        let mut taken = vec![false; clean.len()];
+        for (r, start) in starts.iter().enumerate() {
+            if let Some(g) = start.claim.filter(|&g| g < taken.len() && !taken[g]) {
+                let t = start.free + legs.leaving_start(start, g);
+                if t.is_finite() {
+                    taken[g] = true;
+                    self.assign(legs, clean, g, (t, r));
+                }
+            }
+        }
+        taken
+    }
+
+    /// Robot r's route so far.
+    pub(crate) fn routes_of(&self, r: usize) -> &[usize] {
+        &self.routes[r]
+    }
+
     /// Robot r's free time.
     pub(crate) fn free(&self, r: usize) -> Real {
         self.free[r]
@@ -327,7 +351,8 @@ impl Fleet {
 /// already has (ties: the first robot).
 fn greedy(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
     let mut fleet = Fleet::new(starts);
-    for g in greedy_order(clean) {
+    let taken = fleet.claim(legs, clean, starts);
+    for g in greedy_order(clean).into_iter().filter(|&g| !taken[g]) {
         if let Some(best) = fleet.best(legs, starts, g, 0..starts.len()) {
             fleet.assign(legs, clean, g, best);
         }
@@ -431,6 +456,10 @@ impl Search<'_> {
         let mut pool = Vec::new();
         for p in 0..routes[crit].len() {
             let job = routes[crit][p];
+            // a claimed first job stays with its claimant
+            if p == 0 && self.starts[crit].claim == Some(job) {
+                continue;
+            }
             let (start, timeline) = (&self.starts[crit], &self.times[crit]);
             let crit_after = without(self.legs, self.clean, start, &routes[crit], timeline, p);
             if crit_after >= best.bar {
@@ -483,6 +512,8 @@ impl Search<'_> {
         let (start, timeline) = (&self.starts[trial.r], &self.times[trial.r]);
         let finish = self.finish[trial.r];
         let mut into = legs.leaving_start(start, job);
+        // nothing goes before a claimed first job
+        let first = usize::from(start.claim.is_some() && route.first() == start.claim.as_ref());
         if let (true, Some(row)) = (legs.symmetric(), legs.kept_row(job)) {
             // the estimate, finish + clean + into + out − leg, against the bar: only the
             // detour into + out − leg is summed per position
@@ -492,7 +523,7 @@ impl Search<'_> {
                 let next_into = timeline.sectors.get(q).map(|&s| legs.kept(row, s, job));
                 let detour = next_into.map_or(into, |out| into + out - timeline.legs[q]);
                 // NaN compares false: a NaN estimate rules nothing out
-                if detour < left || detour.is_nan() {
+                if q >= first && (detour < left || detour.is_nan()) {
                     let out = route.get(q).map(|&next| legs.between(job, next));
                     let r_after = with(clean, start, route, timeline, (q, job), (into, out));
                     best.offer(trial.crit_after.max(r_after), (trial.p, trial.r, q));
@@ -517,7 +548,7 @@ impl Search<'_> {
                 into + clean[job] + out - timeline.legs[q]
             });
             // NaN compares false: a NaN estimate rules nothing out
-            if (finish + delta) * (1.0 - SLACK) < best.bar {
+            if q >= first && (finish + delta) * (1.0 - SLACK) < best.bar {
                 let out = if legs.symmetric() {
                     route.get(q).map(|&next| out_of(next))
                 } else {

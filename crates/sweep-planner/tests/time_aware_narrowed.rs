@@ -104,7 +104,7 @@ fn a_narrowed_run_is_pinned() {
     let run = run_timed(&world, &mut planner, state, &cost, 1_000).expect("runs");
     assert!(run.completed);
     assert!(
-        (run.makespan_s - 2_536.238).abs() < 0.01,
+        (run.makespan_s - 2_501.454).abs() < 0.01,
         "{}",
         run.makespan_s
     );
@@ -116,7 +116,7 @@ fn a_narrowed_run_is_pinned() {
     }
     let digest = fold(digest, &run.makespan_s.to_bits().to_le_bytes());
     assert_eq!(
-        digest, 9_437_075_868_855_720_679,
+        digest, 920_538_399_985_720_164,
         "makespan {} s",
         run.makespan_s
     );

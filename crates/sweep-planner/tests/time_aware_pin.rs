@@ -23,6 +23,10 @@ use sweep_core::{
 use sweep_planner::{TimeAware, TimeCost, TimeStep, admissible, run_timed};
 use sweep_world::{OfficeGenerator, World};
 
+#[path = "support/random_robots.rs"]
+mod random_robots;
+use random_robots::robots_in_random_sectors;
+
 /// Folds `bytes` into a 64-bit FNV-1a digest `hash`.
 fn fold(hash: u64, bytes: &[u8]) -> u64 {
     bytes.iter().fold(hash, |h, &b| {
@@ -79,11 +83,7 @@ fn random_state(
     dirt: f64,
     rng: &mut ChaCha8Rng,
 ) -> (MissionState, Vec<Option<Commitment>>) {
-    let sectors = world.sector_count();
-    let starts: Vec<SectorId> = (0..robots)
-        .map(|_| SectorId(rng.random_range(0..sectors) as u32))
-        .collect();
-    let mut state = MissionState::new(sectors, world.goals(), &starts, false);
+    let mut state = robots_in_random_sectors(world, robots, rng);
     for cleaned in &mut state.cleaned {
         *cleaned = rng.random_bool(0.9 * dirt);
     }
@@ -127,6 +127,8 @@ fn random_states_digest(world: &World, robots: usize, steps: usize, seed: u64) -
     for step in 0..steps {
         let dirt = step as f64 / steps as f64;
         let (state, commitments) = random_state(world, robots, dirt, &mut rng);
+        // states that do not follow each other: no robot was heading anywhere
+        planner.forget_headings();
         let ops = planner
             .plan_committed(world, &state, &commitments)
             .expect("plans");
@@ -142,12 +144,12 @@ fn office_run_is_pinned() {
 
 #[test]
 fn building_10x100_run_is_pinned() {
-    assert_eq!(run_digest(100, 10, 1_000), 6_979_645_659_317_134_894);
+    assert_eq!(run_digest(100, 10, 1_000), 16_984_510_500_226_318_706);
 }
 
 #[test]
 fn building_20x200_run_is_pinned() {
-    assert_eq!(run_digest(200, 20, 1_000), 12_465_477_449_124_465_920);
+    assert_eq!(run_digest(200, 20, 1_000), 17_806_063_898_215_026_650);
 }
 
 #[test]
@@ -199,6 +201,7 @@ fn kept_travel_times_change_no_plan() {
         }
         let dirt = f64::from(step) / 48.0;
         let (state, commitments) = random_state(&world, 10, dirt, &mut rng);
+        planner.forget_headings();
         let kept = planner
             .plan_committed(&world, &state, &commitments)
             .expect("plans");
