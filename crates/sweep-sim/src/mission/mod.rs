@@ -490,8 +490,18 @@ where
             .into_iter()
             .map(|s| self.map.name(s.into()).unwrap_or("?").to_owned())
             .collect();
-        let tally =
-            report::sector_coverage(&self.map, &self.floor, &self.coverage, 0.5 * self.width);
+        let robots: Vec<sweep_core::Point2> = self
+            .members
+            .iter()
+            .map(|m| m.robot.pose().position())
+            .collect();
+        let tally = report::sector_coverage(
+            &self.map,
+            &self.floor,
+            &self.coverage,
+            0.5 * self.width,
+            (&robots, &reachable),
+        );
         let per_sector = &tally.shares;
         let goal_floor: Real = self
             .state

@@ -43,7 +43,8 @@ pub struct SectorReport {
     /// Its name, e.g. "S1".
     pub id: String,
     /// Share of its coverable floor the robots swept (true poses): floor the footprint
-    /// can reach, i.e. within one body radius of a point where the whole body fits.
+    /// can reach, i.e. within one body radius of a point where the whole body fits and
+    /// which the body can get to from where the robots are.
     pub coverage: Real,
     /// Share of all its floor (outside furniture) swept, reachable or not.
     pub floor_coverage: Real,
@@ -137,13 +138,17 @@ pub struct MissionReport {
 /// swept. Floor is a cell inside a sector (`map.sector_at`) and not
 /// [`Geometry::occupied`] on the floor at the end (furniture may have moved); coverable
 /// floor is floor the footprint can reach — within one body radius of a point where the
-/// whole body fits (`floor.disc_is_free`) — so the strip behind a desk narrower than the
-/// robot does not count against it.
+/// whole body fits (`floor.disc_is_free`) and which the body can get to from where a
+/// robot is (`robots`, true positions), through such points — so neither the strip
+/// behind a desk narrower than the robot nor a pocket behind a slot narrower than it
+/// counts against it. In a sector no robot can reach (`reachable[sector]` false: behind
+/// doors found closed) every point where the body fits counts, as if it could get there.
 pub(crate) fn sector_coverage<T, G>(
     map: &T,
     floor: &G,
     grid: &CoverageGrid,
     radius: Real,
+    (robots, reachable_sectors): (&[Point2], &[bool]),
 ) -> FloorTally
 where
     T: Topology + ?Sized,
@@ -165,11 +170,18 @@ where
     // fits at every cell and no cell is under furniture, without asking per cell
     let clear = ClearBlocks::new(floor, grid, radius);
     // where the body fits, then grown by one radius
-    let fits: Vec<bool> = (0..columns * rows)
+    let mut fits: Vec<bool> = (0..columns * rows)
         .map(|i| {
             grid.free_cells()[i] && (clear.holds(i) || floor.disc_is_free(centre_of(i), radius))
         })
         .collect();
+    let got_to = places_got_to(&fits, (columns, rows), cell_of(grid, robots));
+    for (i, f) in fits.iter_mut().enumerate() {
+        if *f && !got_to[i] {
+            let sector = map.sector_at(centre_of(i)).map(sweep_core::SectorId::index);
+            *f = !sector.is_some_and(|k| reachable_sectors.get(k).copied().unwrap_or(false));
+        }
+    }
     let reach = (radius / cell).ceil() as isize;
     let stencil: Vec<(isize, isize)> = (-reach..=reach)
         .flat_map(|dy| (-reach..=reach).map(move |dx| (dx, dy)))
@@ -241,6 +253,58 @@ const SMALL_BLOCK: usize = 4;
 /// See [`SMALL_BLOCK`].
 const SMALL_PER_LARGE: usize = 4;
 
+/// Per point of `points`, the cell of `grid` it lies in (`None` off the grid).
+fn cell_of(grid: &CoverageGrid, points: &[Point2]) -> Vec<Option<usize>> {
+    let (columns, rows, cell, origin) =
+        (grid.columns(), grid.rows(), grid.cell(), grid.bounds().min);
+    points
+        .iter()
+        .map(|p| {
+            let (x, y) = ((p.x - origin.x) / cell, (p.y - origin.y) / cell);
+            // NaN and points off the grid fail the range test
+            let on = (0.0..columns as Real).contains(&x) && (0.0..rows as Real).contains(&y);
+            on.then(|| y as usize * columns + x as usize)
+        })
+        .collect()
+}
+
+/// The cells where the body fits (`fits`, a `columns` × `rows` grid) that it can get to
+/// from `starts` through such cells, 8-connected: from each start's cell, or, where the
+/// body does not fit at that cell's centre (a robot against a wall), from the cells
+/// where it fits within two cells of it.
+fn places_got_to(
+    fits: &[bool],
+    (columns, rows): (usize, usize),
+    starts: Vec<Option<usize>>,
+) -> Vec<bool> {
+    let mut got_to = vec![false; fits.len()];
+    let mut stack: Vec<usize> = Vec::new();
+    let visit = |i: usize, got_to: &mut Vec<bool>, stack: &mut Vec<usize>| {
+        if fits[i] && !got_to[i] {
+            got_to[i] = true;
+            stack.push(i);
+        }
+    };
+    let around = |i: usize, reach: usize| {
+        let (c, r) = (i % columns, i / columns);
+        let (c0, r0) = (c.saturating_sub(reach), r.saturating_sub(reach));
+        let (c1, r1) = ((c + reach).min(columns - 1), (r + reach).min(rows - 1));
+        (r0..=r1).flat_map(move |y| (c0..=c1).map(move |x| y * columns + x))
+    };
+    for start in starts.into_iter().flatten() {
+        let reach = if fits[start] { 0 } else { 2 };
+        for i in around(start, reach) {
+            visit(i, &mut got_to, &mut stack);
+        }
+    }
+    while let Some(i) = stack.pop() {
+        for n in around(i, 1) {
+            visit(n, &mut got_to, &mut stack);
+        }
+    }
+    got_to
+}
+
 /// Which square blocks of a coverage grid's cells are clear: a disc over the whole
 /// block grown by the body's radius (and a nanometre, so rounding in the contact
 /// query cannot matter) touches nothing on the floor. Every cell centre in a clear
@@ -311,4 +375,42 @@ pub(crate) struct FloorTally {
     pub(crate) coverable_area: Vec<Real>,
     /// Floor swept more than once ÷ floor swept.
     pub(crate) redundancy: Real,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::places_got_to;
+
+    /// A 7 × 3 grid from rows of `#` (the body fits) and `.` (it does not).
+    fn grid(rows: [&str; 3]) -> Vec<bool> {
+        rows.iter()
+            .flat_map(|r| r.chars().map(|c| c == '#'))
+            .collect()
+    }
+
+    #[test]
+    fn a_pocket_behind_a_slot_the_body_cannot_pass_is_not_got_to() {
+        // two places where the body fits, joined by nothing: the robot's and a pocket
+        let fits = grid(["###.##.", "###.##.", "###...."]);
+        let got_to = places_got_to(&fits, (7, 3), vec![Some(8)]);
+        let expected = grid(["###....", "###....", "###...."]);
+        assert_eq!(got_to, expected);
+        // a robot in the pocket gets to the pocket only
+        let from_pocket = places_got_to(&fits, (7, 3), vec![Some(4), None]);
+        assert_eq!(from_pocket, grid(["....##.", "....##.", "......."]));
+        // a diagonal step joins (8-connected)
+        let diagonal = grid(["##.....", "..#....", "...#..."]);
+        assert_eq!(places_got_to(&diagonal, (7, 3), vec![Some(0)]), diagonal);
+    }
+
+    #[test]
+    fn a_robot_where_its_centre_cell_does_not_fit_starts_from_the_cells_around() {
+        let fits = grid(["##.....", "##.....", "#......"]);
+        // the robot at cell (3, 1): nothing fits there, (1, 1) is within two cells
+        let got_to = places_got_to(&fits, (7, 3), vec![Some(10)]);
+        assert_eq!(got_to, fits);
+        // five cells away: nothing got to
+        let far = places_got_to(&fits, (7, 3), vec![Some(13)]);
+        assert!(far.iter().all(|&g| !g));
+    }
 }
