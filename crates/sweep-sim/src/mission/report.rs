@@ -4,6 +4,7 @@
 use crate::animation::AnimationFrame;
 use crate::mission::event::{MissionEvent, Outcome};
 use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
 use sweep_core::{Geometry, Operator, Point2, Real, Topology};
 use sweep_coverage::CoverageGrid;
 
@@ -182,6 +183,8 @@ where
             *f = !sector.is_some_and(|k| reachable_sectors.get(k).copied().unwrap_or(false));
         }
     }
+    // a cell a flag, as many as the grid has: not kept beside the next ones
+    drop(got_to);
     let reach = (radius / cell).ceil() as isize;
     let stencil: Vec<(isize, isize)> = (-reach..=reach)
         .flat_map(|dy| (-reach..=reach).map(move |dx| (dx, dy)))
@@ -271,18 +274,19 @@ fn cell_of(grid: &CoverageGrid, points: &[Point2]) -> Vec<Option<usize>> {
 /// The cells where the body fits (`fits`, a `columns` × `rows` grid) that it can get to
 /// from `starts` through such cells, 8-connected: from each start's cell, or, where the
 /// body does not fit at that cell's centre (a robot against a wall), from the cells
-/// where it fits within two cells of it.
+/// where it fits within two cells of it. Breadth first: the queue holds a front of the
+/// flood, not the cells behind it.
 fn places_got_to(
     fits: &[bool],
     (columns, rows): (usize, usize),
     starts: Vec<Option<usize>>,
 ) -> Vec<bool> {
     let mut got_to = vec![false; fits.len()];
-    let mut stack: Vec<usize> = Vec::new();
-    let visit = |i: usize, got_to: &mut Vec<bool>, stack: &mut Vec<usize>| {
+    let mut front: VecDeque<usize> = VecDeque::new();
+    let visit = |i: usize, got_to: &mut Vec<bool>, front: &mut VecDeque<usize>| {
         if fits[i] && !got_to[i] {
             got_to[i] = true;
-            stack.push(i);
+            front.push_back(i);
         }
     };
     let around = |i: usize, reach: usize| {
@@ -294,12 +298,12 @@ fn places_got_to(
     for start in starts.into_iter().flatten() {
         let reach = if fits[start] { 0 } else { 2 };
         for i in around(start, reach) {
-            visit(i, &mut got_to, &mut stack);
+            visit(i, &mut got_to, &mut front);
         }
     }
-    while let Some(i) = stack.pop() {
+    while let Some(i) = front.pop_front() {
         for n in around(i, 1) {
-            visit(n, &mut got_to, &mut stack);
+            visit(n, &mut got_to, &mut front);
         }
     }
     got_to
