@@ -74,14 +74,28 @@ fn geometry(c: &mut Criterion) {
     group.bench_function("world_cast_1m", |b| {
         b.iter(|| {
             rays.iter()
-                .filter_map(|&(o, d)| office.cast_disc(black_box(o), 0.035, d, 1.0))
+                .filter_map(|&(o, d)| {
+                    office.cast_disc(DiscCast {
+                        centre: black_box(o),
+                        radius: 0.035,
+                        direction: d,
+                        max_distance: 1.0,
+                    })
+                })
                 .count()
         });
     });
     group.bench_function("grid_cast_1m", |b| {
         b.iter(|| {
             rays.iter()
-                .filter_map(|&(o, d)| grid.cast_disc(black_box(o), 0.035, d, 1.0))
+                .filter_map(|&(o, d)| {
+                    grid.cast_disc(DiscCast {
+                        centre: black_box(o),
+                        radius: 0.035,
+                        direction: d,
+                        max_distance: 1.0,
+                    })
+                })
                 .count()
         });
     });

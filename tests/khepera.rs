@@ -282,8 +282,8 @@ impl Geometry for NoFastPath<'_> {
     fn disc_contact(&self, c: Point2, r: f64) -> Option<DiscContact> {
         self.0.disc_contact(c, r)
     }
-    fn cast_disc(&self, c: Point2, r: f64, d: Vector2, m: f64) -> Option<DiscCastHit> {
-        self.0.cast_disc(c, r, d, m)
+    fn cast_disc(&self, cast: DiscCast) -> Option<DiscCastHit> {
+        self.0.cast_disc(cast)
     }
     fn bounds(&self) -> Rect {
         self.0.bounds()
@@ -325,8 +325,8 @@ proptest! {
             prop_assert_eq!(a.surface, b.surface);
         }
         if world.disc_is_free(o, radius) {
-            let a = world.cast_disc(o, radius, dir, length);
-            let b = local.cast_disc(o, radius, dir, length);
+            let a = world.cast_disc(DiscCast { centre: o, radius, direction: dir, max_distance: length });
+            let b = local.cast_disc(DiscCast { centre: o, radius, direction: dir, max_distance: length });
             prop_assert_eq!(a.is_some(), b.is_some(), "{:?} vs {:?}", a, b);
             if let (Some(a), Some(b)) = (a, b) {
                 // the two sweeps' root finders stop within a few tenths of a micrometre of

@@ -331,7 +331,7 @@ proptest! {
         // A disc sweep never ends inside an obstacle.
         if !touching {
             let dir = Vector2::new(angle.cos(), angle.sin());
-            let hit = grid.cast_disc(p, r, dir, 1.0);
+            let hit = grid.cast_disc(DiscCast { centre: p, radius: r, direction: dir, max_distance: 1.0 });
             let travel = hit.map_or(1.0, |h| h.distance);
             let end = p + dir * (travel - 1e-9).max(0.0);
             prop_assert!(grid.disc_contact(end, r).is_none_or(|c| c.depth < 1e-6), "{hit:?}");

@@ -203,7 +203,12 @@ fn a_disc_overlapping_a_wall_is_never_free() {
 fn a_swept_disc_stops_at_the_wall() {
     let office = World::paper_office();
     let hit = office
-        .cast_disc(Point2::new(2.0, 2.0), 0.17, -Vector2::x(), 10.0)
+        .cast_disc(DiscCast {
+            centre: Point2::new(2.0, 2.0),
+            radius: 0.17,
+            direction: -Vector2::x(),
+            max_distance: 10.0,
+        })
         .unwrap();
     assert_relative_eq!(hit.distance, 2.0 - 0.17, epsilon = 1e-6);
     assert_eq!(hit.surface, Surface::Wall);
@@ -212,11 +217,21 @@ fn a_swept_disc_stops_at_the_wall() {
     let touching = Point2::new(0.17, 2.0);
     assert!(
         office
-            .cast_disc(touching, 0.17, Vector2::x(), 0.5)
+            .cast_disc(DiscCast {
+                centre: touching,
+                radius: 0.17,
+                direction: Vector2::x(),
+                max_distance: 0.5
+            })
             .is_none()
     );
     let into = office
-        .cast_disc(touching, 0.17, -Vector2::x(), 0.5)
+        .cast_disc(DiscCast {
+            centre: touching,
+            radius: 0.17,
+            direction: -Vector2::x(),
+            max_distance: 0.5,
+        })
         .unwrap();
     assert!(into.distance.abs() < 1e-9);
 }
@@ -241,7 +256,12 @@ fn non_finite_queries_are_none_not_panics() {
     );
     assert!(
         office
-            .cast_disc(Point2::new(1.0, 1.0), 0.1, Vector2::x(), f64::NAN)
+            .cast_disc(DiscCast {
+                centre: Point2::new(1.0, 1.0),
+                radius: 0.1,
+                direction: Vector2::x(),
+                max_distance: f64::NAN
+            })
             .is_none()
     );
     assert!(office.sector_at(Point2::new(f64::NAN, 0.0)).is_none());

@@ -52,6 +52,36 @@ pub struct DiscContact {
     pub surface: Surface,
 }
 
+/// A disc swept along a straight line: the query of [`Geometry::cast_disc`].
+///
+/// Named fields keep the two lengths apart (a positional `radius` and `max_distance`
+/// are easy to swap), and an implementation's signature stays one line.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::{DiscCast, Geometry, OpenSpace, Point2, Vector2};
+///
+/// let cast = DiscCast {
+///     centre: Point2::origin(),
+///     radius: 0.1,
+///     direction: Vector2::x(),
+///     max_distance: 2.0,
+/// };
+/// assert!(OpenSpace.cast_disc(cast).is_none());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiscCast {
+    /// Where the disc's centre starts (world frame, in meters).
+    pub centre: Point2,
+    /// The disc's radius (in meters).
+    pub radius: Real,
+    /// The direction of the move (need not be unit).
+    pub direction: Vector2,
+    /// How far the centre moves at the most (in meters).
+    pub max_distance: Real,
+}
+
 /// The first contact of a disc swept along a straight line.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DiscCastHit {
@@ -77,9 +107,10 @@ pub trait Geometry {
     /// `None` when the disc is free.
     fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact>;
 
-    /// The first surface a disc of `radius` meters at `centre` meets when moved along
-    /// `direction` (need not be unit) for at most `max_distance` meters. A disc that
-    /// already touches something and moves into it hits at distance 0.
+    /// The first surface a disc of `cast.radius` meters at `cast.centre` meets when
+    /// moved along `cast.direction` (need not be unit) for at most `cast.max_distance`
+    /// meters (see [`DiscCast`]). A disc that already touches something and moves into it
+    /// hits at distance 0.
     ///
     /// The default marches the disc in steps of [`CAST_DISC_STEP`] with
     /// [`disc_contact`](Self::disc_contact) and reports the last free distance, with
@@ -87,27 +118,25 @@ pub trait Geometry {
     /// world that can sweep a disc exactly (as `sweep-world`'s and the maps' do)
     /// overrides it. The march ends past [`bounds`](Self::bounds), whatever
     /// `max_distance` says. `None` for non-finite input or a zero direction.
-    fn cast_disc(
-        &self,
-        centre: Point2,
-        radius: Real,
-        direction: Vector2,
-        max_distance: Real,
-    ) -> Option<DiscCastHit> {
-        let d = direction.try_normalize(0.0)?;
-        if !(centre.x.is_finite() && centre.y.is_finite() && max_distance.is_finite()) {
+    fn cast_disc(&self, cast: DiscCast) -> Option<DiscCastHit> {
+        let d = cast.direction.try_normalize(0.0)?;
+        if !(cast.centre.x.is_finite()
+            && cast.centre.y.is_finite()
+            && cast.max_distance.is_finite())
+        {
             return None;
         }
         // every surface lies in `bounds`: beyond it there is nothing to hit, so the march
         // is bounded by the world's size whatever `max_distance` says
         let b = self.bounds();
         let half_diagonal = 0.5 * b.width().hypot(b.height());
-        let max_distance =
-            max_distance.min((centre - b.centre()).norm() + half_diagonal + radius.abs());
+        let max_distance = cast
+            .max_distance
+            .min((cast.centre - b.centre()).norm() + half_diagonal + cast.radius.abs());
         let mut t: Real = 0.0;
         loop {
             let next = (t + CAST_DISC_STEP).min(max_distance);
-            if let Some(c) = self.disc_contact(centre + d * next, radius) {
+            if let Some(c) = self.disc_contact(cast.centre + d * next, cast.radius) {
                 return Some(DiscCastHit {
                     distance: t,
                     normal: c.normal,
@@ -192,9 +221,9 @@ macro_rules! forward_geometry {
                 let $s = self;
                 $crate::Geometry::disc_contact($inner, centre, radius)
             }
-            fn cast_disc(&self, centre: $crate::Point2, radius: $crate::Real, direction: $crate::Vector2, max_distance: $crate::Real) -> Option<$crate::DiscCastHit> {
+            fn cast_disc(&self, cast: $crate::DiscCast) -> Option<$crate::DiscCastHit> {
                 let $s = self;
-                $crate::Geometry::cast_disc($inner, centre, radius, direction, max_distance)
+                $crate::Geometry::cast_disc($inner, cast)
             }
             fn bounds(&self) -> $crate::Rect {
                 let $s = self;
@@ -235,7 +264,7 @@ impl Geometry for OpenSpace {
         None
     }
 
-    fn cast_disc(&self, _: Point2, _: Real, _: Vector2, _: Real) -> Option<DiscCastHit> {
+    fn cast_disc(&self, _: DiscCast) -> Option<DiscCastHit> {
         None
     }
 
@@ -276,22 +305,29 @@ mod tests {
     fn the_default_disc_cast_marches_to_the_last_free_step() {
         let w = WallAtOne;
         let hit = w
-            .cast_disc(Point2::origin(), 0.1, Vector2::new(2.0, 0.0), 5.0)
+            .cast_disc(DiscCast {
+                centre: Point2::origin(),
+                radius: 0.1,
+                direction: Vector2::new(2.0, 0.0),
+                max_distance: 5.0,
+            })
             .unwrap();
         assert!(hit.distance <= 0.9 && hit.distance > 0.9 - CAST_DISC_STEP - 1e-9);
         assert_eq!((hit.normal, hit.surface), (-Vector2::x(), Surface::Wall));
-        assert!(
-            w.cast_disc(Point2::origin(), 0.1, Vector2::y(), 5.0)
-                .is_none()
-        );
-        assert!(
-            w.cast_disc(Point2::origin(), 0.1, Vector2::zeros(), 5.0)
-                .is_none()
-        );
-        assert!(
-            w.cast_disc(Point2::origin(), 0.1, Vector2::x(), Real::NAN)
-                .is_none()
-        );
+        // away from the wall, no direction, no length: no hit
+        for (direction, max_distance) in [
+            (Vector2::y(), 5.0),
+            (Vector2::zeros(), 5.0),
+            (Vector2::x(), Real::NAN),
+        ] {
+            let cast = DiscCast {
+                centre: Point2::origin(),
+                radius: 0.1,
+                direction,
+                max_distance,
+            };
+            assert!(w.cast_disc(cast).is_none(), "{cast:?}");
+        }
     }
 
     /// Nothing inside a 2 m box.
@@ -312,7 +348,12 @@ mod tests {
     #[test]
     fn the_default_disc_cast_stops_at_the_worlds_bounds() {
         // 1e15 m in 1 mm steps would never end; past the bounds there is nothing to hit
-        let hit = EmptyBox.cast_disc(Point2::new(1.0, 1.0), 0.1, Vector2::x(), 1e15);
+        let hit = EmptyBox.cast_disc(DiscCast {
+            centre: Point2::new(1.0, 1.0),
+            radius: 0.1,
+            direction: Vector2::x(),
+            max_distance: 1e15,
+        });
         assert!(hit.is_none());
     }
 }

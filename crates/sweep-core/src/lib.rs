@@ -57,7 +57,7 @@ pub mod wall;
 pub use behaviour::{Arbiter, Behaviour, BehaviourPercept, Decision, Goal};
 pub use coverage::{CoveragePercept, CoverageRegion, CoverageStrategy};
 pub use error::Error;
-pub use geometry::{DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};
+pub use geometry::{DiscCast, DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};
 pub use id::{DoorId, FurnitureId, IdRange, NodeId, SectorId};
 pub use local::{LocalGeometry, Patch, Primitive};
 pub use mask::CellMask;

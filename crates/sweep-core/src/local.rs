@@ -8,7 +8,7 @@
 //!
 //! All quantities are in world coordinates (meters).
 
-use crate::geometry::{DiscCastHit, DiscContact, Geometry, RayHit, Surface};
+use crate::geometry::{DiscCast, DiscCastHit, DiscContact, Geometry, RayHit, Surface};
 use crate::math::{Point2, Real, Vector2};
 use crate::shape::Rect;
 use serde::{Deserialize, Serialize};
@@ -325,7 +325,7 @@ impl Patch {
 ///
 /// ```
 /// use sweep_core::local::{LocalGeometry, Patch, Primitive};
-/// use sweep_core::{Geometry, Point2, Rect, Surface, Vector2};
+/// use sweep_core::{DiscCast, Geometry, Point2, Rect, Surface, Vector2};
 ///
 /// let wall = Patch {
 ///     primitive: Primitive::Segment { a: Point2::new(1.0, -1.0), b: Point2::new(1.0, 1.0) },
@@ -336,7 +336,7 @@ impl Patch {
 /// let local = LocalGeometry::new(region, vec![wall]);
 /// let hit = local.cast_ray(Point2::origin(), Vector2::x(), 5.0).unwrap();
 /// assert!((hit.distance - 1.0).abs() < 1e-12);
-/// let sweep = local.cast_disc(Point2::origin(), 0.25, Vector2::x(), 5.0).unwrap();
+/// let sweep = local.cast_disc(DiscCast { centre: Point2::origin(), radius: 0.25, direction: Vector2::x(), max_distance: 5.0 }).unwrap();
 /// assert!((sweep.distance - 0.75).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
@@ -502,31 +502,25 @@ impl Geometry for LocalGeometry {
         best
     }
 
-    fn cast_disc(
-        &self,
-        centre: Point2,
-        radius: Real,
-        direction: Vector2,
-        max_distance: Real,
-    ) -> Option<DiscCastHit> {
-        let dir = unit(direction)?;
-        if !(finite(centre)
-            && positive_finite(radius)
-            && (0.0..Real::INFINITY).contains(&max_distance))
+    fn cast_disc(&self, cast: DiscCast) -> Option<DiscCastHit> {
+        let dir = unit(cast.direction)?;
+        if !(finite(cast.centre)
+            && positive_finite(cast.radius)
+            && (0.0..Real::INFINITY).contains(&cast.max_distance))
         {
             return None;
         }
         let mut best: Option<DiscCastHit> = None;
         for p in &self.patches {
-            let limit = best.map_or(max_distance, |b| b.distance);
+            let limit = best.map_or(cast.max_distance, |b| b.distance);
             // Every point the disc covers while moving `limit` lies within radius + limit
             // of the centre: a patch whose bounding box is farther cannot be met (the
             // slack covers rounding).
-            let reach = radius + limit + SWEEP_SLACK;
-            if p.bounding_distance_squared(centre) > reach * reach {
+            let reach = cast.radius + limit + SWEEP_SLACK;
+            if p.bounding_distance_squared(cast.centre) > reach * reach {
                 continue;
             }
-            if let Some((t, normal)) = p.cast_disc(centre, radius, dir, limit) {
+            if let Some((t, normal)) = p.cast_disc(cast.centre, cast.radius, dir, limit) {
                 if best.is_none_or(|b| t < b.distance) {
                     best = Some(DiscCastHit {
                         distance: t,

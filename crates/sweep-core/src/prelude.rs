@@ -5,7 +5,9 @@ pub use crate::behaviour::{Arbiter, Behaviour, BehaviourPercept, Decision, Goal}
 #[doc(no_inline)]
 pub use crate::coverage::{CoveragePercept, CoverageStrategy};
 #[doc(no_inline)]
-pub use crate::geometry::{DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};
+pub use crate::geometry::{
+    DiscCast, DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface,
+};
 #[doc(no_inline)]
 pub use crate::id::{DoorId, FurnitureId, NodeId, SectorId};
 #[doc(no_inline)]

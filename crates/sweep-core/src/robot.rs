@@ -6,7 +6,7 @@
 //! the Khepera II. [`GhostRobot`] is the test double.
 
 use crate::error::{Error, require_finite, require_positive};
-use crate::geometry::{Geometry, Surface};
+use crate::geometry::{DiscCast, Geometry, Surface};
 use crate::math::{Point2, Pose, Real, Vector2, sin_cos};
 use crate::motion::{VelocitySetPoint, WheelSpeeds};
 use crate::sensor::SensorLayout;
@@ -323,12 +323,19 @@ pub fn drive_disc(
     let len = chord.norm();
     if len > 0.0 {
         let from = pose.position();
-        let hit = world.cast_disc(from, radius, chord, len).filter(|h| {
-            // a surface it touches and moves away from does not hold it
-            !stop.release
-                || chord.dot(&h.normal) < 0.0
-                || !world.disc_is_free(end.position(), radius)
-        });
+        let hit = world
+            .cast_disc(DiscCast {
+                centre: from,
+                radius,
+                direction: chord,
+                max_distance: len,
+            })
+            .filter(|h| {
+                // a surface it touches and moves away from does not hold it
+                !stop.release
+                    || chord.dot(&h.normal) < 0.0
+                    || !world.disc_is_free(end.position(), radius)
+            });
         if let Some(hit) = hit {
             let c = from + chord / len * (hit.distance - stop.backoff).max(0.0);
             let contact = ContactEvent {

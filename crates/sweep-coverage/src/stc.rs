@@ -40,7 +40,7 @@
 use crate::error::{Error, check, non_negative, positive};
 use localise::Localiser;
 use serde::{Deserialize, Serialize};
-use sweep_core::{Geometry, Point2, Pose, Real, Rect, Vector2};
+use sweep_core::{DiscCast, Geometry, Point2, Pose, Real, Rect, Vector2};
 
 mod lattice;
 mod localise;
@@ -401,7 +401,14 @@ impl SpiralStc {
             for (v, owner, bit) in lattice.neighbours(k) {
                 if owner == k && free[v] {
                     let d = lattice.centre(v) - a;
-                    open[k][bit] = geometry.cast_disc(a, grown, d, d.norm()).is_none();
+                    open[k][bit] = geometry
+                        .cast_disc(DiscCast {
+                            centre: a,
+                            radius: grown,
+                            direction: d,
+                            max_distance: d.norm(),
+                        })
+                        .is_none();
                 }
             }
         }
@@ -420,7 +427,15 @@ impl SpiralStc {
             .copied()
             .find(|&k| {
                 let d = lattice.centre(k) - s;
-                d.norm() < 1e-12 || geometry.cast_disc(s, radius, d, d.norm()).is_none()
+                d.norm() < 1e-12
+                    || geometry
+                        .cast_disc(DiscCast {
+                            centre: s,
+                            radius,
+                            direction: d,
+                            max_distance: d.norm(),
+                        })
+                        .is_none()
             })
             .ok_or(Error::NothingToCover {
                 x: start.x,

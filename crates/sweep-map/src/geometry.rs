@@ -9,7 +9,7 @@
 use crate::grid::{Cell, OccupancyGrid};
 use sweep_core::local::{Patch, Primitive};
 use sweep_core::{
-    DiscCastHit, DiscContact, Geometry, Point2, RayHit, Real, Rect, Surface, Vector2,
+    DiscCast, DiscCastHit, DiscContact, Geometry, Point2, RayHit, Real, Rect, Surface, Vector2,
 };
 
 /// The reflectivity reported for a grid's walls (white paint; the same default as the
@@ -332,40 +332,34 @@ fn toi_square(
     Some((t, n))
 }
 
-pub(crate) fn cast_disc<S: SolidCells + ?Sized>(
-    s: &S,
-    centre: Point2,
-    radius: Real,
-    direction: Vector2,
-    max_distance: Real,
-) -> Option<DiscCastHit> {
-    let norm = direction.norm();
-    if !(finite(centre)
-        && radius.is_finite()
-        && radius > 0.0
+pub(crate) fn cast_disc<S: SolidCells + ?Sized>(s: &S, cast: DiscCast) -> Option<DiscCastHit> {
+    let norm = cast.direction.norm();
+    if !(finite(cast.centre)
+        && cast.radius.is_finite()
+        && cast.radius > 0.0
         && norm.is_finite()
         && norm > 0.0
-        && max_distance.is_finite())
-        || max_distance < 0.0
+        && cast.max_distance.is_finite())
+        || cast.max_distance < 0.0
     {
         return None;
     }
-    let d = direction / norm;
+    let d = cast.direction / norm;
     let g = s.grid();
     let res = g.resolution();
-    let reach = radius + 2.0 * res;
+    let reach = cast.radius + 2.0 * res;
     let mut best: Option<DiscCastHit> = None;
     let mut t = 0.0;
     // Each round advances at least half a cell; the grid's border is solid.
     let bound = g.bounds();
     let span = (bound.width() + bound.height()) + 2.0 * reach;
-    let rounds = (max_distance.min(span) / (0.5 * res)).ceil() as usize + 4;
+    let rounds = (cast.max_distance.min(span) / (0.5 * res)).ceil() as usize + 4;
     for _ in 0..rounds {
-        if t > max_distance {
+        if t > cast.max_distance {
             break;
         }
-        let p = centre + d * t;
-        let free_ahead = clearance_bound(s, p) - radius;
+        let p = cast.centre + d * t;
+        let free_ahead = clearance_bound(s, p) - cast.radius;
         if free_ahead > 0.5 * res {
             t += free_ahead;
             continue;
@@ -384,8 +378,13 @@ pub(crate) fn cast_disc<S: SolidCells + ?Sized>(
                 let Some(surface) = solid_at(s, i, j) else {
                     continue;
                 };
-                if let Some((toi, n)) = toi_square(centre, d, square(g, i, j), radius, max_distance)
-                    && best.is_none_or(|b| toi < b.distance)
+                if let Some((toi, n)) = toi_square(
+                    cast.centre,
+                    d,
+                    square(g, i, j),
+                    cast.radius,
+                    cast.max_distance,
+                ) && best.is_none_or(|b| toi < b.distance)
                 {
                     best = Some(DiscCastHit {
                         distance: toi,
@@ -457,8 +456,8 @@ macro_rules! geometry_of_solid_cells {
             fn disc_contact(&self, centre: Point2, radius: Real) -> Option<DiscContact> {
                 disc_contact(self, centre, radius)
             }
-            fn cast_disc(&self, centre: Point2, radius: Real, direction: Vector2, max_distance: Real) -> Option<DiscCastHit> {
-                cast_disc(self, centre, radius, direction, max_distance)
+            fn cast_disc(&self, cast: DiscCast) -> Option<DiscCastHit> {
+                cast_disc(self, cast)
             }
             fn bounds(&self) -> Rect {
                 OccupancyGrid::bounds(self.grid())
@@ -547,24 +546,46 @@ mod tests {
         assert_relative_eq!(c.depth, 0.05, epsilon = 1e-12);
         assert_relative_eq!(c.normal.x, -1.0);
         let hit = g
-            .cast_disc(Point2::new(1.0, 0.3), 0.1, Vector2::x(), 2.0)
+            .cast_disc(DiscCast {
+                centre: Point2::new(1.0, 0.3),
+                radius: 0.1,
+                direction: Vector2::x(),
+                max_distance: 2.0,
+            })
             .unwrap();
         assert_relative_eq!(hit.distance, 0.4, epsilon = 1e-12);
         assert_relative_eq!(hit.normal.x, -1.0);
         // Moving away from a touching wall is free; into it hits at 0.
         assert!(
-            g.cast_disc(Point2::new(1.45, 0.3), 0.1, -Vector2::x(), 0.2)
-                .is_none()
+            g.cast_disc(DiscCast {
+                centre: Point2::new(1.45, 0.3),
+                radius: 0.1,
+                direction: -Vector2::x(),
+                max_distance: 0.2
+            })
+            .is_none()
         );
         assert_eq!(
-            g.cast_disc(Point2::new(1.45, 0.3), 0.1, Vector2::x(), 0.2)
-                .unwrap()
-                .distance,
+            g.cast_disc(DiscCast {
+                centre: Point2::new(1.45, 0.3),
+                radius: 0.1,
+                direction: Vector2::x(),
+                max_distance: 0.2
+            })
+            .unwrap()
+            .distance,
             0.0
         );
         // A corner of the block at (0.5..0.6, 0.5..0.6): diagonal approach.
         let d = Vector2::new(1.0, 1.0);
-        let hit = g.cast_disc(Point2::new(0.2, 0.2), 0.1, d, 2.0).unwrap();
+        let hit = g
+            .cast_disc(DiscCast {
+                centre: Point2::new(0.2, 0.2),
+                radius: 0.1,
+                direction: d,
+                max_distance: 2.0,
+            })
+            .unwrap();
         let expected = (0.3 * std::f64::consts::SQRT_2) - 0.1;
         assert_relative_eq!(hit.distance, expected, epsilon = 1e-9);
     }
@@ -577,7 +598,14 @@ mod tests {
         cells[23] = Cell::Occupied; // x in [0.7, 0.8], y in [0.5, 0.6]
         let g = OccupancyGrid::from_cells(8, 8, 0.1, Point2::origin(), cells).unwrap();
         let (p, r, d) = (Point2::new(0.614, 0.446), 0.1004, Vector2::new(1.0, 0.3));
-        let hit = g.cast_disc(p, r, d, 1.0).unwrap();
+        let hit = g
+            .cast_disc(DiscCast {
+                centre: p,
+                radius: r,
+                direction: d,
+                max_distance: 1.0,
+            })
+            .unwrap();
         let at = p + d.normalize() * hit.distance;
         assert_relative_eq!(
             nalgebra::distance(&at, &Point2::new(0.7, 0.5)),
@@ -592,14 +620,24 @@ mod tests {
         let g = room();
         assert!(!g.disc_is_free(Point2::new(0.5, 0.5), 500.0));
         assert!(
-            g.cast_disc(Point2::new(0.5, 0.5), 500.0, Vector2::x(), 1.0)
-                .is_some()
+            g.cast_disc(DiscCast {
+                centre: Point2::new(0.5, 0.5),
+                radius: 500.0,
+                direction: Vector2::x(),
+                max_distance: 1.0
+            })
+            .is_some()
         );
         // Non-finite input is refused, not answered.
         assert!(g.disc_contact(Point2::new(0.5, Real::NAN), 0.1).is_none());
         assert!(
-            g.cast_disc(Point2::new(0.5, 0.5), 0.1, Vector2::x(), Real::INFINITY)
-                .is_none()
+            g.cast_disc(DiscCast {
+                centre: Point2::new(0.5, 0.5),
+                radius: 0.1,
+                direction: Vector2::x(),
+                max_distance: Real::INFINITY
+            })
+            .is_none()
         );
     }
 

@@ -5,7 +5,7 @@ use crate::grid::Grid;
 use core::cell::RefCell;
 use sweep_core::local::{Patch, Primitive};
 use sweep_core::{
-    DiscCastHit, DiscContact, Geometry, Point2, RayHit, Real, Rect, Surface, Vector2,
+    DiscCast, DiscCastHit, DiscContact, Geometry, Point2, RayHit, Real, Rect, Surface, Vector2,
 };
 
 /// A robot body as others see it.
@@ -138,23 +138,16 @@ impl<G: Geometry + ?Sized> Geometry for Scene<'_, G> {
         best
     }
 
-    fn cast_disc(
-        &self,
-        centre: Point2,
-        radius: Real,
-        direction: Vector2,
-        max_distance: Real,
-    ) -> Option<DiscCastHit> {
-        let mut best = self
-            .world
-            .cast_disc(centre, radius, direction, max_distance);
-        let Some(region) = swept_rect(centre, direction, max_distance, radius) else {
+    fn cast_disc(&self, cast: DiscCast) -> Option<DiscCastHit> {
+        let mut best = self.world.cast_disc(cast);
+        let Some(region) = swept_rect(cast.centre, cast.direction, cast.max_distance, cast.radius)
+        else {
             return best;
         };
-        let dir = direction.normalize();
+        let dir = cast.direction.normalize();
         self.bodies_near(&region, |b| {
-            let limit = best.map_or(max_distance, |h| h.distance);
-            if let Some((t, normal)) = b.patch().cast_disc(centre, radius, dir, limit) {
+            let limit = best.map_or(cast.max_distance, |h| h.distance);
+            if let Some((t, normal)) = b.patch().cast_disc(cast.centre, cast.radius, dir, limit) {
                 if best.is_none_or(|h| t < h.distance) {
                     best = Some(DiscCastHit {
                         distance: t,

@@ -11,8 +11,8 @@ use parry2d_f64::query::{self, Ray, ShapeCastOptions};
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Segment, Shape, SharedShape};
 use sweep_core::local::{Patch, Primitive};
 use sweep_core::{
-    DiscCastHit, DiscContact, DoorId, DoorState, FurnitureId, Geometry, Point2, RayHit, Real, Rect,
-    SectorId, Surface, Vector2,
+    DiscCast, DiscCastHit, DiscContact, DoorId, DoorState, FurnitureId, Geometry, Point2, RayHit,
+    Real, Rect, SectorId, Surface, Vector2,
 };
 
 use sweep_core::math::Isometry2;
@@ -462,35 +462,30 @@ impl GeometricLayer {
         best
     }
 
-    fn cast_disc(
-        &self,
-        centre: Point2,
-        radius: Real,
-        direction: Vector2,
-        max_distance: Real,
-    ) -> Option<DiscCastHit> {
-        let norm = direction.norm();
-        let finite = centre.x.is_finite() && centre.y.is_finite() && radius.is_finite();
-        if !(finite && radius > 0.0 && norm.is_finite() && norm > 0.0)
-            || max_distance.is_nan()
-            || max_distance < 0.0
-            || max_distance.is_infinite()
+    fn cast_disc(&self, cast: DiscCast) -> Option<DiscCastHit> {
+        let norm = cast.direction.norm();
+        let finite =
+            cast.centre.x.is_finite() && cast.centre.y.is_finite() && cast.radius.is_finite();
+        if !(finite && cast.radius > 0.0 && norm.is_finite() && norm > 0.0)
+            || cast.max_distance.is_nan()
+            || cast.max_distance < 0.0
+            || cast.max_distance.is_infinite()
         {
             return None;
         }
-        let dir = direction / norm;
-        let ball = Ball::new(radius);
-        let at = Isometry2::translation(centre.x, centre.y);
+        let dir = cast.direction / norm;
+        let ball = Ball::new(cast.radius);
+        let at = Isometry2::translation(cast.centre.x, cast.centre.y);
         let end = Isometry2::translation(
-            centre.x + dir.x * max_distance,
-            centre.y + dir.y * max_distance,
+            cast.centre.x + dir.x * cast.max_distance,
+            cast.centre.y + dir.y * cast.max_distance,
         );
         let swept = ball
             .compute_aabb(&at)
             .merged(&ball.compute_aabb(&end))
             .loosened(EPSILON);
         let options = ShapeCastOptions {
-            max_time_of_impact: max_distance,
+            max_time_of_impact: cast.max_distance,
             target_distance: 0.0,
             stop_at_penetration: false,
             compute_impact_geometry_on_penetration: true,
@@ -531,15 +526,8 @@ impl Geometry for World {
         self.geometric_layer().disc_contact(centre, radius)
     }
 
-    fn cast_disc(
-        &self,
-        centre: Point2,
-        radius: Real,
-        direction: Vector2,
-        max_distance: Real,
-    ) -> Option<DiscCastHit> {
-        self.geometric_layer()
-            .cast_disc(centre, radius, direction, max_distance)
+    fn cast_disc(&self, cast: DiscCast) -> Option<DiscCastHit> {
+        self.geometric_layer().cast_disc(cast)
     }
 
     fn bounds(&self) -> Rect {

@@ -4,7 +4,8 @@ use super::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use sweep_core::{
-    CoveragePercept, CoverageStrategy, DiscCastHit, DiscContact, RayHit, Surface, VelocitySetPoint,
+    CoveragePercept, CoverageStrategy, DiscCast, DiscCastHit, DiscContact, RayHit, Surface,
+    VelocitySetPoint,
 };
 
 /// A walled rectangle with axis-aligned boxes inside: the test double.
@@ -85,7 +86,13 @@ impl Geometry for Boxes {
         })
     }
 
-    fn cast_disc(&self, c: Point2, r: Real, dir: Vector2, max: Real) -> Option<DiscCastHit> {
+    fn cast_disc(&self, cast: DiscCast) -> Option<DiscCastHit> {
+        let DiscCast {
+            centre: c,
+            radius: r,
+            direction: dir,
+            max_distance: max,
+        } = cast;
         let dir = dir.try_normalize(1e-12)?;
         let mut t = 0.0;
         loop {

@@ -3,7 +3,7 @@
 
 use super::Khepera;
 use sweep_core::robot::ContactEvent;
-use sweep_core::{Geometry, Point2, Real, Vector2};
+use sweep_core::{DiscCast, Geometry, Point2, Real, Vector2};
 
 /// How far the body stays back from a surface it stops at (in meters), so rounding
 /// never leaves it inside.
@@ -42,7 +42,12 @@ pub(super) fn sweep_disc<G: Geometry + ?Sized>(
         if len <= 0.0 {
             break;
         }
-        let Some(hit) = geo.cast_disc(pos, r, rem, len) else {
+        let Some(hit) = geo.cast_disc(DiscCast {
+            centre: pos,
+            radius: r,
+            direction: rem,
+            max_distance: len,
+        }) else {
             pos += rem;
             break;
         };

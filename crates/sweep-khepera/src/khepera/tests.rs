@@ -148,14 +148,8 @@ fn slower_path_agrees_with_the_fast_path() {
         fn disc_contact(&self, c: Point2, r: Real) -> Option<sweep_core::DiscContact> {
             self.0.disc_contact(c, r)
         }
-        fn cast_disc(
-            &self,
-            c: Point2,
-            r: Real,
-            d: Vector2,
-            m: Real,
-        ) -> Option<sweep_core::DiscCastHit> {
-            self.0.cast_disc(c, r, d, m)
+        fn cast_disc(&self, cast: sweep_core::DiscCast) -> Option<sweep_core::DiscCastHit> {
+            self.0.cast_disc(cast)
         }
         fn bounds(&self) -> Rect {
             self.0.bounds()
