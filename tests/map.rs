@@ -2,6 +2,8 @@
 //! files written and read back, segmentation quality on generated offices, the
 //! segmented map as a world (doors that close), and the loader on arbitrary bytes.
 
+mod common;
+
 use proptest::prelude::*;
 use std::path::Path;
 use sweep::map::ros::{LoadOptions, decode_grey, parse_metadata};
@@ -278,11 +280,7 @@ fn world_file_round_trip() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 256,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::proptest_config(256))]
 
     #[test]
     fn loader_never_panics_on_arbitrary_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {

@@ -2,6 +2,8 @@
 //! the assignment solver against exhaustive enumeration, the orderings theory
 //! guarantees, and the paper's scenario.
 
+mod common;
+
 use proptest::prelude::*;
 use sweep::core::{MissionState, NodeId, Operator, Planner, RobotNode, SectorId, Topology};
 use sweep::game::algo::TeamOptimum;
@@ -163,11 +165,7 @@ fn planners() -> Vec<Box<dyn Planner<Error = sweep::planner::Error>>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 24,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::proptest_config(24))]
 
     /// run_mission refuses any inadmissible operator with an error, so Ok means every
     /// operator of the trace met its preconditions.
@@ -241,11 +239,7 @@ fn static_office(sectors: usize, seed: u64) -> World {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 12,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::proptest_config(12))]
 
     /// Guaranteed orderings in a static world with perfect actions: the optimum needs no
     /// more steps than any planner, and the roll-out planner no more than its one-step

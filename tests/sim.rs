@@ -1,6 +1,8 @@
 //! The simulation: no body ever overlaps a wall, furniture or another robot (proptest
 //! over random rooms, starts, commands and steps), and runs are reproducible bit for bit.
 
+mod common;
+
 use proptest::prelude::*;
 use sweep::khepera::KheperaParams;
 use sweep::prelude::*;
@@ -56,11 +58,7 @@ fn overlaps(world: &World, sim: &Simulation<World>) -> Option<String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 48,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::proptest_config(48))]
 
     /// Random furniture, random starts, random wheel commands up to full speed (and
     /// beyond: they are clamped) and random steps up to 50 ms: no overlap after any step.

@@ -1,6 +1,8 @@
 //! Cross-crate tests of the world model: the paper's office, geometry queries against
 //! analytic answers, one test per validation fault, and properties of generated offices.
 
+mod common;
+
 use approx::assert_relative_eq;
 use proptest::prelude::*;
 use sweep::prelude::*;
@@ -552,11 +554,7 @@ fn numbers(v: &serde_json::Value, path: &mut Vec<String>, out: &mut Vec<Vec<Stri
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 24,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::proptest_config(24))]
 
     #[test]
     fn generated_offices_validate_and_are_connected(sectors in 1usize..200, seed in any::<u64>()) {
