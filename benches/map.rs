@@ -10,7 +10,8 @@
     reason = "criterion's macros generate undocumented items"
 )]
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use sweep::map::{Cell, FloorPlanGenerator, OccupancyGrid, rasterise, segmenter_by_name};
 use sweep::prelude::*;
@@ -31,74 +32,71 @@ fn rays() -> Vec<(Point2, Vector2)> {
         .collect()
 }
 
+/// Ray casts along `rays` at `range` of one geometry, as `name`. Generic (as the disc
+/// queries below), so each geometry's queries are called as directly as by hand.
+fn ray_queries<G: Geometry>(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    g: &G,
+    rays: &[(Point2, Vector2)],
+    range: Real,
+) {
+    group.bench_function(name, |b| {
+        b.iter(|| {
+            rays.iter()
+                .filter_map(|&(o, d)| g.cast_ray(black_box(o), d, range))
+                .count()
+        });
+    });
+}
+
+/// Disc contacts at `discs` and 1 m disc sweeps along `rays` of one geometry, as
+/// `{name}_contact` and `{name}_cast_1m`.
+fn disc_queries<G: Geometry>(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    g: &G,
+    discs: &[Point2],
+    rays: &[(Point2, Vector2)],
+) {
+    group.bench_function(format!("{name}_contact"), |b| {
+        b.iter(|| {
+            discs
+                .iter()
+                .filter(|&&p| g.disc_contact(black_box(p), 0.035).is_some())
+                .count()
+        });
+    });
+    group.bench_function(format!("{name}_cast_1m"), |b| {
+        b.iter(|| {
+            rays.iter()
+                .filter_map(|&(o, d)| {
+                    g.cast_disc(DiscCast {
+                        centre: black_box(o),
+                        radius: 0.035,
+                        direction: d,
+                        max_distance: 1.0,
+                    })
+                })
+                .count()
+        });
+    });
+}
+
 fn geometry(c: &mut Criterion) {
     let office = World::paper_office();
     let grid = rasterise(&office, Geometry::bounds(&office), 0.05).expect("rasterise");
     let rays = rays();
     for range in [0.1, 20.0] {
         let mut group = c.benchmark_group(format!("ray_cast_{range}m_320_rays"));
-        group.bench_function("world", |b| {
-            b.iter(|| {
-                rays.iter()
-                    .filter_map(|&(o, d)| office.cast_ray(black_box(o), d, range))
-                    .count()
-            });
-        });
-        group.bench_function("grid", |b| {
-            b.iter(|| {
-                rays.iter()
-                    .filter_map(|&(o, d)| grid.cast_ray(black_box(o), d, range))
-                    .count()
-            });
-        });
+        ray_queries(&mut group, "world", &office, &rays, range);
+        ray_queries(&mut group, "grid", &grid, &rays, range);
         group.finish();
     }
     let mut group = c.benchmark_group("disc_320_queries");
     let discs: Vec<Point2> = rays.iter().map(|(o, d)| o + d * 0.5).collect();
-    group.bench_function("world_contact", |b| {
-        b.iter(|| {
-            discs
-                .iter()
-                .filter(|&&p| office.disc_contact(black_box(p), 0.035).is_some())
-                .count()
-        });
-    });
-    group.bench_function("grid_contact", |b| {
-        b.iter(|| {
-            discs
-                .iter()
-                .filter(|&&p| grid.disc_contact(black_box(p), 0.035).is_some())
-                .count()
-        });
-    });
-    group.bench_function("world_cast_1m", |b| {
-        b.iter(|| {
-            rays.iter()
-                .filter_map(|&(o, d)| {
-                    office.cast_disc(DiscCast {
-                        centre: black_box(o),
-                        radius: 0.035,
-                        direction: d,
-                        max_distance: 1.0,
-                    })
-                })
-                .count()
-        });
-    });
-    group.bench_function("grid_cast_1m", |b| {
-        b.iter(|| {
-            rays.iter()
-                .filter_map(|&(o, d)| {
-                    grid.cast_disc(DiscCast {
-                        centre: black_box(o),
-                        radius: 0.035,
-                        direction: d,
-                        max_distance: 1.0,
-                    })
-                })
-                .count()
-        });
-    });
+    disc_queries(&mut group, "world", &office, &discs, &rays);
+    disc_queries(&mut group, "grid", &grid, &discs, &rays);
     group.finish();
 }
 
