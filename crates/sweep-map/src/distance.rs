@@ -5,6 +5,18 @@
 /// No site: the marker for "no nearest site" in a feature map.
 pub(crate) const NO_SITE: u32 = u32::MAX;
 
+/// [`squared_edt`] to the nearest cell that is not `free`: how far each cell of a map
+/// lies from the walls, the relief the segmenters read their rooms from.
+pub(crate) fn squared_edt_to_walls(
+    free: &[bool],
+    width: usize,
+    height: usize,
+    features: bool,
+) -> (Vec<f32>, Vec<u32>) {
+    let walls: Vec<bool> = free.iter().map(|f| !f).collect();
+    squared_edt(&walls, width, height, features)
+}
+
 /// Squared Euclidean distance (in cells², between cell centres; exact below 4,096 cells) from every cell to the
 /// nearest `site` cell, in image order, and, when `features` is set, the index of that
 /// nearest site ([`NO_SITE`] when there is none; the distances are then infinite).

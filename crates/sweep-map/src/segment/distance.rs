@@ -5,7 +5,7 @@
 use super::common::finish;
 use super::morphological::sweep_levels;
 use super::{Crop, RoomParams, Segmentation, Segmenter, cell_area};
-use crate::distance::squared_edt;
+use crate::distance::squared_edt_to_walls;
 use crate::error::Error;
 use crate::grid::OccupancyGrid;
 
@@ -52,8 +52,7 @@ impl Segmenter for DistanceSegmenter {
         self.params.check()?;
         let (crop, free) = Crop::of(grid);
         let (w, h) = (crop.width, crop.height);
-        let sites: Vec<bool> = free.iter().map(|f| !f).collect();
-        let (d2, _) = squared_edt(&sites, w, h, false);
+        let (d2, _) = squared_edt_to_walls(&free, w, h, false);
         // Distance in whole cells (level k keeps the cells farther than k).
         let depth: Vec<u16> = d2
             .iter()

@@ -5,7 +5,7 @@
 
 use super::common::{components, finish, for_neighbours};
 use super::{Crop, RoomParams, Segmentation, Segmenter, cell_area};
-use crate::distance::{NO_SITE, squared_edt};
+use crate::distance::{NO_SITE, squared_edt_to_walls};
 use crate::error::Error;
 use crate::grid::OccupancyGrid;
 
@@ -118,8 +118,7 @@ impl Segmenter for VoronoiSegmenter {
         let (crop, free) = Crop::of(grid);
         let (w, h) = (crop.width, crop.height);
         let res = grid.resolution();
-        let sites: Vec<bool> = free.iter().map(|f| !f).collect();
-        let (d2, feat) = squared_edt(&sites, w, h, true);
+        let (d2, feat) = squared_edt_to_walls(&free, w, h, true);
         let d: Vec<f32> = d2.iter().map(|v| v.sqrt()).collect();
         let pos = |i: u32| ((i as usize % w) as f64, (i as usize / w) as f64);
         let max_half = 0.5 * self.params.max_door_width / res;

@@ -5,7 +5,7 @@
 
 use super::common::{finish, for_neighbours};
 use super::{Crop, RoomParams, Segmentation, Segmenter, cell_area};
-use crate::distance::squared_edt;
+use crate::distance::squared_edt_to_walls;
 use crate::error::Error;
 use crate::grid::OccupancyGrid;
 
@@ -78,8 +78,7 @@ impl Segmenter for WatershedSegmenter {
         let (crop, free) = Crop::of(grid);
         let (w, h) = (crop.width, crop.height);
         let n = w * h;
-        let sites: Vec<bool> = free.iter().map(|f| !f).collect();
-        let (d2, _) = squared_edt(&sites, w, h, false);
+        let (d2, _) = squared_edt_to_walls(&free, w, h, false);
         // Squared distances are whole numbers: a counting sort orders the cells.
         let key: Vec<u32> = d2
             .iter()
