@@ -60,7 +60,7 @@ pub use error::Error;
 pub use geometry::{DiscCast, DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};
 pub use id::{DoorId, FurnitureId, IdRange, NodeId, SectorId};
 pub use local::{LocalGeometry, Patch, Primitive};
-pub use mask::CellMask;
+pub use mask::{CellMask, cell_centre};
 pub use math::{Point2, Pose, Real, Vector2};
 pub use motion::{VelocitySetPoint, WheelSpeeds};
 pub use operator::{Operator, OperatorKind};

@@ -14,6 +14,26 @@ use serde::{Deserialize, Serialize};
 /// The most cells a [`CellMask`] may have (64 M: a 400 × 400 m room at 5 cm).
 pub const MAX_MASK_CELLS: usize = 1 << 26;
 
+/// The centre of cell (i, j) of a grid of square cells of side `cell` (in meters) whose
+/// cell (0, 0) has its lower-left corner at `min`: column i, row j from the bottom, as
+/// [`CellMask`] numbers them. Every grid of the workspace (coverage grids, rasters,
+/// masks, the estimators' cells) places its cell centres with it.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::{Point2, cell_centre};
+/// let c = cell_centre(Point2::new(1.0, 2.0), 0.5, 3, 0);
+/// assert_eq!((c.x, c.y), (2.75, 2.25));
+/// ```
+#[must_use]
+pub fn cell_centre(min: Point2, cell: Real, i: usize, j: usize) -> Point2 {
+    Point2::new(
+        min.x + (i as Real + 0.5) * cell,
+        min.y + (j as Real + 0.5) * cell,
+    )
+}
+
 /// A grid of square cells over a rectangle, each inside the region or not.
 ///
 /// Cell (i, j) spans `[min.x + i·cell, min.x + (i+1)·cell) × [min.y + j·cell, …)`; row
@@ -178,12 +198,7 @@ impl CellMask {
         let clamp = |v: Real, n: usize| (v.max(0.0) as usize).min(n - 1);
         let ci = clamp((p.x - self.min.x) / self.cell, self.nx);
         let cj = clamp((p.y - self.min.y) / self.cell, self.ny);
-        let centre = |i: usize, j: usize| {
-            Point2::new(
-                self.min.x + (i as Real + 0.5) * self.cell,
-                self.min.y + (j as Real + 0.5) * self.cell,
-            )
-        };
+        let centre = |i: usize, j: usize| cell_centre(self.min, self.cell, i, j);
         // How far (in meters, the larger of |dx| and |dy|) `p` lies from the centre of
         // its nearest cell: more than half a cell when `p` is off the grid.
         let off = {

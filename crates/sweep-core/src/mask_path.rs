@@ -197,11 +197,7 @@ impl CellMask {
     /// The centre of cell `k`.
     fn centre_of(&self, k: usize) -> Point2 {
         let (nx, _) = self.size();
-        let b = self.bounds();
-        Point2::new(
-            b.min.x + ((k % nx) as Real + 0.5) * self.cell(),
-            b.min.y + ((k / nx) as Real + 0.5) * self.cell(),
-        )
+        crate::mask::cell_centre(self.bounds().min, self.cell(), k % nx, k / nx)
     }
 
     /// A* from cell `start` to cell `goal` over the inside cells whose edge distance is

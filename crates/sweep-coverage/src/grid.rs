@@ -130,10 +130,7 @@ impl CoverageGrid {
         let mut free = Vec::with_capacity(columns * rows);
         for r in 0..rows {
             for c in 0..columns {
-                let p = Point2::new(
-                    bounds.min.x + (c as Real + 0.5) * cell,
-                    bounds.min.y + (r as Real + 0.5) * cell,
-                );
+                let p = sweep_core::cell_centre(bounds.min, cell, c, r);
                 free.push(bounds.contains(&p) && is_free(p));
             }
         }

@@ -268,10 +268,7 @@ impl SegmentedMap {
         let mut inside = Vec::with_capacity(nx * ny);
         for j in 0..ny {
             for i in 0..nx {
-                let centre = Point2::new(
-                    sector.rect.min.x + (i as Real + 0.5) * res,
-                    sector.rect.min.y + (j as Real + 0.5) * res,
-                );
+                let centre = sweep_core::cell_centre(sector.rect.min, res, i, j);
                 let here = self.grid.cell_at(centre);
                 inside.push(
                     here.is_some_and(|(col, row)| {

@@ -293,10 +293,7 @@ impl CoverageEstimate {
     }
 
     fn centre(&self, i: usize, j: usize) -> Point2 {
-        Point2::new(
-            self.region.min.x + (i as Real + 0.5) * self.cell,
-            self.region.min.y + (j as Real + 0.5) * self.cell,
-        )
+        sweep_core::cell_centre(self.region.min, self.cell, i, j)
     }
 
     fn index_of(&self, p: Point2) -> Option<usize> {

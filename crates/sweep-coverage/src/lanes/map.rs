@@ -244,10 +244,7 @@ impl RegionMap {
 
     /// The centre of cell `k`.
     pub(super) fn centre(&self, k: Cell) -> Point2 {
-        Point2::new(
-            self.origin.x + ((k % self.nx) as Real + 0.5) * self.cell,
-            self.origin.y + ((k / self.nx) as Real + 0.5) * self.cell,
-        )
+        sweep_core::cell_centre(self.origin, self.cell, k % self.nx, k / self.nx)
     }
 
     /// The cell holding `p`, clamped to the grid.

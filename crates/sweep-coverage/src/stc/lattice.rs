@@ -100,10 +100,7 @@ impl Raster {
         let mut occupied = Vec::with_capacity(nx * ny);
         for j in 0..ny {
             for i in 0..nx {
-                let c = Point2::new(
-                    area.min.x + (i as Real + 0.5) * res,
-                    area.min.y + (j as Real + 0.5) * res,
-                );
+                let c = sweep_core::cell_centre(area.min, res, i, j);
                 occupied.push(!geometry.disc_is_free(c, half_diagonal));
             }
         }

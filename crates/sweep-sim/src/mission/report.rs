@@ -155,12 +155,7 @@ where
     let (mut swept_cells, mut swept_twice) = (0usize, 0usize);
     let (columns, rows, cell, origin) =
         (grid.columns(), grid.rows(), grid.cell(), grid.bounds().min);
-    let centre_of = |i: usize| {
-        Point2::new(
-            origin.x + ((i % columns) as Real + 0.5) * cell,
-            origin.y + ((i / columns) as Real + 0.5) * cell,
-        )
-    };
+    let centre_of = |i: usize| sweep_core::cell_centre(origin, cell, i % columns, i / columns);
     // blocks of cells free of everything for a body anywhere over them: there the body
     // fits at every cell and no cell is under furniture, without asking per cell
     let clear = ClearBlocks::new(floor, grid, radius);
