@@ -312,6 +312,18 @@ pub struct SpiralStc {
     localiser: Localiser,
 }
 
+/// Whether a disc of `radius` at `from` drives the straight `d` without touching
+/// anything.
+fn clear_drive(geometry: &dyn Geometry, from: Point2, radius: Real, d: Vector2) -> bool {
+    let cast = DiscCast {
+        centre: from,
+        radius,
+        direction: d,
+        max_distance: d.norm(),
+    };
+    geometry.cast_disc(cast).is_none()
+}
+
 impl SpiralStc {
     /// Plans the coverage of `region` in `geometry` for a robot of `radius` meters
     /// starting at `start` (its odometry frame must be the map's).
@@ -401,14 +413,7 @@ impl SpiralStc {
             for (v, owner, bit) in lattice.neighbours(k) {
                 if owner == k && free[v] {
                     let d = lattice.centre(v) - a;
-                    open[k][bit] = geometry
-                        .cast_disc(DiscCast {
-                            centre: a,
-                            radius: grown,
-                            direction: d,
-                            max_distance: d.norm(),
-                        })
-                        .is_none();
+                    open[k][bit] = clear_drive(geometry, a, grown, d);
                 }
             }
         }
@@ -427,15 +432,7 @@ impl SpiralStc {
             .copied()
             .find(|&k| {
                 let d = lattice.centre(k) - s;
-                d.norm() < 1e-12
-                    || geometry
-                        .cast_disc(DiscCast {
-                            centre: s,
-                            radius,
-                            direction: d,
-                            max_distance: d.norm(),
-                        })
-                        .is_none()
+                d.norm() < 1e-12 || clear_drive(geometry, s, radius, d)
             })
             .ok_or(Error::NothingToCover {
                 x: start.x,
