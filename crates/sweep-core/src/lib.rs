@@ -23,6 +23,15 @@
 //! // A geometry with no obstacles: every ray goes to its maximum distance.
 //! let open = OpenSpace;
 //! assert!(open.cast_ray(Point2::origin(), Vector2::x(), 10.0).is_none());
+//!
+//! // A disc swept along a line: the query names its two lengths.
+//! let sweep = DiscCast {
+//!     centre: Point2::origin(),
+//!     radius: 0.1,
+//!     direction: Vector2::x(),
+//!     max_distance: 2.0,
+//! };
+//! assert!(open.cast_disc(sweep).is_none());
 //! ```
 //!
 //! # Crate features
