@@ -536,11 +536,7 @@ impl Ambient {
         I: IntoIterator,
         I::Item: Borrow<usize>,
     {
-        sensors
-            .into_iter()
-            .map(|i| self.level(readings, *i.borrow()))
-            .max()
-            .unwrap_or(0)
+        self.levels_of(readings, sensors).max().unwrap_or(0)
     }
 
     /// The sum of the levels of `sensors`.
@@ -550,10 +546,7 @@ impl Ambient {
         I: IntoIterator,
         I::Item: Borrow<usize>,
     {
-        sensors
-            .into_iter()
-            .map(|i| u32::from(self.level(readings, *i.borrow())))
-            .sum()
+        self.levels_of(readings, sensors).map(u32::from).sum()
     }
 
     /// Whether any of `sensors` reads more than `margin` above its level.
@@ -563,9 +556,19 @@ impl Ambient {
         I: IntoIterator,
         I::Item: Borrow<usize>,
     {
+        self.levels_of(readings, sensors).any(|l| l > margin)
+    }
+
+    /// The levels of `sensors`, in their order: what the queries above fold.
+    fn levels_of<'a, I>(&'a self, readings: &'a [u16], sensors: I) -> impl Iterator<Item = u16> + 'a
+    where
+        I: IntoIterator,
+        I::IntoIter: 'a,
+        I::Item: Borrow<usize>,
+    {
         sensors
             .into_iter()
-            .any(|i| self.level(readings, *i.borrow()) > margin)
+            .map(move |i| self.level(readings, *i.borrow()))
     }
 
     /// The largest level among the sensors of `layout` pointing within `half_width`
