@@ -2,6 +2,8 @@
 //! files written and read back, segmentation quality on generated offices, the
 //! segmented map as a world (doors that close), and the loader on arbitrary bytes.
 
+mod common;
+
 use proptest::prelude::*;
 use std::path::Path;
 use sweep::map::ros::{LoadOptions, decode_grey, parse_metadata};
@@ -278,11 +280,7 @@ fn world_file_round_trip() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 256,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::proptest_config(256))]
 
     #[test]
     fn loader_never_panics_on_arbitrary_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {
@@ -331,7 +329,7 @@ proptest! {
         // A disc sweep never ends inside an obstacle.
         if !touching {
             let dir = Vector2::new(angle.cos(), angle.sin());
-            let hit = grid.cast_disc(p, r, dir, 1.0);
+            let hit = grid.cast_disc(DiscCast { centre: p, radius: r, direction: dir, max_distance: 1.0 });
             let travel = hit.map_or(1.0, |h| h.distance);
             let end = p + dir * (travel - 1e-9).max(0.0);
             prop_assert!(grid.disc_contact(end, r).is_none_or(|c| c.depth < 1e-6), "{hit:?}");

@@ -1,6 +1,8 @@
 //! Cross-crate tests of the world model: the paper's office, geometry queries against
 //! analytic answers, one test per validation fault, and properties of generated offices.
 
+mod common;
+
 use approx::assert_relative_eq;
 use proptest::prelude::*;
 use sweep::prelude::*;
@@ -203,7 +205,12 @@ fn a_disc_overlapping_a_wall_is_never_free() {
 fn a_swept_disc_stops_at_the_wall() {
     let office = World::paper_office();
     let hit = office
-        .cast_disc(Point2::new(2.0, 2.0), 0.17, -Vector2::x(), 10.0)
+        .cast_disc(DiscCast {
+            centre: Point2::new(2.0, 2.0),
+            radius: 0.17,
+            direction: -Vector2::x(),
+            max_distance: 10.0,
+        })
         .unwrap();
     assert_relative_eq!(hit.distance, 2.0 - 0.17, epsilon = 1e-6);
     assert_eq!(hit.surface, Surface::Wall);
@@ -212,11 +219,21 @@ fn a_swept_disc_stops_at_the_wall() {
     let touching = Point2::new(0.17, 2.0);
     assert!(
         office
-            .cast_disc(touching, 0.17, Vector2::x(), 0.5)
+            .cast_disc(DiscCast {
+                centre: touching,
+                radius: 0.17,
+                direction: Vector2::x(),
+                max_distance: 0.5
+            })
             .is_none()
     );
     let into = office
-        .cast_disc(touching, 0.17, -Vector2::x(), 0.5)
+        .cast_disc(DiscCast {
+            centre: touching,
+            radius: 0.17,
+            direction: -Vector2::x(),
+            max_distance: 0.5,
+        })
         .unwrap();
     assert!(into.distance.abs() < 1e-9);
 }
@@ -241,7 +258,12 @@ fn non_finite_queries_are_none_not_panics() {
     );
     assert!(
         office
-            .cast_disc(Point2::new(1.0, 1.0), 0.1, Vector2::x(), f64::NAN)
+            .cast_disc(DiscCast {
+                centre: Point2::new(1.0, 1.0),
+                radius: 0.1,
+                direction: Vector2::x(),
+                max_distance: f64::NAN
+            })
             .is_none()
     );
     assert!(office.sector_at(Point2::new(f64::NAN, 0.0)).is_none());
@@ -532,11 +554,7 @@ fn numbers(v: &serde_json::Value, path: &mut Vec<String>, out: &mut Vec<Vec<Stri
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 24,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::proptest_config(24))]
 
     #[test]
     fn generated_offices_validate_and_are_connected(sectors in 1usize..200, seed in any::<u64>()) {

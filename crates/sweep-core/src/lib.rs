@@ -23,6 +23,15 @@
 //! // A geometry with no obstacles: every ray goes to its maximum distance.
 //! let open = OpenSpace;
 //! assert!(open.cast_ray(Point2::origin(), Vector2::x(), 10.0).is_none());
+//!
+//! // A disc swept along a line: the query names its two lengths.
+//! let sweep = DiscCast {
+//!     centre: Point2::origin(),
+//!     radius: 0.1,
+//!     direction: Vector2::x(),
+//!     max_distance: 2.0,
+//! };
+//! assert!(open.cast_disc(sweep).is_none());
 //! ```
 //!
 //! # Crate features
@@ -57,10 +66,10 @@ pub mod wall;
 pub use behaviour::{Arbiter, Behaviour, BehaviourPercept, Decision, Goal};
 pub use coverage::{CoveragePercept, CoverageRegion, CoverageStrategy};
 pub use error::Error;
-pub use geometry::{DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};
+pub use geometry::{DiscCast, DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};
 pub use id::{DoorId, FurnitureId, IdRange, NodeId, SectorId};
 pub use local::{LocalGeometry, Patch, Primitive};
-pub use mask::CellMask;
+pub use mask::{CellMask, cell_centre};
 pub use math::{Point2, Pose, Real, Vector2};
 pub use motion::{VelocitySetPoint, WheelSpeeds};
 pub use operator::{Operator, OperatorKind};

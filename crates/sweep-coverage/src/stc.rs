@@ -40,7 +40,7 @@
 use crate::error::{Error, check, non_negative, positive};
 use localise::Localiser;
 use serde::{Deserialize, Serialize};
-use sweep_core::{Geometry, Point2, Pose, Real, Rect, Vector2};
+use sweep_core::{DiscCast, Geometry, Point2, Pose, Real, Rect, Vector2};
 
 mod lattice;
 mod localise;
@@ -312,6 +312,18 @@ pub struct SpiralStc {
     localiser: Localiser,
 }
 
+/// Whether a disc of `radius` at `from` drives the straight `d` without touching
+/// anything.
+fn clear_drive(geometry: &dyn Geometry, from: Point2, radius: Real, d: Vector2) -> bool {
+    let cast = DiscCast {
+        centre: from,
+        radius,
+        direction: d,
+        max_distance: d.norm(),
+    };
+    geometry.cast_disc(cast).is_none()
+}
+
 impl SpiralStc {
     /// Plans the coverage of `region` in `geometry` for a robot of `radius` meters
     /// starting at `start` (its odometry frame must be the map's).
@@ -401,7 +413,7 @@ impl SpiralStc {
             for (v, owner, bit) in lattice.neighbours(k) {
                 if owner == k && free[v] {
                     let d = lattice.centre(v) - a;
-                    open[k][bit] = geometry.cast_disc(a, grown, d, d.norm()).is_none();
+                    open[k][bit] = clear_drive(geometry, a, grown, d);
                 }
             }
         }
@@ -420,7 +432,7 @@ impl SpiralStc {
             .copied()
             .find(|&k| {
                 let d = lattice.centre(k) - s;
-                d.norm() < 1e-12 || geometry.cast_disc(s, radius, d, d.norm()).is_none()
+                d.norm() < 1e-12 || clear_drive(geometry, s, radius, d)
             })
             .ok_or(Error::NothingToCover {
                 x: start.x,
