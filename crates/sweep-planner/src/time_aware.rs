@@ -158,15 +158,7 @@ impl TimeStep {
         commitments: &[Option<Commitment>],
         cost: &TimeCost,
     ) -> Result<Self, Error> {
-        Self::build_with(
-            world,
-            state,
-            commitments,
-            cost,
-            &Candidates::default(),
-            None,
-            (Claims::Heading, &[]),
-        )
+        Self::build_narrowed(world, state, commitments, cost, &Candidates::default())
     }
 
     /// [`TimeStep::build`], with the plan narrowed to `candidates` when its size is
