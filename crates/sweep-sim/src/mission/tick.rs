@@ -319,19 +319,26 @@ where
             }
         }
         if let Operator::Clean(s) = task.operator {
-            if !self.state.cleaned[s.index()] {
-                self.state.cleaned[s.index()] = true;
-                self.cleaned_by[s.index()] = Some((i, time));
-                events.push(StepEvent::SectorCleaned {
-                    sector: s,
-                    robot: i,
-                });
-            }
+            self.mark_cleaned(s, i, time, events);
         }
         let m = &mut self.members[i];
         m.node = advance_node(m.node, task.operator);
         self.end_task(i, task, time, Outcome::Succeeded, events);
         self.need_plan = true;
+    }
+
+    /// Sector `s` is done, by robot `i` at `time`: the first time, the mission state
+    /// counts it cleaned, the report keeps who and when, and a
+    /// [`StepEvent::SectorCleaned`] goes out.
+    fn mark_cleaned(&mut self, s: SectorId, i: usize, time: Real, events: &mut Vec<StepEvent>) {
+        if !self.state.cleaned[s.index()] {
+            self.state.cleaned[s.index()] = true;
+            self.cleaned_by[s.index()] = Some((i, time));
+            events.push(StepEvent::SectorCleaned {
+                sector: s,
+                robot: i,
+            });
+        }
     }
 
     /// Robot `i`'s operator failed. A traversal that failed with the robot already
@@ -367,6 +374,7 @@ where
         let going_back = |s: SectorId| m.node.came_from == Some(s);
         let mut closed = None;
         let mut link = None;
+        let mut cleaned = None;
         let mut take_out = m.failures_since_success >= MAX_FAILURES_SINCE_SUCCESS;
         match (task.operator, failure) {
             (Operator::TraverseDoor(d, s), Failure::DoorClosed) if !going_back(s) => {
@@ -381,19 +389,15 @@ where
             }
             (Operator::Clean(s), _) if give_up => {
                 // cleaned as far as it goes
-                if !self.state.cleaned[s.index()] {
-                    self.state.cleaned[s.index()] = true;
-                    self.cleaned_by[s.index()] = Some((i, time));
-                    events.push(StepEvent::SectorCleaned {
-                        sector: s,
-                        robot: i,
-                    });
-                }
+                cleaned = Some(s);
                 m.failures_in_row = 0;
             }
             (Operator::GoTo(from, to), _) if give_up => link = Some((from, to)),
             (_, _) if give_up => take_out = true,
             _ => {}
+        }
+        if let Some(s) = cleaned {
+            self.mark_cleaned(s, i, time, events);
         }
         if let Some((from, to)) = link {
             if self.map.observe_link(from, to, false) {
