@@ -1,7 +1,7 @@
 //! The paper's cost of a joint action (eq. 6–10): I = −I_R + I_E + I_D, with
 //! configurable weights, behind the [`CostModel`] trait.
 
-use crate::error::Error;
+use crate::error::{Error, finite_non_negative, finite_positive};
 use serde::{Deserialize, Serialize};
 use sweep_core::Real;
 
@@ -71,25 +71,11 @@ impl CostWeights {
     ///
     /// [`Error::InvalidParameter`] naming the weight.
     pub fn validate(&self) -> Result<(), Error> {
-        let bad = |name, value, reason| {
-            Err(Error::InvalidParameter {
-                name,
-                value,
-                reason,
-            })
-        };
-        if !(self.reward.is_finite() && self.reward > 0.0) {
-            return bad("reward", self.reward, "must be finite and > 0");
-        }
-        for (name, v) in [("energy", self.energy), ("distance", self.distance)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return bad(name, v, "must be finite and >= 0");
-            }
-        }
+        finite_positive("reward", self.reward)?;
+        finite_non_negative("energy", self.energy)?;
+        finite_non_negative("distance", self.distance)?;
         if let Some(e) = self.idle {
-            if !(e.is_finite() && e >= 0.0) {
-                return bad("idle", e, "must be finite and >= 0");
-            }
+            finite_non_negative("idle", e)?;
         }
         Ok(())
     }

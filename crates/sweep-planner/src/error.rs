@@ -84,3 +84,33 @@ pub enum Error {
     #[error("no split of the jobs between the robots has a finite makespan")]
     Infeasible,
 }
+
+impl From<sweep_core::param::InvalidParameter> for Error {
+    fn from(e: sweep_core::param::InvalidParameter) -> Self {
+        Self::InvalidParameter {
+            name: e.name,
+            value: e.value,
+            reason: e.reason,
+        }
+    }
+}
+
+/// Checks that `value` is finite and > 0, naming it `name`.
+pub(crate) fn finite_positive(name: &'static str, value: f64) -> Result<(), Error> {
+    Ok(sweep_core::param::check(
+        name,
+        value,
+        value > 0.0,
+        "must be finite and > 0",
+    )?)
+}
+
+/// Checks that `value` is finite and >= 0, naming it `name`.
+pub(crate) fn finite_non_negative(name: &'static str, value: f64) -> Result<(), Error> {
+    Ok(sweep_core::param::check(
+        name,
+        value,
+        value >= 0.0,
+        "must be finite and >= 0",
+    )?)
+}

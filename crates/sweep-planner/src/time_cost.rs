@@ -2,7 +2,7 @@
 //! sector and to travel along the graph, for the time-aware planner
 //! ([`crate::TimeAware`]) and the min-makespan baseline ([`crate::min_makespan`]).
 
-use crate::error::Error;
+use crate::error::{Error, finite_non_negative, finite_positive};
 use serde::{Deserialize, Serialize};
 use sweep_core::{Commitment, NodeId, Operator, Real, SectorId, Topology};
 
@@ -89,28 +89,13 @@ impl TimeCost {
     ///
     /// [`Error::InvalidParameter`] naming the value.
     pub fn validate(&self) -> Result<(), Error> {
-        for (name, v) in [
-            ("sweep_width", self.sweep_width),
-            ("sweep_speed", self.sweep_speed),
-            ("travel_speed", self.travel_speed),
-            ("clean_factor", self.clean_factor),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(Error::InvalidParameter {
-                    name,
-                    value: v,
-                    reason: "must be finite and > 0",
-                });
-            }
-        }
-        for (name, v) in [("balance", Some(self.balance)), ("idle", self.idle)] {
-            if let Some(v) = v.filter(|v| !(v.is_finite() && *v >= 0.0)) {
-                return Err(Error::InvalidParameter {
-                    name,
-                    value: v,
-                    reason: "must be finite and >= 0",
-                });
-            }
+        finite_positive("sweep_width", self.sweep_width)?;
+        finite_positive("sweep_speed", self.sweep_speed)?;
+        finite_positive("travel_speed", self.travel_speed)?;
+        finite_positive("clean_factor", self.clean_factor)?;
+        finite_non_negative("balance", self.balance)?;
+        if let Some(idle) = self.idle {
+            finite_non_negative("idle", idle)?;
         }
         Ok(())
     }
