@@ -79,13 +79,21 @@ fn complementary_path(
 }
 
 /// Whether each index's `z_i` is basic in the complementary `basis` (labels as
-/// [`lemke`]'s); `None` if `basis` is not a complementary basis of `n` rows.
-fn complementary(basis: &[usize], n: usize) -> Option<Vec<bool>> {
+/// [`lemke`]'s) into `in_s`, with `seen` as scratch; `None` if `basis` is not a
+/// complementary basis of `n` rows.
+fn complementary(
+    basis: &[usize],
+    n: usize,
+    in_s: &mut Vec<bool>,
+    seen: &mut Vec<bool>,
+) -> Option<()> {
     if basis.len() != n {
         return None;
     }
-    let mut in_s = vec![false; n];
-    let mut seen = vec![false; n];
+    in_s.clear();
+    in_s.resize(n, false);
+    seen.clear();
+    seen.resize(n, false);
     for &label in basis {
         let i = if label < n { label } else { label - n };
         if i >= n || seen[i] {
@@ -94,7 +102,27 @@ fn complementary(basis: &[usize], n: usize) -> Option<Vec<bool>> {
         seen[i] = true;
         in_s[i] = label >= n;
     }
-    Some(in_s)
+    Some(())
+}
+
+/// The buffers of [`from_basis`], kept between the calls.
+#[derive(Debug, Clone, Default)]
+struct WarmScratch {
+    in_s: Vec<bool>,
+    seen: Vec<bool>,
+    /// the indices whose `z_i` is basic
+    s: Vec<usize>,
+    /// `M_SS`, factored
+    lu: linalg::Lu,
+    /// `y_S` of the right-hand side
+    ys: Vec<f64>,
+    /// the basic variables' values
+    b: Vec<f64>,
+    /// `Y_S` of every column, `|S| × n` row-major
+    y: Vec<f64>,
+    /// row `i` of `M` restricted to `S`, and a row of sums
+    m_is: Vec<f64>,
+    acc: Vec<f64>,
 }
 
 /// The LCP `w = q + M z ≥ 0, z ≥ 0, wᵀz = 0` solved from the complementary basis
@@ -112,51 +140,45 @@ fn complementary(basis: &[usize], n: usize) -> Option<Vec<bool>> {
 /// path of its own (about 1.4 pivots a row on 5×5×5 games) to whichever solution its
 /// covering vector leads to. `Some((z, basis))`; `None` if `basis` is not
 /// complementary, `M_SS` is singular, or the path does not end within `max_pivots`
-/// (the caller then starts cold). The tableau is built in the buffers of `tab`.
+/// (the caller then starts cold). The tableau is built in the buffers of `tab`, the
+/// rest in those of `w`.
 fn from_basis(
-    m: &[f64],
-    q: &[f64],
-    n: usize,
+    (m, q, n): (&[f64], &[f64], usize),
     basis: &[usize],
     max_pivots: usize,
     tab: &mut CompactTableau,
+    w: &mut WarmScratch,
 ) -> Option<(Vec<f64>, Vec<usize>)> {
-    let in_s = complementary(basis, n)?;
-    let s: Vec<usize> = (0..n).filter(|&i| in_s[i]).collect();
+    complementary(basis, n, &mut w.in_s, &mut w.seen)?;
+    let in_s = &w.in_s;
+    w.s.clear();
+    w.s.extend((0..n).filter(|&i| in_s[i]));
+    let s = &w.s;
     let k = s.len();
-    let mut mss = Vec::with_capacity(k * k);
-    for &r in &s {
-        mss.extend(s.iter().map(|&c| m[r * n + c]));
+    if k > 0 {
+        w.lu.refactor(
+            k,
+            s.iter().flat_map(|&r| s.iter().map(move |&c| m[r * n + c])),
+        )?;
     }
-    let lu = if k > 0 {
-        Some(linalg::Lu::new(mss, k)?)
-    } else {
-        None
-    };
-    // the columns c of B y = c, each y_S = −M_SS⁻¹ c_S (`ys`, k entries a column), then
-    // row r of y: y_S's entry for a z-basic label, c_i + M_iS y_S for w_i basic
-    let y_s = |c_s: &mut [f64]| {
-        for v in c_s.iter_mut() {
-            *v = -*v;
-        }
-        if let Some(lu) = &lu {
-            lu.solve(c_s);
-        }
-    };
-    let row_of = |r: usize, c_label: f64, ys: &[f64]| -> f64 {
-        let label = basis[r];
+    // y_S = −M_SS⁻¹ c_S of the right-hand side, then row r of y: y_S's entry for a
+    // z-basic label, c_i + M_iS y_S for w_i basic
+    w.ys.clear();
+    w.ys.extend(s.iter().map(|&i| -q[i]));
+    if k > 0 {
+        w.lu.solve(&mut w.ys);
+    }
+    let ys = &w.ys;
+    w.b.clear();
+    w.b.extend(basis.iter().map(|&label| {
         if label < n {
             let row = &m[label * n..(label + 1) * n];
-            c_label + s.iter().zip(ys).map(|(&j, v)| row[j] * v).sum::<f64>()
+            q[label] + s.iter().zip(ys).map(|(&j, v)| row[j] * v).sum::<f64>()
         } else {
             ys[s.partition_point(|&j| j < label - n)]
         }
-    };
-    let mut ys: Vec<f64> = s.iter().map(|&i| q[i]).collect();
-    y_s(&mut ys);
-    let b: Vec<f64> = (0..n)
-        .map(|r| row_of(r, if basis[r] < n { q[basis[r]] } else { 0.0 }, &ys))
-        .collect();
+    }));
+    let b = &w.b;
     let largest = b.iter().fold(0.0_f64, |l, v| l.max(v.abs()));
     if !largest.is_finite() {
         return None;
@@ -179,52 +201,61 @@ fn from_basis(
         }
     }
     if lowest >= -1e-12 * (1.0 + largest) {
-        return Some((z_of(&b, basis), basis.to_vec()));
+        return Some((z_of(b, basis), basis.to_vec()));
     }
     // nonbasic: w_i for i in S (column e_i), z_j for j not in S (column −M e_j), then
-    // z0 (column −1 in this basis); b last. Y_S for all of them at once, column-major.
-    let w = n + 2;
-    let mut cols = vec![0.0; n * k];
-    for (col, chunk) in cols
-        .chunks_exact_mut(k.max(1))
-        .enumerate()
-        .take(n * usize::from(k > 0))
-    {
-        for (p, &i) in s.iter().enumerate() {
-            chunk[p] = if in_s[col] {
+    // z0 (column −1 in this basis); b last. Y_S = −M_SS⁻¹ C_S of all of them at once
+    // (row p of `y` for index s[p])
+    w.y.clear();
+    for &i in s {
+        let mrow = &m[i * n..(i + 1) * n];
+        w.y.extend((0..n).map(|col| {
+            -if in_s[col] {
                 f64::from(u8::from(i == col))
             } else {
-                -m[i * n + col]
-            };
-        }
-        y_s(chunk);
+                -mrow[col]
+            }
+        }));
     }
-    let mut data = vec![0.0; n * w];
-    for (r, row) in data.chunks_exact_mut(w).enumerate() {
-        let label = basis[r];
-        if label < n {
-            // c_i + M_iS y_S for every column at once
-            for col in 0..n {
-                row[col] = if in_s[col] { 0.0 } else { -m[label * n + col] };
-            }
-            let mrow = &m[label * n..(label + 1) * n];
-            for col in 0..n {
-                let yc = &cols[col * k..(col + 1) * k];
-                row[col] += s.iter().zip(yc).map(|(&j, v)| mrow[j] * v).sum::<f64>();
-            }
-        } else {
-            let p = s.partition_point(|&j| j < label - n);
-            for col in 0..n {
-                row[col] = cols[col * k + p];
-            }
-        }
-        row[n] = -1.0;
-        row[n + 1] = b[r];
+    if k > 0 {
+        w.lu.solve_columns(&mut w.y, n, &mut w.acc);
     }
-    let nonbasic = (0..n)
-        .map(|i| if in_s[i] { i } else { n + i })
-        .chain([2 * n]);
-    tab.reset_in_basis(basis, nonbasic, |d| *d = data);
+    let (y, m_is, acc) = (&w.y, &mut w.m_is, &mut w.acc);
+    let width = n + 2;
+    tab.reset_in_basis(
+        basis,
+        (0..n)
+            .map(|i| if in_s[i] { i } else { n + i })
+            .chain([2 * n]),
+        |data| {
+            data.resize(n * width, 0.0);
+            for (r, row) in data.chunks_exact_mut(width).enumerate() {
+                let label = basis[r];
+                if label < n {
+                    // c_i + M_iS y_S for every column at once (each sum over S in order,
+                    // from −0, as `Iterator::sum`)
+                    let mrow = &m[label * n..(label + 1) * n];
+                    m_is.clear();
+                    m_is.extend(s.iter().map(|&j| mrow[j]));
+                    acc.clear();
+                    acc.resize(n, -0.0);
+                    for (yrow, &f) in y.chunks_exact(n).zip(m_is.iter()) {
+                        for (a, &v) in acc.iter_mut().zip(yrow) {
+                            *a += f * v;
+                        }
+                    }
+                    for (col, (dst, &a)) in row[..n].iter_mut().zip(acc.iter()).enumerate() {
+                        *dst = if in_s[col] { 0.0 } else { -mrow[col] } + a;
+                    }
+                } else {
+                    let p = s.partition_point(|&j| j < label - n);
+                    row[..n].copy_from_slice(&y[p * n..(p + 1) * n]);
+                }
+                row[n] = -1.0;
+                row[n + 1] = b[r];
+            }
+        },
+    );
     let (z, _) = complementary_path(tab, n, r, max_pivots)?;
     Some((z, tab.basis.clone()))
 }
@@ -238,6 +269,7 @@ pub(crate) struct PolymatrixLcp {
     q: Vec<f64>,
     d: Vec<f64>,
     tab: CompactTableau,
+    warm: WarmScratch,
 }
 
 impl PolymatrixLcp {
@@ -332,8 +364,13 @@ impl PolymatrixLcp {
         // row (a cold start takes about 1.4 a row on 5×5×5; budgets of 1/3 and 1 a row
         // measured worse, docs/validation.md)
         if let Some(basis) = warm
-            && let Some((z, basis)) =
-                from_basis(&self.m, &self.q, n, basis, n.div_ceil(2), &mut self.tab)
+            && let Some((z, basis)) = from_basis(
+                (&self.m, &self.q, n),
+                basis,
+                n.div_ceil(2),
+                &mut self.tab,
+                &mut self.warm,
+            )
             && let Some(tau) = strategies(&z)
         {
             return Some((tau, basis));
@@ -517,9 +554,15 @@ mod tests {
             );
             let n = 12;
             let mut tab = CompactTableau::default();
-            if let Some((z, new_basis)) = from_basis(&lcp.m, &lcp.q, n, &basis, n, &mut tab) {
+            let mut w = WarmScratch::default();
+            let problem = (&lcp.m[..], &lcp.q[..], n);
+            if let Some((z, new_basis)) = from_basis(problem, &basis, n, &mut tab, &mut w) {
                 assert!(solves(&lcp.m, &lcp.q, &z, 1e-9), "{z:?}");
-                assert!(complementary(&new_basis, n).is_some(), "{new_basis:?}");
+                let (mut in_s, mut seen) = (Vec::new(), Vec::new());
+                assert!(
+                    complementary(&new_basis, n, &mut in_s, &mut seen).is_some(),
+                    "{new_basis:?}"
+                );
                 if new_basis != basis {
                     repaired += 1;
                 }

@@ -97,7 +97,7 @@ fn substitute(lu: &[f64], pivots: &[usize], b: &mut [f64]) {
 }
 
 /// An LU factorisation of a square matrix, kept to solve several right-hand sides.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub(crate) struct Lu {
     factors: Vec<f64>,
     pivots: Vec<usize>,
@@ -130,6 +130,65 @@ impl Lu {
     /// Solves `a x = b` in place.
     pub(crate) fn solve(&self, b: &mut [f64]) {
         substitute(&self.factors, &self.pivots, b);
+    }
+
+    /// Factors the `n × n` row-major matrix of `entries` in place of this one, in its
+    /// buffers (as [`Lu::new`]); `None`, the factors then void, if it is singular.
+    pub(crate) fn refactor(&mut self, n: usize, entries: impl Iterator<Item = f64>) -> Option<()> {
+        self.factors.clear();
+        self.factors.extend(entries);
+        debug_assert_eq!(self.factors.len(), n * n);
+        self.pivots.clear();
+        self.pivots.resize(n, 0);
+        self.sign = factor(&mut self.factors, n, 1e-11, &mut self.pivots)?;
+        Some(())
+    }
+
+    /// Solves `a x = b` in place for every column `b` of the row-major `len() × width`
+    /// matrix `y`, with `acc` (`width` entries) as scratch: per column the operations
+    /// of [`Lu::solve`], in the same order (so the same results, bit for bit), run
+    /// across the columns, whose inner loops then vectorise.
+    pub(crate) fn solve_columns(&self, y: &mut [f64], width: usize, acc: &mut Vec<f64>) {
+        let n = self.len();
+        debug_assert_eq!(y.len(), n * width);
+        for (col, &p) in self.pivots.iter().enumerate() {
+            if p != col {
+                let (top, bottom) = y.split_at_mut(p * width);
+                top[col * width..(col + 1) * width].swap_with_slice(&mut bottom[..width]);
+            }
+        }
+        // forward: row r less L[r][p] times row p, p in order, where that entry is
+        // nonzero (`substitute` skips the zeros: a − (+0) = a, bit for bit)
+        for r in 1..n {
+            let (done, rest) = y.split_at_mut(r * width);
+            let row = &mut rest[..width];
+            for (src, &l) in done
+                .chunks_exact(width)
+                .zip(&self.factors[r * n..r * n + r])
+            {
+                for (a, &x) in row.iter_mut().zip(src) {
+                    *a -= if x == 0.0 { 0.0 } else { l * x };
+                }
+            }
+        }
+        // backward: each row less its sum of U[c][i] times row i (i ascending, from −0,
+        // as `Iterator::sum`), over the diagonal
+        acc.clear();
+        acc.resize(width, 0.0);
+        for col in (0..n).rev() {
+            acc.fill(-0.0);
+            let (head, tail) = y.split_at_mut((col + 1) * width);
+            let urow = &self.factors[col * n + col + 1..(col + 1) * n];
+            for (src, &u) in tail.chunks_exact(width).zip(urow) {
+                for (s, &x) in acc.iter_mut().zip(src) {
+                    *s += u * x;
+                }
+            }
+            let d = self.factors[col * n + col];
+            for (b, &s) in head[col * width..].iter_mut().zip(acc.iter()) {
+                *b = (*b - s) / d;
+            }
+        }
     }
 }
 
@@ -282,6 +341,44 @@ mod tests {
         // det = 0·(3 − 0) − 2·(3 − 0) + 1·(0 − 2) = −8
         assert_eq!(lu.sign(), -1.0);
         assert!(Lu::new(vec![1.0, 2.0, 2.0, 4.0], 2).is_none());
+    }
+
+    #[test]
+    fn solving_columns_at_once_is_solving_each_bit_for_bit() {
+        // a 5 × 5 matrix with zeros (pivoting, skipped entries) and 7 right-hand sides,
+        // some unit vectors and negative zeros
+        let a: Vec<f64> = (0..25)
+            .map(|i| {
+                if i % 7 == 3 {
+                    0.0
+                } else {
+                    f64::from((i * 37 % 11) as u8) - 4.5
+                }
+            })
+            .collect();
+        let mut lu = Lu::default();
+        lu.refactor(5, a.iter().copied()).unwrap();
+        let width = 7;
+        let mut y: Vec<f64> = (0..5 * width)
+            .map(|i| match i % width {
+                0 => f64::from(u8::from(i / width == 2)),
+                1 => -0.0,
+                _ => (i as f64).sin(),
+            })
+            .collect();
+        let columns: Vec<Vec<f64>> = (0..width)
+            .map(|c| {
+                let mut b: Vec<f64> = (0..5).map(|r| y[r * width + c]).collect();
+                lu.solve(&mut b);
+                b
+            })
+            .collect();
+        lu.solve_columns(&mut y, width, &mut Vec::new());
+        for (c, b) in columns.iter().enumerate() {
+            for r in 0..5 {
+                assert_eq!(y[r * width + c].to_bits(), b[r].to_bits(), "{r} {c}");
+            }
+        }
     }
 
     #[test]
