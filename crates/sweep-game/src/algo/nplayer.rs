@@ -34,18 +34,12 @@ impl Tables {
     pub(crate) fn new<G: Game + ?Sized>(game: &G, limits: &Limits) -> Result<Self, Error> {
         let space = game.profile_space(limits.max_profiles)?;
         let n = space.num_players();
-        let raw: Vec<Vec<f64>> = (0..n)
-            .map(|i| {
-                game.player_costs(i, &space)
-                    .map(std::borrow::Cow::into_owned)
-            })
+        let raw: Vec<std::borrow::Cow<'_, [f64]>> = (0..n)
+            .map(|i| game.player_costs(i, &space))
             .collect::<Result<_, _>>()?;
-        let max = raw
-            .iter()
-            .flatten()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        let min = raw.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+        let all = || raw.iter().flat_map(|row| row.iter().copied());
+        let max = all().fold(f64::NEG_INFINITY, f64::max);
+        let min = all().fold(f64::INFINITY, f64::min);
         let range = max - min;
         if !range.is_finite() {
             return Err(Error::NonFinite {
@@ -318,10 +312,13 @@ fn own_action_outermost(row: &[f64], space: &ProfileSpace, i: usize) -> Vec<f64>
     let k = space.actions()[i];
     let rest = row.len() / k.max(1);
     let mut out = vec![0.0; row.len()];
-    for (idx, &c) in row.iter().enumerate() {
-        let a = (idx / stride) % k;
-        let r = idx / (stride * k) * stride + idx % stride;
-        out[a * rest + r] = c;
+    // entry (o, a, t) of the row-major `row` (o the players before i, t those after)
+    // goes to a · rest + o · stride + t
+    for (o, block) in row.chunks_exact(stride * k).enumerate() {
+        for (a, run) in block.chunks_exact(stride).enumerate() {
+            let at = a * rest + o * stride;
+            out[at..at + stride].copy_from_slice(run);
+        }
     }
     out
 }

@@ -83,25 +83,33 @@ pub fn expected_action_costs<G: Game + ?Sized>(
     let tables: Vec<_> = (0..n)
         .map(|i| game.player_costs(i, &space))
         .collect::<Result<_, _>>()?;
+    // profiles in row-major order, the last player's action innermost: `prefix[i]` is
+    // the product of the probabilities of players 0..i (left to right), `suffix[i]`
+    // that of players i.. (right to left), player i's weight their product
+    let last = n - 1;
     let mut p = vec![0usize; n];
     let mut prefix = vec![1.0; n + 1];
     let mut suffix = vec![1.0; n + 1];
     let mut idx = 0usize;
     loop {
-        for i in 0..n {
+        for i in 0..last {
             prefix[i + 1] = prefix[i] * probs[i][p[i]];
         }
-        for i in (0..n).rev() {
-            suffix[i] = suffix[i + 1] * probs[i][p[i]];
-        }
-        for i in 0..n {
-            let w = prefix[i] * suffix[i + 1];
-            if w != 0.0 {
-                out[i][p[i]] += w * tables[i][idx];
+        for (b, &q) in probs[last].iter().enumerate() {
+            p[last] = b;
+            suffix[last] = suffix[n] * q;
+            for i in (0..last).rev() {
+                suffix[i] = suffix[i + 1] * probs[i][p[i]];
             }
+            for i in 0..n {
+                let w = prefix[i] * suffix[i + 1];
+                if w != 0.0 {
+                    out[i][p[i]] += w * tables[i][idx];
+                }
+            }
+            idx += 1;
         }
-        idx += 1;
-        if !advance(&mut p, space.actions()) {
+        if !advance(&mut p[..last], &space.actions()[..last]) {
             break;
         }
     }
