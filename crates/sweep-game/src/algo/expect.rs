@@ -51,17 +51,15 @@ fn contract_axis(src: &[f64], shape: &mut Shape, pos: usize, w: &[f64], out: &mu
     out.clear();
     out.resize(outer * inner, 0.0);
     if inner == 1 {
-        for (o, dst) in out.iter_mut().enumerate() {
-            let s = &src[o * k..(o + 1) * k];
+        for (dst, s) in out.iter_mut().zip(src.chunks_exact(k)) {
             *dst = s.iter().zip(w).map(|(a, b)| a * b).sum();
         }
     } else {
-        for (o, dst) in out.chunks_exact_mut(inner).enumerate() {
-            for (b, &wb) in w.iter().enumerate() {
+        for (dst, block) in out.chunks_exact_mut(inner).zip(src.chunks_exact(k * inner)) {
+            for (&wb, s) in w.iter().zip(block.chunks_exact(inner)) {
                 if wb == 0.0 {
                     continue;
                 }
-                let s = &src[(o * k + b) * inner..(o * k + b + 1) * inner];
                 for (d, &v) in dst.iter_mut().zip(s) {
                     *d += wb * v;
                 }
@@ -244,13 +242,9 @@ fn joint(sigma: &[Vec<f64>], i: usize, w: &mut Vec<f64>, spare: &mut Vec<f64>) {
             continue;
         }
         // entry r of `w` becomes entries r·k … r·k + k − 1
-        let k = s.len();
         spare.clear();
-        spare.resize(w.len() * k, 0.0);
-        for (dst, &p) in spare.chunks_exact_mut(k).zip(w.iter()) {
-            for (d, &q) in dst.iter_mut().zip(s) {
-                *d = p * q;
-            }
+        for &p in w.iter() {
+            spare.extend(s.iter().map(|&q| p * q));
         }
         std::mem::swap(w, spare);
     }

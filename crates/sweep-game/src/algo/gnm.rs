@@ -721,17 +721,21 @@ impl GlobalNewton {
                 .collect();
             let mut p = MixedProfile::from_raw(sigma);
             let mut regret = t.regret(p.probabilities());
-            let polish = |q: Option<MixedProfile>, p: &mut MixedProfile, regret: &mut f64| {
-                if let Some(q) = q {
-                    let r = t.regret(q.probabilities());
-                    if r < *regret {
+            let polish =
+                |q: Option<(MixedProfile, f64)>, p: &mut MixedProfile, regret: &mut f64| {
+                    if let Some((q, r)) = q
+                        && r < *regret
+                    {
                         (*p, *regret) = (q, r);
                     }
-                }
-            };
-            polish(t.polish_on(&p, &support), &mut p, &mut regret);
+                };
+            let on_support = t.polish_on(&p, &support).map(|q| {
+                let r = t.regret(q.probabilities());
+                (q, r)
+            });
+            polish(on_support, &mut p, &mut regret);
             if regret > 1e-13 {
-                polish(t.polish(&p), &mut p, &mut regret);
+                polish(t.polish_scored(&p), &mut p, &mut regret);
             }
             if regret > target {
                 return None;

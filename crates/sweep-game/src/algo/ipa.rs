@@ -229,8 +229,8 @@ impl IteratedPolymatrix {
             }
             if regret < 1e-3
                 && regret > target
-                && let Some(p) = t.polish(&MixedProfile::from_raw(sigma.clone()))
-                && t.regret(p.probabilities()) <= target
+                && let Some((p, r)) = t.polish_scored(&MixedProfile::from_raw(sigma.clone()))
+                && r <= target
             {
                 return Outcome::Equilibrium(p.probabilities().to_vec());
             }

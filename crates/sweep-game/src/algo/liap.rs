@@ -174,8 +174,8 @@ fn descend(
     let mut step = 1.0;
     let mut stalled = 0;
     let try_polish = |sigma: &[Vec<f64>]| -> Option<MixedProfile> {
-        let p = t.polish(&MixedProfile::from_raw(sigma.to_vec()))?;
-        (t.regret(p.probabilities()) <= target).then_some(p)
+        let (p, r) = t.polish_scored(&MixedProfile::from_raw(sigma.to_vec()))?;
+        (r <= target).then_some(p)
     };
     for k in 0..max_steps {
         if let Some(term) = run.tick(1) {

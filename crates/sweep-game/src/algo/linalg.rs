@@ -42,9 +42,8 @@ fn factor(a: &mut [f64], n: usize, rel: f64, pivots: &mut [usize]) -> Option<f64
         }
         pivots[col] = piv;
         if piv != col {
-            for c in 0..n {
-                a.swap(piv * n + c, col * n + c);
-            }
+            let (top, bottom) = a.split_at_mut(piv * n);
+            top[col * n..(col + 1) * n].swap_with_slice(&mut bottom[..n]);
             sign = -sign;
         }
         let d = a[col * n + col];

@@ -118,6 +118,11 @@ impl Tables {
     /// above 1e-3 and 1e-2), and on each player's near-best replies; the first candidate
     /// that is an equilibrium (relative regret ≤ 1e-12), else the one of least regret.
     pub(crate) fn polish(&self, start: &MixedProfile) -> Option<MixedProfile> {
+        self.polish_scored(start).map(|(p, _)| p)
+    }
+
+    /// [`Tables::polish`], with the candidate's regret ([`Tables::regret`]).
+    pub(crate) fn polish_scored(&self, start: &MixedProfile) -> Option<(MixedProfile, f64)> {
         let n = self.n;
         let e = self.action_costs(start.probabilities());
         let replies: Vec<Vec<usize>> = e
@@ -145,7 +150,7 @@ impl Tables {
             if let Some(p) = self.polish_on(start, &support) {
                 let r = self.regret(p.probabilities());
                 if r <= 1e-12 {
-                    return Some(p);
+                    return Some((p, r));
                 }
                 if best.as_ref().is_none_or(|(b, _)| r < *b) {
                     best = Some((r, p));
@@ -153,7 +158,7 @@ impl Tables {
             }
             tried.push(support);
         }
-        best.map(|(_, p)| p)
+        best.map(|(r, p)| (p, r))
     }
 
     /// Player `i`'s expected cost of each action, `e[i][a]`, and the expected cost of

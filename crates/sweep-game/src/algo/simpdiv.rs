@@ -392,7 +392,11 @@ fn polished(grid: &Grid<'_>, counts: &[i64], target: f64) -> Option<(f64, MixedP
     let t = grid.t;
     let scored = |p: MixedProfile| (t.regret(p.probabilities()), p);
     let start = MixedProfile::from_raw(grid.profile(counts));
-    if let Some(hit) = t.polish(&start).map(scored).filter(|(r, _)| *r <= target) {
+    if let Some(hit) = t
+        .polish_scored(&start)
+        .map(|(p, r)| (r, p))
+        .filter(|(r, _)| *r <= target)
+    {
         return Some(hit);
     }
     let mut last: Option<Vec<i64>> = None;
