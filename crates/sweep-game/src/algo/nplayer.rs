@@ -124,23 +124,26 @@ impl Tables {
     /// [`Tables::polish`], with the candidate's regret ([`Tables::regret`]).
     pub(crate) fn polish_scored(&self, start: &MixedProfile) -> Option<(MixedProfile, f64)> {
         let n = self.n;
-        let e = self.action_costs(start.probabilities());
-        let replies: Vec<Vec<usize>> = e
-            .iter()
-            .zip(start.probabilities())
-            .map(|(c, s)| {
-                let lo = c.iter().copied().fold(f64::INFINITY, f64::min);
-                let slack = 1e-3 + 10.0 * (c.iter().zip(s).map(|(a, b)| a * b).sum::<f64>() - lo);
-                (0..c.len())
-                    .filter(|&a| c[a] <= lo + slack && s[a] > 1e-9)
-                    .collect()
-            })
-            .collect();
+        // each player's near-best replies (the last candidate only: found lazily)
+        let replies = || -> Vec<Vec<usize>> {
+            self.action_costs(start.probabilities())
+                .iter()
+                .zip(start.probabilities())
+                .map(|(c, s)| {
+                    let lo = c.iter().copied().fold(f64::INFINITY, f64::min);
+                    let slack =
+                        1e-3 + 10.0 * (c.iter().zip(s).map(|(a, b)| a * b).sum::<f64>() - lo);
+                    (0..c.len())
+                        .filter(|&a| c[a] <= lo + slack && s[a] > 1e-9)
+                        .collect()
+                })
+                .collect()
+        };
         let mut tried: Vec<Vec<Vec<usize>>> = Vec::new();
         let mut best: Option<(f64, MixedProfile)> = None;
         for threshold in [1e-5, 1e-3, 1e-2, -1.0] {
             let support: Vec<Vec<usize>> = if threshold < 0.0 {
-                replies.clone()
+                replies()
             } else {
                 (0..n).map(|i| start.support(i, threshold)).collect()
             };
@@ -224,8 +227,11 @@ impl Tables {
         }
         let mut jac = vec![0.0; size * size];
         let mut rhs = vec![0.0; size];
-        for _ in 0..30 {
-            self.expect_into(&sigma, &mut ex);
+        for iteration in 0..30 {
+            // the first iteration's expectations are those at the start, just computed
+            if iteration > 0 {
+                self.expect_into(&sigma, &mut ex);
+            }
             jac.fill(0.0);
             let mut r = 0;
             for i in 0..n {
