@@ -239,11 +239,7 @@ fn from_basis(
                     m_is.extend(s.iter().map(|&j| mrow[j]));
                     acc.clear();
                     acc.resize(n, -0.0);
-                    for (yrow, &f) in y.chunks_exact(n).zip(m_is.iter()) {
-                        for (a, &v) in acc.iter_mut().zip(yrow) {
-                            *a += f * v;
-                        }
-                    }
+                    linalg::axpy_rows(acc, y, m_is);
                     for (col, (dst, &a)) in row[..n].iter_mut().zip(acc.iter()).enumerate() {
                         *dst = if in_s[col] { 0.0 } else { -mrow[col] } + a;
                     }

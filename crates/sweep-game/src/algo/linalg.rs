@@ -160,15 +160,15 @@ impl Lu {
         // nonzero (`substitute` skips the zeros: a − (+0) = a, bit for bit)
         for r in 1..n {
             let (done, rest) = y.split_at_mut(r * width);
-            let row = &mut rest[..width];
-            for (src, &l) in done
-                .chunks_exact(width)
-                .zip(&self.factors[r * n..r * n + r])
-            {
-                for (a, &x) in row.iter_mut().zip(src) {
-                    *a -= if x == 0.0 { 0.0 } else { l * x };
+            let l = &self.factors[r * n..r * n + r];
+            for_column_blocks(&mut rest[..width], |c, a: &mut [f64]| {
+                for (p, &l) in l.iter().enumerate() {
+                    let src = &done[p * width + c..p * width + c + a.len()];
+                    for (a, &x) in a.iter_mut().zip(src) {
+                        *a -= if x == 0.0 { 0.0 } else { l * x };
+                    }
                 }
-            }
+            });
         }
         // backward: each row less its sum of U[c][i] times row i (i ascending, from −0,
         // as `Iterator::sum`), over the diagonal
@@ -178,17 +178,50 @@ impl Lu {
             acc.fill(-0.0);
             let (head, tail) = y.split_at_mut((col + 1) * width);
             let urow = &self.factors[col * n + col + 1..(col + 1) * n];
-            for (src, &u) in tail.chunks_exact(width).zip(urow) {
-                for (s, &x) in acc.iter_mut().zip(src) {
-                    *s += u * x;
-                }
-            }
+            axpy_rows(acc, tail, urow);
             let d = self.factors[col * n + col];
             for (b, &s) in head[col * width..].iter_mut().zip(acc.iter()) {
                 *b = (*b - s) / d;
             }
         }
     }
+}
+
+/// Columns held together in [`for_column_blocks`] (in registers: 4 × 2 lanes).
+const BLOCK: usize = 8;
+
+/// Calls `f(c, block)` with the consecutive blocks of `row` (of [`BLOCK`] entries, the
+/// last shorter), `c` the first column of each: a kernel that updates a row of sums from
+/// several rows then keeps the block's sums in registers across them.
+fn for_column_blocks(row: &mut [f64], mut f: impl FnMut(usize, &mut [f64])) {
+    let mut c = 0;
+    let mut blocks = row.chunks_exact_mut(BLOCK);
+    for block in &mut blocks {
+        let mut a = [0.0; BLOCK];
+        a.copy_from_slice(block);
+        f(c, &mut a);
+        block.copy_from_slice(&a);
+        c += BLOCK;
+    }
+    let rest = blocks.into_remainder();
+    if !rest.is_empty() {
+        f(c, rest);
+    }
+}
+
+/// `acc[c] += coef[p] · rows[p · w + c]` for `p` in order, every column `c` (`w` =
+/// `acc.len()`, `rows` at least `coef.len()` rows of `w`): per column the sum of
+/// `a += f · v` terms in the order of `coef`, the columns in register blocks.
+pub(crate) fn axpy_rows(acc: &mut [f64], rows: &[f64], coef: &[f64]) {
+    let w = acc.len();
+    for_column_blocks(acc, |c, a| {
+        for (p, &f) in coef.iter().enumerate() {
+            let src = &rows[p * w + c..p * w + c + a.len()];
+            for (a, &v) in a.iter_mut().zip(src) {
+                *a += f * v;
+            }
+        }
+    });
 }
 
 /// The steps of Broyden's method since the last factorisation `B₀` of the Jacobian,
