@@ -51,8 +51,25 @@ fn contract_axis(src: &[f64], shape: &mut Shape, pos: usize, w: &[f64], out: &mu
     out.clear();
     out.resize(outer * inner, 0.0);
     if inner == 1 {
-        for (dst, s) in out.iter_mut().zip(src.chunks_exact(k)) {
-            *dst = s.iter().zip(w).map(|(a, b)| a * b).sum();
+        // each entry the sum of its row's products in order, from −0 (as
+        // `Iterator::sum`), four rows at a time so that their sums run side by side
+        let mut dst = out.chunks_exact_mut(4);
+        let mut rows = src.chunks_exact(4 * k);
+        for (d, rows) in (&mut dst).zip(&mut rows) {
+            let mut acc = [-0.0; 4];
+            for (b, &wb) in w.iter().enumerate() {
+                for (l, a) in acc.iter_mut().enumerate() {
+                    *a += rows[l * k + b] * wb;
+                }
+            }
+            d.copy_from_slice(&acc);
+        }
+        for (d, s) in dst
+            .into_remainder()
+            .iter_mut()
+            .zip(rows.remainder().chunks_exact(k))
+        {
+            *d = s.iter().zip(w).map(|(a, b)| a * b).sum();
         }
     } else {
         for (dst, block) in out.chunks_exact_mut(inner).zip(src.chunks_exact(k * inner)) {
