@@ -42,9 +42,8 @@ fn factor(a: &mut [f64], n: usize, rel: f64, pivots: &mut [usize]) -> Option<f64
         }
         pivots[col] = piv;
         if piv != col {
-            for c in 0..n {
-                a.swap(piv * n + c, col * n + c);
-            }
+            let (top, bottom) = a.split_at_mut(piv * n);
+            top[col * n..(col + 1) * n].swap_with_slice(&mut bottom[..n]);
             sign = -sign;
         }
         let d = a[col * n + col];
@@ -97,7 +96,7 @@ fn substitute(lu: &[f64], pivots: &[usize], b: &mut [f64]) {
 }
 
 /// An LU factorisation of a square matrix, kept to solve several right-hand sides.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub(crate) struct Lu {
     factors: Vec<f64>,
     pivots: Vec<usize>,
@@ -131,6 +130,98 @@ impl Lu {
     pub(crate) fn solve(&self, b: &mut [f64]) {
         substitute(&self.factors, &self.pivots, b);
     }
+
+    /// Factors the `n × n` row-major matrix of `entries` in place of this one, in its
+    /// buffers (as [`Lu::new`]); `None`, the factors then void, if it is singular.
+    pub(crate) fn refactor(&mut self, n: usize, entries: impl Iterator<Item = f64>) -> Option<()> {
+        self.factors.clear();
+        self.factors.extend(entries);
+        debug_assert_eq!(self.factors.len(), n * n);
+        self.pivots.clear();
+        self.pivots.resize(n, 0);
+        self.sign = factor(&mut self.factors, n, 1e-11, &mut self.pivots)?;
+        Some(())
+    }
+
+    /// Solves `a x = b` in place for every column `b` of the row-major `len() × width`
+    /// matrix `y`, with `acc` (`width` entries) as scratch: per column the operations
+    /// of [`Lu::solve`], in the same order (so the same results, bit for bit), run
+    /// across the columns, whose inner loops then vectorise.
+    pub(crate) fn solve_columns(&self, y: &mut [f64], width: usize, acc: &mut Vec<f64>) {
+        let n = self.len();
+        debug_assert_eq!(y.len(), n * width);
+        for (col, &p) in self.pivots.iter().enumerate() {
+            if p != col {
+                let (top, bottom) = y.split_at_mut(p * width);
+                top[col * width..(col + 1) * width].swap_with_slice(&mut bottom[..width]);
+            }
+        }
+        // forward: row r less L[r][p] times row p, p in order, where that entry is
+        // nonzero (`substitute` skips the zeros: a − (+0) = a, bit for bit)
+        for r in 1..n {
+            let (done, rest) = y.split_at_mut(r * width);
+            let l = &self.factors[r * n..r * n + r];
+            for_column_blocks(&mut rest[..width], |c, a: &mut [f64]| {
+                for (p, &l) in l.iter().enumerate() {
+                    let src = &done[p * width + c..p * width + c + a.len()];
+                    for (a, &x) in a.iter_mut().zip(src) {
+                        *a -= if x == 0.0 { 0.0 } else { l * x };
+                    }
+                }
+            });
+        }
+        // backward: each row less its sum of U[c][i] times row i (i ascending, from −0,
+        // as `Iterator::sum`), over the diagonal
+        acc.clear();
+        acc.resize(width, 0.0);
+        for col in (0..n).rev() {
+            acc.fill(-0.0);
+            let (head, tail) = y.split_at_mut((col + 1) * width);
+            let urow = &self.factors[col * n + col + 1..(col + 1) * n];
+            axpy_rows(acc, tail, urow);
+            let d = self.factors[col * n + col];
+            for (b, &s) in head[col * width..].iter_mut().zip(acc.iter()) {
+                *b = (*b - s) / d;
+            }
+        }
+    }
+}
+
+/// Columns held together in [`for_column_blocks`] (in registers: 4 × 2 lanes).
+const BLOCK: usize = 8;
+
+/// Calls `f(c, block)` with the consecutive blocks of `row` (of [`BLOCK`] entries, the
+/// last shorter), `c` the first column of each: a kernel that updates a row of sums from
+/// several rows then keeps the block's sums in registers across them.
+fn for_column_blocks(row: &mut [f64], mut f: impl FnMut(usize, &mut [f64])) {
+    let mut c = 0;
+    let mut blocks = row.chunks_exact_mut(BLOCK);
+    for block in &mut blocks {
+        let mut a = [0.0; BLOCK];
+        a.copy_from_slice(block);
+        f(c, &mut a);
+        block.copy_from_slice(&a);
+        c += BLOCK;
+    }
+    let rest = blocks.into_remainder();
+    if !rest.is_empty() {
+        f(c, rest);
+    }
+}
+
+/// `acc[c] += coef[p] · rows[p · w + c]` for `p` in order, every column `c` (`w` =
+/// `acc.len()`, `rows` at least `coef.len()` rows of `w`): per column the sum of
+/// `a += f · v` terms in the order of `coef`, the columns in register blocks.
+pub(crate) fn axpy_rows(acc: &mut [f64], rows: &[f64], coef: &[f64]) {
+    let w = acc.len();
+    for_column_blocks(acc, |c, a| {
+        for (p, &f) in coef.iter().enumerate() {
+            let src = &rows[p * w + c..p * w + c + a.len()];
+            for (a, &v) in a.iter_mut().zip(src) {
+                *a += f * v;
+            }
+        }
+    });
 }
 
 /// The steps of Broyden's method since the last factorisation `B₀` of the Jacobian,
@@ -282,6 +373,44 @@ mod tests {
         // det = 0·(3 − 0) − 2·(3 − 0) + 1·(0 − 2) = −8
         assert_eq!(lu.sign(), -1.0);
         assert!(Lu::new(vec![1.0, 2.0, 2.0, 4.0], 2).is_none());
+    }
+
+    #[test]
+    fn solving_columns_at_once_is_solving_each_bit_for_bit() {
+        // a 5 × 5 matrix with zeros (pivoting, skipped entries) and 7 right-hand sides,
+        // some unit vectors and negative zeros
+        let a: Vec<f64> = (0..25)
+            .map(|i| {
+                if i % 7 == 3 {
+                    0.0
+                } else {
+                    f64::from((i * 37 % 11) as u8) - 4.5
+                }
+            })
+            .collect();
+        let mut lu = Lu::default();
+        lu.refactor(5, a.iter().copied()).unwrap();
+        let width = 7;
+        let mut y: Vec<f64> = (0..5 * width)
+            .map(|i| match i % width {
+                0 => f64::from(u8::from(i / width == 2)),
+                1 => -0.0,
+                _ => (i as f64).sin(),
+            })
+            .collect();
+        let columns: Vec<Vec<f64>> = (0..width)
+            .map(|c| {
+                let mut b: Vec<f64> = (0..5).map(|r| y[r * width + c]).collect();
+                lu.solve(&mut b);
+                b
+            })
+            .collect();
+        lu.solve_columns(&mut y, width, &mut Vec::new());
+        for (c, b) in columns.iter().enumerate() {
+            for r in 0..5 {
+                assert_eq!(y[r * width + c].to_bits(), b[r].to_bits(), "{r} {c}");
+            }
+        }
     }
 
     #[test]

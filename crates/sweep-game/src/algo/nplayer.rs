@@ -34,18 +34,12 @@ impl Tables {
     pub(crate) fn new<G: Game + ?Sized>(game: &G, limits: &Limits) -> Result<Self, Error> {
         let space = game.profile_space(limits.max_profiles)?;
         let n = space.num_players();
-        let raw: Vec<Vec<f64>> = (0..n)
-            .map(|i| {
-                game.player_costs(i, &space)
-                    .map(std::borrow::Cow::into_owned)
-            })
+        let raw: Vec<std::borrow::Cow<'_, [f64]>> = (0..n)
+            .map(|i| game.player_costs(i, &space))
             .collect::<Result<_, _>>()?;
-        let max = raw
-            .iter()
-            .flatten()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        let min = raw.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+        let all = || raw.iter().flat_map(|row| row.iter().copied());
+        let max = all().fold(f64::NEG_INFINITY, f64::max);
+        let min = all().fold(f64::INFINITY, f64::min);
         let range = max - min;
         if !range.is_finite() {
             return Err(Error::NonFinite {
@@ -124,24 +118,32 @@ impl Tables {
     /// above 1e-3 and 1e-2), and on each player's near-best replies; the first candidate
     /// that is an equilibrium (relative regret ≤ 1e-12), else the one of least regret.
     pub(crate) fn polish(&self, start: &MixedProfile) -> Option<MixedProfile> {
+        self.polish_scored(start).map(|(p, _)| p)
+    }
+
+    /// [`Tables::polish`], with the candidate's regret ([`Tables::regret`]).
+    pub(crate) fn polish_scored(&self, start: &MixedProfile) -> Option<(MixedProfile, f64)> {
         let n = self.n;
-        let e = self.action_costs(start.probabilities());
-        let replies: Vec<Vec<usize>> = e
-            .iter()
-            .zip(start.probabilities())
-            .map(|(c, s)| {
-                let lo = c.iter().copied().fold(f64::INFINITY, f64::min);
-                let slack = 1e-3 + 10.0 * (c.iter().zip(s).map(|(a, b)| a * b).sum::<f64>() - lo);
-                (0..c.len())
-                    .filter(|&a| c[a] <= lo + slack && s[a] > 1e-9)
-                    .collect()
-            })
-            .collect();
+        // each player's near-best replies (the last candidate only: found lazily)
+        let replies = || -> Vec<Vec<usize>> {
+            self.action_costs(start.probabilities())
+                .iter()
+                .zip(start.probabilities())
+                .map(|(c, s)| {
+                    let lo = c.iter().copied().fold(f64::INFINITY, f64::min);
+                    let slack =
+                        1e-3 + 10.0 * (c.iter().zip(s).map(|(a, b)| a * b).sum::<f64>() - lo);
+                    (0..c.len())
+                        .filter(|&a| c[a] <= lo + slack && s[a] > 1e-9)
+                        .collect()
+                })
+                .collect()
+        };
         let mut tried: Vec<Vec<Vec<usize>>> = Vec::new();
         let mut best: Option<(f64, MixedProfile)> = None;
         for threshold in [1e-5, 1e-3, 1e-2, -1.0] {
             let support: Vec<Vec<usize>> = if threshold < 0.0 {
-                replies.clone()
+                replies()
             } else {
                 (0..n).map(|i| start.support(i, threshold)).collect()
             };
@@ -151,7 +153,7 @@ impl Tables {
             if let Some(p) = self.polish_on(start, &support) {
                 let r = self.regret(p.probabilities());
                 if r <= 1e-12 {
-                    return Some(p);
+                    return Some((p, r));
                 }
                 if best.as_ref().is_none_or(|(b, _)| r < *b) {
                     best = Some((r, p));
@@ -159,7 +161,7 @@ impl Tables {
             }
             tried.push(support);
         }
-        best.map(|(_, p)| p)
+        best.map(|(r, p)| (p, r))
     }
 
     /// Player `i`'s expected cost of each action, `e[i][a]`, and the expected cost of
@@ -225,8 +227,11 @@ impl Tables {
         }
         let mut jac = vec![0.0; size * size];
         let mut rhs = vec![0.0; size];
-        for _ in 0..30 {
-            self.expect_into(&sigma, &mut ex);
+        for iteration in 0..30 {
+            // the first iteration's expectations are those at the start, just computed
+            if iteration > 0 {
+                self.expect_into(&sigma, &mut ex);
+            }
             jac.fill(0.0);
             let mut r = 0;
             for i in 0..n {
@@ -318,10 +323,13 @@ fn own_action_outermost(row: &[f64], space: &ProfileSpace, i: usize) -> Vec<f64>
     let k = space.actions()[i];
     let rest = row.len() / k.max(1);
     let mut out = vec![0.0; row.len()];
-    for (idx, &c) in row.iter().enumerate() {
-        let a = (idx / stride) % k;
-        let r = idx / (stride * k) * stride + idx % stride;
-        out[a * rest + r] = c;
+    // entry (o, a, t) of the row-major `row` (o the players before i, t those after)
+    // goes to a · rest + o · stride + t
+    for (o, block) in row.chunks_exact(stride * k).enumerate() {
+        for (a, run) in block.chunks_exact(stride).enumerate() {
+            let at = a * rest + o * stride;
+            out[at..at + stride].copy_from_slice(run);
+        }
     }
     out
 }
