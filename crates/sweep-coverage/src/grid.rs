@@ -39,7 +39,7 @@ pub struct CoverageGrid {
     columns: usize,
     rows: usize,
     width: Real,
-    free: Vec<bool>,
+    free: free::FreeBits,
     swept: Vec<u32>,
     /// The sweeper of the last call that swept each cell ([`NOBODY`] for none or one
     /// past [`MAX_SWEEPERS`]); empty, and unwritten, while `lone`.
@@ -56,7 +56,8 @@ pub struct CoverageGrid {
     #[serde(default)]
     last_spans: Vec<Vec<(usize, usize, usize)>>,
     /// Whether another sweeper may have swept a cell of each sweeper's last call since
-    /// (by sweeper index; a sweeper missing is taken as disturbed). While a sweeper is
+    /// (by sweeper index; a sweeper missing is taken as disturbed); a cell it swept
+    /// before its last call does not disturb it. While a sweeper is
     /// not, every free cell of its last call still names it in `swept_by`, so its next
     /// call skips them as a lone sweeper does.
     #[serde(default)]
@@ -127,17 +128,15 @@ impl CoverageGrid {
             });
         }
         let (columns, rows) = (columns_f as usize, rows_f as usize);
-        let mut free = Vec::with_capacity(columns * rows);
-        for r in 0..rows {
-            for c in 0..columns {
-                let p = Point2::new(
-                    bounds.min.x + (c as Real + 0.5) * cell,
-                    bounds.min.y + (r as Real + 0.5) * cell,
-                );
-                free.push(bounds.contains(&p) && is_free(p));
-            }
-        }
-        let free_cells = free.iter().filter(|f| **f).count();
+        let free = free::FreeBits::from_fn(columns * rows, |i| {
+            let (r, c) = (i / columns, i % columns);
+            let p = Point2::new(
+                bounds.min.x + (c as Real + 0.5) * cell,
+                bounds.min.y + (r as Real + 0.5) * cell,
+            );
+            bounds.contains(&p) && is_free(p)
+        });
+        let free_cells = free.count();
         Ok(Self {
             bounds,
             cell,
@@ -267,7 +266,7 @@ impl CoverageGrid {
     #[inline]
     fn pass_lone(&mut self, start: usize, end: usize) {
         for i in start..end {
-            if self.free[i] {
+            if self.free.get(i) {
                 if self.swept[i] == 0 {
                     self.covered_cells += 1;
                 }
@@ -305,14 +304,14 @@ impl CoverageGrid {
                     (c0..c1 + 1, 0..0)
                 };
                 for c in before.chain(after) {
-                    self.pass(id, row + c);
+                    self.pass(id, r, c, row + c);
                 }
             } else {
                 for c in c0..=c1 {
                     let i = row + c;
                     // (`swept_by` names a sweeper only on free cells it swept)
                     if !(c >= p0 && c <= p1 && self.swept_by[i] == id) {
-                        self.pass(id, i);
+                        self.pass(id, r, c, i);
                     }
                 }
             }
@@ -322,11 +321,14 @@ impl CoverageGrid {
         }
     }
 
-    /// A new pass of sweeper `id` over cell `i`: the sweeper it takes the cell from is
-    /// disturbed.
+    /// A new pass of sweeper `id` over cell `i` (row `r`, column `c`): the sweeper it
+    /// takes the cell from is disturbed if the cell lies in that sweeper's last call.
+    /// (A cell it swept before that call does not matter to its next call's skip, and
+    /// at building scale most cells a robot sweeps were swept by another long ago:
+    /// disturbing for those sent nearly every sweeper down the reading path.)
     #[inline]
-    fn pass(&mut self, id: u16, i: usize) {
-        if !self.free[i] {
+    fn pass(&mut self, id: u16, r: usize, c: usize, i: usize) {
+        if !self.free.get(i) {
             return;
         }
         if self.swept[i] == 0 {
@@ -335,8 +337,11 @@ impl CoverageGrid {
         self.swept[i] = self.swept[i].saturating_add(1);
         let before = self.swept_by[i];
         if before != id {
-            if let Some(d) = self.disturbed.get_mut(usize::from(before)) {
-                *d = true;
+            let b = usize::from(before);
+            if let Some(d) = self.disturbed.get_mut(b) {
+                if !*d && self.last_spans.get(b).is_some_and(|s| in_spans(s, r, c)) {
+                    *d = true;
+                }
             }
             self.swept_by[i] = id;
         }
@@ -355,7 +360,7 @@ impl CoverageGrid {
         for &(r, c0, c1) in last {
             let row = r * self.columns;
             for i in row + c0..=row + c1 {
-                if self.free[i] {
+                if self.free.get(i) {
                     self.swept_by[i] = 0;
                 }
             }
@@ -381,8 +386,15 @@ impl CoverageGrid {
     /// Whether each cell is floor (not furniture), in the order of
     /// [`CoverageGrid::pass_counts`].
     #[must_use]
-    pub fn free_cells(&self) -> &[bool] {
-        &self.free
+    pub fn free_cells(&self) -> impl ExactSizeIterator<Item = bool> + '_ {
+        (0..self.free.len()).map(|i| self.free.get(i))
+    }
+
+    /// Whether cell `i` (an index into [`CoverageGrid::pass_counts`]) is floor (not
+    /// furniture); `false` past the last cell.
+    #[must_use]
+    pub fn is_free_cell(&self, i: usize) -> bool {
+        self.free.get(i)
     }
 
     /// Cells per row.
@@ -467,6 +479,24 @@ impl CoverageGrid {
     }
 }
 
+/// Whether cell (`r`, `c`) lies in `spans` ((row, first column, last column), rows
+/// ascending, as [`CoverageGrid::sweep_by`] keeps a call's).
+#[inline]
+fn in_spans(spans: &[(usize, usize, usize)], r: usize, c: usize) -> bool {
+    let Some(k) = spans.first().and_then(|s| r.checked_sub(s.0)) else {
+        return false;
+    };
+    // the rows of a call are consecutive but where the footprint misses one
+    let span = match spans.get(k) {
+        Some(s) if s.0 == r => Some(s),
+        _ => spans
+            .binary_search_by_key(&r, |s| s.0)
+            .ok()
+            .and_then(|j| spans.get(j)),
+    };
+    span.is_some_and(|&(_, p0, p1)| c >= p0 && c <= p1)
+}
+
 /// The lesser of two numbers, neither NaN (a comparison: `f64::min` also handles NaN).
 #[inline]
 fn least(a: Real, b: Real) -> Real {
@@ -502,6 +532,7 @@ fn floor(x: Real) -> Real {
 }
 
 mod edges;
+mod free;
 #[cfg(test)]
 mod pass_rule;
 mod spans;

@@ -18,7 +18,7 @@ impl Reference {
         let cells: HashSet<usize> = spans
             .iter()
             .flat_map(|&(r, c0, c1)| (c0..=c1).map(move |c| r * grid.columns() + c))
-            .filter(|&i| grid.free_cells()[i])
+            .filter(|&i| grid.is_free_cell(i))
             .collect();
         let known = sweeper < MAX_SWEEPERS;
         for &i in &cells {

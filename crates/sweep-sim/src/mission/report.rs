@@ -167,7 +167,7 @@ where
     // where the body fits, then grown by one radius
     let fits: Vec<bool> = (0..columns * rows)
         .map(|i| {
-            grid.free_cells()[i] && (clear.holds(i) || floor.disc_is_free(centre_of(i), radius))
+            grid.is_free_cell(i) && (clear.holds(i) || floor.disc_is_free(centre_of(i), radius))
         })
         .collect();
     let reach = (radius / cell).ceil() as isize;
@@ -200,7 +200,7 @@ where
             }
         }
     }
-    for (i, (&f, &passes)) in grid.free_cells().iter().zip(grid.pass_counts()).enumerate() {
+    for (i, (f, &passes)) in grid.free_cells().zip(grid.pass_counts()).enumerate() {
         if !f || (!clear.holds(i) && floor.occupied(centre_of(i))) {
             continue;
         }
