@@ -16,7 +16,13 @@ pub(crate) struct Grid {
     /// The last column's and row's indices, as reals.
     last: (Real, Real),
     columns: usize,
-    cells: Vec<Vec<u32>>,
+    /// Per cell: the first robot filed there ([`NONE`] for none); the others follow
+    /// through `next`, in the order they entered the cell. (One index a cell rather
+    /// than a list a cell: at 100 robots the lists' headers and buffers missed the
+    /// cache on nearly every query.)
+    head: Vec<u32>,
+    /// Per robot: the next robot filed in its cell ([`NONE`] for the last).
+    next: Vec<u32>,
     cell_of: Vec<usize>,
     /// Where a lone robot moved to since its cell was last filed (its cell is not
     /// needed while it is alone: see [`Grid::for_each_near`]).
@@ -25,6 +31,9 @@ pub(crate) struct Grid {
 
 /// At most this many cells along a side.
 const MAX_SIDE: usize = 4096;
+
+/// No robot (the end of a cell's list).
+const NONE: u32 = u32::MAX;
 
 impl Grid {
     /// A grid over `bounds` with cells of about `cell` meters.
@@ -54,7 +63,8 @@ impl Grid {
             inv_cell: 1.0 / cell,
             last: ((columns - 1) as Real, (rows - 1) as Real),
             columns,
-            cells: vec![Vec::new(); columns * rows],
+            head: vec![NONE; columns * rows],
+            next: Vec::new(),
             cell_of: Vec::new(),
             lone_at: None,
         }
@@ -89,8 +99,40 @@ impl Grid {
             self.refile(0, at);
         }
         let c = self.index(p);
-        self.cells[c].push(id as u32);
+        self.next.push(NONE);
+        self.append(id, c);
         self.cell_of.push(c);
+    }
+
+    /// Files robot `id` last in cell `c`'s list.
+    fn append(&mut self, id: usize, c: usize) {
+        self.next[id] = NONE;
+        let mut at = self.head[c];
+        if at == NONE {
+            self.head[c] = id as u32;
+            return;
+        }
+        while self.next[at as usize] != NONE {
+            at = self.next[at as usize];
+        }
+        self.next[at as usize] = id as u32;
+    }
+
+    /// Takes robot `id` out of cell `c`'s list (the others keep their order).
+    fn unlink(&mut self, id: usize, c: usize) {
+        let after = self.next[id];
+        if self.head[c] as usize == id {
+            self.head[c] = after;
+            return;
+        }
+        let mut at = self.head[c];
+        while at != NONE {
+            if self.next[at as usize] as usize == id {
+                self.next[at as usize] = after;
+                return;
+            }
+            at = self.next[at as usize];
+        }
     }
 
     /// Moves robot `id` to `p`.
@@ -107,11 +149,8 @@ impl Grid {
         let c = self.index(p);
         let old = self.cell_of[id];
         if c != old {
-            let list = &mut self.cells[old];
-            if let Some(k) = list.iter().position(|&r| r as usize == id) {
-                list.remove(k);
-            }
-            self.cells[c].push(id as u32);
+            self.unlink(id, old);
+            self.append(id, c);
             self.cell_of[id] = c;
         }
     }
@@ -129,9 +168,11 @@ impl Grid {
         let hi = self.coords(Point2::new(region.max.x + margin, region.max.y + margin));
         for y in lo.1..=hi.1 {
             let row = y * self.columns;
-            for cell in &self.cells[row + lo.0..=row + hi.0] {
-                for &r in cell {
+            for &first in &self.head[row + lo.0..=row + hi.0] {
+                let mut r = first;
+                while r != NONE {
                     visit(r as usize);
+                    r = self.next[r as usize];
                 }
             }
         }
@@ -271,6 +312,24 @@ mod tests {
         v.sort_unstable();
         assert_eq!(v, vec![0, 1]);
         assert!(near(&g, 5.5, 5.5).is_empty());
+    }
+
+    #[test]
+    fn a_cell_lists_its_robots_in_the_order_they_entered() {
+        let (_, mut g) = ten_metres();
+        for (id, x) in [(0, 0.2), (1, 0.4), (2, 0.6), (3, 5.5)] {
+            g.insert(id, Point2::new(x, 0.5));
+        }
+        assert_eq!(near(&g, 0.5, 0.5), vec![0, 1, 2]);
+        // the middle one leaves and comes back: last now; the first leaves too
+        g.update(1, Point2::new(5.2, 0.5));
+        g.update(0, Point2::new(5.7, 0.5));
+        assert_eq!(near(&g, 0.5, 0.5), vec![2]);
+        assert_eq!(near(&g, 5.5, 0.5), vec![3, 1, 0]);
+        g.update(1, Point2::new(0.3, 0.5));
+        g.update(3, Point2::new(0.8, 0.5));
+        assert_eq!(near(&g, 0.5, 0.5), vec![2, 1, 3]);
+        assert_eq!(near(&g, 5.5, 0.5), vec![0]);
     }
 
     #[test]
