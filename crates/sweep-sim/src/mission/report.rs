@@ -168,7 +168,7 @@ where
     // where the body fits, then grown by one radius
     let mut fits: Vec<bool> = (0..columns * rows)
         .map(|i| {
-            grid.free_cells()[i] && (clear.holds(i) || floor.disc_is_free(centre_of(i), radius))
+            grid.is_free_cell(i) && (clear.holds(i) || floor.disc_is_free(centre_of(i), radius))
         })
         .collect();
     let got_to = places_got_to(&fits, (columns, rows), cell_of(grid, robots));
@@ -210,7 +210,7 @@ where
             }
         }
     }
-    for (i, (&f, &passes)) in grid.free_cells().iter().zip(grid.pass_counts()).enumerate() {
+    for (i, (f, &passes)) in grid.free_cells().zip(grid.pass_counts()).enumerate() {
         if !f || (!clear.holds(i) && floor.occupied(centre_of(i))) {
             continue;
         }
