@@ -227,9 +227,24 @@ impl TimeStep {
             starts.extend(r.came_from.map(NodeId::Sector));
         }
         starts.extend(busy_robots.iter().map(|&(i, _)| state.robots[i].node));
+        let (nodes, sectors) = (world.node_count(), world.sector_count());
         let goals: Vec<SectorId> = dirty
             .into_iter()
-            .filter(|&g| starts.iter().any(|&n| path(g, n).is_finite()))
+            .filter(|&g| {
+                match world
+                    .shortest_path_row(NodeId::Sector(g))
+                    .filter(|row| row.len() == nodes)
+                {
+                    // the world's row from g, read once: the costs `path` looks up
+                    Some(row) => starts.iter().any(|&n| {
+                        world.contains(n)
+                            && row
+                                .get(n.dense_index(sectors))
+                                .is_some_and(|c| c.is_finite())
+                    }),
+                    None => starts.iter().any(|&n| path(g, n).is_finite()),
+                }
+            })
             .collect();
         let clean: Vec<Real> = goals
             .iter()
