@@ -39,7 +39,7 @@ pub(crate) struct Start {
     /// The sector behind, for a robot in a door (see [`Legs::leaving_node`]).
     pub(crate) back: Option<SectorId>,
     /// The goal (index) the robot is given first, before the greedy shares the rest:
-    /// the goal it stands in, reached on its way there (see [`crate::TimeAware`]).
+    /// the dirty goal it stands in, when [`crate::Claims`] says it claims it.
     pub(crate) claim: Option<usize>,
 }
 
