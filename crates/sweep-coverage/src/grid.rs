@@ -371,6 +371,13 @@ impl CoverageGrid {
         self.index(p).map_or(0, |i| self.swept[i])
     }
 
+    /// The index of the cell containing `p` into [`CoverageGrid::pass_counts`] (and
+    /// [`CoverageGrid::is_free_cell`]); `None` outside the grid.
+    #[must_use]
+    pub fn cell_index(&self, p: Point2) -> Option<usize> {
+        self.index(p)
+    }
+
     /// The pass count of every cell, row by row from the bottom (`min.y`), each row
     /// from `min.x`: [`CoverageGrid::columns`] × [`CoverageGrid::rows`] values, for heat
     /// maps.

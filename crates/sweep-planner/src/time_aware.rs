@@ -275,8 +275,9 @@ impl TimeStep {
                     .last()
                     .map_or((NodeId::Sector(SectorId(0)), None), |c| (c.node, c.back));
                 let claim = match (state.robots[i].node, heading.get(i).copied().flatten()) {
+                    // the goals are in sector order (`uncleaned_goals`, filtered)
                     (NodeId::Sector(s), h) if claims == Claims::Standing || h == Some(s) => {
-                        goals.iter().position(|&g| g == s)
+                        goals.binary_search(&s).ok()
                     }
                     _ => None,
                 };

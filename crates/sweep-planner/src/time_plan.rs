@@ -513,7 +513,7 @@ impl Search<'_> {
         let finish = self.finish[trial.r];
         let mut into = legs.leaving_start(start, job);
         // nothing goes before a claimed first job
-        let first = usize::from(start.claim.is_some() && route.first() == start.claim.as_ref());
+        let first = usize::from(start.claim.is_some_and(|c| route.first() == Some(&c)));
         if let (true, Some(row)) = (legs.symmetric(), legs.kept_row(job)) {
             // the estimate, finish + clean + into + out − leg, against the bar: only the
             // detour into + out − leg is summed per position

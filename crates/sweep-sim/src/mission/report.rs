@@ -142,7 +142,7 @@ pub struct MissionReport {
 /// whole body fits (`floor.disc_is_free`) and which the body can get to from where a
 /// robot is (`robots`, true positions), through such points — so neither the strip
 /// behind a desk narrower than the robot nor a pocket behind a slot narrower than it
-/// counts against it. In a sector no robot can reach (`reachable[sector]` false: behind
+/// counts against it. In a sector no robot can reach (`reachable_sectors[k]` false: behind
 /// doors found closed) every point where the body fits counts, as if it could get there.
 pub(crate) fn sector_coverage<T, G>(
     map: &T,
@@ -171,7 +171,8 @@ where
             grid.is_free_cell(i) && (clear.holds(i) || floor.disc_is_free(centre_of(i), radius))
         })
         .collect();
-    let got_to = places_got_to(&fits, (columns, rows), cell_of(grid, robots));
+    let robot_cells = robots.iter().map(|&p| grid.cell_index(p)).collect();
+    let got_to = places_got_to(&fits, (columns, rows), robot_cells);
     for (i, f) in fits.iter_mut().enumerate() {
         if *f && !got_to[i] {
             let sector = map.sector_at(centre_of(i)).map(sweep_core::SectorId::index);
@@ -250,21 +251,6 @@ where
 const SMALL_BLOCK: usize = 4;
 /// See [`SMALL_BLOCK`].
 const SMALL_PER_LARGE: usize = 4;
-
-/// Per point of `points`, the cell of `grid` it lies in (`None` off the grid).
-fn cell_of(grid: &CoverageGrid, points: &[Point2]) -> Vec<Option<usize>> {
-    let (columns, rows, cell, origin) =
-        (grid.columns(), grid.rows(), grid.cell(), grid.bounds().min);
-    points
-        .iter()
-        .map(|p| {
-            let (x, y) = ((p.x - origin.x) / cell, (p.y - origin.y) / cell);
-            // NaN and points off the grid fail the range test
-            let on = (0.0..columns as Real).contains(&x) && (0.0..rows as Real).contains(&y);
-            on.then(|| y as usize * columns + x as usize)
-        })
-        .collect()
-}
 
 /// The cells where the body fits (`fits`, a `columns` × `rows` grid) that it can get to
 /// from `starts` through such cells, 8-connected: from each start's cell, or, where the
