@@ -251,8 +251,10 @@ fn default_office_runs() -> &'static [sweep::sim::mission::MissionReport] {
 }
 
 /// Systematic lanes (`office_sim`'s default) clean the paper office as well as the
-/// random walk and in well under half its time (seed 1 takes the random walk 3,720 s),
-/// on every one of seeds 0-9 (docs/experiments.md: 1,045-1,226 s over seeds 0-19).
+/// random walk and in well under half its time (seed 1 takes `--paper` 4,157 s),
+/// on every one of seeds 0-9 (docs/experiments.md: 984-1,188 s over seeds 0-19), and
+/// every reachable sector to issue 14's 95 % (lowest 95.6 %, 2026-12-24; 93 % before
+/// the lanes were laid as far apart as asked and the estimate filtered).
 #[test]
 fn systematic_lanes_clean_the_office_in_under_half_the_random_walks_time() {
     for (seed, report) in default_office_runs().iter().enumerate() {
@@ -263,7 +265,7 @@ fn systematic_lanes_clean_the_office_in_under_half_the_random_walks_time() {
         );
         for s in report.sectors.iter().filter(|s| s.reachable) {
             assert!(
-                s.coverage >= 0.93,
+                s.coverage >= 0.95,
                 "seed {seed}: {} covered {:.3}",
                 s.id,
                 s.coverage
@@ -279,8 +281,8 @@ fn systematic_lanes_clean_the_office_in_under_half_the_random_walks_time() {
 
 /// Under `TurnThroughPriority` the emergency stop's turn on the spot gives way to the
 /// lanes' own: over seeds 0-9 the office is done sooner in all than under the paper's
-/// fixed priority (`office_sim`'s default since 2026-12-24; measured 11,384 s against
-/// 11,631 s). Seed by seed either arbiter may win, and the gain is small: over seeds
+/// fixed priority (`office_sim`'s default since 2026-12-24; measured 10,953 s against
+/// 11,328 s, 11,384 s against 11,631 s before the exact lanes). Seed by seed either arbiter may win, and the gain is small: over seeds
 /// 0-9 the medians are 1,151 s against 1,127 s, over seeds 0-19 1,134 s against
 /// 1,160 s (docs/experiments.md).
 #[test]

@@ -119,7 +119,7 @@ fn office_digest(seed: u64) -> (u64, Real) {
 fn office_sim_seed_1_trace_is_pinned() {
     let (digest, seconds) = office_digest(1);
     assert_eq!(
-        digest, 0xab0e_756e_f468_86e5,
+        digest, 0x24aa_214d_3218_2f64,
         "office seed 1 ({seconds} s): digest {digest:#018x}"
     );
 }
@@ -128,7 +128,7 @@ fn office_sim_seed_1_trace_is_pinned() {
 fn office_sim_seed_7_trace_is_pinned() {
     let (digest, seconds) = office_digest(7);
     assert_eq!(
-        digest, 0x1f3f_d6cc_c898_eb72,
+        digest, 0xe254_524f_36d0_d7f9,
         "office seed 7 ({seconds} s): digest {digest:#018x}"
     );
 }

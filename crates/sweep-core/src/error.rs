@@ -20,6 +20,16 @@ pub enum Error {
         /// The value given.
         value: f64,
     },
+    /// A number above the largest value it may take.
+    #[error("{what} must be at most {max}, got {value}")]
+    TooLarge {
+        /// Which quantity.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+        /// The largest value allowed.
+        max: f64,
+    },
     /// A proximity sensor of a [`SensorLayout`](crate::sensor::SensorLayout) with a bad
     /// number, or a group index naming no sensor.
     #[error("sensor {index}: {what}")]

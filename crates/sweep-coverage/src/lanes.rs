@@ -37,8 +37,10 @@ pub struct LanesParams {
     /// and obstacles at a lane's cells. Default 0.1: close enough that the strip
     /// along a wall is swept, far enough that the estimate's error rarely bumps.
     pub clearance_radii: Real,
-    /// A sensor pointing ahead that reads this many counts above its ambient level sees
-    /// an obstacle. Default 250: a few centimetres from a white surface.
+    /// A sensor that reads this many counts above its ambient level sees an obstacle
+    /// (those pointing ahead, and every other one that sees no farther than the body's
+    /// radius: those on the sides map a piece of furniture's sides as the robot passes
+    /// them). Default 250: a few centimetres from a white surface.
     pub obstacle_level: u16,
     /// The obstacle is marked this far beyond the body's rim along the sensor's axis (in
     /// body radii). Default 0.1.
@@ -163,11 +165,11 @@ enum Phase {
 
 /// Systematic coverage of a known region: the region's cells
 /// ([`CoverageStrategy::begin`]) are laid with boustrophedon lanes along its longer
-/// side, one body diameter apart less [`LanesParams::overlap`]; the robot drives the
-/// nearest lane still to do (by a shortest path through the cells it knows are free)
-/// to its end, then the next, on the pose estimate it is given. The sensors pointing
-/// ahead and the bumps mark obstacles the map does not have (furniture): a lane ends
-/// before them and the paths go around. When no lane is left it visits the gaps the
+/// side, at most one body diameter apart less [`LanesParams::overlap`] and as few as
+/// that allows; the robot drives the nearest lane still to do (by a shortest path
+/// through the cells it knows are free) to its end, then the next, on the pose
+/// estimate it is given. The proximity sensors and the bumps mark obstacles the map
+/// does not have (furniture): a lane ends before them and the paths go around. When no lane is left it visits the gaps the
 /// footprint left, then says it is [finished](CoverageStrategy::finished) — once it has
 /// swept [`LanesParams::finish_share`] of what it can reach; short of that it walks as
 /// the paper's random walk does and plans again now and then. Without a region (no
@@ -283,8 +285,7 @@ impl Lanes {
         self.map.as_ref().map_or(1.0, RegionMap::swept_share)
     }
 
-    /// Marks what the sensors pointing ahead and a bump found. Returns whether an
-    /// obstacle is new.
+    /// Marks what the sensors and a bump found. Returns whether an obstacle is new.
     fn sense(&mut self, percept: &CoveragePercept<'_>) -> bool {
         let Some(map) = self.map.as_mut() else {
             return false;
@@ -293,13 +294,17 @@ impl Lanes {
         let pose = percept.odometry;
         let mut new = false;
         let reach = self.radius * (1.0 + p.obstacle_range_radii);
-        for i in percept.layout.ahead() {
+        for (i, sensor) in percept.layout.sensors().iter().enumerate() {
+            // a sensor not pointing ahead marks only when it sees no farther than the
+            // body's radius: a reading from one that sees farther says too little of
+            // where its obstacle is for a mark (the side ones would seal off floor)
+            if sensor.range > self.radius && !percept.layout.ahead().any(|j| j == i) {
+                continue;
+            }
             if self.ambient.level(percept.proximity, i) < p.obstacle_level {
                 continue;
             }
-            let Some(bearing) = percept.layout.bearing(i) else {
-                continue;
-            };
+            let bearing = sensor.bearing;
             let at =
                 pose.transform_point(&Point2::new(reach * bearing.cos(), reach * bearing.sin()));
             if !map.near_boundary(at) {
@@ -388,7 +393,11 @@ impl Lanes {
                     anchor = corner;
                 }
             }
-            self.plan.push_back(map.centre(target));
+            self.plan.push_back(if gaps {
+                map.centre(target)
+            } else {
+                map.goal_point(target)
+            });
             if !gaps && map.is_lane(target) {
                 let end = map.run_end(target);
                 if end != target {

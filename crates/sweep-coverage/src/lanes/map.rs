@@ -58,6 +58,9 @@ pub(super) struct RegionMap {
     lane: Vec<bool>,
     /// A lane cell the robot's centre passed close to.
     done: Vec<bool>,
+    /// Per row (or column, as the lanes run) of cells: where its lane's line lies
+    /// across the lanes (NaN off the lanes).
+    lane_line: Vec<Real>,
     /// How often a target at the cell failed.
     tries: Vec<u8>,
     /// Distance of a target's centre from walls and obstacles (in meters).
@@ -119,6 +122,7 @@ impl RegionMap {
             swept: vec![false; n],
             lane: vec![false; n],
             done: vec![false; n],
+            lane_line: vec![Real::NAN; nx.max(ny)],
             tries: vec![0; n],
             clear,
             pass,
@@ -191,9 +195,13 @@ impl RegionMap {
         }
     }
 
-    /// Marks the lane cells: rows (or columns) of cells at most `spacing` apart (in
-    /// whole cells, so that rounding never widens a gap), the outer ones the nearest to
-    /// `clear` from the bounds' edges on the room's side.
+    /// Marks the lane cells: the outer rows (or columns) the nearest to `clear` from the
+    /// bounds' edges on the room's side, and between them as few lanes as keep their
+    /// lines at most `spacing` apart, evenly spaced. A lane's line lies within half a
+    /// cell of its row's centres: the robot drives the line (see [`Self::goal_point`]),
+    /// so rounding to cells neither widens a gap nor adds a lane. (Spaced in whole
+    /// cells instead, the lanes of a 3.75 m room were 0.28 m apart for a 0.34 m body,
+    /// 13 of them where 12 keep the overlap asked for.)
     fn lay_lanes(&mut self, region: &CoverageRegion<'_>, spacing: Real) {
         let b = region.bounds;
         let (lo, hi, origin) = if self.along_x {
@@ -213,17 +221,25 @@ impl RegionMap {
             row_at(lo + self.clear, true),
             row_at(hi - self.clear, false),
         );
-        let rows: Vec<usize> = if first >= last {
-            vec![row_at(0.5 * (lo + hi), false)]
+        let row_centre = |row: usize| origin + (row as Real + 0.5) * self.cell;
+        let lines: Vec<(usize, Real)> = if first >= last {
+            let row = row_at(0.5 * (lo + hi), false);
+            vec![(row, row_centre(row))]
         } else {
-            let step = (spacing / self.cell).floor().max(1.0);
-            let span = (last - first) as Real;
-            let count = (span / step).ceil() as usize + 1;
+            // as few lanes as keep them at most `spacing` apart, evenly between the
+            // outer rows' centres: each on the row nearest its line, driven on the line
+            let (a, b) = (row_centre(first), row_centre(last));
+            let count = ((b - a) / spacing - 1e-9).ceil().max(1.0) as usize + 1;
             (0..count)
-                .map(|k| first + (span * k as Real / (count - 1) as Real).round() as usize)
+                .map(|k| {
+                    let at = a + (b - a) * k as Real / (count - 1) as Real;
+                    let row = ((at - origin) / self.cell - 0.5).round().max(0.0) as usize;
+                    (row.clamp(first, last), at)
+                })
                 .collect()
         };
-        for row in rows {
+        for (row, at) in lines {
+            self.lane_line[row] = at;
             for u in 0..along {
                 let k = if self.along_x {
                     row * self.nx + u
@@ -240,6 +256,27 @@ impl RegionMap {
         let i = (k % self.nx).checked_add_signed(isize::try_from(di).ok()?)?;
         let j = (k / self.nx).checked_add_signed(isize::try_from(dj).ok()?)?;
         (i < self.nx && j < self.ny).then_some(j * self.nx + i)
+    }
+
+    /// Where the robot's centre aims for at cell `k`: on a lane, the point of the
+    /// lane's line level with the cell's centre; elsewhere the centre.
+    pub(super) fn goal_point(&self, k: Cell) -> Point2 {
+        let c = self.centre(k);
+        let row = if self.along_x {
+            k / self.nx
+        } else {
+            k % self.nx
+        };
+        match self.lane_line.get(row) {
+            Some(&at) if self.lane[k] && at.is_finite() => {
+                if self.along_x {
+                    Point2::new(c.x, at)
+                } else {
+                    Point2::new(at, c.y)
+                }
+            }
+            _ => c,
+        }
     }
 
     /// The centre of cell `k`.
@@ -509,11 +546,11 @@ impl RegionMap {
     }
 
     /// Where a lane run ending at cell `end` (coming from `from`) ends: the cell's
-    /// centre, moved on along the lane to `clear` from the wall when the wall is what
+    /// [goal point](Self::goal_point), moved on along the lane to `clear` from the wall when the wall is what
     /// ends it (so the last half cell along a wall is swept too).
     pub(super) fn run_end_point(&self, from: Cell, end: Cell) -> Point2 {
-        let centre = self.centre(end);
-        let dir = centre - self.centre(from);
+        let centre = self.goal_point(end);
+        let dir = centre - self.goal_point(from);
         let len = dir.norm();
         if len <= 0.0 {
             return centre;
@@ -600,5 +637,52 @@ impl RegionMap {
                 let p = self.centre(k);
                 self.inside[k] == (b.contains(&p) && region.cells.is_none_or(|c| c.contains(p)))
             })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sweep_core::Rect;
+
+    /// The lanes' lines of `map`, across the lanes, in order.
+    fn lines(map: &RegionMap) -> Vec<Real> {
+        map.lane_line
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite())
+            .collect()
+    }
+
+    #[test]
+    fn lanes_are_as_few_as_keep_them_the_spacing_apart_and_driven_on_their_lines() {
+        // the office's rooms (3.75 m across the lanes) and corridor parts (2 m), the
+        // vacuum's 0.17 m radius, Lanes' defaults: cells of 42.5 mm, lanes at most
+        // 306 mm apart, the outer ones 187 mm from the walls
+        let (r, spacing) = (0.17, 0.306);
+        for (width, height, count) in [(3.75, 4.0, 12), (3.75, 2.0, 7), (2.0, 1.0, 3)] {
+            let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(width, height)).unwrap();
+            let region = CoverageRegion::new(room, None, r, 0.3);
+            let map = RegionMap::new(&region, 0.25 * r, spacing, 1.1 * r, 1.025 * r);
+            let lines = lines(&map);
+            assert_eq!(lines.len(), count, "{width} x {height}: {lines:?}");
+            let gaps: Vec<Real> = lines.windows(2).map(|w| w[1] - w[0]).collect();
+            for g in &gaps {
+                // evenly spread, none wider than asked, and one lane fewer would be
+                assert!((g - gaps[0]).abs() < 1e-9 && *g <= spacing, "{gaps:?}");
+            }
+            let span = lines[count - 1] - lines[0];
+            assert!(
+                span / (count - 2) as Real > spacing,
+                "{count} lanes are one too many"
+            );
+            // the robot aims for the line, within half a cell of its row's centres
+            for k in (0..map.lane.len()).filter(|&k| map.lane[k]) {
+                let (goal, centre) = (map.goal_point(k), map.centre(k));
+                let across = if map.along_x { goal.y } else { goal.x };
+                assert!(lines.iter().any(|l| (l - across).abs() < 1e-12));
+                assert!((goal - centre).norm() <= 0.5 * map.cell + 1e-12);
+            }
+        }
     }
 }

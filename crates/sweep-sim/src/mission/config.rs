@@ -10,7 +10,7 @@ use sweep_core::Real;
 /// The default step (in seconds): 50 Hz control, as the paper's robots.
 pub const DEFAULT_DT: Real = 0.02;
 /// The default coverage a robot's own estimate must reach to end a `Clean`.
-pub const DEFAULT_CLEAN_TARGET: Real = 0.97;
+pub const DEFAULT_CLEAN_TARGET: Real = 0.98;
 /// The default cell of the ground-truth coverage grid (in meters).
 pub const DEFAULT_COVERAGE_CELL: Real = 0.02;
 /// The default limit of simulated time (in seconds).
