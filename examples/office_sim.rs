@@ -92,6 +92,10 @@ struct Args {
 
 /// A vacuum robot's cruise speed, and the cleaning speed of the physical bound (m/s).
 const VACUUM_CRUISE: Real = 0.25;
+/// The Kheperas' `Clean` ends at 97 % on their own estimate, not the default 98 %: at
+/// 1/5 scale the fixes' 2 cm error is more than half the body's radius, and the last
+/// point took seeds 0-9 from 1,103 to 1,394 s at the median (docs/hybrid.md).
+const KHEPERA_CLEAN_TARGET: Real = 0.97;
 
 /// The coverage strategy of each robot's `Clean`; the random walk runs at `cruise`.
 fn coverage_factory(
@@ -475,6 +479,11 @@ fn main() -> ExitCode {
     let config = HybridConfig {
         seed: args.seed,
         robot,
+        clean_target: if args.khepera {
+            KHEPERA_CLEAN_TARGET
+        } else {
+            sweep::sim::mission::DEFAULT_CLEAN_TARGET
+        },
         cleaning_speed: Some(cruise),
         arbiter: args.arbiter.choice(),
         max_seconds: args.max_seconds,
