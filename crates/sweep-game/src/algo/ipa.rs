@@ -32,11 +32,13 @@ use super::nplayer::{OnTables, Tables, finish_with, tables_solver};
 ///
 /// **The iteration.** From the centroid, each step solves the approximation at `σ` and
 /// moves to `σ + α (τ − σ)` with the largest `α` of `1, ½, ¼, ⅛` that lowers the
-/// regret (a damping of Govindan and Wilson's method, which Gambit applies in the
-/// Kohlberg–Mertens coordinates instead, with a fixed `α = 0.2`). Once the regret is
+/// Lyapunov function `L(σ) = Σ_i Σ_a max(0, c_i(σ) − c_i(a, σ_{-i}))²` of Gambit's
+/// `liap` (a damping of Govindan and Wilson's method, which Gambit applies in the
+/// Kohlberg–Mertens coordinates instead, with a fixed `α = 0.2`; `L` is smooth where
+/// the largest regret has kinks, so fewer steps fail: docs/validation.md). Once the regret is
 /// below 10⁻³ of the cost range, every step also tries the polish (Newton's method on
 /// the indifference equations of the support). The damped iteration can cycle between
-/// equilibria of successive approximations (a step that lowers the regret is then not
+/// equilibria of successive approximations (a step that lowers `L` is then not
 /// found): when none does, it restarts from a random profile with a new covering vector
 /// (both seeded). The run ends as soon as a profile's regret is at most
 /// `tolerance × (max cost − min cost)`, with
@@ -149,22 +151,23 @@ fn toward(a: &[Vec<f64>], b: &[Vec<f64>], alpha: f64, out: &mut Vec<Vec<f64>>) {
 /// The shortest damping factor of the iteration, `α ≥ MIN_ALPHA`.
 const MIN_ALPHA: f64 = 1.0 / 8.0;
 
-/// The damped step from `sigma` (of regret `regret`) toward the approximation's
-/// equilibrium `tau`: `sigma + α (tau − sigma)` into `work.cand`, and its regret, for
-/// the largest `α` of `1, ½, …, MIN_ALPHA` that lowers the regret; `None` if none does.
+/// The damped step from `sigma` (of Lyapunov function `merit`) toward the
+/// approximation's equilibrium `tau`: `sigma + α (tau − sigma)` into `work.cand`, and
+/// its regret and Lyapunov function ([`Tables::regret_and_lyapunov`]), for the largest
+/// `α` of `1, ½, …, MIN_ALPHA` that lowers the Lyapunov function; `None` if none does.
 fn damped_step(
     t: &Tables,
     sigma: &[Vec<f64>],
     tau: &[Vec<f64>],
-    regret: f64,
+    merit: f64,
     work: &mut Work,
-) -> Option<f64> {
+) -> Option<(f64, f64)> {
     let mut alpha = 1.0;
     while alpha >= MIN_ALPHA {
         toward(sigma, tau, alpha, &mut work.cand);
-        let r = t.regret_with(&work.cand, &mut work.regret);
-        if r < regret {
-            return Some(r);
+        let (r, l) = t.regret_and_lyapunov(&work.cand, &mut work.regret);
+        if l < merit {
+            return Some((r, l));
         }
         alpha /= 2.0;
     }
@@ -190,7 +193,7 @@ impl IteratedPolymatrix {
             .map(|&k| vec![1.0 / k as f64; k])
             .collect();
         let mut work = Work::default();
-        let mut regret = t.regret_with(&sigma, &mut work.regret);
+        let (mut regret, mut merit) = t.regret_and_lyapunov(&sigma, &mut work.regret);
         let mut best = (regret, sigma.clone());
         // the previous approximation's complementary basis (none after a restart)
         let mut basis: Option<Vec<usize>> = None;
@@ -203,7 +206,7 @@ impl IteratedPolymatrix {
                 // another ray from another start
                 covering = (0..t.d).map(|_| 1.0 + 0.5 * rng.next_f64()).collect();
                 sigma = t.space.actions().iter().map(|&k| rng.simplex(k)).collect();
-                regret = t.regret_with(&sigma, &mut work.regret);
+                (regret, merit) = t.regret_and_lyapunov(&sigma, &mut work.regret);
                 basis = None;
                 restart = false;
             }
@@ -216,13 +219,14 @@ impl IteratedPolymatrix {
                 break;
             };
             basis = Some(next_basis);
-            // every step lowers the regret; where none does, the iteration would cycle
-            let Some(r) = damped_step(t, &sigma, &tau, regret, &mut work) else {
+            // every step lowers the Lyapunov function; where none does, the iteration
+            // would cycle
+            let Some((r, l)) = damped_step(t, &sigma, &tau, merit, &mut work) else {
                 restart = true;
                 continue;
             };
             std::mem::swap(&mut sigma, &mut work.cand);
-            regret = r;
+            (regret, merit) = (r, l);
             if regret < best.0 {
                 best.0 = regret;
                 best.1.clone_from(&sigma);

@@ -100,6 +100,30 @@ impl Tables {
 
     /// [`Tables::regret`] in the buffers `work` (the expected costs and their scratch).
     pub(crate) fn regret_with(&self, sigma: &[Vec<f64>], work: &mut (Vec<f64>, Scratch)) -> f64 {
+        self.regret_and(sigma, work, |_, _| 0.0).0
+    }
+
+    /// [`Tables::regret_with`], and the Lyapunov function of Gambit's `liap`,
+    /// `L(σ) = Σ_i Σ_a max(0, c_i(σ) − c_i(a, σ_{-i}))²` (the squared gains of every
+    /// pure deviation; 0 exactly at an equilibrium), on the rescaled costs.
+    pub(crate) fn regret_and_lyapunov(
+        &self,
+        sigma: &[Vec<f64>],
+        work: &mut (Vec<f64>, Scratch),
+    ) -> (f64, f64) {
+        self.regret_and(sigma, work, |c, mine| {
+            c.iter().map(|&x| (mine - x).max(0.0).powi(2)).sum()
+        })
+    }
+
+    /// The largest regret at `sigma` and the sum over the players of
+    /// `extra(costs of i's actions, i's expected cost)`, in the buffers `work`.
+    fn regret_and(
+        &self,
+        sigma: &[Vec<f64>],
+        work: &mut (Vec<f64>, Scratch),
+        extra: impl Fn(&[f64], f64) -> f64,
+    ) -> (f64, f64) {
         let (flat, w) = work;
         self.action_costs_into(sigma, flat, w);
         self.offsets
@@ -109,9 +133,9 @@ impl Tables {
                 let c = &flat[o..o + s.len()];
                 let mine: f64 = c.iter().zip(s).map(|(a, b)| a * b).sum();
                 let best = c.iter().copied().fold(f64::INFINITY, f64::min);
-                mine - best
+                (mine - best, extra(c, mine))
             })
-            .fold(0.0, f64::max)
+            .fold((0.0, 0.0), |(r, l), (a, b)| (f64::max(r, a), l + b))
     }
 
     /// [`Tables::polish_on`] the support of `start` (probabilities above 1e-5, then
