@@ -74,3 +74,30 @@ fn a_trace_whose_step_no_longer_moves_it_ends() {
     let r = max_regret(&g, &s.mixed()[0], &limits).unwrap();
     assert!(r <= 1e-9 * range(&g), "{r}");
 }
+
+#[test]
+fn a_trace_that_leaves_the_branch_is_traced_again_carefully() {
+    // seeds 38 (3 × 3) and 126 (3 × 4) of `nplayer_check`: the usual step control
+    // (steps doubling up to ~100) follows seed 38's branch over a fold at λ ≈ 489 and
+    // back down, then a long step jumps onto the branch's first sheet, which it follows
+    // backwards through the centroid to λ ≈ −1.5e6, where the step collapses (regret 0.31
+    // of the range). The second trace, at most ~10° of turn per step and a first
+    // correction of at most 0.3 h, stays on the branch to its end.
+    let no_fallback = LogitQre {
+        pure_fallback: false,
+        ..LogitQre::default()
+    };
+    for (actions, seed) in [(&[3, 3, 3][..], 38), (&[4, 4, 4][..], 126)] {
+        let g = random_game(actions, 100, seed);
+        let limits = Limits::default().with_max_iterations(10_000);
+        let s = no_fallback.solve(&g, &limits).unwrap();
+        assert!(
+            s.is_complete(),
+            "seed {seed}: {:?} after {}",
+            s.termination,
+            s.iterations
+        );
+        let r = max_regret(&g, &s.mixed()[0], &limits).unwrap();
+        assert!(r <= 1e-9 * range(&g), "seed {seed}: {r}");
+    }
+}

@@ -32,11 +32,15 @@ use super::regret::max_regret;
 /// trace moves away beyond `on_branch` (branches pass near equilibria at turning points
 /// and leave again). Otherwise tracing goes on to the tolerance (an earlier,
 /// unchecked polish could jump to another equilibrium than the branch's, as on Gambit's
-/// `g3.nfg` and `perfect3.nfg`). If λ
-/// passes
-/// `max_lambda` or the step size collapses — below `1e-12 × (1 + |z|)`, where a step no
-/// longer moves the point in floating point (the trace stalls: 3 of 1,000 seeded random
-/// games of 3–4 players, docs/validation.md) — its end is polished, and if that fails
+/// `g3.nfg` and `perfect3.nfg`). Where the step size collapses — below
+/// `1e-12 × (1 + |z|)`, where a step no longer moves the point in floating point — at a
+/// regret above 10⁻⁴ of the range, the trace has left the branch (a long step across a
+/// fold landed on another sheet of it), and the branch is traced again from the start
+/// with a careful step control: a step whose tangent turns by more than about 10°, or
+/// whose first Newton correction is longer than 0.3 times the step, is taken again with
+/// half the step (docs/validation.md: this ends 5 of the 6 stalls over 2,000 seeded
+/// random games of 3–4 players). If λ passes `max_lambda` or the (last) trace stalls,
+/// its end is polished, and if that fails
 /// the pure equilibrium nearest the end is reported instead when the game has one (found
 /// by [`PureNash`] within the limits; it is exact, and off the branch unless the end is
 /// that pure profile). Otherwise, or when
@@ -218,10 +222,6 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
         "logit-qre"
     }
 
-    #[allow(
-        clippy::too_many_lines,
-        reason = "one continuation loop, clearer in one piece"
-    )]
     fn solve_with(
         &self,
         game: &G,
@@ -231,84 +231,173 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
         let br = Branch {
             t: Tables::new(game, limits)?,
         };
-        let (n, d, range) = (br.n, br.d, br.range);
-        let target = self.tolerance * range;
         let mut run = Run::new(limits, on_equilibrium);
-        let mut z = vec![0.0; d + 1];
-        for i in 0..n {
+        let mut z = vec![0.0; br.d + 1];
+        for i in 0..br.n {
             let k = br.space.actions()[i];
             for a in 0..k {
                 z[br.offsets[i] + a] = -(k as f64).ln();
             }
         }
-        // reports the better of the traced profile and its polished version
-        let report = |run: &mut Run<'_>, z: &[f64], t: Termination| -> Result<Termination, Error> {
-            let mut profile = br.profile(z);
-            let mut regret = max_regret(game, &profile, limits)?;
-            if let Some(p) = polish_on_branch(self, &br, &profile, regret) {
-                let r = max_regret(game, &p, limits)?;
-                if r < regret {
-                    (profile, regret) = (p, r);
-                }
-            }
-            // A stalled trace falls back to a pure equilibrium (exact) where one exists:
-            // the one nearest the trace's end (on the branch when the end is pure).
-            if regret > target && t == Termination::Stalled && self.pure_fallback {
-                if let Ok(pure) = PureNash.solve(game, limits) {
-                    let mut nearest: Option<(f64, MixedProfile)> = None;
-                    for p in pure.pure() {
-                        let q = MixedProfile::pure(game, &p)?;
-                        let dist = q.distance(&profile);
-                        if nearest.as_ref().is_none_or(|(d, _)| dist < *d) {
-                            nearest = Some((dist, q));
-                        }
-                    }
-                    if let Some((_, q)) = nearest {
-                        profile = q;
-                        regret = max_regret(game, &profile, limits)?;
-                    }
-                }
-            }
-            let t = if regret <= target {
-                Termination::Complete
-            } else {
-                t
-            };
-            Ok(run
-                .report(Equilibrium::Mixed { profile, regret })
-                .unwrap_or(t))
+        let at = Traced {
+            q: self,
+            br: &br,
+            game,
+            limits,
         };
+        if max_regret(game, &br.profile(&z), limits)? <= self.tolerance * br.range {
+            let t = at.report(&mut run, &z, Termination::Complete)?;
+            return Ok(run.finish(t));
+        }
+        // a trace that stalls far from any equilibrium (it has left the branch) is
+        // traced again from the start with the careful step control; the end of the
+        // last trace is reported
+        let mut end = z.clone();
+        for control in [Control::USUAL, Control::CAREFUL] {
+            match at.trace(&mut run, &z, control)? {
+                TraceEnd::Reported(t) => return Ok(run.finish(t)),
+                TraceEnd::Stalled(e) => {
+                    let far = br.regret(br.profile(&e).probabilities()) > LEFT_THE_BRANCH;
+                    end = e;
+                    if !far {
+                        break;
+                    }
+                }
+            }
+        }
+        let t = at.report(&mut run, &end, Termination::Stalled)?;
+        Ok(run.finish(t))
+    }
+}
+
+/// A trace that stalls at a regret above this fraction of the cost range has left the
+/// branch (it ends near an equilibrium otherwise) and is traced again carefully.
+const LEFT_THE_BRANCH: f64 = 1e-4;
+
+/// The step control of a trace.
+#[derive(Debug, Clone, Copy)]
+struct Control {
+    /// A step whose new tangent makes an angle with the last one whose cosine is below
+    /// this is taken again with half the step.
+    min_turn_cos: f64,
+    /// A corrector whose first Newton correction is longer than this times the step
+    /// length is abandoned and the step halved (the predicted point was too far from the
+    /// branch: the corrector could land on another sheet of it).
+    first_correction: f64,
+}
+
+impl Control {
+    /// The usual control: no limit on the turn, a first correction up to half the step
+    /// (at least ½).
+    const USUAL: Self = Self {
+        min_turn_cos: -1.0,
+        first_correction: f64::INFINITY,
+    };
+    /// After a stall: turns of at most about 10° per step, a first correction of at most
+    /// 0.3 times the step (the distance-to-curve rule of Allgower and Georg).
+    const CAREFUL: Self = Self {
+        min_turn_cos: 0.985,
+        first_correction: 0.3,
+    };
+}
+
+/// How one trace of the branch ended.
+enum TraceEnd {
+    /// It reported its answer (an equilibrium, or its last point when a limit ran out)
+    /// and ended with this termination.
+    Reported(Termination),
+    /// It stalled at this point, without reporting: the step collapsed or the tangent
+    /// could not be computed.
+    Stalled(Vec<f64>),
+}
+
+/// A game's branch traced by a [`LogitQre`].
+struct Traced<'a, G: ?Sized> {
+    q: &'a LogitQre,
+    br: &'a Branch,
+    game: &'a G,
+    limits: &'a Limits,
+}
+
+impl<G: Game + ?Sized> Traced<'_, G> {
+    /// Reports the better of the traced profile at `z` and its polished version (or,
+    /// when a stalled trace ends far from any equilibrium, the nearest pure
+    /// equilibrium); the termination.
+    fn report(&self, run: &mut Run<'_>, z: &[f64], t: Termination) -> Result<Termination, Error> {
+        let (q, br, game, limits) = (self.q, self.br, self.game, self.limits);
+        let target = q.tolerance * br.range;
+        let mut profile = br.profile(z);
+        let mut regret = max_regret(game, &profile, limits)?;
+        if let Some(p) = polish_on_branch(q, br, &profile, regret) {
+            let r = max_regret(game, &p, limits)?;
+            if r < regret {
+                (profile, regret) = (p, r);
+            }
+        }
+        // A stalled trace falls back to a pure equilibrium (exact) where one exists:
+        // the one nearest the trace's end (on the branch when the end is pure).
+        if regret > target && t == Termination::Stalled && q.pure_fallback {
+            if let Ok(pure) = PureNash.solve(game, limits) {
+                let mut nearest: Option<(f64, MixedProfile)> = None;
+                for p in pure.pure() {
+                    let candidate = MixedProfile::pure(game, &p)?;
+                    let dist = candidate.distance(&profile);
+                    if nearest.as_ref().is_none_or(|(d, _)| dist < *d) {
+                        nearest = Some((dist, candidate));
+                    }
+                }
+                if let Some((_, candidate)) = nearest {
+                    profile = candidate;
+                    regret = max_regret(game, &profile, limits)?;
+                }
+            }
+        }
+        let t = if regret <= target {
+            Termination::Complete
+        } else {
+            t
+        };
+        Ok(run
+            .report(Equilibrium::Mixed { profile, regret })
+            .unwrap_or(t))
+    }
+
+    /// Traces the branch from `start` (the centroid at λ = 0) with the step control
+    /// `control`, until an equilibrium is reported, a limit runs out (its last point is
+    /// reported) or the trace stalls.
+    fn trace(&self, run: &mut Run<'_>, start: &[f64], control: Control) -> Result<TraceEnd, Error> {
+        let (q, br, game, limits) = (self.q, self.br, self.game, self.limits);
+        let (n, d) = (br.n, br.d);
+        let target = q.tolerance * br.range;
+        let mut z = start.to_vec();
         let mut last_support: Vec<Vec<usize>> = Vec::new();
         let mut last_polish = f64::INFINITY;
         let mut candidate: Option<(MixedProfile, f64, f64, f64)> = None;
-        let start_regret = max_regret(game, &br.profile(&z), limits)?;
-        if start_regret <= target {
-            let t = report(&mut run, &z, Termination::Complete)?;
-            return Ok(run.finish(t));
-        }
         // initial tangent: [J; e_λ] t = e_last, oriented towards increasing λ
         let mut e_last = vec![0.0; d + 1];
         e_last[d] = 1.0;
         let (_, jac) = br.eval(&z);
         let Some(mut tan) = br.unit_tangent(&jac, &e_last, &e_last) else {
-            let t = report(&mut run, &z, Termination::Stalled)?;
-            return Ok(run.finish(t));
+            return Ok(TraceEnd::Stalled(z));
         };
         let mut h = 0.03;
         loop {
             if let Some(t) = run.tick(1) {
-                let t = report(&mut run, &z, t)?;
-                return Ok(run.finish(t));
+                return Ok(TraceEnd::Reported(self.report(run, &z, t)?));
             }
-            let Some((znew, iters)) = predict_correct(&br, &z, &tan, &mut h) else {
-                let t = report(&mut run, &z, Termination::Stalled)?;
-                return Ok(run.finish(t));
+            let Some((znew, iters)) = predict_correct(br, &z, &tan, &mut h, control) else {
+                return Ok(TraceEnd::Stalled(z));
             };
             let (_, jac) = br.eval(&znew);
             let Some(newtan) = br.unit_tangent(&jac, &tan, &e_last) else {
-                let t = report(&mut run, &znew, Termination::Stalled)?;
-                return Ok(run.finish(t));
+                return Ok(TraceEnd::Stalled(znew));
             };
+            let turn: f64 = tan.iter().zip(&newtan).map(|(a, b)| a * b).sum();
+            if turn < control.min_turn_cos {
+                // the tangent turned too far within the step: take it again, shorter
+                h /= 2.0;
+                continue;
+            }
             z = znew;
             tan = newtan;
             if iters <= 3 {
@@ -322,7 +411,7 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
             // near it and turn away), dropped if the trace moves off beyond `on_branch`.
             if let Some((p, r, lambda0, d0)) = candidate.take() {
                 let dist = p.distance(&current);
-                if dist > self.on_branch {
+                if dist > q.on_branch {
                     // the branch turned away: the point was not its end
                 } else if z[d] >= 10.0 * lambda0 && dist <= 0.5 * d0 + 1e-12 {
                     let t = run
@@ -331,7 +420,7 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
                             regret: r,
                         })
                         .unwrap_or(Termination::Complete);
-                    return Ok(run.finish(t));
+                    return Ok(TraceEnd::Reported(t));
                 } else {
                     candidate = Some((p, r, lambda0, d0));
                 }
@@ -340,7 +429,7 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
             if candidate.is_none() && (support != last_support || regret <= 1e-2 * last_polish) {
                 last_support = support;
                 last_polish = regret;
-                if let Some(p) = polish_on_branch(self, &br, &current, regret) {
+                if let Some(p) = polish_on_branch(q, br, &current, regret) {
                     let r = max_regret(game, &p, limits)?;
                     if r <= target {
                         let dist = p.distance(&current);
@@ -348,9 +437,10 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
                     }
                 }
             }
-            if z[d] > self.max_lambda {
-                let t = report(&mut run, &z, Termination::Stalled)?;
-                return Ok(run.finish(t));
+            if z[d] > q.max_lambda {
+                // the end of the branch, short of the tolerance: not traced again
+                let t = self.report(run, &z, Termination::Stalled)?;
+                return Ok(TraceEnd::Reported(t));
             }
         }
     }
@@ -358,9 +448,16 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
 
 /// One predictor–corrector step along the branch from `z` with unit tangent `tan`: a
 /// step of `h` along the tangent, then up to 8 Newton corrections on the augmented
-/// system, halving `h` until they converge. Returns the new point and the corrections it
-/// took, or `None` once `h` falls below `1e-12 × (1 + |z|)` (the trace stalls).
-fn predict_correct(br: &Branch, z: &[f64], tan: &[f64], h: &mut f64) -> Option<(Vec<f64>, usize)> {
+/// system, halving `h` until they converge (within `control`'s bound on the first
+/// correction). Returns the new point and the corrections it took, or `None` once `h`
+/// falls below `1e-12 × (1 + |z|)` (the trace stalls).
+fn predict_correct(
+    br: &Branch,
+    z: &[f64],
+    tan: &[f64],
+    h: &mut f64,
+    control: Control,
+) -> Option<(Vec<f64>, usize)> {
     // a step below this no longer moves z in floating point (λ and the log-probabilities
     // grow without bound along the branch): the trace would repeat the same point forever
     let smallest = 1e-12 * (1.0 + norm(z));
@@ -382,11 +479,15 @@ fn predict_correct(br: &Branch, z: &[f64], tan: &[f64], h: &mut f64) -> Option<(
             let Some(delta) = br.augmented(&jac, tan, &rhs) else {
                 break;
             };
-            if delta.iter().any(|x| !x.is_finite()) || norm(&delta) > 0.5 * h.max(1.0) {
+            let step = norm(&delta);
+            if delta.iter().any(|x| !x.is_finite())
+                || step > 0.5 * h.max(1.0)
+                || (it == 0 && step > control.first_correction * *h)
+            {
                 break;
             }
             zc.iter_mut().zip(&delta).for_each(|(a, b)| *a += b);
-            if norm(&delta) <= 1e-10 * (1.0 + norm(&zc)) {
+            if step <= 1e-10 * (1.0 + norm(&zc)) {
                 return Some((zc, it + 1));
             }
         }
