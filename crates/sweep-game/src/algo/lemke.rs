@@ -284,7 +284,7 @@ impl PolymatrixLcp {
     /// `warm` is a complementary basis returned by an earlier call on a game of the same
     /// shape: when it is still feasible for this game its solution is returned without
     /// pivoting (the equilibrium with the same supports and binding constraints),
-    /// otherwise Lemke's path runs from it (within ⌈n / 2⌉ pivots, `n` the LCP's rows),
+    /// otherwise Lemke's path runs from it (within ⌈3n / 2⌉ pivots, `n` the LCP's rows),
     /// and Lemke's algorithm starts cold only where that fails. The basis of the
     /// equilibrium comes back with it.
     pub(crate) fn equilibrium<'p>(
@@ -356,14 +356,15 @@ impl PolymatrixLcp {
                 })
                 .collect()
         };
-        // warm: the old basis's solution, or Lemke's path from it within half a pivot a
-        // row (a cold start takes about 1.4 a row on 5×5×5; budgets of 1/3 and 1 a row
-        // measured worse, docs/validation.md)
+        // warm: the old basis's solution, or Lemke's path from it within 1.5 pivots a
+        // row (a cold start takes about 1.4 a row on 5×5×5; with `ipa`'s Lyapunov step,
+        // budgets of 0.34, 0.5, 0.67, 0.8, 1 and 2 a row measured worse or no better,
+        // docs/validation.md)
         if let Some(basis) = warm
             && let Some((z, basis)) = from_basis(
                 (&self.m, &self.q, n),
                 basis,
-                n.div_ceil(2),
+                (3 * n).div_ceil(2),
                 &mut self.tab,
                 &mut self.warm,
             )
