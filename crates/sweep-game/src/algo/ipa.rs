@@ -277,6 +277,25 @@ mod tests {
     }
 
     #[test]
+    fn the_lyapunov_function_is_zero_exactly_at_the_equilibrium() {
+        // cyclic pennies' one equilibrium is everyone at 1/2–1/2; L bounds the largest
+        // squared regret from above (it sums every squared gain)
+        let g = cyclic_pennies();
+        let t = Tables::new(&g, &Limits::default()).unwrap();
+        let mut work = (Vec::new(), Scratch::default());
+        let (r, l) = t.regret_and_lyapunov(&vec![vec![0.5; 2]; 3], &mut work);
+        assert!(r.abs() < 1e-15 && l.abs() < 1e-15, "{r} {l}");
+        for sigma in [
+            vec![vec![1.0, 0.0]; 3],
+            vec![vec![0.5; 2], vec![0.9, 0.1], vec![0.3, 0.7]],
+        ] {
+            let (r, l) = t.regret_and_lyapunov(&sigma, &mut work);
+            assert!(r > 0.0 && l >= r * r, "{sigma:?}: {r} {l}");
+            assert_eq!(r, t.regret_with(&sigma, &mut work));
+        }
+    }
+
+    #[test]
     fn a_two_player_game_is_its_own_polymatrix_approximation() {
         // one approximation is the game: the first step lands on an equilibrium
         let g = DenseGame::from_bimatrix(
