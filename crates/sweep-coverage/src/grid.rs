@@ -199,7 +199,6 @@ impl CoverageGrid {
         self.path_length += sweep_core::nalgebra::distance(&from, &to);
         let mut spans = std::mem::take(&mut self.spans);
         spans.clear();
-        self.row_spans(from, to, &mut spans);
         let last = if sweeper < MAX_SWEEPERS {
             if sweeper >= self.last_spans.len() {
                 self.last_spans.resize_with(sweeper + 1, Vec::new);
@@ -212,8 +211,14 @@ impl CoverageGrid {
             Vec::new()
         };
         if self.lone {
-            self.sweep_lone(&spans, &last);
+            // each row swept as its span is found (sweeper 0: the others ended `lone`)
+            let mut k = 0;
+            self.each_row_span(from, to, |grid, r, c0, c1| {
+                spans.push((r, c0, c1));
+                grid.sweep_lone_row(r, c0, c1, &last, &mut k);
+            });
         } else {
+            self.row_spans(from, to, &mut spans);
             // (below MAX_SWEEPERS, so it fits)
             let id = if sweeper < MAX_SWEEPERS {
                 sweeper as u16
@@ -233,28 +238,34 @@ impl CoverageGrid {
         self.spans = scratch;
     }
 
-    /// Sweeps `spans` while only sweeper 0 sweeps: a free cell is a new pass unless the
-    /// last call swept it too (it lies in that call's span of its row), and only new
-    /// passes change a cell, so the cells both calls swept are skipped.
-    fn sweep_lone(&mut self, spans: &[(usize, usize, usize)], last: &[(usize, usize, usize)]) {
+    /// Sweeps the span `c0..=c1` of row `r` while only sweeper 0 sweeps: a free cell is
+    /// a new pass unless the last call swept it too (it lies in that call's span of its
+    /// row, found in `last` from `*k` on, the rows coming in ascending order), and only
+    /// new passes change a cell, so the cells both calls swept are skipped.
+    #[inline]
+    fn sweep_lone_row(
+        &mut self,
+        r: usize,
+        c0: usize,
+        c1: usize,
+        last: &[(usize, usize, usize)],
+        k: &mut usize,
+    ) {
         // (plain loops and an index into `last`: the iterator adapters cost more than
         // the few new cells of a step)
-        let mut k = 0;
-        for &(r, c0, c1) in spans {
-            while k < last.len() && last[k].0 < r {
-                k += 1;
+        while *k < last.len() && last[*k].0 < r {
+            *k += 1;
+        }
+        let row = r * self.columns;
+        // [c0, c1] minus the last call's span of this row: the part before it and the
+        // part after it
+        match last.get(*k) {
+            Some(&(last_row, p0, p1)) if last_row == r => {
+                // (c0..p0 is empty for p0 = 0)
+                self.pass_lone(row + c0, row + p0.min(c1 + 1));
+                self.pass_lone(row + c0.max(p1 + 1), row + c1 + 1);
             }
-            let row = r * self.columns;
-            // [c0, c1] minus the last call's span of this row: the part before it and
-            // the part after it
-            match last.get(k) {
-                Some(&(last_row, p0, p1)) if last_row == r => {
-                    // (c0..p0 is empty for p0 = 0)
-                    self.pass_lone(row + c0, row + p0.min(c1 + 1));
-                    self.pass_lone(row + c0.max(p1 + 1), row + c1 + 1);
-                }
-                _ => self.pass_lone(row + c0, row + c1 + 1),
-            }
+            _ => self.pass_lone(row + c0, row + c1 + 1),
         }
     }
 

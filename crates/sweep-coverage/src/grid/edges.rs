@@ -10,6 +10,14 @@
 
 use sweep_core::Real;
 
+/// How many thresholds [`ColumnEdges::walk`] steps over before it gives up (a guess is
+/// off by a rounding, a neighbouring cap's bound by a column or two).
+const WALK: usize = 3;
+
+/// A `near` of [`ColumnEdges::left`] and [`ColumnEdges::right`] when there is no bound
+/// to start from (out of range: never looked up).
+pub(super) const NO_HINT: i64 = -1;
+
 /// Grids wider than this many columns keep no thresholds (they would take 16 bytes a
 /// column) and compute every bound.
 const MAX_COLUMNS: usize = 1 << 16;
@@ -135,25 +143,54 @@ impl ColumnEdges {
         }
     }
 
-    /// The bound of `x` from thresholds `t` whose first `first` tell nothing apart,
-    /// checked at `k`, the bound q gives near x (the guess): `below` when `k` is
-    /// below `first` and x below `t[first]`, `k` when `t[k] ≤ x < t[k + 1]`, else
-    /// `None` (no thresholds, past the last one, or a guess off by a rounding).
-    #[inline]
-    fn check(t: &[Real], x: Real, k: i64, below: Real, first: i64) -> Option<Real> {
-        if k < first {
-            // (first is 0 or 1)
-            return t
-                .get(first as usize)
-                .is_some_and(|&f| x < f)
-                .then_some(below);
-        }
-        // (k ≥ first ≥ 0 here)
-        let k = k as usize;
-        match (t.get(k), t.get(k + 1)) {
-            (Some(&lo), Some(&hi)) if lo <= x && x < hi => Some(k as Real),
+    /// The bound `k` of `x` from thresholds `t` if `t[k] ≤ x < t[k + 1]` (`k` being a
+    /// bound near it, the other cap's on the row), else `None` (also for a `k` out of
+    /// range: a negative one turns into an index past the thresholds).
+    #[allow(clippy::inline_always, reason = "twice a row of a sweep, measured")]
+    #[inline(always)]
+    #[allow(clippy::cast_sign_loss, reason = "see above")]
+    fn at(t: &[Real], x: Real, k: i64) -> Option<i64> {
+        let j = k as usize;
+        // (a range that wraps is empty: no look-up)
+        match t.get(j..j.wrapping_add(2)) {
+            Some(&[lo, hi]) if lo <= x && x < hi => Some(k),
             _ => None,
         }
+    }
+
+    /// The bound of `x` from thresholds `t` whose first `first` tell nothing apart,
+    /// searched from `k`, a guess near it: `below` when x is below `t[first]`, `j` when
+    /// `t[j] ≤ x < t[j + 1]`, else `None` (no thresholds, past the last one, or more
+    /// than [`WALK`] steps from `k`).
+    #[allow(
+        clippy::cast_possible_wrap,
+        reason = "indices of at most MAX_COLUMNS + 2 thresholds"
+    )]
+    fn walk(t: &[Real], x: Real, k: i64, below: i64, first: usize) -> Option<i64> {
+        // the greatest j with a t[j + 1]
+        let last = t.len().checked_sub(2)?;
+        if last < first {
+            return None;
+        }
+        // (clamped into [first, last]: a fit in usize)
+        let mut j = k.clamp(first as i64, last as i64) as usize;
+        for _ in 0..WALK {
+            let (lo, hi) = (t[j], t[j + 1]);
+            if lo <= x && x < hi {
+                return Some(j as i64);
+            }
+            if x < lo {
+                if j == first {
+                    return Some(below);
+                }
+                j -= 1;
+            } else if x >= hi && j < last {
+                j += 1;
+            } else {
+                return None; // past the last threshold, or NaN
+            }
+        }
+        None
     }
 
     /// q(x) as a multiplication (it may differ from q(x) by a rounding or two).
@@ -164,34 +201,46 @@ impl ColumnEdges {
 
     /// ⌈q(x)⌉ for the left end `x` of a part, or 0 when it is 0 or less (every such
     /// bound gives the same span: a span's first column is the parts' least bound, then
-    /// at least 0); `None` when no threshold tells it (compute it).
-    #[inline]
-    pub(super) fn left(&self, x: Real) -> Option<Real> {
-        let g = self.guess(x);
-        // ⌈g⌉ (a bound too far out of range saturates, and is checked as such)
-        let t = g as i64;
-        let k = if (t as Real) < g {
-            t.saturating_add(1)
-        } else {
-            t
-        };
-        Self::check(&self.lower, x, k, 0.0, 1)
+    /// at least 0): `near` if it is the bound (a bound near it: the other cap's on the
+    /// row), else searched from a guess; `None` when no threshold tells it (compute it).
+    #[allow(clippy::inline_always, reason = "twice a row of a sweep, measured")]
+    #[inline(always)]
+    pub(super) fn left(&self, x: Real, near: i64) -> Option<i64> {
+        Self::at(&self.lower, x, near).or_else(|| self.guessed(x, true))
     }
 
     /// ⌊q(x)⌋ for the right end `x` of a part, or −1 when it is −1 or less (every such
     /// bound gives the same span: a span's last column is the parts' greatest bound,
-    /// and one below 0 is below its first); `None` when no threshold tells it.
-    #[inline]
-    pub(super) fn right(&self, x: Real) -> Option<Real> {
+    /// and one below 0 is below its first), found as [`ColumnEdges::left`] finds its
+    /// bound; `None` when no threshold tells it.
+    #[allow(clippy::inline_always, reason = "twice a row of a sweep, measured")]
+    #[inline(always)]
+    pub(super) fn right(&self, x: Real, near: i64) -> Option<i64> {
+        Self::at(&self.upper, x, near).or_else(|| self.guessed(x, false))
+    }
+
+    /// [`ColumnEdges::left`] (`left`) or [`ColumnEdges::right`] from a guess.
+    #[cold]
+    #[inline(never)]
+    fn guessed(&self, x: Real, left: bool) -> Option<i64> {
         let g = self.guess(x);
-        // ⌊g⌋
+        // ⌈g⌉ or ⌊g⌋ (a bound too far out of range saturates, and is clamped)
         let t = g as i64;
-        let k = if (t as Real) > g {
-            t.saturating_sub(1)
+        if left {
+            let k = if (t as Real) < g {
+                t.saturating_add(1)
+            } else {
+                t
+            };
+            Self::walk(&self.lower, x, k, 0, 1)
         } else {
-            t
-        };
-        Self::check(&self.upper, x, k, -1.0, 0)
+            let k = if (t as Real) > g {
+                t.saturating_sub(1)
+            } else {
+                t
+            };
+            Self::walk(&self.upper, x, k, -1, 0)
+        }
     }
 }
 
@@ -244,17 +293,32 @@ mod tests {
             let (mut computed, mut in_range) = (0, 0);
             for (i, x) in xs.into_iter().enumerate() {
                 let (a, b) = (ceil(q(x, origin, cell)), floor(q(x, origin, cell)));
-                match e.left(x) {
-                    Some(v) => assert_eq!(v, a.max(0.0), "left {x}"),
+                match e.left(x, NO_HINT) {
+                    Some(v) => assert_eq!(v as Real, a.max(0.0), "left {x}"),
                     None if i < 20_000 && a <= columns as Real => computed += 1,
                     None => {}
                 }
-                match e.right(x) {
-                    Some(v) => assert_eq!(v, b.max(-1.0), "right {x}"),
+                match e.right(x, NO_HINT) {
+                    Some(v) => assert_eq!(v as Real, b.max(-1.0), "right {x}"),
                     None if i < 20_000 && b <= columns as Real => computed += 1,
                     None => {}
                 }
                 in_range += usize::from(i < 20_000);
+                // from a bound near it, or anywhere (a hint is only checked): the same
+                let (ka, kb) = (a as i64, b as i64);
+                for d in [-3, -1, 0, 1, 2, i64::MAX / 2, i64::MIN / 2] {
+                    let (na, nb) = (ka.saturating_add(d), kb.saturating_add(d));
+                    for near in [na, i64::MAX, i64::MIN, NO_HINT] {
+                        if let Some(v) = e.left(x, near) {
+                            assert_eq!(v as Real, a.max(0.0), "left {x} from {near}");
+                        }
+                    }
+                    for near in [nb, i64::MAX, i64::MIN, NO_HINT] {
+                        if let Some(v) = e.right(x, near) {
+                            assert_eq!(v as Real, b.max(-1.0), "right {x} from {near}");
+                        }
+                    }
+                }
             }
             assert!(
                 computed * 100 < in_range,
@@ -266,6 +330,6 @@ mod tests {
                 .lower
                 .is_empty()
         );
-        assert_eq!(ColumnEdges::default().left(0.3), None);
+        assert_eq!(ColumnEdges::default().left(0.3, 4), None);
     }
 }

@@ -13,6 +13,7 @@
 //!   inside both discs, by a margin far above rounding (see [`BAND_SLACK`]). The band
 //!   is solved on the rows within that slack of an edge only.
 
+use super::edges::NO_HINT;
 use super::{CoverageGrid, ceil, floor, least, most};
 use sweep_core::{Point2, Real, Vector2};
 
@@ -31,11 +32,15 @@ pub(super) struct CapCache {
     centre: Option<(u64, u64)>,
     /// The first row kept.
     first: usize,
-    /// Per row from `first`: the cap's (⌈…⌉, ⌊…⌋) bounds, (+∞, −∞) where it misses.
-    bounds: Vec<(Real, Real)>,
+    /// Per row from `first`: the cap's (⌈…⌉, ⌊…⌋) bounds, [`MISS`] where it misses.
+    bounds: Vec<(i64, i64)>,
     /// The call before's rows, kept for their allocation.
-    spare: Vec<(Real, Real)>,
+    spare: Vec<(i64, i64)>,
 }
+
+/// The bounds of a part that misses its row: no column is at or beyond the first, none
+/// at or below the last.
+const MISS: (i64, i64) = (i64::MAX, i64::MIN);
 
 impl PartialEq for CapCache {
     /// A cache: equal grids may hold different ones.
@@ -66,30 +71,37 @@ fn index(x: Real) -> usize {
 }
 
 impl CoverageGrid {
-    /// The (⌈…⌉, ⌊…⌋) column bounds of the part [lo, hi] of a row (before clamping).
+    /// The (⌈…⌉, ⌊…⌋) column bounds of the part [lo, hi] of a row (before clamping),
+    /// as integers (saturating: every bound of a part that meets the grid's rows is
+    /// far inside i64, and the saturated ones compare as the floats did).
     #[inline]
-    fn part_bounds(&self, lo: Real, hi: Real) -> (Real, Real) {
+    fn part_bounds(&self, lo: Real, hi: Real) -> (i64, i64) {
         let origin = self.bounds.min.x;
         (
-            ceil((lo - origin) / self.cell - 0.5),
-            floor((hi - origin) / self.cell - 0.5),
+            ceil((lo - origin) / self.cell - 0.5) as i64,
+            floor((hi - origin) / self.cell - 0.5) as i64,
         )
     }
 
-    /// The bounds of the cap of half-width² `half2` around `c` on the row at `y`.
-    #[inline]
-    fn cap_bounds(&self, c: Point2, y: Real, half2: Real) -> (Real, Real) {
+    /// The bounds of the cap of half-width² `half2` around `c` on the row at `y`, the
+    /// thresholds searched from `near` (the other cap's bounds on this row) when given.
+    #[allow(
+        clippy::inline_always,
+        reason = "once or twice a row of a sweep, measured"
+    )]
+    #[inline(always)]
+    fn cap_bounds(&self, c: Point2, y: Real, half2: Real, near: (i64, i64)) -> (i64, i64) {
         let dy = y - c.y;
         if dy * dy <= half2 {
             let s = (half2 - dy * dy).sqrt();
             let (l, h) = (c.x - s, c.x + s);
             // (from the thresholds: no division; the same bounds, see `edges`)
-            match (self.edges.left(l), self.edges.right(h)) {
+            match (self.edges.left(l, near.0), self.edges.right(h, near.1)) {
                 (Some(a), Some(b)) => (a, b),
                 _ => self.part_bounds(l, h),
             }
         } else {
-            (Real::INFINITY, Real::NEG_INFINITY)
+            MISS
         }
     }
 
@@ -123,6 +135,22 @@ impl CoverageGrid {
         to: Point2,
         out: &mut Vec<(usize, usize, usize)>,
     ) {
+        self.each_row_span(from, to, |_, r, c0, c1| out.push((r, c0, c1)));
+    }
+
+    /// [`CoverageGrid::row_spans`], each span given to `emit` (with the grid) as soon as
+    /// it is found.
+    #[inline]
+    #[allow(
+        clippy::cast_possible_wrap,
+        reason = "indices of a grid of at most MAX_CELLS"
+    )]
+    pub(super) fn each_row_span(
+        &mut self,
+        from: Point2,
+        to: Point2,
+        mut emit: impl FnMut(&mut Self, usize, usize, usize),
+    ) {
         let Some((r0, r1)) = self.rows_of(from, to) else {
             return;
         };
@@ -134,32 +162,37 @@ impl CoverageGrid {
         // the last call's rows become the spare, read as this call's `from` cap
         std::mem::swap(&mut cache.bounds, &mut cache.spare);
         cache.bounds.clear();
-        let last = self.columns - 1;
+        // (a grid has at most MAX_CELLS cells: its indices fit in i64)
+        let last = (self.columns - 1) as i64;
         for r in r0..=r1 {
             let y = self.bounds.min.y + (real(r) + 0.5) * self.cell;
-            let kept = r.checked_sub(cache.first).and_then(|k| cache.spare.get(k));
+            // (a row below the first kept wraps to an index past them)
+            let kept = cache.spare.get(r.wrapping_sub(cache.first));
             let (mut a, mut b) = match kept {
                 Some(&kept) if reuse => kept,
-                _ => self.cap_bounds(from, y, half2),
+                _ => self.cap_bounds(from, y, half2, (NO_HINT, NO_HINT)),
             };
-            let end = self.cap_bounds(to, y, half2);
+            // (the `from` cap's bounds on this row are near the `to` cap's: a robot's
+            // step is short; a miss's are out of range, no hint)
+            let end = self.cap_bounds(to, y, half2, (a, b));
             cache.bounds.push(end);
-            a = least(a, end.0);
-            b = most(b, end.1);
+            a = a.min(end.0);
+            b = b.max(end.1);
             if let Some(band) = &band {
                 if band.near_edge(y) {
                     if let Some((l, h)) = band.section(from, y) {
                         let part = self.part_bounds(l, h);
-                        a = least(a, part.0);
-                        b = most(b, part.1);
+                        a = a.min(part.0);
+                        b = b.max(part.1);
                     }
                 }
             }
-            let a = most(a, 0.0);
+            let a = a.max(0);
             if b < a {
                 continue;
             }
-            out.push((r, index(a), index(b).min(last)));
+            // (0 ≤ a ≤ b: both fit in usize)
+            emit(self, r, a as usize, b.min(last) as usize);
         }
         cache.first = r0;
         cache.centre = Some(key(to));
