@@ -261,6 +261,9 @@ impl CoverageGrid {
         // part after it
         match last.get(*k) {
             Some(&(last_row, p0, p1)) if last_row == r => {
+                if p0 <= c0 && c1 <= p1 {
+                    return; // (mostly: a step is short) nothing new
+                }
                 // (c0..p0 is empty for p0 = 0)
                 self.pass_lone(row + c0, row + p0.min(c1 + 1));
                 self.pass_lone(row + c0.max(p1 + 1), row + c1 + 1);
