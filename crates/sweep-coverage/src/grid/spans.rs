@@ -36,6 +36,9 @@ pub(super) struct CapCache {
     bounds: Vec<(i64, i64)>,
     /// The call before's rows, kept for their allocation.
     spare: Vec<(i64, i64)>,
+    /// Scratch for the rows of the call under way: (the row's centre y, the `to` cap's
+    /// half chord there, or −1 where it misses).
+    roots: Vec<(Real, Real)>,
 }
 
 /// The bounds of a part that misses its row: no column is at or beyond the first, none
@@ -91,9 +94,18 @@ impl CoverageGrid {
     )]
     #[inline(always)]
     fn cap_bounds(&self, c: Point2, y: Real, half2: Real, near: (i64, i64)) -> (i64, i64) {
-        let dy = y - c.y;
-        if dy * dy <= half2 {
-            let s = (half2 - dy * dy).sqrt();
+        self.chord_bounds(c, cap_chord(c, y, half2), near)
+    }
+
+    /// The bounds of the chord of half-length `s` around `c.x` on its row ([`MISS`] for
+    /// a negative `s`: no chord), the thresholds searched from `near`.
+    #[allow(
+        clippy::inline_always,
+        reason = "once or twice a row of a sweep, measured"
+    )]
+    #[inline(always)]
+    fn chord_bounds(&self, c: Point2, s: Real, near: (i64, i64)) -> (i64, i64) {
+        if s >= 0.0 {
             let (l, h) = (c.x - s, c.x + s);
             // (from the thresholds: no division; the same bounds, see `edges`)
             match (self.edges.left(l, near.0), self.edges.right(h, near.1)) {
@@ -164,8 +176,15 @@ impl CoverageGrid {
         cache.bounds.clear();
         // (a grid has at most MAX_CELLS cells: its indices fit in i64)
         let last = (self.columns - 1) as i64;
+        // the `to` cap's chords first, in a loop of their own: no branch waits on a
+        // square root (their latency was what a row's time went to)
+        let mut roots = std::mem::take(&mut cache.roots);
+        roots.clear();
         for r in r0..=r1 {
             let y = self.bounds.min.y + (real(r) + 0.5) * self.cell;
+            roots.push((y, cap_chord(to, y, half2)));
+        }
+        for (r, &(y, root)) in (r0..=r1).zip(&roots) {
             // (a row below the first kept wraps to an index past them)
             let kept = cache.spare.get(r.wrapping_sub(cache.first));
             let (mut a, mut b) = match kept {
@@ -174,7 +193,7 @@ impl CoverageGrid {
             };
             // (the `from` cap's bounds on this row are near the `to` cap's: a robot's
             // step is short; a miss's are out of range, no hint)
-            let end = self.cap_bounds(to, y, half2, (a, b));
+            let end = self.chord_bounds(to, root, (a, b));
             cache.bounds.push(end);
             a = a.min(end.0);
             b = b.max(end.1);
@@ -196,8 +215,20 @@ impl CoverageGrid {
         }
         cache.first = r0;
         cache.centre = Some(key(to));
+        cache.roots = roots;
         self.caps = cache;
     }
+}
+
+/// The half chord of the cap of half-width² `half2` around `c` on the row at `y`, or −1
+/// where the row misses it: √(half2 − dy²) if dy² ≤ half2 (the root is taken either
+/// way, so the choice is a select, not a branch).
+#[inline]
+fn cap_chord(c: Point2, y: Real, half2: Real) -> Real {
+    let dy = y - c.y;
+    let d = dy * dy;
+    let s = (half2 - d).sqrt();
+    if d <= half2 { s } else { -1.0 }
 }
 
 /// The band between the end caps of a move of positive length: |n·(p − from)| ≤ half,
