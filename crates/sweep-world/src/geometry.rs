@@ -2,9 +2,8 @@
 //! furniture, as parry2d shapes in a bounding-volume hierarchy, so that a ray cast or a
 //! disc query costs O(log n) in the number of surfaces.
 
-use crate::sector_grid::SectorGrid;
 use crate::validate::EPSILON;
-use crate::world::{FurnitureShape, Sector, World};
+use crate::world::{FurnitureShape, World};
 use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry2d_f64::query::{self, Ray, ShapeCastOptions};
@@ -52,8 +51,6 @@ pub(crate) struct GeometricLayer {
     obstacles: Vec<Obstacle>,
     obstacle_index: Bvh,
     sector_index: Bvh,
-    /// The sectors again, for point queries.
-    sector_grid: SectorGrid,
     bounds: Option<Rect>,
     /// Every obstacle as segments and circles, for [`Geometry::surfaces_in`].
     patches: Vec<Patch>,
@@ -351,7 +348,6 @@ impl GeometricLayer {
             walls,
             obstacle_index: Bvh::from_leaves(BvhBuildStrategy::default(), &aabbs),
             sector_index: Bvh::from_leaves(BvhBuildStrategy::default(), &sector_aabbs),
-            sector_grid: SectorGrid::new(world.sectors()),
             obstacles,
             bounds: Some(world.bounds()),
             patches,
@@ -385,11 +381,6 @@ impl GeometricLayer {
         self.sector_index
             .leaves(move |node| node.aabb().intersects(&aabb))
             .map(SectorId)
-    }
-
-    /// The sector of least id whose rectangle holds `p` (boundary included).
-    pub(crate) fn sector_at(&self, sectors: &[Sector], p: Point2) -> Option<SectorId> {
-        self.sector_grid.sector_at(sectors, p)
     }
 
     fn cast_ray(&self, origin: Point2, direction: Vector2, max_distance: Real) -> Option<RayHit> {
@@ -616,5 +607,60 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The layer is built when first asked for after a change; whatever was asked
+    /// before, its answers are those of a world built afresh in the same state.
+    #[test]
+    fn the_layer_after_door_changes_is_a_fresh_worlds() {
+        use sweep_core::{DoorId, DoorState, Geometry, Topology, Vector2};
+        let mut world = crate::OfficeGenerator::new(60, 4).generate().unwrap();
+        // the rays cross every door, so a stale leaf (or a missing one) shows
+        let rays: Vec<(Point2, Vector2)> = world
+            .door_ids()
+            .filter_map(|d| world.door(d))
+            .flat_map(|d| {
+                let c = d.circle.centre;
+                [
+                    (c + Vector2::new(0.0, 0.5), -Vector2::y()),
+                    (c + Vector2::new(0.5, 0.0), -Vector2::x()),
+                ]
+            })
+            .collect();
+        let answers = |w: &World| -> (Vec<WallSegment>, Vec<Option<(Real, Surface)>>) {
+            let hits = rays
+                .iter()
+                .map(|&(o, d)| w.cast_ray(o, d, 1.0).map(|h| (h.distance, h.surface)))
+                .collect();
+            (w.walls().to_vec(), hits)
+        };
+        // closed doors may cut goals off: the fresh build's goals are the starts
+        let fresh = |w: &World| {
+            let mut spec = w.to_spec();
+            spec.goals = Some(spec.starts.clone());
+            World::from_spec(&spec).unwrap()
+        };
+        let doors = world.door_count() as u32;
+        for (step, state) in [DoorState::Closed, DoorState::Unknown, DoorState::Open]
+            .into_iter()
+            .cycle()
+            .take(9)
+            .enumerate()
+        {
+            for d in (0..doors).filter(|d| (d + step as u32) % 3 == 0) {
+                world.set_door_state(DoorId(d), state).unwrap();
+            }
+            // asked on odd steps only: the next change must drop what was built
+            if step % 2 == 1 {
+                assert_eq!(answers(&world), answers(&fresh(&world)), "step {step}");
+            }
+        }
+        let (_, hits) = answers(&world);
+        assert_eq!(answers(&world), answers(&fresh(&world)));
+        // the doors with index a multiple of 3 were closed last
+        assert!(
+            hits.iter()
+                .any(|h| matches!(h, Some((_, Surface::ClosedDoor(_)))))
+        );
     }
 }

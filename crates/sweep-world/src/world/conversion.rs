@@ -2,13 +2,13 @@
 //! a file.
 
 use crate::error::Error;
-use crate::geometry::GeometricLayer;
 use crate::paths::{Adjacency, PathCache};
+use crate::sector_grid::SectorGrid;
 use crate::spec::{DoorSpec, FurnitureSpec, SectorSpec, ShapeSpec, WorldSpec};
 use crate::validate;
 use crate::weight::{DistanceWeight, WeightRule};
 use petgraph::graph::UnGraph;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use sweep_core::{Circle, IdRange, NodeId, Point2, Rect, SectorId};
 
 use super::{Door, Furniture, FurnitureShape, Sector, World};
@@ -167,6 +167,7 @@ impl World {
         validate::doors_on_shared_walls(&sectors, &doors)?;
         validate::doors_apart(&sectors, &doors)?;
         validate::goals_distinct(&sectors, &goals)?;
+        let sector_grid = SectorGrid::new(&sectors);
         let mut world = Self {
             name: spec.name.clone(),
             wall_reflectivity: spec.wall_reflectivity,
@@ -181,10 +182,10 @@ impl World {
             graph: UnGraph::default(),
             adjacency: Adjacency::default(),
             paths: PathCache::default(),
-            geometry: GeometricLayer::default(),
+            sector_grid,
+            geometry: OnceLock::new(),
         };
         world.rebuild_graph()?;
-        world.geometry = GeometricLayer::build(&world);
         validate::furniture_inside(&world)?;
         validate::goals_reachable(&world)?;
         Ok(world)

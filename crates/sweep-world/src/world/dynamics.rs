@@ -2,12 +2,11 @@
 //! weight rule, each followed by the reweighing it needs.
 
 use crate::error::Error;
-use crate::geometry::GeometricLayer;
 use crate::paths::{Adjacency, PathCache};
 use crate::validate;
 use crate::weight::WeightRule;
 use petgraph::graph::UnGraph;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use sweep_core::{DoorId, DoorState, FurnitureId, Neighbour, NodeId, Real, SectorId, Topology};
 
 use super::{Door, FurnitureShape, World};
@@ -46,7 +45,7 @@ impl World {
         self.reweigh_door(door)?;
         // Only a closed door has a leaf in the geometric layer.
         if (old == DoorState::Closed) != (state == DoorState::Closed) {
-            self.geometry = GeometricLayer::build(self);
+            self.geometry = OnceLock::new();
         }
         Ok(())
     }
@@ -153,7 +152,7 @@ impl World {
             self.furniture[furniture.index()].shape = old;
             return Err(e);
         }
-        self.geometry = GeometricLayer::build(self);
+        self.geometry = OnceLock::new();
         Ok(())
     }
 

@@ -17,11 +17,12 @@ pub use elements::{Door, Furniture, FurnitureShape, Sector};
 
 use crate::geometry::GeometricLayer;
 use crate::paths::{Adjacency, PathCache};
+use crate::sector_grid::SectorGrid;
 use crate::weight::WeightRule;
 use core::fmt;
 use petgraph::graph::UnGraph;
 use std::collections::HashMap;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use sweep_core::{DoorId, FurnitureId, NodeId, Point2, Real, Rect, SectorId};
 
 /// The workspace model of the paper: a weighted graph of sectors and doors (the
@@ -64,7 +65,12 @@ pub struct World {
     graph: UnGraph<NodeId, Real>,
     adjacency: Adjacency,
     paths: PathCache,
-    geometry: GeometricLayer,
+    /// The sectors for point queries (they never change).
+    sector_grid: SectorGrid,
+    /// The geometric layer, built when first asked for after a change of what it is
+    /// made of (a door closed or no longer closed, furniture moved): a planner's map
+    /// learns doors one by one and may never be asked a geometric question.
+    geometry: OnceLock<GeometricLayer>,
 }
 
 impl fmt::Debug for World {
@@ -190,14 +196,14 @@ impl World {
     /// The sector containing `p` (on a shared boundary, the one of smaller id).
     #[must_use]
     pub fn sector_at(&self, p: Point2) -> Option<SectorId> {
-        self.geometry.sector_at(&self.sectors, p)
+        self.sector_grid.sector_at(&self.sectors, p)
     }
 
     /// The wall segments of the geometric layer (closed door leaves included), for
     /// drawing.
     #[must_use]
     pub fn walls(&self) -> &[crate::geometry::WallSegment] {
-        self.geometry.walls()
+        self.geometric_layer().walls()
     }
 
     /// Computes the shortest paths from every node now (they are otherwise computed
@@ -237,7 +243,8 @@ impl World {
         self.paths.computed_rows()
     }
 
+    /// The geometric layer, built now if a change dropped it.
     pub(crate) fn geometric_layer(&self) -> &GeometricLayer {
-        &self.geometry
+        self.geometry.get_or_init(|| GeometricLayer::build(self))
     }
 }
