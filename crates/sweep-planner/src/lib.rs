@@ -54,6 +54,7 @@ pub mod model;
 pub mod one_step;
 pub mod optimal;
 pub mod receding;
+mod soonest;
 pub mod time_aware;
 pub mod time_cost;
 mod time_plan;

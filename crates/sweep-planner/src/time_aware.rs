@@ -132,6 +132,56 @@ fn choices(
         .collect()
 }
 
+/// The dirty goals (in their order) that a path joins to one of `starts` at least.
+fn reachable_goals(world: &dyn Topology, dirty: &[SectorId], starts: &[NodeId]) -> Vec<SectorId> {
+    // p_min(goal, node), from the world's (cached) shortest paths.
+    let path = |g: SectorId, node: NodeId| {
+        world
+            .shortest_path_cost(NodeId::Sector(g), node)
+            .unwrap_or(Real::INFINITY)
+    };
+    let (nodes, sectors) = (world.node_count(), world.sector_count());
+    let rows: Vec<Option<&[Real]>> = dirty
+        .iter()
+        .map(|&g| {
+            world
+                .shortest_path_row(NodeId::Sector(g))
+                .filter(|row| row.len() == nodes)
+        })
+        .collect();
+    // The first start's cost in every row, read in one pass with no branch on what is
+    // read, so the reads (mostly cache misses, a row each) overlap.
+    let first = starts
+        .first()
+        .filter(|&&n| world.contains(n))
+        .map(|n| n.dense_index(sectors));
+    let first_reaches: Vec<bool> = rows
+        .iter()
+        .map(|row| match (row, first) {
+            (Some(row), Some(i)) => row.get(i).is_some_and(|c| c.is_finite()),
+            _ => false,
+        })
+        .collect();
+    dirty
+        .iter()
+        .zip(rows.iter().zip(first_reaches))
+        .filter(|&(&g, (row, first_reaches))| {
+            first_reaches
+                || match row {
+                    // the world's row from g, read once: the costs `path` looks up
+                    Some(row) => starts.iter().any(|&n| {
+                        world.contains(n)
+                            && row
+                                .get(n.dense_index(sectors))
+                                .is_some_and(|c| c.is_finite())
+                    }),
+                    None => starts.iter().any(|&n| path(g, n).is_finite()),
+                }
+        })
+        .map(|(&g, _)| g)
+        .collect()
+}
+
 impl TimeStep {
     /// Builds the step game of `state` in `world`, with what the busy robots do in
     /// `commitments` (indexed like `state.robots`; missing entries count as `None`).
@@ -206,12 +256,6 @@ impl TimeStep {
     ) -> Result<Self, Error> {
         check_state(world, state)?;
         let dirty: Vec<SectorId> = state.uncleaned_goals().collect();
-        // p_min(goal, node), from the world's (cached) shortest paths.
-        let path = |g: SectorId, node: NodeId| {
-            world
-                .shortest_path_cost(NodeId::Sector(g), node)
-                .unwrap_or(Real::INFINITY)
-        };
         let planned: Vec<usize> = (0..state.robots.len())
             .filter(|&i| state.robots[i].active)
             .collect();
@@ -227,25 +271,7 @@ impl TimeStep {
             starts.extend(r.came_from.map(NodeId::Sector));
         }
         starts.extend(busy_robots.iter().map(|&(i, _)| state.robots[i].node));
-        let (nodes, sectors) = (world.node_count(), world.sector_count());
-        let goals: Vec<SectorId> = dirty
-            .into_iter()
-            .filter(|&g| {
-                match world
-                    .shortest_path_row(NodeId::Sector(g))
-                    .filter(|row| row.len() == nodes)
-                {
-                    // the world's row from g, read once: the costs `path` looks up
-                    Some(row) => starts.iter().any(|&n| {
-                        world.contains(n)
-                            && row
-                                .get(n.dense_index(sectors))
-                                .is_some_and(|c| c.is_finite())
-                    }),
-                    None => starts.iter().any(|&n| path(g, n).is_finite()),
-                }
-            })
-            .collect();
+        let goals = reachable_goals(world, &dirty, &starts);
         let clean: Vec<Real> = goals
             .iter()
             .map(|&g| cost.clean_time(world, g).unwrap_or(0.0))

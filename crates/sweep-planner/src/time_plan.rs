@@ -11,6 +11,7 @@
 //! shortest-path costs obey.
 
 use crate::candidates::{self, Near};
+use crate::soonest::Soonest;
 use crate::time_cost::TimeCost;
 use crate::travel_memo::TravelMemo;
 use std::cell::Cell;
@@ -320,18 +321,35 @@ impl Fleet {
             if f >= bar {
                 continue;
             }
-            let leg = match (self.last[r], row) {
-                (Some((_, s)), Some(row)) => legs.kept(row, s, g),
-                (Some((j, _)), None) => legs.between(j, g),
-                (None, _) => legs.leaving_start(&starts[r], g),
-            };
-            let t = f + leg;
+            let t = f + self.leg(legs, starts, row, r, g);
             if t.is_finite() && t < bar {
                 best = Some((t, r));
                 bar = beaten(t);
             }
         }
         best
+    }
+
+    /// The travel time of robot `r` to goal `g` from where its route so far leaves it
+    /// (`row`: the goal's [`Legs::kept_row`]).
+    #[allow(
+        clippy::inline_always,
+        reason = "the greedy's inner loop calls it once per robot; not inlined across modules otherwise"
+    )]
+    #[inline(always)]
+    pub(crate) fn leg(
+        &self,
+        legs: &Legs,
+        starts: &[Start],
+        row: Option<Kept>,
+        r: usize,
+        g: usize,
+    ) -> Real {
+        match (self.last[r], row) {
+            (Some((_, s)), Some(row)) => legs.kept(row, s, g),
+            (Some((j, _)), None) => legs.between(j, g),
+            (None, _) => legs.leaving_start(&starts[r], g),
+        }
     }
 
     /// Gives goal `g` to robot `r`, which reaches it at `t`.
@@ -348,13 +366,24 @@ impl Fleet {
 }
 
 /// Largest job first, each to the robot that would finish it soonest after the jobs it
-/// already has (ties: the first robot).
+/// already has (ties: the first robot); the robots looked at soonest free first
+/// ([`Soonest`]: the same choices).
 fn greedy(legs: &Legs, clean: &[Real], starts: &[Start]) -> Vec<Vec<usize>> {
     let mut fleet = Fleet::new(starts);
     let taken = fleet.claim(legs, clean, starts);
+    let mut soonest = Soonest::new(&fleet, starts.len(), clean);
     for g in greedy_order(clean).into_iter().filter(|&g| !taken[g]) {
-        if let Some(best) = fleet.best(legs, starts, g, 0..starts.len()) {
-            fleet.assign(legs, clean, g, best);
+        match &mut soonest {
+            Some(order) => {
+                if let Some(best) = order.best(&fleet, legs, starts, g) {
+                    order.assign(&mut fleet, legs, clean, g, best);
+                }
+            }
+            None => {
+                if let Some(best) = fleet.best(legs, starts, g, 0..starts.len()) {
+                    fleet.assign(legs, clean, g, best);
+                }
+            }
         }
     }
     fleet.into_routes()
