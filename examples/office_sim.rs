@@ -8,7 +8,7 @@
 //!
 //! Run with `cargo run --release --example office_sim -- [--seed S] [--json]
 //! [--khepera] [--close DOOR@SECONDS]... [--break ROBOT@SECONDS]... [--strategy NAME]
-//! [--arbiter turn-through|fixed] [--paper] [--perfect-localisation] [--max-seconds S]
+//! [--arbiter turn-through|fixed] [--paper] [--perfect-localisation] [--wait-for-lanes] [--max-seconds S]
 //! [--split-area A] [--no-files]`.
 //!
 //! `--arbiter fixed` runs the paper's fixed-priority arbiter; the default `turn-through`
@@ -81,6 +81,8 @@ struct Args {
     round_every: Option<u64>,
     files: bool,
     perfect_localisation: bool,
+    /// `--wait-for-lanes`: a `Clean` goes on past its target while lanes are left.
+    wait_for_lanes: bool,
     max_seconds: Real,
     generate: Option<usize>,
     robots: Option<usize>,
@@ -177,6 +179,7 @@ fn parse() -> Result<Args, String> {
         round_every: c.round_every,
         files: !c.no_files,
         perfect_localisation: c.perfect_localisation,
+        wait_for_lanes: c.wait_for_lanes,
         max_seconds: c.max_seconds,
         generate: c.generate.map(|n| n as usize),
         robots: c.robots.map(|n| n as usize),
@@ -484,6 +487,7 @@ fn main() -> ExitCode {
         } else {
             sweep::sim::mission::DEFAULT_CLEAN_TARGET
         },
+        clean_waits_for_plan: args.wait_for_lanes,
         cleaning_speed: Some(cruise),
         arbiter: args.arbiter.choice(),
         max_seconds: args.max_seconds,
@@ -551,6 +555,7 @@ fn main() -> ExitCode {
             "paper": args.paper,
             "planner": args.planner.name(),
             "claims": args.claims.name(),
+            "wait_for_lanes": args.wait_for_lanes,
             "arbiter": args.arbiter.name(),
             "split_area": args.split_area,
             // with --split-area, "part_of" names the office's sector a part is part of

@@ -222,6 +222,16 @@ fn no_robot_oscillates_between_two_operators_on_random_offices() {
 /// `TurnThroughPriority` (or, with `turn_through` false, the paper's fixed priority,
 /// `--arbiter fixed`).
 fn lanes_office(seed: u64, turn_through: bool) -> sweep::sim::mission::MissionReport {
+    lanes_office_with(seed, turn_through, false)
+}
+
+/// [`lanes_office`], its `Clean`s going on past their target while lanes are left when
+/// `wait_for_lanes` (`office_sim --wait-for-lanes`).
+fn lanes_office_with(
+    seed: u64,
+    turn_through: bool,
+    wait_for_lanes: bool,
+) -> sweep::sim::mission::MissionReport {
     use sweep::coverage::{Lanes, LanesParams};
     use sweep::planner::{TimeAware, TimeCost};
     use sweep::sim::mission::{LANES_CLEAN_FACTOR, MissionBuilder};
@@ -230,8 +240,15 @@ fn lanes_office(seed: u64, turn_through: bool) -> sweep::sim::mission::MissionRe
         clean_factor: LANES_CLEAN_FACTOR,
         ..TimeCost::new(2.0 * radius, 0.25, 0.25).expect("valid")
     };
-    let builder = MissionBuilder::paper_office()
-        .expect("the office")
+    let mut builder = MissionBuilder::paper_office().expect("the office");
+    if wait_for_lanes {
+        // the office's configuration (its cleaning speed), and the wait
+        let mut config = sweep::sim::mission::MissionConfig::default();
+        config.cleaning_speed = Some(sweep::sim::mission::DEFAULT_CRUISE_SPEED);
+        config.clean_waits_for_plan = true;
+        builder = builder.config(config);
+    }
+    let builder = builder
         .seed(seed)
         .planner(TimeAware::new(cost))
         .coverage(|_| Box::new(Lanes::new(LanesParams::at_speed(0.25)).expect("valid")));
@@ -277,6 +294,32 @@ fn systematic_lanes_clean_the_office_in_under_half_the_random_walks_time() {
             report.sim_seconds
         );
     }
+}
+
+/// With `--wait-for-lanes` a `Clean` at its target goes on while its lanes have lanes
+/// left: seed 9 (S3 at 95.7 % by default, its lowest) takes longer and every sector
+/// gets at least as far as by default (docs/experiments.md: every sector ≥ 95 % on all
+/// of seeds 0-39 so, at a median of 1,314 s against 1,115 s).
+#[test]
+fn cleans_that_wait_for_their_lanes_take_longer_and_cover_more() {
+    let default = &default_office_runs()[9];
+    let waiting = lanes_office_with(9, true, true);
+    assert!(waiting.completed);
+    assert!(
+        waiting.sim_seconds > default.sim_seconds,
+        "{} s against {} s",
+        waiting.sim_seconds,
+        default.sim_seconds
+    );
+    let lowest = |r: &sweep::sim::mission::MissionReport| {
+        r.sectors
+            .iter()
+            .filter(|s| s.reachable)
+            .map(|s| s.coverage)
+            .fold(1.0, f64::min)
+    };
+    assert!(lowest(&waiting) >= 0.95, "{}", lowest(&waiting));
+    assert!(lowest(&waiting) >= lowest(default) - 0.005);
 }
 
 /// Under `TurnThroughPriority` the emergency stop's turn on the spot gives way to the

@@ -45,6 +45,7 @@ pub(crate) fn run_on_map(args: &crate::Args, path: &Path) -> Result<bool, String
     config.max_seconds = args.max_seconds;
     config.frame_every = if args.files { 1.0 } else { 0.0 };
     config.cleaning_speed = Some(crate::VACUUM_CRUISE);
+    config.clean_waits_for_plan = args.wait_for_lanes;
     if args.perfect_localisation {
         config.localisation = sweep::sim::localisation::LocalisationParams::perfect();
     }

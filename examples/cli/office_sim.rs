@@ -68,6 +68,11 @@ pub(crate) struct Cli {
     /// The robots know their poses exactly (no localisation layer).
     #[arg(long)]
     pub(crate) perfect_localisation: bool,
+    /// A `Clean` at its coverage target goes on while its lanes have lanes left to drive
+    /// (`MissionConfig::clean_waits_for_plan`): every sector ≥ 95 % on the office's seeds
+    /// 0-39, at a median 17 % longer. Not with `--paper`.
+    #[arg(long, conflicts_with = "paper")]
+    pub(crate) wait_for_lanes: bool,
     /// Give up after this many simulated seconds (> 0, at most 1e6: 11.6 days).
     #[arg(long, default_value_t = 20_000.0, value_parser = |s: &str| crate::common::positive_at_most(s, 1e6))]
     pub(crate) max_seconds: f64,

@@ -242,6 +242,10 @@ impl Behaviour for Cover {
         self.begun.is_some() && self.strategy.finished()
     }
 
+    fn work_planned(&self) -> bool {
+        self.begun.is_some() && self.strategy.work_planned()
+    }
+
     fn opinion(
         &mut self,
         percept: &BehaviourPercept<'_>,

@@ -289,6 +289,13 @@ pub trait Behaviour {
     fn finished(&self) -> bool {
         false
     }
+
+    /// Whether this behaviour still has work it planned for the current goal (a
+    /// covering behaviour whose strategy has lanes left to drive): an executor told to
+    /// may wait for it before it ends the operator on its own estimate. Default `false`.
+    fn work_planned(&self) -> bool {
+        false
+    }
 }
 
 /// Any pointer to a behaviour is one (`Box<dyn Behaviour>`, `&mut B`, …), as `rand_core`
@@ -313,6 +320,9 @@ where
     }
     fn finished(&self) -> bool {
         (**self).finished()
+    }
+    fn work_planned(&self) -> bool {
+        (**self).work_planned()
     }
 }
 

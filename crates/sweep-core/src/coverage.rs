@@ -89,6 +89,15 @@ pub trait CoverageStrategy {
     fn finished(&self) -> bool {
         false
     }
+
+    /// Whether the strategy still has work it planned and believes it can reach (a
+    /// systematic strategy's lanes still to drive). An executor told to may keep a
+    /// `Clean` going past its own coverage estimate's target while this holds: the
+    /// estimate can count floor the strategy still means to reach as sealed off.
+    /// Default `false`.
+    fn work_planned(&self) -> bool {
+        false
+    }
 }
 
 /// Any pointer to a strategy is one (`Box<dyn CoverageStrategy>`, `&mut S`, …).
@@ -115,5 +124,8 @@ where
     }
     fn finished(&self) -> bool {
         (**self).finished()
+    }
+    fn work_planned(&self) -> bool {
+        (**self).work_planned()
     }
 }

@@ -562,6 +562,11 @@ impl CoverageStrategy for Lanes {
         self.runs = 0;
     }
 
+    /// Lanes are left to drive (the gaps are not counted: they are the map's guesses).
+    fn work_planned(&self) -> bool {
+        self.map.is_some() && self.phase == Phase::Lanes
+    }
+
     fn finished(&self) -> bool {
         self.map.is_some()
             && self.phase == Phase::Done

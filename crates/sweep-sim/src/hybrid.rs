@@ -40,6 +40,9 @@ pub struct HybridConfig {
     pub executor: Option<ExecutorParams>,
     /// As [`MissionConfig::clean_target`].
     pub clean_target: Real,
+    /// As [`MissionConfig::clean_waits_for_plan`].
+    #[serde(default)]
+    pub clean_waits_for_plan: bool,
     /// As [`MissionConfig::doors_open`].
     pub doors_open: Option<Vec<bool>>,
     /// As [`MissionConfig::starts_cleaned`].
@@ -98,6 +101,7 @@ impl Default for HybridConfig {
             localisation: m.localisation,
             executor: m.executor,
             clean_target: m.clean_target,
+            clean_waits_for_plan: m.clean_waits_for_plan,
             doors_open: m.doors_open,
             starts_cleaned: m.starts_cleaned,
             coverage_cell: m.coverage_cell,
@@ -122,6 +126,7 @@ impl HybridConfig {
             localisation: self.localisation,
             executor: self.executor.clone(),
             clean_target: self.clean_target,
+            clean_waits_for_plan: self.clean_waits_for_plan,
             doors_open: self.doors_open.clone(),
             starts_cleaned: self.starts_cleaned,
             coverage_cell: self.coverage_cell,

@@ -44,6 +44,10 @@ pub struct ExecutorParams {
     pub door_probe: Real,
     /// A Clean ends when the coverage estimate reaches this. Default 0.9.
     pub coverage_target: Real,
+    /// A Clean at its coverage target goes on while the covering strategy still has
+    /// work it planned (`CoverageStrategy::work_planned`: the lanes' lanes left); its
+    /// budget and the strategy's own end still end it. Default `false`.
+    pub wait_for_planned_work: bool,
     /// Coverage cells are this many body radii wide. Default 0.5.
     pub coverage_cell_radii: Real,
     /// A sensor this far above ambient (counts) marks the cell just beyond the rim in its
@@ -100,6 +104,7 @@ impl ExecutorParams {
             clean_budget_factor: 8.0,
             wait_time: 1.0,
             ambient_cap: 160,
+            wait_for_planned_work: false,
         };
         p.validate()?;
         Ok(p)

@@ -143,12 +143,15 @@ impl Executor {
                 if moved >= way_step {
                     self.anchor = Some(here);
                 }
-                // Done at the coverage target, or when the covering strategy has
-                // covered all it can reach (a systematic one knows; a reactive one
+                // Done at the coverage target (unless told to wait for the work the
+                // covering strategy still has planned), or when the covering strategy
+                // has covered all it can reach (a systematic one knows; a reactive one
                 // never says so).
                 let finished = self.slots.iter().any(|s| s.behaviour.finished());
+                let waits = p.wait_for_planned_work
+                    && self.slots.iter().any(|s| s.behaviour.work_planned());
                 (
-                    self.coverage >= p.coverage_target || finished,
+                    (self.coverage >= p.coverage_target && !waits) || finished,
                     -moved,
                     way_step,
                 )

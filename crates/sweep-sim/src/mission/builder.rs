@@ -437,6 +437,7 @@ where
                 Some(p) => p.clone(),
                 None => ExecutorParams {
                     coverage_target: config.clean_target,
+                    wait_for_planned_work: config.clean_waits_for_plan,
                     cleaning_speed: config.cleaning_speed,
                     ..ExecutorParams::new(robot.radius(), robot.max_wheel_speed())?
                 },

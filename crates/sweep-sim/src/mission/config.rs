@@ -89,6 +89,13 @@ pub struct MissionConfig {
     /// radius, counted swept when their centre is, on a noisy pose) runs a few points
     /// above the truth.
     pub clean_target: Real,
+    /// When `executor` is `None`: a `Clean` at `clean_target` goes on while its covering
+    /// strategy still has work it planned (the lanes' lanes left;
+    /// `ExecutorParams::wait_for_planned_work`). Default `false`: on the office's seeds
+    /// 0-39 it leaves every sector ≥ 95 % on all 40 runs, at a median of 1,308 s against
+    /// 1,115 s (docs/experiments.md).
+    #[serde(default)]
+    pub clean_waits_for_plan: bool,
     /// Which doors are open on the floor, by door index; `None` = sampled from each
     /// door's probability of being open with the seed. Default `None`.
     pub doors_open: Option<Vec<bool>>,
@@ -143,6 +150,7 @@ impl Default for MissionConfig {
             localisation: LocalisationParams::default(),
             executor: None,
             clean_target: DEFAULT_CLEAN_TARGET,
+            clean_waits_for_plan: false,
             doors_open: None,
             starts_cleaned: false,
             coverage_cell: DEFAULT_COVERAGE_CELL,
