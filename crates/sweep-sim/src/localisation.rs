@@ -24,9 +24,10 @@ pub struct LocalisationParams {
     pub heading_sigma: Real,
     /// The share of the way from the dead-reckoned position to a new fix's that the
     /// estimate moves (in (0, 1]; 1 takes each fix as it is, as this layer did until
-    /// 2026-12-24). Default 0.3: over a second the odometry drifts by millimetres where
-    /// a fix is 2 cm off, so a steady-state Kalman filter trusts a fix about this much;
-    /// the office's estimate error falls from 2.0 to 1.25 cm RMS (docs/hybrid.md).
+    /// 2026-12-24). Default 0.3, chosen by measurement: on the office's seed 0 (a
+    /// probe of this blend, every step) the RMS position error was 2.0 cm taking each
+    /// fix, 1.25 cm at 0.3, 1.37 at 0.2 and 1.33 at 0.5 — lower gains trust the
+    /// odometry's heading, which drifts on turns, too long (docs/hybrid.md).
     pub position_gain: Real,
     /// The same for the heading (in (0, 1]). Default 0.6: the odometry's heading drifts
     /// faster (wheel slip on turns): the office's heading error falls from 0.025 to
