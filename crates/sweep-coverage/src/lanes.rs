@@ -13,7 +13,7 @@ use std::collections::VecDeque;
 use sweep_core::math::wrap_angle;
 use sweep_core::sensor::Ambient;
 use sweep_core::{
-    CoveragePercept, CoverageRegion, CoverageStrategy, Point2, Real, VelocitySetPoint,
+    CoveragePercept, CoverageRegion, CoverageStrategy, Point2, Real, Vector2, VelocitySetPoint,
 };
 
 /// How fast the robot slows for the end of its plan (in m/s²): from 0.25 m/s in the
@@ -43,9 +43,15 @@ pub struct LanesParams {
     /// them). Default 250: a few centimetres from a white surface.
     pub obstacle_level: u16,
     /// The obstacle is marked this far beyond the body's rim along the sensor's axis (in
-    /// body radii). Default 0.1.
+    /// body radii), in that cell and the cell to either side across the axis: the
+    /// marks of neighbouring lanes then close up along a piece of furniture's front,
+    /// where single cells left holes a plan slipped through to the floor the map
+    /// still counted behind it. Default 0.1.
     pub obstacle_range_radii: Real,
-    /// Turning rate gain on the heading error (in rad/s per radian). Default 3.
+    /// Turning rate gain on the heading error (in rad/s per radian). Default 5: the
+    /// turn at a lane's end runs at the full `turn_rate` to within 0.4 rad, and the
+    /// robot holds its lane more tightly (3 took the office 4–7 % longer, seeds
+    /// 0–79, `docs/experiments.md`).
     pub heading_gain: Real,
     /// Largest turning rate (in rad/s). Default 2.
     pub turn_rate: Real,
@@ -79,6 +85,23 @@ pub struct LanesParams {
     pub struggle_time: Real,
     /// The cap on a sensor's learnt ambient level (counts). Default 160.
     pub ambient_cap: u16,
+    /// A robot that plans [`THRASH_PLANS`] times or more over this long (in seconds)
+    /// while its footprint sweeps less new floor than half its own area gives up every
+    /// target within two radii of it and of the target it was heading for: it is
+    /// feeling its way round furniture whose inside the map still counts as floor (a
+    /// printer's back, a table's far side), each new mark closing the way the last
+    /// plan took. Default 8 (a lane sweeps that much floor in under a second).
+    #[serde(default = "default_thrash_time")]
+    pub thrash_time: Real,
+}
+
+/// How many plans, with less new floor swept than half the footprint's area, make a
+/// robot that is thrashing (see [`LanesParams::thrash_time`]).
+pub const THRASH_PLANS: u32 = 4;
+
+/// [`LanesParams::thrash_time`]'s default, for parameters written before it existed.
+fn default_thrash_time() -> Real {
+    LanesParams::default().thrash_time
 }
 
 impl Default for LanesParams {
@@ -90,7 +113,7 @@ impl Default for LanesParams {
             clearance_radii: 0.1,
             obstacle_level: 250,
             obstacle_range_radii: 0.1,
-            heading_gain: 3.0,
+            heading_gain: 5.0,
             turn_rate: 2.0,
             turn_in_place: 0.6,
             stall_time: 4.0,
@@ -100,6 +123,7 @@ impl Default for LanesParams {
             stale_walk_time: 120.0,
             struggle_time: 12.0,
             ambient_cap: 160,
+            thrash_time: 8.0,
         }
     }
 }
@@ -146,7 +170,7 @@ impl LanesParams {
         sweep_core::check_fields!(self;
             positive: heading_gain, turn_rate, turn_in_place, stall_time, back_off_time;
             fraction: finish_share;
-            positive: retry_time, stale_walk_time, struggle_time;
+            positive: retry_time, stale_walk_time, struggle_time, thrash_time;
         );
         Ok(())
     }
@@ -182,8 +206,8 @@ enum Phase {
 /// use sweep_core::{CoveragePercept, CoverageRegion, CoverageStrategy, Point2, Pose, Rect};
 /// use sweep_coverage::Lanes;
 ///
-/// // A 2 x 1 m room, a 0.17 m robot on perfect odometry, nothing in the way.
-/// let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 1.0)).unwrap();
+/// // A 2 x 1.5 m room, a 0.17 m robot on perfect odometry, nothing in the way.
+/// let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(2.0, 1.5)).unwrap();
 /// let mut lanes = Lanes::default();
 /// lanes.begin(&CoverageRegion::new(room, None, 0.17, 0.3));
 /// let layout = sweep_khepera::IrParams::khepera_ii().layout().unwrap();
@@ -238,6 +262,9 @@ pub struct Lanes {
     anchor: Option<(Point2, Real)>,
     /// Where and when the last bump the wall explained began.
     wall_bump: Option<(Point2, Real)>,
+    /// Since when, from how many swept cells and with how many plans since, the
+    /// footprint has swept less than half its area of new floor.
+    progress: Option<(Real, usize, u32)>,
 }
 
 sweep_core::validated_constructors!(Lanes, LanesParams, Error);
@@ -269,6 +296,7 @@ impl Lanes {
             stale: false,
             anchor: None,
             wall_bump: None,
+            progress: None,
         }
     }
 
@@ -307,8 +335,14 @@ impl Lanes {
             let bearing = sensor.bearing;
             let at =
                 pose.transform_point(&Point2::new(reach * bearing.cos(), reach * bearing.sin()));
-            if !map.near_boundary(at) {
-                new |= map.mark_obstacle(at);
+            // the surface runs across the sensor's axis: a cell to either side closes
+            // the holes between the marks of neighbouring readings
+            let across =
+                pose.transform_vector(&Vector2::new(-bearing.sin(), bearing.cos())) * map.cell();
+            for q in [at, at + across, at - across] {
+                if !map.near_boundary(q) {
+                    new |= map.mark_obstacle(q);
+                }
             }
         }
         if percept.bumped {
@@ -357,8 +391,44 @@ impl Lanes {
         new
     }
 
+    /// Counts a plan toward thrashing: gives up the targets within two radii of `here`
+    /// and of the last target once [`THRASH_PLANS`] plans over `thrash_time` swept
+    /// less than half the footprint's area of new floor.
+    fn check_thrash(&mut self, here: Point2, time: Real) {
+        let Some(map) = self.map.as_mut() else {
+            return;
+        };
+        let swept = map.swept_cells();
+        let cell = map.cell();
+        // a gap's visit sweeps a sliver: any new floor is progress there
+        let progress = if self.phase == Phase::Lanes {
+            (0.5 * std::f64::consts::PI * self.radius * self.radius / (cell * cell)).max(1.0)
+                as usize
+        } else {
+            1
+        };
+        match &mut self.progress {
+            Some((since, from, plans)) if swept < *from + progress => {
+                *plans += 1;
+                if *plans >= THRASH_PLANS && time - *since >= self.params.thrash_time {
+                    let r = 2.0 * self.radius;
+                    map.abandon_near(here, r);
+                    if let Some(t) = self.target {
+                        let at = map.centre(t);
+                        map.abandon_near(at, r);
+                    }
+                    self.progress = Some((time, swept, 0));
+                }
+            }
+            // new floor: this plan starts the count afresh
+            Some(_) => self.progress = Some((time, swept, 0)),
+            None => self.progress = Some((time, swept, 1)),
+        }
+    }
+
     /// Plans the way to the nearest target; moves to the next phase when there is none.
     fn replan(&mut self, here: Point2, time: Real) {
+        self.check_thrash(here, time);
         let Some(map) = self.map.as_mut() else {
             return;
         };
@@ -531,6 +601,7 @@ impl CoverageStrategy for Lanes {
         self.stale = false;
         self.anchor = None;
         self.wall_bump = None;
+        self.progress = None;
         if self.phase == Phase::Done {
             self.phase = Phase::Gaps;
         }
@@ -801,33 +872,45 @@ mod tests {
     #[test]
     fn a_strip_narrower_than_the_body_costs_seconds_not_minutes() {
         // a table 0.12 m from the wall the map does not know: the lane cells in the
-        // strip behind it look reachable until the robot struggles at its mouth
-        let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(3.0, 2.0)).unwrap();
-        let table = (Point2::new(1.5, 0.42), 0.3);
-        let run = |struggle_time: Real| {
+        // strip behind it look reachable until the robot struggles at its mouth (the
+        // thrash rule off: it would give them up first)
+        a_rule_shortens_the_strip(LanesParams::default().struggle_time, 1e9);
+    }
+
+    #[test]
+    fn feeling_round_a_table_the_map_does_not_know_is_given_up_after_seconds() {
+        // the same table: plan after plan round its back through cells the map counts
+        // as floor, each closed by a new mark, sweeping nothing new (the struggle rule
+        // off: it would end them too)
+        a_rule_shortens_the_strip(1e9, LanesParams::default().thrash_time);
+    }
+
+    /// Sweeps a 3 x 2 m room with a round table 0.12 m from a wall the map does not
+    /// know, with the struggle and thrash rules at these times, and asserts it
+    /// finishes above 90 % sooner than with both rules off.
+    fn a_rule_shortens_the_strip(struggle_time: Real, thrash_time: Real) {
+        let run = |struggle_time, thrash_time| {
+            let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(3.0, 2.0)).unwrap();
+            let table = (Point2::new(1.5, 0.42), 0.3);
             let mut lanes = Lanes::new(LanesParams {
                 struggle_time,
+                thrash_time,
                 ..LanesParams::default()
             })
             .unwrap();
             lanes.begin(&CoverageRegion::new(room, None, R, 0.3));
-            let out = drive(
-                &mut lanes,
-                room,
-                |_| true,
-                Pose::new(0.2, 1.8, 0.0),
-                Some(table),
-            );
+            let start = Pose::new(0.2, 1.8, 0.0);
+            let out = drive(&mut lanes, room, |_| true, start, Some(table));
             (lanes.finished(), out)
         };
-        let (finished, (seconds, coverage)) = run(LanesParams::default().struggle_time);
-        let (_, (without, _)) = run(1e9);
-        eprintln!("{seconds} s at {coverage}; without the rule {without} s");
+        let (finished, (seconds, coverage)) = run(struggle_time, thrash_time);
+        let (_, (without, _)) = run(1e9, 1e9);
+        eprintln!("{seconds} s at {coverage}; without the rules {without} s");
         assert!(finished, "{seconds} s");
         assert!(coverage > 0.9, "{coverage}");
         assert!(
             seconds < without,
-            "{seconds} s, without the rule {without} s"
+            "{seconds} s, without the rules {without} s"
         );
     }
 

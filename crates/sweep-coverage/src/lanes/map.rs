@@ -54,6 +54,8 @@ pub(super) struct RegionMap {
     near_pass: Vec<u16>,
     /// The footprint covered the cell's centre.
     swept: Vec<bool>,
+    /// How many cells are swept.
+    swept_cells: usize,
     /// The cell lies on a lane.
     lane: Vec<bool>,
     /// A lane cell the robot's centre passed close to.
@@ -120,6 +122,7 @@ impl RegionMap {
             near_clear: vec![0; n],
             near_pass: vec![0; n],
             swept: vec![false; n],
+            swept_cells: 0,
             lane: vec![false; n],
             done: vec![false; n],
             lane_line: vec![Real::NAN; nx.max(ny)],
@@ -355,9 +358,11 @@ impl RegionMap {
         for dj in -reach..=reach {
             for di in -reach..=reach {
                 if let Some(n) = self.offset(k, di, dj)
+                    && !self.swept[n]
                     && (self.centre(n) - p).norm_squared() <= f2
                 {
                     self.swept[n] = true;
+                    self.swept_cells += 1;
                 }
             }
         }
@@ -367,6 +372,11 @@ impl RegionMap {
                 self.done[n] = true;
             }
         }
+    }
+
+    /// How many cells the footprint swept.
+    pub(super) fn swept_cells(&self) -> usize {
+        self.swept_cells
     }
 
     /// A target at `k` failed once more.
