@@ -62,17 +62,26 @@ fn a_trace_whose_step_no_longer_moves_it_ends() {
     // point; the trace repeated that point forever (no budget ended it). Now the step
     // floor is relative to |z|: the trace stalls there, the polish of its end completes.
     let g = random_game(&[4, 4, 4], 100, 142);
+    let (_, iterations) = solved_to_tolerance(&LogitQre::default(), &g, "seed 142");
+    assert!(iterations < 1_000, "{iterations}");
+}
+
+/// Solves `g` by `solver` within 10,000 steps, asserting that it completes at a regret
+/// of at most 1e-9 of the range; the profile and the steps.
+#[track_caller]
+fn solved_to_tolerance(solver: &LogitQre, g: &DenseGame, what: &str) -> (MixedProfile, u64) {
     let limits = Limits::default().with_max_iterations(10_000);
-    let s = LogitQre::default().solve(&g, &limits).unwrap();
+    let s = solver.solve(g, &limits).unwrap();
     assert!(
         s.is_complete(),
-        "{:?} after {}",
+        "{what}: {:?} after {}",
         s.termination,
         s.iterations
     );
-    assert!(s.iterations < 1_000, "{}", s.iterations);
-    let r = max_regret(&g, &s.mixed()[0], &limits).unwrap();
-    assert!(r <= 1e-9 * range(&g), "{r}");
+    let p = s.mixed()[0].clone();
+    let r = max_regret(g, &p, &limits).unwrap();
+    assert!(r <= 1e-9 * range(g), "{what}: {r}");
+    (p, s.iterations)
 }
 
 #[test]
@@ -89,15 +98,35 @@ fn a_trace_that_leaves_the_branch_is_traced_again_carefully() {
     };
     for (actions, seed) in [(&[3, 3, 3][..], 38), (&[4, 4, 4][..], 126)] {
         let g = random_game(actions, 100, seed);
-        let limits = Limits::default().with_max_iterations(10_000);
-        let s = no_fallback.solve(&g, &limits).unwrap();
-        assert!(
-            s.is_complete(),
-            "seed {seed}: {:?} after {}",
-            s.termination,
-            s.iterations
-        );
-        let r = max_regret(&g, &s.mixed()[0], &limits).unwrap();
-        assert!(r <= 1e-9 * range(&g), "seed {seed}: {r}");
+        solved_to_tolerance(&no_fallback, &g, &format!("seed {seed}"));
     }
+}
+
+#[test]
+fn a_trace_ending_on_a_segment_of_equilibria_converges_to_its_limit() {
+    // 3 players × 4 actions, seed 101 of `nplayer_check`: the branch ends on a segment
+    // of equilibria (integer costs tie), where Newton's system on the support is
+    // singular; the trace stalled at 2e-7 of the range, its end did not polish, and the
+    // pure-equilibrium fallback answered another equilibrium, off the branch. The end is
+    // now polished with minimum-norm steps and is the limit the branch approaches.
+    let g = random_game(&[4, 4, 4], 100, 101);
+    let (p, _) = solved_to_tolerance(&LogitQre::default(), &g, "seed 101");
+    let limits = Limits::default();
+    // the pure trace (no polish, no fallback) cut at growing λ comes ever closer to it,
+    // as c / λ with one c (an answer off the branch's limit by δ would show as d ≈ δ
+    // for large λ; the trace's end itself is 4.7e-7 from the answer and the stalled end,
+    // polished from where it is rather than from the extrapolated limit, is 1e-6 off)
+    let pure = LogitQre {
+        polish_from: 0.0,
+        pure_fallback: false,
+        ..LogitQre::default()
+    };
+    let mut scaled = Vec::new();
+    for max_lambda in [1e2, 1e3, 1e4, 1e5, 1e6] {
+        let cut = LogitQre { max_lambda, ..pure }.solve(&g, &limits).unwrap();
+        scaled.push(cut.mixed()[0].distance(&p) * max_lambda);
+    }
+    // d · λ: 0.505, 0.307, 0.395, 0.496, 0.496
+    assert!(scaled.iter().all(|&c| c > 0.2 && c < 0.6), "{scaled:?}");
+    assert!((scaled[4] / scaled[3] - 1.0).abs() < 0.05, "{scaled:?}");
 }

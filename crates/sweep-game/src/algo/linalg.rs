@@ -314,6 +314,77 @@ pub(crate) fn invert(a: &[f64], n: usize) -> Option<Vec<f64>> {
     Some(inv)
 }
 
+/// The minimum-norm least-squares solution `x = A⁺ b` of `a x = b` for the `n × n`
+/// row-major `a` (square, possibly singular), by the one-sided Jacobi singular value
+/// decomposition (Hestenes): the columns of `a V` are made orthogonal by plane rotations,
+/// so `a V = U Σ`, and `x = Σ_k v_k (u_k · b) / σ_k` over the singular values `σ_k`
+/// above `rel` times the largest (the others count as zero: their directions are the
+/// null space, along which `x` does not move). `b` becomes `x`. `None` if an entry is not
+/// finite or every singular value is zero.
+#[allow(
+    clippy::many_single_char_names,
+    reason = "matrix code in the textbook notation (n, p, q, c, s, t)"
+)]
+pub(crate) fn solve_min_norm(a: &[f64], b: &mut [f64], n: usize, rel: f64) -> Option<()> {
+    debug_assert_eq!(a.len(), n * n);
+    debug_assert_eq!(b.len(), n);
+    if a.iter().chain(b.iter()).any(|x| !x.is_finite()) {
+        return None;
+    }
+    // column-major copies: u[c * n + r] = a[r][c], v = I
+    let mut u: Vec<f64> = (0..n * n).map(|i| a[(i % n) * n + i / n]).collect();
+    let mut v = vec![0.0; n * n];
+    for c in 0..n {
+        v[c * n + c] = 1.0;
+    }
+    let rotate = |m: &mut [f64], p: usize, q: usize, c: f64, s: f64| {
+        for r in 0..n {
+            let (x, y) = (m[p * n + r], m[q * n + r]);
+            m[p * n + r] = c * x - s * y;
+            m[q * n + r] = s * x + c * y;
+        }
+    };
+    for _sweep in 0..60 {
+        let mut rotated = false;
+        for p in 0..n {
+            for q in p + 1..n {
+                let (up, uq) = (&u[p * n..p * n + n], &u[q * n..q * n + n]);
+                let (alpha, beta, gamma) = (dot(up, up), dot(uq, uq), dot(up, uq));
+                if gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() || gamma == 0.0 {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + zeta.mul_add(zeta, 1.0).sqrt());
+                let c = 1.0 / t.mul_add(t, 1.0).sqrt();
+                let s = c * t;
+                rotate(&mut u, p, q, c, s);
+                rotate(&mut v, p, q, c, s);
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+    let sq: Vec<f64> = (0..n)
+        .map(|c| dot(&u[c * n..c * n + n], &u[c * n..c * n + n]))
+        .collect();
+    let largest = sq.iter().copied().fold(0.0, f64::max);
+    if largest <= 0.0 {
+        return None;
+    }
+    let mut x = vec![0.0; n];
+    for c in (0..n).filter(|&c| sq[c] > rel * rel * largest) {
+        // v_c (u_c · b) / σ_c with u_c = (a V)_c / σ_c
+        let f = dot(&u[c * n..c * n + n], b) / sq[c];
+        for (xi, vi) in x.iter_mut().zip(&v[c * n..c * n + n]) {
+            *xi += f * vi;
+        }
+    }
+    b.copy_from_slice(&x);
+    Some(())
+}
+
 /// Calls `f` with every `k`-subset of `0..n` as a bit mask (n ≤ 64), in increasing order.
 #[allow(
     clippy::many_single_char_names,
@@ -419,6 +490,40 @@ mod tests {
         let want = [0.6, -0.2, -0.2, 0.4];
         assert!(inv.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-15));
         assert!(invert(&[1.0, 2.0, 2.0, 4.0], 2).is_none());
+    }
+
+    #[test]
+    fn the_min_norm_solution_of_a_singular_system() {
+        // rank 1: x + y = 2 (twice); the least-norm solution is (1, 1)
+        let mut b = vec![2.0, 4.0];
+        solve_min_norm(&[1.0, 1.0, 2.0, 2.0], &mut b, 2, 1e-10).unwrap();
+        assert!(
+            (b[0] - 1.0).abs() < 1e-14 && (b[1] - 1.0).abs() < 1e-14,
+            "{b:?}"
+        );
+        // a regular system: the solution itself
+        let mut b = vec![3.0, 5.0];
+        solve_min_norm(&[2.0, 1.0, 1.0, 3.0], &mut b, 2, 1e-10).unwrap();
+        assert!(
+            (b[0] - 0.8).abs() < 1e-14 && (b[1] - 1.4).abs() < 1e-14,
+            "{b:?}"
+        );
+        // rank 2 in 3 × 3 with b in the range: A x = b, x orthogonal to the null space
+        let a = [1.0, 0.0, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 2.0];
+        let mut x = vec![1.0, 2.0, 3.0];
+        solve_min_norm(&a, &mut x, 3, 1e-10).unwrap();
+        let ax: Vec<f64> = (0..3)
+            .map(|r| (0..3).map(|c| a[r * 3 + c] * x[c]).sum())
+            .collect();
+        assert!(
+            ax.iter()
+                .zip([1.0, 2.0, 3.0])
+                .all(|(p, q)| (p - q).abs() < 1e-13),
+            "{ax:?}"
+        );
+        // null space spanned by (1, 1, -1)
+        assert!((x[0] + x[1] - x[2]).abs() < 1e-13, "{x:?}");
+        assert!(solve_min_norm(&[0.0; 4], &mut [1.0, 1.0], 2, 1e-10).is_none());
     }
 
     #[test]

@@ -40,7 +40,13 @@ use super::regret::max_regret;
 /// whose first Newton correction is longer than 0.3 times the step, is taken again with
 /// half the step (docs/validation.md: this ends 5 of the 6 stalls over 2,000 seeded
 /// random games of 3–4 players). If λ passes `max_lambda` or the (last) trace stalls,
-/// its end is polished, and if that fails
+/// its end is polished; where that fails because Newton's system is singular — the
+/// branch ends on a segment of equilibria, as where integer costs tie — the limit the
+/// branch approaches is extrapolated from the end and the trace's point a decade of λ
+/// before it (`σ(λ) ≈ σ* + c/λ`) and polished by Gauss–Newton with minimum-norm steps
+/// (the pseudo-inverse: it moves across the segment, not along it), accepted only if
+/// it lies within `on_branch` of the end and the end is at most half as far from it as
+/// that earlier point. If that fails too
 /// the pure equilibrium nearest the end is reported instead when the game has one (found
 /// by [`PureNash`] within the limits; it is exact, and off the branch unless the end is
 /// that pure profile). Otherwise, or when
@@ -213,6 +219,49 @@ fn polish_on_branch(
         .filter(|p| p.distance(traced) <= q.on_branch)
 }
 
+/// The end `z` of a stalled trace polished with minimum-norm Gauss–Newton steps
+/// ([`Tables::polish_scored_min_norm`](super::nplayer::Tables)), if the trace is near
+/// its end (relative regret ≤ `polish_from`) and the branch converges there. Where the
+/// equilibria form a segment (tied costs), Newton's system is singular at every point of
+/// it and the trace stalls short of the tolerance. Along the branch the profile
+/// approaches its limit as `σ(λ) ≈ σ* + c / λ`; so the polish starts from the
+/// extrapolation `σ* ≈ (λ σ(λ) − λ_m σ(λ_m)) / (λ − λ_m)` from `mark`, the trace's point
+/// `z_m` a decade of λ or more before its end (Richardson's), and its minimum-norm steps
+/// move across the solution set only. The polished point is accepted if it lies within
+/// `on_branch` of the traced end and the end is at most half as far from it as the mark
+/// (the branch approaches the point, rather than passing near it). `None` otherwise.
+fn converged_end(
+    q: &LogitQre,
+    br: &Branch,
+    z: &[f64],
+    mark: Option<&[f64]>,
+) -> Option<MixedProfile> {
+    let traced = br.profile(z);
+    if br.regret(traced.probabilities()) > q.polish_from || q.polish_from <= 0.0 {
+        return None;
+    }
+    let earlier = br.profile(mark?);
+    let (lambda, lambda_m) = (z[br.d], mark?[br.d]);
+    let w = lambda_m / (lambda - lambda_m);
+    let start = traced
+        .probabilities()
+        .iter()
+        .zip(earlier.probabilities())
+        .map(|(now, then)| {
+            let row: Vec<f64> = now
+                .iter()
+                .zip(then)
+                .map(|(a, b)| (a + w * (a - b)).max(0.0))
+                .collect();
+            let sum: f64 = row.iter().sum();
+            row.into_iter().map(|p| p / sum).collect()
+        })
+        .collect();
+    let (p, _) = br.polish_scored_min_norm(&MixedProfile::from_raw(start))?;
+    let dist = p.distance(&traced);
+    (dist <= q.on_branch && dist <= 0.5 * p.distance(&earlier)).then_some(p)
+}
+
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
@@ -246,26 +295,26 @@ impl<G: Game + ?Sized> Solver<G> for LogitQre {
             limits,
         };
         if max_regret(game, &br.profile(&z), limits)? <= self.tolerance * br.range {
-            let t = at.report(&mut run, &z, Termination::Complete)?;
+            let t = at.report(&mut run, &z, Termination::Complete, &Marks::default())?;
             return Ok(run.finish(t));
         }
         // a trace that stalls far from any equilibrium (it has left the branch) is
         // traced again from the start with the careful step control; the end of the
         // last trace is reported
-        let mut end = z.clone();
+        let (mut end, mut marks) = (z.clone(), Marks::default());
         for control in [Control::USUAL, Control::CAREFUL] {
             match at.trace(&mut run, &z, control)? {
                 TraceEnd::Reported(t) => return Ok(run.finish(t)),
-                TraceEnd::Stalled(e) => {
+                TraceEnd::Stalled(e, m) => {
                     let far = br.regret(br.profile(&e).probabilities()) > LEFT_THE_BRANCH;
-                    end = e;
+                    (end, marks) = (e, m);
                     if !far {
                         break;
                     }
                 }
             }
         }
-        let t = at.report(&mut run, &end, Termination::Stalled)?;
+        let t = at.report(&mut run, &end, Termination::Stalled, &marks)?;
         Ok(run.finish(t))
     }
 }
@@ -307,8 +356,34 @@ enum TraceEnd {
     /// and ended with this termination.
     Reported(Termination),
     /// It stalled at this point, without reporting: the step collapsed or the tangent
-    /// could not be computed.
-    Stalled(Vec<f64>),
+    /// could not be computed. With it, the trace's [`Marks`].
+    Stalled(Vec<f64>, Marks),
+}
+
+/// Points of a trace kept to tell where it converges: the first point at λ ≥ 1, then
+/// each first point at 10 times the λ of the last kept (one a decade of λ, so a handful).
+#[derive(Debug, Clone, Default)]
+struct Marks(Vec<Vec<f64>>);
+
+impl Marks {
+    /// Keeps `z` if its λ is a decade above the last kept point's (or ≥ 1, the first).
+    fn note(&mut self, z: &[f64]) {
+        let lambda = z[z.len() - 1];
+        let next = self.0.last().map_or(1.0, |m| 10.0 * m[m.len() - 1]);
+        if lambda >= next {
+            self.0.push(z.to_vec());
+        }
+    }
+
+    /// The last kept point whose λ is at most a tenth of `z`'s.
+    fn decade_before(&self, z: &[f64]) -> Option<&[f64]> {
+        let lambda = z[z.len() - 1];
+        self.0
+            .iter()
+            .rev()
+            .find(|m| m[m.len() - 1] <= 0.1 * lambda)
+            .map(Vec::as_slice)
+    }
 }
 
 /// A game's branch traced by a [`LogitQre`].
@@ -322,8 +397,16 @@ struct Traced<'a, G: ?Sized> {
 impl<G: Game + ?Sized> Traced<'_, G> {
     /// Reports the better of the traced profile at `z` and its polished version (or,
     /// when a stalled trace ends far from any equilibrium, the nearest pure
-    /// equilibrium); the termination.
-    fn report(&self, run: &mut Run<'_>, z: &[f64], t: Termination) -> Result<Termination, Error> {
+    /// equilibrium); the termination. A stalled trace's end that Newton's polish does
+    /// not bring to the tolerance is polished with minimum-norm steps
+    /// ([`converged_end`]), checked against the trace's `marks`.
+    fn report(
+        &self,
+        run: &mut Run<'_>,
+        z: &[f64],
+        t: Termination,
+        marks: &Marks,
+    ) -> Result<Termination, Error> {
         let (q, br, game, limits) = (self.q, self.br, self.game, self.limits);
         let target = q.tolerance * br.range;
         let mut profile = br.profile(z);
@@ -332,6 +415,14 @@ impl<G: Game + ?Sized> Traced<'_, G> {
             let r = max_regret(game, &p, limits)?;
             if r < regret {
                 (profile, regret) = (p, r);
+            }
+        }
+        if regret > target && t == Termination::Stalled {
+            if let Some(p) = converged_end(q, br, z, marks.decade_before(z)) {
+                let r = max_regret(game, &p, limits)?;
+                if r < regret {
+                    (profile, regret) = (p, r);
+                }
             }
         }
         // A stalled trace falls back to a pure equilibrium (exact) where one exists:
@@ -378,19 +469,20 @@ impl<G: Game + ?Sized> Traced<'_, G> {
         e_last[d] = 1.0;
         let (_, jac) = br.eval(&z);
         let Some(mut tan) = br.unit_tangent(&jac, &e_last, &e_last) else {
-            return Ok(TraceEnd::Stalled(z));
+            return Ok(TraceEnd::Stalled(z, Marks::default()));
         };
+        let mut marks = Marks::default();
         let mut h = 0.03;
         loop {
             if let Some(t) = run.tick(1) {
-                return Ok(TraceEnd::Reported(self.report(run, &z, t)?));
+                return Ok(TraceEnd::Reported(self.report(run, &z, t, &marks)?));
             }
             let Some((znew, iters)) = predict_correct(br, &z, &tan, &mut h, control) else {
-                return Ok(TraceEnd::Stalled(z));
+                return Ok(TraceEnd::Stalled(z, marks));
             };
             let (_, jac) = br.eval(&znew);
             let Some(newtan) = br.unit_tangent(&jac, &tan, &e_last) else {
-                return Ok(TraceEnd::Stalled(znew));
+                return Ok(TraceEnd::Stalled(znew, marks));
             };
             let turn: f64 = tan.iter().zip(&newtan).map(|(a, b)| a * b).sum();
             if turn < control.min_turn_cos {
@@ -400,6 +492,7 @@ impl<G: Game + ?Sized> Traced<'_, G> {
             }
             z = znew;
             tan = newtan;
+            marks.note(&z);
             if iters <= 3 {
                 h *= 2.0;
             }
@@ -439,7 +532,7 @@ impl<G: Game + ?Sized> Traced<'_, G> {
             }
             if z[d] > q.max_lambda {
                 // the end of the branch, short of the tolerance: not traced again
-                let t = self.report(run, &z, Termination::Stalled)?;
+                let t = self.report(run, &z, Termination::Stalled, &marks)?;
                 return Ok(TraceEnd::Reported(t));
             }
         }

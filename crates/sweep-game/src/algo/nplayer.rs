@@ -9,7 +9,7 @@ use crate::solver::{Equilibrium, Limits, Run, Solution, Termination};
 use crate::space::ProfileSpace;
 
 use super::expect::{Expectations, Scratch};
-use super::linalg::solve;
+use super::linalg::{solve, solve_min_norm};
 use super::regret::max_regret;
 
 /// A game's costs, one table per player in row-major profile order, rescaled by one
@@ -147,6 +147,28 @@ impl Tables {
 
     /// [`Tables::polish`], with the candidate's regret ([`Tables::regret`]).
     pub(crate) fn polish_scored(&self, start: &MixedProfile) -> Option<(MixedProfile, f64)> {
+        self.polish_scored_by(start, solve)
+    }
+
+    /// [`Tables::polish_scored`] by Gauss–Newton with minimum-norm steps
+    /// ([`solve_min_norm`]: the pseudo-inverse of the Jacobian, its null space dropped)
+    /// instead of Newton's: on a support whose equations are singular at their solution,
+    /// as on a segment of equilibria (ties between costs), the iteration still converges,
+    /// to a solution near `start` (moving orthogonally to the solution set, to first
+    /// order the nearest point of it), where Newton's system cannot be solved.
+    pub(crate) fn polish_scored_min_norm(
+        &self,
+        start: &MixedProfile,
+    ) -> Option<(MixedProfile, f64)> {
+        self.polish_scored_by(start, |a, b, n| solve_min_norm(a, b, n, 1e-10))
+    }
+
+    /// [`Tables::polish_scored`], each Newton system solved by `step`.
+    fn polish_scored_by(
+        &self,
+        start: &MixedProfile,
+        step: impl Fn(&mut [f64], &mut [f64], usize) -> Option<()> + Copy,
+    ) -> Option<(MixedProfile, f64)> {
         let n = self.n;
         // each player's near-best replies (the last candidate only: found lazily)
         let replies = || -> Vec<Vec<usize>> {
@@ -174,7 +196,7 @@ impl Tables {
             if tried.contains(&support) {
                 continue;
             }
-            if let Some(p) = self.polish_on(start, &support) {
+            if let Some(p) = self.polish_on_by(start, &support, step) {
                 let r = self.regret(p.probabilities());
                 if r <= 1e-12 {
                     return Some((p, r));
@@ -219,6 +241,17 @@ impl Tables {
         &self,
         start: &MixedProfile,
         support: &[Vec<usize>],
+    ) -> Option<MixedProfile> {
+        self.polish_on_by(start, support, solve)
+    }
+
+    /// [`Tables::polish_on`], each Newton system (`jac`, `rhs`, its size) solved in place
+    /// by `step`.
+    fn polish_on_by(
+        &self,
+        start: &MixedProfile,
+        support: &[Vec<usize>],
+        step: impl Fn(&mut [f64], &mut [f64], usize) -> Option<()>,
     ) -> Option<MixedProfile> {
         let n = self.n;
         let actions = self.space.actions();
@@ -278,7 +311,7 @@ impl Tables {
                 }
                 r += 1;
             }
-            solve(&mut jac, &mut rhs, size)?;
+            step(&mut jac, &mut rhs, size)?;
             for i in 0..n {
                 for (bi, &b) in support[i].iter().enumerate() {
                     sigma[i][b] += rhs[col_of[i][bi]];
