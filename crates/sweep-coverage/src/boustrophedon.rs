@@ -569,7 +569,7 @@ mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
-    use crate::motion::test_percept as percept;
+    use crate::motion::{spoiled, test_percept as percept};
 
     /// Integrates a set-point on perfect odometry.
     fn step(pose: Pose, v: VelocitySetPoint) -> Pose {
@@ -687,27 +687,12 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_refused() {
-        for p in [
-            BoustrophedonParams {
-                lane_spacing: -0.1,
-                ..BoustrophedonParams::default()
-            },
-            BoustrophedonParams {
-                min_shift_fraction: 2.0,
-                ..BoustrophedonParams::default()
-            },
-            BoustrophedonParams {
-                stop_threshold: 100,
-                ..BoustrophedonParams::default()
-            },
-            BoustrophedonParams {
-                wall: WallFollowParams {
-                    speed: 0.0,
-                    ..WallFollowParams::default()
-                },
-                ..BoustrophedonParams::default()
-            },
-        ] {
+        for p in spoiled::<BoustrophedonParams>(&[
+            |p| p.lane_spacing = -0.1,
+            |p| p.min_shift_fraction = 2.0,
+            |p| p.stop_threshold = 100,
+            |p| p.wall.speed = 0.0,
+        ]) {
             assert!(matches!(
                 Boustrophedon::new(p),
                 Err(Error::InvalidParameter(_))

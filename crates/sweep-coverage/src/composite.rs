@@ -326,6 +326,8 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
     use sweep_core::Pose;
 
+    use crate::motion::spoiled;
+
     fn percept(proximity: &[u16], time: Real) -> CoveragePercept<'_> {
         CoveragePercept {
             proximity,
@@ -418,19 +420,7 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_refused() {
-        for p in [
-            CompositeParams {
-                wall_time: 0.0,
-                ..CompositeParams::default()
-            },
-            CompositeParams {
-                spiral: HybridSpiralParams {
-                    speed: -1.0,
-                    ..HybridSpiralParams::default()
-                },
-                ..CompositeParams::default()
-            },
-        ] {
+        for p in spoiled::<CompositeParams>(&[|p| p.wall_time = 0.0, |p| p.spiral.speed = -1.0]) {
             assert!(matches!(Composite::new(p), Err(Error::InvalidParameter(_))));
         }
     }

@@ -280,6 +280,17 @@ pub(crate) fn test_percept(proximity: &[u16], pose: Pose) -> sweep_core::Coverag
     }
 }
 
+/// The defaults of `P` spoiled by each of `spoils` in turn, for the strategies'
+/// `bad_parameters_are_refused` tests: one field out of range per set.
+#[cfg(test)]
+pub(crate) fn spoiled<P: Default>(spoils: &[fn(&mut P)]) -> impl Iterator<Item = P> + '_ {
+    spoils.iter().map(|spoil| {
+        let mut p = P::default();
+        spoil(&mut p);
+        p
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

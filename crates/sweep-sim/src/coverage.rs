@@ -420,28 +420,13 @@ mod tests {
             run_in_arena(inside_wall, &mut walk, &CoverageRunConfig::default()),
             Err(Error::RobotInObstacle { .. })
         ));
-        for config in [
-            CoverageRunConfig {
-                dt: 0.0,
-                ..Default::default()
-            },
-            CoverageRunConfig {
-                seconds: Real::NAN,
-                ..Default::default()
-            },
-            CoverageRunConfig {
-                seconds: -1.0,
-                ..Default::default()
-            },
-            CoverageRunConfig {
-                cell: 0.0,
-                ..Default::default()
-            },
-            CoverageRunConfig {
-                sample_every: 0.0,
-                ..Default::default()
-            },
-        ] {
+        for config in crate::spoiled::<CoverageRunConfig>(&[
+            |c| c.dt = 0.0,
+            |c| c.seconds = Real::NAN,
+            |c| c.seconds = -1.0,
+            |c| c.cell = 0.0,
+            |c| c.sample_every = 0.0,
+        ]) {
             let start = Pose::new(0.2, 0.25, 0.0);
             assert!(
                 run_in_arena(start, &mut walk, &config).is_err(),

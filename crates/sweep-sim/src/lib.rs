@@ -78,4 +78,15 @@ pub use coverage::{
 pub use error::Error;
 pub use sim::{SimConfig, Simulation, arena, khepera_factory, robot_rng};
 pub use split::{SplitParams, SplitSectors};
+
+/// The defaults of `P` spoiled by each of `spoils` in turn, for the tests that bad
+/// parameters are refused: one field out of range per set.
+#[cfg(test)]
+fn spoiled<P: Default>(spoils: &[fn(&mut P)]) -> impl Iterator<Item = P> + '_ {
+    spoils.iter().map(|spoil| {
+        let mut p = P::default();
+        spoil(&mut p);
+        p
+    })
+}
 pub use trace::{Frame, RobotFrame, Trace};

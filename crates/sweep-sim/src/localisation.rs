@@ -313,28 +313,13 @@ mod tests {
     #[test]
     fn bad_parameters_are_errors() {
         let p = Pose::default();
-        for params in [
-            LocalisationParams {
-                fix_period: 0.0,
-                ..Default::default()
-            },
-            LocalisationParams {
-                position_sigma: -1.0,
-                ..Default::default()
-            },
-            LocalisationParams {
-                heading_sigma: Real::NAN,
-                ..Default::default()
-            },
-            LocalisationParams {
-                position_gain: 0.0,
-                ..Default::default()
-            },
-            LocalisationParams {
-                heading_gain: 1.5,
-                ..Default::default()
-            },
-        ] {
+        for params in crate::spoiled::<LocalisationParams>(&[
+            |l| l.fix_period = 0.0,
+            |l| l.position_sigma = -1.0,
+            |l| l.heading_sigma = Real::NAN,
+            |l| l.position_gain = 0.0,
+            |l| l.heading_gain = 1.5,
+        ]) {
             assert!(Localisation::new(params, p, p, 0).is_err());
         }
     }

@@ -4,7 +4,7 @@ use rand_chacha::ChaCha8Rng;
 use std::f64::consts::TAU;
 use sweep_core::{CoveragePercept, CoverageStrategy};
 
-use crate::motion::test_percept as percept;
+use crate::motion::{spoiled, test_percept as percept};
 
 #[test]
 fn a_wall_ahead_makes_it_turn_away_from_the_following_side() {
@@ -292,24 +292,12 @@ fn going_round_the_same_cells_breaks_out_with_a_random_turn_and_a_drive() {
 
 #[test]
 fn bad_parameters_are_refused() {
-    for p in [
-        WallFollowParams {
-            speed: 0.0,
-            ..WallFollowParams::default()
-        },
-        WallFollowParams {
-            target: 100,
-            ..WallFollowParams::default()
-        },
-        WallFollowParams {
-            leave_turn_max: 0.1,
-            ..WallFollowParams::default()
-        },
-        WallFollowParams {
-            kd: f64::NAN,
-            ..WallFollowParams::default()
-        },
-    ] {
+    for p in spoiled::<WallFollowParams>(&[
+        |p| p.speed = 0.0,
+        |p| p.target = 100,
+        |p| p.leave_turn_max = 0.1,
+        |p| p.kd = f64::NAN,
+    ]) {
         assert!(matches!(
             WallFollow::new(p),
             Err(Error::InvalidParameter(_))
