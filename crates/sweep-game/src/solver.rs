@@ -288,21 +288,8 @@ pub trait Solver<G: Game + ?Sized> {
     }
 }
 
-impl<G: Game + ?Sized, S: Solver<G> + ?Sized> Solver<G> for Box<S> {
-    fn name(&self) -> &'static str {
-        (**self).name()
-    }
-    fn solve_with(
-        &self,
-        game: &G,
-        limits: &Limits,
-        on_equilibrium: &mut dyn FnMut(&Equilibrium) -> Flow,
-    ) -> Result<Solution, Error> {
-        (**self).solve_with(game, limits, on_equilibrium)
-    }
-}
-
-impl<G: Game + ?Sized, S: Solver<G> + ?Sized> Solver<G> for &S {
+/// Any pointer to a solver is one (`Box<dyn Solver<G>>`, `&S`, `Rc<S>`, …).
+impl<G: Game + ?Sized, P: std::ops::Deref<Target: Solver<G>>> Solver<G> for P {
     fn name(&self) -> &'static str {
         (**self).name()
     }
