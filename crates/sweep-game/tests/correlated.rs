@@ -69,11 +69,7 @@ fn range(g: &DenseGame) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 64,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(strategies::proptest_config(64))]
 
     #[test]
     fn the_lp_answer_obeys_every_constraint_and_is_optimal(g in arb_game(2..=4, 1..=4, 256, 0..20)) {

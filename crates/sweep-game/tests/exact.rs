@@ -20,11 +20,7 @@ fn to_f64(q: &BigRational) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 64,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(strategies::proptest_config(64))]
 
     #[test]
     fn exact_equilibria_match_the_floating_point_ones(g in arb_integer_bimatrix(-1000..1000)) {

@@ -6,6 +6,12 @@ use proptest::prelude::*;
 use sweep_game::algo::{PureNash, max_regret};
 use sweep_game::prelude::*;
 use sweep_game::{Limits, nfg};
+#[allow(
+    dead_code,
+    reason = "the shared strategies; this file uses some of them"
+)]
+#[path = "common/strategies.rs"]
+mod strategies;
 
 fn corpus(name: &str) -> String {
     let path = format!("{}/tests/corpus/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -158,11 +164,7 @@ fn check_accepted(text: &str) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 512,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(strategies::proptest_config(512))]
 
     #[test]
     fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {

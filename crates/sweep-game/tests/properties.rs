@@ -51,11 +51,7 @@ fn arb_bimatrix() -> impl Strategy<Value = DenseGame> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 128,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026),
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(strategies::proptest_config(128))]
 
     #[test]
     fn pure_equilibria_are_sound_and_complete(g in arb_small_game()) {

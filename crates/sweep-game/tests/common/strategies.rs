@@ -4,7 +4,20 @@
 use std::ops::{Range, RangeInclusive};
 
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use sweep_game::prelude::*;
+
+/// The seed of the property tests: the same cases run after run, so a failure
+/// reproduces.
+pub(crate) const PROPTEST_SEED: u64 = 0x5eed_2026;
+
+/// A property-test configuration of `cases` cases drawn from [`PROPTEST_SEED`].
+pub(crate) fn proptest_config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        rng_seed: RngSeed::Fixed(PROPTEST_SEED),
+        ..ProptestConfig::with_cases(cases)
+    }
+}
 
 /// The action counts of `players` players with `actions` actions each, at most
 /// `max_profiles` profiles in all.
