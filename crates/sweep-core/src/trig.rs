@@ -117,18 +117,10 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let e = exponent(x);
     if e - exponent(y0) > 16 {
         // cancellation: a second part of π/2, good to 118 bits
-        let t = r;
-        w = f * PIO2_2;
-        r = t - w;
-        w = f * PIO2_2T - ((t - r) - w);
-        y0 = r - w;
+        (r, w, y0) = next_part(f, r, PIO2_2, PIO2_2T);
         if e - exponent(y0) > 49 {
             // and a third, good to 151 bits
-            let t = r;
-            w = f * PIO2_3;
-            r = t - w;
-            w = f * PIO2_3T - ((t - r) - w);
-            y0 = r - w;
+            (r, w, y0) = next_part(f, r, PIO2_3, PIO2_3T);
         }
     }
     let y1 = (r - y0) - w;
@@ -139,6 +131,17 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+/// `f` times the next part of π/2 (`part`, with `tail` the rest below it) taken off the
+/// remainder `r`: the new remainder, its rounding error and their difference (the new
+/// `y0`).
+#[inline]
+fn next_part(f: f64, r: f64, part: f64, tail: f64) -> (f64, f64, f64) {
+    let taken = f * part;
+    let rest = r - taken;
+    let w = f * tail - ((r - rest) - taken);
+    (rest, w, rest - w)
 }
 
 #[cfg(test)]
