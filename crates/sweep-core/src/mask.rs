@@ -147,13 +147,7 @@ impl CellMask {
     /// The rectangle the grid spans.
     #[must_use]
     pub fn bounds(&self) -> Rect {
-        Rect {
-            min: self.min,
-            max: Point2::new(
-                self.min.x + self.nx as Real * self.cell,
-                self.min.y + self.ny as Real * self.cell,
-            ),
-        }
+        Rect::of_cells(self.min, self.cell, self.nx, self.ny)
     }
 
     /// How many cells are inside.

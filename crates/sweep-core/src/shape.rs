@@ -59,6 +59,16 @@ impl Rect {
         )
     }
 
+    /// The rectangle a grid of `columns` × `rows` square cells of side `cell` spans from
+    /// its corner `min` (the grid's numbers, unchecked: a grid has checked them).
+    #[must_use]
+    pub fn of_cells(min: Point2, cell: Real, columns: usize, rows: usize) -> Self {
+        Self {
+            min,
+            max: Point2::new(min.x + columns as Real * cell, min.y + rows as Real * cell),
+        }
+    }
+
     /// The top-left corner `(min.x, max.y)`.
     #[must_use]
     pub fn top_left(&self) -> Point2 {

@@ -224,13 +224,7 @@ impl OccupancyGrid {
     /// The rectangle the grid covers (in meters).
     #[must_use]
     pub fn bounds(&self) -> Rect {
-        Rect {
-            min: self.origin,
-            max: Point2::new(
-                self.origin.x + self.width as Real * self.resolution,
-                self.origin.y + self.height as Real * self.resolution,
-            ),
-        }
+        Rect::of_cells(self.origin, self.resolution, self.width, self.height)
     }
 
     /// Distance (in cells) from each cell centre to the nearest solid (not free) cell
