@@ -56,13 +56,9 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    let (done, _) = common::ending(&report);
     outln!(
-        "three disc robots, paper office, seed {seed}: {} after {:.0} s simulated ({:.1} s wall)",
-        if report.completed {
-            "completed"
-        } else {
-            "NOT completed"
-        },
+        "three disc robots, paper office, seed {seed}: {done} after {:.0} s simulated ({:.1} s wall)",
         report.sim_seconds,
         clock.elapsed().as_secs_f64()
     );

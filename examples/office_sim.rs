@@ -366,20 +366,11 @@ fn print_summary<T: Topology + ?Sized>(world: &T, report: &HybridReport) {
     for (t, e) in &report.events {
         outln!("  event at {t:.1} s: {e:?}");
     }
+    let (done, unreachable) = common::ending(report);
     outln!(
-        "{} in {:.0} s of simulated time ({} planning rounds){}",
-        if report.completed {
-            "completed"
-        } else {
-            "NOT completed"
-        },
+        "{done} in {:.0} s of simulated time ({} planning rounds){unreachable}",
         report.sim_seconds,
         report.rounds,
-        if report.unreachable.is_empty() {
-            String::new()
-        } else {
-            format!("; unreachable: {}", report.unreachable.join(", "))
-        }
     );
     outln!(
         "physical bound {:.0} s (coverable goal floor ÷ Σ width × cleaning speed): makespan {:.2}× the bound; redundancy {:.1} % of the swept floor swept more than once",

@@ -122,6 +122,23 @@ pub(crate) fn progress(len: u64, quiet: bool, what: &str) -> ProgressBar {
     bar
 }
 
+/// How a mission ended, for its summary line: "completed" or "NOT completed", and
+/// "; unreachable: S1, S2" when goal sectors were out of every robot's reach ("" when
+/// none was).
+pub(crate) fn ending(report: &sweep::sim::mission::MissionReport) -> (&'static str, String) {
+    let done = if report.completed {
+        "completed"
+    } else {
+        "NOT completed"
+    };
+    let unreachable = if report.unreachable.is_empty() {
+        String::new()
+    } else {
+        format!("; unreachable: {}", report.unreachable.join(", "))
+    };
+    (done, unreachable)
+}
+
 /// Writes `args` to stdout. When stdout is closed early (a broken pipe: `| head -1`)
 /// the process exits quietly with code 0, as a filter should; on any other write error
 /// it says so on stderr and exits with code 1. `print!` would panic in both cases.

@@ -230,22 +230,13 @@ fn print_report(
             if s.reachable { "" } else { "  (unreachable)" }
         );
     }
+    let (done, unreachable) = crate::common::ending(report);
     outln!(
-        "{} in {:.0} s simulated ({:.1} s wall); bound {:.0} s, makespan {:.2}× the bound{}",
-        if report.completed {
-            "completed"
-        } else {
-            "NOT completed"
-        },
+        "{done} in {:.0} s simulated ({:.1} s wall); bound {:.0} s, makespan {:.2}× the bound{unreachable}",
         report.sim_seconds,
         wall,
         report.bound_seconds,
         report.makespan_ratio,
-        if report.unreachable.is_empty() {
-            String::new()
-        } else {
-            format!("; unreachable: {}", report.unreachable.join(", "))
-        }
     );
 }
 
