@@ -14,7 +14,7 @@ mod cli;
 mod common;
 
 /// The robot, written against sweep-core's `Robot` alone (`tests/swap_everything.rs`
-/// runs it too).
+/// writes one like it of its own).
 #[path = "parts/disc_robot.rs"]
 mod disc_robot;
 

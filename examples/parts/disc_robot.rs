@@ -1,7 +1,8 @@
 //! A robot written against sweep-core's `Robot` trait alone: a disc with perfect
 //! odometry, no wheel dynamics, and proximity sensors of its own on the rim with a
-//! linear response. `examples/custom_robot.rs` runs the office mission with it and
-//! `tests/swap_everything.rs` its acceptance test, each with its own numbers.
+//! linear response. `examples/custom_robot.rs` runs the office mission with it;
+//! `tests/swap_everything.rs` writes one like it of its own (issue 12 asks the
+//! acceptance test for a robot written in the test).
 
 use sweep::core::robot::{DiscStop, clamp_wheel_speeds, drive_disc};
 use sweep::core::{
