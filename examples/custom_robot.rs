@@ -14,7 +14,7 @@ mod cli;
 mod common;
 
 /// The robot, written against sweep-core's `Robot` alone (`tests/swap_everything.rs`
-/// runs it too).
+/// writes one like it of its own).
 #[path = "parts/disc_robot.rs"]
 mod disc_robot;
 
@@ -56,13 +56,9 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    let (done, _) = common::ending(&report);
     outln!(
-        "three disc robots, paper office, seed {seed}: {} after {:.0} s simulated ({:.1} s wall)",
-        if report.completed {
-            "completed"
-        } else {
-            "NOT completed"
-        },
+        "three disc robots, paper office, seed {seed}: {done} after {:.0} s simulated ({:.1} s wall)",
         report.sim_seconds,
         clock.elapsed().as_secs_f64()
     );
