@@ -17,6 +17,12 @@
 //! converge; after it no robot left out can beat the best (≤ m < B). With
 //! `beaten(x) ≥ x (1 − 1.000001e-9)` for x ≥ 0, B = 1.001 m + 10⁻⁶ s does this for up
 //! to [`MOST_ROBOTS`] robots: B (1 − 1.000001e-9)^(N+1) ≥ 1.0008 m + 0.99 × 10⁻⁶ > m.
+//!
+//! The proof needs only that every robot left out arrives at B or later. So once the
+//! robots free before the bound are looked at (the least of their arrivals is m: the
+//! others arrive later than the bound), those of them that arrive at B or later are
+//! left out as well, and the index-order scan runs over the rest only — at building
+//! scale usually one robot, where it ran over every robot's slot.
 
 use crate::time_plan::{Fleet, Legs, Start, TIE, beaten};
 use sweep_core::Real;
@@ -35,9 +41,8 @@ fn bound(m: Real) -> Real {
 pub(crate) struct Soonest {
     /// (free time, robot), soonest first.
     order: Vec<(Real, usize)>,
-    /// Scratch, by robot: the arrival time of a robot looked at for one goal, else
-    /// infinity.
-    arrival: Vec<Real>,
+    /// Scratch: (robot, arrival time) of the robots looked at for one goal.
+    seen: Vec<(usize, Real)>,
 }
 
 /// The order of [`Soonest::order`].
@@ -61,7 +66,7 @@ impl Soonest {
         order.sort_unstable_by(sooner);
         Some(Self {
             order,
-            arrival: vec![Real::INFINITY; robots],
+            seen: Vec::with_capacity(robots),
         })
     }
 
@@ -70,7 +75,8 @@ impl Soonest {
     ///
     /// # Complexity
     ///
-    /// O(N) for N robots, k travel times read for the k free before the bound.
+    /// O(k + j log j): k travel times read for the k robots free before the bound, j of
+    /// them arriving before it.
     pub(crate) fn best(
         &mut self,
         fleet: &Fleet,
@@ -82,8 +88,8 @@ impl Soonest {
         // the least arrival time so far; a robot free at its bound or later arrives
         // later than the bound, and so do all after it
         let mut least = Real::INFINITY;
-        let mut k = 0;
-        while let Some(&(f, r)) = self.order.get(k) {
+        self.seen.clear();
+        for &(f, r) in &self.order {
             if f >= bound(least) {
                 break;
             }
@@ -91,21 +97,24 @@ impl Soonest {
             if t < least {
                 least = t;
             }
-            self.arrival[r] = t;
-            k += 1;
+            self.seen.push((r, t));
         }
-        // the scan of `Fleet::best`, over these robots in index order (the others at
-        // infinity, which no robot takes)
+        // The scan of `Fleet::best` over the robots that arrive before the bound, in
+        // index order: `least` is now m (the robot arriving at m was looked at), so
+        // the robots looked at that arrive at B or later may be left out as well —
+        // usually all but one.
+        let b = bound(least);
+        self.seen.retain(|&(_, t)| t < b);
+        if self.seen.len() > 1 {
+            self.seen.sort_unstable_by_key(|&(r, _)| r);
+        }
         let mut best: Option<(Real, usize)> = None;
         let mut bar = Real::INFINITY;
-        for (r, &t) in self.arrival.iter().enumerate() {
+        for &(r, t) in &self.seen {
             if t.is_finite() && t < bar {
                 best = Some((t, r));
                 bar = beaten(t);
             }
-        }
-        for &(_, r) in &self.order[..k] {
-            self.arrival[r] = Real::INFINITY;
         }
         best
     }

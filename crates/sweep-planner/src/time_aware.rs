@@ -162,6 +162,15 @@ fn reachable_goals(world: &dyn Topology, dirty: &[SectorId], starts: &[NodeId]) 
             _ => false,
         })
         .collect();
+    // Which nodes are starts, so that a row the first start does not reach (a goal
+    // behind closed doors, read at every start) is read front to back, not once per
+    // start.
+    let mut is_start = vec![false; nodes];
+    for &n in starts.iter().filter(|&&n| world.contains(n)) {
+        if let Some(s) = is_start.get_mut(n.dense_index(sectors)) {
+            *s = true;
+        }
+    }
     dirty
         .iter()
         .zip(rows.iter().zip(first_reaches))
@@ -169,17 +178,26 @@ fn reachable_goals(world: &dyn Topology, dirty: &[SectorId], starts: &[NodeId]) 
             first_reaches
                 || match row {
                     // the world's row from g, read once: the costs `path` looks up
-                    Some(row) => starts.iter().any(|&n| {
-                        world.contains(n)
-                            && row
-                                .get(n.dense_index(sectors))
-                                .is_some_and(|c| c.is_finite())
-                    }),
+                    Some(row) => reaches_a_start(row, &is_start),
                     None => starts.iter().any(|&n| path(g, n).is_finite()),
                 }
         })
         .map(|(&g, _)| g)
         .collect()
+}
+
+/// Whether `row` (a cost per dense node index) has a finite cost at a node marked in
+/// `is_start`: read in blocks with no branch inside one, so that the reads stream.
+fn reaches_a_start(row: &[Real], is_start: &[bool]) -> bool {
+    const BLOCK: usize = 64;
+    row.chunks(BLOCK)
+        .zip(is_start.chunks(BLOCK))
+        .any(|(costs, marks)| {
+            costs
+                .iter()
+                .zip(marks)
+                .fold(false, |any, (c, &m)| any | (m & c.is_finite()))
+        })
 }
 
 impl TimeStep {
@@ -622,5 +640,92 @@ impl Planner for TimeAware {
             self.heading[i] = step.routes[k].first().map(|&j| step.goals[j]);
         }
         Ok(step.operators(&profile, state.robots.len()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{reachable_goals, reaches_a_start};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use sweep_core::{DoorId, DoorState, NodeId, Real, SectorId, Topology};
+    use sweep_world::OfficeGenerator;
+
+    /// The blocked read of a row says what a scan of the marked nodes says, at every
+    /// length (blocks cut short) and with marks on finite and infinite costs alike.
+    #[test]
+    fn blocked_read_agrees_with_a_scan_of_the_marks() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (mut reached, mut missed) = (0, 0);
+        for _ in 0..2_000 {
+            let n = rng.random_range(0..300);
+            let finite = rng.random_range(0.0..1.0);
+            let marked = rng.random_range(0.0..0.1);
+            let row: Vec<Real> = (0..n)
+                .map(|_| {
+                    if rng.random_bool(finite) {
+                        rng.random_range(0.0..100.0)
+                    } else {
+                        Real::INFINITY
+                    }
+                })
+                .collect();
+            let marks: Vec<bool> = (0..n).map(|_| rng.random_bool(marked)).collect();
+            let want = row.iter().zip(&marks).any(|(c, &m)| m && c.is_finite());
+            assert_eq!(reaches_a_start(&row, &marks), want);
+            if want {
+                reached += 1;
+            } else {
+                missed += 1;
+            }
+        }
+        assert!(
+            reached > 200 && missed > 200,
+            "{reached} reached, {missed} missed"
+        );
+    }
+
+    /// With doors closed (some goals cut off from some starts), the goals kept are those
+    /// a path joins to at least one start, by the world's own path costs.
+    #[test]
+    fn reachable_goals_are_those_some_start_reaches() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut world = OfficeGenerator::new(60, 2).generate().unwrap();
+        for d in 0..world.door_count() {
+            if rng.random_bool(0.4) {
+                world
+                    .set_door_state(DoorId(d as u32), DoorState::Closed)
+                    .unwrap();
+            }
+        }
+        let dirty: Vec<SectorId> = world.sector_ids().collect();
+        let (mut kept, mut cut_off) = (0, 0);
+        for _ in 0..50 {
+            let starts: Vec<NodeId> = (0..rng.random_range(1..6))
+                .map(|_| match rng.random_range(0..4) {
+                    0 => NodeId::Door(DoorId(rng.random_range(0..world.door_count()) as u32)),
+                    _ => NodeId::Sector(SectorId(rng.random_range(0..60))),
+                })
+                .collect();
+            let want: Vec<SectorId> = dirty
+                .iter()
+                .copied()
+                .filter(|&g| {
+                    starts.iter().any(|&n| {
+                        world
+                            .shortest_path_cost(NodeId::Sector(g), n)
+                            .is_some_and(Real::is_finite)
+                    })
+                })
+                .collect();
+            let got = reachable_goals(&world, &dirty, &starts);
+            assert_eq!(got, want);
+            kept += got.len();
+            cut_off += dirty.len() - got.len();
+        }
+        assert!(
+            kept > 100 && cut_off > 100,
+            "{kept} kept, {cut_off} cut off"
+        );
     }
 }
