@@ -193,8 +193,9 @@ enum Phase {
 /// that allows; the robot drives the nearest lane still to do (by a shortest path
 /// through the cells it knows are free) to its end, then the next, on the pose
 /// estimate it is given. The proximity sensors and the bumps mark obstacles the map
-/// does not have (furniture): a lane ends before them and the paths go around. When no lane is left it visits the gaps the
-/// footprint left, then says it is [finished](CoverageStrategy::finished) — once it has
+/// does not have (furniture): a lane ends before them and the paths go around. When
+/// no lane is left it visits the gaps the footprint left, then says it is
+/// [finished](CoverageStrategy::finished) — once it has
 /// swept [`LanesParams::finish_share`] of what it can reach; short of that it walks as
 /// the paper's random walk does and plans again now and then. Without a region (no
 /// `begin`) it stands still.
