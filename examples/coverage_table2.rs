@@ -13,11 +13,11 @@
 //! strategy's mean and 95 % band) to a folder.
 //!
 //! Run with `cargo run --release --example coverage_table2 -- [--runs R] [--seconds 60]
-//! [--json] [--pictures DIR] [--starts all|random] [--svg FILE]` (pictures default to
+//! [--json] [--pictures DIR] [--starts all|random] [--strategies NAME,…] [--svg FILE]` (pictures default to
 //! `coverage_table2/`; `--pictures none` skips them; `--starts random` runs only the
 //! random starts, without which the start-point claims are not tested; `--svg FILE`
 //! draws the table of the random starts, each mean with its 95 % CI beside the
-//! paper's value). `--help`
+//! paper's value; `--strategies` runs only the strategies named). `--help`
 //! lists the flags; a progress bar shows on a terminal (not with `--json`). A run whose
 //! results would not fit in 2 GiB (`--runs` × `--seconds` too large) is refused.
 
@@ -344,7 +344,26 @@ fn main() -> Result<(), String> {
         cli::Starts::Random => vec![Start::Random],
     };
     let clock = std::time::Instant::now();
-    let strategies = strategies();
+    let mut strategies = strategies();
+    if !args.strategies.is_empty() {
+        if let Some(unknown) = args
+            .strategies
+            .iter()
+            .find(|name| !strategies.iter().any(|s| s.0 == name.as_str()))
+        {
+            let known: Vec<&str> = strategies.iter().map(|s| s.0).collect();
+            <cli::Args as clap::CommandFactory>::command()
+                .error(
+                    clap::error::ErrorKind::InvalidValue,
+                    format!(
+                        "--strategies: no strategy {unknown:?}; the strategies are: {}",
+                        known.join(", ")
+                    ),
+                )
+                .exit();
+        }
+        strategies.retain(|s| args.strategies.iter().any(|name| name == s.0));
+    }
     let arenas = arenas();
     // every (arena, strategy, start, seed) in parallel
     let mut jobs: Vec<(usize, usize, Start, u64)> = Vec::new();
@@ -454,7 +473,7 @@ fn main() -> Result<(), String> {
         if a.is_empty() || b.is_empty() {
             if !json_out {
                 outln!(
-                    "claim: {}: not tested (its starts were not run: --starts all)",
+                    "claim: {}: not tested (its starts or strategies were not run: --starts all, every strategy)",
                     claim.text
                 );
             }

@@ -39,6 +39,11 @@ pub(crate) struct Args {
     /// the random starts with its 95 % CI, the paper's value beside it.
     #[arg(long, value_name = "FILE")]
     pub(crate) svg: Option<PathBuf>,
+    /// Run only these strategies (names as the table prints them, comma-separated,
+    /// e.g. `--strategies "random walk,hybrid spiral"`); default every one. A claim
+    /// whose strategies are left out is reported as not tested.
+    #[arg(long, value_name = "NAME,NAME", value_delimiter = ',')]
+    pub(crate) strategies: Vec<String>,
 }
 
 impl Args {
