@@ -429,7 +429,10 @@ impl Lanes {
 
     /// Plans the way to the nearest target; moves to the next phase when there is none.
     fn replan(&mut self, here: Point2, time: Real) {
-        self.check_thrash(here, time);
+        // with nothing left to plan (walking on) a call is a tick, not a plan
+        if self.phase != Phase::Done {
+            self.check_thrash(here, time);
+        }
         let Some(map) = self.map.as_mut() else {
             return;
         };
@@ -944,6 +947,12 @@ mod tests {
     /// 600 s of `Lanes` with `params` from the left one: whether it ended finished, when
     /// it first said so, and how many of the last 10,000 steps it moved.
     fn beyond_a_slot(params: LanesParams) -> (bool, Option<Real>, u32) {
+        let (lanes, finished_at, moving) = lanes_beyond_a_slot(params);
+        (lanes.finished(), finished_at, moving)
+    }
+
+    /// [`beyond_a_slot`]'s run, returning the strategy itself.
+    fn lanes_beyond_a_slot(params: LanesParams) -> (Lanes, Option<Real>, u32) {
         let (cols, rows) = (21usize, 10usize);
         let inside: Vec<bool> = (0..rows)
             .flat_map(|j| (0..cols).map(move |i| i != 10 || j == 5))
@@ -979,7 +988,7 @@ mod tests {
                 finished_at = Some(time);
             }
         }
-        (lanes.finished(), finished_at, moving)
+        (lanes, finished_at, moving)
     }
 
     #[test]
@@ -1000,6 +1009,25 @@ mod tests {
         let (finished, _, moving) = beyond_a_slot(never);
         assert!(!finished, "half the room is left");
         assert!(moving > 5_000, "it keeps walking: {moving} steps of 10,000");
+    }
+
+    #[test]
+    fn walking_on_counts_its_retries_as_plans_not_its_ticks() {
+        // 600 s beyond a slot, never stale: after the lanes it walks, planning the
+        // gaps again every `retry_time`. The thrash rule counts those plans; counting
+        // the walk's ticks (each calls for a plan and finds nothing to plan) gave up
+        // the targets round the robot every few seconds of walking.
+        let never = LanesParams {
+            stale_walk_time: 1e9,
+            ..LanesParams::default()
+        };
+        let (lanes, _, _) = lanes_beyond_a_slot(never);
+        assert_eq!(lanes.phase, Phase::Done);
+        let (_, _, plans) = lanes.progress.expect("it planned");
+        assert!(
+            plans < THRASH_PLANS,
+            "{plans} plans since the last new floor"
+        );
     }
 
     #[test]
