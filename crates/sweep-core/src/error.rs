@@ -39,6 +39,25 @@ pub enum Error {
         /// What is wrong.
         what: &'static str,
     },
+    /// A topological layer's edge weight rule gave a negative or NaN weight.
+    #[error("edge {edge:?} has weight {weight}: weights must be >= 0 or infinite (no edge)")]
+    InvalidWeight {
+        /// The edge's two ends.
+        edge: [crate::NodeId; 2],
+        /// The weight given.
+        weight: f64,
+    },
+    /// An object named by index that does not exist (a door of a topological layer, or
+    /// the sector a door or link names).
+    #[error("{object}: no {kind} with index {index}")]
+    UnknownObject {
+        /// What names it (a door's name, "a link", or the door asked for).
+        object: String,
+        /// "sector" or "door".
+        kind: &'static str,
+        /// The index given.
+        index: usize,
+    },
     /// An optional capability the implementation does not have.
     #[error("{what} is not supported by this implementation")]
     Unsupported {

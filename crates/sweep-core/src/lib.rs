@@ -1,9 +1,12 @@
 //! The shared vocabulary of `sweep`: typed ids, poses, velocity set-points, the five
 //! operators of the paper, and the traits through which the other crates see a world.
 //!
-//! `sweep-core` holds only value types and traits (the `rand_core` pattern): the world
-//! model lives in `sweep-world`, the game solver in `sweep-game`, and so on. Depend on
-//! this crate to write your own implementation of any part.
+//! `sweep-core` holds value types and traits (the `rand_core` pattern): the world model
+//! lives in `sweep-world`, the game solver in `sweep-game`, and so on. Depend on this
+//! crate to write your own implementation of any part. The one piece of machinery here
+//! is the topological layer every world type shares ([`TopologicalLayer`]: sectors,
+//! doors, the weighted sector–door graph and its cached shortest paths, in
+//! [`layer`] and [`paths`]), so that the graph logic is written and tested once.
 //!
 //! # Quick Start
 //!
@@ -36,7 +39,12 @@
 //!
 //! # Crate features
 //!
-//! None yet; the crate depends only on `nalgebra`, `serde` and `thiserror`.
+//! - `parallel` (off by default; `sweep-world` turns it on): the shortest-path rows of
+//!   a large graph (512 nodes or more) are computed and brought up to date on every
+//!   core with rayon. The results are the same bit for bit.
+//!
+//! Without it the crate depends only on `nalgebra`, `serde`, `thiserror` and
+//! `rand_core`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![doc(test(attr(deny(warnings))))]
@@ -47,6 +55,7 @@ pub mod error;
 pub mod geometry;
 pub mod heap;
 pub mod id;
+pub mod layer;
 pub mod local;
 pub mod mask;
 pub mod mask_path;
@@ -54,6 +63,7 @@ pub mod math;
 pub mod motion;
 pub mod operator;
 pub mod param;
+pub mod paths;
 pub mod planning;
 pub mod prelude;
 pub mod robot;
@@ -68,11 +78,13 @@ pub use coverage::{CoveragePercept, CoverageRegion, CoverageStrategy};
 pub use error::Error;
 pub use geometry::{DiscCast, DiscCastHit, DiscContact, Geometry, OpenSpace, RayHit, Surface};
 pub use id::{DoorId, FurnitureId, IdRange, NodeId, SectorId};
+pub use layer::{DistanceWeight, DoorRecord, EdgeWeight, SectorRecord, TopologicalLayer};
 pub use local::{LocalGeometry, Patch, Primitive};
 pub use mask::{CellMask, cell_centre};
 pub use math::{Point2, Pose, Real, Vector2};
 pub use motion::{VelocitySetPoint, WheelSpeeds};
 pub use operator::{Operator, OperatorKind};
+pub use paths::ShortestPaths;
 pub use planning::{Commitment, DoorObservation, MissionState, Planner, RobotNode};
 pub use robot::{ContactEvent, Robot};
 pub use sensor::{Ambient, Sensor, SensorLayout};

@@ -189,33 +189,126 @@ pub trait Topology {
     }
 }
 
+/// Implements [`Topology`] for a type by handing queries to the topology an expression
+/// reaches from it: for pointers (`&T`, `Box<T>`, …), and for world types that hold a
+/// [`TopologicalLayer`](crate::TopologicalLayer) and add what only they know. Write the
+/// impl's generics in brackets, the type, and a closure from `&self` to the inner
+/// topology.
+///
+/// Alone, every method is handed on, the provided ones too. Followed by `;` and a block
+/// of methods, the graph's methods (counts, names, attributes, neighbours, shortest
+/// paths and their rows, `edge_weight`, `find`) are handed on and the block gives the
+/// rest (`sector_at`, `goals`, `sector_cells`), which otherwise keep the trait's
+/// defaults.
+///
+/// # Examples
+///
+/// ```
+/// use sweep_core::{Point2, SectorId, Topology};
+///
+/// /// A world whose graph is another's, with one goal of its own.
+/// struct OneGoal<T> { inner: T, goal: [SectorId; 1] }
+/// sweep_core::forward_topology!(impl[T: Topology] OneGoal<T> => |w| &w.inner; {
+///     fn goals(&self) -> &[SectorId] {
+///         &self.goal
+///     }
+/// });
+///
+/// # struct Empty;
+/// # impl Topology for Empty {
+/// #     fn sector_count(&self) -> usize { 0 }
+/// #     fn door_count(&self) -> usize { 0 }
+/// #     fn name(&self, _: sweep_core::NodeId) -> Option<&str> { None }
+/// #     fn sector(&self, _: SectorId) -> Option<sweep_core::SectorAttributes> { None }
+/// #     fn door(&self, _: sweep_core::DoorId) -> Option<sweep_core::DoorAttributes> { None }
+/// #     fn neighbours(&self, _: sweep_core::NodeId) -> &[sweep_core::Neighbour] { &[] }
+/// #     fn shortest_path_cost(&self, _: sweep_core::NodeId, _: sweep_core::NodeId) -> Option<f64> { None }
+/// #     fn shortest_path(&self, _: sweep_core::NodeId, _: sweep_core::NodeId) -> Option<Vec<sweep_core::NodeId>> { None }
+/// # }
+/// let w = OneGoal { inner: Empty, goal: [SectorId(0)] };
+/// assert_eq!(w.goals(), &[SectorId(0)]);
+/// assert_eq!(w.sector_count(), 0);
+/// assert_eq!(w.sector_at(Point2::origin()), None);
+/// ```
+#[macro_export]
 macro_rules! forward_topology {
-    ($($ty:ty),*) => {$(
-        impl<T: Topology + ?Sized> Topology for $ty {
-            fn sector_count(&self) -> usize { (**self).sector_count() }
-            fn door_count(&self) -> usize { (**self).door_count() }
-            fn name(&self, node: NodeId) -> Option<&str> { (**self).name(node) }
-            fn sector(&self, id: SectorId) -> Option<SectorAttributes> { (**self).sector(id) }
-            fn door(&self, id: DoorId) -> Option<DoorAttributes> { (**self).door(id) }
-            fn neighbours(&self, node: NodeId) -> &[Neighbour] { (**self).neighbours(node) }
-            fn shortest_path_cost(&self, from: NodeId, to: NodeId) -> Option<Real> {
-                (**self).shortest_path_cost(from, to)
+    (impl[$($generics:tt)*] $ty:ty => |$s:ident| $inner:expr) => {
+        $crate::forward_topology!(impl[$($generics)*] $ty => |$s| $inner; {
+            fn sector_at(&self, p: $crate::Point2) -> Option<$crate::SectorId> {
+                let $s = self;
+                $crate::Topology::sector_at($inner, p)
             }
-            fn shortest_path(&self, from: NodeId, to: NodeId) -> Option<Vec<NodeId>> {
-                (**self).shortest_path(from, to)
+            fn goals(&self) -> &[$crate::SectorId] {
+                let $s = self;
+                $crate::Topology::goals($inner)
             }
-            fn edge_weight(&self, a: NodeId, b: NodeId) -> Option<Real> { (**self).edge_weight(a, b) }
-            fn find(&self, name: &str) -> Option<NodeId> { (**self).find(name) }
-            fn sector_at(&self, p: Point2) -> Option<SectorId> { (**self).sector_at(p) }
-            fn goals(&self) -> &[SectorId] { (**self).goals() }
-            fn sector_cells(&self, id: SectorId) -> Option<crate::mask::CellMask> {
-                (**self).sector_cells(id)
+            fn sector_cells(&self, id: $crate::SectorId) -> Option<$crate::CellMask> {
+                let $s = self;
+                $crate::Topology::sector_cells($inner, id)
             }
-            fn shortest_path_row(&self, from: NodeId) -> Option<&[Real]> {
-                (**self).shortest_path_row(from)
+        });
+    };
+    (impl[$($generics:tt)*] $ty:ty => |$s:ident| $inner:expr; { $($rest:tt)* }) => {
+        impl<$($generics)*> $crate::Topology for $ty {
+            fn sector_count(&self) -> usize {
+                let $s = self;
+                $crate::Topology::sector_count($inner)
             }
+            fn door_count(&self) -> usize {
+                let $s = self;
+                $crate::Topology::door_count($inner)
+            }
+            fn name(&self, node: $crate::NodeId) -> Option<&str> {
+                let $s = self;
+                $crate::Topology::name($inner, node)
+            }
+            fn sector(&self, id: $crate::SectorId) -> Option<$crate::SectorAttributes> {
+                let $s = self;
+                $crate::Topology::sector($inner, id)
+            }
+            fn door(&self, id: $crate::DoorId) -> Option<$crate::DoorAttributes> {
+                let $s = self;
+                $crate::Topology::door($inner, id)
+            }
+            fn neighbours(&self, node: $crate::NodeId) -> &[$crate::Neighbour] {
+                let $s = self;
+                $crate::Topology::neighbours($inner, node)
+            }
+            fn shortest_path_cost(
+                &self,
+                from: $crate::NodeId,
+                to: $crate::NodeId,
+            ) -> Option<$crate::Real> {
+                let $s = self;
+                $crate::Topology::shortest_path_cost($inner, from, to)
+            }
+            fn shortest_path(
+                &self,
+                from: $crate::NodeId,
+                to: $crate::NodeId,
+            ) -> Option<Vec<$crate::NodeId>> {
+                let $s = self;
+                $crate::Topology::shortest_path($inner, from, to)
+            }
+            fn edge_weight(&self, a: $crate::NodeId, b: $crate::NodeId) -> Option<$crate::Real> {
+                let $s = self;
+                $crate::Topology::edge_weight($inner, a, b)
+            }
+            fn find(&self, name: &str) -> Option<$crate::NodeId> {
+                let $s = self;
+                $crate::Topology::find($inner, name)
+            }
+            fn shortest_path_row(&self, from: $crate::NodeId) -> Option<&[$crate::Real]> {
+                let $s = self;
+                $crate::Topology::shortest_path_row($inner, from)
+            }
+            $($rest)*
         }
-    )*};
+    };
 }
 
-forward_topology!(&T, &mut T, Box<T>, std::sync::Arc<T>, std::rc::Rc<T>);
+forward_topology!(impl[T: Topology + ?Sized] &T => |s| &**s);
+forward_topology!(impl[T: Topology + ?Sized] &mut T => |s| &**s);
+forward_topology!(impl[T: Topology + ?Sized] Box<T> => |s| &**s);
+forward_topology!(impl[T: Topology + ?Sized] std::sync::Arc<T> => |s| &**s);
+forward_topology!(impl[T: Topology + ?Sized] std::rc::Rc<T> => |s| &**s);

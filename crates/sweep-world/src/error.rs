@@ -224,4 +224,11 @@ pub enum Error {
         /// The limit.
         limit: usize,
     },
+    /// Another fault the topological layer found (sweep-core's error).
+    #[error("topological layer: {source}")]
+    Layer {
+        /// What the layer reported.
+        #[source]
+        source: sweep_core::Error,
+    },
 }

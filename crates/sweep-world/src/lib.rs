@@ -1,6 +1,8 @@
 //! The workspace model of `sweep`, in the paper's two layers: a topological graph of
-//! sectors and doors (on petgraph), and a geometric layer of rectangles, door circles,
-//! walls and furniture (on parry2d) with a spatial index for ray casts and contacts.
+//! sectors and doors (sweep-core's [`TopologicalLayer`](sweep_core::TopologicalLayer),
+//! the same as a segmented map's, with a petgraph view in [`World::graph`]), and a
+//! geometric layer of rectangles, door circles, walls and furniture (on parry2d) with a
+//! spatial index for ray casts and contacts.
 //!
 //! A [`World`] is always valid: it is built only from a [`WorldSpec`] that passed every
 //! check (a file, [`World::paper_office`], or the [`OfficeGenerator`]), and bad input is
@@ -31,8 +33,10 @@
 //!
 //! # Crate features
 //!
-//! - `parallel` (default): [`World::compute_all_shortest_paths`] runs on every core with
-//!   rayon; without it, on one thread (same results).
+//! - `parallel` (default; turns on sweep-core's `parallel`): the shortest-path rows of a
+//!   world of 512 nodes or more ([`World::compute_all_shortest_paths`], the updates when
+//!   a door changes) run on every core with rayon; without it, on one thread (same
+//!   results).
 //!
 //! Units are meters and radians throughout.
 #![forbid(unsafe_code)]

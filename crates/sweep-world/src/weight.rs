@@ -2,7 +2,7 @@
 
 use crate::world::{Door, Sector};
 use core::fmt;
-use sweep_core::Real;
+use sweep_core::{DoorRecord, EdgeWeight, Real, SectorRecord};
 
 /// Gives the cost of moving along each edge of the topological graph.
 ///
@@ -21,7 +21,8 @@ pub trait WeightRule: fmt::Debug + Send + Sync {
 /// DESIGN.md's rule: the Euclidean distance between the two objects' centre points,
 /// times (1 + c) of the sector end (the mean c of both ends for a sector–sector edge);
 /// an edge at a door is divided by the door's effective open probability o (the expected
-/// number of tries), and is absent when o = 0.
+/// number of tries), and is absent when o = 0. It is sweep-core's `DistanceWeight`,
+/// which a segmented map's doors are weighted by too.
 ///
 /// # Examples
 ///
@@ -36,19 +37,28 @@ pub trait WeightRule: fmt::Debug + Send + Sync {
 /// assert!(office.edge_weight(s3, d36).unwrap() > 20.0 * office.edge_weight(s3, d34).unwrap());
 /// # let _ = DistanceWeight;
 /// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct DistanceWeight;
+pub use sweep_core::DistanceWeight;
 
 impl WeightRule for DistanceWeight {
     fn sector_door(&self, sector: &Sector, door: &Door) -> Real {
-        let o = door.effective_open_probability();
-        if o <= 0.0 {
-            return Real::INFINITY;
-        }
-        nalgebra::distance(&sector.centre, &door.circle.centre) * (1.0 + sector.cluttering) / o
+        DistanceWeight::door_edge(&sector.attributes(), &door.attributes())
     }
 
     fn sector_sector(&self, a: &Sector, b: &Sector) -> Real {
-        nalgebra::distance(&a.centre, &b.centre) * (1.0 + 0.5 * (a.cluttering + b.cluttering))
+        DistanceWeight::link_edge(&a.attributes(), &b.attributes())
+    }
+}
+
+/// A world's weight rule as the [`TopologicalLayer`](sweep_core::TopologicalLayer) asks
+/// for one.
+pub(crate) struct Rule<'a>(pub(crate) &'a dyn WeightRule);
+
+impl EdgeWeight<Sector, Door> for Rule<'_> {
+    fn sector_door(&self, sector: &Sector, door: &Door) -> Real {
+        self.0.sector_door(sector, door)
+    }
+
+    fn sector_sector(&self, a: &Sector, b: &Sector) -> Real {
+        self.0.sector_sector(a, b)
     }
 }

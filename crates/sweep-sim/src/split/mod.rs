@@ -15,9 +15,8 @@ use cut::Cut;
 use serde::{Deserialize, Serialize};
 use sweep_core::{
     CellMask, DoorAttributes, DoorId, DoorObservation, DoorState, Geometry, Neighbour, NodeId,
-    Point2, Real, Rect, SectorAttributes, SectorId, Topology,
+    Point2, Real, Rect, SectorAttributes, SectorId, ShortestPaths, Topology,
 };
-use sweep_world::paths::ShortestPaths;
 
 /// The most parts one sector is cut into.
 pub const MAX_PARTS: usize = 64;

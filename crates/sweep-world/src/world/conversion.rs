@@ -2,14 +2,12 @@
 //! a file.
 
 use crate::error::Error;
-use crate::paths::{Adjacency, PathCache};
 use crate::sector_grid::SectorGrid;
 use crate::spec::{DoorSpec, FurnitureSpec, SectorSpec, ShapeSpec, WorldSpec};
 use crate::validate;
-use crate::weight::{DistanceWeight, WeightRule};
-use petgraph::graph::UnGraph;
+use crate::weight::{DistanceWeight, Rule, WeightRule};
 use std::sync::{Arc, OnceLock};
-use sweep_core::{Circle, IdRange, NodeId, Point2, Rect, SectorId};
+use sweep_core::{Circle, IdRange, NodeId, Point2, Rect, SectorId, TopologicalLayer};
 
 use super::{Door, Furniture, FurnitureShape, Sector, World};
 
@@ -168,24 +166,25 @@ impl World {
         validate::doors_apart(&sectors, &doors)?;
         validate::goals_distinct(&sectors, &goals)?;
         let sector_grid = SectorGrid::new(&sectors);
-        let mut world = Self {
+        let topology =
+            TopologicalLayer::new(sectors, doors, links, &Rule(&*weight_rule)).map_err(|e| {
+                super::dynamics::layer_error(e, |n| match n {
+                    NodeId::Sector(s) => spec.sectors[s.index()].id.clone(),
+                    NodeId::Door(d) => spec.doors[d.index()].id.clone(),
+                })
+            })?;
+        let world = Self {
             name: spec.name.clone(),
             wall_reflectivity: spec.wall_reflectivity,
-            sectors,
-            doors,
-            links,
+            topology,
             furniture,
             goals,
             starts,
-            names,
             weight_rule,
-            graph: UnGraph::default(),
-            adjacency: Adjacency::default(),
-            paths: PathCache::default(),
+            graph: OnceLock::new(),
             sector_grid,
             geometry: OnceLock::new(),
         };
-        world.rebuild_graph()?;
         validate::furniture_inside(&world)?;
         validate::goals_reachable(&world)?;
         Ok(world)
@@ -195,12 +194,12 @@ impl World {
     /// equals `w`.
     #[must_use]
     pub fn to_spec(&self) -> WorldSpec {
-        let name = |s: SectorId| self.sectors[s.index()].name.clone();
+        let name = |s: SectorId| self.sectors()[s.index()].name.clone();
         WorldSpec {
             name: self.name.clone(),
             wall_reflectivity: self.wall_reflectivity,
             sectors: self
-                .sectors
+                .sectors()
                 .iter()
                 .map(|s| SectorSpec {
                     id: s.name.clone(),
@@ -211,7 +210,7 @@ impl World {
                 })
                 .collect(),
             doors: self
-                .doors
+                .doors()
                 .iter()
                 .map(|d| DoorSpec {
                     id: d.name.clone(),
@@ -223,7 +222,7 @@ impl World {
                 })
                 .collect(),
             links: self
-                .links
+                .links()
                 .iter()
                 .map(|[a, b]| [name(*a), name(*b)])
                 .collect(),

@@ -1,7 +1,7 @@
 //! The parts of the world: sectors, doors and furniture.
 
 use crate::validate;
-use sweep_core::{Circle, DoorAttributes, DoorState, Point2, Real, Rect, SectorId};
+use sweep_core::{Circle, DoorRecord, DoorState, Point2, Real, Rect, SectorId};
 
 /// A sector of the world: a room, a corridor or a part of a corridor.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,16 +37,10 @@ impl Door {
     pub fn effective_open_probability(&self) -> Real {
         self.attributes().effective_open_probability()
     }
-
-    pub(super) fn attributes(&self) -> DoorAttributes {
-        DoorAttributes {
-            circle: self.circle,
-            open_probability: self.open_probability,
-            state: self.state,
-            sectors: self.sectors,
-        }
-    }
 }
+
+// Their names and attributes, as sweep-core's topological layer reads them.
+sweep_core::topology_records!(sector: Sector, door: Door);
 
 /// The outline of a piece of furniture.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

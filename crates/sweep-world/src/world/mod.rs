@@ -16,14 +16,14 @@ mod topology;
 pub use elements::{Door, Furniture, FurnitureShape, Sector};
 
 use crate::geometry::GeometricLayer;
-use crate::paths::{Adjacency, PathCache};
 use crate::sector_grid::SectorGrid;
 use crate::weight::WeightRule;
 use core::fmt;
 use petgraph::graph::UnGraph;
-use std::collections::HashMap;
 use std::sync::{Arc, OnceLock};
-use sweep_core::{DoorId, FurnitureId, NodeId, Point2, Real, Rect, SectorId};
+use sweep_core::{
+    DoorId, FurnitureId, NodeId, Point2, Real, Rect, SectorId, TopologicalLayer, Topology,
+};
 
 /// The workspace model of the paper: a weighted graph of sectors and doors (the
 /// topological layer) and their rectangles, circles, walls and furniture (the geometric
@@ -54,17 +54,15 @@ use sweep_core::{DoorId, FurnitureId, NodeId, Point2, Real, Rect, SectorId};
 pub struct World {
     name: String,
     wall_reflectivity: Real,
-    sectors: Vec<Sector>,
-    doors: Vec<Door>,
-    links: Vec<[SectorId; 2]>,
+    /// Sectors, doors, links, the weighted graph and its shortest paths: sweep-core's
+    /// topological layer, which [`Topology`](sweep_core::Topology) is handed to.
+    topology: TopologicalLayer<Sector, Door>,
     furniture: Vec<Furniture>,
     goals: Vec<SectorId>,
     starts: Vec<SectorId>,
-    names: HashMap<String, NodeId>,
     weight_rule: Arc<dyn WeightRule>,
-    graph: UnGraph<NodeId, Real>,
-    adjacency: Adjacency,
-    paths: PathCache,
+    /// The usable edges as a petgraph graph, built when first asked for after a change.
+    graph: OnceLock<UnGraph<NodeId, Real>>,
     /// The sectors for point queries (they never change).
     sector_grid: SectorGrid,
     /// The geometric layer, built when first asked for after a change of what it is
@@ -77,9 +75,9 @@ impl fmt::Debug for World {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("World")
             .field("name", &self.name)
-            .field("sectors", &self.sectors.len())
-            .field("doors", &self.doors.len())
-            .field("links", &self.links.len())
+            .field("sectors", &self.sectors().len())
+            .field("doors", &self.doors().len())
+            .field("links", &self.links().len())
             .field("furniture", &self.furniture.len())
             .field("weight_rule", &self.weight_rule)
             .finish_non_exhaustive()
@@ -91,9 +89,9 @@ impl PartialEq for World {
     fn eq(&self, other: &Self) -> bool {
         self.name == other.name
             && self.wall_reflectivity.to_bits() == other.wall_reflectivity.to_bits()
-            && self.sectors == other.sectors
-            && self.doors == other.doors
-            && self.links == other.links
+            && self.sectors() == other.sectors()
+            && self.doors() == other.doors()
+            && self.links() == other.links()
             && self.furniture == other.furniture
             && self.goals == other.goals
             && self.starts == other.starts
@@ -110,19 +108,19 @@ impl World {
     /// All sectors, indexed by [`SectorId`].
     #[must_use]
     pub fn sectors(&self) -> &[Sector] {
-        &self.sectors
+        self.topology.sectors()
     }
 
     /// All doors, indexed by [`DoorId`].
     #[must_use]
     pub fn doors(&self) -> &[Door] {
-        &self.doors
+        self.topology.doors()
     }
 
     /// The sector–sector links (parts of one corridor).
     #[must_use]
     pub fn links(&self) -> &[[SectorId; 2]] {
-        &self.links
+        self.topology.links()
     }
 
     /// All furniture, indexed by [`FurnitureId`].
@@ -152,22 +150,23 @@ impl World {
     /// The rectangle holding every sector (in meters).
     #[must_use]
     pub fn bounds(&self) -> Rect {
-        self.sectors
+        let sectors = self.sectors();
+        sectors
             .iter()
             .skip(1)
-            .fold(self.sectors[0].rect, |r, s| r.union(&s.rect))
+            .fold(sectors[0].rect, |r, s| r.union(&s.rect))
     }
 
     /// The sector id called `name`.
     #[must_use]
     pub fn sector_id(&self, name: &str) -> Option<SectorId> {
-        self.names.get(name).and_then(|n| n.sector())
+        self.topology.find(name).and_then(NodeId::sector)
     }
 
     /// The door id called `name`.
     #[must_use]
     pub fn door_id(&self, name: &str) -> Option<DoorId> {
-        self.names.get(name).and_then(|n| n.door())
+        self.topology.find(name).and_then(NodeId::door)
     }
 
     /// The furniture id called `name`.
@@ -181,22 +180,38 @@ impl World {
 
     /// The usable-edge graph as a petgraph graph: node `i` is the object of dense index
     /// `i` (sectors first, then doors; its weight is its [`NodeId`]), edge weights are
-    /// the weight rule's. For petgraph's algorithms.
+    /// the weight rule's, in the order of [`TopologicalLayer::edges`]. For petgraph's
+    /// algorithms; built on first use after a change.
     #[must_use]
     pub fn graph(&self) -> &UnGraph<NodeId, Real> {
-        &self.graph
+        self.graph.get_or_init(|| {
+            let layer = &self.topology;
+            let n = layer.node_count();
+            let mut graph = UnGraph::with_capacity(n, layer.edge_count());
+            for i in 0..n {
+                graph.add_node(NodeId::from_dense_index(i, layer.sector_count()));
+            }
+            for (a, b, w) in layer.edges() {
+                let (a, b) = (
+                    a.dense_index(layer.sector_count()),
+                    b.dense_index(layer.sector_count()),
+                );
+                graph.add_edge((a as u32).into(), (b as u32).into(), w);
+            }
+            graph
+        })
     }
 
     /// The number of usable edges.
     #[must_use]
     pub fn edge_count(&self) -> usize {
-        self.adjacency.edge_count()
+        self.topology.edge_count()
     }
 
     /// The sector containing `p` (on a shared boundary, the one of smaller id).
     #[must_use]
     pub fn sector_at(&self, p: Point2) -> Option<SectorId> {
-        self.sector_grid.sector_at(&self.sectors, p)
+        self.sector_grid.sector_at(self.sectors(), p)
     }
 
     /// The wall segments of the geometric layer (closed door leaves included), for
@@ -212,35 +227,26 @@ impl World {
     /// # Complexity
     ///
     /// O(V · (V + E) log V) time, spread over every core by rayon with the `parallel`
-    /// feature (on by default); V² × 12 bytes of
-    /// memory.
+    /// feature (on by default) from 512 nodes on; V² × 12 bytes of memory.
     #[allow(
         clippy::must_use_candidate,
         reason = "called for its effect on the cache"
     )]
     pub fn compute_all_shortest_paths(&self) -> usize {
-        let n = self.adjacency.node_count();
-        #[cfg(feature = "parallel")]
-        {
-            use rayon::prelude::*;
-            // Below a few hundred nodes a thread pool costs more than it saves.
-            if n >= 512 {
-                (0..n).into_par_iter().for_each(|i| {
-                    let _ = self.paths.row(&self.adjacency, i);
-                });
-                return self.paths.heap_bytes();
-            }
-        }
-        for i in 0..n {
-            let _ = self.paths.row(&self.adjacency, i);
-        }
-        self.paths.heap_bytes()
+        self.topology.compute_all_shortest_paths()
     }
 
     /// How many sources have their shortest paths cached.
     #[must_use]
     pub fn cached_path_sources(&self) -> usize {
-        self.paths.computed_rows()
+        self.topology.cached_path_sources()
+    }
+
+    /// The topological layer: sectors, doors, links, the weighted graph and its cached
+    /// shortest paths.
+    #[must_use]
+    pub fn topological_layer(&self) -> &TopologicalLayer<Sector, Door> {
+        &self.topology
     }
 
     /// The geometric layer, built now if a change dropped it.
