@@ -104,6 +104,13 @@ pub enum Error {
         #[source]
         source: serde_json::Error,
     },
+    /// The sectors and doors found do not make a topological layer (sweep-core's error).
+    #[error("the sector–door graph: {source}")]
+    Topology {
+        /// What the layer reported.
+        #[source]
+        source: sweep_core::Error,
+    },
 }
 
 impl Error {

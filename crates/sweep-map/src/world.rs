@@ -6,10 +6,9 @@ use crate::error::Error;
 use crate::geometry::SolidCells;
 use crate::grid::{Cell, OccupancyGrid, clearance_of};
 use crate::segment::{Segmentation, components};
-use petgraph::graph::{NodeIndex, UnGraph};
 use sweep_core::{
-    Circle, DoorAttributes, DoorId, DoorObservation, DoorState, Neighbour, NodeId, Point2, Real,
-    Rect, SectorAttributes, SectorId, Surface, Topology, Vector2,
+    Circle, DistanceWeight, DoorId, DoorObservation, DoorState, Point2, Real, Rect, SectorId,
+    Surface, TopologicalLayer, Vector2,
 };
 
 const NO_DOOR: u32 = u32::MAX;
@@ -56,38 +55,31 @@ impl MapDoor {
     pub fn cells(&self) -> &[usize] {
         &self.cells
     }
-
-    fn attributes(&self) -> DoorAttributes {
-        DoorAttributes {
-            circle: self.circle,
-            open_probability: self.open_probability,
-            state: self.state,
-            sectors: self.sectors,
-        }
-    }
 }
 
-/// A segmented occupancy grid: a world with [`Topology`], [`Geometry`](sweep_core::Geometry) and
+// Their names and attributes, as sweep-core's topological layer reads them.
+sweep_core::topology_records!(sector: MapSector, door: MapDoor);
+
+/// A segmented occupancy grid: a world with [`Topology`](sweep_core::Topology),
+/// [`Geometry`](sweep_core::Geometry) and
 /// [`DoorObservation`].
 ///
 /// Edge weights follow DESIGN.md's rule: the distance between the sector's centre and
 /// the door's centre × (1 + c of the sector) ÷ the door's effective open probability;
 /// an edge at a closed door is absent, and its doorway cells are solid to the geometry
-/// (surface [`Surface::ClosedDoor`]). Shortest paths between all objects are computed
-/// on first use, one Dijkstra row (petgraph) per source node, and forgotten when a door
-/// is observed.
+/// (surface [`Surface::ClosedDoor`]). Sectors, doors, the weighted graph and its
+/// shortest paths are sweep-core's [`TopologicalLayer`], as for `sweep-world`'s `World`:
+/// one Dijkstra row per source node on first use, brought up to date when a door is
+/// observed.
 #[derive(Clone)]
 pub struct SegmentedMap {
     grid: OccupancyGrid,
     labels: Vec<u16>,
-    sectors: Vec<MapSector>,
-    doors: Vec<MapDoor>,
+    /// The rooms, the doors between them, their edges (DESIGN.md's distance rule) and
+    /// the cached shortest paths.
+    topology: TopologicalLayer<MapSector, MapDoor>,
     door_of_cell: Vec<u32>,
     clearance: Vec<f32>,
-    neighbours: Vec<Vec<Neighbour>>,
-    graph: UnGraph<(), Real>,
-    /// Dijkstra rows (cost from one source to every node), computed on first use.
-    rows: Vec<std::sync::OnceLock<Vec<Real>>>,
 }
 
 impl core::fmt::Debug for SegmentedMap {
@@ -96,8 +88,8 @@ impl core::fmt::Debug for SegmentedMap {
             .field("width", &self.grid.width())
             .field("height", &self.grid.height())
             .field("resolution", &self.grid.resolution())
-            .field("sectors", &self.sectors)
-            .field("doors", &self.doors)
+            .field("sectors", &self.sectors())
+            .field("doors", &self.doors())
             .finish_non_exhaustive()
     }
 }
@@ -159,7 +151,7 @@ impl SegmentedMap {
         }
         let mut numbering: std::collections::BTreeMap<(u16, u16), usize> =
             std::collections::BTreeMap::new();
-        let doors = found
+        let doors: Vec<MapDoor> = found
             .into_iter()
             .map(|d| {
                 let key = (d.rooms[0], d.rooms[1]);
@@ -189,19 +181,15 @@ impl SegmentedMap {
                 }
             })
             .collect();
-        let mut map = Self {
+        let topology = TopologicalLayer::new(sectors, doors, Vec::new(), &DistanceWeight)
+            .map_err(|source| Error::Topology { source })?;
+        Ok(Self {
             grid,
             labels,
-            sectors,
-            doors,
+            topology,
             door_of_cell,
             clearance,
-            neighbours: Vec::new(),
-            graph: UnGraph::default(),
-            rows: Vec::new(),
-        };
-        map.rebuild_graph();
-        Ok(map)
+        })
     }
 
     /// Segments `grid` with `segmenter` and builds its world.
@@ -239,13 +227,20 @@ impl SegmentedMap {
     /// The sectors.
     #[must_use]
     pub fn sectors(&self) -> &[MapSector] {
-        &self.sectors
+        self.topology.sectors()
     }
 
     /// The doors.
     #[must_use]
     pub fn doors(&self) -> &[MapDoor] {
-        &self.doors
+        self.topology.doors()
+    }
+
+    /// The topological layer: sectors, doors, the weighted graph and its cached
+    /// shortest paths.
+    #[must_use]
+    pub fn topological_layer(&self) -> &TopologicalLayer<MapSector, MapDoor> {
+        &self.topology
     }
 
     /// The sector whose room holds `p` (a label lookup, O(1)); `None` outside every room.
@@ -260,7 +255,7 @@ impl SegmentedMap {
     /// resolution; `None` for an unknown sector.
     #[must_use]
     pub fn sector_cells(&self, id: SectorId) -> Option<sweep_core::CellMask> {
-        let sector = self.sectors.get(id.index())?;
+        let sector = self.sectors().get(id.index())?;
         let res = self.grid.resolution();
         let label = u16::try_from(id.index() + 1).ok()?;
         let nx = (sector.rect.width() / res).round().max(1.0) as usize;
@@ -281,67 +276,14 @@ impl SegmentedMap {
     }
 
     /// Sets a door's prior probability of being open; `false` for an unknown door or a
-    /// probability outside [0, 1].
+    /// probability outside [0, 1]. Weights and paths are brought up to date.
     pub fn set_open_probability(&mut self, door: DoorId, probability: Real) -> bool {
-        let Some(d) = self.doors.get_mut(door.index()) else {
-            return false;
-        };
-        if !(0.0..=1.0).contains(&probability) {
+        if door.index() >= self.doors().len() || !(0.0..=1.0).contains(&probability) {
             return false;
         }
-        d.open_probability = probability;
-        self.rebuild_graph();
-        true
-    }
-
-    fn rebuild_graph(&mut self) {
-        let s = self.sectors.len();
-        let n = s + self.doors.len();
-        let mut neighbours = vec![Vec::new(); n];
-        let mut graph: UnGraph<(), Real> = UnGraph::with_capacity(n, 2 * self.doors.len());
-        let nodes: Vec<NodeIndex> = (0..n).map(|_| graph.add_node(())).collect();
-        for (d, door) in self.doors.iter().enumerate() {
-            let o = door.attributes().effective_open_probability();
-            if o <= 0.0 {
-                continue;
-            }
-            for sector in door.sectors {
-                let sec = &self.sectors[sector.index()];
-                let weight = sweep_core::nalgebra::distance(&sec.centre, &door.circle.centre)
-                    * (1.0 + sec.cluttering)
-                    / o;
-                neighbours[sector.index()].push(Neighbour {
-                    node: NodeId::Door(DoorId(d as u32)),
-                    weight,
-                });
-                neighbours[s + d].push(Neighbour {
-                    node: NodeId::Sector(sector),
-                    weight,
-                });
-                graph.add_edge(nodes[sector.index()], nodes[s + d], weight);
-            }
-        }
-        self.neighbours = neighbours;
-        self.graph = graph;
-        self.rows = (0..n).map(|_| std::sync::OnceLock::new()).collect();
-    }
-
-    /// The cost from dense node `from` to every node (infinite when unreachable).
-    fn row(&self, from: usize) -> &[Real] {
-        self.rows[from].get_or_init(|| {
-            let mut cost = vec![Real::INFINITY; self.rows.len()];
-            let reached =
-                petgraph::algo::dijkstra(&self.graph, NodeIndex::new(from), None, |e| *e.weight());
-            for (node, c) in reached {
-                cost[node.index()] = c;
-            }
-            cost
-        })
-    }
-
-    fn dense(&self, node: NodeId) -> Option<usize> {
-        self.contains(node)
-            .then(|| node.dense_index(self.sectors.len()))
+        self.topology
+            .change_door(door, |d| d.open_probability = probability, &DistanceWeight)
+            .is_ok()
     }
 }
 
@@ -429,7 +371,7 @@ impl SolidCells for SegmentedMap {
             return Some(Surface::Wall);
         }
         let d = self.door_of_cell[index];
-        (d != NO_DOOR && self.doors[d as usize].state == DoorState::Closed)
+        (d != NO_DOOR && self.doors()[d as usize].state == DoorState::Closed)
             .then_some(Surface::ClosedDoor(DoorId(d)))
     }
 
@@ -441,44 +383,7 @@ impl SolidCells for SegmentedMap {
 // `Geometry for SegmentedMap` is the grid's, with closed doors solid: `geometry.rs`
 // implements it for every `SolidCells`.
 
-impl Topology for SegmentedMap {
-    fn sector_count(&self) -> usize {
-        self.sectors.len()
-    }
-
-    fn door_count(&self) -> usize {
-        self.doors.len()
-    }
-
-    fn name(&self, node: NodeId) -> Option<&str> {
-        match node {
-            NodeId::Sector(s) => self.sectors.get(s.index()).map(|s| s.name.as_str()),
-            NodeId::Door(d) => self.doors.get(d.index()).map(|d| d.name.as_str()),
-        }
-    }
-
-    fn sector(&self, id: SectorId) -> Option<SectorAttributes> {
-        self.sectors.get(id.index()).map(|s| SectorAttributes {
-            rect: s.rect,
-            centre: s.centre,
-            cluttering: s.cluttering,
-        })
-    }
-
-    fn door(&self, id: DoorId) -> Option<DoorAttributes> {
-        self.doors.get(id.index()).map(MapDoor::attributes)
-    }
-
-    fn neighbours(&self, node: NodeId) -> &[Neighbour] {
-        self.dense(node).map_or(&[], |i| &self.neighbours[i])
-    }
-
-    fn shortest_path_cost(&self, from: NodeId, to: NodeId) -> Option<Real> {
-        let (a, b) = (self.dense(from)?, self.dense(to)?);
-        let c = self.row(a)[b];
-        c.is_finite().then_some(c)
-    }
-
+sweep_core::forward_topology!(impl[] SegmentedMap => |m| &m.topology; {
     /// The label under `p` (O(1)); the default would test the rooms' bounding boxes,
     /// which overlap for rooms that are not rectangles.
     fn sector_at(&self, p: Point2) -> Option<SectorId> {
@@ -490,47 +395,17 @@ impl Topology for SegmentedMap {
     fn sector_cells(&self, id: SectorId) -> Option<sweep_core::CellMask> {
         SegmentedMap::sector_cells(self, id)
     }
-
-    fn shortest_path(&self, from: NodeId, to: NodeId) -> Option<Vec<NodeId>> {
-        self.shortest_path_cost(from, to)?;
-        let n = self.node_count();
-        let s = self.sectors.len();
-        let a = self.dense(from)?;
-        let cost = self.row(a);
-        let mut at = self.dense(to)?;
-        let mut path = vec![to];
-        // Walk back from `to`: a predecessor u has cost(a, u) + w(u, at) = cost(a, at).
-        for _ in 0..n {
-            if at == a {
-                path.reverse();
-                return Some(path);
-            }
-            let here = cost[at];
-            let prev = self.neighbours[at]
-                .iter()
-                .map(|nb| (nb.node.dense_index(s), nb.weight))
-                .filter(|&(u, _)| cost[u].is_finite())
-                .min_by(|x, y| {
-                    let ex = (cost[x.0] + x.1 - here).abs();
-                    let ey = (cost[y.0] + y.1 - here).abs();
-                    ex.total_cmp(&ey).then(cost[x.0].total_cmp(&cost[y.0]))
-                })?;
-            at = prev.0;
-            path.push(NodeId::from_dense_index(at, s));
-        }
-        None
-    }
-}
+});
 
 impl DoorObservation for SegmentedMap {
     fn observe_door(&mut self, door: DoorId, state: DoorState) -> bool {
-        let Some(d) = self.doors.get_mut(door.index()) else {
+        let Some(d) = self.doors().get(door.index()) else {
             return false;
         };
-        if d.state != state {
-            d.state = state;
-            self.rebuild_graph();
-        }
-        true
+        d.state == state
+            || self
+                .topology
+                .change_door(door, |d| d.state = state, &DistanceWeight)
+                .is_ok()
     }
 }
