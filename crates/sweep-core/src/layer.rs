@@ -71,31 +71,20 @@ pub trait DoorRecord {
 #[macro_export]
 macro_rules! topology_records {
     (sector: $sector:ty, door: $door:ty) => {
-        impl $crate::SectorRecord for $sector {
+        $crate::topology_records!(@record SectorRecord for $sector =>
+            SectorAttributes { rect, centre, cluttering });
+        $crate::topology_records!(@record DoorRecord for $door =>
+            DoorAttributes { circle, open_probability, state, sectors });
+    };
+    (@record $record:ident for $ty:ty => $attributes:ident { $($field:ident),* }) => {
+        impl $crate::$record for $ty {
             fn name(&self) -> &str {
                 &self.name
             }
 
-            fn attributes(&self) -> $crate::SectorAttributes {
-                $crate::SectorAttributes {
-                    rect: self.rect,
-                    centre: self.centre,
-                    cluttering: self.cluttering,
-                }
-            }
-        }
-
-        impl $crate::DoorRecord for $door {
-            fn name(&self) -> &str {
-                &self.name
-            }
-
-            fn attributes(&self) -> $crate::DoorAttributes {
-                $crate::DoorAttributes {
-                    circle: self.circle,
-                    open_probability: self.open_probability,
-                    state: self.state,
-                    sectors: self.sectors,
+            fn attributes(&self) -> $crate::$attributes {
+                $crate::$attributes {
+                    $($field: self.$field),*
                 }
             }
         }
