@@ -414,6 +414,7 @@ impl Lanes {
                 if *plans >= THRASH_PLANS && time - *since >= self.params.thrash_time {
                     let r = 2.0 * self.radius;
                     map.abandon_near(here, r);
+                    map.close_squeeze();
                     if let Some(t) = self.target {
                         let at = map.centre(t);
                         map.abandon_near(at, r);
@@ -549,6 +550,7 @@ impl Lanes {
                 if time - since >= self.params.struggle_time {
                     if let Some(map) = self.map.as_mut() {
                         map.abandon_near(here, 2.0 * self.radius);
+                        map.close_squeeze();
                         if let Some(t) = self.target {
                             let at = map.centre(t);
                             map.abandon_near(at, 2.0 * self.radius);
@@ -708,6 +710,7 @@ impl CoverageStrategy for Lanes {
         {
             if let (Some(map), Some(t)) = (self.map.as_mut(), self.target) {
                 map.failed(t);
+                map.close_squeeze();
             }
             self.plan.clear();
             return VelocitySetPoint::STOP;

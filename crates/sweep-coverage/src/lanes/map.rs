@@ -65,6 +65,12 @@ pub(super) struct RegionMap {
     lane_line: Vec<Real>,
     /// How often a target at the cell failed.
     tries: Vec<u8>,
+    /// A way closer than `pass` to what the robot knows, beyond `escape` from its
+    /// start, that a relaxed path squeezed through and the robot then failed on: no
+    /// path runs through it again but within `escape` of its start, as a strict one.
+    closed: Vec<bool>,
+    /// The cells of the last path that squeezed so (empty after a strict one).
+    squeeze: Vec<Cell>,
     /// Distance of a target's centre from walls and obstacles (in meters).
     clear: Real,
     /// Distance of a path's centre from walls and obstacles (in meters).
@@ -127,6 +133,8 @@ impl RegionMap {
             done: vec![false; n],
             lane_line: vec![Real::NAN; nx.max(ny)],
             tries: vec![0; n],
+            closed: vec![false; n],
+            squeeze: Vec::new(),
             clear,
             pass,
             clear_stencil: stencil(clear, cell),
@@ -401,6 +409,16 @@ impl RegionMap {
         }
     }
 
+    /// The robot failed on the last path: where it ran closer than `pass` to what the
+    /// robot knows beyond `escape` from its start (a gap between marks the body may not
+    /// fit through), no path runs again.
+    pub(super) fn close_squeeze(&mut self) {
+        for &k in &self.squeeze {
+            self.closed[k] = true;
+        }
+        self.squeeze.clear();
+    }
+
     /// Whether a lane target at `k` is still to do.
     fn is_lane_target(&self, k: Cell) -> bool {
         self.lane[k] && !self.done[k] && self.tries[k] < MAX_TRIES && self.is_clear(k)
@@ -449,10 +467,25 @@ impl RegionMap {
         // Last, marks within `escape` of the start may be crossed: marks of a noisy
         // estimate round a robot in a narrow pocket (between furniture and a wall) can
         // close it in, where it would walk at random until its budget ran out.
+        // A relaxed path's squeeze (what a strict one would not run through) is kept:
+        // when the robot fails on it, `close_squeeze` closes it for good.
         let strict = self.escape;
-        self.search(from, gaps, strict, 0.0)
-            .or_else(|| self.search(from, gaps, Real::INFINITY, 0.0))
-            .or_else(|| self.search(from, gaps, Real::INFINITY, strict))
+        self.squeeze.clear();
+        if let Some(found) = self.search(from, gaps, strict, 0.0) {
+            return Some(found);
+        }
+        let found = self
+            .search(from, gaps, Real::INFINITY, 0.0)
+            .or_else(|| self.search(from, gaps, Real::INFINITY, strict));
+        if let Some((_, path)) = &found {
+            // the cells a strict path would not have run through
+            self.squeeze = path
+                .iter()
+                .copied()
+                .filter(|&k| !self.is_passable(k) && self.cost[k] > strict)
+                .collect();
+        }
+        found
     }
 
     /// [`nearest_target`](Self::nearest_target) with paths closer than `pass` to what
@@ -505,7 +538,7 @@ impl RegionMap {
             // The robot may stand closer to a wall or an obstacle than a path keeps (it
             // found the obstacle there, or the estimate moved): a path may run through
             // free cells closer than that within `escape` of the start.
-            if !self.is_passable(k) && c > escape {
+            if !self.is_passable(k) && (c > escape || (self.closed[k] && c > self.escape)) {
                 continue;
             }
             for &(di, dj, w) in &steps {
@@ -694,5 +727,41 @@ mod tests {
                 assert!((goal - centre).norm() <= 0.5 * map.cell + 1e-12);
             }
         }
+    }
+
+    #[test]
+    fn a_gap_between_marks_a_relaxed_path_failed_through_is_not_planned_again() {
+        // a 3 x 2 m room cut at x = 1.5 m by a line of marks with one cell left open:
+        // no strict path crosses it, a relaxed one squeezes through the open cell
+        let r = 0.17;
+        let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(3.0, 2.0)).unwrap();
+        let region = CoverageRegion::new(room, None, r, 0.3);
+        let mut map = RegionMap::new(&region, 0.25 * r, 0.306, 1.1 * r, 1.025 * r);
+        let cell = map.cell();
+        let open = map.cell_at(Point2::new(1.5, 1.0));
+        for j in 0..map.ny {
+            let p = Point2::new(1.5, (j as Real + 0.5) * cell);
+            if map.cell_at(p) != open {
+                map.mark_obstacle(p);
+            }
+        }
+        // the left half is swept: what is left lies beyond the marks
+        for k in 0..map.inside.len() {
+            if map.centre(k).x < 1.3 {
+                let c = map.centre(k);
+                map.visit(c);
+            }
+        }
+        let from = map.cell_at(Point2::new(0.5, 1.0));
+        let (_, path) = map
+            .nearest_target(from, false)
+            .expect("through the open cell");
+        assert!(path.contains(&open), "the relaxed path squeezes through");
+        // planned again, it squeezes through again: nothing closes it but a failure
+        assert!(map.nearest_target(from, false).is_some());
+        map.close_squeeze();
+        assert!(map.nearest_target(from, false).is_none());
+        // the robot in the gap itself may still leave it (within `escape` of its start)
+        assert!(map.nearest_target(open, false).is_some());
     }
 }
