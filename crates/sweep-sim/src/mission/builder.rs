@@ -456,6 +456,7 @@ where
                 broken: false,
                 failures_in_row: 0,
                 failures_since_success: 0,
+                swept_at_start: 0,
                 yielding: None,
                 report: RobotReport::NEW,
             });

@@ -85,6 +85,14 @@ use sweep_coverage::CoverageGrid;
 /// leave), retrying forever would keep the mission from ending.
 pub const MAX_FAILURES_SINCE_SUCCESS: usize = 12;
 
+/// A `Clean` that failed having swept at least this share of its room's floor anew
+/// made progress: it does not count toward giving the room up (nor toward
+/// [`MAX_FAILURES_SINCE_SUCCESS`]). A room is cleaned "as far as it goes" only after
+/// `give_up_after` failed tries in a row that swept less; each progressing try sweeps
+/// this much more of the estimate the robot's next `Clean` of the room goes on from, so
+/// about 1 / this many of them come at most while it keeps that estimate.
+pub const CLEAN_PROGRESS_SHARE: Real = 0.01;
+
 /// How long (in simulated seconds) a robot that turned back at a door another robot
 /// stands near keeps away from that door: it waits instead of heading for it again.
 ///
@@ -120,6 +128,8 @@ struct Member<R> {
     failures_in_row: usize,
     /// Failures since the last success (see [`MAX_FAILURES_SINCE_SUCCESS`]).
     failures_since_success: usize,
+    /// The coverage cells the robot's estimate had swept when its operator started.
+    swept_at_start: usize,
     /// The door this robot keeps away from, and until when ([`TURN_BACK_YIELD_S`]).
     yielding: Option<(DoorId, Real)>,
     report: RobotReport,

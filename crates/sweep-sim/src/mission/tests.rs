@@ -1,6 +1,9 @@
 //! The mission's own invariants, on short runs of the default office.
 
 use super::*;
+use rand::SeedableRng;
+use sweep_behaviour::{CoverageEstimate, Observation, resolve_goal};
+use sweep_core::{Goal, Pose};
 
 fn short_office(
     seconds: Real,
@@ -493,4 +496,79 @@ fn go_tos_that_keep_failing_on_a_map_without_links_take_the_robot_out() {
     assert!(events.contains(&StepEvent::RobotFailed { robot: 0 }));
     assert!(mission.members[0].broken);
     assert!(mission.map.edge_weight(from.into(), to.into()).is_some());
+}
+
+/// Robot 0 starts a `Clean` of `s`, drives its estimate along `strip` (the share of the
+/// room's height it drives across at; `None`: it does not move) and fails stuck.
+fn a_failed_clean<W>(
+    mission: &mut Mission<W, sweep_khepera::Khepera, sweep_planner::PlannerChoice>,
+    s: SectorId,
+    strip: Option<Real>,
+    events: &mut Vec<StepEvent>,
+) where
+    W: Topology + Geometry + DoorObservation + Clone,
+{
+    let m = &mut mission.members[0];
+    let estimate = m.localisation.estimate();
+    let radius = m.robot.radius();
+    let goal = resolve_goal(&mission.map, Operator::Clean(s), &estimate, radius).unwrap();
+    let Goal::Cover { region, .. } = &goal else {
+        panic!("a Clean covers")
+    };
+    let region = *region;
+    m.executor
+        .start_at(Operator::Clean(s), goal, &estimate, 0.0)
+        .unwrap();
+    m.swept_at_start = m
+        .executor
+        .coverage_estimate()
+        .map_or(0, CoverageEstimate::covered_cells);
+    let proximity = vec![0; m.robot.proximity().len()];
+    let layout = m.robot.sensor_layout().clone();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    if let Some(share) = strip {
+        let y = region.min.y + share * region.height();
+        for k in 1..=100 {
+            let x = region.min.x + region.width() * Real::from(k) / 100.0;
+            let obs = Observation {
+                proximity: &proximity,
+                layout: &layout,
+                pose: Pose::new(x, y, 0.0),
+                bumped: false,
+                bump_bearing: None,
+                time: 0.05 * Real::from(k),
+                dt: 0.05,
+            };
+            m.executor.step(&obs, &mut rng).unwrap();
+        }
+    }
+    m.task = Some(Task {
+        operator: Operator::Clean(s),
+        round: 0,
+        start: 0.0,
+    });
+    mission.failed(0, sweep_behaviour::Failure::Stuck, 10.0, events);
+}
+
+#[test]
+fn a_room_is_given_up_after_failed_cleans_in_a_row_only_when_they_swept_little() {
+    let s = SectorId(0);
+    let tries = |strips: [Option<Real>; 3]| {
+        let mut mission = short_office(10.0);
+        let mut events = Vec::new();
+        for strip in strips {
+            a_failed_clean(&mut mission, s, strip, &mut events);
+        }
+        (
+            mission.state.cleaned[s.index()],
+            mission.members[0].failures_in_row,
+        )
+    };
+    // three tries that swept nothing: cleaned as far as it goes
+    assert_eq!(tries([None; 3]), (true, 0));
+    // each try swept a strip across the room (a few per cent of it): no failure in a
+    // row, the room stays dirty
+    assert_eq!(tries([Some(0.2), Some(0.5), Some(0.8)]), (false, 0));
+    // progress, then two tries that swept nothing: one more is left
+    assert_eq!(tries([Some(0.5), None, None]), (false, 2));
 }

@@ -1,12 +1,15 @@
 //! One step of the mission: due events → plan (when a robot finished or failed) →
 //! execute (executor → arbiter → set-point) → drive (robot → sensors) → cover.
 
-use super::{MAX_FAILURES_SINCE_SUCCESS, Member, Mission, MissionEvent, Outcome, StepEvent, Task};
+use super::{
+    CLEAN_PROGRESS_SHARE, MAX_FAILURES_SINCE_SUCCESS, Member, Mission, MissionEvent, Outcome,
+    StepEvent, Task,
+};
 use crate::animation::AnimationFrame;
 use crate::error::Error;
-use sweep_behaviour::{Failure, Observation, Status, resolve_goal};
+use sweep_behaviour::{CoverageEstimate, Failure, Observation, Status, resolve_goal};
 use sweep_core::{
-    Commitment, DoorId, DoorObservation, DoorState, Geometry, MissionState, NodeId, Operator,
+    Commitment, DoorId, DoorObservation, DoorState, Geometry, Goal, MissionState, NodeId, Operator,
     Planner, Real, Robot, RobotNode, SectorId, Topology, VelocitySetPoint,
 };
 
@@ -240,6 +243,10 @@ where
             let estimate = m.localisation.estimate();
             let goal = resolve_goal(&self.map, op, &estimate, m.robot.radius())?;
             m.executor.start_at(op, goal, &estimate, time)?;
+            m.swept_at_start = m
+                .executor
+                .coverage_estimate()
+                .map_or(0, CoverageEstimate::covered_cells);
             m.report.operators += 1;
             m.task = Some(Task {
                 operator: op,
@@ -352,7 +359,9 @@ where
     /// `GoTo` on a map that keeps none, the way back through the door the robot stands
     /// in), the robot is taken out of the mission — as it is after
     /// [`MAX_FAILURES_SINCE_SUCCESS`] failures with no success between, so no failure
-    /// loops forever.
+    /// loops forever. A `Clean` that swept [`CLEAN_PROGRESS_SHARE`] of its room's floor
+    /// before it failed counts toward neither: the estimate a `Clean` of the same room
+    /// goes on from fills up, so such tries are finite too.
     pub(super) fn failed(
         &mut self,
         i: usize,
@@ -368,8 +377,14 @@ where
         let m = &mut self.members[i];
         let Some(task) = m.task.take() else { return };
         m.report.failures += 1;
-        m.failures_in_row += 1;
-        m.failures_since_success += 1;
+        if matches!(task.operator, Operator::Clean(_)) && clean_progressed(m) {
+            // a try that swept a good part of the room is no failure to give it up on
+            m.failures_in_row = 0;
+            m.failures_since_success = 0;
+        } else {
+            m.failures_in_row += 1;
+            m.failures_since_success += 1;
+        }
         let give_up = m.failures_in_row >= give_up_after;
         let going_back = |s: SectorId| m.node.came_from == Some(s);
         let mut closed = None;
@@ -642,4 +657,18 @@ fn yields_from(yielding: Option<(DoorId, Real)>, op: Operator) -> bool {
         (yielding, op),
         (Some((door, _)), Operator::FindDoor(d) | Operator::TraverseDoor(d, _)) if d == door
     )
+}
+
+/// Whether robot `m`'s `Clean` swept at least [`CLEAN_PROGRESS_SHARE`] of its room's
+/// floor (its own cells' area) since it started.
+fn clean_progressed<R>(m: &Member<R>) -> bool {
+    let (Goal::Cover { region, cells }, Some(e)) =
+        (m.executor.goal(), m.executor.coverage_estimate())
+    else {
+        return false;
+    };
+    let floor = cells.as_ref().map_or(region.area(), |c| c.area());
+    let cell_area = e.region().area() / e.cell_count().max(1) as Real;
+    let swept = e.covered_cells().saturating_sub(m.swept_at_start) as Real * cell_area;
+    swept >= CLEAN_PROGRESS_SHARE * floor
 }
