@@ -141,6 +141,7 @@ impl CoverageGrid {
     /// The cells the footprint sweeps from `from` to `to`, row by row: (row, first
     /// column, last column) into `out`, rows ascending (a row the footprint misses is
     /// left out).
+    #[cfg(test)]
     pub(super) fn row_spans(
         &mut self,
         from: Point2,
