@@ -502,6 +502,7 @@ struct Levels {
 }
 
 impl Levels {
+    #[inline]
     fn as_slice(&self) -> &[u16] {
         if self.len > INLINE_LEVELS {
             &self.heap
@@ -510,6 +511,7 @@ impl Levels {
         }
     }
 
+    #[inline]
     fn as_mut_slice(&mut self) -> &mut [u16] {
         if self.len > INLINE_LEVELS {
             &mut self.heap
@@ -576,6 +578,7 @@ impl Ambient {
 
     /// The levels learnt so far, one per sensor (empty before the first update).
     #[must_use]
+    #[inline]
     pub fn levels(&self) -> &[u16] {
         self.levels.as_slice()
     }
@@ -583,6 +586,7 @@ impl Ambient {
     /// Sensor `i`'s reading above its ambient level (0 for a sensor not read or not
     /// learnt yet).
     #[must_use]
+    #[inline]
     pub fn level(&self, readings: &[u16], i: usize) -> u16 {
         match (readings.get(i), self.levels().get(i)) {
             (Some(&v), Some(&a)) => v.saturating_sub(a),

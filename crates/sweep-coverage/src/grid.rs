@@ -369,7 +369,11 @@ impl CoverageGrid {
     /// (A cell it swept before that call does not matter to its next call's skip, and
     /// at building scale most cells a robot sweeps were swept by another long ago:
     /// disturbing for those sent nearly every sweeper down the reading path.)
-    #[inline]
+    #[allow(
+        clippy::inline_always,
+        reason = "once a new cell, in the sweep's inner loop: measured"
+    )]
+    #[inline(always)]
     fn pass(&mut self, id: u16, r: usize, c: usize, i: usize) {
         if !self.free.get(i) {
             return;
