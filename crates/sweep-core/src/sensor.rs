@@ -479,74 +479,10 @@ impl SensorLayout {
 /// assert!(a.sees(&[300, 420], &[0, 1], 250));
 /// assert_eq!(a.levels(), &[80, 160]);
 /// ```
-#[derive(Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Ambient {
-    levels: Levels,
+    levels: Vec<u16>,
     cap: u16,
-}
-
-/// How many sensors' levels an [`Ambient`] keeps in itself rather than on the heap.
-const INLINE_LEVELS: usize = 16;
-
-/// The levels of an [`Ambient`]: up to [`INLINE_LEVELS`] of them in place (a robot's
-/// step reads them several times; at building scale, with a hundred robots' state
-/// between two steps of one robot, a separate allocation is one more cache miss each
-/// time), more on the heap. Unused places hold 0, so equal levels compare equal.
-#[derive(Clone, PartialEq, Default)]
-struct Levels {
-    inline: [u16; INLINE_LEVELS],
-    /// How many levels are kept (0: none learnt yet).
-    len: usize,
-    /// The levels when there are more than [`INLINE_LEVELS`] (else empty).
-    heap: Vec<u16>,
-}
-
-impl Levels {
-    #[inline]
-    fn as_slice(&self) -> &[u16] {
-        if self.len > INLINE_LEVELS {
-            &self.heap
-        } else {
-            &self.inline[..self.len]
-        }
-    }
-
-    #[inline]
-    fn as_mut_slice(&mut self) -> &mut [u16] {
-        if self.len > INLINE_LEVELS {
-            &mut self.heap
-        } else {
-            &mut self.inline[..self.len]
-        }
-    }
-
-    /// Starts over with the levels `values`.
-    fn set(&mut self, values: impl ExactSizeIterator<Item = u16>) {
-        self.clear();
-        self.len = values.len();
-        if self.len > INLINE_LEVELS {
-            self.heap.extend(values);
-        } else {
-            for (a, v) in self.inline.iter_mut().zip(values) {
-                *a = v;
-            }
-        }
-    }
-
-    fn clear(&mut self) {
-        self.inline = [0; INLINE_LEVELS];
-        self.len = 0;
-        self.heap.clear();
-    }
-}
-
-impl std::fmt::Debug for Ambient {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Ambient")
-            .field("levels", &self.levels())
-            .field("cap", &self.cap)
-            .finish()
-    }
 }
 
 impl Ambient {
@@ -554,19 +490,20 @@ impl Ambient {
     #[must_use]
     pub fn new(cap: u16) -> Self {
         Self {
-            levels: Levels::default(),
+            levels: Vec::new(),
             cap,
         }
     }
 
     /// Takes in one set of readings; a new sensor count (another robot) starts over.
-    /// Allocates only then, and only for more than 16 sensors.
+    /// Allocates only then.
     pub fn update(&mut self, readings: &[u16]) {
-        if self.levels.len != readings.len() {
-            let cap = self.cap;
-            self.levels.set(readings.iter().map(|&v| v.min(cap)));
+        if self.levels.len() != readings.len() {
+            self.levels.clear();
+            self.levels
+                .extend(readings.iter().map(|&v| v.min(self.cap)));
         }
-        for (a, &v) in self.levels.as_mut_slice().iter_mut().zip(readings) {
+        for (a, &v) in self.levels.iter_mut().zip(readings) {
             *a = (*a).min(v);
         }
     }
@@ -578,17 +515,15 @@ impl Ambient {
 
     /// The levels learnt so far, one per sensor (empty before the first update).
     #[must_use]
-    #[inline]
     pub fn levels(&self) -> &[u16] {
-        self.levels.as_slice()
+        &self.levels
     }
 
     /// Sensor `i`'s reading above its ambient level (0 for a sensor not read or not
     /// learnt yet).
     #[must_use]
-    #[inline]
     pub fn level(&self, readings: &[u16], i: usize) -> u16 {
-        match (readings.get(i), self.levels().get(i)) {
+        match (readings.get(i), self.levels.get(i)) {
             (Some(&v), Some(&a)) => v.saturating_sub(a),
             _ => 0,
         }
@@ -747,43 +682,5 @@ mod tests {
         assert_eq!(a.levels(), &[10, 10]);
         a.clear();
         assert_eq!(a.level(&r, 0), 0);
-    }
-
-    /// Levels kept in place (up to 16 sensors) and on the heap (more) learn the same,
-    /// and an estimate that started over equals one that never learnt the old levels.
-    #[test]
-    fn many_sensors_learn_as_few_do() {
-        for n in [0usize, 1, 8, 15, 16, 17, 40] {
-            let first: Vec<u16> = (0..n).map(|k| 20 + 7 * k as u16).collect();
-            let second: Vec<u16> = first.iter().rev().map(|v| v + 3).collect();
-            let mut a = Ambient::new(160);
-            a.update(&first);
-            a.update(&second);
-            let expected: Vec<u16> = first
-                .iter()
-                .zip(&second)
-                .map(|(&x, &y)| x.min(y).min(160))
-                .collect();
-            assert_eq!(a.levels(), &expected[..], "{n} sensors");
-            assert_eq!(
-                a.level(&second, n.saturating_sub(1)),
-                second.last().map_or(0, |&v| v - expected[n - 1]),
-                "{n} sensors"
-            );
-            // another robot's readings (another count): the same as a fresh estimate given them
-            for m in [3, 16, 20].into_iter().filter(|&m| m != n) {
-                let mut b = a.clone();
-                let other: Vec<u16> = (0..m).map(|k| 90 + k as u16).collect();
-                b.update(&other);
-                let mut fresh = Ambient::new(160);
-                fresh.update(&other);
-                assert_eq!(b, fresh, "{n} then {m} sensors");
-                assert_eq!(format!("{b:?}"), format!("{fresh:?}"));
-            }
-        }
-        assert_eq!(
-            format!("{:?}", Ambient::new(5)),
-            "Ambient { levels: [], cap: 5 }"
-        );
     }
 }
