@@ -91,6 +91,9 @@ pub(super) struct RegionMap {
     heap: BinaryHeap<Reverse<(u64, u32)>>,
     /// Scratch: cells from which the footprint would sweep something new.
     useful: Vec<bool>,
+    /// How many free cells not swept yet lie within the footprint's reach of each cell
+    /// (kept up to date as cells are swept or marked: the gaps' gains).
+    unswept_near: Vec<u16>,
 }
 
 /// A cell index.
@@ -148,12 +151,18 @@ impl RegionMap {
             parent: vec![u32::MAX; n],
             heap: BinaryHeap::new(),
             useful: vec![false; n],
+            unswept_near: vec![0; n],
         };
         for j in 0..ny {
             for i in 0..nx {
                 let p = map.centre(j * nx + i);
                 map.inside[j * nx + i] =
                     b.contains(&p) && region.cells.is_none_or(|c| c.contains(p));
+            }
+        }
+        for k in 0..n {
+            if map.inside[k] {
+                map.count_free_near(k, true);
             }
         }
         map.distance_to_boundary(region);
@@ -340,6 +349,9 @@ impl RegionMap {
         if self.obstacle[k] || !self.inside[k] {
             return false;
         }
+        if !self.swept[k] {
+            self.count_free_near(k, false);
+        }
         self.obstacle[k] = true;
         for idx in 0..self.clear_stencil.len() {
             let (di, dj) = self.clear_stencil[idx];
@@ -369,6 +381,9 @@ impl RegionMap {
                     && !self.swept[n]
                     && (self.centre(n) - p).norm_squared() <= f2
                 {
+                    if self.inside[n] && !self.obstacle[n] {
+                        self.count_free_near(n, false);
+                    }
                     self.swept[n] = true;
                     self.swept_cells += 1;
                 }
@@ -424,31 +439,35 @@ impl RegionMap {
         self.lane[k] && !self.done[k] && self.tries[k] < MAX_TRIES && self.is_clear(k)
     }
 
-    /// Fills `useful`: clear cells from which the footprint would sweep a free cell
-    /// not swept yet. Returns whether there is one.
-    fn find_gaps(&mut self) -> bool {
-        // how many free cells not swept each clear cell's footprint would sweep (in
-        // `cost`, scratch until the search)
-        self.cost.iter_mut().for_each(|c| *c = 0.0);
-        for k in 0..self.inside.len() {
-            if !self.inside[k] || self.obstacle[k] || self.swept[k] {
-                continue;
-            }
-            for idx in 0..self.swept_stencil.len() {
-                let (di, dj) = self.swept_stencil[idx];
-                if let Some(n) = self.offset(k, di, dj)
-                    && self.tries[n] < MAX_TRIES
-                    && self.is_clear(n)
-                {
-                    self.cost[n] += 1.0;
-                }
+    /// Counts free cell `k` (inside, not marked, not swept) in the gains of the cells
+    /// whose footprint reaches it (`add`), or takes it out of them (it was swept or
+    /// marked). The footprint's stencil is symmetric: the cells whose footprint reaches
+    /// `k` are those `k`'s footprint reaches.
+    fn count_free_near(&mut self, k: Cell, add: bool) {
+        for idx in 0..self.swept_stencil.len() {
+            let (di, dj) = self.swept_stencil[idx];
+            if let Some(n) = self.offset(k, di, dj) {
+                let c = &mut self.unswept_near[n];
+                *c = if add {
+                    c.saturating_add(1)
+                } else {
+                    c.saturating_sub(1)
+                };
             }
         }
+    }
+
+    /// Fills `useful`: clear cells from which the footprint would sweep at least
+    /// [`MIN_GAP_CELLS`] free cells not swept yet. Returns whether there is one.
+    fn find_gaps(&mut self) -> bool {
         let mut any = false;
-        for (u, &gain) in self.useful.iter_mut().zip(&self.cost) {
+        for k in 0..self.useful.len() {
             // a sliver of a cell or two is not worth the way
-            *u = gain >= MIN_GAP_CELLS;
-            any |= *u;
+            let u = self.tries[k] < MAX_TRIES
+                && self.is_clear(k)
+                && Real::from(self.unswept_near[k]) >= MIN_GAP_CELLS;
+            self.useful[k] = u;
+            any |= u;
         }
         any
     }
@@ -686,7 +705,7 @@ impl RegionMap {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sweep_core::Rect;
+    use sweep_core::{CellMask, Rect, Vector2};
 
     /// The lanes' lines of `map`, across the lanes, in order.
     fn lines(map: &RegionMap) -> Vec<Real> {
@@ -725,6 +744,84 @@ mod tests {
                 let across = if map.along_x { goal.y } else { goal.x };
                 assert!(lines.iter().any(|l| (l - across).abs() < 1e-12));
                 assert!((goal - centre).norm() <= 0.5 * map.cell + 1e-12);
+            }
+        }
+    }
+
+    /// The gains as a scan of every free cell finds them: for each clear cell with
+    /// tries left, how many free cells not swept its footprint reaches (0 elsewhere).
+    fn gains_by_scan(map: &RegionMap) -> Vec<Real> {
+        let mut gain = vec![0.0; map.inside.len()];
+        for k in 0..map.inside.len() {
+            if !map.inside[k] || map.obstacle[k] || map.swept[k] {
+                continue;
+            }
+            for &(di, dj) in &map.swept_stencil {
+                if let Some(n) = map.offset(k, di, dj)
+                    && map.tries[n] < MAX_TRIES
+                    && map.is_clear(n)
+                {
+                    gain[n] += 1.0;
+                }
+            }
+        }
+        gain
+    }
+
+    #[test]
+    fn the_gaps_kept_up_to_date_are_the_gaps_a_scan_finds() {
+        use rand::{Rng, SeedableRng};
+        // an L-shaped region (a mask), visits along random walks, marks here and there,
+        // targets tried: after each change the kept gains give the scan's gaps
+        let r = 0.17;
+        let (cols, rows) = (30usize, 20usize);
+        let inside: Vec<bool> = (0..rows)
+            .flat_map(|j| (0..cols).map(move |i| i < 12 || j < 8))
+            .collect();
+        let cells = CellMask::new(Point2::new(0.0, 0.0), 0.1, cols, rows, inside).unwrap();
+        let bounds = Rect::new(Point2::new(0.0, 0.0), Point2::new(3.0, 2.0)).unwrap();
+        let region = CoverageRegion::new(bounds, Some(&cells), r, 0.3);
+        let mut map = RegionMap::new(&region, 0.25 * r, 0.306, 1.1 * r, 1.025 * r);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut p = Point2::new(0.5, 0.5);
+        for step in 0..3_000 {
+            match rng.random_range(0..10) {
+                0 => {
+                    let q = Point2::new(rng.random_range(0.0..3.0), rng.random_range(0.0..2.0));
+                    map.mark_obstacle(q);
+                }
+                1 => {
+                    let k = rng.random_range(0..map.inside.len());
+                    map.failed(k);
+                }
+                _ => {
+                    let step_to = p + Vector2::new(
+                        rng.random_range(-0.05..0.05),
+                        rng.random_range(-0.05..0.05),
+                    );
+                    p = Point2::new(step_to.x.clamp(0.0, 2.99), step_to.y.clamp(0.0, 1.99));
+                    map.visit(p);
+                }
+            }
+            if step % 100 == 0 {
+                let any = map.find_gaps();
+                let gains = gains_by_scan(&map);
+                for (k, &gain) in gains.iter().enumerate() {
+                    if map.tries[k] < MAX_TRIES && map.is_clear(k) {
+                        assert_eq!(
+                            Real::from(map.unswept_near[k]),
+                            gain,
+                            "cell {k}, step {step}"
+                        );
+                    }
+                    assert_eq!(
+                        map.useful[k],
+                        gain >= MIN_GAP_CELLS,
+                        "cell {k}, step {step}"
+                    );
+                }
+                assert_eq!(any, gains.iter().any(|&g| g >= MIN_GAP_CELLS));
+                assert!(any || step > 0, "the room starts with gaps");
             }
         }
     }
