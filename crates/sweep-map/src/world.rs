@@ -80,6 +80,10 @@ pub struct SegmentedMap {
     topology: TopologicalLayer<MapSector, MapDoor>,
     door_of_cell: Vec<u32>,
     clearance: Vec<f32>,
+    /// Each sector's cells, made on first use: the labels do not change, and a mission
+    /// asks for a sector's cells at every operator that starts in it (each second of a
+    /// robot's `Wait`).
+    sector_masks: Vec<std::sync::OnceLock<Option<sweep_core::CellMask>>>,
 }
 
 impl core::fmt::Debug for SegmentedMap {
@@ -183,12 +187,16 @@ impl SegmentedMap {
             .collect();
         let topology = TopologicalLayer::new(sectors, doors, Vec::new(), &DistanceWeight)
             .map_err(|source| Error::Topology { source })?;
+        let sector_masks = (0..topology.sectors().len())
+            .map(|_| std::sync::OnceLock::new())
+            .collect();
         Ok(Self {
             grid,
             labels,
             topology,
             door_of_cell,
             clearance,
+            sector_masks,
         })
     }
 
@@ -255,6 +263,14 @@ impl SegmentedMap {
     /// resolution; `None` for an unknown sector.
     #[must_use]
     pub fn sector_cells(&self, id: SectorId) -> Option<sweep_core::CellMask> {
+        self.sector_masks
+            .get(id.index())?
+            .get_or_init(|| self.make_sector_cells(id))
+            .clone()
+    }
+
+    /// [`sector_cells`](Self::sector_cells), made from the labels.
+    fn make_sector_cells(&self, id: SectorId) -> Option<sweep_core::CellMask> {
         let sector = self.sectors().get(id.index())?;
         let res = self.grid.resolution();
         let label = u16::try_from(id.index() + 1).ok()?;
@@ -407,5 +423,37 @@ impl DoorObservation for SegmentedMap {
                 .topology
                 .change_door(door, |d| d.state = state, &DistanceWeight)
                 .is_ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{FloorPlanGenerator, VoronoiSegmenter};
+
+    #[test]
+    fn a_sectors_cells_made_once_are_the_cells_its_label_gives() {
+        let plan = FloorPlanGenerator::new(3).generate().unwrap();
+        let map = SegmentedMap::segment(plan.plain, &VoronoiSegmenter::default()).unwrap();
+        assert!(map.sectors().len() > 1);
+        for s in 0..map.sectors().len() {
+            let id = SectorId(u32::try_from(s).unwrap());
+            let cells = map.sector_cells(id).expect("a room's cells");
+            // asked again, and of a clone: the same mask, as the labels make it
+            assert_eq!(map.sector_cells(id), Some(cells.clone()));
+            assert_eq!(map.clone().sector_cells(id), Some(cells.clone()));
+            assert_eq!(map.make_sector_cells(id), Some(cells.clone()));
+            assert!(cells.inside_count() > 0);
+            let (origin, res) = (cells.bounds().min, cells.cell());
+            let (columns, rows) = cells.size();
+            for j in 0..rows {
+                for i in 0..columns {
+                    let centre = sweep_core::cell_centre(origin, res, i, j);
+                    assert_eq!(cells.cell_inside(i, j), map.sector_at(centre) == Some(id));
+                }
+            }
+        }
+        let unknown = SectorId(u32::try_from(map.sectors().len()).unwrap());
+        assert!(map.sector_cells(unknown).is_none());
     }
 }
