@@ -93,6 +93,19 @@ pub struct LanesParams {
     /// plan took. Default 8 (a lane sweeps that much floor in under a second).
     #[serde(default = "default_thrash_time")]
     pub thrash_time: Real,
+    /// When the lanes and the gaps have run out with less than `revisit_below` of what
+    /// the footprint can reach swept (the share `finish_share` counts), the targets
+    /// given up so far (tried four times, or near where the robot struggled or
+    /// thrashed) are planned again from where the robot now is, at most this many
+    /// times a region; the squeezes closed stay closed. A target given up from one side
+    /// of a piece of furniture is often reached from the other. Default 1: on the ten
+    /// furnished maps, seeds 1–5, 49 of 50 runs leave every reachable room ≥ 90 %
+    /// against 39 with 0 (`docs/maps.md`, twelfth session); 0 gives up for good.
+    #[serde(default = "default_revisit_rounds")]
+    pub revisit_rounds: u32,
+    /// See `revisit_rounds` (fraction). Default 0.95.
+    #[serde(default = "default_revisit_below")]
+    pub revisit_below: Real,
 }
 
 /// How many plans, with less new floor swept than half the footprint's area, make a
@@ -102,6 +115,16 @@ pub const THRASH_PLANS: u32 = 4;
 /// [`LanesParams::thrash_time`]'s default, for parameters written before it existed.
 fn default_thrash_time() -> Real {
     LanesParams::default().thrash_time
+}
+
+/// [`LanesParams::revisit_rounds`]'s default, for parameters written before it existed.
+fn default_revisit_rounds() -> u32 {
+    LanesParams::default().revisit_rounds
+}
+
+/// [`LanesParams::revisit_below`]'s default, for parameters written before it existed.
+fn default_revisit_below() -> Real {
+    LanesParams::default().revisit_below
 }
 
 impl Default for LanesParams {
@@ -124,6 +147,8 @@ impl Default for LanesParams {
             struggle_time: 12.0,
             ambient_cap: 160,
             thrash_time: 8.0,
+            revisit_rounds: 1,
+            revisit_below: 0.95,
         }
     }
 }
@@ -169,7 +194,7 @@ impl LanesParams {
         )?;
         sweep_core::check_fields!(self;
             positive: heading_gain, turn_rate, turn_in_place, stall_time, back_off_time;
-            fraction: finish_share;
+            fraction: finish_share, revisit_below;
             positive: retry_time, stale_walk_time, struggle_time, thrash_time;
         );
         Ok(())
@@ -258,6 +283,8 @@ pub struct Lanes {
     stale_since: Option<(Real, Real)>,
     /// The walks found nothing new for `stale_walk_time`.
     stale: bool,
+    /// How often the targets given up were planned again (`revisit_rounds`).
+    revisits: u32,
     /// Where the robot was when it last moved a body radius away from the point
     /// before, and when.
     anchor: Option<(Point2, Real)>,
@@ -295,6 +322,7 @@ impl Lanes {
             done_share: 0.0,
             stale_since: None,
             stale: false,
+            revisits: 0,
             anchor: None,
             wall_bump: None,
             progress: None,
@@ -444,10 +472,22 @@ impl Lanes {
             let from = map.cell_at(here);
             let gaps = self.phase == Phase::Gaps;
             let Some((target, path)) = map.nearest_target(from, gaps) else {
-                self.phase = if gaps { Phase::Done } else { Phase::Gaps };
-                if gaps {
-                    self.done_share = map.reachable_swept_share();
+                if !gaps {
+                    self.phase = Phase::Gaps;
+                    continue;
                 }
+                let share = map.reachable_swept_share();
+                // lanes and gaps ran out short: what was given up is tried once more
+                if self.revisits < self.params.revisit_rounds
+                    && share < self.params.revisit_below
+                    && map.try_given_up_again()
+                {
+                    self.revisits += 1;
+                    self.phase = Phase::Lanes;
+                    continue;
+                }
+                self.phase = Phase::Done;
+                self.done_share = share;
                 continue;
             };
             // the path's corners: where its direction changes, dropping a corner when the
@@ -637,6 +677,7 @@ impl CoverageStrategy for Lanes {
         ));
         self.phase = Phase::Lanes;
         self.runs = 0;
+        self.revisits = 0;
     }
 
     /// Lanes are left to drive (the gaps are not counted: they are the map's guesses).
@@ -788,6 +829,32 @@ mod tests {
             steps += 1;
         }
         (f64::from(steps) * DT, grid.coverage())
+    }
+
+    #[test]
+    fn targets_given_up_are_planned_again_once_when_the_rest_is_done_short() {
+        let room = Rect::new(Point2::new(0.0, 0.0), Point2::new(3.0, 2.0)).unwrap();
+        let corner = Point2::new(2.6, 1.6);
+        let run = |rounds: u32| {
+            let mut lanes = Lanes::new(LanesParams {
+                revisit_rounds: rounds,
+                ..LanesParams::default()
+            })
+            .unwrap();
+            lanes.begin(&CoverageRegion::new(room, None, R, 0.3));
+            // as if the robot had struggled there: every target within 0.6 m given up
+            lanes.map.as_mut().unwrap().abandon_near(corner, 0.6);
+            let (seconds, coverage) =
+                drive(&mut lanes, room, |_| true, Pose::new(0.2, 0.2, 1.0), None);
+            assert!(lanes.finished(), "{rounds} rounds: {seconds} s");
+            let swept = lanes.map.as_ref().unwrap().swept_at(corner);
+            (coverage, swept, lanes.revisits)
+        };
+        let (without, swept_without, none) = run(0);
+        let (with, swept_with, once) = run(1);
+        assert_eq!((none, once), (0, 1));
+        assert!(!swept_without && swept_with);
+        assert!(without < 0.93 && with > 0.94, "{without} -> {with}");
     }
 
     #[test]

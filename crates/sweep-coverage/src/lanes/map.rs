@@ -331,6 +331,12 @@ impl RegionMap {
         if self.inside[k] { self.wall[k] } else { 0.0 }
     }
 
+    /// Whether the footprint swept `p`'s cell.
+    #[cfg(test)]
+    pub(super) fn swept_at(&self, p: Point2) -> bool {
+        self.swept[self.cell_at(p)]
+    }
+
     /// Whether an obstacle is marked at `p`'s cell.
     #[cfg(test)]
     pub(super) fn obstacle_at(&self, p: Point2) -> bool {
@@ -400,6 +406,24 @@ impl RegionMap {
     /// How many cells the footprint swept.
     pub(super) fn swept_cells(&self) -> usize {
         self.swept_cells
+    }
+
+    /// Forgets every target's tries, so the targets given up (tried [`MAX_TRIES`]
+    /// times, or near where the robot struggled or thrashed) are planned again, when
+    /// one of them still has floor to sweep: a lane cell not done, or a cell from which
+    /// the footprint sweeps a gap. Returns whether it did. The squeezes a relaxed path
+    /// failed through stay closed.
+    pub(super) fn try_given_up_again(&mut self) -> bool {
+        let worth = |m: &Self, k: Cell| {
+            m.tries[k] >= MAX_TRIES
+                && m.is_clear(k)
+                && ((m.lane[k] && !m.done[k]) || Real::from(m.unswept_near[k]) >= MIN_GAP_CELLS)
+        };
+        let any = (0..self.tries.len()).any(|k| worth(self, k));
+        if any {
+            self.tries.fill(0);
+        }
+        any
     }
 
     /// A target at `k` failed once more.
@@ -772,7 +796,7 @@ mod tests {
     fn the_gaps_kept_up_to_date_are_the_gaps_a_scan_finds() {
         use rand::{Rng, SeedableRng};
         // an L-shaped region (a mask), visits along random walks, marks here and there,
-        // targets tried: after each change the kept gains give the scan's gaps
+        // targets tried: every 100 changes the kept gains give the scan's gaps
         let r = 0.17;
         let (cols, rows) = (30usize, 20usize);
         let inside: Vec<bool> = (0..rows)
