@@ -14,7 +14,7 @@ pub(super) const MAX_CELLS: usize = 1_000_000;
 const FOOTPRINT: Real = 0.98;
 
 /// A gap is worth a visit when its footprint sweeps this many cells not swept yet.
-const MIN_GAP_CELLS: Real = 2.0;
+const MIN_GAP_CELLS: u16 = 2;
 
 /// A target planned (or given up) this many times is not planned again.
 pub(super) const MAX_TRIES: u8 = 4;
@@ -89,11 +89,20 @@ pub(super) struct RegionMap {
 
     parent: Vec<u32>,
     heap: BinaryHeap<Reverse<(u64, u32)>>,
-    /// Scratch: cells from which the footprint would sweep something new.
+    /// Scratch of [`reachable_swept_share`](Self::reachable_swept_share): cells the
+    /// footprint can reach.
     useful: Vec<bool>,
     /// How many free cells not swept yet lie within the footprint's reach of each cell
     /// (kept up to date as cells are swept or marked: the gaps' gains).
     unswept_near: Vec<u16>,
+    /// The cell is a gap target ([`is_gap`](Self::is_gap)), kept up to date as gains,
+    /// marks and tries change, so a plan of the gaps does not scan the region.
+    gap: Vec<bool>,
+    /// How many cells are gap targets.
+    gap_count: usize,
+    /// `gap` and `gap_count` are not kept (none asked for the gaps yet, or many cells
+    /// changed): the next [`find_gaps`](Self::find_gaps) makes them anew.
+    gaps_stale: bool,
 }
 
 /// A cell index.
@@ -152,6 +161,9 @@ impl RegionMap {
             heap: BinaryHeap::new(),
             useful: vec![false; n],
             unswept_near: vec![0; n],
+            gap: vec![false; n],
+            gap_count: 0,
+            gaps_stale: true,
         };
         for j in 0..ny {
             for i in 0..nx {
@@ -160,9 +172,17 @@ impl RegionMap {
                     b.contains(&p) && region.cells.is_none_or(|c| c.contains(p));
             }
         }
+        // every free cell counts in the gains of the cells its footprint reaches
+        // (the gaps are found once the walls' distance is known)
         for k in 0..n {
             if map.inside[k] {
-                map.count_free_near(k, true);
+                for idx in 0..map.swept_stencil.len() {
+                    let (di, dj) = map.swept_stencil[idx];
+                    if let Some(m) = map.offset(k, di, dj) {
+                        let c = &mut map.unswept_near[m];
+                        *c = c.saturating_add(1);
+                    }
+                }
             }
         }
         map.distance_to_boundary(region);
@@ -356,13 +376,14 @@ impl RegionMap {
             return false;
         }
         if !self.swept[k] {
-            self.count_free_near(k, false);
+            self.uncount_free_near(k);
         }
         self.obstacle[k] = true;
         for idx in 0..self.clear_stencil.len() {
             let (di, dj) = self.clear_stencil[idx];
             if let Some(n) = self.offset(k, di, dj) {
                 self.near_clear[n] = self.near_clear[n].saturating_add(1);
+                self.refresh_gap(n);
             }
         }
         for idx in 0..self.pass_stencil.len() {
@@ -388,7 +409,7 @@ impl RegionMap {
                     && (self.centre(n) - p).norm_squared() <= f2
                 {
                     if self.inside[n] && !self.obstacle[n] {
-                        self.count_free_near(n, false);
+                        self.uncount_free_near(n);
                     }
                     self.swept[n] = true;
                     self.swept_cells += 1;
@@ -417,11 +438,12 @@ impl RegionMap {
         let worth = |m: &Self, k: Cell| {
             m.tries[k] >= MAX_TRIES
                 && m.is_clear(k)
-                && ((m.lane[k] && !m.done[k]) || Real::from(m.unswept_near[k]) >= MIN_GAP_CELLS)
+                && ((m.lane[k] && !m.done[k]) || m.unswept_near[k] >= MIN_GAP_CELLS)
         };
         let any = (0..self.tries.len()).any(|k| worth(self, k));
         if any {
             self.tries.fill(0);
+            self.gaps_stale = true;
         }
         any
     }
@@ -429,6 +451,7 @@ impl RegionMap {
     /// A target at `k` failed once more.
     pub(super) fn failed(&mut self, k: Cell) {
         self.tries[k] = self.tries[k].saturating_add(1);
+        self.refresh_gap(k);
     }
 
     /// Gives up every target within `radius` of `p` (the robot struggled there: what
@@ -443,6 +466,7 @@ impl RegionMap {
                     && (self.centre(n) - p).norm_squared() <= r2
                 {
                     self.tries[n] = MAX_TRIES;
+                    self.refresh_gap(n);
                 }
             }
         }
@@ -463,37 +487,65 @@ impl RegionMap {
         self.lane[k] && !self.done[k] && self.tries[k] < MAX_TRIES && self.is_clear(k)
     }
 
-    /// Counts free cell `k` (inside, not marked, not swept) in the gains of the cells
-    /// whose footprint reaches it (`add`), or takes it out of them (it was swept or
-    /// marked). The footprint's stencil is symmetric: the cells whose footprint reaches
-    /// `k` are those `k`'s footprint reaches.
-    fn count_free_near(&mut self, k: Cell, add: bool) {
+    /// Takes free cell `k` out of the gains of the cells whose footprint reaches it (it
+    /// was swept or marked): the footprint's stencil is symmetric, so those are the
+    /// cells `k`'s footprint reaches. A cell whose gain falls below the threshold stops
+    /// being a gap.
+    #[expect(
+        clippy::inline_always,
+        reason = "once a newly swept cell, measured: left to the compiler it is a call"
+    )]
+    #[inline(always)]
+    fn uncount_free_near(&mut self, k: Cell) {
         for idx in 0..self.swept_stencil.len() {
             let (di, dj) = self.swept_stencil[idx];
             if let Some(n) = self.offset(k, di, dj) {
-                let c = &mut self.unswept_near[n];
-                *c = if add {
-                    c.saturating_add(1)
-                } else {
-                    c.saturating_sub(1)
-                };
+                let before = self.unswept_near[n];
+                self.unswept_near[n] = before.saturating_sub(1);
+                if before == MIN_GAP_CELLS {
+                    self.refresh_gap(n);
+                }
             }
         }
     }
 
-    /// Fills `useful`: clear cells from which the footprint would sweep at least
-    /// [`MIN_GAP_CELLS`] free cells not swept yet. Returns whether there is one.
-    fn find_gaps(&mut self) -> bool {
-        let mut any = false;
-        for k in 0..self.useful.len() {
-            // a sliver of a cell or two is not worth the way
-            let u = self.tries[k] < MAX_TRIES
-                && self.is_clear(k)
-                && Real::from(self.unswept_near[k]) >= MIN_GAP_CELLS;
-            self.useful[k] = u;
-            any |= u;
+    /// Whether `k` is a gap target: a clear cell, not given up, from which the
+    /// footprint would sweep at least [`MIN_GAP_CELLS`] free cells not swept yet (a
+    /// sliver of a cell or two is not worth the way).
+    fn is_gap(&self, k: Cell) -> bool {
+        self.tries[k] < MAX_TRIES && self.is_clear(k) && self.unswept_near[k] >= MIN_GAP_CELLS
+    }
+
+    /// Brings `gap[k]` (and the count) up to date after what it depends on changed
+    /// (nothing while they are not kept).
+    fn refresh_gap(&mut self, k: Cell) {
+        if self.gaps_stale {
+            return;
         }
-        any
+        let now = self.is_gap(k);
+        if now != self.gap[k] {
+            self.gap[k] = now;
+            if now {
+                self.gap_count += 1;
+            } else {
+                self.gap_count -= 1;
+            }
+        }
+    }
+
+    /// Whether some cell is a gap target; makes the flags anew first when they are not
+    /// kept, and keeps them from then on.
+    fn find_gaps(&mut self) -> bool {
+        if self.gaps_stale {
+            self.gaps_stale = false;
+            self.gap_count = 0;
+            for k in 0..self.gap.len() {
+                let now = self.is_gap(k);
+                self.gap[k] = now;
+                self.gap_count += usize::from(now);
+            }
+        }
+        self.gap_count > 0
     }
 
     /// The nearest target from `from` by a shortest path through passable cells: a
@@ -564,7 +616,7 @@ impl RegionMap {
                 continue;
             }
             let hit = if gaps {
-                self.useful[k]
+                self.gap[k]
             } else {
                 self.is_lane_target(k) && self.is_run_end(k)
             };
@@ -796,7 +848,8 @@ mod tests {
     fn the_gaps_kept_up_to_date_are_the_gaps_a_scan_finds() {
         use rand::{Rng, SeedableRng};
         // an L-shaped region (a mask), visits along random walks, marks here and there,
-        // targets tried: every 100 changes the kept gains give the scan's gaps
+        // targets tried, given up near a point and tried again: every 100 changes the
+        // kept gains and gap flags give the scan's gaps
         let r = 0.17;
         let (cols, rows) = (30usize, 20usize);
         let inside: Vec<bool> = (0..rows)
@@ -809,15 +862,23 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         let mut p = Point2::new(0.5, 0.5);
         for step in 0..3_000 {
-            match rng.random_range(0..10) {
-                0 => {
+            match rng.random_range(0..40) {
+                0..4 => {
                     let q = Point2::new(rng.random_range(0.0..3.0), rng.random_range(0.0..2.0));
                     map.mark_obstacle(q);
                 }
-                1 => {
+                4..8 => {
+                    // a target tried up to the limit: no longer a gap
                     let k = rng.random_range(0..map.inside.len());
-                    map.failed(k);
+                    for _ in 0..rng.random_range(1..=MAX_TRIES) {
+                        map.failed(k);
+                    }
                 }
+                8 => {
+                    let q = Point2::new(rng.random_range(0.0..3.0), rng.random_range(0.0..2.0));
+                    map.abandon_near(q, 0.3);
+                }
+
                 _ => {
                     let step_to = p + Vector2::new(
                         rng.random_range(-0.05..0.05),
@@ -826,6 +887,10 @@ mod tests {
                     p = Point2::new(step_to.x.clamp(0.0, 2.99), step_to.y.clamp(0.0, 1.99));
                     map.visit(p);
                 }
+            }
+            // now and then every target is tried again: the flags are made anew once
+            if step % 1_000 == 550 {
+                map.try_given_up_again();
             }
             if step % 100 == 0 {
                 let any = map.find_gaps();
@@ -839,12 +904,17 @@ mod tests {
                         );
                     }
                     assert_eq!(
-                        map.useful[k],
-                        gain >= MIN_GAP_CELLS,
+                        map.gap[k],
+                        gain >= Real::from(MIN_GAP_CELLS),
                         "cell {k}, step {step}"
                     );
                 }
-                assert_eq!(any, gains.iter().any(|&g| g >= MIN_GAP_CELLS));
+                let count = gains
+                    .iter()
+                    .filter(|&&g| g >= Real::from(MIN_GAP_CELLS))
+                    .count();
+                assert_eq!(map.gap_count, count, "step {step}");
+                assert_eq!(any, count > 0);
                 assert!(any || step > 0, "the room starts with gaps");
             }
         }
