@@ -878,7 +878,6 @@ mod tests {
                     let q = Point2::new(rng.random_range(0.0..3.0), rng.random_range(0.0..2.0));
                     map.abandon_near(q, 0.3);
                 }
-
                 _ => {
                     let step_to = p + Vector2::new(
                         rng.random_range(-0.05..0.05),
