@@ -354,6 +354,7 @@ where
             finished: false,
         };
         let door_retries_left = config.door_retries;
+        let room_retries_left = config.room_retries;
         let mut mission = Mission {
             cleaned_by: vec![None; map.sector_count()],
             floor,
@@ -377,6 +378,8 @@ where
             given_up_doors: Vec::new(),
             given_up_links: Vec::new(),
             door_retries_left,
+            given_up_rooms: Vec::new(),
+            room_retries_left,
             width,
             move_furniture: self.move_furniture,
         };

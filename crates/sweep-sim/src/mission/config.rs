@@ -23,6 +23,9 @@ pub const DEFAULT_GIVE_UP_AFTER: usize = 3;
 /// How many times, by default, the team tries again the doors it gave up on (see
 /// [`MissionConfig::door_retries`]).
 pub const DEFAULT_DOOR_RETRIES: usize = 1;
+/// How many times, by default, the team tries again the rooms it gave up on (see
+/// [`MissionConfig::room_retries`]).
+pub const DEFAULT_ROOM_RETRIES: usize = 1;
 /// The most robot poses the animation frames of a mission hold (frames × robots): past
 /// it every other frame is dropped and frames are taken half as often, so memory stays
 /// bounded however long the run (250,000 poses ≈ 6 MB, plus the labels ≈ 14 MB; a
@@ -122,6 +125,15 @@ pub struct MissionConfig {
     /// doorway that needs a better approach). Each round of retries counts one; 0 = a
     /// door given up on stays closed. Default [`DEFAULT_DOOR_RETRIES`].
     pub door_retries: usize,
+    /// How many times the team tries again the rooms it gave up on: a sector counted
+    /// cleaned "as far as it goes" only because `Clean`s of it failed `give_up_after`
+    /// times in a row (a robot wedged among furniture the way its lanes led it, whose
+    /// next `Clean`s started in the same pocket) is dirty again once nothing else is
+    /// left to do, after the doors' retries, so a robot comes to it once more through a
+    /// door. Each round of retries counts one; 0 = a room given up on stays given up.
+    /// Default [`DEFAULT_ROOM_RETRIES`].
+    #[serde(default = "default_room_retries")]
+    pub room_retries: usize,
     /// The power model.
     pub power: PowerModel,
     /// The speed (in m/s) a robot cleans at, for the physical bound of the report
@@ -142,6 +154,12 @@ pub struct MissionConfig {
     pub round_every_steps: Option<u64>,
 }
 
+/// [`MissionConfig::room_retries`]' default, for configurations written before it
+/// existed.
+fn default_room_retries() -> usize {
+    DEFAULT_ROOM_RETRIES
+}
+
 impl Default for MissionConfig {
     fn default() -> Self {
         Self {
@@ -158,6 +176,7 @@ impl Default for MissionConfig {
             frame_every: DEFAULT_FRAME_EVERY,
             give_up_after: DEFAULT_GIVE_UP_AFTER,
             door_retries: DEFAULT_DOOR_RETRIES,
+            room_retries: DEFAULT_ROOM_RETRIES,
             power: PowerModel::default(),
             cleaning_speed: None,
             max_frame_poses: MAX_FRAME_POSES,

@@ -56,8 +56,8 @@ pub use builder::{
 };
 pub use config::{
     DEFAULT_CLEAN_TARGET, DEFAULT_COVERAGE_CELL, DEFAULT_DOOR_RETRIES, DEFAULT_DT,
-    DEFAULT_FRAME_EVERY, DEFAULT_GIVE_UP_AFTER, DEFAULT_MAX_SECONDS, IDLE_REPLAN_EVERY,
-    MAX_FRAME_POSES, MissionConfig, PowerModel, ROBOTS_PER_ROUND_STEP,
+    DEFAULT_FRAME_EVERY, DEFAULT_GIVE_UP_AFTER, DEFAULT_MAX_SECONDS, DEFAULT_ROOM_RETRIES,
+    IDLE_REPLAN_EVERY, MAX_FRAME_POSES, MissionConfig, PowerModel, ROBOTS_PER_ROUND_STEP,
 };
 pub use defaults::{
     DEFAULT_CRUISE_SPEED, LANES_CLEAN_FACTOR, RANDOM_WALK_CLEAN_FACTOR, free_start_near,
@@ -253,6 +253,11 @@ pub struct Mission<W, R, P> {
     given_up_links: Vec<(SectorId, SectorId)>,
     /// Rounds of door retries left.
     door_retries_left: usize,
+    /// Sectors counted cleaned because their `Clean`s kept failing, to be tried again
+    /// (see [`MissionConfig::room_retries`]).
+    given_up_rooms: Vec<SectorId>,
+    /// Rounds of room retries left.
+    room_retries_left: usize,
     /// The robots' cleaning width (in meters): the first robot's diameter.
     width: Real,
     move_furniture: Option<MoveFurniture<W>>,

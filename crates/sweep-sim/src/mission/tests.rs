@@ -572,3 +572,47 @@ fn a_room_is_given_up_after_failed_cleans_in_a_row_only_when_they_swept_little()
     // progress, then two tries that swept nothing: one more is left
     assert_eq!(tries([Some(0.5), None, None]), (false, 2));
 }
+
+#[test]
+fn a_room_given_up_on_failed_cleans_is_dirty_again_once_when_nothing_else_is_left() {
+    let s = SectorId(0);
+    let give_up = |mission: &mut Mission<_, _, _>| {
+        let mut events = Vec::new();
+        for _ in 0..mission.config.give_up_after {
+            a_failed_clean(mission, s, None, &mut events);
+        }
+        assert!(events.contains(&StepEvent::SectorCleaned {
+            sector: s,
+            robot: 0
+        }));
+    };
+    let mut mission = short_office(10.0);
+    give_up(&mut mission);
+    assert!(
+        mission.state.cleaned[s.index()],
+        "cleaned as far as it goes"
+    );
+    assert!(!mission.retry_given_up_doors(), "no door was given up");
+    assert!(mission.retry_given_up_rooms(), "a round of retries is left");
+    assert!(!mission.state.cleaned[s.index()]);
+    assert_eq!(mission.cleaned_by[s.index()], None);
+    assert!(!mission.retry_given_up_rooms(), "nothing given up since");
+    // given up once more: no round is left, the room stays cleaned
+    give_up(&mut mission);
+    assert!(!mission.retry_given_up_rooms());
+    assert!(mission.state.cleaned[s.index()]);
+    // with no round at all it is never tried again
+    let mut mission = short_office(10.0);
+    mission.room_retries_left = 0;
+    give_up(&mut mission);
+    assert!(!mission.retry_given_up_rooms());
+    // a room already cleaned (another robot's `Clean` succeeded) is not listed
+    let mut mission = short_office(10.0);
+    mission.state.cleaned[s.index()] = true;
+    let mut events = Vec::new();
+    for _ in 0..mission.config.give_up_after {
+        a_failed_clean(&mut mission, s, None, &mut events);
+    }
+    assert!(!mission.retry_given_up_rooms());
+    assert!(mission.state.cleaned[s.index()]);
+}

@@ -48,7 +48,10 @@ where
         if self.need_plan && round_due {
             self.need_plan = false;
             self.clock.last_round = Some(step);
-            if self.nothing_left_to_do() && !self.retry_given_up_doors() {
+            if self.nothing_left_to_do()
+                && !self.retry_given_up_doors()
+                && !self.retry_given_up_rooms()
+            {
                 self.clock.time = time;
                 self.finish(&mut events);
                 return Ok(events);
@@ -353,7 +356,8 @@ where
     /// same goal point), or a `GoTo` that failed in its target sector, has done what it
     /// was for: the robot is there. Otherwise a
     /// closed door goes on the map; after `give_up_after` failures in a row the target
-    /// is given up (a door taken as closed, a sector as cleaned as far as it goes, the
+    /// is given up (a door taken as closed, a sector as cleaned as far as it goes — tried
+    /// again when nothing else is left, [`super::MissionConfig::room_retries`] — the
     /// edge a `GoTo` drives taken out of the map where the map keeps such observations:
     /// [`DoorObservation::observe_link`]) or, where there is nothing to plan around (a
     /// `GoTo` on a map that keeps none, the way back through the door the robot stands
@@ -412,6 +416,9 @@ where
             _ => {}
         }
         if let Some(s) = cleaned {
+            if !self.state.cleaned[s.index()] && !self.given_up_rooms.contains(&s) {
+                self.given_up_rooms.push(s);
+            }
             self.mark_cleaned(s, i, time, events);
         }
         if let Some((from, to)) = link {
@@ -469,6 +476,25 @@ where
         self.door_retries_left -= 1;
         self.given_up_doors.clear();
         self.given_up_links.clear();
+        for m in &mut self.members {
+            m.failures_in_row = 0;
+        }
+        true
+    }
+
+    /// When nothing else is left to do (and no door is tried again), makes the rooms
+    /// counted cleaned only because their `Clean`s kept failing dirty again, if a round
+    /// of room retries is left; returns whether it did. Each robot's failures in a row
+    /// start again from zero, so each room gets `give_up_after` more tries.
+    pub(super) fn retry_given_up_rooms(&mut self) -> bool {
+        if self.room_retries_left == 0 || self.given_up_rooms.is_empty() {
+            return false;
+        }
+        self.room_retries_left -= 1;
+        for s in std::mem::take(&mut self.given_up_rooms) {
+            self.state.cleaned[s.index()] = false;
+            self.cleaned_by[s.index()] = None;
+        }
         for m in &mut self.members {
             m.failures_in_row = 0;
         }
