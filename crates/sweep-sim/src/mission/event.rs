@@ -160,7 +160,11 @@ pub enum StepEvent {
         /// The robot.
         robot: usize,
     },
-    /// `sector` counts as cleaned, by `robot`'s Clean.
+    /// `sector` counts as cleaned, by `robot`'s Clean. A sector given up on failed
+    /// `Clean`s also counts as cleaned (as far as it goes); if it is tried again
+    /// ([`MissionConfig::room_retries`](crate::mission::MissionConfig::room_retries)) it
+    /// is dirty again without an event, and a second `SectorCleaned` follows when it is
+    /// done or given up once more.
     SectorCleaned {
         /// The sector.
         sector: SectorId,

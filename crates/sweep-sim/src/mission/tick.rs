@@ -337,8 +337,9 @@ where
         self.need_plan = true;
     }
 
-    /// Sector `s` is done, by robot `i` at `time`: the first time, the mission state
-    /// counts it cleaned, the report keeps who and when, and a
+    /// Sector `s` is done, by robot `i` at `time`: when it was not yet counted cleaned
+    /// (the first time, or again after [`Mission::retry_given_up_rooms`]), the mission
+    /// state counts it cleaned, the report keeps who and when, and a
     /// [`StepEvent::SectorCleaned`] goes out.
     fn mark_cleaned(&mut self, s: SectorId, i: usize, time: Real, events: &mut Vec<StepEvent>) {
         if !self.state.cleaned[s.index()] {
